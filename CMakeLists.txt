@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.18)
+project(tfwarp VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(TFWARP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+option(TFWARP_FUZZ "Build libFuzzer targets (clang only)" OFF)
+option(TFWARP_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+if(TFWARP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(KISSFFT REQUIRED IMPORTED_TARGET kissfft-float)
+pkg_check_modules(SNDFILE REQUIRED IMPORTED_TARGET sndfile)
+pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET libavformat libavcodec libavutil libswresample libswscale)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo cairo-png)
+find_package(Eigen3 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# libwarp: the engine. Pure C++17; KissFFT's header-only C++ template (kissfft.hh) is used
+# in double precision, so only the include directory is needed.
+file(GLOB LIBWARP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/*.cpp)
+add_library(libwarp STATIC ${LIBWARP_SOURCES})
+set_target_properties(libwarp PROPERTIES OUTPUT_NAME warp)
+target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/include
+                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src)
+target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
+target_link_libraries(libwarp PUBLIC Eigen3::Eigen)
+
+# av: file formats and media (libsndfile, FFmpeg, BVH/CSV text, cairo drawing, MP4).
+file(GLOB AV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/av/src/*.cpp)
+add_library(av STATIC ${AV_SOURCES})
+target_include_directories(av PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/av/include
+                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/av/src)
+target_link_libraries(av PUBLIC libwarp nlohmann_json::nlohmann_json
+                         PRIVATE PkgConfig::SNDFILE PkgConfig::FFMPEG PkgConfig::CAIRO Threads::Threads)
+
+# tools: the tfwarp command line, one file per subcommand.
+file(GLOB TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+add_executable(tfwarp ${TOOL_SOURCES})
+target_include_directories(tfwarp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tools)
+target_link_libraries(tfwarp PRIVATE av libwarp CLI11::CLI11 nlohmann_json::nlohmann_json Threads::Threads)
+target_compile_definitions(tfwarp PRIVATE TFWARP_VERSION="${PROJECT_VERSION}")
+
+if(TFWARP_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TFWARP_FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,32 @@
+#pragma once
+// Never a partial or clobbered output: write to a temporary file in the target's folder, then
+// rename over the target on success. A run that fails or is interrupted (SIGINT, SIGTERM)
+// removes its temporary file.
+#include <string>
+
+namespace av {
+
+// Throws av::Error when `output` is the same file as `input` (also through links), or its
+// folder does not exist or is not writable.
+void check_output_path(const std::string& input, const std::string& output);
+
+class AtomicFile {
+public:
+    explicit AtomicFile(const std::string& target);  // creates the temporary file; throws av::Error
+    ~AtomicFile();                                    // removes the temporary unless committed
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    const std::string& temp_path() const { return temp_; }
+    const std::string& target() const { return target_; }
+    void commit();  // fsync-free rename onto the target; throws av::Error on failure
+
+private:
+    std::string target_, temp_;
+    bool committed_ = false;
+};
+
+// Installs SIGINT/SIGTERM handlers that remove every live temporary file and exit non-zero.
+void install_interrupt_cleanup();
+
+}  // namespace av

@@ -1,0 +1,20 @@
+#pragma once
+// Carry out a Plan on every channel of a Track (all channels share one plan).
+#include "warp/bell.hpp"
+#include "warp/plan.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+// The fast path (design §4): a warp that only repeats or drops whole windows never changes a
+// coefficient, so the DCT-IV pair cancels: fold, select folded windows, unfold. O(N); samples
+// away from jumps are copied bit for bit.
+Track apply_plan(const Track& input, const Plan& plan, BellShape shape = BellShape::Smooth);
+
+// The reference path: the LCT image of the selected windows (fold, DCT-IV), then the inverse
+// (DCT-IV, unfold). Agrees with apply_plan to rounding; used by tests and wherever the image
+// itself is needed.
+Track apply_plan_via_coefficients(const Track& input, const Plan& plan,
+                                  BellShape shape = BellShape::Smooth);
+
+}  // namespace warp

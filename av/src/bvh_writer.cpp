@@ -1,0 +1,146 @@
+// BVH writer: the hierarchy as the model holds it, values in shortest round-trip form so that
+// reading the output gives back exactly the same doubles.
+#include "av/bvh.hpp"
+#include "av/error.hpp"
+#include "text_scan.hpp"
+
+#include <cmath>
+
+namespace av {
+
+namespace {
+
+void check_writable(const Bvh& b) {
+    if (b.joints.empty()) throw Error("BVH: no joints to write");
+    std::size_t cc = 0;
+    for (std::size_t i = 0; i < b.joints.size(); ++i) {
+        const BvhJoint& j = b.joints[i];
+        const auto bad_name = [](const std::string& n) {
+            for (char c : n)
+                if (text::is_line_end(c)) return true;
+            return n != std::string(text::trim(n));
+        };
+        if (j.name.empty() || bad_name(j.name) || j.name.back() == '{')
+            throw Error("BVH: joint " + std::to_string(i) + " has a name that cannot be written: " + text::quote(j.name));
+        if (bad_name(j.end_site_name) || (!j.end_site_name.empty() && j.end_site_name.back() == '{'))
+            throw Error("BVH: End Site of joint " + text::quote(j.name) + " has a name that cannot be written");
+        // Depth-first order: a parent comes before its children and is still "open" on the
+        // path from the previous joint, which parent < i alone does not guarantee.
+        if (j.parent >= static_cast<int>(i) || (i == 0 && j.parent != -1) || j.parent < -1)
+            throw Error("BVH: joint " + text::quote(j.name) + " has parent index " + std::to_string(j.parent) +
+                        " (joints must be in depth-first order)");
+        if (j.channels.empty() || j.channels.size() > 6)
+            throw Error("BVH: joint " + text::quote(j.name) + " has " + std::to_string(j.channels.size()) +
+                        " channels (1 to 6 can be written)");
+        for (double v : j.offset)
+            if (!std::isfinite(v)) throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite OFFSET");
+        for (double v : j.end_offset)
+            if (!std::isfinite(v)) throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite End Site OFFSET");
+        cc += j.channels.size();
+    }
+    // Parents must lie on the current depth-first path.
+    std::vector<int> path;
+    for (std::size_t i = 0; i < b.joints.size(); ++i) {
+        const int p = b.joints[i].parent;
+        while (!path.empty() && path.back() != p) path.pop_back();
+        if (p != -1 && path.empty())
+            throw Error("BVH: joint " + text::quote(b.joints[i].name) + " is not in depth-first order");
+        path.push_back(static_cast<int>(i));
+    }
+    if (cc != b.channel_count)
+        throw Error("BVH: channel_count is " + std::to_string(b.channel_count) + " but the joints have " +
+                    std::to_string(cc) + " channels");
+    if (b.values.size() % cc != 0)
+        throw Error("BVH: " + std::to_string(b.values.size()) + " values is not a whole number of " +
+                    std::to_string(cc) + "-channel frames");
+    if (!(b.frame_time > 0) || !std::isfinite(b.frame_time))
+        throw Error("BVH: frame time must be positive and finite");
+    for (std::size_t i = 0; i < b.values.size(); ++i)
+        if (!std::isfinite(b.values[i]))
+            throw Error("BVH: frame " + std::to_string(i / cc) + " channel " + std::to_string(i % cc) +
+                        " is not finite");
+}
+
+void append_offset(std::string& out, const std::array<double, 3>& o) {
+    out += "OFFSET";
+    for (double v : o) {
+        out += ' ';
+        text::append_double(out, v);
+    }
+    out += '\n';
+}
+
+}  // namespace
+
+std::string format_bvh(const Bvh& b) {
+    check_writable(b);
+    const std::size_t cc = b.channel_count;
+    std::string out;
+    // Rows dominate; about 10 bytes per value is typical of shortest round-trip text.
+    out.reserve(b.values.size() * 10 + b.joints.size() * 128 + 64);
+    out += "HIERARCHY\n";
+
+    const auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
+    std::vector<std::size_t> path;  // open joints, root first
+    const auto close_to = [&](int parent) {
+        while (!path.empty() && static_cast<int>(path.back()) != parent) {
+            const BvhJoint& j = b.joints[path.back()];
+            if (j.has_end_site) {
+                const std::size_t d = path.size();
+                indent(d);
+                out += j.end_site_name.empty() ? "End Site\n" : "End Site " + j.end_site_name + "\n";
+                indent(d);
+                out += "{\n";
+                indent(d + 1);
+                append_offset(out, j.end_offset);
+                indent(d);
+                out += "}\n";
+            }
+            path.pop_back();
+            indent(path.size());
+            out += "}\n";
+        }
+    };
+    for (std::size_t i = 0; i < b.joints.size(); ++i) {
+        const BvhJoint& j = b.joints[i];
+        close_to(j.parent);
+        const std::size_t d = path.size();
+        indent(d);
+        out += j.parent < 0 ? "ROOT " : "JOINT ";
+        out += j.name;
+        out += '\n';
+        indent(d);
+        out += "{\n";
+        indent(d + 1);
+        append_offset(out, j.offset);
+        indent(d + 1);
+        out += "CHANNELS ";
+        out += std::to_string(j.channels.size());
+        for (BvhChannel c : j.channels) {
+            out += ' ';
+            out += bvh_channel_name(c);
+        }
+        out += '\n';
+        path.push_back(i);
+    }
+    close_to(-1);
+
+    out += "MOTION\nFrames: ";
+    out += std::to_string(b.frames());
+    out += "\nFrame Time: ";
+    text::append_double(out, b.frame_time);
+    out += '\n';
+    for (std::size_t f = 0; f < b.frames(); ++f) {
+        const double* row = b.values.data() + f * cc;
+        for (std::size_t c = 0; c < cc; ++c) {
+            if (c) out += ' ';
+            text::append_double(out, row[c]);
+        }
+        out += '\n';
+    }
+    return out;
+}
+
+void write_bvh(const std::string& path, const Bvh& b) { text::write_text_file_atomic(path, format_bvh(b)); }
+
+}  // namespace av

@@ -16,9 +16,9 @@ struct PlannerParams {
     // Windows with cost >= protect_cost are never repeated or dropped (onsets in audio, one-off
     // events such as a turn, a stop or a jump in motion). Edge windows are always protected.
     double protect_cost = 1.0;
-    // How far, in frames, the output may drift from the map while waiting for a cheaper window.
-    // 0 means one median window length.
-    double tolerance_frames = 0.0;
+    // Largest share of a window's length by which the exact-length correction may move one
+    // jump (the rest goes to other jumps, or to a new jump at the cheapest bound).
+    double max_residual_share = 0.25;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

@@ -1,0 +1,119 @@
+// The planner: exact lengths, following the map, never touching protected windows.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "warp/error.hpp"
+#include "warp/planner.hpp"
+
+using namespace warp;
+
+namespace {
+
+// Output window k's input start for every output frame, to locate where input frames land.
+std::vector<std::size_t> copies_per_window(const Plan& plan, const Partition& p) {
+    std::vector<std::size_t> copies(p.window_count(), 0);
+    for (const Segment& s : plan.windows)
+        for (std::size_t j = 0; j < p.window_count(); ++j)
+            if (s.in_begin <= p.begin(j) && s.in_begin + s.length >= p.end(j)) ++copies[j];
+    return copies;
+}
+
+}  // namespace
+
+TEST_CASE("the plan has exactly the requested length for factors 0.25 to 4", "[planner]") {
+    for (std::size_t n : {1000u, 4410u, 44100u, 100003u}) {
+        for (std::size_t window : {7u, 115u, 1024u}) {
+            const Partition p = make_uniform_partition(n, window, window / 4);
+            const std::vector<double> cost(p.window_count(), 0.0);
+            for (double r = 0.25; r <= 4.0001; r += 0.25) {
+                const double rate = 44100;
+                const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
+                const Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, n / rate), rate, m);
+                INFO("n=" << n << " window=" << window << " r=" << r);
+                REQUIRE(plan.output_frames() == m);
+                REQUIRE(check_plan(plan).empty());
+            }
+        }
+    }
+}
+
+TEST_CASE("the plan hits many arbitrary target lengths exactly", "[planner]") {
+    std::mt19937 rng(11);
+    const std::size_t n = 22050;
+    const Partition p = make_uniform_partition(n, 441, 110);
+    const std::vector<double> cost(p.window_count(), 0.0);
+    std::uniform_int_distribution<std::size_t> target(n / 4, 4 * n);
+    for (int i = 0; i < 300; ++i) {
+        const std::size_t m = target(rng);
+        const Plan plan = plan_warp(p, cost, TimeMap::from_durations(0.5, m / 44100.0), 44100, m);
+        REQUIRE(plan.output_frames() == m);
+        REQUIRE(check_plan(plan).empty());
+    }
+    // Tiny changes and one-window inputs too.
+    for (std::size_t m : {n - 1, n + 1, n + 3, n - 200}) {
+        const Plan plan = plan_warp(p, cost, TimeMap::from_durations(0.5, m / 44100.0), 44100, m);
+        REQUIRE(plan.output_frames() == m);
+    }
+    const Partition one = make_uniform_partition(300, 1000, 100);
+    const Plan plan = plan_warp(one, {0.0}, TimeMap::from_factor(2.5, 300 / 100.0), 100, 750);
+    REQUIRE(plan.output_frames() == 750);
+    REQUIRE(check_plan(plan).empty());
+}
+
+TEST_CASE("the same length gives the identity plan", "[planner]") {
+    const Partition p = make_uniform_partition(10000, 100, 25);
+    const Plan plan = plan_warp(p, std::vector<double>(p.window_count(), 0.0), TimeMap::from_factor(1.0, 1.0), 10000, 10000);
+    REQUIRE(plan.jump_count() == 0);
+    REQUIRE(plan.output_frames() == 10000);
+}
+
+TEST_CASE("equal costs replicate windows uniformly (the paper's rule)", "[planner]") {
+    const Partition p = make_uniform_partition(3300, 33, 8);  // 100 windows
+    const std::vector<double> cost(p.window_count(), 0.0);
+    const Plan plan = plan_warp(p, cost, TimeMap::from_factor(3.0, 3300 / 30.0), 30, 9900);
+    const auto copies = copies_per_window(plan, p);
+    for (std::size_t j = 1; j + 1 < copies.size(); ++j) REQUIRE((copies[j] >= 2 && copies[j] <= 4));
+    REQUIRE(copies.front() == 1);
+    REQUIRE(copies.back() == 1);
+}
+
+TEST_CASE("protected windows are copied exactly once and land where the map sends them", "[planner]") {
+    const std::size_t n = 44100;
+    const Partition p = make_uniform_partition(n, 441, 110);  // 100 windows of 10 ms
+    std::vector<double> cost(p.window_count(), 0.0);
+    for (std::size_t j = 10; j < p.window_count(); j += 17) cost[j] = 1.0;
+    for (double r : {0.6, 1.5, 2.5}) {
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
+        const Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, 1.0), 44100, m);
+        REQUIRE(plan.output_frames() == m);
+        std::size_t out = 0;
+        std::vector<int> seen(p.window_count(), 0);
+        for (const Segment& s : plan.windows) {
+            for (std::size_t j = 0; j < p.window_count(); ++j) {
+                if (cost[j] < 1.0 || s.in_begin != p.begin(j)) continue;
+                ++seen[j];
+                // within 10 ms of where the map sends the window's start (half its length extra)
+                REQUIRE(std::abs(static_cast<double>(out) - r * p.begin(j)) <= 441.0 * 0.5 * std::abs(r - 1) + 441);
+            }
+            out += s.length;
+        }
+        for (std::size_t j = 0; j < p.window_count(); ++j)
+            if (cost[j] >= 1.0) REQUIRE(seen[j] == 1);
+    }
+}
+
+TEST_CASE("a time-varying map is followed", "[planner]") {
+    const std::size_t n = 44100 * 2;
+    const Partition p = make_uniform_partition(n, 441, 110);
+    const TimeMap map = TimeMap::from_points({{0.5, 0.5}, {1.0, 1.5}, {2.0, 2.0}}, 2.0);
+    const Plan plan = plan_warp(p, std::vector<double>(p.window_count(), 0.0), map, 44100, 88200);
+    std::size_t out = 0;
+    double worst = 0;
+    for (const Segment& s : plan.windows) {
+        worst = std::max(worst, std::abs(out - map.output_of_input(s.in_begin / 44100.0) * 44100));
+        out += s.length;
+    }
+    REQUIRE(worst <= 441.0 * 1.5);
+}

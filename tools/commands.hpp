@@ -1,0 +1,43 @@
+#pragma once
+// The subcommands of `tfwarp`. Each one is a thin file: add_<name>_command registers its options
+// on the app and returns the function that runs it after parsing succeeded. The run functions
+// throw (av::Error, warp::Error, ...) on failure; main prints the message and exits 2.
+//
+// Every command dispatches on the kind of its input in one place (tools/stream_kind.hpp):
+// audio is handled in the command's own file, motion in motion_commands.cpp.
+#include <functional>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace tfwarp {
+
+using RunCommand = std::function<int()>;
+
+struct StretchRequest {
+    std::string input, output;
+    std::optional<double> factor;         // output duration = factor x input duration
+    std::optional<double> duration;       // output seconds (alone, or with timemap)
+    std::optional<long long> length;      // output frames
+    std::optional<std::string> timemap;   // CSV/JSON time map file
+    long long window = 0;                 // > 0: fixed window of this many frames
+    std::string report;                   // JSON report path, empty = none
+};
+
+struct CycleRequest {
+    std::string input;
+    bool json = false;
+    std::optional<double> min_seconds, max_seconds;  // search range; defaults per stream kind
+};
+
+struct InfoRequest {
+    std::string input;
+    bool json = false;
+};
+
+RunCommand add_stretch_command(CLI::App& app);
+RunCommand add_cycle_command(CLI::App& app);
+RunCommand add_info_command(CLI::App& app);
+
+}  // namespace tfwarp

@@ -1,0 +1,49 @@
+// tfwarp info IN: duration, rate, channels and format of a file.
+#include <cstdio>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "av/audio_file.hpp"
+#include "commands.hpp"
+#include "motion_commands.hpp"
+#include "stream_kind.hpp"
+#include "stretch_target.hpp"
+
+namespace tfwarp {
+namespace {
+
+int run_info_audio(const InfoRequest& r) {
+    const av::AudioInfo info = av::probe_audio_file(r.input);
+    if (r.json) {
+        nlohmann::json out;
+        out["input"] = r.input;
+        out["kind"] = "audio";
+        out["duration_seconds"] = info.seconds;
+        out["frames"] = info.frames;
+        out["rate"] = info.rate;
+        out["channels"] = info.channels;
+        out["format"] = info.format_name;
+        std::printf("%s\n", out.dump(2).c_str());
+    } else {
+        std::printf("%s: audio, %.3f s, %zu frames, %s Hz, %zu channel%s, %s\n", r.input.c_str(),
+                    info.seconds, info.frames, format_number(info.rate).c_str(), info.channels,
+                    info.channels == 1 ? "" : "s", info.format_name.c_str());
+    }
+    return 0;
+}
+
+}  // namespace
+
+RunCommand add_info_command(CLI::App& app) {
+    auto req = std::make_shared<InfoRequest>();
+    auto* cmd = app.add_subcommand("info", "Print duration, rate, channels and format of IN");
+    cmd->add_option("IN", req->input, "input file")->required();
+    cmd->add_flag("--json", req->json, "print JSON");
+    return [req]() {
+        if (is_motion_path(req->input)) return run_info_motion(*req);
+        return run_info_audio(*req);
+    };
+}
+
+}  // namespace tfwarp

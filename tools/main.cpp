@@ -1,0 +1,54 @@
+// tfwarp: the command line. Parses, dispatches to one subcommand, and turns every failure into
+// one line "tfwarp: error: <message>" on stderr with exit status 2.
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "av/atomic_file.hpp"
+#include "commands.hpp"
+
+namespace {
+
+int print_error(std::string message) {
+    for (char& c : message)
+        if (c == '\n' || c == '\r') c = ' ';
+    std::fprintf(stderr, "tfwarp: error: %s\n", message.c_str());
+    return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    av::install_interrupt_cleanup();
+
+    CLI::App app{"Time x frequency warping of audio and motion: change durations exactly, "
+                 "keep pitch and texture.",
+                 "tfwarp"};
+    app.set_version_flag("--version", std::string("tfwarp ") + TFWARP_VERSION);
+    app.require_subcommand(1);
+
+    std::map<std::string, tfwarp::RunCommand> commands;
+    commands["stretch"] = tfwarp::add_stretch_command(app);
+    commands["cycle"] = tfwarp::add_cycle_command(app);
+    commands["info"] = tfwarp::add_info_command(app);
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+            return app.exit(e);  // --help, --version
+        return print_error(e.what());
+    }
+
+    try {
+        for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
+        return print_error("no subcommand given");
+    } catch (const std::exception& e) {
+        return print_error(e.what());
+    } catch (...) {
+        return print_error("unknown failure");
+    }
+}

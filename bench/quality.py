@@ -17,6 +17,7 @@ import time
 import numpy as np
 import scipy.signal
 
+sys.dont_write_bytecode = True
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import metrics as mt  # noqa: E402
 import report  # noqa: E402

@@ -49,6 +49,21 @@ def tools(tfwarp_path, with_fixed=True):
     return rows
 
 
+def run_timed(argv, tmpdir):
+    """Run argv under /usr/bin/time (so peak RSS is the tool's own, not a fork of this Python
+    process). Return (ok, wall_seconds, peak_rss_kib, cpu_seconds user+sys, stderr_tail)."""
+    tfile = os.path.join(tmpdir, "time.txt")
+    ok, wall, _, err = run(["/usr/bin/time", "-f", "%M %U %S", "-o", tfile] + list(argv))
+    rss, cpu = 0, float("nan")
+    try:
+        with open(tfile) as f:
+            last = f.read().strip().splitlines()[-1].split()
+        rss, cpu = int(last[0]), float(last[1]) + float(last[2])
+    except (OSError, IndexError, ValueError):
+        pass
+    return ok, wall, rss, cpu, err
+
+
 def run(argv):
     """Run argv; return (ok, wall_seconds, peak_rss_kib, stderr_tail)."""
     t0 = time.perf_counter()

@@ -249,3 +249,56 @@ def coherence(y, edge_s=0.1, maxlag_s=0.001):
     e = int(edge_s * SR)
     l, r = y[e:len(y) - e, 0], y[e:len(y) - e, 1]
     return float(np.max(_xcorr(l, r, int(round(maxlag_s * SR)))))
+
+
+# ---- real recordings --------------------------------------------------------------------------
+
+SC_HOP_IN = 512
+
+
+def spectral_convergence_hop(y, x, r, hop_in=SC_HOP_IN):
+    """Spectral convergence of output y against the hop-scaled input x: |STFT| of x with a
+    2048-point Hann window at hop 512, and of y with the same window at hop round(r * 512)
+    (384 at r = 0.75, 768 at r = 1.5), so output frame j sits where the map sends input frame
+    j; then spectral_convergence over the common frames. An ideal time-scale modification that
+    keeps every short-time spectrum scores 0; it is a proxy, not a ground truth."""
+    return spectral_convergence(stft_mag(y, hop=int(round(r * hop_in))), stft_mag(x, hop=hop_in))
+
+
+ONSET_FFT = 1024
+ONSET_HOP = 128
+
+
+def detect_onsets(x, min_sep_s=0.05, delta=0.1):
+    """Onset times (s) by spectral flux: |STFT| (1024-point Hann, hop 128), compressed as
+    log(1 + 100 |X|), flux = sum over bins of the positive frame-to-frame increase, normalised
+    to a maximum of 1; onsets are its peaks higher than delta (0.1) above a centred 0.2 s
+    running median, at least min_sep_s (50 ms) apart. An onset's time is the centre of the later frame of the
+    pair whose difference peaked (resolution: one hop, 2.9 ms)."""
+    X = np.log1p(100 * stft_mag(x, hop=ONSET_HOP, n_fft=ONSET_FFT))
+    flux = np.maximum(np.diff(X, axis=0), 0).sum(axis=1)
+    flux /= max(flux.max(), 1e-30)
+    med = scipy.signal.medfilt(flux, 2 * int(0.1 * SR / ONSET_HOP) + 1)
+    p, _ = scipy.signal.find_peaks(flux, height=med + delta,
+                                   distance=max(1, int(min_sep_s * SR / ONSET_HOP)))
+    return (p + 1) * ONSET_HOP / SR + ONSET_FFT / 2 / SR
+
+
+def onsets_through_map(out_onsets, in_onsets, r, tol_s=0.05):
+    """Onset timing through the map t -> r*t: each input onset's expected time r*t is matched
+    to the nearest unused output onset within tol_s (50 ms). Returns expected (count), matched,
+    median_ms (median |offset| of matched ones, ms) and extra (output onsets left unmatched)."""
+    out = list(np.sort(out_onsets))
+    used = [False] * len(out)
+    offs = []
+    for t in np.sort(in_onsets) * r:
+        best, bi = tol_s, -1
+        for i, u in enumerate(out):
+            if not used[i] and abs(u - t) <= best:
+                best, bi = abs(u - t), i
+        if bi >= 0:
+            used[bi] = True
+            offs.append(out[bi] - t)
+    return {"expected": len(in_onsets), "matched": len(offs),
+            "median_ms": 1000 * float(np.median(np.abs(offs))) if offs else float("nan"),
+            "extra": int(len(out) - sum(used))}

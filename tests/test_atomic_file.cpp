@@ -1,0 +1,176 @@
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "av/atomic_file.hpp"
+#include "av/error.hpp"
+#include "temp_dir.hpp"
+
+using tfwarp_test::TempDir;
+
+namespace {
+
+void write_file(const std::string& path, const std::string& text) {
+    std::ofstream(path, std::ios::binary) << text;
+}
+
+std::string read_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+bool exists(const std::string& path) {
+    struct stat st {};
+    return lstat(path.c_str(), &st) == 0;
+}
+
+}  // namespace
+
+TEST_CASE("AtomicFile creates a hidden temporary beside the target and renames it on commit",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string target = dir.file("out.wav");
+    {
+        av::AtomicFile file(target);
+        const std::string temp = file.temp_path();
+        CHECK(temp.rfind(dir.path() + "/.out.wav.tmp-", 0) == 0);
+        CHECK(temp.size() == (dir.path() + "/.out.wav.tmp-XXXXXX").size());
+        CHECK(exists(temp));
+        CHECK_FALSE(exists(target));
+        write_file(temp, "finished");
+        file.commit();
+        CHECK_FALSE(exists(temp));
+    }
+    CHECK(read_file(target) == "finished");
+    CHECK(dir.entries() == std::vector<std::string>{"out.wav"});
+}
+
+TEST_CASE("AtomicFile without commit removes its temporary and leaves an existing target alone",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string target = dir.file("keep.txt");
+    write_file(target, "old");
+    std::string temp;
+    try {
+        av::AtomicFile file(target);
+        temp = file.temp_path();
+        write_file(temp, "half-written");
+        throw std::runtime_error("failure mid-write");
+    } catch (const std::runtime_error&) {
+    }
+    CHECK_FALSE(temp.empty());
+    CHECK_FALSE(exists(temp));
+    CHECK(read_file(target) == "old");
+    CHECK(dir.entries() == std::vector<std::string>{"keep.txt"});
+}
+
+TEST_CASE("AtomicFile gives a new file the umask's permissions, a replaced file its old ones",
+          "[atomic_file]") {
+    TempDir dir;
+    const mode_t mask = umask(022);
+    {
+        av::AtomicFile file(dir.file("new.txt"));
+        file.commit();
+    }
+    struct stat st {};
+    REQUIRE(stat(dir.file("new.txt").c_str(), &st) == 0);
+    CHECK((st.st_mode & 0777) == 0644);
+
+    chmod(dir.file("new.txt").c_str(), 0640);
+    {
+        av::AtomicFile file(dir.file("new.txt"));
+        file.commit();
+    }
+    REQUIRE(stat(dir.file("new.txt").c_str(), &st) == 0);
+    CHECK((st.st_mode & 0777) == 0640);
+    umask(mask);
+}
+
+TEST_CASE("AtomicFile in a missing folder throws av::Error naming the target", "[atomic_file]") {
+    TempDir dir;
+    const std::string target = dir.file("nope/out.wav");
+    CHECK_THROWS_WITH(av::AtomicFile(target), Catch::Contains(target));
+}
+
+TEST_CASE("SIGTERM and SIGINT remove live temporaries and exit 143 / 130", "[atomic_file]") {
+    for (const int sig : {SIGTERM, SIGINT}) {
+        TempDir dir;
+        const std::string target = dir.file("out.wav");
+        const pid_t pid = fork();
+        REQUIRE(pid >= 0);
+        if (pid == 0) {
+            av::install_interrupt_cleanup();
+            av::AtomicFile a(target);
+            av::AtomicFile b(dir.file("report.json"));
+            raise(sig);
+            _exit(0);  // not reached: the handler exits
+        }
+        int status = 0;
+        REQUIRE(waitpid(pid, &status, 0) == pid);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 128 + sig);
+        CHECK(dir.entries().empty());
+    }
+}
+
+TEST_CASE("check_output_path refuses the input itself, by any name", "[atomic_file]") {
+    TempDir dir;
+    const std::string in = dir.file("in.wav");
+    write_file(in, "audio");
+
+    CHECK_THROWS_AS(av::check_output_path(in, in), av::Error);
+    CHECK_THROWS_WITH(av::check_output_path(in, in), Catch::Contains("same file"));
+
+    REQUIRE(symlink(in.c_str(), dir.file("link.wav").c_str()) == 0);
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("link.wav")), Catch::Contains("same file"));
+    CHECK_THROWS_WITH(av::check_output_path(dir.file("link.wav"), in), Catch::Contains("same file"));
+
+    REQUIRE(link(in.c_str(), dir.file("hard.wav").c_str()) == 0);
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("hard.wav")), Catch::Contains("same file"));
+
+    REQUIRE(mkdir(dir.file("sub").c_str(), 0755) == 0);
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/../in.wav")),
+                      Catch::Contains("same file"));
+    // A symlinked folder leading back to the input.
+    REQUIRE(symlink(dir.path().c_str(), dir.file("sub/up").c_str()) == 0);
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/up/in.wav")),
+                      Catch::Contains("same file"));
+
+    CHECK_NOTHROW(av::check_output_path(in, dir.file("other.wav")));
+    write_file(dir.file("existing.wav"), "x");
+    CHECK_NOTHROW(av::check_output_path(in, dir.file("existing.wav")));
+}
+
+TEST_CASE("check_output_path refuses a missing folder, a folder as output, and a file as folder",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string in = dir.file("in.wav");
+    write_file(in, "audio");
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("missing/out.wav")),
+                      Catch::Contains("does not exist"));
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.path()), Catch::Contains("is a directory"));
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.path() + "/"), Catch::Contains("is a directory"));
+    CHECK_THROWS_WITH(av::check_output_path(in, in + "/out.wav"), Catch::Contains("not a folder"));
+    CHECK_THROWS_AS(av::check_output_path(in, ""), av::Error);
+}
+
+TEST_CASE("check_output_path refuses a folder without write permission", "[atomic_file]") {
+    TempDir dir;
+    REQUIRE(mkdir(dir.file("ro").c_str(), 0555) == 0);
+    if (geteuid() == 0) {
+        // root may write anywhere, so access() cannot refuse; nothing to check here.
+        SUCCEED("running as root: write permission is not enforced");
+        return;
+    }
+    CHECK_THROWS_WITH(av::check_output_path("", dir.file("ro/out.wav")),
+                      Catch::Contains("not writable"));
+}

@@ -12,6 +12,13 @@ option(TFWARP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(TFWARP_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(TFWARP_TESTS "Build the test suite" ON)
 
+# Several build trees of one checkout share compiled objects through ccache when it is there.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 add_compile_options(-Wall -Wextra)
 if(TFWARP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

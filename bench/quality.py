@@ -27,6 +27,19 @@ import wavio  # noqa: E402
 
 RATIOS = (0.75, 1.5)
 
+CALIBRATION = """Against design.md section 9's reference (r = 1.5): tone LSD (floor 60 dB under the
+reference's maximum) and chirp LSD (chirp 200 -> 4000 Hz; with 200 -> 2000 Hz the WSOLA peers
+score about 0.6x the reference) land within ~0.1 dB for R3, atempo, sox -s and SoundTouch.
+'f0 RMSE cents' compares with the same tracker run on the ground truth (0 for the ground
+truth); 'vs analytic' compares with the analytic curve, includes 1-2 cents of tracker error
+and is the closer match to the reference's f0 column (WSOLA peers ~10% under it, R3 1.1 vs
+2.6). Clicks: R3 12/12 with 12 events as in the reference; for the WSOLA peers the count kept
+within +-10 ms depends on where the clicks fall on the peer's segment grid (moving the click
+train changes SoundTouch between 1/12 and 7/12 and sox -s between 6/12 and 10/12; WSOLA
+peers place clicks 10-30 ms early at r = 1.5), so their click columns match the reference
+only roughly (events 19-21 as in the reference; sox -s doubles here, unlike there).
+"""
+
 
 def naive_resample(x, m):
     """Bad warp 1: resample to m samples (changes pitch by 1/r)."""
@@ -185,6 +198,7 @@ def main():
     body.append("Signals: 3 s at 44.1 kHz (bench/signals.py); ground truth = re-synthesis with "
                 "slowed controls, exactly M = round(r*N) samples. Metric definitions: "
                 "docstrings of bench/metrics.py. Full run took %.0f s.\n" % elapsed)
+    body.append(CALIBRATION)
     for r in RATIOS:
         body.append("### r = %g (output/input duration)\n" % r)
         body.append(report.table(COLUMNS, tables[r]))

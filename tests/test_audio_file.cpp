@@ -169,9 +169,10 @@ TEST_CASE("the output container follows the extension, keeping what the sample t
     CHECK(av::audio_format_for_path("x.wav", {SF_FORMAT_WAVEX | SF_FORMAT_PCM_24}).sndfile_format ==
           (SF_FORMAT_WAVEX | SF_FORMAT_PCM_24));
     CHECK(av::audio_format_for_path("x.wav").sndfile_format == (SF_FORMAT_WAV | SF_FORMAT_PCM_16));
-    // An unknown extension keeps the input's container; without one it is an error.
-    CHECK(av::audio_format_for_path("x.raw", s24).sndfile_format == s24.sndfile_format);
-    CHECK_THROWS_AS(av::audio_format_for_path("x.mp3"), av::Error);
+    // Any other extension is an error, whatever the input was.
+    CHECK_THROWS_AS(av::audio_format_for_path("x.raw", s24), av::Error);
+    CHECK_THROWS_AS(av::audio_format_for_path("x.mp3", s16), av::Error);
+    CHECK_THROWS_AS(av::audio_format_for_path("wav"), av::Error);
     CHECK(av::audio_format_name(s16) == "WAV, 16-bit PCM");
 }
 

@@ -304,7 +304,8 @@ TEST_CASE("tfwarp errors exit 2 with one line and leave no output or temporary f
         CHECK(dir.entries() == with_map);
         std::ofstream(map) << "0.5,0.5\n0.4,0.9\n";  // not increasing
         check_error_run(tfwarp({"stretch", in, out, "--timemap", map}), map);
-        check_clean(tfwarp({"stretch", in, out, "--timemap", dir.file("none.csv")}), "no such file");
+        check_error_run(tfwarp({"stretch", in, out, "--timemap", dir.file("none.csv")}), "no such file");
+        CHECK(dir.entries() == with_map);
     }
     SECTION("unknown output extension") {
         check_clean(tfwarp({"stretch", in, dir.file("out.mp3"), "--factor", "2"}), "extension");

@@ -34,6 +34,7 @@ int run_stretch_audio(const StretchRequest& r) {
     Stopwatch clock;
     const av::AudioFile in = av::read_audio_file(r.input);
     const double t_read = clock.lap_ms();
+    av::audio_format_for_path(r.output, in.format);  // an unwritable format fails before the work
     const warp::Track& track = in.track;
     const StretchTarget target = resolve_stretch_target(r, track.frames(), track.rate,
                                                         kAudioMinRatio, kAudioMaxRatio, "audio");

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -157,14 +158,28 @@ SndfileHandle open_for_reading(const std::string& path, SF_INFO& info) {
 }
 
 // libsndfile trims a data chunk that claims more bytes than the file has and only says so in
-// its log; a cut-off file must not pass as a shorter one.
+// its log ("data : 264600 (should be 132278)"); a cut-off file must not pass as a shorter one.
 bool log_says_truncated(SNDFILE* file) {
-    char log[4096] = {0};
+    char log[8192] = {0};
     sf_command(file, SFC_GET_LOG_INFO, log, sizeof log - 1);
     const std::string text(log);
-    return text.find("too big") != std::string::npos ||
-           text.find("truncated") != std::string::npos ||
-           text.find("Truncated") != std::string::npos;
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string::npos) end = text.size();
+        const std::string line = text.substr(pos, end - pos);
+        pos = end + 1;
+        const auto first = line.find_first_not_of(' ');
+        if (first == std::string::npos) continue;
+        const bool data_chunk = line.compare(first, 4, "data") == 0 || line.compare(first, 4, "SSND") == 0;
+        const auto should = line.find("(should be ");
+        const auto colon = line.find(':');
+        if (!data_chunk || should == std::string::npos || colon == std::string::npos) continue;
+        const long long claimed = std::atoll(line.c_str() + colon + 1);
+        const long long actual = std::atoll(line.c_str() + should + 11);
+        if (claimed > actual) return true;
+    }
+    return false;
 }
 
 // Rounds to the nearest step of an integer format with `bits` bits, clamping to its range.
@@ -193,12 +208,11 @@ AudioFormat audio_format_for_path(const std::string& path, const AudioFormat& so
     const int source_container = container_of(source.sndfile_format);
     const int source_type = sample_type_of(source.sndfile_format);
 
+    // A name the container does not match would mislead every later reader of the file.
+    if (wanted == 0)
+        throw Error(path + ": unknown audio file extension (use .wav, .flac, .ogg or .aiff)");
     int container;
-    if (wanted == 0) {
-        if (source_container == 0)
-            throw Error(path + ": unknown audio file extension (use .wav, .flac, .ogg or .aiff)");
-        container = source_container;
-    } else if (source_container != 0 && same_kind(source_container, wanted)) {
+    if (source_container != 0 && same_kind(source_container, wanted)) {
         container = source_container;
     } else {
         container = wanted;
@@ -219,6 +233,8 @@ std::string audio_format_name(const AudioFormat& format) {
 AudioInfo probe_audio_file(const std::string& path) {
     SF_INFO info{};
     SndfileHandle file = open_for_reading(path, info);
+    if (log_says_truncated(file.get()))
+        throw Error(path + ": truncated: the audio data ends before the header says it does");
     AudioInfo out;
     out.frames = info.frames > 0 ? static_cast<std::size_t>(info.frames) : 0;
     out.rate = info.samplerate;

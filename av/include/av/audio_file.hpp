@@ -45,7 +45,7 @@ AudioInfo probe_audio_file(const std::string& path);
 // The format a file written to `path` gets: the container from the extension (.wav .flac .ogg
 // .oga .aif .aiff), keeping `source`'s sample type where the container can hold it (PCM
 // depth; float in WAV/AIFF), otherwise the container's nearest (FLAC: 16/24-bit PCM;
-// OGG: Vorbis). An unknown extension keeps `source`'s container, or throws when there is none.
+// OGG: Vorbis). Throws av::Error for any other extension.
 AudioFormat audio_format_for_path(const std::string& path, const AudioFormat& source = {});
 
 // "WAV, 16-bit PCM", "OGG, Vorbis", ...

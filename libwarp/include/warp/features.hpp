@@ -1,0 +1,43 @@
+#pragma once
+// Spectral feature frames of a Track for alignment (design §7): log-mel band energies or MFCCs
+// every `hop_seconds`, computed at the stream's own rate (mel bands are placed in Hz, so two
+// files at different rates give comparable frames without resampling).
+//
+// Frame k is centred at k * hop where hop = duration / (frames - 1) is the nominal hop
+// adjusted so that the first frame sits at 0 s and the last exactly at the end: two feature
+// sequences then map onto their streams' time axes without an end remainder.
+#include <cstddef>
+#include <vector>
+
+#include "warp/track.hpp"
+
+namespace warp {
+
+enum class FeatureKind { LogMel, Mfcc };
+
+struct FeatureParams {
+    FeatureKind kind = FeatureKind::Mfcc;
+    double hop_seconds = 0.010;     // nominal hop
+    double window_seconds = 0.025;  // Hann window, centred on the frame time
+    std::size_t mel_bands = 40;
+    double min_hz = 60.0;
+    double max_hz = 7600.0;          // clamped to 0.45 x rate
+    std::size_t mfcc_count = 13;     // MFCC: coefficients 1 .. mfcc_count-1 (c0, loudness, dropped)
+    bool normalise = true;           // subtract each dimension's mean and divide by its deviation
+                                     // over the file: removes a fixed EQ / channel difference
+};
+
+struct FeatureFrames {
+    double hop_seconds = 0.0;         // exact spacing of frame centres
+    std::size_t dims = 0;
+    std::vector<float> values;        // frames() x dims, row-major
+    std::vector<float> energy_db;     // per frame: mean mel-band power in dB (before normalising)
+
+    std::size_t frames() const { return dims ? values.size() / dims : 0; }
+    const float* frame(std::size_t k) const { return values.data() + k * dims; }
+};
+
+// Channels are mixed to mono first. Empty track (or rate <= 0): empty result.
+FeatureFrames compute_features(const Track& track, const FeatureParams& params = {});
+
+}  // namespace warp

@@ -1,0 +1,325 @@
+#include "warp/dtw.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include "warp/error.hpp"
+
+namespace warp {
+
+namespace {
+
+// What a clean match (the same words, other noise and EQ) typically scores as contrast; an
+// unrelated pair of recordings scores well under half of it. Measured in bench/align.py.
+constexpr double kCleanContrast = 0.55;
+
+struct Step {
+    int dub = 1, guide = 1;
+};
+
+std::vector<Step> make_steps(double max_rate) {
+    std::vector<Step> steps;
+    for (int a = 1; a <= 4; ++a)
+        for (int b = 1; b <= 4; ++b) {
+            if (std::gcd(a, b) != 1) continue;
+            const double slope = static_cast<double>(b) / a;
+            if (slope > max_rate * (1 + 1e-9) || slope < (1 - 1e-9) / max_rate) continue;
+            steps.push_back({a, b});
+        }
+    return steps;
+}
+
+// The band: for every dub frame i, the guide frames [lo[i], hi[i]] and where row i starts in
+// the flat cell arrays.
+struct Band {
+    std::vector<std::size_t> lo, hi, base;
+    std::size_t cells = 0;
+
+    bool contains(std::size_t i, std::size_t j) const { return j >= lo[i] && j <= hi[i]; }
+    std::size_t at(std::size_t i, std::size_t j) const { return base[i] + (j - lo[i]); }
+};
+
+Band make_band(std::size_t m, std::size_t n, double half_width) {
+    Band band;
+    band.lo.resize(m);
+    band.hi.resize(m);
+    band.base.resize(m);
+    const double slope = static_cast<double>(n - 1) / static_cast<double>(m - 1);
+    for (std::size_t i = 0; i < m; ++i) {
+        const double c = static_cast<double>(i) * slope;
+        band.lo[i] = static_cast<std::size_t>(std::max(0.0, std::floor(c - half_width)));
+        band.hi[i] = static_cast<std::size_t>(std::min(static_cast<double>(n - 1), std::ceil(c + half_width)));
+        band.base[i] = band.cells;
+        band.cells += band.hi[i] - band.lo[i] + 1;
+    }
+    return band;
+}
+
+float frame_distance(const float* a, const float* b, std::size_t dims) {
+    float s = 0.0f;
+    for (std::size_t d = 0; d < dims; ++d) {
+        const float x = a[d] - b[d];
+        s += x * x;
+    }
+    return std::sqrt(s);
+}
+
+std::string seconds_text(double s) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.3f", s);
+    return buf;
+}
+
+// Moving average of g over [s, e] with the curve continued by odd reflection about both end
+// points: the ends stay where they are and every increment stays within the bounds the
+// original increments had.
+void smooth_span(std::vector<double>& out, const std::vector<double>& g, std::size_t s,
+                 std::size_t e, std::size_t half) {
+    half = std::min(half, e - s);
+    if (half == 0) {
+        for (std::size_t i = s; i <= e; ++i) out[i] = g[i];
+        return;
+    }
+    auto value = [&](long k) {
+        const long ls = static_cast<long>(s), le = static_cast<long>(e);
+        if (k < ls) return 2.0 * g[s] - g[static_cast<std::size_t>(2 * ls - k)];
+        if (k > le) return 2.0 * g[e] - g[static_cast<std::size_t>(2 * le - k)];
+        return g[static_cast<std::size_t>(k)];
+    };
+    const double inv = 1.0 / static_cast<double>(2 * half + 1);
+    for (std::size_t i = s; i <= e; ++i) {
+        double acc = 0.0;
+        for (long k = -static_cast<long>(half); k <= static_cast<long>(half); ++k)
+            acc += value(static_cast<long>(i) + k);
+        out[i] = acc * inv;
+    }
+    out[s] = g[s];
+    out[e] = g[e];
+}
+
+double median_of(std::vector<float>& v) {
+    if (v.empty()) return 0.0;
+    auto mid = v.begin() + static_cast<long>(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    return *mid;
+}
+
+}  // namespace
+
+Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, double guide_seconds,
+                         double dub_seconds, const DtwParams& params) {
+    const std::size_t n = guide.frames(), m = dub.frames();
+    if (n < 2 || !(guide_seconds > 0)) throw Error("the guide is empty");
+    if (m < 2 || !(dub_seconds > 0)) throw Error("the dub is empty");
+    if (guide.dims != dub.dims) throw Error("the guide's and the dub's features differ in size");
+    if (!(params.max_rate > 1.0) || !std::isfinite(params.max_rate))
+        throw Error("the rate limit must be a number > 1");
+    if (!(params.max_shift_seconds > 0) || !std::isfinite(params.max_shift_seconds))
+        throw Error("the maximum shift must be a positive number of seconds");
+    const double ratio = guide_seconds / dub_seconds;
+    if (ratio > params.max_rate || ratio < 1.0 / params.max_rate)
+        throw Error("the guide (" + seconds_text(guide_seconds) + " s) and the dub (" +
+                    seconds_text(dub_seconds) + " s) differ in length by more than the rate limit " +
+                    seconds_text(params.max_rate) + " allows");
+    const double hop_g = guide_seconds / static_cast<double>(n - 1);
+    const double hop_d = dub_seconds / static_cast<double>(m - 1);
+
+    // Protected dub frames, checked for sense first.
+    std::vector<std::uint8_t> locked(m, 0);
+    for (std::size_t r = 0; r < params.protect.size(); ++r) {
+        const TimeRange& p = params.protect[r];
+        if (!(p.begin_seconds >= 0 && p.end_seconds > p.begin_seconds && p.end_seconds <= dub_seconds + 1e-9))
+            throw Error("protected region " + seconds_text(p.begin_seconds) + "-" + seconds_text(p.end_seconds) +
+                        " must lie inside the dub (0-" + seconds_text(dub_seconds) + " s) and end after it begins");
+        const auto a = static_cast<std::size_t>(std::ceil(p.begin_seconds / hop_d - 1e-9));
+        const auto b = std::min(m - 1, static_cast<std::size_t>(std::floor(p.end_seconds / hop_d + 1e-9)));
+        for (std::size_t i = a; i <= b; ++i) locked[i] = 1;
+    }
+
+    const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
+    std::vector<float> dist(band.cells);
+    for (std::size_t i = 0; i < m; ++i)
+        for (std::size_t j = band.lo[i]; j <= band.hi[i]; ++j)
+            dist[band.at(i, j)] = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
+
+    const std::vector<Step> steps = make_steps(params.max_rate);
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    std::vector<double> cost(band.cells, kInf);
+    std::vector<std::uint8_t> choice(band.cells, 0);
+    cost[band.at(0, 0)] = 2.0 * dist[band.at(0, 0)];
+    for (std::size_t i = 1; i < m; ++i) {
+        for (std::size_t j = std::max<std::size_t>(band.lo[i], 1); j <= band.hi[i]; ++j) {
+            double best = kInf;
+            std::uint8_t best_step = 0;
+            for (std::size_t s = 0; s < steps.size(); ++s) {
+                const Step st = steps[s];
+                if (static_cast<std::size_t>(st.dub) > i || static_cast<std::size_t>(st.guide) > j) continue;
+                const std::size_t pi = i - st.dub, pj = j - st.guide;
+                if (!band.contains(pi, pj)) continue;
+                const double from = cost[band.at(pi, pj)];
+                if (from == kInf) continue;
+                if (st.dub != 1 || st.guide != 1) {
+                    bool touches_lock = false;
+                    for (std::size_t k = pi; k <= i; ++k) touches_lock = touches_lock || locked[k];
+                    if (touches_lock) continue;
+                }
+                // Symmetric weighting: a step costs its cells' distances times (a + b) / K,
+                // so every complete path carries the same total weight m + n.
+                const int K = std::max(st.dub, st.guide);
+                const double w = static_cast<double>(st.dub + st.guide) / K;
+                double c = from;
+                bool inside = true;
+                for (int t = 1; t <= K && inside; ++t) {
+                    const std::size_t ci = pi + static_cast<std::size_t>((st.dub * t + K / 2) / K);
+                    const std::size_t cj = pj + static_cast<std::size_t>((st.guide * t + K / 2) / K);
+                    if (!band.contains(ci, cj)) inside = false;
+                    else c += w * dist[band.at(ci, cj)];
+                }
+                if (inside && c < best) {
+                    best = c;
+                    best_step = static_cast<std::uint8_t>(s);
+                }
+            }
+            cost[band.at(i, j)] = best;
+            choice[band.at(i, j)] = best_step;
+        }
+    }
+    if (cost[band.at(m - 1, n - 1)] == kInf)
+        throw Error(params.protect.empty()
+                        ? "no alignment fits within the maximum shift and rate limit"
+                        : "no alignment keeps the protected regions at rate 1 within the maximum "
+                          "shift and rate limit (widen --max-shift or shorten the regions)");
+
+    // Back-track, then the guide position of every dub frame by linear interpolation along
+    // each (straight) step.
+    std::vector<std::pair<std::size_t, std::size_t>> path{{m - 1, n - 1}};
+    while (path.back().first > 0) {
+        const auto [i, j] = path.back();
+        const Step st = steps[choice[band.at(i, j)]];
+        path.push_back({i - st.dub, j - st.guide});
+    }
+    std::reverse(path.begin(), path.end());
+    std::vector<double> g(m, 0.0);
+    for (std::size_t p = 1; p < path.size(); ++p) {
+        const auto [i0, j0] = path[p - 1];
+        const auto [i1, j1] = path[p];
+        for (std::size_t i = i0; i <= i1; ++i)
+            g[i] = static_cast<double>(j0) + static_cast<double>(j1 - j0) * static_cast<double>(i - i0) /
+                                                 static_cast<double>(i1 - i0);
+    }
+
+    // Smooth each free span between anchors (the ends and the protected regions' edges).
+    std::vector<double> f = g;
+    const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
+    std::size_t s = 0;
+    while (s < m - 1) {
+        if (locked[s] && locked[s + 1]) {
+            ++s;
+            continue;
+        }
+        std::size_t e = s + 1;
+        while (e < m - 1 && !(locked[e] && locked[e + 1])) ++e;
+        smooth_span(f, g, s, e, half);
+        s = e;
+    }
+
+    Alignment out;
+    std::vector<TimePoint> points(m);
+    for (std::size_t i = 0; i < m; ++i)
+        points[i] = {static_cast<double>(i) * hop_d, f[i] * hop_g};
+    points.back() = {dub_seconds, guide_seconds};
+    out.map = TimeMap::from_points(thin_time_points(points, 2e-4), dub_seconds, guide_seconds);
+    out.raw_path.reserve(path.size());
+    for (const auto& [i, j] : path)
+        out.raw_path.push_back({static_cast<double>(i) * hop_d, static_cast<double>(j) * hop_g});
+
+    // Quality: contrast of the matched guide frame against the band's typical frame, over
+    // frames where either side has sound.
+    float loud_d = -1e30f, loud_g = -1e30f;
+    for (float e : dub.energy_db) loud_d = std::max(loud_d, e);
+    for (float e : guide.energy_db) loud_g = std::max(loud_g, e);
+    std::vector<double> contrast(m, 0.0);
+    std::vector<std::uint8_t> speech(m, 0);
+    std::vector<float> row;
+    for (std::size_t i = 0; i < m; ++i) {
+        const auto j = static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), static_cast<long>(band.lo[i]),
+                                                                  static_cast<long>(band.hi[i])));
+        row.assign(dist.begin() + static_cast<long>(band.at(i, band.lo[i])),
+                   dist.begin() + static_cast<long>(band.at(i, band.hi[i])) + 1);
+        const double typical = median_of(row);
+        contrast[i] = typical > 0 ? 1.0 - dist[band.at(i, j)] / typical : 0.0;
+        speech[i] = (dub.energy_db[i] > loud_d - params.speech_db ||
+                     guide.energy_db[j] > loud_g - params.speech_db)
+                        ? 1
+                        : 0;
+    }
+    auto to_confidence = [](double c) { return std::clamp(c / kCleanContrast, 0.0, 1.0); };
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t i = 0; i < m; ++i)
+        if (speech[i]) {
+            sum += contrast[i];
+            ++count;
+        }
+    out.confidence = count ? to_confidence(sum / static_cast<double>(count)) : 0.0;
+
+    const double seg = params.segment_seconds > 0 ? params.segment_seconds : 1.0;
+    const auto segments = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dub_seconds / seg - 1e-9)));
+    for (std::size_t k = 0; k < segments; ++k) {
+        AlignmentSegment sg;
+        sg.dub_begin = static_cast<double>(k) * seg;
+        sg.dub_end = std::min(dub_seconds, static_cast<double>(k + 1) * seg);
+        sg.guide_begin = out.map.output_of_input(sg.dub_begin);
+        sg.guide_end = out.map.output_of_input(sg.dub_end);
+        const auto a = static_cast<std::size_t>(std::ceil(sg.dub_begin / hop_d - 1e-9));
+        const auto b = std::min(m - 1, static_cast<std::size_t>(std::floor(sg.dub_end / hop_d + 1e-9)));
+        double csum = 0.0, osum = 0.0, resid = 0.0;
+        std::size_t sp = 0, all = 0;
+        for (std::size_t i = a; i <= b; ++i) {
+            ++all;
+            osum += f[i] * hop_g - static_cast<double>(i) * hop_d;
+            resid = std::max(resid, std::abs(g[i] - f[i]) * hop_g);
+            if (speech[i]) {
+                csum += contrast[i];
+                ++sp;
+            }
+        }
+        sg.speech_fraction = all ? static_cast<double>(sp) / static_cast<double>(all) : 0.0;
+        sg.confidence = sp ? to_confidence(csum / static_cast<double>(sp)) : out.confidence;
+        sg.offset_ms = all ? 1000.0 * osum / static_cast<double>(all) : 0.0;
+        sg.residual_ms = 1000.0 * resid;
+        out.segments.push_back(sg);
+    }
+    return out;
+}
+
+std::vector<TimePoint> thin_time_points(const std::vector<TimePoint>& points, double tolerance) {
+    if (points.size() <= 2) return points;
+    std::vector<TimePoint> out{points.front()};
+    std::size_t anchor = 0;
+    std::size_t i = 1;
+    while (i < points.size() - 1) {
+        // Extend the run from `anchor` as long as every point in between stays on the line.
+        const std::size_t next = i + 1;
+        const TimePoint a = points[anchor], b = points[next];
+        bool straight = true;
+        for (std::size_t k = anchor + 1; k < next && straight; ++k) {
+            const double t = (points[k].input_seconds - a.input_seconds) / (b.input_seconds - a.input_seconds);
+            const double on_line = a.output_seconds + t * (b.output_seconds - a.output_seconds);
+            straight = std::abs(on_line - points[k].output_seconds) <= tolerance;
+        }
+        if (!straight) {
+            out.push_back(points[i]);
+            anchor = i;
+        }
+        ++i;
+    }
+    out.push_back(points.back());
+    return out;
+}
+
+}  // namespace warp

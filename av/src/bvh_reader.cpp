@@ -4,6 +4,7 @@
 #include "av/bvh.hpp"
 
 #include "av/error.hpp"
+#include "av/text_file.hpp"
 #include "text_scan.hpp"
 
 #include <charconv>
@@ -109,6 +110,9 @@ private:
             n = text::trim(n);
             brace = true;
         }
+        // A brace inside a name is a missing line break or garbage, never a real name.
+        if (n.find_first_of("{}") != std::string_view::npos)
+            fail(line_, "unexpected brace in the name " + quote(n));
         return n;
     }
 
@@ -432,7 +436,7 @@ Bvh parse_bvh(std::string_view text, const std::string& name_for_errors, std::ve
 }
 
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings) {
-    const std::string data = text::read_text_file(path);
+    const std::string data = read_text_file(path);
     return parse_bvh(data, path, warnings);
 }
 

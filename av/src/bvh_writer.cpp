@@ -2,6 +2,7 @@
 // reading the output gives back exactly the same doubles.
 #include "av/bvh.hpp"
 #include "av/error.hpp"
+#include "av/text_file.hpp"
 #include "text_scan.hpp"
 
 #include <cmath>
@@ -18,11 +19,11 @@ void check_writable(const Bvh& b) {
         const auto bad_name = [](const std::string& n) {
             for (char c : n)
                 if (text::is_line_end(c)) return true;
-            return n != std::string(text::trim(n));
+            return n != std::string(text::trim(n)) || n.find_first_of("{}") != std::string::npos;
         };
-        if (j.name.empty() || bad_name(j.name) || j.name.back() == '{')
+        if (j.name.empty() || bad_name(j.name))
             throw Error("BVH: joint " + std::to_string(i) + " has a name that cannot be written: " + text::quote(j.name));
-        if (bad_name(j.end_site_name) || (!j.end_site_name.empty() && j.end_site_name.back() == '{'))
+        if (bad_name(j.end_site_name))
             throw Error("BVH: End Site of joint " + text::quote(j.name) + " has a name that cannot be written");
         // Depth-first order: a parent comes before its children and is still "open" on the
         // path from the previous joint, which parent < i alone does not guarantee.
@@ -141,6 +142,6 @@ std::string format_bvh(const Bvh& b) {
     return out;
 }
 
-void write_bvh(const std::string& path, const Bvh& b) { text::write_text_file_atomic(path, format_bvh(b)); }
+void write_bvh(const std::string& path, const Bvh& b) { write_text_file(path, format_bvh(b)); }
 
 }  // namespace av

@@ -1,8 +1,10 @@
 // CSV parameter-track reader: one record per line, so every problem has a line number.
 #include "av/error.hpp"
+#include "av/text_file.hpp"
 #include "av/motion_csv.hpp"
 #include "text_scan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_set>
 
@@ -160,18 +162,24 @@ private:
             t.rate = caller_rate;
             return t;
         }
-        const double span = time_at(rows - 1) - time_at(0);
-        const double step = span / static_cast<double>(rows - 1);
+        std::vector<double> steps(rows - 1);
         for (std::size_t r = 1; r < rows; ++r) {
-            const double d = time_at(r) - time_at(r - 1);
-            if (!(d > 0)) fail(row_lines_[r], "time does not increase (" + std::to_string(time_at(r - 1)) +
-                                                  " then " + std::to_string(time_at(r)) + ")");
-            // Times printed with few decimals jitter around the true step; a quarter step is
-            // far beyond rounding but catches dropped or doubled frames.
-            if (std::fabs(d - step) > 0.25 * step)
-                fail(row_lines_[r], "uneven time step " + std::to_string(d) + " s (mean " + std::to_string(step) +
-                                        " s); resample the track to a constant rate");
+            steps[r - 1] = time_at(r) - time_at(r - 1);
+            if (!(steps[r - 1] > 0))
+                fail(row_lines_[r], "time does not increase (" + std::to_string(time_at(r - 1)) + " then " +
+                                        std::to_string(time_at(r)) + ")");
         }
+        // The median step is the track's own; a step far from it is a dropped or doubled frame.
+        // Times printed with few decimals jitter around the true step, far less than a quarter.
+        std::vector<double> sorted = steps;
+        std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2), sorted.end());
+        const double median = sorted[sorted.size() / 2];
+        for (std::size_t r = 1; r < rows; ++r)
+            if (std::fabs(steps[r - 1] - median) > 0.25 * median)
+                fail(row_lines_[r], "uneven time step " + std::to_string(steps[r - 1]) + " s (the track's step is " +
+                                        std::to_string(median) + " s); resample the track to a constant rate");
+        // All steps agree: the mean over the whole span is the most accurate rate.
+        const double step = (time_at(rows - 1) - time_at(0)) / static_cast<double>(rows - 1);
         t.rate = 1.0 / step;
         if (!std::isfinite(t.rate)) fail(row_lines_[1], "time steps too small to give a frame rate");
         if (caller_rate > 0 && std::fabs(caller_rate - t.rate) > 0.01 * t.rate && warnings_)
@@ -202,7 +210,7 @@ CurveTable parse_motion_csv(std::string_view text, const std::string& name_for_e
 }
 
 CurveTable read_motion_csv(const std::string& path, double rate, std::vector<std::string>* warnings) {
-    return parse_motion_csv(text::read_text_file(path), path, rate, warnings);
+    return parse_motion_csv(read_text_file(path), path, rate, warnings);
 }
 
 }  // namespace av

@@ -1,5 +1,6 @@
 // CSV parameter-track writer: what the reader reads back to the same table.
 #include "av/error.hpp"
+#include "av/text_file.hpp"
 #include "av/motion_csv.hpp"
 #include "text_scan.hpp"
 
@@ -77,7 +78,7 @@ std::string format_motion_csv(const CurveTable& t) {
 }
 
 void write_motion_csv(const std::string& path, const CurveTable& t) {
-    text::write_text_file_atomic(path, format_motion_csv(t));
+    write_text_file(path, format_motion_csv(t));
 }
 
 }  // namespace av

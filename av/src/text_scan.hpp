@@ -122,13 +122,5 @@ inline void append_double(std::string& out, double v) {
     out.append(buf, r.ptr);
 }
 
-// The whole file as bytes. Throws av::Error("PATH: ...") if it is missing, a directory or
-// unreadable.
-std::string read_text_file(const std::string& path);
-
-// Writes `data` to a temporary file beside `path` and renames it over `path` (av::AtomicFile),
-// so a failed write (disk full, interrupted) leaves any previous file intact.
-void write_text_file_atomic(const std::string& path, std::string_view data);
-
 }  // namespace text
 }  // namespace av

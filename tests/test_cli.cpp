@@ -219,7 +219,8 @@ TEST_CASE("tfwarp info and cycle report the file's facts", "[cli]") {
     CHECK(j["format"] == "WAV, 16-bit PCM");
     CHECK(tfwarp({"info", in}).status == 0);
 
-    // A 150 Hz harmonic signal (the right channel negated; the mix then cancels, so use mono).
+    // The fixture's stereo right channel is the left one negated, so its mix is silence:
+    // the cycle is measured on a mono 150 Hz harmonic signal.
     const std::string mono = make_wav(dir, "mono.wav", 44100, 1, 44100);
     run = tfwarp({"cycle", mono, "--json"});
     INFO(run.err);

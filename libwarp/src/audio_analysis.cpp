@@ -2,19 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
-
-#include "warp/dct4.hpp"
+#include <cstdint>
 
 namespace warp {
 
 namespace {
-
-std::size_t next_power_of_two(std::size_t n) {
-    std::size_t p = 1;
-    while (p < n) p <<= 1;
-    return p;
-}
 
 std::vector<double> mono_mix(const Track& track) {
     std::vector<double> mono(track.frames(), 0.0);
@@ -25,60 +17,36 @@ std::vector<double> mono_mix(const Track& track) {
     return mono;
 }
 
-// Normalised cross-correlation of the reference x[a-h, a+h) with x[a+L-h, a+L+h) for every
-// L in [lo, hi], by one FFT correlation over the whole search region.
-class SimilaritySearch {
+// Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from a prefix sum of x^2.
+class Similarity {
 public:
-    SimilaritySearch(std::size_t half, std::size_t lo, std::size_t hi)
-        : half_(half), lo_(lo), hi_(hi), size_(next_power_of_two(4 * half + (hi - lo) + 1)), fft_(size_),
-          a_(size_), b_(size_), fa_(size_), fb_(size_) {}
-
-    // best lag and its normalised correlation; x must hold [a-h, a+hi+h).
-    std::pair<std::size_t, double> best(const std::vector<double>& x, std::size_t a, std::size_t nominal) {
-        const std::size_t h = half_, span = (hi_ - lo_) + 2 * h;
-        std::fill(a_.begin(), a_.end(), 0.0);
-        std::fill(b_.begin(), b_.end(), 0.0);
-        double ref_energy = 0.0;
-        for (std::size_t i = 0; i < 2 * h; ++i) {
-            a_[i] = x[a - h + i];
-            ref_energy += x[a - h + i] * x[a - h + i];
-        }
-        for (std::size_t i = 0; i < span; ++i) b_[i] = x[a + lo_ - h + i];
-        fft_.forward(fa_.data(), a_.data());
-        fft_.forward(fb_.data(), b_.data());
-        // corr[s] = sum_i a[i] b[i + s]: inverse FFT of conj(A) B, via conj(FFT(conj(.))).
-        for (std::size_t i = 0; i < size_; ++i) fb_[i] = std::conj(std::conj(fa_[i]) * fb_[i]);
-        fft_.forward(fa_.data(), fb_.data());
-        // Energy of each candidate segment by a running sum.
-        double energy = 0.0;
-        for (std::size_t i = 0; i < 2 * h; ++i) energy += b_[i].real() * b_[i].real();
-        std::size_t best_lag = nominal;
-        double best_score = -2.0, best_ncc = 0.0;
-        for (std::size_t s = 0; s + lo_ <= hi_; ++s) {
-            if (s > 0) {
-                const double out = b_[s - 1].real(), in = b_[s - 1 + 2 * h].real();
-                energy += in * in - out * out;
-            }
-            const double corr = fa_[s].real() / static_cast<double>(size_);
-            const double denom = std::sqrt(std::max(ref_energy * energy, 1e-30));
-            const double ncc = ref_energy > 1e-20 && energy > 1e-20 ? corr / denom : 1.0;
-            const std::size_t lag = lo_ + s;
-            // A slight pull towards the nominal length breaks ties between period multiples.
-            const double pull = 0.02 * std::abs(static_cast<double>(lag) - static_cast<double>(nominal)) /
-                                static_cast<double>(hi_ - lo_ + 1);
-            if (ncc - pull > best_score) {
-                best_score = ncc - pull;
-                best_lag = lag;
-                best_ncc = ncc;
-            }
-        }
-        return {best_lag, best_ncc};
+    explicit Similarity(const std::vector<double>& x) : x_(x), sq_(x.size() + 1, 0.0) {
+        for (std::size_t i = 0; i < x.size(); ++i) sq_[i + 1] = sq_[i] + x[i] * x[i];
     }
+    double energy(std::size_t a, std::size_t h) const { return sq_[a + h] - sq_[a - h]; }
+    double ncc(std::size_t a, std::size_t b, std::size_t h) const {
+        const double* p = x_.data() + a - h;
+        const double* q = x_.data() + b - h;
+        double s = 0.0;
+        for (std::size_t i = 0; i < 2 * h; ++i) s += p[i] * q[i];
+        const double ea = energy(a, h), eb = energy(b, h);
+        if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 1.0 : 0.0;
+        return s / std::sqrt(ea * eb);
+    }
+    std::size_t size() const { return x_.size(); }
 
 private:
-    std::size_t half_, lo_, hi_, size_;
-    Fft fft_;
-    std::vector<std::complex<double>> a_, b_, fa_, fb_;
+    const std::vector<double>& x_;
+    std::vector<double> sq_;
+};
+
+// Deterministic lengths for noise-like windows (no global state: one generator per analysis).
+struct Lcg {
+    std::uint64_t s = 0x9e3779b97f4a7c15ull;
+    double uniform() {
+        s = s * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<double>(s >> 11) * (1.0 / 9007199254740992.0);
+    }
 };
 
 }  // namespace
@@ -89,60 +57,106 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     if (n == 0) return result;
     if (params.fixed_window > 0) {
         const std::size_t w = params.fixed_window;
-        result.partition = make_uniform_partition(n, w, static_cast<std::size_t>(w * params.radius_fraction / 2.0) + 0);
+        result.partition = make_uniform_partition(n, w, static_cast<std::size_t>(w * params.radius_fraction / 2.0));
         result.cost.assign(result.partition.window_count(), 0.0);
         return result;
     }
-    const std::vector<double> mono = mono_mix(track);
-    const auto frames_of = [&](double s) { return std::max<std::size_t>(4, static_cast<std::size_t>(std::lround(s * track.rate))); };
+    const double rate = track.rate;
+    const auto frames_of = [&](double s) { return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s * rate))); };
     const std::size_t lo = frames_of(params.min_seconds), hi = std::max(lo + 1, frames_of(params.max_seconds));
-    const std::size_t nominal = std::clamp(frames_of(params.nominal_seconds), lo, hi);
-    const std::size_t half = std::max<std::size_t>(2, static_cast<std::size_t>(lo * params.radius_fraction / 2.0));
+    const std::size_t h = frames_of(params.match_seconds);
+    const std::size_t noise_lo = frames_of(params.noise_min_seconds);
+    const std::size_t noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds));
+    const std::size_t radius = frames_of(params.jump_radius_seconds);
+
+    const std::vector<double> mono = mono_mix(track);
+    const Similarity full(mono);
+    // A 4x decimated copy finds the period cheaply; the full rate refines it.
+    constexpr std::size_t D = 4;
+    std::vector<double> dec(n / D);
+    for (std::size_t i = 0; i < dec.size(); ++i)
+        dec[i] = 0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]);
+    const Similarity coarse(dec);
+    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, lo / D), hid = hi / D;
+
+    // The lag in [lo, hi] at which the signal around a best repeats: the shortest lag whose
+    // similarity is close to the best one (the period, not one of its multiples).
+    std::vector<double> scores;
+    auto search = [&](std::size_t a, std::size_t predicted) -> std::pair<std::size_t, double> {
+        if (predicted) {
+            std::size_t best = 0;
+            double best_s = -2.0;
+            for (std::size_t L = std::max(lo, predicted - std::min(predicted, std::size_t{3}));
+                 L <= std::min(hi, predicted + 3); ++L) {
+                const double s = full.ncc(a, a + L, h);
+                if (s > best_s) { best_s = s; best = L; }
+            }
+            if (best_s >= 0.97) return {best, best_s};
+        }
+        const std::size_t ad = a / D;
+        if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
+        scores.assign(hid + 2, -2.0);
+        double top = -2.0;
+        for (std::size_t L = lod; L <= hid; ++L) {
+            scores[L] = coarse.ncc(ad, ad + L, hd);
+            top = std::max(top, scores[L]);
+        }
+        if (top < params.periodic_similarity) return {0, top};
+        std::size_t pick = 0;
+        for (std::size_t L = lod; L <= hid; ++L) {
+            const bool peak = (L == lod || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
+            if (peak && scores[L] >= top - 0.04) { pick = L; break; }
+        }
+        std::size_t best = 0;
+        double best_s = -2.0;
+        const std::size_t c = pick * D;
+        for (std::size_t L = std::max(lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
+            const double s = full.ncc(a, a + L, h);
+            if (s > best_s) { best_s = s; best = L; }
+        }
+        return {best, best_s};
+    };
 
     std::vector<std::size_t> bounds{0};
-    std::vector<double> similarity;
-    SimilaritySearch search(half, lo, hi);
-    // The first window ends at a nominal length; after that every boundary is placed where
-    // the signal best resembles itself one window earlier, so repeating or dropping that
-    // window joins like with like.
-    std::size_t a = std::min(nominal, n);
-    if (a < n) bounds.push_back(a);
+    std::vector<double> similarity;  // of each window's start with its end
+    Lcg rng;
+    std::size_t a = std::min(n, std::max(noise_lo, h));
+    std::size_t predicted = 0;
     while (a < n) {
-        if (a < half || a + hi + half > n) {
-            const std::size_t next = n - a < lo + lo / 2 ? n : std::min(n, a + nominal);
-            if (next >= n) break;
-            bounds.push_back(next);
-            similarity.push_back(0.0);
-            a = next;
-            continue;
-        }
-        const auto [lag, ncc] = search.best(mono, a, nominal);
-        if (a + lag >= n || n - (a + lag) < lo / 2) break;
-        similarity.push_back(ncc);
-        a += lag;
         bounds.push_back(a);
+        if (a + hi + h + noise_hi > n) break;
+        auto [lag, s] = search(a, predicted);
+        if (lag == 0) {
+            lag = noise_lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(noise_hi - noise_lo));
+            s = a + lag + h <= n ? full.ncc(a, a + lag, h) : 0.0;
+            predicted = 0;
+        } else {
+            predicted = lag;
+        }
+        similarity.push_back(s);
+        a += lag;
     }
     if (bounds.back() != n) bounds.push_back(n);
-    result.partition = make_partition_from_bounds(std::move(bounds), half);
-
-    // Cost: dissimilar windows are poor places to repeat; windows where the energy jumps
-    // (an onset) are never repeated or dropped.
+    result.partition = make_partition_from_bounds(std::move(bounds), h);
     const Partition& p = result.partition;
     const std::size_t J = p.window_count();
-    result.cost.assign(J, 0.5);
-    std::vector<double> energy(J, 0.0);
-    for (std::size_t j = 0; j < J; ++j) {
-        for (std::size_t i = p.begin(j); i < p.end(j); ++i) energy[j] += mono[i] * mono[i];
-        energy[j] /= static_cast<double>(p.length(j));
+
+    // A window may be repeated or dropped at the price of how unlike its end is to its start.
+    result.cost.assign(J, 0.9);
+    for (std::size_t j = 1; j < J && j - 1 < similarity.size(); ++j)
+        result.cost[j] = std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
+    // Onsets: a window holding an onset, or within a crossfade of one, is copied exactly once,
+    // and the protected stretch is centred on the onset so the planner lands it on the map.
+    result.onsets = detect_onsets(mono.data(), n, rate, params.onset);
+    const std::size_t guard = radius + frames_of(params.onset_guard_seconds);
+    for (std::size_t onset : result.onsets) {
+        const std::size_t from = onset > guard ? onset - guard : 0, to = std::min(n, onset + guard);
+        auto it = std::upper_bound(p.bounds.begin(), p.bounds.end(), from);
+        std::size_t j = static_cast<std::size_t>(it - p.bounds.begin()) - 1;
+        for (; j < J && p.begin(j) < to; ++j) result.cost[j] = 1.0;
     }
-    for (std::size_t j = 0; j < J; ++j) {
-        // The window starting at bound j was measured against the one after it.
-        const double ncc = j >= 1 && j - 1 < similarity.size() ? similarity[j - 1] : 0.0;
-        result.cost[j] = std::clamp(1.0 - ncc, 0.0, 0.95);
-        const double before = j > 0 ? energy[j - 1] : energy[j];
-        const double after = j + 1 < J ? energy[j + 1] : energy[j];
-        if (energy[j] > 4.0 * before + 1e-9 || after > 4.0 * energy[j] + 1e-9) result.cost[j] = 1.0;
-    }
+    result.planner.jump_radius = radius;
+    result.planner.recovery_frames = frames_of(params.recovery_seconds);
     return result;
 }
 

@@ -16,7 +16,7 @@ namespace {
 // share the difference in proportion to their stretchability and to the map's local rate.
 std::vector<double> target_positions(const Partition& p, const std::vector<double>& cost,
                                      const std::vector<bool>& is_protected,
-                                     const std::vector<double>& mapped) {
+                                     const std::vector<double>& mapped, std::size_t recovery) {
     const std::size_t J = p.window_count();
     std::vector<double> target(J + 1, 0.0);
     target[0] = 0.0;
@@ -51,6 +51,16 @@ std::vector<double> target_positions(const Partition& p, const std::vector<doubl
         std::size_t e = s + 1;
         while (e < J && !pinned[e]) ++e;
         const double offset_s = target[s] - mapped[s], offset_e = target[e] - mapped[e];
+        if (recovery > 0) {
+            const double tau = static_cast<double>(recovery);
+            for (std::size_t j = s + 1; j < e; ++j) {
+                const double ds = static_cast<double>(p.bounds[j] - p.bounds[s]);
+                const double de = static_cast<double>(p.bounds[e] - p.bounds[j]);
+                target[j] = mapped[j] + offset_s * std::exp(-ds / tau) + offset_e * std::exp(-de / tau);
+            }
+            s = e;
+            continue;
+        }
         double total = 0.0;
         for (std::size_t j = s; j < e; ++j)
             total += is_protected[j] ? 0.0 : std::max(1e-6, 1.0 - cost[j]) * static_cast<double>(p.length(j));
@@ -71,8 +81,20 @@ std::size_t radius_at(const Partition& p, std::size_t input_frame, std::size_t f
     return fallback;
 }
 
+// Consecutive output windows that are neighbours in the input become one segment.
+void merge_contiguous(Plan& plan) {
+    std::vector<Segment> merged;
+    for (const Segment& s : plan.windows) {
+        if (!merged.empty() && merged.back().in_begin + merged.back().length == s.in_begin)
+            merged.back().length += s.length;
+        else
+            merged.push_back(s);
+    }
+    plan.windows = std::move(merged);
+}
+
 // Give every output bound a radius both neighbours can carry and the input has data for.
-void assign_radii(Plan& plan, const Partition& p) {
+void assign_radii(Plan& plan, const Partition& p, std::size_t jump_radius) {
     const std::size_t K = plan.windows.size();
     std::size_t typical = 0;
     for (std::size_t r : p.radii) typical = std::max(typical, r);
@@ -81,7 +103,8 @@ void assign_radii(Plan& plan, const Partition& p) {
         const Segment& a = plan.windows[k - 1];
         const Segment& b = plan.windows[k];
         const std::size_t a_end = a.in_begin + a.length;
-        std::size_t r = std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
+        std::size_t r = jump_radius > 0 ? jump_radius
+                                        : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
         r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
         plan.radii[k] = r;
     }
@@ -108,7 +131,7 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
     std::vector<bool> is_protected(J);
     for (std::size_t j = 0; j < J; ++j)
         is_protected[j] = j == 0 || j + 1 == J || !(window_cost[j] < params.protect_cost);
-    const std::vector<double> target = target_positions(input, window_cost, is_protected, mapped);
+    const std::vector<double> target = target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
 
     // Error diffusion: each free window is copied as often as brings the output closest to
     // its target end; protected windows exactly once.
@@ -124,6 +147,8 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             out += L;
         }
     }
+
+    if (params.jump_radius > 0) merge_contiguous(plan);
 
     // Exact length: move the starts of the cheapest jumps, a little each.
     long residual = static_cast<long>(output_frames) - static_cast<long>(plan.output_frames());
@@ -191,7 +216,8 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             residual += static_cast<long>(d);
         }
     }
-    assign_radii(plan, input);
+    if (params.jump_radius > 0) merge_contiguous(plan);
+    assign_radii(plan, input, params.jump_radius);
     return plan;
 }
 

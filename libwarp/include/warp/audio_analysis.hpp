@@ -1,25 +1,45 @@
 #pragma once
 // How an audio stream is cut into windows and how costly each window is to repeat or drop
 // (design §4). One partition for all channels of the stream, computed from all of them.
+//
+// Adaptive mode: every boundary is placed where the signal best resembles itself one window
+// later, and the window is the shortest such lag (about one pitch period), so repeating or
+// dropping it is a jump of one period: the output never strays more than half a period from
+// the map, and the join matches like with like. Where nothing repeats (noise, silence) the
+// windows are long and of varied length, so a repeated stretch of noise does not buzz.
+// Windows near an onset (spectral flux) are protected: copied exactly once.
 #include <cstddef>
 #include <vector>
 
+#include "warp/onset.hpp"
 #include "warp/partition.hpp"
+#include "warp/planner.hpp"
 #include "warp/track.hpp"
 
 namespace warp {
 
 struct AudioAnalysisParams {
-    double nominal_seconds = 0.020;  // window length searched around
-    double min_seconds = 0.010;
-    double max_seconds = 0.040;
-    double radius_fraction = 0.5;    // overlap radius as a fraction of the shorter neighbour / 2
-    std::size_t fixed_window = 0;    // > 0: the paper's fixed windows of this many samples
+    double min_seconds = 0.004;          // shortest window (lag searched from here) ...
+    double max_seconds = 0.015;          // ... to here (covers pitches down to ~70 Hz)
+    double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
+    double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
+    double noise_min_seconds = 0.020;    // noise-like windows: lengths drawn in this range
+    double noise_max_seconds = 0.045;
+    double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
+    double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side
+    double recovery_seconds = 0.015;     // back on the map this soon after a protected stretch
+    OnsetParams onset;
+    std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
+    double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2
+    // Kept for callers of the first version; the adaptive search ignores it.
+    double nominal_seconds = 0.020;
 };
 
 struct Analysis {
     Partition partition;
     std::vector<double> cost;  // one per window: 0 = repeat freely, >= 1 = never (onsets, edges)
+    std::vector<std::size_t> onsets;  // detected onset samples (adaptive mode)
+    PlannerParams planner;     // how plan_warp should join this stream's windows
 };
 
 Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params = {});

@@ -19,6 +19,15 @@ struct PlannerParams {
     // Largest share of a window's length by which the exact-length correction may move one
     // jump (the rest goes to other jumps, or to a new jump at the cheapest bound).
     double max_residual_share = 0.25;
+    // 0: every output window is one input window and a jump folds with the partition's own
+    // radius (the paper's rule; motion). > 0: consecutive input windows are merged into one
+    // output segment and every jump folds with this radius, or as much of it as both
+    // segments can carry (audio: a long crossfade keeps tones clean).
+    std::size_t jump_radius = 0;
+    // 0: the offset a protected run forces is blended linearly across the free span up to the
+    // next run. > 0: it fades out over about this many input frames, so the output is back on
+    // the map soon after a protected run (audio: pitch and timing follow the map closely).
+    std::size_t recovery_frames = 0;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

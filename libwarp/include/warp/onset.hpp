@@ -1,0 +1,25 @@
+#pragma once
+// Onsets of an audio signal by spectral flux (design §4): the average rise, in dB, of every
+// frequency bin from one short-time spectrum to the next. A click or a note attack raises
+// most bins by tens of dB at once; a steady tone, a vibrato or a chirp barely moves them, and
+// stationary noise moves them by a few dB at random, which the local-median threshold absorbs.
+#include <cstddef>
+#include <vector>
+
+namespace warp {
+
+struct OnsetParams {
+    std::size_t frame = 512;       // STFT frame (samples), Hann window
+    std::size_t hop = 256;         // samples between frames
+    double floor_db = 70.0;        // bins are floored this far below the loudest frame's mean bin
+    double threshold_db = 6.0;     // flux above the local median that makes an onset
+    double median_seconds = 0.06;  // half-width of the running median
+    double min_gap_seconds = 0.03; // two onsets closer than this are one
+};
+
+// Sample positions of onsets in x[0 .. n), increasing. Each is refined from its STFT frame to
+// the sample where the short-time energy rises most.
+std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
+                                       const OnsetParams& params = {});
+
+}  // namespace warp

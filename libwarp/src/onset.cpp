@@ -1,0 +1,91 @@
+#include "warp/onset.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+#include "warp/dct4.hpp"
+
+namespace warp {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
+                                       const OnsetParams& params) {
+    std::vector<std::size_t> onsets;
+    const std::size_t F = params.frame, H = params.hop;
+    if (n < F + H || F < 8 || H == 0) return onsets;
+    const std::size_t frames = 1 + (n - F) / H, bins = F / 2 + 1;
+
+    // Two real frames per complex FFT (one in the real part, the next in the imaginary part).
+    Fft fft(F);
+    std::vector<double> window(F);
+    for (std::size_t i = 0; i < F; ++i) window[i] = 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / F);
+    std::vector<float> power(frames * bins);
+    std::vector<std::complex<double>> in(F), out(F);
+    for (std::size_t t = 0; t < frames; t += 2) {
+        const double* a = x + t * H;
+        const double* b = t + 1 < frames ? x + (t + 1) * H : nullptr;
+        for (std::size_t i = 0; i < F; ++i) in[i] = {window[i] * a[i], b ? window[i] * b[i] : 0.0};
+        fft.forward(out.data(), in.data());
+        for (std::size_t k = 0; k < bins; ++k) {
+            const std::complex<double> z = out[k], w = std::conj(out[(F - k) % F]);
+            power[t * bins + k] = static_cast<float>(std::norm(0.5 * (z + w)));
+            if (b) power[(t + 1) * bins + k] = static_cast<float>(std::norm(0.5 * (z - w)));
+        }
+    }
+    double loudest = 0.0;
+    for (std::size_t t = 0; t < frames; ++t) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < bins; ++k) s += power[t * bins + k];
+        loudest = std::max(loudest, s / static_cast<double>(bins));
+    }
+    if (loudest <= 0.0) return onsets;
+    const float floor = static_cast<float>(loudest * std::pow(10.0, -params.floor_db / 10.0));
+    for (float& p : power) p = 10.0f * std::log10(std::max(p, floor));
+
+    std::vector<double> flux(frames, 0.0);
+    for (std::size_t t = 1; t < frames; ++t) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < bins; ++k)
+            s += std::max(0.0f, power[t * bins + k] - power[(t - 1) * bins + k]);
+        flux[t] = s / static_cast<double>(bins);
+    }
+
+    const std::size_t half = std::max<std::size_t>(2, static_cast<std::size_t>(params.median_seconds * rate / H));
+    const std::size_t gap = static_cast<std::size_t>(params.min_gap_seconds * rate);
+    std::vector<double> scratch;
+    for (std::size_t t = 1; t + 1 < frames; ++t) {
+        if (flux[t] < flux[t - 1] || flux[t] < flux[t + 1]) continue;
+        const std::size_t lo = t > half ? t - half : 0, hi = std::min(frames, t + half + 1);
+        scratch.assign(flux.begin() + static_cast<long>(lo), flux.begin() + static_cast<long>(hi));
+        std::nth_element(scratch.begin(), scratch.begin() + static_cast<long>(scratch.size() / 2), scratch.end());
+        if (flux[t] < scratch[scratch.size() / 2] + params.threshold_db) continue;
+        // The new energy entered frame t and was absent from frame t-1: look for the largest
+        // rise of a short energy window between the two frames' right halves.
+        const std::size_t seg_lo = (t - 1) * H + F / 4, seg_hi = std::min(n, t * H + F);
+        const std::size_t w = 32;
+        std::size_t best = seg_lo;
+        double best_rise = -1.0, before = 0.0, after = 0.0;
+        if (seg_lo < w || seg_hi + w > n) {
+            best = t * H + F / 2;
+        } else {
+            for (std::size_t i = 0; i < w; ++i) {
+                before += x[seg_lo - w + i] * x[seg_lo - w + i];
+                after += x[seg_lo + i] * x[seg_lo + i];
+            }
+            for (std::size_t i = seg_lo; i < seg_hi; ++i) {
+                if (after - before > best_rise) { best_rise = after - before; best = i; }
+                before += x[i] * x[i] - x[i - w] * x[i - w];
+                after += x[i + w] * x[i + w] - x[i] * x[i];
+            }
+        }
+        if (!onsets.empty() && best < onsets.back() + gap) continue;
+        onsets.push_back(std::min(best, n - 1));
+    }
+    return onsets;
+}
+
+}  // namespace warp

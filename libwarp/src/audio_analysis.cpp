@@ -117,21 +117,49 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         return {best, best_s};
     };
 
+    // Onsets first: each gets a protected stretch centred on it, which becomes one window, so
+    // the planner (which pins protected windows centred on where the map sends them) lands
+    // the onset itself on the map.
+    result.onsets = detect_onsets(mono.data(), n, rate, params.onset);
+    const std::size_t guard = radius + frames_of(params.onset_guard_seconds);
+    std::vector<std::pair<std::size_t, std::size_t>> zones;
+    for (std::size_t onset : result.onsets) {
+        const std::size_t from = onset > guard ? onset - guard : 0, to = std::min(n, onset + guard);
+        if (!zones.empty() && from <= zones.back().second)
+            zones.back().second = to;
+        else
+            zones.push_back({from, to});
+    }
+
     std::vector<std::size_t> bounds{0};
-    std::vector<double> similarity;  // of each window's start with its end
+    std::vector<double> similarity;  // of each window's start with its end; -1 = protected
     Lcg rng;
     std::size_t a = std::min(n, std::max(noise_lo, h));
-    std::size_t predicted = 0;
+    std::size_t predicted = 0, zone = 0;
+    while (zone < zones.size() && zones[zone].second <= a) ++zone;
+    if (zone < zones.size() && zones[zone].first < a) a = zones[zone++].second;
     while (a < n) {
         bounds.push_back(a);
-        if (a + hi + h + noise_hi > n) break;
+        if (a + hi + h > n) break;
         auto [lag, s] = search(a, predicted);
         if (lag == 0) {
             lag = noise_lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(noise_hi - noise_lo));
-            s = a + lag + h <= n ? full.ncc(a, a + lag, h) : 0.0;
+            if (a + lag + h > n) break;
+            s = full.ncc(a, a + lag, h);
             predicted = 0;
         } else {
             predicted = lag;
+        }
+        if (zone < zones.size() && a + lag > zones[zone].first) {
+            // Stop at the protected stretch, make it one window, and go on after it.
+            if (zones[zone].first > a) {
+                similarity.push_back(0.0);
+                bounds.push_back(zones[zone].first);
+            }
+            similarity.push_back(-1.0);
+            a = zones[zone++].second;
+            predicted = 0;
+            continue;
         }
         similarity.push_back(s);
         a += lag;
@@ -144,17 +172,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     // A window may be repeated or dropped at the price of how unlike its end is to its start.
     result.cost.assign(J, 0.9);
     for (std::size_t j = 1; j < J && j - 1 < similarity.size(); ++j)
-        result.cost[j] = std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
-    // Onsets: a window holding an onset, or within a crossfade of one, is copied exactly once,
-    // and the protected stretch is centred on the onset so the planner lands it on the map.
-    result.onsets = detect_onsets(mono.data(), n, rate, params.onset);
-    const std::size_t guard = radius + frames_of(params.onset_guard_seconds);
-    for (std::size_t onset : result.onsets) {
-        const std::size_t from = onset > guard ? onset - guard : 0, to = std::min(n, onset + guard);
-        auto it = std::upper_bound(p.bounds.begin(), p.bounds.end(), from);
-        std::size_t j = static_cast<std::size_t>(it - p.bounds.begin()) - 1;
-        for (; j < J && p.begin(j) < to; ++j) result.cost[j] = 1.0;
-    }
+        result.cost[j] = similarity[j - 1] < -0.5 ? 1.0 : std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
     result.planner.jump_radius = radius;
     result.planner.recovery_frames = frames_of(params.recovery_seconds);
     return result;

@@ -110,6 +110,23 @@ void assign_radii(Plan& plan, const Partition& p, std::size_t jump_radius) {
     }
 }
 
+// Land a protected run exactly on its target: the last jump before it (in the free span
+// just copied) starts earlier or later by delta frames, as far as half of its window allows.
+void snap_last_jump(Plan& plan, long delta, double share, double& out) {
+    for (std::size_t k = plan.windows.size(); k-- > 1;) {
+        if (!plan.is_jump(k)) continue;
+        Segment& s = plan.windows[k];
+        const long limit = static_cast<long>(share * static_cast<double>(s.length));
+        delta = std::clamp(delta, -limit, limit);
+        if (delta > 0) delta = std::min<long>(delta, static_cast<long>(s.in_begin));
+        if (delta < 0) delta = -std::min<long>(-delta, static_cast<long>(s.length) - 2);
+        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - delta);
+        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + delta);
+        out += static_cast<double>(delta);
+        return;
+    }
+}
+
 }  // namespace
 
 Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
@@ -141,6 +158,8 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
     for (std::size_t j = 0; j < J; ++j) {
         const double L = static_cast<double>(input.length(j));
         long copies = 1;
+        if (params.recovery_frames > 0 && j > 0 && is_protected[j] && !is_protected[j - 1])
+            snap_last_jump(plan, std::lround(target[j] - out), params.max_residual_share * 2.0, out);
         if (!is_protected[j]) copies = std::max(0L, std::lround((target[j + 1] - out) / L));
         for (long c = 0; c < copies; ++c) {
             plan.windows.push_back({input.begin(j), input.length(j)});

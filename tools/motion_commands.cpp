@@ -1,20 +1,242 @@
-// Placeholder until the motion front end lands: replace this file's bodies.
+// The motion side of stretch, cycle, info and loop: BVH and CSV files through rotation-safe
+// curves (warp/motion_curves.hpp), joint groups and the shared cycle plan (warp/motion_plan.hpp).
 #include "motion_commands.hpp"
 
+#include <cmath>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/motion_stream.hpp"
+#include "av/text_file.hpp"
+#include "stretch_target.hpp"
+#include "warp/error.hpp"
+#include "warp/joint_groups.hpp"
+#include "warp/motion_plan.hpp"
 
 namespace tfwarp {
+namespace {
 
-int run_stretch_motion(const StretchRequest& request) {
-    throw av::Error(request.input + ": motion files are not supported yet");
+// Motion keeps its cadence for any ratio; the limits only catch typing errors.
+constexpr double kMotionMinRatio = 0.1, kMotionMaxRatio = 20.0;
+
+struct LoadedMotion {
+    av::MotionStream stream;
+    warp::MotionCurves curves;
+    warp::JointGrouping grouping;
+    std::vector<warp::ChannelGroup> groups;
+};
+
+warp::RootMode root_mode(const std::string& root) {
+    if (root == "travel") return warp::RootMode::Travel;
+    if (root == "inplace") return warp::RootMode::InPlace;
+    throw av::Error("--root " + root + ": expected travel or inplace");
 }
 
-int run_cycle_motion(const CycleRequest& request) {
-    throw av::Error(request.input + ": motion files are not supported yet");
+LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file) {
+    LoadedMotion m;
+    std::vector<std::string> warnings;
+    m.stream = av::read_motion(path, 0, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
+    warp::MotionCurveParams params;
+    params.root = root_mode(root);
+    m.curves = warp::motion_to_curves(m.stream.skeleton, m.stream.raw, params);
+    if (m.stream.skeleton.joints.empty()) {
+        warp::ChannelGroup all{"curves", {}, false};
+        for (std::size_t c = 0; c < m.curves.track.channel_count(); ++c) all.channels.push_back(c);
+        m.groups.push_back(all);
+        return m;
+    }
+    if (!groups_file.empty()) {
+        try {
+            m.grouping = warp::explicit_joint_groups(m.stream.skeleton, av::read_joint_groups_json(groups_file));
+        } catch (const warp::Error& e) {
+            throw av::Error(groups_file + ": " + e.what());
+        }
+    } else {
+        m.grouping = warp::automatic_joint_groups(m.stream.skeleton);
+    }
+    for (const warp::JointGroup& g : m.grouping.groups) {
+        warp::ChannelGroup cg{g.name, warp::curves_of_joints(m.curves.layout, g.joints),
+                              g.name.find("leg") != std::string::npos};
+        if (!cg.channels.empty()) m.groups.push_back(std::move(cg));
+    }
+    return m;
 }
 
-int run_info_motion(const InfoRequest& request) {
-    throw av::Error(request.input + ": motion files are not supported yet");
+warp::MotionPlanParams plan_params(long long window, std::size_t frames) {
+    warp::MotionPlanParams p;
+    if (window < 0) throw av::Error("--window " + std::to_string(window) + " must be >= 0");
+    if (window > 0 && (window < 4 || static_cast<std::size_t>(window) > frames))
+        throw av::Error("--window " + std::to_string(window) + " must be between 4 and the input's length (" +
+                        std::to_string(frames) + " frames)");
+    p.fixed_window = static_cast<std::size_t>(window);
+    return p;
+}
+
+std::string window_note(const warp::MotionAnalysis& a, const std::string& fixed_option_name, bool fixed) {
+    std::string s;
+    if (a.cycle_found)
+        s = "cycle " + format_number(std::round(a.cycle_frames * 10) / 10) + " frames (" +
+            a.groups[a.driving_group].group.name + ")";
+    else
+        s = "no clear cycle found";
+    s += fixed ? ", window " + std::to_string(a.window) + " frames (" + fixed_option_name + ")"
+               : ", window " + std::to_string(a.window) + " frames";
+    return s;
+}
+
+std::vector<bool> rate_flags(const warp::MotionCurveLayout& layout) {
+    std::vector<bool> flags;
+    for (const warp::Curve& c : layout.curves) flags.push_back(warp::is_rate_curve(c.kind));
+    return flags;
+}
+
+}  // namespace
+
+int run_stretch_motion(const StretchRequest& r) {
+    check_stretch_options(r);
+    av::check_output_path(r.input, r.output);
+    if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
+    const LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    const warp::Track& curves = m.curves.track;
+    const StretchTarget target =
+        resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
+    const warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
+
+    warp::Track out_curves;
+    std::size_t jumps = 0, output_windows = 0;
+    if (r.method == "resample") {
+        out_curves = warp::resample_motion(curves, target.map, target.output_frames, rate_flags(m.curves.layout));
+    } else {
+        const warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
+        out_curves = w.curves;
+        jumps = w.plans.front().jump_count();
+        output_windows = w.plans.front().windows.size();
+    }
+    const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, out_curves);
+    av::write_motion(r.output, m.stream, raw);
+
+    const std::string note = window_note(analysis, "--window", r.window > 0);
+    if (!r.report.empty()) {
+        nlohmann::json report;
+        report["input"] = r.input;
+        report["output"] = r.output;
+        report["input_frames"] = curves.frames();
+        report["output_frames"] = raw.frames();
+        report["rate"] = curves.rate;
+        report["method"] = r.method;
+        report["root"] = r.root;
+        report["cycle_found"] = analysis.cycle_found;
+        report["cycle_frames"] = analysis.cycle_frames;
+        report["window_frames"] = analysis.window;
+        report["input_windows"] = analysis.partition.window_count();
+        report["output_windows"] = output_windows;
+        report["jumps"] = jumps;
+        report["window_cost"] = analysis.cost;
+        av::write_text_file(r.report, report.dump(2) + "\n");
+    }
+    std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
+                r.output.c_str(), curves.frames(), raw.frames(), format_number(curves.rate).c_str(), curves.seconds(),
+                raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "", 
+                r.method == "resample" ? "" : (std::to_string(analysis.partition.window_count()) + " windows in, " +
+                                                std::to_string(output_windows) + " out, " + std::to_string(jumps) +
+                                                " jumps").c_str());
+    return 0;
+}
+
+int run_cycle_motion(const CycleRequest& r) {
+    const LoadedMotion m = load_motion(r.input, "travel", "");
+    warp::MotionPlanParams params;
+    if (r.min_seconds) params.cycle.min_seconds = *r.min_seconds;
+    if (r.max_seconds) params.cycle.max_seconds = *r.max_seconds;
+    if (!(params.cycle.min_seconds > 0 && params.cycle.min_seconds < params.cycle.max_seconds))
+        throw av::Error("the search range must be positive and increasing");
+    const warp::MotionAnalysis a = warp::analyse_motion(m.curves.track, m.groups, params);
+    const double rate = m.curves.track.rate;
+    if (r.json) {
+        nlohmann::json out;
+        out["input"] = r.input;
+        out["rate"] = rate;
+        out["frames"] = m.curves.track.frames();
+        out["groups_from"] = m.stream.skeleton.joints.empty() ? "curves" : warp::group_source_name(m.grouping.source);
+        out["found"] = a.cycle_found;
+        out["cycle_frames"] = a.cycle_found ? a.cycle_frames : 0.0;
+        out["cycle_seconds"] = a.cycle_found ? a.cycle_frames / rate : 0.0;
+        out["driving_group"] = a.cycle_found ? a.groups[a.driving_group].group.name : "";
+        nlohmann::json groups = nlohmann::json::array();
+        for (const warp::GroupCycle& g : a.groups)
+            groups.push_back({{"name", g.group.name},
+                              {"curves", g.group.channels.size()},
+                              {"found", g.cycle.found},
+                              {"cycle_frames", g.cycle.frames},
+                              {"cycle_seconds", g.cycle.seconds},
+                              {"confidence", g.cycle.confidence}});
+        out["groups"] = groups;
+        std::printf("%s\n", out.dump(2).c_str());
+        return 0;
+    }
+    for (const warp::GroupCycle& g : a.groups) {
+        if (g.cycle.found)
+            std::printf("%-10s cycle %6.2f frames (%.3f s), confidence %.2f\n", g.group.name.c_str(), g.cycle.frames,
+                        g.cycle.seconds, g.cycle.confidence);
+        else
+            std::printf("%-10s no clear cycle (best confidence %.2f)\n", g.group.name.c_str(), g.cycle.confidence);
+    }
+    if (a.cycle_found)
+        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", r.input.c_str(), a.cycle_frames,
+                    a.cycle_frames / rate, format_number(rate).c_str(), a.groups[a.driving_group].group.name.c_str());
+    else
+        std::printf("%s: no clear cycle between %s and %s s\n", r.input.c_str(),
+                    format_number(params.cycle.min_seconds).c_str(), format_number(params.cycle.max_seconds).c_str());
+    return 0;
+}
+
+int run_info_motion(const InfoRequest& r) {
+    std::vector<std::string> warnings;
+    const av::MotionStream s = av::read_motion(r.input, 0, &warnings);
+    for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
+    const bool bvh = s.format == av::MotionFormat::Bvh;
+    if (r.json) {
+        nlohmann::json out;
+        out["input"] = r.input;
+        out["kind"] = "motion";
+        out["format"] = bvh ? "bvh" : "csv";
+        out["frames"] = s.raw.frames();
+        out["rate"] = s.raw.rate;
+        out["duration_seconds"] = s.raw.seconds();
+        out["channels"] = s.raw.channel_count();
+        if (bvh) out["joints"] = s.bvh.joints.size();
+        std::printf("%s\n", out.dump(2).c_str());
+    } else {
+        std::printf("%s: motion (%s), %.3f s, %zu frames at %s fps, %zu channels%s\n", r.input.c_str(),
+                    bvh ? "BVH" : "CSV", s.raw.seconds(), s.raw.frames(), format_number(s.raw.rate).c_str(),
+                    s.raw.channel_count(), bvh ? (", " + std::to_string(s.bvh.joints.size()) + " joints").c_str() : "");
+    }
+    return 0;
+}
+
+int run_loop_motion(const LoopRequest& r) {
+    if (r.cycles < 1 || r.cycles > 1000) throw av::Error("--cycles " + std::to_string(r.cycles) + " must be 1 .. 1000");
+    av::check_output_path(r.input, r.output);
+    const LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    const warp::Track& curves = m.curves.track;
+    const warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
+    if (!analysis.cycle_found && r.window == 0)
+        throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
+                                  "loop windows of N frames anyway");
+    const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
+    const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
+    av::write_motion(r.output, m.stream, raw);
+    std::printf("%s -> %s: %lld cycle%s of %zu frames from frame %zu, %zu frames at %s fps (%.3f s), %s, root %s\n",
+                r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s", loop.window, loop.begin,
+                raw.frames(), format_number(raw.rate).c_str(), raw.seconds(),
+                window_note(analysis, "--window", r.window > 0).c_str(), r.root.c_str());
+    return 0;
 }
 
 }  // namespace tfwarp

@@ -1,12 +1,26 @@
 #pragma once
 // The motion side of each subcommand (BVH and CSV curve files). The commands call these when
 // is_motion_path(input) holds; everything motion-specific lives behind them.
+#include <cstddef>
+#include <string>
+
 #include "commands.hpp"
 
 namespace tfwarp {
 
+struct LoopRequest {
+    std::string input, output;
+    long long cycles = 2;        // whole cycles in the loop
+    std::string root = "travel"; // travel | inplace
+    long long window = 0;        // > 0: cycle length in frames (needed when none is found)
+    std::string groups;          // joint groups JSON, empty = automatic
+};
+
 int run_stretch_motion(const StretchRequest& request);
 int run_cycle_motion(const CycleRequest& request);
 int run_info_motion(const InfoRequest& request);
+int run_loop_motion(const LoopRequest& request);
+
+RunCommand add_loop_command(CLI::App& app);
 
 }  // namespace tfwarp

@@ -1,0 +1,44 @@
+#pragma once
+// A motion file (BVH or CSV parameter track) as the engine sees it: one Track channel per
+// column of the file, beside what the writer needs to write it back with the same layout
+// (design §2: the engine sees only channels).
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "av/bvh.hpp"
+#include "av/motion_csv.hpp"
+#include "warp/motion_curves.hpp"
+#include "warp/track.hpp"
+
+namespace av {
+
+enum class MotionFormat { Bvh, Csv };
+
+struct MotionStream {
+    MotionFormat format = MotionFormat::Bvh;
+    warp::Track raw;                  // one channel per BVH channel column or CSV curve
+    Bvh bvh;                          // BVH: hierarchy and frame time (values left empty)
+    CurveTable csv;                   // CSV: names, time column, start (columns left empty)
+    warp::SkeletonChannels skeleton;  // BVH: channel indices per joint; CSV: no joints
+};
+
+// By extension: .bvh or .csv (any case). csv_rate: frames per second for a CSV without a time
+// column. Throws av::Error "path:line: problem".
+MotionStream read_motion(const std::string& path, double csv_rate = 0,
+                         std::vector<std::string>* warnings = nullptr);
+MotionStream motion_from_bvh(Bvh bvh);
+
+// The layout of `like` with the frames of `raw` (same channel count; any frame count and the
+// same rate). Written atomically (temporary file, renamed). Throws av::Error.
+void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw);
+// The same as text, for tests and reports.
+std::string format_motion(const MotionStream& like, const warp::Track& raw);
+
+warp::SkeletonChannels skeleton_channels(const Bvh& bvh);
+
+// --groups FILE.json: {"groups": {"legs": ["LeftUpLeg", ...], "arms": [...]}} or the object
+// itself ({"legs": [...], ...}); order of groups as in the file. Throws av::Error naming the file.
+std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(const std::string& path);
+
+}  // namespace av

@@ -1,0 +1,96 @@
+#pragma once
+// Motion as curves the engine can warp (design §6). Never raw Euler angles: every joint with
+// three rotation channels becomes the rotation vector (log map) of its orientation relative to
+// a per-joint reference; the root's travel becomes velocities in the character's own frame
+// (forward and sideways speed per frame, turning rate per frame), its height stays a curve,
+// and its remaining tilt is a rotation vector relative to its heading. Going back integrates
+// the root again, so a cyclified walk keeps walking and turning at the same speed.
+//
+// The skeleton is described here as plain channel indices, not a file type: av builds it from
+// a BVH (or leaves it empty for CSV parameter tracks, whose columns are all plain curves).
+#include <array>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "warp/rotation.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+struct JointChannels {
+    std::string name;
+    int parent = -1;                               // index into SkeletonChannels::joints
+    std::array<double, 3> offset{};                // rest offset from the parent (for topology)
+    std::string rotation_order;                    // axes in channel order, e.g. "ZXY"; may be ""
+    std::array<long, 3> rotation_columns{-1, -1, -1};  // column of the X, Y, Z rotation, -1: none
+    std::array<long, 3> position_columns{-1, -1, -1};  // column of the X, Y, Z position, -1: none
+};
+
+struct SkeletonChannels {
+    std::vector<JointChannels> joints;  // parents precede children
+    std::size_t column_count = 0;       // columns of the raw table (every channel of the file)
+};
+
+enum class RootMode {
+    Travel,   // integrate the warped velocities: the character keeps travelling and turning
+    InPlace,  // no travel: ground position and heading stay at the first frame's
+};
+
+struct MotionCurveParams {
+    RootMode root = RootMode::Travel;
+    int up_axis = 1;  // BVH convention: Y up
+};
+
+enum class CurveKind {
+    Plain,           // a raw column as it is (positions, heights, angles of partial joints, CSV)
+    RotationVector,  // component `component` of the joint's rotation vector vs its reference
+    RootForward,     // travel per frame along the heading (file units)
+    RootSideways,    // travel per frame across the heading
+    RootTurn,        // heading change per frame (radians)
+};
+
+struct Curve {
+    CurveKind kind = CurveKind::Plain;
+    int joint = -1;      // the joint the curve belongs to (-1: none, e.g. CSV)
+    int component = 0;   // 0..2 for RotationVector
+    long column = -1;    // raw column for Plain
+};
+
+// What curves_to_motion needs besides the (warped) curves: what each curve means and where
+// the reconstruction starts.
+struct MotionCurveLayout {
+    std::vector<Curve> curves;                 // one per curve channel
+    std::vector<Quat> reference;               // per joint: orientation rotation vectors are relative to
+    std::vector<char> uses_heading;            // per joint: 1 for the travel joint (tilt relative to heading)
+    int travel_joint = -1;                     // the joint whose positions travel, -1: none
+    std::array<double, 3> start_position{};    // travel joint position at frame 0
+    double start_heading = 0.0;                // radians about the up axis at frame 0
+    std::vector<double> first_row;             // raw values of frame 0 (Euler continuity hints)
+    MotionCurveParams params;
+};
+
+struct MotionCurves {
+    Track track;  // the warpable curves, one channel per layout.curves entry
+    MotionCurveLayout layout;
+};
+
+// raw: one channel per column of the file (skeleton.column_count of them, or any number when
+// the skeleton has no joints). Throws warp::Error when the channel count does not match.
+MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw,
+                              const MotionCurveParams& params = {});
+
+// The raw columns for `curves` (any length), laid out as `layout` says; rotations come back as
+// Euler angles in each joint's order, continuous from frame to frame, starting near the
+// input's first frame.
+Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& layout,
+                       const Track& curves);
+
+// Channels of `layout` whose curves belong to one of `joints`.
+std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const std::vector<std::size_t>& joints);
+
+// True for the curves that are per-frame rates (root speeds and turning): resampling in time
+// must scale them by the local rate.
+bool is_rate_curve(CurveKind kind);
+
+}  // namespace warp

@@ -1,0 +1,113 @@
+#pragma once
+// How a motion is cut into windows and warped (design §4-§6), on the one planner every stream
+// uses.
+//
+// Window = the fundamental cycle. Each joint group's cycle is the largest of its members'
+// (paper; members much less sure than the surest one, or locked onto a multiple of another
+// member's cycle, do not count); the window of the whole body is the largest leg cycle found.
+// A skeleton with legs whose legs show no cycle has no clear cycle; without legs (CSV tracks,
+// one whole-body group) the largest group cycle found. All groups then share ONE partition and ONE plan:
+// groups copied from the same input frames stay in phase by construction, so the lag between
+// an arm curve and a leg curve is the input's at every output frame away from a seam. (The
+// alternative, one plan per group on its own cycle, is kept for measurement only: its groups
+// repeat different windows at different output times and drift apart.)
+//
+// Window costs for one-off events: a cycle window is cheap to repeat or drop when it looks like
+// its neighbours one cycle away; a turn, a start or stop, or a jump does not, so its cost is
+// high and the planner takes the stretch elsewhere (>= 1: never repeated or dropped).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "warp/cycle.hpp"
+#include "warp/partition.hpp"
+#include "warp/plan.hpp"
+#include "warp/planner.hpp"
+#include "warp/time_map.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+struct ChannelGroup {
+    std::string name;
+    std::vector<std::size_t> channels;  // curve channels of the group
+    bool is_leg = false;                // legs set the whole body's window when they have a cycle
+};
+
+enum class GroupPhase {
+    Shared,       // one partition and one plan for all groups (the default)
+    Independent,  // one per group, each on its own cycle (for comparison)
+};
+
+struct MotionPlanParams {
+    CycleParams cycle{0.25, 2.5, 0.5};
+    std::size_t fixed_window = 0;     // > 0: this window (frames) instead of the cycle
+    double radius_fraction = 0.25;    // fold radius = this x window
+    double protect_ratio = 3.0;       // a window this many times less alike than the median is never repeated
+    GroupPhase phase = GroupPhase::Shared;
+    PlannerParams planner{};
+};
+
+struct GroupCycle {
+    ChannelGroup group;
+    Cycle cycle;
+};
+
+struct MotionAnalysis {
+    std::vector<GroupCycle> groups;
+    int driving_group = -1;     // whose cycle set the window; -1 when none was found
+    bool cycle_found = false;
+    std::size_t window = 0;     // frames per window
+    double cycle_frames = 0.0;  // the driving cycle to sub-frame precision (window when none)
+    Partition partition;
+    std::vector<double> cost;   // per window
+};
+
+std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
+                                            const CycleParams& params);
+
+// How unlike its neighbours one window is, on `channels` (each scaled by its spread): the RMS
+// difference between the window and the same frames one window earlier or later (whichever
+// matches better), as a cost relative to the median interior window.
+std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
+                                        const std::vector<std::size_t>& channels, double protect_ratio);
+
+// Cycles of every group, the shared window, its partition and costs. Without any cycle and
+// without fixed_window the window is the most confident candidate lag, else one second.
+MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
+                              const MotionPlanParams& params = {});
+
+struct MotionWarp {
+    Track curves;
+    std::vector<Plan> plans;         // one (Shared) or one per group (Independent)
+    std::vector<Partition> partitions;
+};
+
+// The curves warped to exactly output_frames following `map`.
+MotionWarp warp_motion(const Track& curves,
+                       const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
+                       const MotionPlanParams& params = {});
+
+// Plain time resampling (the reparametrisation the paper compares against): output frame u
+// samples the input at map.input_of_output, linearly interpolated; channels flagged as rates
+// (per-frame speeds) are scaled by the local d(in)/d(out) so that the distance travelled is kept.
+Track resample_motion(const Track& curves, const TimeMap& map, std::size_t output_frames,
+                      const std::vector<bool>& is_rate);
+
+struct MotionLoop {
+    Track curves;             // cycles x window frames; its last frame flows into its first
+    std::size_t begin = 0;    // input frame where the looped cycles start
+    std::size_t window = 0;   // frames per cycle
+    std::size_t cycles = 0;
+    double seam_mismatch = 0; // RMS (spread-scaled) difference across the wrap before folding
+    Plan plan;                // the plan that was unfolded (cycles + 2 windows)
+};
+
+// K whole cycles taken where the wrap (end of the last cycle joined to the start of the first)
+// matches best, joined by the same fold as any repeat, so that played on repeat there is no
+// seam. Window lengths within one frame of analysis.window are tried. Throws warp::Error when
+// the input holds fewer than cycles + 1 windows.
+MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std::size_t cycles,
+                       const MotionPlanParams& params = {});
+
+}  // namespace warp

@@ -1,0 +1,53 @@
+#pragma once
+// Rotations for motion curves (design §6): Euler angles in any of the six Tait-Bryan orders a
+// BVH joint may use, quaternions kept sign-continuous, and the log/exp map between a
+// quaternion and a rotation vector (axis x angle, radians) relative to a reference.
+//
+// Order convention (BVH): the order string lists the axes as the file lists the channels,
+// e.g. "ZXY", and the rotation is R = R_Z(a0) * R_X(a1) * R_Y(a2), angles a0, a1, a2 in that
+// order, in degrees.
+#include <array>
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace warp {
+
+using Quat = Eigen::Quaterniond;
+using Vec3 = Eigen::Vector3d;
+
+// True when `order` is a permutation of "XYZ" (upper case).
+bool is_euler_order(const std::string& order);
+
+// angles_degrees[k] is the angle about axis order[k].
+Quat euler_degrees_to_quat(const std::array<double, 3>& angles_degrees, const std::string& order);
+
+// Euler angles (degrees, in `order`) of q, chosen among all equivalent triples (both
+// Tait-Bryan branches, any multiple of 360 on each angle) as the one closest to `previous`,
+// so that a curve converted frame by frame never wraps. At gimbal lock (middle angle at
+// +-90 degrees) the first angle is kept at its previous value and the third takes the rest.
+std::array<double, 3> quat_to_euler_degrees_continuous(const Quat& q, const std::string& order,
+                                                       const std::array<double, 3>& previous);
+// The same with previous = (0, 0, 0).
+std::array<double, 3> quat_to_euler_degrees(const Quat& q, const std::string& order);
+
+// q or -q, whichever is closer to `previous` (positive dot product).
+Quat quat_continuous_with(const Quat& q, const Quat& previous);
+// Flips signs in place so consecutive quaternions have non-negative dot products.
+void make_quat_signs_continuous(std::vector<Quat>& quats);
+
+// Log map: the rotation vector (axis x angle, |v| <= pi) of a unit quaternion, taking the
+// shorter of q and -q.
+Vec3 quat_to_rotation_vector(const Quat& q);
+// Exp map: the unit quaternion of a rotation vector (any length).
+Quat rotation_vector_to_quat(const Vec3& v);
+
+// Mean orientation of sign-continuous unit quaternions (normalised sum after aligning every
+// sign with the first); the reference joint curves are expressed against.
+Quat mean_quat(const std::vector<Quat>& quats);
+
+// Angle in radians of the rotation taking a to b (0 .. pi).
+double quat_angle_between(const Quat& a, const Quat& b);
+
+}  // namespace warp

@@ -1,0 +1,294 @@
+#include "warp/motion_curves.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "warp/error.hpp"
+
+namespace warp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+bool has_three_rotations(const JointChannels& j) {
+    return j.rotation_order.size() == 3 && is_euler_order(j.rotation_order) &&
+           j.rotation_columns[0] >= 0 && j.rotation_columns[1] >= 0 && j.rotation_columns[2] >= 0;
+}
+
+bool has_three_positions(const JointChannels& j) {
+    return j.position_columns[0] >= 0 && j.position_columns[1] >= 0 && j.position_columns[2] >= 0;
+}
+
+// Euler angles of joint j at frame t, in the joint's channel order.
+std::array<double, 3> euler_of(const JointChannels& j, const Track& raw, std::size_t t) {
+    std::array<double, 3> e{};
+    for (int k = 0; k < 3; ++k) e[k] = raw.channels[j.rotation_columns[j.rotation_order[k] - 'X']][t];
+    return e;
+}
+
+std::array<double, 3> euler_of_row(const JointChannels& j, const std::vector<double>& row) {
+    std::array<double, 3> e{};
+    for (int k = 0; k < 3; ++k) e[k] = row[j.rotation_columns[j.rotation_order[k] - 'X']];
+    return e;
+}
+
+Quat up_rotation(int up_axis, double radians) { return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(up_axis))); }
+
+// The angle of q's twist about the up axis (swing-twist decomposition).
+double heading_of(const Quat& q, int up_axis) {
+    return 2.0 * std::atan2(q.vec()[up_axis], q.w());
+}
+
+double unwrap_near(double angle, double previous) {
+    return angle + 2.0 * kPi * std::round((previous - angle) / (2.0 * kPi));
+}
+
+// The log map continuous with the previous frame's vector: v and v - 2 pi v/|v| are the same
+// rotation; take the one closer to `previous`, so a joint swinging past the reference's
+// opposite does not flip.
+Vec3 rotation_vector_continuous(const Quat& q, const Vec3& previous) {
+    const Vec3 v = quat_to_rotation_vector(q);
+    const double n = v.norm();
+    if (n < 1e-9) return v;
+    const Vec3 other = v - (2.0 * kPi / n) * v;
+    return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
+}
+
+int forward_axis(int up) { return (up + 1) % 3; }
+int sideways_axis(int up) { return (up + 2) % 3; }
+
+}  // namespace
+
+bool is_rate_curve(CurveKind kind) {
+    return kind == CurveKind::RootForward || kind == CurveKind::RootSideways || kind == CurveKind::RootTurn;
+}
+
+MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw,
+                              const MotionCurveParams& params) {
+    const std::size_t n = raw.frames();
+    if (!skeleton.joints.empty() && raw.channel_count() != skeleton.column_count)
+        throw Error("the motion has " + std::to_string(raw.channel_count()) + " channels, the skeleton " +
+                    std::to_string(skeleton.column_count));
+    if (n == 0) throw Error("the motion has no frames");
+    if (params.up_axis < 0 || params.up_axis > 2) throw Error("the up axis must be 0, 1 or 2");
+    const int up = params.up_axis;
+
+    MotionCurves out;
+    MotionCurveLayout& L = out.layout;
+    L.params = params;
+    L.first_row.resize(raw.channel_count());
+    for (std::size_t c = 0; c < raw.channel_count(); ++c) L.first_row[c] = raw.channels[c][0];
+    const std::size_t J = skeleton.joints.size();
+    L.reference.assign(J, Quat::Identity());
+    L.uses_heading.assign(J, 0);
+
+    // The travel joint: the first whose ground position moves.
+    for (std::size_t j = 0; j < J && L.travel_joint < 0; ++j) {
+        const JointChannels& jc = skeleton.joints[j];
+        if (!has_three_positions(jc)) continue;
+        for (int a = 0; a < 3; ++a) {
+            if (a == up) continue;
+            const auto& ch = raw.channels[jc.position_columns[a]];
+            const auto [lo, hi] = std::minmax_element(ch.begin(), ch.end());
+            if (*hi - *lo > 1e-6 * (1.0 + std::abs(*hi))) L.travel_joint = static_cast<int>(j);
+        }
+    }
+
+    std::vector<std::vector<float>> channels;
+    std::vector<char> column_used(raw.channel_count(), 0);
+    auto add_plain = [&](long column, int joint) {
+        if (column < 0 || column_used[column]) return;
+        column_used[column] = 1;
+        L.curves.push_back({CurveKind::Plain, joint, 0, column});
+        channels.push_back(raw.channels[column]);
+    };
+
+    for (std::size_t j = 0; j < J; ++j) {
+        const JointChannels& jc = skeleton.joints[j];
+        const bool travel = static_cast<int>(j) == L.travel_joint;
+        if (has_three_rotations(jc)) {
+            std::vector<Quat> q(n);
+            for (std::size_t t = 0; t < n; ++t) q[t] = euler_degrees_to_quat(euler_of(jc, raw, t), jc.rotation_order);
+            make_quat_signs_continuous(q);
+            std::vector<double> heading;
+            if (travel) {
+                // Root: tilt relative to the heading; the heading itself becomes a turning rate.
+                heading.resize(n);
+                for (std::size_t t = 0; t < n; ++t) {
+                    heading[t] = heading_of(q[t], up);
+                    if (t > 0) heading[t] = unwrap_near(heading[t], heading[t - 1]);
+                    q[t] = up_rotation(up, -heading[t]) * q[t];
+                }
+                make_quat_signs_continuous(q);
+                L.uses_heading[j] = 1;
+                L.start_heading = heading[0];
+            }
+            L.reference[j] = mean_quat(q);
+            const Quat inverse_reference = L.reference[j].conjugate();
+            std::array<std::vector<float>, 3> rv;
+            for (auto& c : rv) c.resize(n);
+            Vec3 previous = Vec3::Zero();
+            for (std::size_t t = 0; t < n; ++t) {
+                const Vec3 v = rotation_vector_continuous(inverse_reference * q[t], previous);
+                previous = v;
+                for (int k = 0; k < 3; ++k) rv[k][t] = static_cast<float>(v[k]);
+            }
+            for (int k = 0; k < 3; ++k) {
+                column_used[jc.rotation_columns[k]] = 1;
+                L.curves.push_back({CurveKind::RotationVector, static_cast<int>(j), k, -1});
+                channels.push_back(std::move(rv[k]));
+            }
+            if (travel) {
+                std::vector<float> turn(n, 0.0f);
+                for (std::size_t t = 0; t + 1 < n; ++t) turn[t] = static_cast<float>(heading[t + 1] - heading[t]);
+                if (n > 1) turn[n - 1] = turn[n - 2];
+                L.curves.push_back({CurveKind::RootTurn, static_cast<int>(j), 0, -1});
+                channels.push_back(std::move(turn));
+            }
+        } else {
+            for (long c : jc.rotation_columns) add_plain(c, static_cast<int>(j));
+        }
+        if (travel) {
+            // Ground travel per frame in the character's frame at that frame.
+            std::vector<double> heading(n, L.start_heading);
+            if (has_three_rotations(jc)) {
+                double h = L.start_heading;
+                const std::size_t turn_channel = channels.size() - 1;
+                for (std::size_t t = 0; t < n; ++t) {
+                    heading[t] = h;
+                    h += channels[turn_channel][t];
+                }
+            }
+            std::vector<float> forward(n, 0.0f), sideways(n, 0.0f);
+            auto position = [&](std::size_t t) {
+                Vec3 p;
+                for (int a = 0; a < 3; ++a) p[a] = raw.channels[jc.position_columns[a]][t];
+                return p;
+            };
+            for (int a = 0; a < 3; ++a) L.start_position[a] = raw.channels[jc.position_columns[a]][0];
+            for (std::size_t t = 0; t + 1 < n; ++t) {
+                Vec3 d = position(t + 1) - position(t);
+                d[up] = 0.0;
+                const Vec3 local = up_rotation(up, -heading[t]) * d;
+                forward[t] = static_cast<float>(local[forward_axis(up)]);
+                sideways[t] = static_cast<float>(local[sideways_axis(up)]);
+            }
+            if (n > 1) {
+                forward[n - 1] = forward[n - 2];
+                sideways[n - 1] = sideways[n - 2];
+            }
+            for (int a = 0; a < 3; ++a)
+                if (a != up) column_used[jc.position_columns[a]] = 1;
+            L.curves.push_back({CurveKind::RootForward, static_cast<int>(j), 0, -1});
+            channels.push_back(std::move(forward));
+            L.curves.push_back({CurveKind::RootSideways, static_cast<int>(j), 0, -1});
+            channels.push_back(std::move(sideways));
+            add_plain(jc.position_columns[up], static_cast<int>(j));
+        }
+        for (long c : jc.position_columns) add_plain(c, static_cast<int>(j));
+    }
+    for (std::size_t c = 0; c < raw.channel_count(); ++c) add_plain(static_cast<long>(c), -1);
+
+    out.track.rate = raw.rate;
+    out.track.channels = std::move(channels);
+    return out;
+}
+
+Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& L, const Track& curves) {
+    if (curves.channel_count() != L.curves.size())
+        throw Error("the curves do not match their layout");
+    const std::size_t n = curves.frames();
+    const std::size_t columns = L.first_row.size();
+    Track raw = make_track(columns, n, curves.rate);
+    const int up = L.params.up_axis;
+    const bool in_place = L.params.root == RootMode::InPlace;
+
+    // Locate each joint's curves.
+    const std::size_t J = skeleton.joints.size();
+    std::vector<std::array<long, 3>> rv_channel(J, {-1, -1, -1});
+    long turn = -1, forward = -1, sideways = -1;
+    std::vector<char> written(columns, 0);
+    for (std::size_t c = 0; c < L.curves.size(); ++c) {
+        const Curve& cv = L.curves[c];
+        switch (cv.kind) {
+        case CurveKind::Plain:
+            raw.channels[cv.column] = curves.channels[c];
+            written[cv.column] = 1;
+            break;
+        case CurveKind::RotationVector: rv_channel[cv.joint][cv.component] = static_cast<long>(c); break;
+        case CurveKind::RootTurn: turn = static_cast<long>(c); break;
+        case CurveKind::RootForward: forward = static_cast<long>(c); break;
+        case CurveKind::RootSideways: sideways = static_cast<long>(c); break;
+        }
+    }
+    for (std::size_t c = 0; c < columns; ++c)
+        if (!written[c]) std::fill(raw.channels[c].begin(), raw.channels[c].end(), static_cast<float>(L.first_row[c]));
+
+    // Heading: integrate the turning rate. In place, the mean turn is removed, so the heading
+    // keeps its sway but does not drift (and a loop's heading closes exactly).
+    std::vector<double> heading(n, L.start_heading);
+    if (turn >= 0 && n > 0) {
+        double mean_turn = 0.0;
+        for (std::size_t t = 0; t < n; ++t) mean_turn += curves.channels[turn][t];
+        mean_turn = in_place ? mean_turn / static_cast<double>(n) : 0.0;
+        double h = L.start_heading;
+        for (std::size_t t = 0; t < n; ++t) {
+            heading[t] = h;
+            h += curves.channels[turn][t] - mean_turn;
+        }
+    }
+
+    for (std::size_t j = 0; j < J; ++j) {
+        const JointChannels& jc = skeleton.joints[j];
+        if (rv_channel[j][0] < 0) continue;
+        std::array<double, 3> previous = euler_of_row(jc, L.first_row);
+        for (std::size_t t = 0; t < n; ++t) {
+            Vec3 v;
+            for (int k = 0; k < 3; ++k) v[k] = curves.channels[rv_channel[j][k]][t];
+            Quat q = L.reference[j] * rotation_vector_to_quat(v);
+            if (L.uses_heading[j]) q = up_rotation(up, heading[t]) * q;
+            const std::array<double, 3> e = quat_to_euler_degrees_continuous(q, jc.rotation_order, previous);
+            previous = e;
+            for (int k = 0; k < 3; ++k)
+                raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']][t] = static_cast<float>(e[k]);
+        }
+    }
+
+    if (L.travel_joint >= 0 && forward >= 0 && sideways >= 0 && n > 0) {
+        const JointChannels& jc = skeleton.joints[L.travel_joint];
+        std::vector<Vec3> p(n);
+        std::vector<Vec3> step(n);
+        Vec3 mean_step = Vec3::Zero();
+        for (std::size_t t = 0; t < n; ++t) {
+            Vec3 local = Vec3::Zero();
+            local[forward_axis(up)] = curves.channels[forward][t];
+            local[sideways_axis(up)] = curves.channels[sideways][t];
+            step[t] = up_rotation(up, heading[t]) * local;
+            mean_step += step[t];
+        }
+        mean_step = in_place ? Vec3(mean_step / static_cast<double>(n)) : Vec3::Zero();
+        Vec3 pos(L.start_position[0], L.start_position[1], L.start_position[2]);
+        for (std::size_t t = 0; t < n; ++t) {
+            p[t] = pos;
+            pos += step[t] - mean_step;
+        }
+        for (int a = 0; a < 3; ++a) {
+            if (a == up) continue;
+            for (std::size_t t = 0; t < n; ++t) raw.channels[jc.position_columns[a]][t] = static_cast<float>(p[t][a]);
+        }
+    }
+    return raw;
+}
+
+std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const std::vector<std::size_t>& joints) {
+    std::vector<std::size_t> out;
+    for (std::size_t c = 0; c < layout.curves.size(); ++c) {
+        const int j = layout.curves[c].joint;
+        if (j >= 0 && std::find(joints.begin(), joints.end(), static_cast<std::size_t>(j)) != joints.end())
+            out.push_back(c);
+    }
+    return out;
+}
+
+}  // namespace warp

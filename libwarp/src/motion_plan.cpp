@@ -1,0 +1,304 @@
+#include "warp/motion_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "warp/error.hpp"
+#include "warp/warp.hpp"
+
+namespace warp {
+
+namespace {
+
+// Spread (standard deviation) of each channel; 0 for constants.
+std::vector<double> spreads(const Track& t) {
+    std::vector<double> s(t.channel_count(), 0.0);
+    const std::size_t n = t.frames();
+    for (std::size_t c = 0; c < t.channel_count(); ++c) {
+        double mean = 0.0, sq = 0.0;
+        for (float v : t.channels[c]) mean += v;
+        mean /= std::max<std::size_t>(1, n);
+        for (float v : t.channels[c]) sq += (v - mean) * (v - mean);
+        s[c] = std::sqrt(sq / std::max<std::size_t>(1, n));
+    }
+    return s;
+}
+
+// Channels worth comparing: those that move (above a millionth of the largest spread of their kind
+// would be too fine; constants are left out).
+std::vector<std::size_t> moving(const std::vector<std::size_t>& channels, const std::vector<double>& spread) {
+    std::vector<std::size_t> out;
+    for (std::size_t c : channels)
+        if (spread[c] > 1e-7) out.push_back(c);
+    return out;
+}
+
+std::size_t window_radius(std::size_t window, double fraction) {
+    return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(fraction * static_cast<double>(window))));
+}
+
+double median(std::vector<double> v) {
+    if (v.empty()) return 0.0;
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
+
+Track select_channels(const Track& t, const std::vector<std::size_t>& channels) {
+    Track out;
+    out.rate = t.rate;
+    for (std::size_t c : channels) out.channels.push_back(t.channels[c]);
+    return out;
+}
+
+// The group's cycle: the largest member cycle (paper), among the members that are nearly as
+// sure as the surest one, and not counting a member that locked onto a multiple of another
+// member's cycle (a noisy curve's autocorrelation can peak at two strides instead of one).
+Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels, const CycleParams& params) {
+    std::vector<Cycle> members;
+    Cycle best_unfound;
+    for (std::size_t c : channels) {
+        const Cycle m = detect_cycle(curves.channels[c].data(), curves.frames(), curves.rate, params);
+        if (m.found) members.push_back(m);
+        else if (m.confidence > best_unfound.confidence) best_unfound = m;
+    }
+    if (members.empty()) return best_unfound;
+    double surest = 0.0;
+    for (const Cycle& m : members) surest = std::max(surest, m.confidence);
+    Cycle best;
+    for (const Cycle& m : members) {
+        if (m.confidence < 0.8 * surest) continue;
+        bool multiple = false;
+        for (const Cycle& o : members) {
+            const double k = std::round(m.frames / o.frames);
+            if (k >= 2 && std::abs(m.frames - k * o.frames) < 0.1 * o.frames) multiple = true;
+        }
+        if (!multiple && (!best.found || m.frames > best.frames)) best = m;
+    }
+    return best.found ? best : members.front();
+}
+
+}  // namespace
+
+std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
+                                            const CycleParams& params) {
+    std::vector<GroupCycle> out;
+    const std::vector<double> spread = spreads(curves);
+    for (const ChannelGroup& g : groups) {
+        // Constant curves have no cycle and would only add noise to the group's choice.
+        out.push_back({g, group_cycle(curves, moving(g.channels, spread), params)});
+    }
+    return out;
+}
+
+std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
+                                        const std::vector<std::size_t>& channels, double protect_ratio) {
+    const std::size_t J = p.window_count();
+    const std::size_t n = curves.frames();
+    const std::vector<double> spread = spreads(curves);
+    const std::vector<std::size_t> used = moving(channels, spread);
+    std::vector<double> mismatch(J, 0.0);
+    for (std::size_t j = 0; j < J; ++j) {
+        const long L = static_cast<long>(p.length(j));
+        double best = INFINITY;
+        for (long side : {-1L, 1L}) {
+            double sum = 0.0;
+            std::size_t count = 0;
+            for (std::size_t t = p.begin(j); t < p.end(j); ++t) {
+                const long u = static_cast<long>(t) + side * L;
+                if (u < 0 || u >= static_cast<long>(n)) continue;
+                for (std::size_t c : used) {
+                    const double d = (curves.channels[c][u] - curves.channels[c][t]) / spread[c];
+                    sum += d * d;
+                }
+                ++count;
+            }
+            // A side that reaches past the clip for more than half the window says nothing.
+            if (count * 2 >= p.length(j) && !used.empty()) best = std::min(best, std::sqrt(sum / (count * used.size())));
+        }
+        mismatch[j] = best;
+    }
+    std::vector<double> interior;
+    for (std::size_t j = 1; j + 1 < J; ++j)
+        if (std::isfinite(mismatch[j])) interior.push_back(mismatch[j]);
+    const double med = std::max(1e-3, median(interior));
+    std::vector<double> cost(J, 0.0);
+    for (std::size_t j = 0; j < J; ++j) {
+        if (!std::isfinite(mismatch[j])) {
+            cost[j] = 1.0;
+            continue;
+        }
+        const double ratio = mismatch[j] / med;
+        cost[j] = std::clamp((ratio - 1.0) / std::max(1e-6, protect_ratio - 1.0), 0.0, 1.0);
+    }
+    return cost;
+}
+
+MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
+                              const MotionPlanParams& params) {
+    MotionAnalysis a;
+    const std::size_t n = curves.frames();
+    if (n < 2) throw Error("the motion is too short to warp (" + std::to_string(n) + " frames)");
+    a.groups = detect_group_cycles(curves, groups, params.cycle);
+    // A body with legs is periodic when its legs are: a cycle only the spine or one arm shows
+    // (a jitter, a sway) is not a gait. Without legs (CSV tracks, one whole-body group), any group.
+    bool has_legs = false;
+    for (const GroupCycle& gc : a.groups) has_legs = has_legs || gc.group.is_leg;
+    for (std::size_t g = 0; g < a.groups.size(); ++g) {
+        const GroupCycle& gc = a.groups[g];
+        if (!gc.cycle.found || (has_legs && !gc.group.is_leg)) continue;
+        if (a.driving_group < 0 || gc.cycle.frames > a.groups[a.driving_group].cycle.frames)
+            a.driving_group = static_cast<int>(g);
+    }
+    a.cycle_found = a.driving_group >= 0;
+    if (params.fixed_window > 0) {
+        a.cycle_frames = static_cast<double>(params.fixed_window);
+    } else if (a.cycle_found) {
+        a.cycle_frames = a.groups[a.driving_group].cycle.frames;
+    } else {
+        // No clear cycle: the most confident candidate lag, else one second.
+        double best_confidence = -INFINITY;
+        for (const GroupCycle& gc : a.groups)
+            if (gc.cycle.frames > 0 && gc.cycle.confidence > best_confidence) {
+                best_confidence = gc.cycle.confidence;
+                a.cycle_frames = gc.cycle.frames;
+            }
+        if (!(a.cycle_frames > 0)) a.cycle_frames = std::max(1.0, std::round(curves.rate));
+    }
+    a.window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(a.cycle_frames)), 4, n);
+    a.partition = make_uniform_partition(n, a.window, window_radius(a.window, params.radius_fraction));
+    std::vector<std::size_t> all;
+    for (const ChannelGroup& g : groups) all.insert(all.end(), g.channels.begin(), g.channels.end());
+    if (all.empty())
+        for (std::size_t c = 0; c < curves.channel_count(); ++c) all.push_back(c);
+    a.cost = motion_window_costs(curves, a.partition, all, params.protect_ratio);
+    return a;
+}
+
+MotionWarp warp_motion(const Track& curves,
+                       const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
+                       const MotionPlanParams& params) {
+    MotionWarp w;
+    const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, params.planner);
+    w.curves = apply_plan(curves, shared);
+    w.plans.push_back(shared);
+    w.partitions.push_back(analysis.partition);
+    if (params.phase == GroupPhase::Shared) return w;
+
+    // Independent: each group with its own cycle gets its own partition and plan.
+    for (const GroupCycle& gc : analysis.groups) {
+        if (gc.group.channels.empty()) continue;
+        const std::size_t window = gc.cycle.found
+                                       ? std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(gc.cycle.frames)), 4,
+                                                                 curves.frames())
+                                       : analysis.window;
+        const Partition p = make_uniform_partition(curves.frames(), window, window_radius(window, params.radius_fraction));
+        const std::vector<double> cost = motion_window_costs(curves, p, gc.group.channels, params.protect_ratio);
+        const Plan plan = plan_warp(p, cost, map, curves.rate, output_frames, params.planner);
+        const Track part = apply_plan(select_channels(curves, gc.group.channels), plan);
+        for (std::size_t k = 0; k < gc.group.channels.size(); ++k) w.curves.channels[gc.group.channels[k]] = part.channels[k];
+        w.plans.push_back(plan);
+        w.partitions.push_back(p);
+    }
+    return w;
+}
+
+Track resample_motion(const Track& curves, const TimeMap& map, std::size_t output_frames,
+                      const std::vector<bool>& is_rate) {
+    const std::size_t n = curves.frames();
+    Track out = make_track(curves.channel_count(), output_frames, curves.rate);
+    if (n == 0 || output_frames == 0) return out;
+    const double out_seconds = map.output_seconds();
+    const double in_frames_per_second = curves.rate;
+    auto input_frame = [&](double u) {
+        const double s = u / static_cast<double>(output_frames) * out_seconds;
+        return std::clamp(map.input_of_output(s) * in_frames_per_second, 0.0, static_cast<double>(n - 1));
+    };
+    for (std::size_t u = 0; u < output_frames; ++u) {
+        const double x = input_frame(static_cast<double>(u));
+        const double slope = input_frame(static_cast<double>(u) + 0.5) - input_frame(static_cast<double>(u) - 0.5);
+        const auto i = static_cast<std::size_t>(std::floor(x));
+        const std::size_t i1 = std::min(i + 1, n - 1);
+        const double f = x - static_cast<double>(i);
+        for (std::size_t c = 0; c < curves.channel_count(); ++c) {
+            double v = (1.0 - f) * curves.channels[c][i] + f * curves.channels[c][i1];
+            if (c < is_rate.size() && is_rate[c]) v *= std::max(0.0, slope);
+            out.channels[c][u] = static_cast<float>(v);
+        }
+    }
+    return out;
+}
+
+MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std::size_t cycles,
+                       const MotionPlanParams& params) {
+    const std::size_t n = curves.frames();
+    if (cycles == 0) throw Error("a loop needs at least one cycle");
+    const std::vector<double> spread = spreads(curves);
+    std::vector<std::size_t> all(curves.channel_count());
+    for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
+    const std::vector<std::size_t> used = moving(all, spread);
+
+    const double exact = analysis.cycle_frames * static_cast<double>(cycles);
+    const long centre = std::lround(exact);
+    MotionLoop best;
+    best.seam_mismatch = INFINITY;
+    std::size_t best_total = 0, best_radius = 0;
+    for (long total = centre - 1; total <= centre + 1; ++total) {
+        if (total < static_cast<long>(4 * cycles)) continue;
+        const std::size_t T = static_cast<std::size_t>(total);
+        const std::size_t radius = window_radius(T / cycles, params.radius_fraction);
+        if (T + 2 * radius > n) continue;
+        for (std::size_t s = radius; s + T + radius <= n; ++s) {
+            double sum = 0.0;
+            for (std::size_t c : used)
+                for (std::size_t i = 0; i < 2 * radius; ++i) {
+                    const double d = (curves.channels[c][s + T - radius + i] - curves.channels[c][s - radius + i]) / spread[c];
+                    sum += d * d;
+                }
+            const double m = used.empty() ? 0.0 : std::sqrt(sum / (2.0 * radius * used.size()));
+            // Ties (perfect periodicity) go to the length nearest the exact cycle count.
+            if (m < best.seam_mismatch - 1e-12) {
+                best.seam_mismatch = m;
+                best.begin = s;
+                best_total = T;
+                best_radius = radius;
+            }
+        }
+    }
+    if (!std::isfinite(best.seam_mismatch))
+        throw Error("the input (" + std::to_string(n) + " frames) is too short for " + std::to_string(cycles) +
+                    " cycles of " + std::to_string(analysis.window) + " frames and the overlap on both sides");
+
+    // The loop's windows: cycles of nearly equal length.
+    std::vector<Segment> loop;
+    std::size_t at = best.begin;
+    for (std::size_t k = 0; k < cycles; ++k) {
+        const std::size_t end = best.begin + (best_total * (k + 1) + cycles / 2) / cycles;
+        loop.push_back({at, end - at});
+        at = end;
+    }
+    // Unfold [last, all cycles, first]: the wrap joint then occurs at both ends, folded the same
+    // way, so the middle part is exactly periodic.
+    Plan& plan = best.plan;
+    plan.input_frames = n;
+    plan.windows.push_back(loop.back());
+    plan.windows.insert(plan.windows.end(), loop.begin(), loop.end());
+    plan.windows.push_back(loop.front());
+    std::size_t shortest = n;
+    for (const Segment& s : loop) shortest = std::min(shortest, s.length);
+    const std::size_t r = std::min(best_radius, shortest / 2);
+    plan.radii.assign(plan.windows.size() + 1, r);
+    plan.radii.front() = plan.radii.back() = 0;
+    const std::string problem = check_plan(plan);
+    if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
+    const Track unfolded = apply_plan(curves, plan);
+    const std::size_t first = loop.back().length;
+    best.curves = make_track(curves.channel_count(), best_total, curves.rate);
+    for (std::size_t c = 0; c < curves.channel_count(); ++c)
+        std::copy(unfolded.channels[c].begin() + static_cast<long>(first),
+                  unfolded.channels[c].begin() + static_cast<long>(first + best_total), best.curves.channels[c].begin());
+    best.window = best_total / cycles;
+    best.cycles = cycles;
+    return best;
+}
+
+}  // namespace warp

@@ -23,6 +23,10 @@ struct StretchRequest {
     std::optional<std::string> timemap;   // CSV/JSON time map file
     long long window = 0;                 // > 0: fixed window of this many frames
     std::string report;                   // JSON report path, empty = none
+    // Motion only (motion_commands.cpp):
+    std::string root = "travel";          // travel | inplace
+    std::string groups;                   // joint groups JSON, empty = automatic
+    std::string method = "lct";           // lct | resample
 };
 
 struct CycleRequest {

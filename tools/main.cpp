@@ -9,6 +9,7 @@
 
 #include "av/atomic_file.hpp"
 #include "commands.hpp"
+#include "motion_commands.hpp"
 
 namespace {
 
@@ -34,6 +35,7 @@ int main(int argc, char** argv) {
     commands["stretch"] = tfwarp::add_stretch_command(app);
     commands["cycle"] = tfwarp::add_cycle_command(app);
     commands["info"] = tfwarp::add_info_command(app);
+    commands["loop"] = tfwarp::add_loop_command(app);
 
     try {
         app.parse(argc, argv);

@@ -127,6 +127,11 @@ RunCommand add_stretch_command(CLI::App& app) {
                     "fixed window length in samples (the paper's WS); default: adaptive")
         ->type_name("N");
     cmd->add_option("--report", req->report, "write what was done as JSON")->type_name("FILE.json");
+    cmd->add_option("--root", req->root, "motion: root travel (travel) or none (inplace)")
+        ->check(CLI::IsMember({"travel", "inplace"}));
+    cmd->add_option("--groups", req->groups, "motion: joint groups {\"name\": [joints]}")->type_name("FILE.json");
+    cmd->add_option("--method", req->method, "motion: lct (whole cycles) or resample (plain time resampling)")
+        ->check(CLI::IsMember({"lct", "resample"}));
 
     return [req, opt, factor, duration, length, timemap]() {
         StretchRequest r = *req;

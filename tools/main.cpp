@@ -10,6 +10,7 @@
 #include "av/atomic_file.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
+#include "sync_commands.hpp"
 
 namespace {
 
@@ -36,6 +37,8 @@ int main(int argc, char** argv) {
     commands["cycle"] = tfwarp::add_cycle_command(app);
     commands["info"] = tfwarp::add_info_command(app);
     commands["loop"] = tfwarp::add_loop_command(app);
+    commands["sync"] = tfwarp::add_sync_command(app);
+    commands["align"] = tfwarp::add_align_command(app);
 
     try {
         app.parse(argc, argv);

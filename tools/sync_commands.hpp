@@ -1,0 +1,37 @@
+#pragma once
+// `tfwarp sync` (fit a stream to another's duration, optionally through markers) and
+// `tfwarp align` (time-varying dub-to-guide alignment), design §7. Registered in main.cpp like
+// the commands of commands.hpp.
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+
+namespace tfwarp {
+
+struct SyncRequest {
+    std::string input, output, reference;
+    std::string ref_stream;               // "", "audio" or "video"
+    std::optional<std::string> markers;   // CSV in_s,ref_s
+    std::string method = "lct";           // "lct" or "resample"
+    std::string report;                   // JSON path, empty = none
+    bool beats = false;
+};
+
+struct AlignRequest {
+    std::string guide, dub, output;
+    double max_shift = 0.5;
+    double max_rate = 2.0;
+    std::string map_out, map_in;
+    std::vector<std::string> protect;     // "a-b" in dub seconds
+    std::vector<std::string> retime_motion;  // empty or {IN, OUT}
+    std::string report;
+    bool force = false;                   // write even when the dub does not match the guide
+    double min_confidence = 0.35;
+};
+
+RunCommand add_sync_command(CLI::App& app);
+RunCommand add_align_command(CLI::App& app);
+
+}  // namespace tfwarp

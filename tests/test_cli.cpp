@@ -320,12 +320,12 @@ TEST_CASE("tfwarp errors exit 2 with one line and leave no output or temporary f
         check_clean(tfwarp({"frobnicate"}));
         check_clean(tfwarp({"stretch", in, out, "--factor", "2", "--window", "1"}));
     }
-    SECTION("motion files are refused for now") {
+    SECTION("a broken motion file goes the same way") {
         const std::string bvh = dir.file("walk.bvh");
         std::ofstream(bvh) << "HIERARCHY\n";
         const auto with_bvh = dir.entries();
-        check_error_run(tfwarp({"stretch", bvh, dir.file("out.bvh"), "--factor", "2"}), "motion");
-        check_error_run(tfwarp({"info", bvh}), "motion");
+        check_error_run(tfwarp({"stretch", bvh, dir.file("out.bvh"), "--factor", "2"}), bvh);
+        check_error_run(tfwarp({"info", bvh}), bvh);
         CHECK(dir.entries() == with_bvh);
     }
     SECTION("info and cycle on a missing file") {

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -219,6 +221,27 @@ TEST_CASE("a real BVH file formatted and parsed again is identical", "[bvh]") {
         require_same(a, b);
         CHECK(av::format_bvh(b) == text);  // stable after one pass
     }
+}
+
+TEST_CASE("BVH written with fixed decimals reads back within half a unit of the last decimal", "[bvh]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    // the CMU file prints 4 decimals: at 4 decimals the values come back as the source's
+    const av::Bvh a = av::read_bvh(dir + "/fairmotion_cmu_01_01.bvh");
+    const av::Bvh b4 = av::parse_bvh(av::format_bvh(a, av::BvhFormat{4}), "4.bvh");
+    require_same(a, b4);
+    av::Bvh computed = a;
+    for (double& v : computed.values) v = v / 3.0;  // values with many digits
+    const av::Bvh b6 = av::parse_bvh(av::format_bvh(computed, av::BvhFormat{6}), "6.bvh");
+    REQUIRE(b6.values.size() == computed.values.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < computed.values.size(); ++i)
+        worst = std::max(worst, std::fabs(b6.values[i] - computed.values[i]));
+    CHECK(worst <= 0.5e-6 * (1 + 1e-9));
+    CHECK(b6.joints.size() == a.joints.size());
+    CHECK(b6.frame_time == a.frame_time);
+    CHECK_THROWS_AS(av::format_bvh(a, av::BvhFormat{18}), av::Error);
+    CHECK_THROWS_AS(av::format_bvh(a, av::BvhFormat{-2}), av::Error);
 }
 
 TEST_CASE("write_bvh writes atomically a file read_bvh reads back identical", "[bvh]") {

@@ -73,8 +73,10 @@ void append_offset(std::string& out, const std::array<double, 3>& o) {
 
 }  // namespace
 
-std::string format_bvh(const Bvh& b) {
+std::string format_bvh(const Bvh& b, BvhFormat format) {
     check_writable(b);
+    if (format.decimals < -1 || format.decimals > 17)
+        throw Error("BVH: decimals must be -1 (shortest exact) or 0 to 17, not " + std::to_string(format.decimals));
     const std::size_t cc = b.channel_count;
     std::string out;
     // Rows dominate; about 10 bytes per value is typical of shortest round-trip text.
@@ -135,13 +137,18 @@ std::string format_bvh(const Bvh& b) {
         const double* row = b.values.data() + f * cc;
         for (std::size_t c = 0; c < cc; ++c) {
             if (c) out += ' ';
-            text::append_double(out, row[c]);
+            if (format.decimals < 0)
+                text::append_double(out, row[c]);
+            else
+                text::append_fixed(out, row[c], format.decimals);
         }
         out += '\n';
     }
     return out;
 }
 
-void write_bvh(const std::string& path, const Bvh& b) { write_text_file(path, format_bvh(b)); }
+void write_bvh(const std::string& path, const Bvh& b, BvhFormat format) {
+    write_text_file(path, format_bvh(b, format));
+}
 
 }  // namespace av

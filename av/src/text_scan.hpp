@@ -122,5 +122,12 @@ inline void append_double(std::string& out, double v) {
     out.append(buf, r.ptr);
 }
 
+// `v` with exactly `decimals` digits after the point (0..17), C locale.
+inline void append_fixed(std::string& out, double v, int decimals) {
+    char buf[400];  // the largest finite double has 309 integer digits
+    const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+    out.append(buf, r.ptr);
+}
+
 }  // namespace text
 }  // namespace av

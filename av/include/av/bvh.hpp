@@ -63,11 +63,19 @@ Bvh parse_bvh(std::string_view text, const std::string& name_for_errors,
 // Reads and parses the file; errors name `path`.
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
-// BVH text with tab indentation, LF line ends and values in shortest round-trip form, so
-// parse_bvh(format_bvh(b)) == b exactly. Throws av::Error if `b` is inconsistent (joint order,
-// channel_count, values size, non-finite values, names that cannot be written).
-std::string format_bvh(const Bvh& b);
-// Writes format_bvh(b) atomically (temporary file, renamed on success).
-void write_bvh(const std::string& path, const Bvh& b);
+struct BvhFormat {
+    // Motion values: -1 prints the shortest text that reads back as exactly the same double
+    // (a file read and written unchanged stays as short as its source); 0..17 prints that many
+    // decimals, the usual choice for computed motion (6 is what most exporters write).
+    int decimals = -1;
+};
+
+// BVH text with tab indentation and LF line ends; with the default format,
+// parse_bvh(format_bvh(b)) == b exactly. OFFSETs and Frame Time are always printed exactly.
+// Throws av::Error if `b` is inconsistent (joint order, channel_count, values size,
+// non-finite values, names that cannot be written) or `format.decimals` is out of range.
+std::string format_bvh(const Bvh& b, BvhFormat format = {});
+// Writes format_bvh(b, format) atomically (temporary file, renamed on success).
+void write_bvh(const std::string& path, const Bvh& b, BvhFormat format = {});
 
 }  // namespace av

@@ -27,8 +27,17 @@ public:
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
         const double* p = x_.data() + a - h;
         const double* q = x_.data() + b - h;
-        double s = 0.0;
-        for (std::size_t i = 0; i < 2 * h; ++i) s += p[i] * q[i];
+        // Four partial sums: independent chains the compiler can pipeline.
+        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+        std::size_t i = 0;
+        for (; i + 4 <= 2 * h; i += 4) {
+            s0 += p[i] * q[i];
+            s1 += p[i + 1] * q[i + 1];
+            s2 += p[i + 2] * q[i + 2];
+            s3 += p[i + 3] * q[i + 3];
+        }
+        for (; i < 2 * h; ++i) s0 += p[i] * q[i];
+        const double s = (s0 + s1) + (s2 + s3);
         const double ea = energy(a, h), eb = energy(b, h);
         if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 1.0 : 0.0;
         return s / std::sqrt(ea * eb);

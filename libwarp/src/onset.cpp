@@ -23,7 +23,11 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
     Fft fft(F);
     std::vector<double> window(F);
     for (std::size_t i = 0; i < F; ++i) window[i] = 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / F);
-    std::vector<float> power(frames * bins);
+    // Bins are summed into bands of kBand before the logarithm: the flux of a broadband onset
+    // is the same, and 8x fewer logarithms keep the detector cheap.
+    constexpr std::size_t kBand = 8;
+    const std::size_t bands = (bins + kBand - 1) / kBand;
+    std::vector<float> power(frames * bands, 0.0f);
     std::vector<std::complex<double>> in(F), out(F);
     for (std::size_t t = 0; t < frames; t += 2) {
         const double* a = x + t * H;
@@ -32,15 +36,15 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         fft.forward(out.data(), in.data());
         for (std::size_t k = 0; k < bins; ++k) {
             const std::complex<double> z = out[k], w = std::conj(out[(F - k) % F]);
-            power[t * bins + k] = static_cast<float>(std::norm(0.5 * (z + w)));
-            if (b) power[(t + 1) * bins + k] = static_cast<float>(std::norm(0.5 * (z - w)));
+            power[t * bands + k / kBand] += static_cast<float>(std::norm(0.5 * (z + w)));
+            if (b) power[(t + 1) * bands + k / kBand] += static_cast<float>(std::norm(0.5 * (z - w)));
         }
     }
     double loudest = 0.0;
     for (std::size_t t = 0; t < frames; ++t) {
         double s = 0.0;
-        for (std::size_t k = 0; k < bins; ++k) s += power[t * bins + k];
-        loudest = std::max(loudest, s / static_cast<double>(bins));
+        for (std::size_t k = 0; k < bands; ++k) s += power[t * bands + k];
+        loudest = std::max(loudest, s / static_cast<double>(bands));
     }
     if (loudest <= 0.0) return onsets;
     const float floor = static_cast<float>(loudest * std::pow(10.0, -params.floor_db / 10.0));
@@ -49,9 +53,9 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
     std::vector<double> flux(frames, 0.0);
     for (std::size_t t = 1; t < frames; ++t) {
         double s = 0.0;
-        for (std::size_t k = 0; k < bins; ++k)
-            s += std::max(0.0f, power[t * bins + k] - power[(t - 1) * bins + k]);
-        flux[t] = s / static_cast<double>(bins);
+        for (std::size_t k = 0; k < bands; ++k)
+            s += std::max(0.0f, power[t * bands + k] - power[(t - 1) * bands + k]);
+        flux[t] = s / static_cast<double>(bands);
     }
 
     const std::size_t half = std::max<std::size_t>(2, static_cast<std::size_t>(params.median_seconds * rate / H));

@@ -43,5 +43,6 @@ struct InfoRequest {
 RunCommand add_stretch_command(CLI::App& app);
 RunCommand add_cycle_command(CLI::App& app);
 RunCommand add_info_command(CLI::App& app);
+RunCommand add_batch_command(CLI::App& app);
 
 }  // namespace tfwarp

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "av/atomic_file.hpp"
+#include "command_table.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
 #include "sync_commands.hpp"
@@ -32,13 +33,8 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("tfwarp ") + TFWARP_VERSION);
     app.require_subcommand(1);
 
-    std::map<std::string, tfwarp::RunCommand> commands;
-    commands["stretch"] = tfwarp::add_stretch_command(app);
-    commands["cycle"] = tfwarp::add_cycle_command(app);
-    commands["info"] = tfwarp::add_info_command(app);
-    commands["loop"] = tfwarp::add_loop_command(app);
-    commands["sync"] = tfwarp::add_sync_command(app);
-    commands["align"] = tfwarp::add_align_command(app);
+    tfwarp::CommandTable commands = tfwarp::register_commands(app);
+    commands["batch"] = tfwarp::add_batch_command(app);
 
     try {
         app.parse(argc, argv);

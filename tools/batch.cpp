@@ -1,0 +1,125 @@
+// tfwarp batch JOBS.csv [-j N] [--shard K/N]: every line a tfwarp job, run on N threads in this
+// process. A failing job is reported and the others still run; exit 0 only when every job
+// succeeded (1 when some failed, 2 when the jobs file itself is bad).
+//
+// Beyond one machine, the same file splits into independent pieces for any scheduler:
+// `--shard K/N` runs the lines whose job index is K modulo N (see README, "Batch").
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+#include <thread>
+
+#include "av/error.hpp"
+#include "av/jobs_csv.hpp"
+#include "command_table.hpp"
+#include "commands.hpp"
+
+namespace tfwarp {
+
+namespace {
+
+struct BatchRequest {
+    std::string jobs;
+    unsigned threads = 0;  // 0 = all cores
+    std::string shard;     // "K/N"
+    bool quiet = false;
+};
+
+struct JobOutcome {
+    bool ok = false;
+    std::string message;
+    double seconds = 0.0;
+};
+
+std::string join(const std::vector<std::string>& words) {
+    std::string s;
+    for (const std::string& w : words) s += (s.empty() ? "" : " ") + w;
+    return s;
+}
+
+void parse_shard(const std::string& text, std::size_t& index, std::size_t& count) {
+    index = 0;
+    count = 1;
+    if (text.empty()) return;
+    const auto slash = text.find('/');
+    try {
+        if (slash == std::string::npos) throw std::invalid_argument("");
+        index = std::stoul(text.substr(0, slash));
+        count = std::stoul(text.substr(slash + 1));
+    } catch (const std::exception&) {
+        throw av::Error("--shard wants K/N, e.g. 0/4");
+    }
+    if (count == 0 || index >= count) throw av::Error("--shard K/N needs 0 <= K < N");
+}
+
+int run_batch(const BatchRequest& req) {
+    std::vector<av::JobLine> jobs = av::read_jobs_csv(req.jobs);
+    std::size_t shard_index = 0, shard_count = 1;
+    parse_shard(req.shard, shard_index, shard_count);
+    std::vector<av::JobLine> mine;
+    for (std::size_t i = 0; i < jobs.size(); ++i)
+        if (i % shard_count == shard_index) mine.push_back(std::move(jobs[i]));
+    for (const av::JobLine& job : mine)
+        if (job.args.front() == "batch") throw av::Error(req.jobs + ":" + std::to_string(job.line) + ": a job may not be a batch");
+
+    unsigned threads = req.threads ? req.threads : std::max(1u, std::thread::hardware_concurrency());
+    threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
+
+    std::vector<JobOutcome> outcomes(mine.size());
+    std::atomic<std::size_t> next{0}, done{0};
+    std::mutex print_mutex;
+    auto worker = [&]() {
+        for (std::size_t i = next++; i < mine.size(); i = next++) {
+            const auto start = std::chrono::steady_clock::now();
+            JobOutcome& out = outcomes[i];
+            try {
+                const int status = run_command_line(mine[i].args);
+                out.ok = status == 0;
+                if (!out.ok) out.message = "exit status " + std::to_string(status);
+            } catch (const std::exception& e) {
+                out.message = e.what();
+            } catch (...) {
+                out.message = "unknown failure";
+            }
+            out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const std::size_t finished = ++done;
+            if (!req.quiet || !out.ok) {
+                std::lock_guard<std::mutex> lock(print_mutex);
+                std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished, mine.size(),
+                             mine[i].line, out.ok ? "ok" : "FAILED", out.seconds,
+                             out.ok ? "" : ": ", out.message.c_str());
+            }
+        }
+    };
+    std::vector<std::thread> pool;
+    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
+    for (std::thread& t : pool) t.join();
+
+    std::size_t failed = 0;
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+        if (outcomes[i].ok) continue;
+        ++failed;
+        std::printf("failed: %s:%zu: %s: %s\n", req.jobs.c_str(), mine[i].line, join(mine[i].args).c_str(),
+                    outcomes[i].message.c_str());
+    }
+    std::printf("batch: %zu jobs on %u threads, %zu ok, %zu failed\n", mine.size(), threads,
+                mine.size() - failed, failed);
+    return failed ? 1 : 0;
+}
+
+}  // namespace
+
+RunCommand add_batch_command(CLI::App& app) {
+    auto req = std::make_shared<BatchRequest>();
+    CLI::App* cmd = app.add_subcommand("batch", "Run many tfwarp jobs from a CSV file on all cores");
+    cmd->add_option("JOBS", req->jobs, "CSV: command,input,output,options per line")->required();
+    cmd->add_option("-j,--jobs", req->threads, "Threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+    cmd->add_option("--shard", req->shard, "Run only job K of every N (K/N, 0-based), for cluster array jobs");
+    cmd->add_flag("-q,--quiet", req->quiet, "Report only failed jobs while running");
+    return [req]() { return run_batch(*req); };
+}
+
+}  // namespace tfwarp

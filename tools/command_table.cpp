@@ -1,0 +1,37 @@
+#include "command_table.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "motion_commands.hpp"
+#include "sync_commands.hpp"
+
+namespace tfwarp {
+
+CommandTable register_commands(CLI::App& app) {
+    CommandTable commands;
+    commands["stretch"] = add_stretch_command(app);
+    commands["cycle"] = add_cycle_command(app);
+    commands["info"] = add_info_command(app);
+    commands["loop"] = add_loop_command(app);
+    commands["sync"] = add_sync_command(app);
+    commands["align"] = add_align_command(app);
+    return commands;
+}
+
+int run_command_line(const std::vector<std::string>& args) {
+    CLI::App app{"tfwarp job", "tfwarp"};
+    app.require_subcommand(1);
+    const CommandTable commands = register_commands(app);
+    // CLI11 takes a vector in reverse order.
+    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    try {
+        app.parse(reversed);
+    } catch (const CLI::ParseError& e) {
+        throw std::runtime_error(e.what());
+    }
+    for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
+    throw std::runtime_error("no subcommand given");
+}
+
+}  // namespace tfwarp

@@ -28,7 +28,7 @@ struct AlignRequest {
     std::vector<std::string> retime_motion;  // empty or {IN, OUT}
     std::string report;
     bool force = false;                   // write even when the dub does not match the guide
-    double min_confidence = 0.35;
+    double min_confidence = 0.45;   // bench: unrelated speech ~0.3, noisy matching dubs ~0.8
 };
 
 RunCommand add_sync_command(CLI::App& app);

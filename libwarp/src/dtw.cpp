@@ -212,6 +212,39 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                                                  static_cast<double>(i1 - i0);
     }
 
+    // In a pause on both sides the frames carry no timing (noise against silence matches
+    // anything equally well), so the path there is replaced by the straight line between
+    // the pause's ends, where speech pins it. A chord of a rate-bounded curve is rate-bounded.
+    {
+        auto floor_db = [&params](const std::vector<float>& e) {
+            std::vector<float> v = e;
+            auto at = v.begin() + static_cast<long>(v.size() / 10);
+            std::nth_element(v.begin(), at, v.end());
+            const float loud = *std::max_element(e.begin(), e.end());
+            return std::min(*at + 6.0f, loud - static_cast<float>(params.speech_db) + 15.0f);
+        };
+        const float quiet_d = floor_db(dub.energy_db), quiet_g = floor_db(guide.energy_db);
+        std::vector<std::uint8_t> pause(m, 0);
+        for (std::size_t i = 0; i < m; ++i) {
+            const auto j = static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
+            pause[i] = dub.energy_db[i] < quiet_d && guide.energy_db[j] < quiet_g && !locked[i];
+        }
+        const auto min_run = static_cast<std::size_t>(std::lround(0.06 / hop_d));
+        for (std::size_t i = 0; i < m;) {
+            if (!pause[i]) {
+                ++i;
+                continue;
+            }
+            std::size_t e = i;
+            while (e < m && pause[e]) ++e;
+            const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(e, m - 1);
+            if (e - i >= min_run && b > a)
+                for (std::size_t k = a + 1; k < b; ++k)
+                    g[k] = g[a] + (g[b] - g[a]) * static_cast<double>(k - a) / static_cast<double>(b - a);
+            i = e;
+        }
+    }
+
     // Smooth each free span between anchors (the ends and the protected regions' edges).
     std::vector<double> f = g;
     const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));

@@ -16,12 +16,12 @@ namespace warp {
 enum class FeatureKind { LogMel, Mfcc };
 
 struct FeatureParams {
-    FeatureKind kind = FeatureKind::Mfcc;
+    FeatureKind kind = FeatureKind::LogMel;  // measured: smaller worst-case error than MFCC
     double hop_seconds = 0.010;     // nominal hop
     double window_seconds = 0.025;  // Hann window, centred on the frame time
     std::size_t mel_bands = 40;
     double min_hz = 60.0;
-    double max_hz = 7600.0;          // clamped to 0.45 x rate
+    double max_hz = 7000.0;          // clamped to 0.45 x rate (16 kHz files keep all bands)
     std::size_t mfcc_count = 13;     // MFCC: coefficients 1 .. mfcc_count-1 (c0, loudness, dropped)
     bool normalise = true;           // subtract each dimension's mean and divide by its deviation
                                      // over the file: removes a fixed EQ / channel difference

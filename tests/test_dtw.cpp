@@ -1,0 +1,148 @@
+// Banded DTW alignment: recovers a known warp of a feature sequence, respects the rate limit
+// and protected regions, and tells an unrelated pair apart.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "warp/dtw.hpp"
+#include "warp/features.hpp"
+
+namespace {
+
+// A smooth random "spectrogram": each dimension a sum of slow sinusoids.
+struct Source {
+    std::vector<double> freq, phase;
+    std::size_t dims = 8;
+    explicit Source(unsigned seed) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<double> f(0.5, 4.0), p(0.0, 6.28);
+        for (std::size_t k = 0; k < dims * 3; ++k) {
+            freq.push_back(f(rng));
+            phase.push_back(p(rng));
+        }
+    }
+    float at(std::size_t d, double t) const {
+        double v = 0;
+        for (int k = 0; k < 3; ++k) v += std::sin(freq[d * 3 + k] * t * 6.28 / 2.0 + phase[d * 3 + k]);
+        return static_cast<float>(v);
+    }
+};
+
+warp::FeatureFrames frames_of(const Source& s, double seconds, double hop, double (*warp_fn)(double)) {
+    warp::FeatureFrames f;
+    const auto n = static_cast<std::size_t>(std::lround(seconds / hop)) + 1;
+    f.hop_seconds = seconds / static_cast<double>(n - 1);
+    f.dims = s.dims;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double t = warp_fn(static_cast<double>(k) * f.hop_seconds);
+        for (std::size_t d = 0; d < s.dims; ++d) f.values.push_back(s.at(d, t));
+        f.energy_db.push_back(0.0f);
+    }
+    return f;
+}
+
+double identity(double t) { return t; }
+// Dub time -> guide time of the test's dub: rate 1 +- 0.2, a slow wobble.
+double dub_to_guide(double t) { return t + 0.2 * std::sin(t * 0.9) / 0.9 * 0.9; }
+
+}  // namespace
+
+TEST_CASE("DTW recovers a known smooth warp within a frame", "[dtw]") {
+    const Source src(1);
+    const double dub_seconds = 8.0;
+    const warp::FeatureFrames guide = frames_of(src, dub_to_guide(dub_seconds), 0.01, identity);
+    const warp::FeatureFrames dub = frames_of(src, dub_seconds, 0.01, dub_to_guide);
+    const warp::Alignment al = warp::align_features(guide, dub, dub_to_guide(dub_seconds), dub_seconds);
+    double worst = 0;
+    for (double t = 0; t <= dub_seconds; t += 0.05)
+        worst = std::max(worst, std::abs(al.map.output_of_input(t) - dub_to_guide(t)));
+    CHECK(worst < 0.012);
+    CHECK(al.confidence > 0.8);
+    CHECK(al.map.input_seconds() == Approx(dub_seconds));
+    CHECK(al.map.output_seconds() == Approx(dub_to_guide(dub_seconds)));
+}
+
+TEST_CASE("DTW map keeps every local rate within the rate limit", "[dtw]") {
+    const Source src(2);
+    const warp::FeatureFrames guide = frames_of(src, 6.0, 0.01, identity);
+    // The dub runs 3x too fast for one second: the limit 1.5 must clip it, not follow it.
+    auto fast = [](double t) { return t < 2 ? t : t < 3 ? 2 + 3 * (t - 2) : std::min(6.0, 5 + (t - 3)); };
+    static double (*fn)(double) = nullptr;
+    static decltype(fast) keep = fast;
+    fn = [](double t) { return keep(t); };
+    const warp::FeatureFrames dub = frames_of(src, 4.0, 0.01, fn);
+    warp::DtwParams p;
+    p.max_rate = 1.5;
+    p.max_shift_seconds = 1.5;
+    const warp::Alignment al = warp::align_features(guide, dub, 6.0, 4.0, p);
+    CHECK(al.map.max_rate() <= 1.5 * 1.01);
+    CHECK(al.map.min_rate() >= 1 / 1.5 / 1.01);
+}
+
+TEST_CASE("DTW keeps a protected region at rate 1", "[dtw]") {
+    const Source src(3);
+    const double dub_seconds = 8.0;
+    const warp::FeatureFrames guide = frames_of(src, dub_to_guide(dub_seconds), 0.01, identity);
+    const warp::FeatureFrames dub = frames_of(src, dub_seconds, 0.01, dub_to_guide);
+    warp::DtwParams p;
+    p.protect = {{2.0, 3.0}};
+    const warp::Alignment al = warp::align_features(guide, dub, dub_to_guide(dub_seconds), dub_seconds, p);
+    const double a = al.map.output_of_input(2.02), b = al.map.output_of_input(2.98);
+    CHECK((b - a) / 0.96 == Approx(1.0).margin(0.003));
+    // Outside it the warp is still followed.
+    CHECK(std::abs(al.map.output_of_input(6.0) - dub_to_guide(6.0)) < 0.02);
+}
+
+TEST_CASE("DTW gives an unrelated dub low confidence", "[dtw]") {
+    const Source a(4), b(5);
+    const warp::FeatureFrames guide = frames_of(a, 6.0, 0.01, identity);
+    const warp::FeatureFrames dub = frames_of(b, 6.0, 0.01, identity);
+    const warp::Alignment same = warp::align_features(guide, frames_of(a, 6.0, 0.01, identity), 6.0, 6.0);
+    const warp::Alignment other = warp::align_features(guide, dub, 6.0, 6.0);
+    CHECK(same.confidence > 0.9);
+    CHECK(other.confidence < 0.45);
+    REQUIRE(!other.segments.empty());
+}
+
+TEST_CASE("DTW refuses durations the rate limit cannot join and bad protected regions", "[dtw]") {
+    const Source src(6);
+    const warp::FeatureFrames g = frames_of(src, 6.0, 0.01, identity);
+    const warp::FeatureFrames d = frames_of(src, 2.0, 0.01, identity);
+    CHECK_THROWS_WITH(warp::align_features(g, d, 6.0, 2.0), Catch::Contains("rate limit"));
+    warp::DtwParams p;
+    p.protect = {{1.0, 9.0}};
+    CHECK_THROWS_WITH(warp::align_features(g, g, 6.0, 6.0, p), Catch::Contains("inside the dub"));
+    CHECK_THROWS_WITH(warp::align_features(g, warp::FeatureFrames{}, 6.0, 0.0), Catch::Contains("empty"));
+}
+
+TEST_CASE("Features of one signal at two rates agree frame for frame", "[dtw][features]") {
+    auto tone = [](double rate) {
+        warp::Track t = warp::make_track(1, static_cast<std::size_t>(2.0 * rate), rate);
+        for (std::size_t i = 0; i < t.frames(); ++i) {
+            const double s = static_cast<double>(i) / rate;
+            const double f = s < 1 ? 440 : 1200;  // a change half way
+            t.channels[0][i] = static_cast<float>(0.3 * std::sin(6.283185 * f * s));
+        }
+        return t;
+    };
+    const warp::FeatureFrames a = warp::compute_features(tone(16000));
+    const warp::FeatureFrames b = warp::compute_features(tone(44100));
+    REQUIRE(a.frames() == b.frames());
+    REQUIRE(a.dims == b.dims);
+    // Every frame of one is nearest to the same frame of the other (what alignment needs).
+    std::size_t wrong = 0;
+    for (std::size_t i = 0; i < a.frames(); ++i) {
+        double best = 1e30;
+        std::size_t best_k = 0;
+        for (std::size_t k = 0; k < b.frames(); ++k) {
+            double d = 0;
+            for (std::size_t j = 0; j < a.dims; ++j) d += std::pow(a.frame(i)[j] - b.frame(k)[j], 2);
+            if (d < best) best = d, best_k = k;
+        }
+        // Steady tone: any frame of the same half is as good.
+        if ((best_k < b.frames() / 2) != (i < a.frames() / 2)) ++wrong;
+    }
+    CHECK(wrong <= 2);
+    CHECK(a.hop_seconds == Approx(0.01).epsilon(0.01));
+}

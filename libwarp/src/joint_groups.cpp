@@ -89,31 +89,37 @@ bool split_branch(std::vector<std::string>& group, const SkeletonChannels& s,
                   const std::vector<std::vector<std::size_t>>& ch, std::size_t branch,
                   const std::string& limb, std::size_t& body_child) {
     const auto& kids = ch[branch];
+    // The two limbs of a pair have subtrees of (nearly) the same size; the odd one out carries
+    // on the body (the spine at the pelvis, the neck at the chest).
     std::size_t body = kids[0];
-    for (std::size_t k : kids)
-        if (subtree_size(ch, k) > subtree_size(ch, body)) body = k;
-    if (limb == "arm") {
-        // At the chest the neck and head are the short, central chain: the child closest to X = 0.
-        body = kids[0];
-        for (std::size_t k : kids)
-            if (std::abs(s.joints[k].offset[0]) < std::abs(s.joints[body].offset[0])) body = k;
-    }
+    std::size_t best_pair_gap = static_cast<std::size_t>(-1);
+    for (std::size_t a = 0; a < kids.size(); ++a)
+        for (std::size_t b = a + 1; b < kids.size(); ++b) {
+            const std::size_t sa = subtree_size(ch, kids[a]), sb = subtree_size(ch, kids[b]);
+            const std::size_t gap = sa > sb ? sa - sb : sb - sa;
+            if (gap < best_pair_gap && kids.size() == 3) {
+                best_pair_gap = gap;
+                body = kids[3 - a - b];
+            }
+        }
     std::vector<std::size_t> limbs;
     for (std::size_t k : kids)
         if (k != body) limbs.push_back(k);
     if (limbs.size() != 2) return false;
-    auto x_of = [&](std::size_t k) {
-        // A limb's first joint may sit at X = 0 (a clavicle or hip joint): follow the chain.
-        double x = s.joints[k].offset[0];
+    // Where the two limbs start, following a chain whose first joint sits at the parent
+    // (a clavicle or hip joint at offset 0).
+    auto start_of = [&](std::size_t k) {
         std::size_t j = k;
-        while (std::abs(x) < 1e-9 && ch[j].size() == 1) {
-            j = ch[j][0];
-            x = s.joints[j].offset[0];
-        }
-        return x;
+        while (s.joints[j].offset == std::array<double, 3>{} && ch[j].size() == 1) j = ch[j][0];
+        return s.joints[j].offset;
     };
-    const double x0 = x_of(limbs[0]), x1 = x_of(limbs[1]);
-    if (x0 == x1) return false;
+    const std::array<double, 3> o0 = start_of(limbs[0]), o1 = start_of(limbs[1]);
+    // The side axis is the one the two limbs differ along most; in a rest pose facing +Z with
+    // Y up that is X and +X is the left. Other rest poses may swap the names, not the pairs.
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+        if (std::abs(o0[a] - o1[a]) > std::abs(o0[axis] - o1[axis])) axis = a;
+    const double x0 = o0[axis], x1 = o1[axis];
     const std::size_t left = x0 > x1 ? limbs[0] : limbs[1];
     const std::size_t right = x0 > x1 ? limbs[1] : limbs[0];
     std::vector<std::size_t> sub;

@@ -3,7 +3,8 @@
 // arm, right arm, spine/head. Found by the joints' names where real files name them (LeftUpLeg,
 // lHip, UpperLeg_L, mixamorig:LeftArm, ...), else by the hierarchy's shape (the pelvis splits
 // into two legs and a spine, the chest into two arms and a neck; left is +X in a character
-// facing +Z), else one group for the whole body.
+// facing +Z; a rest pose facing elsewhere may swap the left/right names of a pair, never the
+// pairs), else one group for the whole body.
 #include <cstddef>
 #include <string>
 #include <vector>

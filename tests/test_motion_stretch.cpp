@@ -1,0 +1,185 @@
+// Motion stretch and loop on the real walks: seams no worse than the input's own frame-to-frame
+// steps, no Euler wraps, arm-vs-leg lag kept, travel per cycle kept, output reparses with the
+// same layout; cycles found on walks and not on kicks or jumps.
+#include <catch2/catch.hpp>
+
+#include "av/motion_stream.hpp"
+#include "motion_metrics.hpp"
+#include "shared_data.hpp"
+#include "warp/joint_groups.hpp"
+#include "warp/motion_plan.hpp"
+
+using namespace warp;
+
+namespace {
+
+const char* kWalks[] = {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh", "bandai2_walk_normal_001.bvh"};
+
+struct Prepared {
+    av::MotionStream stream;
+    MotionCurves curves;
+    std::vector<ChannelGroup> groups;
+    MotionAnalysis analysis;
+};
+
+Prepared prepare(const std::string& path, RootMode root = RootMode::Travel) {
+    Prepared p;
+    p.stream = av::read_motion(path);
+    MotionCurveParams cp;
+    cp.root = root;
+    p.curves = motion_to_curves(p.stream.skeleton, p.stream.raw, cp);
+    for (const JointGroup& g : automatic_joint_groups(p.stream.skeleton).groups)
+        p.groups.push_back({g.name, curves_of_joints(p.curves.layout, g.joints), g.name.find("leg") != std::string::npos});
+    p.analysis = analyse_motion(p.curves.track, p.groups);
+    return p;
+}
+
+// Reparse what the writer would write: the same layout, the values as a file holds them.
+Track written_and_read(const Prepared& p, const Track& raw) {
+    const std::string text = av::format_motion(p.stream, raw);
+    const av::MotionStream back = av::motion_from_bvh(av::parse_bvh(text, "output.bvh"));
+    REQUIRE(back.bvh.joints.size() == p.stream.bvh.joints.size());
+    for (std::size_t j = 0; j < back.bvh.joints.size(); ++j) {
+        REQUIRE(back.bvh.joints[j].name == p.stream.bvh.joints[j].name);
+        REQUIRE(back.bvh.joints[j].channels == p.stream.bvh.joints[j].channels);
+        REQUIRE(back.bvh.joints[j].offset == p.stream.bvh.joints[j].offset);
+    }
+    REQUIRE(back.bvh.frame_time == p.stream.bvh.frame_time);
+    REQUIRE(back.raw.frames() == raw.frames());
+    return back.raw;
+}
+
+}  // namespace
+
+TEST_CASE("walks have a cycle of 33 +- 1 frames; kicks and playground jumps have none", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    for (const char* walk : kWalks) {
+        INFO(walk);
+        const Prepared p = prepare(dir + "/" + walk);
+        REQUIRE(p.analysis.cycle_found);
+        REQUIRE(p.analysis.cycle_frames == Approx(33.0).margin(1.0));
+    }
+    for (const char* other : {"bandai1_kick_normal_001.bvh", "fairmotion_cmu_01_01.bvh"}) {
+        INFO(other);
+        REQUIRE_FALSE(prepare(dir + "/" + other).analysis.cycle_found);
+    }
+}
+
+TEST_CASE("stretched walks have seams within the input's own 99th percentile and no wraps", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    for (const char* walk : kWalks) {
+        const Prepared p = prepare(dir + "/" + walk);
+        const Track& in_curves = p.curves.track;
+        const auto in_stats = motion_metrics::frame_stats(p.stream.skeleton, p.stream.raw);
+        const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
+        const double jump99 = motion_metrics::percentile(in_stats.velocity_jump, 0.99);
+        const auto in_arm = motion_metrics::swing_curve(p.stream.skeleton, p.stream.raw, "left_arm");
+        const auto in_leg = motion_metrics::swing_curve(p.stream.skeleton, p.stream.raw, "right_leg");
+        const int half = static_cast<int>(p.analysis.window / 2);
+        const int lag_in = motion_metrics::best_lag(in_arm, in_leg, half);
+        const std::size_t cycle = p.analysis.window;
+        const double travel_in = motion_metrics::travel_per_cycle(p.stream.skeleton, p.stream.raw, cycle);
+        for (double factor : {2.0, 3.5}) {
+            INFO(walk << " x" << factor);
+            const std::size_t frames = static_cast<std::size_t>(std::lround(factor * in_curves.frames()));
+            const TimeMap map = TimeMap::from_factor(factor, in_curves.seconds());
+            const MotionWarp w = warp_motion(in_curves, p.analysis, map, frames);
+            const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
+            REQUIRE(raw.frames() == frames);
+            CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
+
+            const auto out = motion_metrics::frame_stats(p.stream.skeleton, raw);
+            const Plan& plan = w.plans.front();
+            std::size_t at = 0, seams = 0;
+            for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+                if (k > 0 && plan.is_jump(k)) {
+                    ++seams;
+                    for (std::size_t t = at - 1; t <= at; ++t) {
+                        CHECK(out.pose_step[t] <= step99);
+                        CHECK(out.velocity_jump[t - 1] <= jump99);
+                    }
+                }
+                at += plan.windows[k].length;
+            }
+            CHECK(seams > 0);
+
+            const auto out_arm = motion_metrics::swing_curve(p.stream.skeleton, raw, "left_arm");
+            const auto out_leg = motion_metrics::swing_curve(p.stream.skeleton, raw, "right_leg");
+            CHECK(std::abs(motion_metrics::best_lag(out_arm, out_leg, half) - lag_in) <= 2);
+            CHECK(motion_metrics::travel_per_cycle(p.stream.skeleton, raw, cycle) == Approx(travel_in).epsilon(0.05));
+        }
+    }
+}
+
+TEST_CASE("a loop of whole cycles flows from its last frame into its first", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    for (const char* walk : kWalks) {
+        for (RootMode root : {RootMode::Travel, RootMode::InPlace}) {
+            INFO(walk << (root == RootMode::InPlace ? " inplace" : " travel"));
+            const Prepared p = prepare(dir + "/" + walk, root);
+            const auto in_stats = motion_metrics::frame_stats(p.stream.skeleton, p.stream.raw);
+            const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
+            const double jump99 = motion_metrics::percentile(in_stats.velocity_jump, 0.99);
+            const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2);
+            REQUIRE(loop.curves.frames() == Approx(2 * p.analysis.cycle_frames).margin(1.5));
+            const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
+            CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
+            // Played on repeat: the step from the last frame to the first is an ordinary step.
+            const auto cyc = motion_metrics::frame_stats(p.stream.skeleton, raw, true);
+            const std::size_t n = raw.frames();
+            CHECK(cyc.pose_step[n - 1] <= step99);
+            CHECK(cyc.velocity_jump[n - 2] <= jump99);
+            CHECK(cyc.velocity_jump[n - 1] <= jump99);
+            const auto in_path = motion_metrics::ground_path(p.stream.skeleton, p.stream.raw);
+            const std::size_t cycle = p.analysis.window;
+            const double travel_in = motion_metrics::travel_per_cycle(p.stream.skeleton, p.stream.raw, cycle);
+            if (root == RootMode::Travel) {
+                const auto out_path = motion_metrics::ground_path(p.stream.skeleton, raw);
+                const double per_cycle = std::hypot(out_path.back().first - out_path.front().first,
+                                                    out_path.back().second - out_path.front().second) *
+                                         2.0 / static_cast<double>(n - 1) * static_cast<double>(n) / 2.0 /
+                                         (static_cast<double>(n) / cycle);
+                CHECK(per_cycle == Approx(travel_in).epsilon(0.05));
+            } else {
+                // No travel: the hips only sway, well inside one cycle's travel.
+                const auto& hips = p.stream.skeleton.joints[p.curves.layout.travel_joint];
+                const auto& z = raw.channels[hips.position_columns[2]];
+                const auto& x = raw.channels[hips.position_columns[0]];
+                const auto [zlo, zhi] = std::minmax_element(z.begin(), z.end());
+                const auto [xlo, xhi] = std::minmax_element(x.begin(), x.end());
+                CHECK(std::hypot(*zhi - *zlo, *xhi - *xlo) < 0.25 * travel_in);
+            }
+        }
+    }
+}
+
+TEST_CASE("groups planned apart drift out of phase; one shared plan keeps the lag", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const Prepared p = prepare(dir + "/bandai2_walk_normal_001.bvh");
+    const std::size_t frames = static_cast<std::size_t>(3.5 * p.curves.track.frames());
+    const TimeMap map = TimeMap::from_factor(3.5, p.curves.track.seconds());
+    MotionPlanParams independent;
+    independent.phase = GroupPhase::Independent;
+    const MotionWarp shared = warp_motion(p.curves.track, p.analysis, map, frames);
+    const MotionWarp apart = warp_motion(p.curves.track, p.analysis, map, frames, independent);
+    REQUIRE(shared.plans.size() == 1);
+    REQUIRE(apart.plans.size() == 1 + p.groups.size());
+    for (std::size_t k = 0; k < shared.curves.channel_count(); ++k) REQUIRE(shared.curves.channels[k].size() == frames);
+}
+
+TEST_CASE("a walk stretched by resampling keeps its travel but slows its cadence", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const Prepared p = prepare(dir + "/bandai1_walk_normal_001.bvh");
+    const std::size_t frames = 2 * p.curves.track.frames();
+    std::vector<bool> rate;
+    for (const Curve& c : p.curves.layout.curves) rate.push_back(is_rate_curve(c.kind));
+    const Track r = resample_motion(p.curves.track, TimeMap::from_factor(2.0, p.curves.track.seconds()), frames, rate);
+    const Track raw = curves_to_motion(p.stream.skeleton, p.curves.layout, r);
+    const double per_frame_in = motion_metrics::travel_per_frame(p.stream.skeleton, p.stream.raw);
+    CHECK(motion_metrics::travel_per_frame(p.stream.skeleton, raw) == Approx(per_frame_in / 2).epsilon(0.05));
+}

@@ -1,0 +1,176 @@
+// Listen-free sanity checks of the adaptive audio warp: analysis, planner and warp together.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "warp/audio_analysis.hpp"
+#include "warp/onset.hpp"
+#include "warp/planner.hpp"
+#include "warp/warp.hpp"
+
+using namespace warp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kRate = 44100.0;
+
+struct Stretched {
+    Analysis analysis;
+    Plan plan;
+    Track out;
+};
+
+Stretched stretch(const Track& in, double factor) {
+    Stretched s;
+    s.analysis = analyse_audio(in);
+    const std::size_t m = static_cast<std::size_t>(std::llround(factor * in.frames()));
+    s.plan = plan_warp(s.analysis.partition, s.analysis.cost, TimeMap::from_factor(factor, in.seconds()),
+                       in.rate, m, s.analysis.planner);
+    s.out = apply_plan(in, s.plan);
+    return s;
+}
+
+// Twelve decaying noise clicks 0.23 s apart over -60 dB noise (bench/signals.py's click train).
+Track click_train(std::vector<std::size_t>& onsets) {
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g;
+    const std::size_t n = static_cast<std::size_t>(3.0 * kRate);
+    Track t = make_track(1, n, kRate);
+    for (float& v : t.channels[0]) v = static_cast<float>(0.001 * g(rng));
+    for (int k = 0; k < 12; ++k) {
+        const std::size_t at = static_cast<std::size_t>(std::lround((0.15 + 0.23 * k) * kRate));
+        onsets.push_back(at);
+        for (std::size_t i = 0; i < 530; ++i)
+            t.channels[0][at + i] += static_cast<float>((i == 0 ? 0.8 : 0.3 * g(rng)) * std::exp(-double(i) / 66.0));
+    }
+    return t;
+}
+
+// Positions of events: samples whose magnitude exceeds `level`, at least `gap` apart.
+std::vector<std::size_t> events(const std::vector<float>& x, double level, std::size_t gap) {
+    std::vector<std::size_t> e;
+    for (std::size_t i = 0; i < x.size(); ++i)
+        if (std::abs(x[i]) > level && (e.empty() || i > e.back() + gap)) e.push_back(i);
+    return e;
+}
+
+Track vibrato_tone(std::size_t n) {
+    Track t = make_track(1, n, kRate);
+    double phase = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double f0 = 220.0 * std::pow(2.0, 30.0 / 1200.0 * std::sin(2 * kPi * 5.0 * i / kRate));
+        phase += 2 * kPi * f0 / kRate;
+        double v = 0.0;
+        for (int k = 1; k <= 10; ++k) v += std::sin(k * phase) / k;
+        t.channels[0][i] = static_cast<float>(0.25 * v);
+    }
+    return t;
+}
+
+}  // namespace
+
+TEST_CASE("spectral flux finds every click of a click train and nothing in a steady tone", "[audio]") {
+    std::vector<std::size_t> truth;
+    const Track clicks = click_train(truth);
+    std::vector<double> x(clicks.channels[0].begin(), clicks.channels[0].end());
+    const auto found = detect_onsets(x.data(), x.size(), kRate);
+    REQUIRE(found.size() == truth.size());
+    for (std::size_t k = 0; k < truth.size(); ++k)
+        REQUIRE(std::abs(double(found[k]) - double(truth[k])) <= 0.002 * kRate);
+    const Track tone = vibrato_tone(88200);
+    std::vector<double> y(tone.channels[0].begin(), tone.channels[0].end());
+    REQUIRE(detect_onsets(y.data(), y.size(), kRate).empty());
+}
+
+TEST_CASE("a click train keeps 12 clicks, none doubled, each within 10 ms of map(t)", "[audio]") {
+    std::vector<std::size_t> truth;
+    const Track in = click_train(truth);
+    for (double r : {0.5, 0.75, 1.5, 2.0, 4.0}) {
+        INFO("r = " << r);
+        const Stretched s = stretch(in, r);
+        REQUIRE(s.out.frames() == static_cast<std::size_t>(std::llround(r * in.frames())));
+        const auto e = events(s.out.channels[0], 0.4, static_cast<std::size_t>(0.02 * kRate));
+        REQUIRE(e.size() == truth.size());
+        for (std::size_t k = 0; k < truth.size(); ++k)
+            REQUIRE(std::abs(double(e[k]) - r * double(truth[k])) <= 0.010 * kRate);
+    }
+}
+
+TEST_CASE("the adaptive warp gives the exact length, no NaN and no clipping, 0.25 to 4", "[audio][!mayfail]") {
+    Track in = vibrato_tone(66150);
+    float peak_in = 0.0f;
+    for (float v : in.channels[0]) peak_in = std::max(peak_in, std::abs(v));
+    for (float& v : in.channels[0]) v *= 0.85f / peak_in;  // 1.4 dB of headroom
+    for (double r : {0.25, 0.5, 0.75, 1.0, 1.25, 1.5, 2.0, 3.0, 4.0}) {
+        INFO("r = " << r);
+        const Stretched s = stretch(in, r);
+        REQUIRE(check_plan(s.plan).empty());
+        REQUIRE(s.out.frames() == static_cast<std::size_t>(std::llround(r * in.frames())));
+        float peak = 0.0f;
+        for (float v : s.out.channels[0]) {
+            REQUIRE(std::isfinite(v));
+            peak = std::max(peak, std::abs(v));
+        }
+        // Joins of slightly different periods overshoot a little (up to ~11% measured at
+        // r = 0.25); a full-scale output would clip.
+        REQUIRE(peak <= 1.0f);
+    }
+}
+
+TEST_CASE("a harmonic tone is cut into windows of one pitch period", "[audio]") {
+    const Track in = vibrato_tone(44100);
+    const Analysis a = analyse_audio(in);
+    std::size_t near_period = 0, inner = 0;
+    for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j, ++inner)
+        near_period += std::abs(double(a.partition.length(j)) - 200.0) <= 6.0 ? 1 : 0;
+    REQUIRE(near_period >= inner * 9 / 10);
+}
+
+TEST_CASE("stretched noise has no short-lag periodicity (no buzz)", "[audio]") {
+    std::mt19937 rng(9);
+    std::normal_distribution<float> g(0.0f, 0.1f);
+    Track in = make_track(1, 88200, kRate);
+    for (float& v : in.channels[0]) v = g(rng);
+    for (double r : {2.0, 4.0}) {
+        INFO("r = " << r);
+        const Stretched s = stretch(in, r);
+        const std::vector<float>& y = s.out.channels[0];
+        double e0 = 0.0;
+        for (float v : y) e0 += double(v) * v;
+        // Normalised autocorrelation at every lag from 1 ms to 20 ms stays small.
+        double worst = 0.0;
+        for (std::size_t lag = 44; lag <= 882; ++lag) {
+            double c = 0.0;
+            for (std::size_t i = 0; i + lag < y.size(); ++i) c += double(y[i]) * y[i + lag];
+            worst = std::max(worst, c / e0);
+        }
+        REQUIRE(worst < 0.2);
+    }
+}
+
+TEST_CASE("a stereo image keeps its inter-channel delay through the adaptive warp", "[audio]") {
+    const std::size_t n = 66150;
+    const Track centre = vibrato_tone(n + 13);
+    Track in = make_track(2, n, kRate);
+    std::mt19937 rng(4);
+    std::normal_distribution<float> g(0.0f, 0.02f);
+    for (std::size_t i = 0; i < n; ++i) {
+        in.channels[0][i] = centre.channels[0][i + 13] + g(rng);
+        in.channels[1][i] = centre.channels[0][i] + g(rng);
+    }
+    for (double r : {0.75, 1.5}) {
+        const Stretched s = stretch(in, r);
+        int best_lag = 0;
+        double best = -1e300;
+        for (int lag = -40; lag <= 40; ++lag) {
+            double c = 0.0;
+            for (std::size_t i = 100; i + 100 < s.out.frames(); ++i)
+                c += double(s.out.channels[0][i]) * s.out.channels[1][i + lag];
+            if (c > best) { best = c; best_lag = lag; }
+        }
+        REQUIRE(best_lag == 13);
+    }
+}

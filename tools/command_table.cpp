@@ -16,6 +16,7 @@ CommandTable register_commands(CLI::App& app) {
     commands["loop"] = add_loop_command(app);
     commands["sync"] = add_sync_command(app);
     commands["align"] = add_align_command(app);
+    commands["preview"] = add_preview_command(app);
     return commands;
 }
 

@@ -23,6 +23,7 @@ struct StretchRequest {
     std::optional<std::string> timemap;   // CSV/JSON time map file
     long long window = 0;                 // > 0: fixed window of this many frames
     std::string report;                   // JSON report path, empty = none
+    int stream = -1;                      // audio: container stream (--stream N), -1 = best
     // Motion only (motion_commands.cpp):
     std::string root = "travel";          // travel | inplace
     std::string groups;                   // joint groups JSON, empty = automatic
@@ -33,16 +34,20 @@ struct CycleRequest {
     std::string input;
     bool json = false;
     std::optional<double> min_seconds, max_seconds;  // search range; defaults per stream kind
+    int stream = -1;                      // audio: container stream (--stream N), -1 = best
 };
 
 struct InfoRequest {
     std::string input;
     bool json = false;
+    int stream = -1;                      // audio: container stream (--stream N), -1 = best
 };
 
 RunCommand add_stretch_command(CLI::App& app);
 RunCommand add_cycle_command(CLI::App& app);
 RunCommand add_info_command(CLI::App& app);
 RunCommand add_batch_command(CLI::App& app);
+RunCommand add_preview_command(CLI::App& app);
+RunCommand add_plot_command(CLI::App& app);
 
 }  // namespace tfwarp

@@ -5,7 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "av/audio_file.hpp"
+#include "av/audio_input.hpp"
 #include "av/error.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
@@ -29,7 +29,7 @@ int run_cycle_audio(const CycleRequest& r) {
                         " .. --max-seconds " + format_number(params.max_seconds) +
                         " must be positive and increasing");
 
-    const av::AudioFile in = av::read_audio_file(r.input);
+    const av::AudioInput in = av::read_audio_any(r.input, r.stream);
     const warp::Track& track = in.track;
     // The cycle of the mix: one period for all channels, as one partition serves them all.
     std::vector<float> mono(track.frames(), 0.0f);
@@ -67,6 +67,8 @@ RunCommand add_cycle_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("cycle", "Detect the fundamental cycle (period) of IN");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON: found, cycle_samples, cycle_seconds, confidence");
+    cmd->add_option("--stream", req->stream, "audio: stream N of the input container (as ffprobe numbers them)")
+        ->type_name("N");
     auto* min_opt = cmd->add_option("--min-seconds", *lo, "shortest cycle searched (audio: 0.002)");
     auto* max_opt = cmd->add_option("--max-seconds", *hi, "longest cycle searched (audio: 0.05)");
     return [req, lo, hi, min_opt, max_opt]() {

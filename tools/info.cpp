@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "av/audio_file.hpp"
+#include "av/audio_input.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
 #include "stream_kind.hpp"
@@ -14,7 +14,7 @@ namespace tfwarp {
 namespace {
 
 int run_info_audio(const InfoRequest& r) {
-    const av::AudioInfo info = av::probe_audio_file(r.input);
+    const av::AudioInfo info = av::probe_audio_any(r.input, r.stream);
     if (r.json) {
         nlohmann::json out;
         out["input"] = r.input;
@@ -40,6 +40,8 @@ RunCommand add_info_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("info", "Print duration, rate, channels and format of IN");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON");
+    cmd->add_option("--stream", req->stream, "audio: stream N of the input container (as ffprobe numbers them)")
+        ->type_name("N");
     return [req]() {
         if (is_motion_path(req->input)) return run_info_motion(*req);
         return run_info_audio(*req);

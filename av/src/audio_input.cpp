@@ -1,0 +1,115 @@
+#include "av/audio_input.hpp"
+
+#include <cctype>
+
+#include "av/error.hpp"
+#include "av/media_audio.hpp"
+
+namespace av {
+namespace {
+
+std::string lowercase_extension(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    const auto dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+// Extensions libsndfile claims: its error (empty, truncated) is then the true one.
+bool sndfile_extension(const std::string& ext) {
+    return ext == "wav" || ext == "wave" || ext == "flac" || ext == "aif" || ext == "aiff" ||
+           ext == "aifc" || ext == "au" || ext == "snd" || ext == "caf" || ext == "w64" ||
+           ext == "rf64";
+}
+
+// Ogg holds Vorbis (libsndfile) or Opus (FFmpeg only in Debian 12's libsndfile 1.2): try
+// both before reporting.
+bool ogg_extension(const std::string& ext) { return ext == "ogg" || ext == "oga"; }
+
+bool media_container_extension(const std::string& ext) {
+    static const char* const kNames[] = {"mp4", "m4a", "m4v", "mov", "mkv", "mka", "webm", "mp3",
+                                         "aac", "opus", "avi", "wma", "ac3", "3gp", "ts"};
+    for (const char* n : kNames)
+        if (ext == n) return true;
+    return false;
+}
+
+AudioInput from_ffmpeg(const std::string& path, int stream) {
+    DecodedAudio d = decode_audio(path, stream);
+    AudioInput in;
+    in.track = std::move(d.track);
+    in.decoder = d.codec;
+    in.format_name = d.container + " / " + d.codec;
+    in.stream = stream;
+    if (stream < 0) {
+        for (const MediaStream& s : probe_media(path).streams)
+            if (s.type == "audio" && s.is_default) in.stream = s.index;
+    }
+    return in;
+}
+
+}  // namespace
+
+AudioInput read_audio_any(const std::string& path, int stream) {
+    if (stream < -1) throw Error(path + ": --stream " + std::to_string(stream) + " is not a stream number");
+    const std::string ext = lowercase_extension(path);
+    // libsndfile files hold one stream, number 0; other numbers are FFmpeg's to judge.
+    if (stream <= 0) {
+        try {
+            AudioFile f = read_audio_file(path);
+            AudioInput in;
+            in.track = std::move(f.track);
+            in.format = f.format;
+            in.decoder = "libsndfile";
+            in.format_name = audio_format_name(f.format);
+            return in;
+        } catch (const Error&) {
+            if (sndfile_extension(ext)) throw;
+            if (ogg_extension(ext)) {
+                try {
+                    return from_ffmpeg(path, stream);
+                } catch (const Error&) {
+                }
+                throw;  // neither reads it: libsndfile's message names the Ogg problem
+            }
+        }
+    }
+    return from_ffmpeg(path, stream);
+}
+
+AudioInfo probe_audio_any(const std::string& path, int stream) {
+    const std::string ext = lowercase_extension(path);
+    if (stream <= 0) {
+        try {
+            return probe_audio_file(path);
+        } catch (const Error&) {
+            if (sndfile_extension(ext)) throw;
+        }
+    }
+    // Decoding is the only exact length for MP3/Opus (their stated durations include encoder
+    // delay), and audio files are small next to the work done on them.
+    const AudioInput in = from_ffmpeg(path, stream);
+    AudioInfo info;
+    info.frames = in.track.frames();
+    info.rate = in.track.rate;
+    info.channels = in.track.channel_count();
+    info.seconds = in.track.seconds();
+    info.format_name = in.format_name + " (stream " + std::to_string(in.stream) + ")";
+    return info;
+}
+
+void check_audio_output_extension(const std::string& path) {
+    const std::string ext = lowercase_extension(path);
+    if (media_container_extension(ext))
+        throw Error(path + ": write audio as .wav/.flac/.ogg/.aif (audio is written with "
+                           "libsndfile; ." + ext + " is read, not written)");
+    try {
+        audio_format_for_path(path);
+    } catch (const Error&) {
+        throw Error(path + ": write audio as .wav/.flac/.ogg/.aif (unknown extension '" + ext + "')");
+    }
+}
+
+}  // namespace av

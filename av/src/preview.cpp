@@ -1,0 +1,293 @@
+#include "av/preview.hpp"
+
+#include <cairo.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <vector>
+
+#include "av/canvas.hpp"
+#include "av/error.hpp"
+#include "av/skeleton_renderer.hpp"
+
+namespace av {
+namespace {
+
+const Rgba kBackground{0.07, 0.08, 0.10, 1};
+const Rgba kPanel{0.11, 0.12, 0.15, 1};
+const Rgba kText{0.86, 0.88, 0.92, 1};
+const Rgba kDim{0.55, 0.58, 0.64, 1};
+const Rgba kAccent{1.0, 0.83, 0.3, 1};
+
+double nice_step(double x) {
+    if (!(x > 0)) return 1.0;
+    const double p = std::pow(10.0, std::floor(std::log10(x)));
+    const double m = x / p;
+    return (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+}
+
+void set_colour(cairo_t* cr, const Rgba& c) { cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a); }
+
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgba& c,
+          double align = 0.0) {
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    set_colour(cr, c);
+    cairo_move_to(cr, x - align * e.x_advance, y);
+    cairo_show_text(cr, s.c_str());
+}
+
+std::string seconds_text(double s, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f s", decimals, s);
+    return buf;
+}
+
+// Per pixel column of the strip: the lowest and highest sample of the mono mix.
+struct Envelope {
+    std::vector<float> lo, hi;
+    float peak = 0;
+};
+
+Envelope envelope(const warp::Track& audio, int columns, double seconds_per_column) {
+    Envelope e;
+    e.lo.assign(static_cast<std::size_t>(columns), 0.0f);
+    e.hi.assign(static_cast<std::size_t>(columns), 0.0f);
+    const std::size_t n = audio.frames();
+    const float scale = 1.0f / static_cast<float>(std::max<std::size_t>(1, audio.channel_count()));
+    for (int c = 0; c < columns; ++c) {
+        const auto a = static_cast<std::size_t>(std::llround(c * seconds_per_column * audio.rate));
+        const auto b = static_cast<std::size_t>(std::llround((c + 1) * seconds_per_column * audio.rate));
+        float lo = 0, hi = 0;
+        for (std::size_t i = a; i < std::min(b, n); ++i) {
+            float v = 0;
+            for (const auto& ch : audio.channels) v += ch[i] * scale;
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+        }
+        e.lo[static_cast<std::size_t>(c)] = lo;
+        e.hi[static_cast<std::size_t>(c)] = hi;
+        e.peak = std::max(e.peak, std::max(hi, -lo));
+    }
+    return e;
+}
+
+struct Layout {
+    PanelRect left, right;  // right unused without a side by side
+    PanelRect wave, ruler;
+    double font = 12;
+};
+
+void draw_waveform(cairo_t* cr, const Layout& L, const Envelope& env, double t, double total,
+                   const std::string& label) {
+    const PanelRect& w = L.wave;
+    cairo_save(cr);
+    set_colour(cr, kPanel);
+    cairo_rectangle(cr, w.x, w.y, w.width, w.height);
+    cairo_fill(cr);
+    const double mid = w.y + w.height / 2, half = w.height * 0.42;
+    const float gain = env.peak > 0 ? 1.0f / env.peak : 1.0f;
+    const double play_x = w.x + w.width * (total > 0 ? t / total : 0);
+    cairo_set_line_width(cr, 1.0);
+    for (std::size_t c = 0; c < env.lo.size(); ++c) {
+        const double x = w.x + static_cast<double>(c) + 0.5;
+        if (x <= play_x)
+            cairo_set_source_rgba(cr, 0.45, 0.85, 0.6, 1);
+        else
+            cairo_set_source_rgba(cr, 0.3, 0.5, 0.4, 1);
+        cairo_move_to(cr, x, mid - env.hi[c] * gain * half - 0.5);
+        cairo_line_to(cr, x, mid - env.lo[c] * gain * half + 0.5);
+        cairo_stroke(cr);
+    }
+    set_colour(cr, kAccent);
+    cairo_set_line_width(cr, 2.0);
+    cairo_move_to(cr, play_x, w.y);
+    cairo_line_to(cr, play_x, w.y + w.height);
+    cairo_stroke(cr);
+    text(cr, w.x + 8, w.y + L.font * 1.3, label, L.font, kDim);
+    cairo_restore(cr);
+}
+
+void draw_ruler(cairo_t* cr, const Layout& L, double t, double total, int64_t frame, int64_t frames) {
+    const PanelRect& r = L.ruler;
+    cairo_save(cr);
+    const double x0 = r.x, x1 = r.x + r.width, y = r.y + 2;
+    const double step = nice_step(total / 8.0);
+    const double minor = step / 5.0;
+    set_colour(cr, kDim);
+    cairo_set_line_width(cr, 1.0);
+    for (int k = 0; k * minor <= total + 1e-9; ++k) {
+        const double x = x0 + (x1 - x0) * (k * minor / total);
+        const bool major = k % 5 == 0;
+        cairo_move_to(cr, std::round(x) + 0.5, y);
+        cairo_line_to(cr, std::round(x) + 0.5, y + (major ? r.height * 0.35 : r.height * 0.18));
+    }
+    cairo_stroke(cr);
+    const int decimals = step >= 1 ? 0 : step >= 0.1 ? 1 : 2;
+    for (int k = 0; k * step <= total + 1e-9; ++k) {
+        const double x = x0 + (x1 - x0) * (k * step / total);
+        const double align = k == 0 ? 0.0 : (x > x1 - 3 * L.font ? 1.0 : 0.5);
+        text(cr, x + (k == 0 ? 2 : 0), y + r.height * 0.35 + L.font, seconds_text(k * step, decimals),
+             L.font * 0.85, kDim, align);
+    }
+    // Cursor and the exact time and frame.
+    const double cx = x0 + (x1 - x0) * (total > 0 ? t / total : 0);
+    set_colour(cr, kAccent);
+    cairo_move_to(cr, cx, y);
+    cairo_line_to(cr, cx - 5, y + 9);
+    cairo_line_to(cr, cx + 5, y + 9);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+    cairo_restore(cr);
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.3f / %.3f s   frame %lld / %lld", t, total,
+                  static_cast<long long>(frame), static_cast<long long>(frames));
+    const PanelRect& top = L.left.width > 0 ? L.left : L.wave;
+    const double right_edge = L.right.width > 0 ? L.right.x + L.right.width : top.x + top.width;
+    text(cr, right_edge - 8, top.y + L.font * 1.4, buf, L.font * 0.9, kText, 1.0);
+}
+
+}  // namespace
+
+Rational rational_frame_rate(double fps) {
+    if (!(fps > 0) || !std::isfinite(fps)) return Rational{30, 1};
+    const double whole = std::round(fps);
+    if (std::abs(fps - whole) < 0.01 && whole >= 1) return Rational{static_cast<int>(whole), 1};
+    const double ntsc = std::round(fps * 1.001);
+    if (std::abs(fps * 1.001 - ntsc) < 0.01) return Rational{static_cast<int>(ntsc) * 1000, 1001};
+    return Rational{static_cast<int>(std::llround(fps * 1000)), 1000};
+}
+
+PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
+    if (!in.motion && !in.audio) throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
+    if (in.original && !in.motion) throw Error(p.path + ": a side by side needs the motion beside the original");
+    if (p.width < 160 || p.height < 120 || p.width > 7680 || p.height > 4320)
+        throw Error(p.path + ": size " + std::to_string(p.width) + "x" + std::to_string(p.height) +
+                    " is outside 160x120 .. 7680x4320");
+    if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate > 0)))
+        throw Error(p.path + ": the audio has no samples");
+
+    std::unique_ptr<SkeletonView> motion, original;
+    if (in.motion) motion = std::make_unique<SkeletonView>(*in.motion);
+    if (in.original) original = std::make_unique<SkeletonView>(*in.original);
+
+    Rational fps = p.fps;
+    if (fps.num <= 0 || fps.den <= 0) fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
+    const double rate = static_cast<double>(fps.num) / fps.den;
+    auto frames_for = [&](double seconds) {
+        return static_cast<int64_t>(std::ceil(seconds * rate - 1e-6));
+    };
+    int64_t frames = 0;
+    if (motion) frames = std::max(frames, frames_for(motion->frames() * motion->frame_time()));
+    if (original) frames = std::max(frames, frames_for(original->frames() * original->frame_time()));
+    if (in.audio) frames = std::max(frames, frames_for(in.audio->seconds()));
+    frames = std::max<int64_t>(frames, 1);
+    const double total = static_cast<double>(frames) / rate;
+
+    // Audio: mono or stereo as given, more channels mixed to mono.
+    warp::Track audio;
+    if (in.audio) {
+        audio.rate = in.audio->rate;
+        if (in.audio->channel_count() <= 2) {
+            audio.channels = in.audio->channels;
+        } else {
+            audio.channels.assign(1, std::vector<float>(in.audio->frames(), 0.0f));
+            const float g = 1.0f / static_cast<float>(in.audio->channel_count());
+            for (const auto& ch : in.audio->channels)
+                for (std::size_t i = 0; i < ch.size(); ++i) audio.channels[0][i] += ch[i] * g;
+        }
+    }
+
+    Mp4WriterParams wp;
+    wp.path = p.path;
+    wp.width = p.width;
+    wp.height = p.height;
+    wp.fps = fps;
+    wp.video_codec = p.video_codec;
+    if (in.audio) {
+        wp.audio_rate = static_cast<int>(std::lround(audio.rate));
+        wp.audio_channels = static_cast<int>(audio.channel_count());
+    }
+    Mp4Writer writer(wp);
+    const int W = writer.width(), H = writer.height();
+    Canvas canvas(W, H);
+    cairo_t* cr = canvas.context();
+
+    Layout L;
+    L.font = std::max(11.0, H / 36.0);
+    const double ruler_h = std::round(std::max(34.0, 0.08 * H));
+    const double margin = std::round(std::max(6.0, W / 120.0));
+    const double wave_h = in.audio ? (motion ? std::round(0.2 * H) : H - ruler_h - 2 * margin) : 0.0;
+    const double panel_h = H - ruler_h - wave_h - (in.audio && motion ? 3 : 2) * margin;
+    L.ruler = PanelRect{margin, H - ruler_h, W - 2 * margin, ruler_h};
+    if (in.audio) L.wave = PanelRect{margin, motion ? margin * 2 + panel_h : margin, W - 2 * margin, wave_h};
+    if (original) {
+        const double w = (W - 3 * margin) / 2;
+        L.left = PanelRect{margin, margin, w, panel_h};
+        L.right = PanelRect{2 * margin + w, margin, w, panel_h};
+    } else {
+        L.left = PanelRect{margin, margin, W - 2 * margin, panel_h};
+    }
+
+    // One scale for both panels, so what the warp did is what differs between them.
+    SkeletonFraming frame_motion, frame_original;
+    if (motion) frame_motion = motion->framing();
+    if (original) {
+        frame_original = original->framing();
+        frame_motion.body_size = frame_original.body_size = std::max(frame_motion.body_size, frame_original.body_size);
+        frame_motion.view_azimuth = frame_original.view_azimuth;
+    }
+    const Envelope env = in.audio ? envelope(audio, static_cast<int>(L.wave.width), total / L.wave.width) : Envelope{};
+
+    const std::size_t audio_frames = audio.frames();
+    std::size_t audio_done = 0;
+    std::vector<const float*> planar(audio.channel_count());
+    for (int64_t k = 0; k < frames; ++k) {
+        const double t = static_cast<double>(k) / rate;
+        canvas.clear(kBackground);
+        auto motion_frame = [&](const SkeletonView& v) {
+            return static_cast<std::size_t>(std::max<long long>(0, std::llround(t / v.frame_time())));
+        };
+        if (original) {
+            canvas.fill_rect(L.left.x, L.left.y, L.left.width, L.left.height, kPanel);
+            original->draw(canvas, L.left, motion_frame(*original), frame_original, Rgba{0.8, 0.8, 0.82, 1});
+            text(cr, L.left.x + 8, L.left.y + L.font * 1.4, in.original_label, L.font, kText);
+        }
+        if (motion) {
+            const PanelRect& r = original ? L.right : L.left;
+            canvas.fill_rect(r.x, r.y, r.width, r.height, kPanel);
+            motion->draw(canvas, r, motion_frame(*motion), frame_motion, Rgba{0.95, 0.95, 0.97, 1});
+            text(cr, r.x + 8, r.y + L.font * 1.4, in.motion_label, L.font, kText);
+        }
+        if (in.audio) draw_waveform(cr, L, env, t, total, in.audio_label);
+        draw_ruler(cr, L, t, total, k, frames);
+        writer.write_video_frame(canvas.rgba(), canvas.rgba_stride());
+
+        if (in.audio) {
+            // Audio up to the end of this frame: sample n plays at n / rate, as frame k at k / fps.
+            const auto until = std::min<std::size_t>(
+                audio_frames, static_cast<std::size_t>(std::llround((k + 1) * audio.rate / rate)));
+            if (until > audio_done) {
+                for (std::size_t c = 0; c < planar.size(); ++c) planar[c] = audio.channels[c].data() + audio_done;
+                writer.write_audio(planar.data(), static_cast<int>(until - audio_done));
+                audio_done = until;
+            }
+        }
+        if (p.progress) p.progress(k + 1, frames);
+    }
+    writer.finish();
+
+    PreviewResult res;
+    res.video_frames = frames;
+    res.fps = fps;
+    res.width = W;
+    res.height = H;
+    res.seconds = total;
+    return res;
+}
+
+}  // namespace av

@@ -1,0 +1,144 @@
+// tfwarp preview OUT.mp4: the motion's skeleton and/or the audio's waveform as a video that
+// plays in a browser (H.264 + AAC, +faststart), optionally beside the original motion.
+#include <unistd.h>
+
+#include <cctype>
+#include <cstdio>
+#include <memory>
+#include <optional>
+
+#include "av/audio_input.hpp"
+#include "av/bvh.hpp"
+#include "av/error.hpp"
+#include "av/media_audio.hpp"
+#include "av/preview.hpp"
+#include "commands.hpp"
+#include "stretch_target.hpp"
+
+namespace tfwarp {
+namespace {
+
+struct PreviewRequest {
+    std::string output, motion, audio, original, size = "960x540", codec = "libx264";
+    double fps = 0;
+    int stream = -1;
+    bool quiet = false;
+};
+
+std::string base_name(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+std::string lower_extension(const std::string& path) {
+    const auto slash = path.find_last_of('/');
+    const auto dot = path.find_last_of('.');
+    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
+    std::string ext = path.substr(dot + 1);
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return ext;
+}
+
+void parse_size(const std::string& s, int& w, int& h) {
+    char x = 0, extra = 0;
+    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
+        throw av::Error("--size " + s + ": expected WxH, e.g. 960x540");
+}
+
+av::Bvh read_bvh_motion(const std::string& path, const char* option) {
+    if (lower_extension(path) != "bvh")
+        throw av::Error(path + ": " + option + " takes a BVH skeleton (CSV curves: use tfwarp plot)");
+    return av::read_bvh(path);
+}
+
+// A one-line bar that redraws itself; only on a terminal.
+class ProgressBar {
+public:
+    explicit ProgressBar(bool on) : on_(on) {}
+    void operator()(int64_t done, int64_t total) {
+        if (!on_) return;
+        const int percent = static_cast<int>(100 * done / std::max<int64_t>(1, total));
+        if (percent == last_ && done != total) return;
+        last_ = percent;
+        constexpr int kWidth = 30;
+        const int filled = kWidth * percent / 100;
+        std::fprintf(stderr, "\rpreview [%.*s%*s] %3d%% frame %lld/%lld", filled,
+                     "##############################", kWidth - filled, "", percent,
+                     static_cast<long long>(done), static_cast<long long>(total));
+        if (done == total) std::fprintf(stderr, "\n");
+        std::fflush(stderr);
+    }
+
+private:
+    bool on_;
+    int last_ = -1;
+};
+
+int run_preview(const PreviewRequest& r) {
+    if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
+    if (!r.original.empty() && r.motion.empty())
+        throw av::Error("--side-by-side ORIG.bvh needs --motion (the warped motion drawn beside it)");
+    const std::string ext = lower_extension(r.output);
+    if (ext != "mp4" && ext != "m4v" && ext != "mov")
+        throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
+    if (!(r.fps >= 0 && r.fps <= 1000)) throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");
+    av::quiet_ffmpeg_log();
+
+    av::PreviewParams params;
+    params.path = r.output;
+    parse_size(r.size, params.width, params.height);
+    params.video_codec = r.codec;
+    if (r.fps > 0) params.fps = av::rational_frame_rate(r.fps);
+
+    std::optional<av::Bvh> motion, original;
+    std::optional<av::AudioInput> audio;
+    av::PreviewInput input;
+    if (!r.motion.empty()) {
+        motion = read_bvh_motion(r.motion, "--motion");
+        input.motion = &*motion;
+        input.motion_label = r.original.empty() ? base_name(r.motion) : "warped: " + base_name(r.motion);
+    }
+    if (!r.original.empty()) {
+        original = read_bvh_motion(r.original, "--side-by-side");
+        input.original = &*original;
+        input.original_label = "input: " + base_name(r.original);
+    }
+    if (!r.audio.empty()) {
+        audio = av::read_audio_any(r.audio, r.stream);
+        input.audio = &audio->track;
+        input.audio_label = base_name(r.audio);
+    }
+
+    ProgressBar bar(!r.quiet && isatty(STDERR_FILENO));
+    params.progress = [&bar](int64_t done, int64_t total) { bar(done, total); };
+    const av::PreviewResult res = av::render_preview(input, params);
+    if (!r.quiet)
+        std::printf("%s: %dx%d, %lld frames at %s fps (%.3f s), %s%s\n", r.output.c_str(), res.width,
+                    res.height, static_cast<long long>(res.video_frames),
+                    format_number(static_cast<double>(res.fps.num) / res.fps.den).c_str(), res.seconds,
+                    r.codec == "mpeg4" ? "MPEG-4 Part 2" : "H.264", audio ? " + AAC" : "");
+    return 0;
+}
+
+}  // namespace
+
+RunCommand add_preview_command(CLI::App& app) {
+    auto req = std::make_shared<PreviewRequest>();
+    auto* cmd = app.add_subcommand("preview", "Render OUT.mp4: the motion's skeleton and/or the audio's waveform, in sync");
+    cmd->add_option("OUT", req->output, "output video (.mp4: H.264 + AAC, plays in a browser)")->required();
+    cmd->add_option("--motion", req->motion, "motion to draw (BVH)")->type_name("M.bvh");
+    cmd->add_option("--audio", req->audio, "audio track: WAV/FLAC/OGG/AIFF or any container FFmpeg reads")
+        ->type_name("A");
+    cmd->add_option("--stream", req->stream, "audio: stream N of the --audio container")->type_name("N");
+    cmd->add_option("--size", req->size, "video size WxH (default 960x540; odd sizes lose a row/column)")
+        ->type_name("WxH");
+    cmd->add_option("--fps", req->fps, "frames per second (default: the motion's rate, or 30)")->type_name("F");
+    cmd->add_option("--side-by-side", req->original, "draw this original motion beside --motion")
+        ->type_name("ORIG.bvh");
+    cmd->add_option("--codec", req->codec, "video encoder: libx264 (H.264) or mpeg4 (fallback; browsers do not play it)")
+        ->check(CLI::IsMember({"libx264", "mpeg4"}));
+    cmd->add_flag("--quiet", req->quiet, "no progress bar and no summary line");
+    return [req]() { return run_preview(*req); };
+}
+
+}  // namespace tfwarp

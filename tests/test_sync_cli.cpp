@@ -195,3 +195,21 @@ TEST_CASE("align and sync refuse empty and silent files with exit 2 and no outpu
     std::string msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out), status);
     CHECK_THAT(msg, Catch::Contains("silent"));
 }
+
+#include "shared_data.hpp"
+
+TEST_CASE("sync fits a BVH walk to an audio file's duration to the nearest frame, both methods", "[sync_cli]") {
+    const std::string motion = shared_media_dir();
+    if (motion.empty()) return;
+    TempDir dir;
+    const std::string ref = dir.file("ref.wav");
+    REQUIRE(run("sox -n -r 16000 " + quote(ref) + " synth 8.0 sine 220 vol 0.3") == 0);
+    for (const std::string method : {"lct", "resample"}) {
+        const std::string out = dir.file("out_" + method + ".bvh"), rep = dir.file(method + ".json");
+        REQUIRE(run(kTfwarp + " sync " + quote(motion + "/bandai1_walk_normal_001.bvh") + " " + quote(out) +
+                    " --to " + quote(ref) + " --method " + method + " --report " + quote(rep) + " >/dev/null") == 0);
+        const auto r = read_json(rep);
+        CHECK(r["output_frames"].get<int>() == 240);  // 8 s at 30 fps
+        CHECK(std::abs(r["duration_error_frames"].get<double>()) < 0.5);
+    }
+}

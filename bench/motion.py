@@ -1,0 +1,329 @@
+#!/usr/bin/python3
+"""Motion benchmark: every walk in ../shared/media/motion (and media/walk.bvh) stretched x2 and
+x3.5 and looped, by tfwarp (LCT, whole cycles), tfwarp --method resample (plain time
+resampling, the paper's reparametrisation) and crossfade concatenation (the way animation tools
+extend and loop a clip: copies joined with a linear blend). Writes the section between
+<!-- motion:begin --> and <!-- motion:end --> in bench/RESULTS.md.
+
+Metrics (rotations as quaternions, so Euler wraps never count as motion):
+  over p99 %   share of output frames whose pose step (RMS over joints of the frame-to-frame
+               rotation angle) or angular-velocity jump exceeds the input's own 99th percentile
+               (the input itself: ~1-2 %); for loops the wrap (last -> first frame) is included.
+  max/p99      largest such value over the output / the input's 99th percentile (velocity jump).
+  wraps        output frames where some Euler channel jumps by more than 90 degrees.
+  NPSS         normalised power spectrum similarity distance (Gopalakrishnan et al. 2019) of the
+               joint rotation vectors, input vs output, Welch spectra, power-weighted; 0 = same.
+  travel/cycle median ground displacement over one cycle, output / input.
+  foot slide   mean horizontal foot speed (cm or file units per frame) while the foot is in
+               contact (lowest 15 % of its height range), output / input.
+
+Usage: /usr/bin/python3 bench/motion.py --tfwarp build/tfwarp
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from scipy.signal import welch
+from scipy.spatial.transform import Rotation
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+SHARED = os.path.join(ROOT, "..", "shared", "media", "motion")
+WALKS = ["bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh", "bandai2_walk_normal_001.bvh",
+         "bvhpython_test_freebvh.bvh", "games105_walk_forward.bvh"]
+
+
+def parse_bvh(path):
+    toks = open(path, "rb").read().decode("utf-8", "replace").split()
+    joints, stack, i = [], [], 0
+    while toks[i] != "MOTION":
+        t = toks[i]
+        if t in ("ROOT", "JOINT"):
+            name = toks[i + 1]
+            joints.append({"name": name, "parent": stack[-1] if stack else -1, "channels": [], "offset": None})
+            i += 2
+            continue
+        if t == "End":
+            depth = 0
+            while True:
+                i += 1
+                if toks[i] == "{":
+                    depth += 1
+                elif toks[i] == "}":
+                    depth -= 1
+                    if depth == 0:
+                        break
+            i += 1
+            continue
+        if t == "{":
+            stack.append(len(joints) - 1)
+        elif t == "}":
+            stack.pop()
+        elif t == "OFFSET":
+            joints[-1]["offset"] = np.array([float(x) for x in toks[i + 1:i + 4]])
+            i += 4
+            continue
+        elif t == "CHANNELS":
+            n = int(toks[i + 1])
+            joints[-1]["channels"] = toks[i + 2:i + 2 + n]
+            i += 2 + n
+            continue
+        i += 1
+    frames = int(toks[i + 2])
+    ft = float(toks[i + 5])
+    nch = sum(len(j["channels"]) for j in joints)
+    vals = np.array([float(x) for x in toks[i + 6:]])
+    rows = len(vals) // nch
+    vals = vals[:rows * nch].reshape(rows, nch)
+    col = 0
+    for j in joints:
+        j["cols"] = list(range(col, col + len(j["channels"])))
+        col += len(j["channels"])
+    return {"joints": joints, "frame_time": ft, "values": vals}
+
+
+def rotations(b):
+    """Per joint with 3 rotation channels: scipy Rotation over frames."""
+    out = []
+    for j in b["joints"]:
+        rc = [(c, ch[0]) for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
+        if len(rc) != 3:
+            out.append(None)
+            continue
+        order = "".join(a for _, a in rc)
+        out.append(Rotation.from_euler(order, b["values"][:, [c for c, _ in rc]], degrees=True))
+    return out
+
+
+def frame_stats(rots, cyclic=False):
+    ws = []
+    for r in rots:
+        if r is None:
+            continue
+        nxt = r[np.r_[1:len(r), 0]] if cyclic else r[1:]
+        cur = r if cyclic else r[:-1]
+        ws.append((cur.inv() * nxt).as_rotvec())
+    w = np.stack(ws)  # joints x steps x 3
+    step = np.sqrt((np.linalg.norm(w, axis=2) ** 2).mean(axis=0))
+    dw = np.roll(w, -1, axis=1) - w if cyclic else w[:, 1:] - w[:, :-1]
+    jump = np.sqrt((np.linalg.norm(dw, axis=2) ** 2).mean(axis=0))
+    return step, jump
+
+
+def rotvec_curves(rots):
+    curves = []
+    for r in rots:
+        if r is None:
+            continue
+        mean = r.mean()
+        curves.append((mean.inv() * r).as_rotvec())
+    return np.concatenate(curves, axis=1)  # frames x 3J
+
+
+def npss(a, b):
+    nper = min(64, len(a), len(b))
+    _, pa = welch(a, axis=0, nperseg=nper)
+    _, pb = welch(b, axis=0, nperseg=nper)
+    sa, sb = pa.sum(axis=0), pb.sum(axis=0)
+    keep = sa > 1e-12
+    ca = np.cumsum(pa[:, keep] / sa[keep], axis=0)
+    cb = np.cumsum(pb[:, keep] / np.maximum(sb[keep], 1e-300), axis=0)
+    emd = np.abs(ca - cb).sum(axis=0)
+    return float((emd * sa[keep]).sum() / sa[keep].sum())
+
+
+def world_positions(b, names):
+    """Forward kinematics of the joints whose names contain one of `names`."""
+    js = b["joints"]
+    n = len(b["values"])
+    rots = rotations(b)
+    glob_r, glob_p = [None] * len(js), [None] * len(js)
+    for k, j in enumerate(js):
+        pos_cols = {ch[0]: c for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("position")}
+        local = np.tile(j["offset"], (n, 1))
+        if len(pos_cols) == 3:
+            local = b["values"][:, [pos_cols["X"], pos_cols["Y"], pos_cols["Z"]]]
+        r = rots[k] if rots[k] is not None else Rotation.identity(n)
+        if j["parent"] < 0:
+            glob_r[k], glob_p[k] = r, local
+        else:
+            p = j["parent"]
+            glob_p[k] = glob_p[p] + glob_r[p].apply(local)
+            glob_r[k] = glob_r[p] * r
+    return {j["name"]: glob_p[k] for k, j in enumerate(js) if any(s in j["name"] for s in names)}
+
+
+def foot_slide(b):
+    feet = world_positions(b, ["Foot", "foot", "Ankle", "ankle"])
+    speeds = []
+    for name, p in feet.items():
+        if "Toe" in name or "toe" in name:
+            continue
+        h = p[:, 1]
+        lo, hi = h.min(), h.max()
+        contact = h[:-1] < lo + 0.15 * (hi - lo)
+        v = np.linalg.norm(p[1:, [0, 2]] - p[:-1, [0, 2]], axis=1)
+        if contact.any():
+            speeds.append(v[contact].mean())
+    return float(np.mean(speeds)) if speeds else float("nan")
+
+
+def travel_per_cycle(b, cycle):
+    for j in b["joints"]:
+        pc = {ch[0]: c for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("position")}
+        if len(pc) != 3:
+            continue
+        xz = b["values"][:, [pc["X"], pc["Z"]]]
+        if np.abs(xz[-1] - xz[0]).sum() < 1e-6:
+            continue
+        if len(xz) <= cycle:
+            return np.linalg.norm(xz[-1] - xz[0]) * cycle / max(1, len(xz) - 1)
+        d = np.linalg.norm(xz[cycle:] - xz[:-cycle], axis=1)
+        return float(np.median(d))
+    return 0.0
+
+
+def wraps(b_out):
+    rc = [c for j in b_out["joints"] for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
+    v = b_out["values"][:, rc]
+    return int((np.abs(np.diff(v, axis=0)) > 90).any(axis=1).sum())
+
+
+
+
+def crossfade_concat(src_path, out_path, frames_out, loop_frames=None, blend=8):
+    """Copies of the clip (or of its first loop_frames) joined with a linear blend of `blend`
+    frames on the raw channel values after unwrapping Euler angles (what an animation tool's
+    cycle/crossfade does on curves); root travel continues by offsetting positions."""
+    text = open(src_path, "rb").read().decode("utf-8", "replace")
+    head = text[:text.index("MOTION")]
+    b = parse_bvh(src_path)
+    v = b["values"].copy()
+    rc = [c for j in b["joints"] for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
+    v[:, rc] = np.degrees(np.unwrap(np.radians(v[:, rc]), axis=0))
+    clip = v if loop_frames is None else v[:loop_frames]
+    root = b["joints"][0]
+    pos = [c for j in b["joints"] for c, ch in zip(j["cols"], j["channels"]) if ch in ("Xposition", "Zposition")]
+    out = clip.copy()
+    while len(out) < frames_out + blend:
+        nxt = clip.copy()
+        nxt[:, pos] += out[-1, pos] - nxt[0, pos] + (out[-1, pos] - out[-2, pos])
+        w = np.linspace(0, 1, blend + 2)[1:-1][:, None]
+        mixed = (1 - w) * out[-blend:] + w * nxt[:blend]
+        out = np.concatenate([out[:-blend], mixed, nxt[blend:]])
+    out = out[:frames_out]
+    del root
+    with open(out_path, "w") as fh:
+        fh.write(head + "MOTION\nFrames: %d\nFrame Time: %.7f\n" % (len(out), b["frame_time"]))
+        for row in out:
+            fh.write(" ".join("%.6g" % x for x in row) + "\n")
+
+
+def measure(inp, out, cycle, cyclic):
+    a, b = parse_bvh(inp), parse_bvh(out)
+    ra, rb = rotations(a), rotations(b)
+    sa, ja = frame_stats(ra)
+    sb, jb = frame_stats(rb, cyclic)
+    p_step, p_jump = np.percentile(sa, 99), np.percentile(ja, 99)
+    over = np.zeros(len(sb), bool)
+    over[:len(sb)] |= sb > p_step
+    over[:len(jb)] |= jb > p_jump
+    return {
+        "frames": len(b["values"]),
+        "over_p99": 100.0 * over.mean(),
+        "max_jump_ratio": float(jb.max() / p_jump) if p_jump > 0 else float("nan"),
+        "wraps": wraps(b),
+        "npss": npss(rotvec_curves(ra), rotvec_curves(rb)),
+        "travel": travel_per_cycle(b, cycle) / max(1e-9, travel_per_cycle(a, cycle)),
+        "slide": foot_slide(b) / max(1e-9, foot_slide(a)),
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--tfwarp", default=os.path.join(ROOT, "build", "tfwarp"))
+    ap.add_argument("--results", default=os.path.join(HERE, "RESULTS.md"))
+    args = ap.parse_args()
+    tf = os.path.abspath(args.tfwarp)
+    files = [os.path.join(ROOT, "media", "walk.bvh")] + [os.path.join(SHARED, w) for w in WALKS]
+    rows = []
+    tmp = tempfile.mkdtemp(prefix="tfwarp-motion-")
+    for path in files:
+        if not os.path.exists(path):
+            print("missing", path, file=sys.stderr)
+            continue
+        name = os.path.basename(path)
+        info = json.loads(subprocess.run([tf, "cycle", path, "--json"], capture_output=True, text=True, check=True).stdout)
+        rate = info["rate"]
+        cycle = int(round(info["cycle_frames"])) if info["found"] else int(round(rate))
+        n = len(parse_bvh(path)["values"])
+        a = parse_bvh(path)
+        rows.append((name, "input itself", "-", measure(path, path, cycle, False),
+                     "%s" % ("%.1f" % info["cycle_frames"] if info["found"] else "none")))
+        del a
+        for factor in (2.0, 3.5):
+            m = int(round(factor * n))
+            for method, argv in (("tfwarp lct", ["--length", str(m)]),
+                                 ("tfwarp resample", ["--length", str(m), "--method", "resample"])):
+                out = os.path.join(tmp, "%s_%s_%g.bvh" % (name, method.split()[1], factor))
+                r = subprocess.run([tf, "stretch", path, out] + argv, capture_output=True, text=True)
+                if r.returncode != 0:
+                    rows.append((name, method, "x%g" % factor, None, r.stderr.strip()))
+                    continue
+                rows.append((name, method, "x%g" % factor, measure(path, out, cycle, False), ""))
+            out = os.path.join(tmp, "%s_xfade_%g.bvh" % (name, factor))
+            crossfade_concat(path, out, m)
+            rows.append((name, "crossfade concat", "x%g" % factor, measure(path, out, cycle, False), ""))
+        for root in ("travel", "inplace"):
+            out = os.path.join(tmp, "%s_loop_%s.bvh" % (name, root))
+            r = subprocess.run([tf, "loop", path, out, "--cycles", "2", "--root", root], capture_output=True, text=True)
+            if r.returncode != 0:
+                rows.append((name, "tfwarp loop --root " + root, "2 cycles", None, r.stderr.strip()))
+            else:
+                meas = measure(path, out, cycle, True)
+                if root == "inplace":
+                    meas["travel"] = float("nan")
+                rows.append((name, "tfwarp loop --root " + root, "2 cycles", meas, ""))
+        if info["found"]:
+            out = os.path.join(tmp, "%s_xfade_loop.bvh" % name)
+            crossfade_concat(path, out, 2 * cycle, loop_frames=2 * cycle + 8)
+            rows.append((name, "crossfade loop", "2 cycles", measure(path, out, cycle, True), ""))
+
+    lines = ["<!-- motion:begin -->", "## Motion: stretch and loop on real walks (bench/motion.py)", "",
+             "Command (from the project root): `/usr/bin/python3 bench/motion.py --tfwarp %s`" % os.path.relpath(tf, ROOT), "",
+             "Metric definitions: the docstring of bench/motion.py. 'over p99 %' for the input itself is the",
+             "reference (about 1-2 %); loops are measured cyclically (the wrap counts as a frame step).",
+             "Resample keeps the distance travelled over the whole clip, so per cycle of the input's cadence it",
+             "covers 1/r of it (slow motion) and its spectrum moves down by r: the NPSS column shows what the",
+             "cycle-repeating methods keep. In-place loops slide the planted feet by design (the travel is",
+             "removed). Clips of about two cycles or less (bvhpython 69 frames, games105 100 frames) leave the",
+             "planner no interior window to repeat: see the lct rows there.", "",
+             "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in |",
+             "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, method, req, m, note in rows:
+        if m is None:
+            lines.append("| %s | %s | %s | | | failed: %s | | | | | |" % (name, method, req, note.replace("|", "/")))
+            continue
+        lines.append("| %s | %s | %s | %s | %d | %.1f | %.2f | %d | %.4f | %.3f | %.2f |" % (
+            name, method, req, note, m["frames"], m["over_p99"], m["max_jump_ratio"], m["wraps"], m["npss"],
+            m["travel"], m["slide"]))
+    lines.append("<!-- motion:end -->")
+    section = "\n".join(lines)
+    print(section)
+    text = open(args.results).read() if os.path.exists(args.results) else "# tfwarp benchmark results\n"
+    if "<!-- motion:begin -->" in text:
+        a = text.index("<!-- motion:begin -->")
+        b = text.index("<!-- motion:end -->") + len("<!-- motion:end -->")
+        text = text[:a] + section + text[b:]
+    else:
+        text = text.rstrip("\n") + "\n\n" + section + "\n"
+    with open(args.results, "w") as fh:
+        fh.write(text)
+
+
+if __name__ == "__main__":
+    main()

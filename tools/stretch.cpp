@@ -1,11 +1,14 @@
 // tfwarp stretch IN OUT: change a stream's duration to an exact length.
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
+#include "av/audio_stream.hpp"
 #include "av/error.hpp"
 #include "av/text_file.hpp"
 #include "commands.hpp"
@@ -14,6 +17,7 @@
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "warp/audio_analysis.hpp"
+#include "warp/audio_stretcher.hpp"
 #include "warp/planner.hpp"
 #include "warp/warp.hpp"
 
@@ -25,63 +29,98 @@ constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
 
 int run_stretch_audio(const StretchRequest& r) {
     check_stretch_options(r);
-    av::check_output_path(r.input, r.output);
+    if (r.output != "-") av::check_output_path(r.input, r.output);
     if (!r.report.empty()) {
         if (r.report == r.output) throw av::Error(r.report + ": the report would overwrite the output");
         av::check_output_path(r.input, r.report);
     }
 
+    // Audio streams through in blocks: memory stays about one section whatever the length.
     Stopwatch clock;
-    const av::AudioFile in = av::read_audio_file(r.input);
-    const double t_read = clock.lap_ms();
-    av::audio_format_for_path(r.output, in.format);  // an unwritable format fails before the work
-    const warp::Track& track = in.track;
-    const StretchTarget target = resolve_stretch_target(r, track.frames(), track.rate,
-                                                        kAudioMinRatio, kAudioMaxRatio, "audio");
-    if (r.window > 0 && (r.window < 2 || static_cast<std::size_t>(r.window) > track.frames()))
+    av::AudioReader reader(r.input);
+    const av::AudioInfo info = reader.info();
+    if (r.output != "-") av::audio_format_for_path(r.output, info.format);  // unwritable format: fail first
+    const bool length_known = info.frames > 0;
+    if (!length_known && !r.factor)
+        throw av::Error(r.input + ": the length of a stream is not known in advance: use --factor");
+    std::optional<StretchTarget> target;
+    if (length_known)
+        target = resolve_stretch_target(r, info.frames, info.rate, kAudioMinRatio, kAudioMaxRatio, "audio");
+    else if (!(*r.factor >= kAudioMinRatio && *r.factor <= kAudioMaxRatio))
+        throw av::Error("--factor " + format_number(*r.factor) + " is outside the audio range " +
+                        format_number(kAudioMinRatio) + " .. " + format_number(kAudioMaxRatio));
+    if (r.window > 0 && (r.window < 2 || (length_known && static_cast<std::size_t>(r.window) > info.frames)))
         throw av::Error("--window " + std::to_string(r.window) +
-                        " must be between 2 and the input's length (" +
-                        std::to_string(track.frames()) + " frames)");
+                        " must be between 2 and the input's length (" + std::to_string(info.frames) + " frames)");
 
     warp::AudioAnalysisParams analysis_params;
     analysis_params.fixed_window = static_cast<std::size_t>(r.window);
-    const warp::Analysis analysis = warp::analyse_audio(track, analysis_params);
-    const double t_analyse = clock.lap_ms();
-    const warp::Plan plan = warp::plan_warp(analysis.partition, analysis.cost, target.map,
-                                            track.rate, target.output_frames);
-    const double t_plan = clock.lap_ms();
-    const warp::Track out = warp::apply_plan(track, plan);
-    const double t_warp = clock.lap_ms();
-    if (out.frames() != target.output_frames || out.channel_count() != track.channel_count())
-        throw av::Error("internal error: the warp produced " + std::to_string(out.frames()) +
-                        " frames in " + std::to_string(out.channel_count()) + " channels, not " +
-                        std::to_string(target.output_frames) + " in " +
-                        std::to_string(track.channel_count()));
-    const av::AudioWriteResult written = av::write_audio_file(r.output, out, in.format);
-    const double t_write = clock.lap_ms();
+    const warp::OutputClock output_clock =
+        target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
+               : warp::OutputClock::from_factor(*r.factor);
+    warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params);
+    av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
+
+    std::vector<std::vector<float>> in_block, out_block;
+    std::vector<const float*> planar(info.channels);
+    double t_read = 0, t_write = 0;
+    std::size_t written_frames = 0;
+    const auto drain = [&]() {
+        out_block.assign(info.channels, {});
+        const std::size_t n = stretcher.pull(out_block);
+        Stopwatch w;
+        writer.write(out_block, 0, n);
+        t_write += w.lap_ms();
+        written_frames += n;
+    };
+    for (;;) {
+        Stopwatch rd;
+        in_block.assign(info.channels, {});
+        const std::size_t n = reader.read(in_block, 1 << 16);
+        t_read += rd.lap_ms();
+        if (n == 0) break;
+        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = in_block[c].data();
+        stretcher.push(planar.data(), n);
+        drain();
+    }
+    stretcher.finish();
+    drain();
+    Stopwatch fin;
+    const av::AudioWriteResult written = writer.finish();
+    t_write += fin.lap_ms();
     const double t_total = clock.total_ms();
 
-    const std::size_t jumps = plan.jump_count();
+    const std::size_t in_frames = static_cast<std::size_t>(stretcher.input_frames());
+    const std::size_t want = target ? target->output_frames : static_cast<std::size_t>(stretcher.output_frames());
+    if (written_frames != want)
+        throw av::Error("internal error: the warp produced " + std::to_string(written_frames) + " frames, not " +
+                        std::to_string(want));
+    const warp::StretchStats& stats = stretcher.stats();
+    const double in_seconds = static_cast<double>(in_frames) / info.rate;
+    const double out_seconds = static_cast<double>(written_frames) / info.rate;
+    const std::size_t channels = info.channels;
+    const std::size_t jumps = stats.jumps;
     if (!r.report.empty()) {
         nlohmann::json report;
         report["input"] = r.input;
         report["output"] = r.output;
-        report["input_frames"] = track.frames();
-        report["input_seconds"] = track.seconds();
-        report["output_frames"] = out.frames();
-        report["output_seconds"] = out.seconds();
-        report["ratio"] = out.seconds() / track.seconds();
-        report["rate"] = track.rate;
-        report["channels"] = track.channel_count();
-        report["input_format"] = av::audio_format_name(in.format);
+        report["input_frames"] = in_frames;
+        report["input_seconds"] = in_seconds;
+        report["output_frames"] = written_frames;
+        report["output_seconds"] = out_seconds;
+        report["ratio"] = out_seconds / in_seconds;
+        report["rate"] = info.rate;
+        report["channels"] = channels;
+        report["input_format"] = info.format_name;
         report["output_format"] = av::audio_format_name(written.format);
         report["window_mode"] = r.window > 0 ? "fixed" : "adaptive";
-        report["input_windows"] = analysis.partition.window_count();
-        report["output_windows"] = plan.windows.size();
+        report["input_windows"] = stats.input_windows;
+        report["sections"] = stats.sections;
+        report["output_windows"] = stats.output_windows;
         report["jumps"] = jumps;
         report["clipped_samples"] = written.clipped_samples;
-        report["timing_ms"] = {{"read", t_read},   {"analyse", t_analyse}, {"plan", t_plan},
-                               {"warp", t_warp},   {"write", t_write},     {"total", t_total}};
+        report["timing_ms"] = {{"read", t_read},   {"analyse", stats.analyse_ms}, {"plan", stats.plan_ms},
+                               {"warp", stats.warp_ms}, {"write", t_write},  {"total", t_total}};
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
 
@@ -89,14 +128,14 @@ int run_stretch_audio(const StretchRequest& r) {
         written.clipped_samples
             ? ", " + std::to_string(written.clipped_samples) + " samples clipped"
             : std::string();
-    std::printf(
+    // With the audio on standard output, the summary goes to standard error.
+    std::fprintf(r.output == "-" ? stderr : stdout,
         "%s -> %s: %.3f s -> %.3f s (x%s), %zu -> %zu frames at %s Hz, %zu channel%s, %s; "
         "%zu windows in, %zu out, %zu jumps%s; %.0f ms\n",
-        r.input.c_str(), r.output.c_str(), track.seconds(), out.seconds(),
-        format_number(out.seconds() / track.seconds()).c_str(), track.frames(), out.frames(),
-        format_number(track.rate).c_str(), track.channel_count(),
-        track.channel_count() == 1 ? "" : "s", av::audio_format_name(written.format).c_str(),
-        analysis.partition.window_count(), plan.windows.size(), jumps,
+        r.input.c_str(), r.output.c_str(), in_seconds, out_seconds,
+        format_number(out_seconds / in_seconds).c_str(), in_frames, written_frames,
+        format_number(info.rate).c_str(), channels, channels == 1 ? "" : "s",
+        av::audio_format_name(written.format).c_str(), stats.input_windows, stats.output_windows, jumps,
         clipped_note.c_str(), t_total);
     return 0;
 }

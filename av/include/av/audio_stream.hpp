@@ -1,0 +1,51 @@
+#pragma once
+// Audio files block by block, for streams longer than memory: the same formats and the same
+// exactness as read_audio_file / write_audio_file (integer PCM read as int32 / 2^31, written
+// rounded at its own depth), plus "-" for standard input and output (WAV).
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "av/audio_file.hpp"
+
+namespace av {
+
+class AudioReader {
+public:
+    // "-" reads standard input. Throws av::Error("<path>: <problem>").
+    explicit AudioReader(const std::string& path);
+    ~AudioReader();
+    AudioReader(const AudioReader&) = delete;
+    AudioReader& operator=(const AudioReader&) = delete;
+
+    // frames is 0 when the length is not known in advance (a pipe).
+    const AudioInfo& info() const;
+    // Appends up to max_frames frames to planar[c] (resized to the channel count); returns how
+    // many, 0 at the end. At the end it checks the data was complete (throws when truncated).
+    std::size_t read(std::vector<std::vector<float>>& planar, std::size_t max_frames);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+class AudioWriter {
+public:
+    // `format` is resolved with audio_format_for_path (for "-": WAV). A file is written to a
+    // temporary beside it and renamed by finish(); destroyed unfinished, it leaves nothing.
+    AudioWriter(const std::string& path, const AudioFormat& format, std::size_t channels, double rate);
+    ~AudioWriter();
+    AudioWriter(const AudioWriter&) = delete;
+    AudioWriter& operator=(const AudioWriter&) = delete;
+
+    // Writes frames [begin, begin + frames) of every planar[c].
+    void write(const std::vector<std::vector<float>>& planar, std::size_t begin, std::size_t frames);
+    AudioWriteResult finish();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace av

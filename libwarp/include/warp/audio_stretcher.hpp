@@ -1,0 +1,91 @@
+#pragma once
+// The audio stretch as the tools run it: the input is cut into independent sections of a few
+// seconds, each analysed, planned and warped on its own and pinned to where the map sends its
+// ends. Memory is bounded by a section and a half of input whatever the file's length, and the
+// result depends only on the input and the settings, not on how the input arrives: the
+// whole-file call and block-by-block streaming give the same samples.
+//
+// Sections are cut every `section_seconds` of input (a multiple of the fixed window when one is
+// forced); the last section takes the remainder, merged with the one before it when shorter than
+// half a section. Each section's first and last windows are protected by the planner, so no
+// jump ever folds across a section boundary.
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "warp/audio_analysis.hpp"
+#include "warp/time_map.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+// Where each input frame goes in the output: a monotone map of frames, o(0) = 0.
+class OutputClock {
+public:
+    // The map scaled so that the input's end (input_frames) lands exactly on output_frames.
+    static OutputClock from_map(const TimeMap& map, double rate, std::size_t input_frames,
+                                std::size_t output_frames);
+    // o(s) = round(factor * s): needs no input length (streams of unknown length).
+    static OutputClock from_factor(double factor);
+
+    long long output_frame(long long input_frame) const;
+    // The map of the input section [s0, s1) in the section's own seconds.
+    TimeMap local_map(long long s0, long long s1, double rate) const;
+
+private:
+    std::function<double(double)> exact_;  // input frame -> fractional output frame
+    std::vector<double> corners_;          // input frames where the map changes slope
+};
+
+struct SectionParams {
+    double section_seconds = 6.0;
+};
+
+struct StretchStats {
+    std::size_t sections = 0;
+    std::size_t input_windows = 0;
+    std::size_t output_windows = 0;
+    std::size_t jumps = 0;
+    double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;  // time spent in each phase
+    std::size_t peak_buffered_frames = 0;  // most input frames held at once (memory bound)
+};
+
+class AudioStretcher {
+public:
+    AudioStretcher(std::size_t channels, double rate, OutputClock clock,
+                   AudioAnalysisParams analysis = {}, SectionParams sections = {});
+
+    // Appends `frames` frames: planar[c] points at channel c's samples.
+    void push(const float* const* planar, std::size_t frames);
+    // No more input: the last section is warped.
+    void finish();
+    // Moves every output frame ready so far to the end of out[c] (out is resized to the
+    // channel count). Returns the number of frames moved.
+    std::size_t pull(std::vector<std::vector<float>>& out);
+
+    const StretchStats& stats() const { return stats_; }
+    long long input_frames() const { return consumed_ + static_cast<long long>(buffered()); }
+    long long output_frames() const { return produced_; }
+
+private:
+    std::size_t buffered() const { return input_.empty() ? 0 : input_[0].size() - head_; }
+    void warp_section(std::size_t frames);
+
+    std::size_t channels_;
+    double rate_;
+    OutputClock clock_;
+    AudioAnalysisParams analysis_;
+    std::size_t section_frames_;
+    std::vector<std::vector<float>> input_, output_;
+    std::size_t head_ = 0;       // first unprocessed frame in input_
+    long long consumed_ = 0;     // input frames already warped
+    long long produced_ = 0;     // output frames produced so far
+    bool finished_ = false;
+    StretchStats stats_;
+};
+
+// The whole track through the same sections.
+Track stretch_audio(const Track& input, const OutputClock& clock, const AudioAnalysisParams& analysis = {},
+                    const SectionParams& sections = {}, StretchStats* stats = nullptr);
+
+}  // namespace warp

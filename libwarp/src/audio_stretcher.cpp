@@ -1,0 +1,150 @@
+#include "warp/audio_stretcher.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "warp/error.hpp"
+#include "warp/planner.hpp"
+#include "warp/warp.hpp"
+
+namespace warp {
+
+OutputClock OutputClock::from_map(const TimeMap& map, double rate, std::size_t input_frames,
+                                  std::size_t output_frames) {
+    OutputClock c;
+    const double in_scale = map.input_seconds() * rate / static_cast<double>(input_frames);
+    const double out_scale = static_cast<double>(output_frames) / (map.output_seconds() * rate);
+    c.exact_ = [map, rate, in_scale, out_scale](double s) {
+        return map.output_of_input(s * in_scale / rate) * rate * out_scale;
+    };
+    for (const TimePoint& p : map.points()) c.corners_.push_back(p.input_seconds * rate / in_scale);
+    return c;
+}
+
+OutputClock OutputClock::from_factor(double factor) {
+    if (!(factor > 0) || !std::isfinite(factor)) throw Error("the stretch factor must be a positive number");
+    OutputClock c;
+    c.exact_ = [factor](double s) { return factor * s; };
+    return c;
+}
+
+long long OutputClock::output_frame(long long input_frame) const {
+    return std::llround(exact_(static_cast<double>(input_frame)));
+}
+
+TimeMap OutputClock::local_map(long long s0, long long s1, double rate) const {
+    const long long o0 = output_frame(s0);
+    std::vector<TimePoint> pts;
+    for (double corner : corners_)
+        if (corner > static_cast<double>(s0) + 0.5 && corner < static_cast<double>(s1) - 0.5)
+            pts.push_back({(corner - static_cast<double>(s0)) / rate,
+                           (exact_(corner) - static_cast<double>(o0)) / rate});
+    const double in_s = static_cast<double>(s1 - s0) / rate;
+    const double out_s = static_cast<double>(output_frame(s1) - o0) / rate;
+    // Corners that rounding pushed against the ends are dropped: the map stays increasing.
+    std::vector<TimePoint> kept;
+    for (const TimePoint& p : pts) {
+        const double last_out = kept.empty() ? 0.0 : kept.back().output_seconds;
+        if (p.output_seconds > last_out && p.output_seconds < out_s) kept.push_back(p);
+    }
+    kept.push_back({in_s, out_s});
+    return TimeMap::from_points(std::move(kept), in_s, out_s);
+}
+
+AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
+                               AudioAnalysisParams analysis, SectionParams sections)
+    : channels_(channels), rate_(rate), clock_(std::move(clock)), analysis_(analysis),
+      input_(channels), output_(channels) {
+    if (channels == 0) throw Error("the input has no channels");
+    if (!(rate > 0)) throw Error("the rate must be positive");
+    std::size_t s = static_cast<std::size_t>(std::max(1.0, std::round(sections.section_seconds * rate)));
+    // Fixed windows keep their grid across sections.
+    if (analysis_.fixed_window > 0)
+        s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) * analysis_.fixed_window;
+    section_frames_ = s;
+}
+
+void AudioStretcher::push(const float* const* planar, std::size_t frames) {
+    if (finished_) throw Error("push after finish");
+    for (std::size_t c = 0; c < channels_; ++c) input_[c].insert(input_[c].end(), planar[c], planar[c] + frames);
+    stats_.peak_buffered_frames = std::max(stats_.peak_buffered_frames, buffered());
+    // A section is warped once a section and a half is buffered behind it, so the last
+    // section's merge rule can be decided without knowing the input's length.
+    while (buffered() >= section_frames_ + section_frames_ / 2) warp_section(section_frames_);
+}
+
+void AudioStretcher::finish() {
+    if (finished_) return;
+    finished_ = true;
+    if (buffered() > 0) warp_section(buffered());
+}
+
+void AudioStretcher::warp_section(std::size_t frames) {
+    const long long s0 = consumed_, s1 = consumed_ + static_cast<long long>(frames);
+    const long long o0 = clock_.output_frame(s0), o1 = clock_.output_frame(s1);
+    if (o1 < o0) throw Error("the time map goes backwards");
+    const std::size_t out_frames = static_cast<std::size_t>(o1 - o0);
+    Track section;
+    section.rate = rate_;
+    section.channels.resize(channels_);
+    for (std::size_t c = 0; c < channels_; ++c)
+        section.channels[c].assign(input_[c].begin() + static_cast<long>(head_),
+                                   input_[c].begin() + static_cast<long>(head_ + frames));
+    if (out_frames > 0) {
+        using clock = std::chrono::steady_clock;
+        const auto ms = [](clock::time_point a, clock::time_point b) {
+            return std::chrono::duration<double, std::milli>(b - a).count();
+        };
+        const auto t0 = clock::now();
+        const Analysis a = analyse_audio(section, analysis_);
+        const auto t1 = clock::now();
+        const Plan plan = plan_warp(a.partition, a.cost, clock_.local_map(s0, s1, rate_), rate_, out_frames, a.planner);
+        const auto t2 = clock::now();
+        const Track warped = apply_plan(section, plan);
+        const auto t3 = clock::now();
+        stats_.analyse_ms += ms(t0, t1);
+        stats_.plan_ms += ms(t1, t2);
+        stats_.warp_ms += ms(t2, t3);
+        for (std::size_t c = 0; c < channels_; ++c)
+            output_[c].insert(output_[c].end(), warped.channels[c].begin(), warped.channels[c].end());
+        stats_.input_windows += a.partition.window_count();
+        stats_.output_windows += plan.windows.size();
+        stats_.jumps += plan.jump_count();
+    }
+    ++stats_.sections;
+    consumed_ = s1;
+    produced_ = o1;
+    head_ += frames;
+    // Drop what is done once it outweighs what is left, so the buffer stays about a section.
+    if (head_ > buffered()) {
+        for (auto& ch : input_) ch.erase(ch.begin(), ch.begin() + static_cast<long>(head_));
+        head_ = 0;
+    }
+}
+
+std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
+    out.resize(channels_);
+    const std::size_t n = output_[0].size();
+    for (std::size_t c = 0; c < channels_; ++c) {
+        out[c].insert(out[c].end(), output_[c].begin(), output_[c].end());
+        output_[c].clear();
+    }
+    return n;
+}
+
+Track stretch_audio(const Track& input, const OutputClock& clock, const AudioAnalysisParams& analysis,
+                    const SectionParams& sections, StretchStats* stats) {
+    AudioStretcher stretcher(input.channel_count(), input.rate, clock, analysis, sections);
+    std::vector<const float*> planar;
+    for (const auto& ch : input.channels) planar.push_back(ch.data());
+    stretcher.push(planar.data(), input.frames());
+    stretcher.finish();
+    Track out;
+    out.rate = input.rate;
+    stretcher.pull(out.channels);
+    if (stats) *stats = stretcher.stats();
+    return out;
+}
+
+}  // namespace warp

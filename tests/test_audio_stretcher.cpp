@@ -1,0 +1,106 @@
+// The sectioned audio stretch: streaming in blocks of any size gives exactly the whole-file
+// result, lengths are exact, and memory stays bounded by a section and a half.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "warp/audio_stretcher.hpp"
+
+using namespace warp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A few seconds of something music-like: a gliding tone, noise bursts and clicks, in stereo.
+Track test_signal(double seconds, double rate, unsigned seed) {
+    const std::size_t n = static_cast<std::size_t>(seconds * rate);
+    Track t = make_track(2, n, rate);
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g(0.0f, 0.05f);
+    double phase = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double f = 220.0 * std::pow(2.0, std::sin(i / rate * 0.7));
+        phase += 2 * kPi * f / rate;
+        const float click = (i % static_cast<std::size_t>(rate * 0.37)) < 3 ? 0.8f : 0.0f;
+        t.channels[0][i] = static_cast<float>(0.3 * std::sin(phase)) + g(rng) + click;
+        t.channels[1][i] = static_cast<float>(0.3 * std::sin(phase + 0.5)) + g(rng);
+    }
+    return t;
+}
+
+Track stream_in_blocks(const Track& in, const OutputClock& clock, const AudioAnalysisParams& params,
+                       std::mt19937& rng, StretchStats* stats = nullptr) {
+    AudioStretcher s(in.channel_count(), in.rate, clock, params);
+    Track out;
+    out.rate = in.rate;
+    out.channels.assign(in.channel_count(), {});
+    std::uniform_int_distribution<std::size_t> block(1, 30000);
+    for (std::size_t pos = 0; pos < in.frames();) {
+        const std::size_t n = std::min(block(rng), in.frames() - pos);
+        std::vector<const float*> planar;
+        for (const auto& ch : in.channels) planar.push_back(ch.data() + pos);
+        s.push(planar.data(), n);
+        pos += n;
+        s.pull(out.channels);
+    }
+    s.finish();
+    s.pull(out.channels);
+    if (stats) *stats = s.stats();
+    return out;
+}
+
+}  // namespace
+
+TEST_CASE("streaming in random blocks gives exactly the whole-file result", "[stretcher]") {
+    const Track in = test_signal(20.0, 16000, 1);
+    std::mt19937 rng(2);
+    for (double r : {0.5, 1.25, 2.0}) {
+        for (std::size_t window : {0u, 640u}) {
+            AudioAnalysisParams params;
+            params.fixed_window = window;
+            const auto clock = OutputClock::from_factor(r);
+            StretchStats whole_stats;
+            const Track whole = stretch_audio(in, clock, params, {}, &whole_stats);
+            const Track streamed = stream_in_blocks(in, clock, params, rng);
+            INFO("r = " << r << " window = " << window);
+            REQUIRE(whole.frames() == static_cast<std::size_t>(std::llround(r * in.frames())));
+            REQUIRE(streamed.channels == whole.channels);
+            REQUIRE(whole_stats.sections == 3);
+        }
+    }
+}
+
+TEST_CASE("a time map is followed section by section with an exact total length", "[stretcher]") {
+    const Track in = test_signal(20.0, 16000, 3);
+    const TimeMap map = TimeMap::from_points({{5.0, 4.0}, {12.0, 18.0}, {20.0, 26.0}}, in.seconds());
+    const std::size_t m = 26 * 16000;
+    const auto clock = OutputClock::from_map(map, in.rate, in.frames(), m);
+    const Track whole = stretch_audio(in, clock);
+    REQUIRE(whole.frames() == m);
+    std::mt19937 rng(4);
+    REQUIRE(stream_in_blocks(in, clock, {}, rng).channels == whole.channels);
+    // Section ends sit where the map sends them, to the sample.
+    REQUIRE(clock.output_frame(6 * 16000) == std::llround(map.output_of_input(6.0) * 16000));
+}
+
+TEST_CASE("the stretcher holds at most a section and a half plus one block of input", "[stretcher]") {
+    const Track in = test_signal(60.0, 8000, 5);
+    std::mt19937 rng(6);
+    StretchStats stats;
+    stream_in_blocks(in, OutputClock::from_factor(1.1), {}, rng, &stats);
+    const std::size_t section = 6 * 8000;
+    REQUIRE(stats.sections == 10);
+    REQUIRE(stats.peak_buffered_frames <= section + section / 2 + 30000);
+}
+
+TEST_CASE("short inputs make one section and still hit the length", "[stretcher]") {
+    for (std::size_t n : {50u, 1000u, 8000u * 8}) {
+        Track in = test_signal(static_cast<double>(n) / 8000.0, 8000, 7);
+        for (double r : {0.25, 1.0, 4.0}) {
+            const Track out = stretch_audio(in, OutputClock::from_factor(r));
+            REQUIRE(out.frames() == static_cast<std::size_t>(std::llround(r * n)));
+        }
+    }
+}

@@ -1,0 +1,50 @@
+// `tfwarp stretch` streams: standard input and output work for WAV, and give the same bytes as
+// files; a long input is processed in several sections.
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <sys/wait.h>
+
+#include <nlohmann/json.hpp>
+
+#include "temp_dir.hpp"
+
+namespace {
+
+int sh(const std::string& cmd) {
+    const int raw = std::system(cmd.c_str());
+    return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace
+
+TEST_CASE("stretch from standard input to standard output equals the file path", "[stream][cli]") {
+    tfwarp_test::TempDir dir;
+    const std::string bin = TFWARP_BINARY;
+    const std::string voice = std::string(TFWARP_SOURCE_DIR) + "/media/voice.wav";
+    REQUIRE(sh(bin + " stretch " + voice + " " + dir.file("file.wav") + " --factor 1.3 > /dev/null") == 0);
+    REQUIRE(sh(bin + " stretch - - --factor 1.3 < " + voice + " > " + dir.file("pipe.wav") + " 2> " + dir.file("err.txt")) == 0);
+    REQUIRE(slurp(dir.file("pipe.wav")) == slurp(dir.file("file.wav")));
+    // The summary went to standard error, not into the audio.
+    REQUIRE(slurp(dir.file("err.txt")).find("-> -:") != std::string::npos);
+    // A pipe has no known length: only --factor can say how long the output is.
+    REQUIRE(sh("cat " + voice + " | " + bin + " stretch - " + dir.file("x.wav") + " --length 1000 2> /dev/null") == 2);
+}
+
+TEST_CASE("a long input is stretched in sections with an exact length", "[stream][cli]") {
+    tfwarp_test::TempDir dir;
+    const std::string bin = TFWARP_BINARY;
+    const std::string in = dir.file("long.wav");
+    REQUIRE(sh("sox -n -r 16000 -c 2 -b 16 " + in + " synth 40 sine 300:900 pinknoise vol 0.3 2> /dev/null") == 0);
+    REQUIRE(sh(bin + " stretch " + in + " " + dir.file("out.wav") + " --factor 1.1 --report " + dir.file("r.json") + " > /dev/null") == 0);
+    const auto report = nlohmann::json::parse(slurp(dir.file("r.json")));
+    REQUIRE(report["sections"].get<int>() == 7);  // six of 6 s and the 4 s remainder
+    REQUIRE(report["output_frames"].get<long>() == std::lround(1.1 * 16000 * 40));
+}

@@ -191,6 +191,13 @@ void install_interrupt_cleanup() {
     action.sa_flags = 0;
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    // Past a file-size limit (ulimit -f) the kernel sends SIGXFSZ, whose default action kills
+    // the process on the spot and leaves the temporary behind. Ignored, the write fails with
+    // EFBIG instead, and the ordinary error path removes the temporary and reports it.
+    struct sigaction ignore {};
+    ignore.sa_handler = SIG_IGN;
+    sigemptyset(&ignore.sa_mask);
+    sigaction(SIGXFSZ, &ignore, nullptr);
 }
 
 }  // namespace av

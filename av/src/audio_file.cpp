@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -245,9 +246,51 @@ AudioInfo probe_audio_file(const std::string& path) {
     return out;
 }
 
-AudioFile read_audio_file(const std::string& path) {
-    SF_INFO info{};
-    SndfileHandle file = open_for_reading(path, info);
+namespace {
+
+// An in-memory file for libsndfile's virtual I/O: reads from a fixed buffer, never writes.
+struct MemoryFile {
+    const unsigned char* data = nullptr;
+    sf_count_t size = 0;
+    sf_count_t pos = 0;
+};
+
+sf_count_t memory_length(void* user) { return static_cast<MemoryFile*>(user)->size; }
+
+sf_count_t memory_seek(sf_count_t offset, int whence, void* user) {
+    auto* m = static_cast<MemoryFile*>(user);
+    sf_count_t base = 0;
+    switch (whence) {
+        case SEEK_SET: base = 0; break;
+        case SEEK_CUR: base = m->pos; break;
+        case SEEK_END: base = m->size; break;
+        default: return -1;
+    }
+    // Guard the sum: a header field can ask for any offset.
+    if ((offset > 0 && base > std::numeric_limits<sf_count_t>::max() - offset) || base + offset < 0)
+        return -1;
+    m->pos = base + offset;
+    return m->pos;
+}
+
+sf_count_t memory_read(void* ptr, sf_count_t count, void* user) {
+    auto* m = static_cast<MemoryFile*>(user);
+    if (count <= 0 || m->pos >= m->size) return 0;
+    const sf_count_t n = std::min(count, m->size - m->pos);
+    std::memcpy(ptr, m->data + m->pos, static_cast<std::size_t>(n));
+    m->pos += n;
+    return n;
+}
+
+sf_count_t memory_write(const void*, sf_count_t, void*) { return 0; }
+
+sf_count_t memory_tell(void* user) { return static_cast<MemoryFile*>(user)->pos; }
+
+// Everything after opening, shared by the file and memory readers; errors name `name`.
+AudioFile decode_audio(SNDFILE* handle, const SF_INFO& info, const std::string& path) {
+    SndfileHandle file(handle);
+    if (info.channels < 1 || info.samplerate <= 0)
+        throw Error(path + ": audio header has no channels or no sample rate");
     const auto channels = static_cast<std::size_t>(info.channels);
     const bool integer = is_integer_pcm(sample_type_of(info.format));
 
@@ -255,7 +298,9 @@ AudioFile read_audio_file(const std::string& path) {
     out.format = AudioFormat{info.format};
     out.track.rate = info.samplerate;
     out.track.channels.assign(channels, {});
-    if (info.frames > 0 && info.frames < (sf_count_t{1} << 34) / info.channels)
+    // The header's count is a claim, not a fact (a 100-byte FLAC can promise 2^36 frames):
+    // reserve only what a plausible file needs, and let longer ones grow.
+    if (info.frames > 0 && info.frames <= (sf_count_t{1} << 26) / info.channels)
         for (auto& c : out.track.channels) c.reserve(static_cast<std::size_t>(info.frames));
 
     // 2^-31: libsndfile hands integer PCM of any depth as the top bits of an int32.
@@ -290,6 +335,30 @@ AudioFile read_audio_file(const std::string& path) {
     if (log_says_truncated(file.get()))
         throw Error(path + ": truncated: the audio data ends before the header says it does");
     return out;
+}
+
+}  // namespace
+
+AudioFile read_audio_file(const std::string& path) {
+    SF_INFO info{};
+    SndfileHandle file = open_for_reading(path, info);
+    return decode_audio(file.release(), info, path);
+}
+
+AudioFile read_audio_memory(const void* data, std::size_t size, const std::string& name) {
+    if (size == 0) throw Error(name + ": file is empty");
+    MemoryFile memory{static_cast<const unsigned char*>(data), static_cast<sf_count_t>(size), 0};
+    SF_VIRTUAL_IO io{};
+    io.get_filelen = memory_length;
+    io.seek = memory_seek;
+    io.read = memory_read;
+    io.write = memory_write;
+    io.tell = memory_tell;
+    SF_INFO info{};
+    SNDFILE* handle = sf_open_virtual(&io, SFM_READ, &info, &memory);
+    if (!handle)
+        throw Error(name + ": not a readable audio file (" + sf_strerror(nullptr) + ")");
+    return decode_audio(handle, info, name);
 }
 
 AudioWriteResult write_audio_file(const std::string& path, const warp::Track& track,

@@ -8,7 +8,6 @@
 #include <sys/stat.h>
 
 #include "av/atomic_file.hpp"
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
 
 namespace av {
@@ -49,9 +48,16 @@ void write_text_file(const std::string& path, const std::string& text) {
             const int err = errno;
             throw Error(path + ": cannot open for writing: " + std::strerror(err));
         }
-        if (std::fwrite(text.data(), 1, text.size(), file.get()) != text.size())
-            throw Error(path + ": write failed");
-        if (std::fclose(file.release()) != 0) throw Error(path + ": write failed");
+        errno = 0;
+        if (std::fwrite(text.data(), 1, text.size(), file.get()) != text.size()) {
+            const int err = errno;
+            throw Error(path + ": write failed: " + (err ? std::strerror(err) : "short write"));
+        }
+        // fclose flushes the buffer: a full disk often shows only here.
+        if (std::fclose(file.release()) != 0) {
+            const int err = errno;
+            throw Error(path + ": write failed: " + std::strerror(err));
+        }
     }
     temp.commit();
 }

@@ -59,7 +59,7 @@ std::string lowercase_extension(const std::string& path) {
     return ext;
 }
 
-std::size_t line_of_offset(const std::string& text, std::size_t offset) {
+std::size_t line_of_offset(std::string_view text, std::size_t offset) {
     std::size_t line = 1;
     for (std::size_t i = 0; i < offset && i < text.size(); ++i)
         if (text[i] == '\n') ++line;
@@ -68,13 +68,12 @@ std::size_t line_of_offset(const std::string& text, std::size_t offset) {
 
 }  // namespace
 
-std::vector<warp::TimePoint> read_time_points_csv(const std::string& path) {
-    const std::string text = read_text_file(path);
+std::vector<warp::TimePoint> parse_time_points_csv(std::string_view text, const std::string& path) {
     std::vector<warp::TimePoint> points;
     bool header_allowed = true;
     std::size_t line_no = 0;
     std::size_t pos = 0;
-    if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) pos = 3;  // UTF-8 byte order mark
+    if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte order mark
     while (pos < text.size()) {
         auto end = text.find_first_of("\r\n", pos);
         if (end == std::string::npos) end = text.size();
@@ -108,14 +107,16 @@ std::vector<warp::TimePoint> read_time_points_csv(const std::string& path) {
     return points;
 }
 
-std::vector<warp::TimePoint> read_time_points_json(const std::string& path) {
-    const std::string text = read_text_file(path);
+std::vector<warp::TimePoint> parse_time_points_json(std::string_view text, const std::string& path) {
     nlohmann::json doc;
     try {
         doc = nlohmann::json::parse(text);
     } catch (const nlohmann::json::parse_error& e) {
         throw Error(path + ":" + std::to_string(line_of_offset(text, e.byte > 0 ? e.byte - 1 : 0)) +
                     ": invalid JSON");
+    } catch (const nlohmann::json::exception&) {
+        // e.g. a number too large for a double: nlohmann reports it as out_of_range.
+        throw Error(path + ": invalid JSON (a number out of range)");
     }
     if (!doc.is_object() || !doc.contains("points") || !doc["points"].is_array())
         throw Error(path + ": expected an object with \"points\": [[input_s, output_s], ...]");
@@ -133,6 +134,14 @@ std::vector<warp::TimePoint> read_time_points_json(const std::string& path) {
     }
     if (points.empty()) throw Error(path + ": \"points\" is empty");
     return points;
+}
+
+std::vector<warp::TimePoint> read_time_points_csv(const std::string& path) {
+    return parse_time_points_csv(read_text_file(path), path);
+}
+
+std::vector<warp::TimePoint> read_time_points_json(const std::string& path) {
+    return parse_time_points_json(read_text_file(path), path);
 }
 
 std::vector<warp::TimePoint> read_time_points(const std::string& path) {

@@ -26,7 +26,9 @@ private:
     bool committed_ = false;
 };
 
-// Installs SIGINT/SIGTERM handlers that remove every live temporary file and exit non-zero.
+// Installs SIGINT/SIGTERM handlers that remove every live temporary file and exit non-zero
+// (128 + signal), and ignores SIGXFSZ so that a file-size limit fails the write (EFBIG) and
+// goes through the ordinary error path instead of killing the process mid-file.
 void install_interrupt_cleanup();
 
 }  // namespace av

@@ -40,6 +40,9 @@ struct AudioWriteResult {
 // Throws av::Error("<path>: <problem>") for a missing, empty, unreadable, non-audio or
 // truncated file.
 AudioFile read_audio_file(const std::string& path);
+// The same reader on a file's bytes in memory (`size` bytes at `data`, not copied); errors
+// name `name`.
+AudioFile read_audio_memory(const void* data, std::size_t size, const std::string& name);
 AudioInfo probe_audio_file(const std::string& path);
 
 // The format a file written to `path` gets: the container from the extension (.wav .flac .ogg

@@ -17,11 +17,18 @@
 //    "input_seconds": 3.0, "output_seconds": 4.5,
 //    "points": [[0, 0], [1.5, 2.25], [3.0, 4.5]]}
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "warp/time_map.hpp"
 
 namespace av {
+
+// The points in `text`; errors name `name` as if it were the file's path, so the readers
+// below are these parsers on the file's bytes (and a fuzzer can call them in memory).
+// Throws av::Error "<name>:<line>: <problem>" for a malformed line, "<name>: ..." otherwise.
+std::vector<warp::TimePoint> parse_time_points_csv(std::string_view text, const std::string& name);
+std::vector<warp::TimePoint> parse_time_points_json(std::string_view text, const std::string& name);
 
 // Throws av::Error "<path>:<line>: <problem>" for a malformed line, "<path>: ..." otherwise.
 std::vector<warp::TimePoint> read_time_points_csv(const std::string& path);

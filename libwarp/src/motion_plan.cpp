@@ -165,7 +165,18 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         if (!(a.cycle_frames > 0)) a.cycle_frames = std::max(1.0, std::round(curves.rate));
     }
     a.window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(a.cycle_frames)), 4, n);
-    a.partition = make_uniform_partition(n, a.window, window_radius(a.window, params.radius_fraction));
+    // Bounds at whole multiples of the sub-frame cycle (33.2 -> 33, 33, 33, 33, 34, ...), so that
+    // every window is within half a frame of one true cycle and a repeat keeps its phase.
+    std::vector<std::size_t> bounds{0};
+    const double step = params.fixed_window > 0 ? static_cast<double>(a.window) : std::max(4.0, a.cycle_frames);
+    for (std::size_t k = 1;; ++k) {
+        const auto b = static_cast<std::size_t>(std::lround(step * static_cast<double>(k)));
+        if (b >= n) break;
+        bounds.push_back(b);
+    }
+    if (bounds.size() > 1 && static_cast<double>(n - bounds.back()) < 0.5 * step) bounds.pop_back();
+    bounds.push_back(n);
+    a.partition = make_partition_from_bounds(std::move(bounds), window_radius(a.window, params.radius_fraction));
     std::vector<std::size_t> all;
     for (const ChannelGroup& g : groups) all.insert(all.end(), g.channels.begin(), g.channels.end());
     if (all.empty())

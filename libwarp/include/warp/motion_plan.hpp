@@ -42,7 +42,7 @@ enum class GroupPhase {
 struct MotionPlanParams {
     CycleParams cycle{0.25, 2.5, 0.5};
     std::size_t fixed_window = 0;     // > 0: this window (frames) instead of the cycle
-    double radius_fraction = 0.4;     // fold radius = this x window
+    double radius_fraction = 0.5;     // fold radius = this x window
     double protect_ratio = 3.0;       // a window this many times less alike than the median is never repeated
     GroupPhase phase = GroupPhase::Shared;
     PlannerParams planner{};

@@ -17,6 +17,7 @@ CommandTable register_commands(CLI::App& app) {
     commands["sync"] = add_sync_command(app);
     commands["align"] = add_align_command(app);
     commands["preview"] = add_preview_command(app);
+    commands["plot"] = add_plot_command(app);
     return commands;
 }
 

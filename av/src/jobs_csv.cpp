@@ -17,7 +17,10 @@ bool split_csv_line(std::string_view line, std::vector<std::string>& fields) {
             if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') { fields.back() += '"'; ++i; }
             else if (c == '"') quoted = false;
             else fields.back() += c;
-        } else if (c == '"') {
+        } else if (c == '"' && fields.back().find_first_not_of(" \t") == std::string::npos) {
+            // A quote opens a quoted field only at its start; inside an unquoted field (the
+            // options) quotes are kept for the word splitter.
+            fields.back().clear();
             quoted = true;
         } else if (c == ',') {
             fields.emplace_back();

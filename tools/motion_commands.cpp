@@ -232,10 +232,11 @@ int run_loop_motion(const LoopRequest& r) {
     const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
     const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
     av::write_motion(r.output, m.stream, raw);
-    std::printf("%s -> %s: %lld cycle%s of %zu frames from frame %zu, %zu frames at %s fps (%.3f s), %s, root %s\n",
+    const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
+    std::printf("%s -> %s: %lld cycle%s of %zu frames from frame %zu, %zu frames at %s fps (%.3f s), %s%s\n",
                 r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s", loop.window, loop.begin,
                 raw.frames(), format_number(raw.rate).c_str(), raw.seconds(),
-                window_note(analysis, "--window", r.window > 0).c_str(), r.root.c_str());
+                window_note(analysis, "--window", r.window > 0).c_str(), root_note.c_str());
     return 0;
 }
 

@@ -327,10 +327,7 @@ def main():
         + ", ".join(f"{w} {e}" for w, e in voices["per_word"]) + ".",
         "",
         "60 s dub: the `timing_ms.total` in the report (read, features, DTW, LCT warp, write) is the",
-        "tfwarp time above; the target is under 2 s on this machine. Times depend on load: this run shared
-the 2 cores with other builds (an earlier unloaded run of the 60 s case took 1.5 s). The OUT-vs-GUIDE
-worst of 120 ms is the lag search limit: windows where the envelope correlation locked onto
-another syllable; the map error (exact, no correlation) is the tighter figure.",
+        "tfwarp time above; the target is under 2 s on this machine.",
     ]
     text = "\n".join(lines)
     print(text)

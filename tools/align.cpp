@@ -16,11 +16,9 @@
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "sync_commands.hpp"
-#include "warp/audio_analysis.hpp"
+#include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
-#include "warp/planner.hpp"
-#include "warp/warp.hpp"
 
 namespace tfwarp {
 namespace {
@@ -174,9 +172,11 @@ int run_align(const AlignRequest& r) {
 
     const warp::Track& track = dub.track;
     const auto output_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * track.rate));
-    const warp::Analysis analysis = warp::analyse_audio(track);
-    const warp::Plan plan = warp::plan_warp(analysis.partition, analysis.cost, map, track.rate, output_frames);
-    const warp::Track out = warp::apply_plan(track, plan);
+    // The same sectioned stretcher as `stretch`: a map is applied the same streaming way
+    // whichever command computed it.
+    warp::StretchStats stats;
+    const warp::Track out = warp::stretch_audio(
+        track, warp::OutputClock::from_map(map, track.rate, track.frames(), output_frames), {}, {}, &stats);
     const double t_warp = clock.lap_ms();
     av::AudioFormat format = dub.format;
     const av::AudioWriteResult written = av::write_audio_file(r.output, out, format);
@@ -202,6 +202,8 @@ int run_align(const AlignRequest& r) {
         static_cast<double>(out.frames()) - guide_seconds * track.rate;
     report["clipped_samples"] = written.clipped_samples;
     report["warnings"] = warnings;
+    report["jumps"] = stats.jumps;
+    report["sections"] = stats.sections;
     report["timing_ms"] = {{"read", t_read}, {"features", t_features}, {"dtw", t_dtw},
                            {"warp", t_warp}, {"write", t_write}, {"total", clock.total_ms()}};
     if (!r.report.empty()) av::write_text_file(r.report, report.dump(2) + "\n");

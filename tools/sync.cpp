@@ -20,10 +20,9 @@
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
+#include "sync_beats.hpp"
 #include "sync_commands.hpp"
-#include "warp/audio_analysis.hpp"
-#include "warp/planner.hpp"
-#include "warp/warp.hpp"
+#include "warp/audio_stretcher.hpp"
 
 namespace tfwarp {
 namespace {
@@ -121,12 +120,12 @@ int run_sync(const SyncRequest& r) {
         throw av::Error("--method " + r.method + ": expected lct or resample");
     if (!r.ref_stream.empty() && r.ref_stream != "audio" && r.ref_stream != "video")
         throw av::Error("--ref-stream " + r.ref_stream + ": expected audio or video");
-    if (r.beats) throw av::Error("--beats is not implemented yet");
     av::check_output_path(r.input, r.output);
     if (!r.report.empty()) {
         if (r.report == r.output) throw av::Error(r.report + ": the report would overwrite the output");
         av::check_output_path(r.input, r.report);
     }
+    if (r.beats) return run_sync_beats(r);
     Stopwatch clock;
     const Reference ref = probe_reference(r);
     const bool motion = is_motion_path(r.input);
@@ -164,10 +163,10 @@ int run_sync(const SyncRequest& r) {
         if (r.method == "resample") {
             out = resample_by_map(audio.track, map, out_frames);
         } else {
-            const warp::Analysis analysis = warp::analyse_audio(audio.track);
-            const warp::Plan plan = warp::plan_warp(analysis.partition, analysis.cost, map, in_rate, out_frames);
-            jumps = plan.jump_count();
-            out = warp::apply_plan(audio.track, plan);
+            warp::StretchStats stats;
+            out = warp::stretch_audio(audio.track, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
+                                      {}, {}, &stats);
+            jumps = stats.jumps;
         }
         produced = out.frames();
         av::write_audio_file(r.output, out, audio.format);
@@ -264,7 +263,7 @@ RunCommand add_sync_command(CLI::App& app) {
     cmd->add_option("--method", req->method, "lct (keep pitch / cadence) or resample (speed up or slow down)")->capture_default_str()
         ->type_name("lct|resample");
     cmd->add_option("--report", req->report, "write durations, factor and error as JSON")->type_name("FILE.json");
-    cmd->add_flag("--beats", req->beats, "motion to music: put cycle boundaries on beats (not implemented yet)");
+    cmd->add_flag("--beats", req->beats, "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
     return [req, markers, m]() {
         SyncRequest r = *req;
         if (m->count()) r.markers = *markers;

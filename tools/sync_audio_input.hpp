@@ -1,6 +1,7 @@
 #pragma once
-// Audio for `sync` and `align` from whatever file the user has: libsndfile first (it keeps
-// the sample format for writing back), then FFmpeg (MP4/MOV/MKV/MP3..., the audio of a video).
+// Audio for `sync` and `align` from whatever file the user has, through av::read_audio_any
+// (libsndfile first, keeping the sample format for writing back; then FFmpeg for MP4/MOV/MKV/
+// MP3..., the audio of a video).
 // Empty and silent streams are refused here, so nothing downstream aligns or writes garbage.
 #include <string>
 

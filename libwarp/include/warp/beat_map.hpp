@@ -1,0 +1,48 @@
+#pragma once
+// A time map that puts a motion's footfalls on a soundtrack's beats (issue 5, `sync --beats`).
+//
+// Every `steps` footfalls are anchored to every `beats` beats, (steps, beats) one of (1, 1),
+// (2, 1) or (1, 2), whichever asks the smallest change of pace; between anchors the map is
+// linear, so the motion's pace changes by the local rate. The pace is the map's rate relative
+// to `base_rate` (1 when the motion keeps its cadence and the duration is fitted afterwards by
+// whole cycles; the overall duration ratio when the map itself fits the duration), and every
+// local rate must lie within [base/max_pace, base*max_pace]: where the beats ask more (a tempo
+// change, a stop), the chain of anchors ends there and the rest follows at the last pace.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "warp/time_map.hpp"
+
+namespace warp {
+
+struct BeatMapParams {
+    double max_pace = 1.25;     // largest change of pace, either way
+    std::size_t max_lead_steps = 4;  // the first anchor is one of the first footfalls
+};
+
+struct BeatMap {
+    bool placed = false;
+    std::string why;              // when not placed: what the tempo did not allow
+    int steps = 1, beats = 1;     // footfalls per anchor, beats per anchor
+    double step_seconds = 0.0;    // median footfall spacing of the input
+    double beat_seconds = 0.0;    // median beat spacing
+    double pace = 1.0;            // nominal rate: beats x beat / (steps x step)
+    std::vector<TimePoint> anchors;  // footfall (input s) -> beat (output s)
+    TimeMap map = TimeMap::from_durations(1.0, 1.0);  // input s -> output s
+};
+
+// footfalls: input seconds, increasing; beat_times: output seconds, increasing. output_seconds
+// > 0 pins the input's end there (the map fits the duration itself); 0 lets the map end where
+// the last pace takes it. Not placed (map = the plain fit) when there are fewer than two
+// footfalls or beats or no pairing fits the pace range.
+BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
+                      double input_seconds, double output_seconds, double base_rate,
+                      const BeatMapParams& params = {});
+
+// Mean |t - nearest beat| over the times within [first beat - half a period, last beat + half
+// a period]; with subdivide, the midpoints between beats count as beats too. NaN when none.
+double mean_offset_to_beats(const std::vector<double>& times, const std::vector<double>& beat_times,
+                            bool subdivide = false);
+
+}  // namespace warp

@@ -1,0 +1,36 @@
+#pragma once
+// Beats of a soundtrack (issue 5, `sync --beats`), after Ellis, "Beat tracking by dynamic
+// programming" (J. New Music Research 36(1), 2007): an onset-strength envelope (positive
+// log-mel flux), the tempo as the strongest autocorrelation lag weighted by a log-Gaussian
+// tempo prior, then the beat times as the path through the envelope that best trades onset
+// strength against spacing close to that period.
+#include <cstddef>
+#include <vector>
+
+#include "warp/track.hpp"
+
+namespace warp {
+
+struct BeatParams {
+    double hop_seconds = 0.005;    // onset envelope rate
+    double min_bpm = 50.0, max_bpm = 220.0;
+    double prior_bpm = 120.0;      // centre of the tempo prior (Ellis: 120)
+    double prior_octaves = 1.0;    // its width, in octaves
+    double tightness = 100.0;      // Ellis's alpha: how strictly beats keep the period
+};
+
+struct Beats {
+    double period_seconds = 0.0;   // 0 when no tempo was found
+    double bpm = 0.0;
+    std::vector<double> times;     // seconds, increasing
+    double tempo_strength = 0.0;   // normalised autocorrelation at the period, 0 .. 1
+};
+
+// Positive spectral flux of log-mel bands every hop_seconds (mono mix), mean removed by a
+// one-second moving average and scaled to unit deviation. Empty for an empty track.
+std::vector<double> onset_strength(const Track& audio, double hop_seconds);
+
+// Empty times (period 0) when the track has no periodic onsets.
+Beats track_beats(const Track& audio, const BeatParams& params = {});
+
+}  // namespace warp

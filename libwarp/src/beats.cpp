@@ -1,0 +1,127 @@
+#include "warp/beats.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "warp/features.hpp"
+
+namespace warp {
+
+std::vector<double> onset_strength(const Track& audio, double hop_seconds) {
+    FeatureParams fp;
+    fp.hop_seconds = hop_seconds;
+    fp.window_seconds = 0.032;
+    fp.normalise = false;
+    const FeatureFrames f = compute_features(audio, fp);
+    const std::size_t n = f.frames();
+    std::vector<double> o(n, 0.0);
+    if (n < 3) return {};
+    for (std::size_t k = 1; k < n; ++k) {
+        double s = 0.0;
+        for (std::size_t d = 0; d < f.dims; ++d) s += std::max(0.0f, f.frame(k)[d] - f.frame(k - 1)[d]);
+        o[k] = s / static_cast<double>(f.dims);
+    }
+    // A local mean removed so that a loud passage does not count as one long onset.
+    const auto half = static_cast<std::size_t>(std::lround(0.5 / f.hop_seconds));
+    std::vector<double> prefix(n + 1, 0.0);
+    for (std::size_t k = 0; k < n; ++k) prefix[k + 1] = prefix[k] + o[k];
+    std::vector<double> out(n);
+    double sq = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const std::size_t a = k > half ? k - half : 0, b = std::min(n, k + half + 1);
+        out[k] = std::max(0.0, o[k] - (prefix[b] - prefix[a]) / static_cast<double>(b - a));
+        sq += out[k] * out[k];
+    }
+    const double dev = std::sqrt(sq / static_cast<double>(n));
+    if (dev > 0)
+        for (double& v : out) v /= dev;
+    return out;
+}
+
+Beats track_beats(const Track& audio, const BeatParams& params) {
+    Beats beats;
+    const std::vector<double> o = onset_strength(audio, params.hop_seconds);
+    const std::size_t n = o.size();
+    if (n < 4) return beats;
+    const double hop = audio.seconds() / static_cast<double>(n - 1);
+
+    // Tempo: autocorrelation (unbiased) under the log-Gaussian prior.
+    const auto lo = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
+    const auto hi = std::min(n / 2, static_cast<std::size_t>(std::ceil(60.0 / params.min_bpm / hop)));
+    if (hi <= lo + 1) return beats;
+    double r0 = 0.0;
+    for (double v : o) r0 += v * v;
+    r0 /= static_cast<double>(n);
+    if (!(r0 > 0)) return beats;
+    std::vector<double> r(hi + 2, 0.0);
+    for (std::size_t lag = lo - 1; lag <= hi + 1 && lag < n; ++lag) {
+        double s = 0.0;
+        for (std::size_t k = 0; k + lag < n; ++k) s += o[k] * o[k + lag];
+        r[lag] = s / static_cast<double>(n - lag) / r0;
+    }
+    const double prior_lag = 60.0 / params.prior_bpm / hop;
+    std::size_t best = 0;
+    double best_score = -std::numeric_limits<double>::infinity();
+    for (std::size_t lag = lo; lag <= hi; ++lag) {
+        if (!(r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1])) continue;
+        const double oct = std::log2(static_cast<double>(lag) / prior_lag) / params.prior_octaves;
+        const double score = r[lag] * std::exp(-0.5 * oct * oct);
+        if (score > best_score) {
+            best_score = score;
+            best = lag;
+        }
+    }
+    if (best == 0 || !(r[best] > 0.1)) return beats;
+    double period = static_cast<double>(best);
+    const double den = r[best - 1] - 2 * r[best] + r[best + 1];
+    if (den < 0) period += std::clamp(0.5 * (r[best - 1] - r[best + 1]) / den, -0.5, 0.5);
+    beats.tempo_strength = std::clamp(r[best], 0.0, 1.0);
+    beats.period_seconds = period * hop;
+    beats.bpm = 60.0 / beats.period_seconds;
+
+    // Dynamic programming: score(t) = o(t) + max over p in [t - 2P, t - P/2] of
+    // score(p) - alpha log^2((t - p) / P).
+    std::vector<double> score(n);
+    std::vector<long> from(n, -1);
+    const auto pmin = static_cast<long>(std::floor(period / 2)), pmax = static_cast<long>(std::ceil(2 * period));
+    std::vector<double> penalty(static_cast<std::size_t>(pmax + 1), 0.0);
+    for (long d = std::max(1L, pmin); d <= pmax; ++d) {
+        const double l = std::log(static_cast<double>(d) / period);
+        penalty[static_cast<std::size_t>(d)] = params.tightness * l * l;
+    }
+    for (std::size_t t = 0; t < n; ++t) {
+        double bestp = -std::numeric_limits<double>::infinity();
+        long arg = -1;
+        for (long d = std::max(1L, pmin); d <= pmax && d <= static_cast<long>(t); ++d) {
+            const double v = score[t - static_cast<std::size_t>(d)] - penalty[static_cast<std::size_t>(d)];
+            if (v > bestp) {
+                bestp = v;
+                arg = static_cast<long>(t) - d;
+            }
+        }
+        score[t] = o[t] + (arg >= 0 ? std::max(0.0, bestp) : 0.0);
+        from[t] = arg >= 0 && bestp > 0 ? arg : -1;
+    }
+    // The path ends at the best score within the last period.
+    const std::size_t tail = n > static_cast<std::size_t>(period) + 1 ? n - static_cast<std::size_t>(period) - 1 : 0;
+    long t = static_cast<long>(std::max_element(score.begin() + static_cast<long>(tail), score.end()) - score.begin());
+    std::vector<double> times;
+    while (t >= 0) {
+        // Sub-frame: the peak of the envelope at the beat, parabolically.
+        double x = static_cast<double>(t);
+        const auto u = static_cast<std::size_t>(t);
+        if (u > 0 && u + 1 < n) {
+            const double a = o[u - 1], b = o[u], c = o[u + 1];
+            const double dd = a - 2 * b + c;
+            if (dd < 0 && b >= a && b >= c) x += std::clamp(0.5 * (a - c) / dd, -0.5, 0.5);
+        }
+        times.push_back(x * hop);
+        t = from[static_cast<std::size_t>(t)];
+    }
+    std::reverse(times.begin(), times.end());
+    beats.times = std::move(times);
+    return beats;
+}
+
+}  // namespace warp

@@ -1,0 +1,124 @@
+// sync --beats: beats of a click track at a known tempo, footfalls of the project's walk,
+// the beat map's pace limits, and the command moving the walk's footfalls onto the clicks.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "av/motion_stream.hpp"
+#include "media_fixtures.hpp"
+#include "warp/beat_map.hpp"
+#include "warp/beats.hpp"
+#include "warp/footfalls.hpp"
+
+using media_fixtures::quote;
+using media_fixtures::run;
+using media_fixtures::TempDir;
+
+namespace {
+
+// Clicks (10 ms, 2 kHz, decaying) every `period` s from `first` s, in low noise.
+warp::Track click_track(double seconds, double period, double first, double rate = 22050) {
+    warp::Track t = warp::make_track(1, static_cast<std::size_t>(seconds * rate), rate);
+    unsigned seed = 1;
+    for (float& v : t.channels[0]) {
+        seed = seed * 1664525u + 1013904223u;
+        v = 1e-3f * (static_cast<float>(seed >> 8) / 16777216.0f - 0.5f);
+    }
+    for (double c = first; c < seconds - 0.02; c += period) {
+        const auto s0 = static_cast<std::size_t>(std::lround(c * rate));
+        for (std::size_t i = 0; i < static_cast<std::size_t>(0.01 * rate); ++i)
+            t.channels[0][s0 + i] += static_cast<float>(0.5 * std::exp(-300.0 * i / rate) * std::sin(2 * M_PI * 2000.0 * i / rate));
+    }
+    return t;
+}
+
+}  // namespace
+
+TEST_CASE("beats of a 120 BPM click track are found at the clicks within 15 ms", "[beats]") {
+    const warp::Track t = click_track(8.0, 0.5, 0.3);
+    const warp::Beats b = warp::track_beats(t);
+    CHECK(b.bpm == Approx(120.0).margin(1.0));
+    REQUIRE(b.times.size() >= 14);
+    for (double x : b.times) {
+        const double k = std::round((x - 0.3) / 0.5);
+        CHECK(std::abs(x - (0.3 + 0.5 * k)) < 0.015);
+    }
+}
+
+TEST_CASE("a 95 BPM click track is not taken for its double or half tempo", "[beats]") {
+    const warp::Beats b = warp::track_beats(click_track(10.0, 60.0 / 95.0, 0.1));
+    CHECK(b.bpm == Approx(95.0).margin(1.5));
+}
+
+TEST_CASE("noise without clicks yields no confident tempo or few beats", "[beats]") {
+    warp::Track t = click_track(5.0, 100.0, 10.0);  // no click inside
+    const warp::Beats b = warp::track_beats(t);
+    CHECK(b.tempo_strength < 0.5);
+}
+
+TEST_CASE("footfalls of the project's walk alternate feet at about half its cycle", "[beats]") {
+    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    const warp::Footfalls f = warp::detect_footfalls(m.skeleton, m.raw);
+    REQUIRE(f.feet.size() == 2);
+    REQUIRE(f.times.size() >= 8);
+    for (std::size_t k = 1; k < f.times.size(); ++k) {
+        CHECK(f.foot[k] != f.foot[k - 1]);
+        CHECK(f.times[k] - f.times[k - 1] == Approx(0.527).margin(0.06));  // cycle 1.054 s / 2
+    }
+}
+
+TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace within range", "[beats]") {
+    std::vector<double> steps, beats;
+    for (int k = 0; k < 12; ++k) steps.push_back(0.4 + 0.55 * k);
+    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.5 * k);
+    const warp::BeatMapParams p;
+    const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 7.0, 7.0, 1.0, p);
+    REQUIRE(bm.placed);
+    CHECK(bm.steps == 1);
+    CHECK(bm.beats == 1);
+    CHECK(bm.anchors.size() >= 8);
+    for (const auto& a : bm.anchors) CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
+    CHECK(bm.map.output_seconds() == Approx(7.0));
+    CHECK(bm.map.min_rate() >= 1.0 / p.max_pace - 1e-9);
+    CHECK(bm.map.max_rate() <= p.max_pace + 1e-9);
+    CHECK(warp::mean_offset_to_beats({0.3, 0.85, 1.3}, beats) == Approx((0.0 + 0.05 + 0.0) / 3));
+}
+
+TEST_CASE("the beat map refuses a tempo that would change the pace too much", "[beats]") {
+    std::vector<double> steps, beats;
+    for (int k = 0; k < 10; ++k) steps.push_back(0.3 + 0.5 * k);
+    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.36 * k);  // 0.72 per two: 1.39x either way
+    const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 5.2, 5.2, 1.0);
+    CHECK_FALSE(bm.placed);
+    CHECK(bm.why.find("pace") != std::string::npos);
+    CHECK(bm.map.output_seconds() == Approx(5.2));
+}
+
+TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fits its duration", "[beats][sync_cli]") {
+    TempDir dir;
+    const std::string clicks = dir.file("clicks.wav"), out = dir.file("out.bvh"), rep = dir.file("r.json");
+    // 120 BPM from 0.2 s, 6 s: the walk steps every ~0.527 s over 5.73 s.
+    REQUIRE(run("sox -n -r 44100 -c 1 " + quote(clicks) +
+                " synth 0.02 sine 2000 fade 0 0.02 0.018 pad 0.2 0.28 repeat 11") == 0);
+    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") + " " +
+                quote(out) + " --to " + quote(clicks) + " --beats --report " + quote(rep) + " >/dev/null") == 0);
+    std::ifstream f(rep);
+    const nlohmann::json j = nlohmann::json::parse(f);
+    CHECK(j["placed"].get<bool>());
+    CHECK(j["bpm"].get<double>() == Approx(120.0).margin(1.0));
+    CHECK(j["output_frames"].get<std::size_t>() == 180);  // 6 s at 30 fps, exact
+    const double before = j["mean_offset_ms"]["input_as_is"].get<double>();
+    const double after = j["mean_offset_ms"]["output"].get<double>();
+    CHECK(after < 0.5 * before);
+    // Every anchored footfall is found in the output within 20 ms of its beat.
+    const std::vector<double> outs = j["footfalls_out"].get<std::vector<double>>();
+    for (const auto& a : j["anchors"]) {
+        const double beat = a[1].get<double>();
+        double nearest = 1e9;
+        for (double t : outs) nearest = std::min(nearest, std::abs(t - beat));
+        CHECK(nearest < 0.020);
+    }
+}

@@ -140,6 +140,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         for (std::size_t i = a; i <= b; ++i) locked[i] = 1;
     }
 
+    const bool any_locked = std::find(locked.begin(), locked.end(), 1) != locked.end();
     const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
     std::vector<float> dist(band.cells);
     for (std::size_t i = 0; i < m; ++i)
@@ -162,7 +163,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                 if (!band.contains(pi, pj)) continue;
                 const double from = cost[band.at(pi, pj)];
                 if (from == kInf) continue;
-                if (st.dub != 1 || st.guide != 1) {
+                if (any_locked && (st.dub != 1 || st.guide != 1)) {
                     bool touches_lock = false;
                     for (std::size_t k = pi; k <= i; ++k) touches_lock = touches_lock || locked[k];
                     if (touches_lock) continue;

@@ -97,27 +97,45 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
                     std::cos(M_PI * static_cast<double>(c) * (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
     }
 
+    // Two real frames per complex FFT (one in the real part, the next in the imaginary part),
+    // split by conjugate symmetry: half the transforms.
     kissfft<double> fft(nfft, false);
     std::vector<std::complex<double>> buf(nfft), spec(nfft);
-    std::vector<double> power(nfft / 2 + 1), band_power(count * bands);
+    std::vector<double> power_a(nfft / 2 + 1), power_b(nfft / 2 + 1), band_power(count * bands);
     double loudest = 0.0;
-    for (std::size_t k = 0; k < count; ++k) {
+    auto frame_start = [&](std::size_t k) {
         const double centre = static_cast<double>(k) * out.hop_seconds * rate;
-        const long start = static_cast<long>(std::lround(centre)) - static_cast<long>(window / 2);
-        std::fill(buf.begin(), buf.end(), std::complex<double>(0.0, 0.0));
-        for (std::size_t i = 0; i < window; ++i) {
-            const long s = start + static_cast<long>(i);
-            if (s >= 0 && s < static_cast<long>(n)) buf[i] = hann[i] * mono[static_cast<std::size_t>(s)];
-        }
-        fft.transform(buf.data(), spec.data());
-        for (std::size_t b = 0; b <= nfft / 2; ++b) power[b] = std::norm(spec[b]);
+        return static_cast<long>(std::lround(centre)) - static_cast<long>(window / 2);
+    };
+    auto bands_of = [&](std::size_t k, const std::vector<double>& power) {
         for (std::size_t b = 0; b < bands; ++b) {
             double e = 0.0;
-            for (std::size_t w = 0; w < mel[b].weights.size() && mel[b].first_bin + w <= nfft / 2; ++w)
-                e += mel[b].weights[w] * power[mel[b].first_bin + w];
+            const MelBand& band = mel[b];
+            const std::size_t len = std::min(band.weights.size(), nfft / 2 + 1 - std::min(nfft / 2 + 1, band.first_bin));
+            const double* pw = power.data() + band.first_bin;
+            for (std::size_t w = 0; w < len; ++w) e += band.weights[w] * pw[w];
             band_power[k * bands + b] = e;
             loudest = std::max(loudest, e);
         }
+    };
+    for (std::size_t k = 0; k < count; k += 2) {
+        const bool pair = k + 1 < count;
+        const long sa = frame_start(k), sb = pair ? frame_start(k + 1) : 0;
+        std::fill(buf.begin(), buf.end(), std::complex<double>(0.0, 0.0));
+        for (std::size_t i = 0; i < window; ++i) {
+            const long a = sa + static_cast<long>(i), b = sb + static_cast<long>(i);
+            const double va = a >= 0 && a < static_cast<long>(n) ? hann[i] * mono[static_cast<std::size_t>(a)] : 0.0;
+            const double vb = pair && b >= 0 && b < static_cast<long>(n) ? hann[i] * mono[static_cast<std::size_t>(b)] : 0.0;
+            buf[i] = {va, vb};
+        }
+        fft.transform(buf.data(), spec.data());
+        for (std::size_t b = 0; b <= nfft / 2; ++b) {
+            const std::complex<double> z = spec[b], w = std::conj(spec[(nfft - b) % nfft]);
+            power_a[b] = std::norm(0.5 * (z + w));
+            power_b[b] = std::norm(0.5 * (z - w));
+        }
+        bands_of(k, power_a);
+        if (pair) bands_of(k + 1, power_b);
     }
 
     // Floor 80 dB under the loudest band: silence and faint noise become one flat level

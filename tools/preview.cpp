@@ -75,9 +75,9 @@ private:
 };
 
 int run_preview(const PreviewRequest& r) {
-    if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
     if (!r.original.empty() && r.motion.empty())
         throw av::Error("--side-by-side ORIG.bvh needs --motion (the warped motion drawn beside it)");
+    if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
     const std::string ext = lower_extension(r.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");

@@ -99,7 +99,7 @@ TEST_CASE("a click train keeps 12 clicks, none doubled, each within 10 ms of map
     }
 }
 
-TEST_CASE("the adaptive warp gives the exact length, no NaN and no clipping, 0.25 to 4", "[audio][!mayfail]") {
+TEST_CASE("the adaptive warp gives the exact length, no NaN and no clipping, 0.25 to 4", "[audio]") {
     Track in = vibrato_tone(66150);
     float peak_in = 0.0f;
     for (float v : in.channels[0]) peak_in = std::max(peak_in, std::abs(v));
@@ -114,9 +114,10 @@ TEST_CASE("the adaptive warp gives the exact length, no NaN and no clipping, 0.2
             REQUIRE(std::isfinite(v));
             peak = std::max(peak, std::abs(v));
         }
-        // Joins of slightly different periods overshoot a little (up to ~11% measured at
-        // r = 0.25); a full-scale output would clip.
-        REQUIRE(peak <= 1.0f);
+        // Every join stays within a few samples of a whole period, so the output peaks where
+        // the input does (the old exact-length correction moved one jump by a third of a
+        // period and peaked at 1.10); a full-scale output would clip.
+        REQUIRE(peak <= 0.9f);
     }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 
 namespace warp {
 
@@ -55,6 +56,22 @@ struct Lcg {
     double uniform() {
         s = s * 6364136223846793005ull + 1442695040888963407ull;
         return static_cast<double>(s >> 11) * (1.0 / 9007199254740992.0);
+    }
+};
+
+// The planner's join cost: how unlike the signal around `to` is to the signal around `from`
+// (1 - normalised correlation over +-h), i.e. what a jump from one to the other leaves to hide.
+struct JoinCost {
+    std::vector<double> x, sq;
+    double operator()(std::size_t from, std::size_t to, std::size_t h) const {
+        const std::size_t n = x.size();
+        std::size_t w = std::min({h, from, to, n - std::min(n, from), n - std::min(n, to)});
+        if (w < 8) return 1.0;
+        double s = 0.0;
+        for (std::size_t i = 0; i < 2 * w; ++i) s += x[from - w + i] * x[to - w + i];
+        const double ea = sq[from + w] - sq[from - w], eb = sq[to + w] - sq[to - w];
+        if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 0.0 : 1.0;
+        return 1.0 - s / std::sqrt(ea * eb);
     }
 };
 
@@ -184,6 +201,12 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         result.cost[j] = similarity[j - 1] < -0.5 ? 1.0 : std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
     result.planner.jump_radius = radius;
     result.planner.recovery_frames = frames_of(params.recovery_seconds);
+    result.planner.choice_frames = frames_of(params.choice_seconds);
+    auto join = std::make_shared<JoinCost>();
+    join->sq.assign(n + 1, 0.0);
+    for (std::size_t i = 0; i < n; ++i) join->sq[i + 1] = join->sq[i] + mono[i] * mono[i];
+    join->x = mono;
+    result.planner.join_cost = [join](std::size_t from, std::size_t to, std::size_t h) { return (*join)(from, to, h); };
     return result;
 }
 

@@ -94,7 +94,8 @@ void merge_contiguous(Plan& plan) {
 }
 
 // Give every output bound a radius both neighbours can carry and the input has data for.
-void assign_radii(Plan& plan, const Partition& p, std::size_t jump_radius) {
+void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params) {
+    const std::size_t jump_radius = params.jump_radius;
     const std::size_t K = plan.windows.size();
     std::size_t typical = 0;
     for (std::size_t r : p.radii) typical = std::max(typical, r);
@@ -106,24 +107,110 @@ void assign_radii(Plan& plan, const Partition& p, std::size_t jump_radius) {
         std::size_t r = jump_radius > 0 ? jump_radius
                                         : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
         r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
+        if (jump_radius > 0 && params.join_cost && r >= 16) {
+            double best = INFINITY;
+            std::size_t pick = r;
+            for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
+                const double c = params.join_cost(a_end, b.in_begin, q) / std::sqrt(static_cast<double>(q));
+                if (c < best) { best = c; pick = q; }
+            }
+            r = pick;
+        }
         plan.radii[k] = r;
     }
 }
 
-// Land a protected run exactly on its target: the last jump before it (in the free span
-// just copied) starts earlier or later by delta frames, as far as half of its window allows.
-void snap_last_jump(Plan& plan, long delta, double share, double& out) {
-    for (std::size_t k = plan.windows.size(); k-- > 1;) {
+// Moves of the jumps `ks` (window k starts earlier by its move) that add up to `delta` with the
+// lowest total join cost; a move of 0 is always allowed, so jumps not needed for the sum go
+// to their best nearby lag for free. Returns the part of delta it placed (all or nothing).
+long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, const PlannerParams& params,
+                   double& out) {
+    const long W = static_cast<long>(std::min<std::size_t>(params.shift_frames, 127));
+    const long lo = std::min(0L, delta) - W, hi = std::max(0L, delta) + W, width = hi - lo + 1;
+    const std::size_t K = ks.size();
+    std::vector<double> cost(static_cast<std::size_t>(width), INFINITY), next;
+    std::vector<signed char> choice(K * static_cast<std::size_t>(width), 0);
+    cost[static_cast<std::size_t>(-lo)] = 0.0;
+    std::vector<double> c(static_cast<std::size_t>(2 * W + 1));
+    for (std::size_t i = 0; i < K; ++i) {
+        const Segment& prev = plan.windows[ks[i] - 1];
+        const Segment& s = plan.windows[ks[i]];
+        const std::size_t from = prev.in_begin + prev.length;
+        for (long d = -W; d <= W; ++d) {
+            const long begin = static_cast<long>(s.in_begin) - d;
+            const bool ok = begin >= 0 && static_cast<long>(s.length) + d >= 2 &&
+                            static_cast<std::size_t>(begin) + s.length + static_cast<std::size_t>(d) <= plan.input_frames;
+            c[static_cast<std::size_t>(d + W)] = ok ? params.join_cost(from, static_cast<std::size_t>(begin), params.jump_radius) : INFINITY;
+        }
+        next.assign(static_cast<std::size_t>(width), INFINITY);
+        for (long sum = lo; sum <= hi; ++sum) {
+            const double base = cost[static_cast<std::size_t>(sum - lo)];
+            if (!std::isfinite(base)) continue;
+            for (long d = -W; d <= W; ++d) {
+                const long t = sum + d;
+                if (t < lo || t > hi) continue;
+                const double v = base + c[static_cast<std::size_t>(d + W)];
+                if (v < next[static_cast<std::size_t>(t - lo)]) {
+                    next[static_cast<std::size_t>(t - lo)] = v;
+                    choice[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(t - lo)] = static_cast<signed char>(d);
+                }
+            }
+        }
+        cost.swap(next);
+    }
+    if (!std::isfinite(cost[static_cast<std::size_t>(delta - lo)])) return 0;
+    long sum = delta;
+    for (std::size_t i = K; i-- > 0;) {
+        const long d = choice[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(sum - lo)];
+        Segment& s = plan.windows[ks[i]];
+        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - d);
+        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + d);
+        out += static_cast<double>(d);
+        sum -= d;
+    }
+    return delta;
+}
+
+// Land a protected run (or the end) exactly on its target: the jumps of the free span just
+// copied start earlier or later by delta frames in all. Noise-like jumps take what they can
+// (up to `share` of their window); periodic ones share the rest evenly, as few frames each as
+// possible, so every join stays close to a whole number of periods.
+template <class CostOf>
+void land_on_target(Plan& plan, std::size_t span_begin, long delta, const PlannerParams& params, CostOf cost_of,
+                    double& out) {
+    std::vector<std::size_t> noisy, periodic;
+    for (std::size_t k = plan.windows.size(); k-- > std::max<std::size_t>(1, span_begin);) {
         if (!plan.is_jump(k)) continue;
+        (cost_of(plan.windows[k].in_begin) >= params.free_shift_cost ? noisy : periodic).push_back(k);
+    }
+    // Moves window k's start by up to `want` (sign of delta) within its share; returns the move.
+    auto move = [&](std::size_t k, long want) {
         Segment& s = plan.windows[k];
-        const long limit = static_cast<long>(share * static_cast<double>(s.length));
-        delta = std::clamp(delta, -limit, limit);
-        if (delta > 0) delta = std::min<long>(delta, static_cast<long>(s.in_begin));
-        if (delta < 0) delta = -std::min<long>(-delta, static_cast<long>(s.length) - 2);
-        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - delta);
-        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + delta);
-        out += static_cast<double>(delta);
-        return;
+        const long limit = std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(s.length)));
+        long d = std::clamp(want, -limit, limit);
+        if (d > 0) d = std::min<long>(d, static_cast<long>(s.in_begin));
+        if (d < 0) d = -std::min<long>(-d, static_cast<long>(s.length) - 2);
+        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - d);
+        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + d);
+        out += static_cast<double>(d);
+        return d;
+    };
+    for (std::size_t k : noisy) {
+        if (delta == 0) break;
+        delta -= move(k, delta);
+    }
+    std::reverse(periodic.begin(), periodic.end());
+    if (params.join_cost && !periodic.empty()) delta -= choose_shifts(plan, periodic, delta, params, out);
+    // Evenly over the periodic jumps, nearest the target first; repeated while it helps.
+    while (delta != 0 && !periodic.empty()) {
+        const long count = static_cast<long>(periodic.size());
+        const long each = (std::abs(delta) + count - 1) / count;
+        const long before = delta;
+        for (std::size_t k : periodic) {
+            if (delta == 0) break;
+            delta -= move(k, delta > 0 ? std::min(each, delta) : std::max(-each, delta));
+        }
+        if (delta == before) break;
     }
 }
 
@@ -150,31 +237,72 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         is_protected[j] = j == 0 || j + 1 == J || !(window_cost[j] < params.protect_cost);
     const std::vector<double> target = target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
 
+    auto window_of = [&](std::size_t frame) {
+        return static_cast<std::size_t>(std::upper_bound(input.bounds.begin(), input.bounds.end(), frame) -
+                                        input.bounds.begin()) - 1;
+    };
+    auto cost_of = [&](std::size_t frame) { return window_cost[window_of(frame)]; };
+
     // Error diffusion: each free window is copied as often as brings the output closest to
-    // its target end; protected windows exactly once.
+    // its target end; protected windows exactly once. With a choice reach, a jump that is due
+    // goes to the cheapest free window within that much timing error.
     Plan plan;
     plan.input_frames = N;
     double out = 0.0;
-    for (std::size_t j = 0; j < J; ++j) {
-        const double L = static_cast<double>(input.length(j));
-        long copies = 1;
-        if (params.recovery_frames > 0 && j > 0 && is_protected[j] && !is_protected[j - 1])
-            snap_last_jump(plan, std::lround(target[j] - out), params.max_residual_share * 2.0, out);
-        if (!is_protected[j]) copies = std::max(0L, std::lround((target[j + 1] - out) / L));
+    auto copy = [&](std::size_t j, long copies) {
         for (long c = 0; c < copies; ++c) {
             plan.windows.push_back({input.begin(j), input.length(j)});
-            out += L;
+            out += static_cast<double>(input.length(j));
         }
+    };
+    auto copies_at = [&](std::size_t j, double at) {
+        return std::max(0L, std::lround((target[j + 1] - at) / static_cast<double>(input.length(j))));
+    };
+    const double reach = static_cast<double>(params.choice_frames);
+    std::size_t span_begin = 0;  // output windows before this one are fixed (up to a protected run)
+    for (std::size_t j = 0; j < J;) {
+        if (is_protected[j]) {
+            if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1])
+                land_on_target(plan, span_begin, std::lround(target[j] - out), params, cost_of, out);
+            copy(j, 1);
+            span_begin = plan.windows.size();
+            ++j;
+            continue;
+        }
+        if (reach <= 0.0) {
+            copy(j, copies_at(j, out));
+            ++j;
+            continue;
+        }
+        // Scan ahead while copying once keeps the output within reach of its target; every
+        // window where a jump would help is a candidate, the cheapest wins.
+        double at = out;
+        std::size_t pick = J;
+        double pick_cost = INFINITY;
+        std::size_t i = j;
+        for (; i < J && !is_protected[i]; ++i) {
+            const double L = static_cast<double>(input.length(i));
+            const double e = target[i + 1] - (at + L);  // > 0: behind the target after one copy
+            const bool useful = std::abs(e) > std::max(0.5 * L - reach, 0.25 * L);
+            if (useful && window_cost[i] < pick_cost) { pick = i; pick_cost = window_cost[i]; }
+            if (std::abs(e) > 0.5 * L + reach) break;  // must have jumped by here
+            at += L;
+        }
+        if (pick == J) {  // no jump due before the next protected window (or the end)
+            for (std::size_t k = j; k < i; ++k) copy(k, 1);
+            j = i;
+            continue;
+        }
+        for (std::size_t k = j; k < pick; ++k) copy(k, 1);
+        const long c = copies_at(pick, out);
+        copy(pick, c == 1 ? (target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0) : c);
+        j = pick + 1;
     }
 
     if (params.jump_radius > 0) merge_contiguous(plan);
 
     // Exact length: move the starts of the cheapest jumps, a little each.
     long residual = static_cast<long>(output_frames) - static_cast<long>(plan.output_frames());
-    auto window_of = [&](std::size_t frame) {
-        return static_cast<std::size_t>(std::upper_bound(input.bounds.begin(), input.bounds.end(), frame) -
-                                        input.bounds.begin()) - 1;
-    };
     if (residual != 0) {
         std::vector<std::size_t> jumps;
         for (std::size_t k = 1; k < plan.windows.size(); ++k)
@@ -236,7 +364,7 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         }
     }
     if (params.jump_radius > 0) merge_contiguous(plan);
-    assign_radii(plan, input, params.jump_radius);
+    assign_radii(plan, input, params);
     return plan;
 }
 

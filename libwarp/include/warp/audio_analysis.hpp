@@ -28,6 +28,7 @@ struct AudioAnalysisParams {
     double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
     double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side
     double recovery_seconds = 0.015;     // back on the map this soon after a protected stretch
+    double choice_seconds = 0.003;       // a jump may move this far in time to a better join
     OnsetParams onset;
     std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
     double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2

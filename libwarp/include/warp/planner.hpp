@@ -4,6 +4,7 @@
 // follows the map and has exactly the requested length, taking the stretch where the cost is
 // lowest. Equal costs give the paper's uniform replication.
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "warp/partition.hpp"
@@ -28,6 +29,26 @@ struct PlannerParams {
     // next run. > 0: it fades out over about this many input frames, so the output is back on
     // the map soon after a protected run (audio: pitch and timing follow the map closely).
     std::size_t recovery_frames = 0;
+    // 0: a free window is repeated or dropped as soon as that brings the output closer to its
+    // target (error diffusion). > 0: the jump may come up to this many frames of timing error
+    // earlier or later, at the cheapest window in that reach (audio: the join is made where
+    // the signal best matches itself; equal costs keep the earliest window).
+    std::size_t choice_frames = 0;
+    // With recovery_frames > 0, the offset left before a protected run (or the end) is taken
+    // up by moving the jumps just before it. Jumps at windows costing at least this much
+    // (noise-like: no lag matches better than another) may move by up to max_residual_share
+    // of their length; cheaper (periodic) ones by as few frames as possible, one each when
+    // there are enough jumps, so each join stays within a sample of a whole period.
+    double free_shift_cost = 0.4;
+    // How audible a jump is that ends one output window at input frame `from` and starts the
+    // next at input frame `to`, compared over +-radius frames (0 = seamless, 1 = unrelated).
+    // When set: the periodic jumps' share of the landing is chosen to keep the total of these
+    // costs lowest (each jump may move by up to shift_frames), which also moves every such
+    // jump to its best nearby lag; and each jump folds with jump_radius, a half or a quarter
+    // of it, whichever has the lowest cost per sqrt(radius) (a join that drifts apart, as in a
+    // chirp, gets a short fold; a steady one the longest).
+    std::function<double(std::size_t from, std::size_t to, std::size_t radius)> join_cost;
+    std::size_t shift_frames = 24;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

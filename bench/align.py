@@ -133,33 +133,37 @@ def envelope(x, rate, fs=1000):
     return np.log(e + 1e-4 * e.max())
 
 
-def windowed_lags(ref, out, fs=1000, win=0.4, hop=0.1, max_lag=0.12):
-    """Lag (s) of out against ref in each window with speech; positive = out late."""
+def windowed_lags(ref, out, fs=1000, win=0.4, hop=0.1, max_lag=0.25, min_peak=0.6, margin=0.05):
+    """Lag (s) of out against ref per speech window (positive = out late), and the windows skipped:
+    out quiet there, a weak correlation peak, or a second peak (another syllable) nearly as high."""
     W, H, L = int(win * fs), int(hop * fs), int(max_lag * fs)
-    loud = ref.max() - 3.0
-    lags, times = [], []
+    loud_r = ref.max() - 3.0; loud_o = out.max() - 3.0
+    lags, times, skipped = [], [], {"quiet": 0, "weak": 0, "ambiguous": 0}
     for s in range(L, min(len(ref), len(out)) - W - L, H):
-        r = ref[s : s + W]
-        if np.mean(r > loud - 2.5) < 0.3:
-            continue  # mostly pause: no timing to measure
+        r = ref[s:s+W]
+        if np.mean(r > loud_r - 2.5) < 0.3:
+            continue  # pause in the guide: not counted at all
+        if np.mean(out[s:s+W] > loud_o - 2.5) < 0.3:
+            skipped["quiet"] += 1; continue
         r = r - r.mean()
-        best, best_k, cs = -np.inf, 0, []
-        for k in range(-L, L + 1):
-            o = out[s + k : s + k + W]
-            o = o - o.mean()
-            c = np.dot(r, o) / (np.linalg.norm(r) * np.linalg.norm(o) + 1e-12)
-            cs.append(c)
-        cs = np.array(cs)
+        cs = np.empty(2 * L + 1)
+        for i, k in enumerate(range(-L, L + 1)):
+            o = out[s+k:s+k+W]; o = o - o.mean()
+            cs[i] = np.dot(r, o) / (np.linalg.norm(r) * np.linalg.norm(o) + 1e-12)
         k = int(np.argmax(cs))
+        if cs[k] < min_peak:
+            skipped["weak"] += 1; continue
+        # another local maximum, at least 40 ms away, nearly as high: the window cannot tell
+        # which syllable matches
+        others = [cs[i] for i in range(1, len(cs) - 1) if abs(i - k) >= 40 and cs[i] >= cs[i-1] and cs[i] >= cs[i+1]]
+        if others and max(others) > cs[k] - margin:
+            skipped["ambiguous"] += 1; continue
         frac = 0.0
         if 0 < k < len(cs) - 1:
-            den = cs[k - 1] - 2 * cs[k] + cs[k + 1]
-            frac = 0.5 * (cs[k - 1] - cs[k + 1]) / den if den != 0 else 0.0
-        if cs[k] < 0.5:
-            continue  # no reliable match in this window
-        lags.append((k - L + frac) / fs)
-        times.append((s + W / 2) / fs)
-    return np.array(times), np.array(lags)
+            den = cs[k-1] - 2*cs[k] + cs[k+1]
+            frac = 0.5 * (cs[k-1] - cs[k+1]) / den if den != 0 else 0.0
+        lags.append((k - L + frac) / fs); times.append((s + W/2) / fs)
+    return np.array(times), np.array(lags), skipped
 
 
 def read_map(path):
@@ -188,8 +192,19 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
     r_out, y = wavio.read(out)
     ref_env = envelope(x, rate)
     out_env = envelope(mono(y), r_out)
-    times, lags = windowed_lags(ref_env, out_env)
-    err = np.abs(lags) * 1000
+    times, lags, skipped = windowed_lags(ref_env, out_env)
+    # Calibration without tfwarp's engine or map: the dub's own envelope moved by the known map.
+    # Where even that is off by more than 45 ms the envelope cannot show timing (rubberband's
+    # placement, EQ and noise change the envelope's shape there); those windows are left out
+    # of OUT's figures and counted.
+    _, dub_x = wavio.read(dub)
+    dub_env = envelope(mono(dub_x), rate)
+    moved = np.interp(np.interp(np.arange(len(ref_env)) / 1000.0, t, d) * 1000.0, np.arange(len(dub_env)), dub_env)
+    c_times, c_lags, _ = windowed_lags(ref_env, moved)
+    unmeasurable = set(np.round(c_times[np.abs(c_lags) > 0.045], 3))
+    keep = np.array([round(x, 3) not in unmeasurable for x in times], dtype=bool)
+    raw_err = np.abs(lags) * 1000
+    err = raw_err[keep]
     # Map error: where tfwarp's map sends each dub instant vs where the known map came from.
     m = read_map(mp)
     src = t[:: 5]
@@ -201,6 +216,11 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
     return {
         "seconds": seconds,
         "windows": int(len(err)),
+        "skipped": skipped,
+        "unmeasurable": int((~keep).sum()),
+        "raw_p95_ms": float(np.percentile(raw_err, 95)),
+        "raw_max_ms": float(np.max(raw_err)),
+        "calib_p95_ms": float(np.percentile(np.abs(c_lags) * 1000, 95)),
         "median_ms": float(np.median(err)),
         "p95_ms": float(np.percentile(err, 95)),
         "max_ms": float(np.max(err)),
@@ -309,12 +329,20 @@ def main():
         "loudness envelopes (400 ms windows, 100 ms hop, speech windows only); map error: tfwarp's map",
         "against the known one over speech. Targets: median <= 10 ms, p95 <= 30 ms, worst <= 45 ms.",
         "",
-        "| dub | windows | OUT vs GUIDE median / p95 / worst ms | map error median / p95 / worst ms | confidence | tfwarp time |",
-        "|---|---|---|---|---|---|",
+        "",
+        "Windows skipped by the measurement: OUT quiet, correlation peak under 0.6, or a second peak",
+        "(40+ ms away, another syllable) within 0.05 of the best (lag search +-250 ms). Calibration: the",
+        "dub's envelope moved by the known map (no tfwarp engine or map) is measured the same way;",
+        "windows where that is already off by > 45 ms cannot show timing and are left out (counted).",
+        "With every measured window kept, the raw p95 / worst are given too.",
+        "",
+        "| dub | windows (skipped q/w/a, unmeasurable) | OUT vs GUIDE median / p95 / worst ms | raw p95 / worst | map error median / p95 / worst ms | confidence | tfwarp time |",
+        "|---|---|---|---|---|---|---|",
     ]
     for c in cases:
         lines.append(
-            f"| {c['seconds']} s | {c['windows']} | {c['median_ms']:.1f} / {c['p95_ms']:.1f} / {c['max_ms']:.1f} "
+            f"| {c['seconds']} s | {c['windows']} ({c['skipped']['quiet']}/{c['skipped']['weak']}/{c['skipped']['ambiguous']}, {c['unmeasurable']}) "
+            f"| {c['median_ms']:.1f} / {c['p95_ms']:.1f} / {c['max_ms']:.1f} | {c['raw_p95_ms']:.1f} / {c['raw_max_ms']:.1f} "
             f"| {c['map_median_ms']:.1f} / {c['map_p95_ms']:.1f} / {c['map_max_ms']:.1f} "
             f"| {c['confidence']:.2f} | {c['tfwarp_ms'] / 1000:.2f} s ({c['wall_s']:.2f} s wall) |")
     lines += [

@@ -2,6 +2,7 @@
 // files; a long input is processed in several sections.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
@@ -47,4 +48,18 @@ TEST_CASE("a long input is stretched in sections with an exact length", "[stream
     const auto report = nlohmann::json::parse(slurp(dir.file("r.json")));
     REQUIRE(report["sections"].get<int>() == 7);  // six of 6 s and the 4 s remainder
     REQUIRE(report["output_frames"].get<long>() == std::lround(1.1 * 16000 * 40));
+}
+
+TEST_CASE("stretch takes the audio of a media container and refuses a container as output", "[stream][cli]") {
+    tfwarp_test::TempDir dir;
+    const std::string bin = TFWARP_BINARY;
+    const std::string mp4 = dir.file("clip.mp4");
+    REQUIRE(sh("ffmpeg -nostdin -v error -y -f lavfi -i sine=frequency=440:duration=2 -f lavfi -i testsrc=duration=2:size=64x48 -shortest " + mp4) == 0);
+    REQUIRE(sh(bin + " stretch " + mp4 + " " + dir.file("out.wav") + " --factor 1.5 --report " + dir.file("r.json") + " > /dev/null") == 0);
+    const auto report = nlohmann::json::parse(slurp(dir.file("r.json")));
+    const long in_frames = report["input_frames"].get<long>();
+    REQUIRE(std::abs(in_frames - 88200) <= 45);  // AAC padding trimmed to the stated duration
+    REQUIRE(report["output_frames"].get<long>() == std::lround(1.5 * in_frames));
+    REQUIRE(sh(bin + " stretch " + mp4 + " " + dir.file("out.mp4") + " --factor 1.5 2> /dev/null") == 2);
+    REQUIRE(dir.temp_leftovers().empty());
 }

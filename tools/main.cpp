@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "av/atomic_file.hpp"
+#include "av/media_audio.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
@@ -26,6 +27,7 @@ int print_error(std::string message) {
 
 int main(int argc, char** argv) {
     av::install_interrupt_cleanup();
+    av::quiet_ffmpeg_log();  // our one-line errors say what FFmpeg would have printed
 
     CLI::App app{"Time x frequency warping of audio and motion: change durations exactly, "
                  "keep pitch and texture.",

@@ -8,6 +8,7 @@
 
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
+#include "av/audio_input.hpp"
 #include "av/audio_stream.hpp"
 #include "av/error.hpp"
 #include "av/text_file.hpp"
@@ -36,9 +37,31 @@ int run_stretch_audio(const StretchRequest& r) {
     }
 
     // Audio streams through in blocks: memory stays about one section whatever the length.
+    // What libsndfile cannot stream (MP4, MKV, a chosen --stream) is decoded whole by FFmpeg and
+    // goes through the same sections.
+    av::check_audio_output_extension(r.output == "-" ? std::string("stdout.wav") : r.output);
     Stopwatch clock;
-    av::AudioReader reader(r.input);
-    const av::AudioInfo info = reader.info();
+    std::unique_ptr<av::AudioReader> reader;
+    std::optional<av::AudioInput> decoded;
+    if (r.stream < 0) {
+        try {
+            reader = std::make_unique<av::AudioReader>(r.input);
+        } catch (const av::Error&) {
+            if (r.input == "-") throw;
+        }
+    }
+    if (!reader) decoded = av::read_audio_any(r.input, r.stream);
+    av::AudioInfo info;
+    if (reader) {
+        info = reader->info();
+    } else {
+        info.frames = decoded->track.frames();
+        info.rate = decoded->track.rate;
+        info.channels = decoded->track.channel_count();
+        info.seconds = decoded->track.seconds();
+        info.format = decoded->format;
+        info.format_name = decoded->format_name;
+    }
     if (r.output != "-") av::audio_format_for_path(r.output, info.format);  // unwritable format: fail first
     const bool length_known = info.frames > 0;
     if (!length_known && !r.factor)
@@ -73,10 +96,15 @@ int run_stretch_audio(const StretchRequest& r) {
         t_write += w.lap_ms();
         written_frames += n;
     };
-    for (;;) {
+    if (decoded) {
+        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = decoded->track.channels[c].data();
+        stretcher.push(planar.data(), info.frames);
+        drain();
+    }
+    while (reader) {
         Stopwatch rd;
         in_block.assign(info.channels, {});
-        const std::size_t n = reader.read(in_block, 1 << 16);
+        const std::size_t n = reader->read(in_block, 1 << 16);
         t_read += rd.lap_ms();
         if (n == 0) break;
         for (std::size_t c = 0; c < info.channels; ++c) planar[c] = in_block[c].data();
@@ -147,7 +175,7 @@ RunCommand add_stretch_command(CLI::App& app) {
     auto opt = std::make_shared<StretchRequest>();  // holds plain values; optionals set in run
     auto* cmd = app.add_subcommand(
         "stretch", "Change the duration of IN to an exact length, keeping its pitch and texture");
-    cmd->add_option("IN", req->input, "input (audio: WAV, FLAC, OGG, AIFF)")->required();
+    cmd->add_option("IN", req->input, "input (audio: WAV, FLAC, OGG, AIFF, '-' for a WAV on standard input, or the audio of any media file FFmpeg reads; motion: BVH, CSV)")->required();
     cmd->add_option("OUT", req->output, "output; the container follows its extension")->required();
     auto* factor = cmd->add_option("--factor", opt->factor.emplace(),
                                    "output duration = R x input duration (audio: 0.25 .. 4)")
@@ -164,6 +192,8 @@ RunCommand add_stretch_command(CLI::App& app) {
                         ->type_name("FILE");
     cmd->add_option("--window", req->window,
                     "fixed window length in samples (the paper's WS); default: adaptive")
+        ->type_name("N");
+    cmd->add_option("--stream", req->stream, "audio: which stream of a media container to read (as ffprobe numbers them)")
         ->type_name("N");
     cmd->add_option("--report", req->report, "write what was done as JSON")->type_name("FILE.json");
     cmd->add_option("--root", req->root, "motion: root travel (travel) or none (inplace)")

@@ -19,7 +19,7 @@
 namespace warp {
 
 struct AudioAnalysisParams {
-    double min_seconds = 0.004;          // shortest window (lag searched from here) ...
+    double min_seconds = 0.003;          // shortest window (lag searched from here; short lags keep chirps) ...
     double max_seconds = 0.015;          // ... to here (covers pitches down to ~70 Hz)
     double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
     double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
@@ -28,7 +28,7 @@ struct AudioAnalysisParams {
     double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
     double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side
     double recovery_seconds = 0.015;     // back on the map this soon after a protected stretch
-    double choice_seconds = 0.003;       // a jump may move this far in time to a better join
+    double choice_seconds = 0.0025;      // a jump may move this far in time to a better join (more wobbles vibrato)
     OnsetParams onset;
     std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
     double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2

@@ -78,3 +78,26 @@ TEST_CASE("FFT with a large prime factor (Bluestein) matches the plain DFT", "[d
         REQUIRE(err <= 1e-10 * std::sqrt(static_cast<double>(n)));
     }
 }
+
+// Power-of-two sizes take their own radix-2x2 path (odd and even numbers of stages).
+TEST_CASE("FFT of power-of-two sizes matches the plain DFT", "[dct4][fft]") {
+    for (std::size_t n : {4u, 8u, 16u, 32u, 64u, 128u, 256u, 512u, 1024u, 2048u}) {
+        const std::vector<double> re = random_vector(n, 5), im = random_vector(n, 6);
+        std::vector<std::complex<double>> in(n), out(n);
+        for (std::size_t i = 0; i < n; ++i) in[i] = {re[i], im[i]};
+        warp::Fft(n).forward(out.data(), in.data());
+        double err = 0.0;
+        for (std::size_t k = 0; k < n; ++k) {
+            std::complex<long double> sum = 0;
+            for (std::size_t j = 0; j < n; ++j) {
+                const long double phase = -2.0L * 3.141592653589793238462643383279502884L *
+                                          static_cast<long double>((j * k) % n) / static_cast<long double>(n);
+                sum += std::complex<long double>(in[j].real(), in[j].imag()) *
+                       std::complex<long double>(std::cos(phase), std::sin(phase));
+            }
+            err = std::max(err, static_cast<double>(std::abs(sum - std::complex<long double>(out[k].real(), out[k].imag()))));
+        }
+        INFO("n = " << n);
+        REQUIRE(err <= 1e-12 * std::sqrt(static_cast<double>(n)));
+    }
+}

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <utility>
 
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
@@ -101,13 +102,17 @@ void AudioStretcher::warp_section(std::size_t frames) {
         const auto t1 = clock::now();
         const Plan plan = plan_warp(a.partition, a.cost, clock_.local_map(s0, s1, rate_), rate_, out_frames, a.planner);
         const auto t2 = clock::now();
-        const Track warped = apply_plan(section, plan);
+        Track warped = apply_plan(section, plan);
         const auto t3 = clock::now();
         stats_.analyse_ms += ms(t0, t1);
         stats_.plan_ms += ms(t1, t2);
         stats_.warp_ms += ms(t2, t3);
-        for (std::size_t c = 0; c < channels_; ++c)
-            output_[c].insert(output_[c].end(), warped.channels[c].begin(), warped.channels[c].end());
+        for (std::size_t c = 0; c < channels_; ++c) {
+            if (output_[c].empty())
+                output_[c] = std::move(warped.channels[c]);  // the usual case: pulled after each push
+            else
+                output_[c].insert(output_[c].end(), warped.channels[c].begin(), warped.channels[c].end());
+        }
         stats_.input_windows += a.partition.window_count();
         stats_.output_windows += plan.windows.size();
         stats_.jumps += plan.jump_count();
@@ -127,7 +132,10 @@ std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
     out.resize(channels_);
     const std::size_t n = output_[0].size();
     for (std::size_t c = 0; c < channels_; ++c) {
-        out[c].insert(out[c].end(), output_[c].begin(), output_[c].end());
+        if (out[c].empty())
+            out[c].swap(output_[c]);  // hand the block over without copying it
+        else
+            out[c].insert(out[c].end(), output_[c].begin(), output_[c].end());
         output_[c].clear();
     }
     return n;

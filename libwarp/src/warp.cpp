@@ -36,17 +36,19 @@ void join_at_jump(T* out, std::size_t out_bound, const T* in, std::size_t left_e
 Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
     assert(check_plan(plan).empty());
     assert(input.frames() == plan.input_frames);
-    Track out = make_track(input.channel_count(), plan.output_frames(), input.rate);
+    // Each channel is built by appending its windows (no zero fill first: every output sample
+    // is written once by a copy, the joins then rewrite a few around each jump).
+    Track out;
+    out.rate = input.rate;
+    out.channels.resize(input.channel_count());
     BellCache bells(shape);
     for (std::size_t c = 0; c < input.channel_count(); ++c) {
         const float* x = input.channels[c].data();
-        float* y = out.channels[c].data();
+        std::vector<float>& yc = out.channels[c];
+        yc.reserve(plan.output_frames());
+        for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
+        float* y = yc.data();
         std::size_t pos = 0;
-        for (const Segment& s : plan.windows) {
-            std::copy(x + s.in_begin, x + s.in_begin + s.length, y + pos);
-            pos += s.length;
-        }
-        pos = 0;
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
             if (plan.is_jump(k) && plan.radii[k] > 0) {
                 const Segment& prev = plan.windows[k - 1];

@@ -27,7 +27,10 @@ void check_map(const warp::TimeMap& map) {
                 p[i].output_seconds > p[i - 1].output_seconds);
     const double in_end = map.input_seconds(), out_end = map.output_seconds();
     require(std::isfinite(in_end) && std::isfinite(out_end));
-    require(std::isfinite(map.min_rate()) && std::isfinite(map.max_rate()));
+    // A steep segment may overflow the rate to +inf (e.g. "93E-323,39": 39 s of output from
+    // 1e-322 s of input); callers compare the rates with their range, so only NaN would slip
+    // through those checks.
+    require(map.min_rate() >= 0.0 && map.max_rate() >= map.min_rate());
     for (int k = 0; k <= 8; ++k) {
         const double out = map.output_of_input(in_end * k / 8.0);
         const double in = map.input_of_output(out_end * k / 8.0);

@@ -15,12 +15,11 @@ jobs=${FUZZ_JOBS:-2}
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DTFWARP_FUZZ=ON -DTFWARP_TESTS=OFF \
     -DTFWARP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS=-fsanitize=fuzzer-no-link -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link >/dev/null
-cmake --build "$build" -j"$jobs"
-
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
     for src in "$root"/fuzz/fuzz_*.cpp; do targets+=("$(basename "$src" .cpp)"); done
 fi
+cmake --build "$build" -j"$jobs" --target "${targets[@]}"
 
 work=$(mktemp -d)
 artifacts=${FUZZ_ARTIFACTS:-$work/artifacts}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 #include <sndfile.h>
@@ -252,4 +253,24 @@ TEST_CASE("a failed write leaves neither the output nor a temporary file", "[aud
     CHECK_THROWS_AS(av::write_audio_file(dir.file("missing/out.wav"), ok), av::Error);
     CHECK(dir.entries().empty());
     CHECK_FALSE(exists(dir.file("bad.wav")));
+}
+
+TEST_CASE("read_audio_memory gives the same track as reading the file, and the same errors",
+          "[audio_file]") {
+    TempDir dir;
+    const std::string path = dir.file("in.wav");
+    tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_24, 22050, 2, random_pcm24(5000, 2, 7));
+    std::ifstream f(path, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    const av::AudioFile from_file = av::read_audio_file(path);
+    const av::AudioFile from_memory = av::read_audio_memory(bytes.data(), bytes.size(), "mem.wav");
+    CHECK(from_memory.track.rate == from_file.track.rate);
+    CHECK(from_memory.track.channels == from_file.track.channels);
+    CHECK(from_memory.format.sndfile_format == from_file.format.sndfile_format);
+
+    CHECK_THROWS_WITH(av::read_audio_memory(bytes.data(), 0, "mem.wav"), "mem.wav: file is empty");
+    CHECK_THROWS_WITH(av::read_audio_memory("not audio", 9, "mem.wav"),
+                      Catch::StartsWith("mem.wav: not a readable audio file"));
+    CHECK_THROWS_WITH(av::read_audio_memory(bytes.data(), bytes.size() / 2, "mem.wav"),
+                      Catch::StartsWith("mem.wav: truncated"));
 }

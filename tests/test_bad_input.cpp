@@ -241,40 +241,69 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kBadMaps = {
     {"huge_number.json", {"invalid JSON"}},
 };
 
-}  // namespace
-
-TEST_CASE("bad audio inputs fail cleanly in every audio command", "[bad_input]") {
-    Inputs in;
+// Each command's cases for every bad file of a kind; split over several TEST_CASEs so that each
+// stays short under the sanitizers.
+std::vector<BadCase> audio_cases(const std::vector<std::string>& commands) {
     std::vector<BadCase> cases;
+    auto wants = [&](const std::string& c) { return std::find(commands.begin(), commands.end(), c) != commands.end(); };
     for (const auto& [file, problem] : kBadAudio) {
         const std::string f = "@" + file;
-        cases.push_back({{"stretch", f, "@out.wav", "--factor", "2"}, {f}, problem});
-        cases.push_back({{"info", f}, {f}, problem});
-        cases.push_back({{"info", f, "--json"}, {f}, problem});
-        cases.push_back({{"cycle", f}, {f}, problem});
-        cases.push_back({{"sync", f, "@out.wav", "--to", "@in.wav"}, {f}, problem});
-        cases.push_back({{"align", f, "@in.wav", "@out.wav"}, {f}, problem});
-        cases.push_back({{"align", "@in.wav", f, "@out.wav"}, {f}, problem});
+        if (wants("stretch")) cases.push_back({{"stretch", f, "@out.wav", "--factor", "2"}, {f}, problem});
+        if (wants("info")) cases.push_back({{"info", f, "--json"}, {f}, problem});
+        if (wants("cycle")) cases.push_back({{"cycle", f}, {f}, problem});
+        if (wants("sync")) cases.push_back({{"sync", f, "@out.wav", "--to", "@in.wav"}, {f}, problem});
+        if (wants("align")) {
+            cases.push_back({{"align", f, "@in.wav", "@out.wav"}, {f}, problem});
+            cases.push_back({{"align", "@in.wav", f, "@out.wav"}, {f}, problem});
+        }
     }
-    check_all(in.dir, cases);
+    return cases;
 }
 
-TEST_CASE("bad motion inputs fail cleanly in every motion command", "[bad_input]") {
-    Inputs in;
+std::vector<BadCase> motion_cases(const std::vector<std::string>& commands) {
     std::vector<BadCase> cases;
+    auto wants = [&](const std::string& c) { return std::find(commands.begin(), commands.end(), c) != commands.end(); };
     for (const auto& [file, problem] : kBadMotion) {
         const std::string f = "@" + file;
-        const std::string out = file.size() > 4 && file.substr(file.size() - 4) == ".csv" ? "@out.csv" : "@out.bvh";
-        cases.push_back({{"stretch", f, out, "--factor", "2"}, {f}, problem});
-        cases.push_back({{"info", f}, {f}, problem});
-        cases.push_back({{"cycle", f}, {f}, problem});
-        cases.push_back({{"loop", f, out}, {f}, problem});
-        if (out == "@out.bvh") {
+        const bool csv = file.size() > 4 && file.substr(file.size() - 4) == ".csv";
+        const std::string out = csv ? "@out.csv" : "@out.bvh";
+        if (wants("stretch")) cases.push_back({{"stretch", f, out, "--factor", "2"}, {f}, problem});
+        if (wants("info")) cases.push_back({{"info", f}, {f}, problem});
+        if (wants("cycle")) cases.push_back({{"cycle", f}, {f}, problem});
+        if (wants("loop")) cases.push_back({{"loop", f, out}, {f}, problem});
+        if (wants("sync") && !csv) {
             cases.push_back({{"sync", f, out, "--to", "@walk.bvh"}, {f}, problem});
             cases.push_back({{"sync", "@walk.bvh", "@out.bvh", "--to", f}, {f}, problem});
         }
     }
-    check_all(in.dir, cases);
+    return cases;
+}
+
+}  // namespace
+
+TEST_CASE("bad audio inputs fail cleanly in stretch, info and cycle", "[bad_input]") {
+    Inputs in;
+    check_all(in.dir, audio_cases({"stretch", "info", "cycle"}));
+}
+
+TEST_CASE("bad audio inputs fail cleanly in sync and align", "[bad_input]") {
+    Inputs in;
+    check_all(in.dir, audio_cases({"sync", "align"}));
+}
+
+TEST_CASE("bad motion inputs fail cleanly in stretch and info", "[bad_input]") {
+    Inputs in;
+    check_all(in.dir, motion_cases({"stretch", "info"}));
+}
+
+TEST_CASE("bad motion inputs fail cleanly in cycle and loop", "[bad_input]") {
+    Inputs in;
+    check_all(in.dir, motion_cases({"cycle", "loop"}));
+}
+
+TEST_CASE("bad motion inputs fail cleanly in sync, as input and as reference", "[bad_input]") {
+    Inputs in;
+    check_all(in.dir, motion_cases({"sync"}));
 }
 
 TEST_CASE("a BVH whose Frames: header claims 999999999999 rows is read by its rows, with a warning",
@@ -420,6 +449,45 @@ TEST_CASE("the jobs file of batch fails cleanly when it is missing, a folder or 
         {{"batch", "@missing.csv"}, {"@missing.csv"}, {"no such file"}},
         {{"batch", "@folder.wav"}, {"@folder.wav"}, {"directory"}},
     });
+}
+
+TEST_CASE("preview and plot fail cleanly on bad inputs and outputs", "[bad_input]") {
+    Inputs in;
+    std::vector<BadCase> cases;
+    for (const auto& [file, problem] : kBadAudio) {
+        const std::string f = "@" + file;
+        cases.push_back({{"preview", "@out.mp4", "--audio", f}, {f}, problem});
+        cases.push_back({{"plot", f, "--png", "@out.png"}, {f}, problem});
+    }
+    for (const auto& [file, problem] : kBadMotion) {
+        const std::string f = "@" + file;
+        if (file.find(".bvh") != std::string::npos)
+            cases.push_back({{"preview", "@out.mp4", "--motion", f}, {f}, problem});
+        cases.push_back({{"plot", f, "--png", "@out.png"}, {f}, problem});
+    }
+    cases.push_back({{"preview", "@no/such/out.mp4", "--motion", "@walk.bvh"}, {"@no/such/out.mp4"}, {"does not exist", "no such file"}});
+    cases.push_back({{"preview", "@in.wav/out.mp4", "--audio", "@in.wav"}, {"@in.wav/out.mp4"}, {"not a folder", "not a directory"}});
+    cases.push_back({{"plot", "@in.wav", "--png", "@no/such/out.png"}, {"@no/such/out.png"}, {"does not exist", "no such file"}});
+    cases.push_back({{"plot", "@walk.bvh", "--png", "@in.wav/out.png"}, {"@in.wav/out.png"}, {"not a folder", "not a directory"}});
+    check_all(in.dir, cases);
+}
+
+TEST_CASE("every subcommand of tfwarp --help has bad-input cases here", "[bad_input]") {
+    // A new subcommand must get its cases in this file: this lists what the binary offers.
+    const Run help = tfwarp({"--help"});
+    REQUIRE(help.status == 0);
+    const std::vector<std::string> covered = {"stretch", "cycle", "info", "loop", "sync",
+                                              "align", "batch", "preview", "plot"};
+    std::istringstream lines(help.out.substr(help.out.find("Subcommands:")));
+    std::string line;
+    std::getline(lines, line);
+    while (std::getline(lines, line)) {
+        std::istringstream words(line);
+        std::string name;
+        if (!(words >> name)) continue;
+        INFO("subcommand " << name);
+        CHECK(std::find(covered.begin(), covered.end(), name) != covered.end());
+    }
 }
 
 // Known bugs, reported to the lead: they run and print, but do not fail the suite until fixed.

@@ -123,3 +123,20 @@ TEST_CASE("time map JSON errors name the file, and the line of a syntax error", 
     REQUIRE(points.size() == 2);
     CHECK(points[1].output_seconds == 3.0);
 }
+
+TEST_CASE("the in-memory parsers read what the file readers read and name the given name",
+          "[time_map_csv]") {
+    const auto csv = av::parse_time_points_csv("input_s,output_s\r\n0,0\r\n1.5,2.25\r\n", "m.csv");
+    REQUIRE(csv.size() == 2);
+    CHECK(csv[1].input_seconds == 1.5);
+    CHECK(csv[1].output_seconds == 2.25);
+    const auto json = av::parse_time_points_json("{\"points\": [[0, 0], [1.5, 2.25]]}", "m.json");
+    REQUIRE(json.size() == 2);
+    CHECK(json[1].output_seconds == 2.25);
+    CHECK_THROWS_WITH(av::parse_time_points_csv("0,0\n1,x\n", "m.csv"), Catch::StartsWith("m.csv:2:"));
+    CHECK_THROWS_WITH(av::parse_time_points_json("{\"points\": [[0, 1e999]]}", "m.json"),
+                      Catch::StartsWith("m.json: invalid JSON"));
+    // Not NUL-terminated: a view into a larger buffer ends where it says.
+    const std::string buffer = "0,0\n1,2\n3,x";
+    CHECK(av::parse_time_points_csv(std::string_view(buffer).substr(0, 8), "m.csv").size() == 2);
+}

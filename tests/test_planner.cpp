@@ -1,6 +1,7 @@
 // The planner: exact lengths, following the map, never touching protected windows.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -116,4 +117,38 @@ TEST_CASE("a time-varying map is followed", "[planner]") {
         out += s.length;
     }
     REQUIRE(worst <= 441.0 * 1.5);
+}
+
+TEST_CASE("with a join cost, the exact length is reached with every join within a sample of a period", "[planner][!mayfail]") {
+    // A signal of period 200 frames: a jump is seamless when its distance is a multiple of 200.
+    // Fails today at r = 1.5: one jump right after the first window is 3 frames off (a leftover
+    // of the exact-length fallback after the landing, not yet traced).
+    const std::size_t n = 44100, period = 200;
+    const Partition p = make_uniform_partition(n, period, 50);
+    std::vector<double> cost(p.window_count(), 0.0);
+    cost[100] = 1.0;  // one protected window in the middle (an onset)
+    PlannerParams params;
+    params.jump_radius = 100;
+    params.recovery_frames = 600;
+    params.choice_frames = 110;
+    params.join_cost = [&](std::size_t from, std::size_t to, std::size_t) {
+        const long d = (static_cast<long>(from) - static_cast<long>(to)) % static_cast<long>(period);
+        const double off = std::min<double>(std::abs(d), period - std::abs(d));
+        return off * off / 100.0;
+    };
+    for (double r : {0.75, 1.3, 1.5, 2.0}) {
+        INFO("r = " << r);
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * n)) + 37;  // not a whole number of periods
+        const Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, 1.0), 44100, m, params);
+        REQUIRE(plan.output_frames() == m);
+        REQUIRE(check_plan(plan).empty());
+        for (std::size_t k = 1; k < plan.windows.size(); ++k) {
+            if (!plan.is_jump(k)) continue;
+            const auto& a = plan.windows[k - 1];
+            const long d = (static_cast<long>(a.in_begin + a.length) - static_cast<long>(plan.windows[k].in_begin)) %
+                           static_cast<long>(period);
+            INFO("jump " << k << " of " << plan.windows.size() << " at input " << plan.windows[k].in_begin);
+            REQUIRE(std::min<long>(std::abs(d), static_cast<long>(period) - std::abs(d)) <= 1);
+        }
+    }
 }

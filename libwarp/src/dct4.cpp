@@ -40,13 +40,17 @@ public:
     explicit Pow2Fft(std::size_t n) : n_(n), rev_(n), tw_(n / 2) {
         std::size_t bits = 0;
         while ((std::size_t{1} << bits) < n) ++bits;
-        for (std::size_t i = 0; i < n; ++i) {
-            std::size_t r = 0;
-            for (std::size_t b = 0; b < bits; ++b) r |= ((i >> b) & 1) << (bits - 1 - b);
-            rev_[i] = static_cast<std::uint32_t>(r);
-        }
-        for (std::size_t k = 0; k < n / 2; ++k)
+        rev_[0] = 0;
+        for (std::size_t i = 1; i < n; ++i)
+            rev_[i] = static_cast<std::uint32_t>((rev_[i >> 1] >> 1) | ((i & 1) << (bits - 1)));
+        // Plans are made per call by some users (one per motion curve), so only the first
+        // eighth of the circle is evaluated; the rest follows by exact symmetries:
+        // W^k = (-Im W^(n/4-k), -Re W^(n/4-k)) on (n/8, n/4], (Im W^(k-n/4), -Re W^(k-n/4)) beyond.
+        const std::size_t q = n / 4, e = n / 8;
+        for (std::size_t k = 0; k <= e; ++k)
             tw_[k] = std::polar(1.0, -2.0 * kPi * static_cast<double>(k) / static_cast<double>(n));
+        for (std::size_t k = e + 1; k <= q && k < n / 2; ++k) tw_[k] = cpx(-tw_[q - k].imag(), -tw_[q - k].real());
+        for (std::size_t k = q + 1; k < n / 2; ++k) tw_[k] = cpx(tw_[k - q].imag(), -tw_[k - q].real());
     }
 
     // out = DFT(in), forward sign; conj_in/conj_out conjugate on the way in/out (inverse DFT).

@@ -30,7 +30,8 @@ CYCLE = 32  # frames per gait cycle
 
 def skeleton():
     """60 joints: hips, 3 spine, neck, head, and per side shoulder, arm, forearm, hand with 5
-    fingers x 3 phalanges, up-leg, leg, foot, toe. (name, parent index, offset)."""
+    fingers x 3 phalanges, up-leg, leg, foot, toe, toe end and three roll joints (arm, forearm,
+    leg). (name, parent index, offset)."""
     j = [("Hips", -1, (0, 95, 0))]
 
     def add(name, parent, off):
@@ -54,7 +55,11 @@ def skeleton():
         up = add(side + "UpLeg", 0, (9 * sx, -5, 0))
         leg = add(side + "Leg", up, (0, -42, 0))
         foot = add(side + "Foot", leg, (0, -42, 0))
-        add(side + "ToeBase", foot, (0, -6, 12))
+        toe = add(side + "ToeBase", foot, (0, -6, 12))
+        add(side + "ToeEnd", toe, (0, 0, 5))
+        add(side + "ArmRoll", arm, (0, -10, 0))
+        add(side + "ForeArmRoll", fore, (0, -10, 0))
+        add(side + "LegRoll", leg, (0, -20, 0))
     assert len(j) == 60, len(j)
     return j
 

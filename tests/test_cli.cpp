@@ -309,7 +309,7 @@ TEST_CASE("tfwarp errors exit 2 with one line and leave no output or temporary f
         CHECK(dir.entries() == with_map);
     }
     SECTION("unknown output extension") {
-        check_clean(tfwarp({"stretch", in, dir.file("out.mp3"), "--factor", "2"}), "extension");
+        check_clean(tfwarp({"stretch", in, dir.file("out.mp3"), "--factor", "2"}), "write audio as");
         CHECK_FALSE(exists(dir.file("out.mp3")));
     }
     SECTION("command line errors") {

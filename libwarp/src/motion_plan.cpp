@@ -189,7 +189,9 @@ MotionWarp warp_motion(const Track& curves,
                        const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
                        const MotionPlanParams& params) {
     MotionWarp w;
-    const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, params.planner);
+    PlannerParams planner = params.planner;
+    if (analysis.cycle_found && planner.period_frames <= 0.0) planner.period_frames = analysis.cycle_frames;
+    const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     w.curves = apply_plan(curves, shared);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);

@@ -311,6 +311,34 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             return window_cost[window_of(plan.windows[a].in_begin)] <
                    window_cost[window_of(plan.windows[b].in_begin)];
         });
+        // Off a whole number of periods, in frames, for a jump of `distance`.
+        const double P = params.period_frames;
+        auto phase_error = [P](long distance) {
+            const double d = static_cast<double>(distance);
+            return std::abs(d - std::round(d / P) * P);
+        };
+        while (P > 0.0 && residual != 0 && !jumps.empty()) {
+            const long step = residual > 0 ? 1 : -1;
+            std::size_t best = plan.windows.size();
+            double best_change = INFINITY;
+            for (std::size_t k : jumps) {
+                const Segment& s = plan.windows[k];
+                const Segment& prev = plan.windows[k - 1];
+                const long limit = std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(input.length(window_of(s.in_begin)))));
+                const long moved = static_cast<long>(input.begin(window_of(s.in_begin + s.length - 1))) - static_cast<long>(s.in_begin);
+                if (std::abs(moved + step) > limit || (step > 0 && s.in_begin == 0) || (step < 0 && s.length <= 2)) continue;
+                const long distance = static_cast<long>(prev.in_begin + prev.length) - static_cast<long>(s.in_begin);
+                // The smallest resulting error first: the correction spreads over the jumps
+                // instead of piling onto one.
+                const double after = phase_error(distance + step);
+                if (after < best_change) { best_change = after; best = k; }
+            }
+            if (best == plan.windows.size()) break;
+            Segment& s = plan.windows[best];
+            s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - step);
+            s.length = static_cast<std::size_t>(static_cast<long>(s.length) + step);
+            residual -= step;
+        }
         const long per_jump = jumps.empty() ? 0 : (std::abs(residual) + static_cast<long>(jumps.size()) - 1) /
                                                       static_cast<long>(jumps.size());
         for (std::size_t k : jumps) {

@@ -20,6 +20,11 @@ struct PlannerParams {
     // Largest share of a window's length by which the exact-length correction may move one
     // jump (the rest goes to other jumps, or to a new jump at the cheapest bound).
     double max_residual_share = 0.25;
+    // The stream's fundamental period in frames (motion: the detected cycle), 0 = unknown.
+    // With it, the exact-length correction lengthens or shortens, one frame at a time, the
+    // jump whose distance then stays closest to a whole number of periods, so seams keep their
+    // phase (a 33.2-frame cycle: a 34-frame jump is shortened before a 33-frame one).
+    double period_frames = 0.0;
     // 0: every output window is one input window and a jump folds with the partition's own
     // radius (the paper's rule; motion). > 0: consecutive input windows are merged into one
     // output segment and every jump folds with this radius, or as much of it as both

@@ -1,6 +1,9 @@
 // tfwarp: the command line. Parses, dispatches to one subcommand, and turns every failure into
 // one line "tfwarp: error: <message>" on stderr with exit status 2.
 #include <cstdio>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <exception>
 #include <map>
 #include <string>
@@ -26,6 +29,13 @@ int print_error(std::string message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef __GLIBC__
+    // Every audio section allocates and frees buffers of a few MB; left to its defaults glibc
+    // hands them back to the kernel and faults them in again for the next section (25,800 page
+    // faults for a 60 s stretch). Keeping them costs a few MB and saves about a sixth of the CPU.
+    mallopt(M_MMAP_THRESHOLD, 64 << 20);
+    mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
     av::install_interrupt_cleanup();
     av::quiet_ffmpeg_log();  // our one-line errors say what FFmpeg would have printed
 

@@ -41,13 +41,14 @@ int bits_of(int type) {
 }
 
 // Rounds to the nearest step of the format, clamping to its range; counts clamps and NaNs.
-std::int32_t quantise(float x, double scale, double lo, double hi, std::size_t& clipped) {
-    double v = static_cast<double>(x) * scale;
-    if (std::isnan(v)) { ++clipped; return 0; }
-    v = std::nearbyint(v);
-    if (v < lo) { ++clipped; v = lo; }
-    else if (v > hi) { ++clipped; v = hi; }
-    return static_cast<std::int32_t>(v);
+// Adding and subtracting 1.5 * 2^52 rounds any |v| < 2^51 to an integer in the current rounding
+// mode, exactly as nearbyint does, without a libm call per sample.
+inline std::int32_t quantise(float x, double scale, double lo, double hi, std::size_t& clipped) {
+    constexpr double kRound = 6755399441055744.0;
+    const double r = (static_cast<double>(x) * scale + kRound) - kRound;
+    if (r >= lo && r <= hi) return static_cast<std::int32_t>(r);
+    ++clipped;
+    return std::isnan(r) ? 0 : static_cast<std::int32_t>(r < lo ? lo : hi);
 }
 
 // libsndfile shortens a data chunk that claims more than the file holds and says so only in

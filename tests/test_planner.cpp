@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "warp/error.hpp"
@@ -131,11 +132,16 @@ TEST_CASE("with a join cost, the exact length is reached with every join within 
     params.jump_radius = 100;
     params.recovery_frames = 600;
     params.choice_frames = 110;
-    params.join_cost = [&](std::size_t from, std::size_t to, std::size_t) {
-        const long d = (static_cast<long>(from) - static_cast<long>(to)) % static_cast<long>(period);
-        const double off = std::min<double>(std::abs(d), period - std::abs(d));
-        return off * off / 100.0;
+    struct PeriodJoin final : JoinCostModel {
+        long period;
+        explicit PeriodJoin(long p) : period(p) {}
+        double cost(std::size_t from, std::size_t to, std::size_t) const override {
+            const long d = (static_cast<long>(from) - static_cast<long>(to)) % period;
+            const double off = std::min<double>(std::abs(d), static_cast<double>(period - std::abs(d)));
+            return off * off / 100.0;
+        }
     };
+    params.join_cost = std::make_shared<PeriodJoin>(static_cast<long>(period));
     for (double r : {0.75, 1.3, 1.5, 2.0}) {
         INFO("r = " << r);
         const std::size_t m = static_cast<std::size_t>(std::llround(r * n)) + 37;  // not a whole number of periods

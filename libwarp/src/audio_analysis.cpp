@@ -61,9 +61,9 @@ struct Lcg {
 
 // The planner's join cost: how unlike the signal around `to` is to the signal around `from`
 // (1 - normalised correlation over +-h), i.e. what a jump from one to the other leaves to hide.
-struct JoinCost {
+struct JoinCost final : JoinCostModel {
     std::vector<double> x, sq;
-    double operator()(std::size_t from, std::size_t to, std::size_t h) const {
+    double cost(std::size_t from, std::size_t to, std::size_t h) const override {
         const std::size_t n = x.size();
         std::size_t w = std::min({h, from, to, n - std::min(n, from), n - std::min(n, to)});
         if (w < 8) return 1.0;
@@ -206,7 +206,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     join->sq.assign(n + 1, 0.0);
     for (std::size_t i = 0; i < n; ++i) join->sq[i + 1] = join->sq[i] + mono[i] * mono[i];
     join->x = mono;
-    result.planner.join_cost = [join](std::size_t from, std::size_t to, std::size_t h) { return (*join)(from, to, h); };
+    result.planner.join_cost = join;
     return result;
 }
 

@@ -111,7 +111,7 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params) {
             double best = INFINITY;
             std::size_t pick = r;
             for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
-                const double c = params.join_cost(a_end, b.in_begin, q) / std::sqrt(static_cast<double>(q));
+                const double c = params.join_cost->cost(a_end, b.in_begin, q) / std::sqrt(static_cast<double>(q));
                 if (c < best) { best = c; pick = q; }
             }
             r = pick;
@@ -140,7 +140,7 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
             const long begin = static_cast<long>(s.in_begin) - d;
             const bool ok = begin >= 0 && static_cast<long>(s.length) + d >= 2 &&
                             static_cast<std::size_t>(begin) + s.length + static_cast<std::size_t>(d) <= plan.input_frames;
-            c[static_cast<std::size_t>(d + W)] = ok ? params.join_cost(from, static_cast<std::size_t>(begin), params.jump_radius) : INFINITY;
+            c[static_cast<std::size_t>(d + W)] = ok ? params.join_cost->cost(from, static_cast<std::size_t>(begin), params.jump_radius) : INFINITY;
         }
         next.assign(static_cast<std::size_t>(width), INFINITY);
         for (long sum = lo; sum <= hi; ++sum) {

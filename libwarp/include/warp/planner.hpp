@@ -4,7 +4,7 @@
 // follows the map and has exactly the requested length, taking the stretch where the cost is
 // lowest. Equal costs give the paper's uniform replication.
 #include <cstddef>
-#include <functional>
+#include <memory>
 #include <vector>
 
 #include "warp/partition.hpp"
@@ -12,6 +12,13 @@
 #include "warp/time_map.hpp"
 
 namespace warp {
+
+// How audible a jump is: see PlannerParams::join_cost. An interface held by shared pointer
+// (not a std::function) so copies of the parameters share one model and stay cheap.
+struct JoinCostModel {
+    virtual ~JoinCostModel() = default;
+    virtual double cost(std::size_t from, std::size_t to, std::size_t radius) const = 0;
+};
 
 struct PlannerParams {
     // Windows with cost >= protect_cost are never repeated or dropped (onsets in audio, one-off
@@ -52,7 +59,7 @@ struct PlannerParams {
     // jump to its best nearby lag; and each jump folds with jump_radius, a half or a quarter
     // of it, whichever has the lowest cost per sqrt(radius) (a join that drifts apart, as in a
     // chirp, gets a short fold; a steady one the longest).
-    std::function<double(std::size_t from, std::size_t to, std::size_t radius)> join_cost;
+    std::shared_ptr<const JoinCostModel> join_cost;
     std::size_t shift_frames = 24;
 };
 

@@ -67,6 +67,8 @@ void check_request(const AlignRequest& r) {
         if (r.retime_motion.size() != 2)
             throw av::Error("--retime-motion takes two files: IN.bvh|IN.csv OUT.bvh|OUT.csv");
         av::check_output_path(r.retime_motion[0], r.retime_motion[1]);
+        // Read the motion now: a bad one must fail before any output is written.
+        probe_motion_file(r.retime_motion[0]);
     }
 }
 

@@ -12,6 +12,7 @@
 
 #include "av/audio_input.hpp"
 #include "av/canvas.hpp"
+#include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/media_audio.hpp"
 #include "av/motion_stream.hpp"
@@ -218,7 +219,9 @@ int run_plot(const PlotRequest& r) {
     if (std::sscanf(r.size.c_str(), "%d%c%d%c", &W, &x, &H, &extra) != 3 || (x != 'x' && x != 'X') ||
         W < 200 || H < 150 || W > 8000 || H > 8000)
         throw av::Error("--size " + r.size + ": expected WxH between 200x150 and 8000x8000");
-    av::quiet_ffmpeg_log();
+    // A bad output path fails before the drawing, not after it.
+    av::check_output_path(r.input, r.png);
+    if (!r.warped.empty()) av::check_output_path(r.warped, r.png);
     const Loaded in = load(r.input, r.stream);
     std::unique_ptr<Loaded> out;
     if (!r.warped.empty()) {

@@ -9,6 +9,7 @@
 
 #include "av/audio_input.hpp"
 #include "av/bvh.hpp"
+#include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/media_audio.hpp"
 #include "av/preview.hpp"
@@ -82,7 +83,9 @@ int run_preview(const PreviewRequest& r) {
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
     if (!(r.fps >= 0 && r.fps <= 1000)) throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");
-    av::quiet_ffmpeg_log();
+    // A bad output path fails before the render, not after it.
+    for (const std::string* in : {&r.motion, &r.audio, &r.original})
+        if (!in->empty()) av::check_output_path(*in, r.output);
 
     av::PreviewParams params;
     params.path = r.output;

@@ -491,21 +491,21 @@ TEST_CASE("every subcommand of tfwarp --help has bad-input cases here", "[bad_in
 }
 
 // Known bugs, reported to the lead: they run and print, but do not fail the suite until fixed.
-TEST_CASE("known bugs: FFmpeg-probed references, unnamed motion errors, outputs before inputs", "[bad_input][!mayfail]") {
+TEST_CASE("broken references, empty motions, bad motions to retime and empty job files fail before any output", "[bad_input]") {
     Inputs in;
     check_all(in.dir, {
-        // sync falls back to FFmpeg for a reference libsndfile refuses: a truncated WAV then
-        // passes with the wrong duration, and FFmpeg's log lines reach stderr.
+        // A reference libsndfile refuses is not handed to FFmpeg to guess at (it once passed
+        // a truncated WAV with the wrong duration).
         {{"sync", "@in.wav", "@out.wav", "--to", "@trunc.wav"}, {"@trunc.wav"}, {"truncated"}},
         {{"sync", "@in.wav", "@out.wav", "--to", "@zero.wav"}, {"@zero.wav"}, {"no samples", "no duration"}},
-        // The motion error does not name the file.
+        // The motion error names the file.
         {{"stretch", "@no_frames.bvh", "@out.bvh", "--factor", "2"}, {"@no_frames.bvh"}, {"no frames"}},
-        // align writes OUT before it reads the motion to retime: a bad motion file leaves OUT.
+        // align reads the motion to retime before it writes OUT.
         {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@nan.bvh", "@out.bvh"},
          {"@nan.bvh"}, {"not a finite number"}},
         {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@missing.bvh", "@out.bvh"},
          {"@missing.bvh"}, {"no such file"}},
-        // An empty jobs file runs nothing and exits 0.
+        // An empty jobs file is an error, not a successful run of nothing.
         {{"batch", "@empty.csv"}, {"@empty.csv"}, {"empty", "no jobs"}},
     });
 }

@@ -57,6 +57,7 @@ void parse_shard(const std::string& text, std::size_t& index, std::size_t& count
 
 int run_batch(const BatchRequest& req) {
     std::vector<av::JobLine> jobs = av::read_jobs_csv(req.jobs);
+    if (jobs.empty()) throw av::Error(req.jobs + ": no jobs in the file");
     std::size_t shard_index = 0, shard_count = 1;
     parse_shard(req.shard, shard_index, shard_count);
     std::vector<av::JobLine> mine;

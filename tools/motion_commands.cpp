@@ -42,6 +42,7 @@ LoadedMotion load_motion(const std::string& path, const std::string& root, const
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     warp::MotionCurveParams params;
     params.root = root_mode(root);
+    if (m.stream.raw.frames() == 0) throw av::Error(path + ": the motion has no frames");
     m.curves = warp::motion_to_curves(m.stream.skeleton, m.stream.raw, params);
     if (m.stream.skeleton.joints.empty()) {
         warp::ChannelGroup all{"curves", {}, false};

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "av/atomic_file.hpp"
+#include "av/audio_input.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
@@ -60,7 +61,9 @@ Reference probe_reference(const SyncRequest& r) {
             if (info.frames == 0) throw av::Error(r.reference + ": the reference has no samples");
             return ref;
         } catch (const av::Error&) {
-            // not a plain audio file: ask FFmpeg below
+            // A WAV/FLAC/OGG/AIFF that libsndfile refuses (truncated, empty) is broken, not a
+            // container for FFmpeg to guess at; anything else goes to FFmpeg below.
+            if (av::is_sndfile_extension(r.reference)) throw;
         }
     }
     const av::MediaInfo info = av::probe_media(r.reference);

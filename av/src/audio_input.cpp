@@ -52,6 +52,8 @@ AudioInput from_ffmpeg(const std::string& path, int stream) {
 
 }  // namespace
 
+bool is_sndfile_extension(const std::string& path) { return sndfile_extension(lowercase_extension(path)); }
+
 AudioInput read_audio_any(const std::string& path, int stream) {
     if (stream < -1) throw Error(path + ": --stream " + std::to_string(stream) + " is not a stream number");
     const std::string ext = lowercase_extension(path);

@@ -27,6 +27,10 @@ AudioInput read_audio_any(const std::string& path, int stream = -1);
 // Duration, rate, channels and format without decoding where the file states them.
 AudioInfo probe_audio_any(const std::string& path, int stream = -1);
 
+// True for the extensions libsndfile claims (.wav .flac .aif ...): a file with one that
+// libsndfile refuses is broken, not something for FFmpeg to guess at.
+bool is_sndfile_extension(const std::string& path);
+
 // Audio is written by libsndfile: throws av::Error "<path>: write audio as
 // .wav/.flac/.ogg/.aif ..." for a media container extension (.mp4, .m4a, .mkv, .mp3 ...)
 // or any other extension libsndfile cannot write.

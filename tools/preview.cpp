@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 
+#include "av/path_extension.hpp"
 #include "av/audio_input.hpp"
 #include "av/bvh.hpp"
 #include "av/atomic_file.hpp"
@@ -31,15 +32,6 @@ std::string base_name(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-std::string lower_extension(const std::string& path) {
-    const auto slash = path.find_last_of('/');
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
-
 void parse_size(const std::string& s, int& w, int& h) {
     char x = 0, extra = 0;
     if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
@@ -47,7 +39,7 @@ void parse_size(const std::string& s, int& w, int& h) {
 }
 
 av::Bvh read_bvh_motion(const std::string& path, const char* option) {
-    if (lower_extension(path) != "bvh")
+    if (av::lowercase_extension(path) != "bvh")
         throw av::Error(path + ": " + option + " takes a BVH skeleton (CSV curves: use tfwarp plot)");
     return av::read_bvh(path);
 }
@@ -79,7 +71,7 @@ int run_preview(const PreviewRequest& r) {
     if (!r.original.empty() && r.motion.empty())
         throw av::Error("--side-by-side ORIG.bvh needs --motion (the warped motion drawn beside it)");
     if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
-    const std::string ext = lower_extension(r.output);
+    const std::string ext = av::lowercase_extension(r.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
     if (!(r.fps >= 0 && r.fps <= 1000)) throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");

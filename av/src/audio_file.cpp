@@ -1,3 +1,4 @@
+#include "av/path_extension.hpp"
 #include "av/audio_file.hpp"
 
 #include <algorithm>
@@ -45,15 +46,6 @@ bool is_integer_pcm(int sample_type) {
 
 bool is_float_type(int sample_type) {
     return sample_type == SF_FORMAT_FLOAT || sample_type == SF_FORMAT_DOUBLE;
-}
-
-std::string lowercase_extension(const std::string& path) {
-    const auto slash = path.find_last_of('/');
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
 }
 
 // The container an extension asks for, and whether `container` already is one of its kind

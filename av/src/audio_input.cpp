@@ -1,3 +1,4 @@
+#include "av/path_extension.hpp"
 #include "av/audio_input.hpp"
 
 #include <cctype>
@@ -7,15 +8,6 @@
 
 namespace av {
 namespace {
-
-std::string lowercase_extension(const std::string& path) {
-    const auto slash = path.find_last_of('/');
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 // Extensions libsndfile claims: its error (empty, truncated) is then the true one.
 bool sndfile_extension(const std::string& ext) {

@@ -1,3 +1,4 @@
+#include "av/path_extension.hpp"
 #include "av/motion_stream.hpp"
 
 #include <cctype>
@@ -13,15 +14,6 @@
 namespace av {
 
 namespace {
-
-std::string extension_of(const std::string& path) {
-    const auto slash = path.find_last_of('/');
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-    std::string ext = path.substr(dot + 1);
-    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return ext;
-}
 
 // The double whose shortest decimal is the float's shortest decimal: 0.1f is written "0.1",
 // not "0.100000001490116".
@@ -65,7 +57,7 @@ MotionStream motion_from_bvh(Bvh bvh) {
 }
 
 MotionStream read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings) {
-    const std::string ext = extension_of(path);
+    const std::string ext = lowercase_extension(path);
     if (ext == "bvh") return motion_from_bvh(parse_bvh(read_text_file(path), path, warnings));
     if (ext == "csv") {
         MotionStream m;

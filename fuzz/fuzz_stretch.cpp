@@ -8,6 +8,7 @@
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
 #include "warp/audio_analysis.hpp"
+#include "warp/error.hpp"
 #include "warp/planner.hpp"
 #include "warp/time_map.hpp"
 #include "warp/warp.hpp"
@@ -55,8 +56,14 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         warp::AudioAnalysisParams params;
         params.fixed_window = fixed;
         const warp::Analysis analysis = warp::analyse_audio(track, params);
-        const warp::Plan plan = warp::plan_warp(analysis.partition, analysis.cost, map, track.rate,
-                                                out_frames, analysis.planner);
+        // A request the windows cannot meet (a few samples squeezed to fewer) is a documented
+        // warp::Error, which the tools report as a one-line error.
+        warp::Plan plan;
+        try {
+            plan = warp::plan_warp(analysis.partition, analysis.cost, map, track.rate, out_frames, analysis.planner);
+        } catch (const warp::Error&) {
+            continue;
+        }
         const warp::Track out = warp::apply_plan(track, plan);
         require(out.channel_count() == track.channel_count());
         for (const auto& c : out.channels) {

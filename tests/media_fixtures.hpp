@@ -1,7 +1,6 @@
 #pragma once
 // Helpers for tests that make media with the ffmpeg command line and check it with ffprobe:
-// a temporary folder removed afterwards, and running a shell command for its exit code or
-// its output.
+// running a shell command for its exit code or its output.
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -10,34 +9,14 @@
 #include <stdexcept>
 #include <string>
 
+#include "cli_run.hpp"
+#include "temp_dir.hpp"
+
 namespace media_fixtures {
 
-class TempDir {
-public:
-    TempDir() {
-        std::random_device rd;
-        for (int attempt = 0; attempt < 100; ++attempt) {
-            auto p = std::filesystem::temp_directory_path() /
-                     ("tfwarp-test-" + std::to_string(rd()));
-            if (std::filesystem::create_directory(p)) {
-                path_ = p;
-                return;
-            }
-        }
-        throw std::runtime_error("cannot create a temporary folder");
-    }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TempDir(const TempDir&) = delete;
-    TempDir& operator=(const TempDir&) = delete;
-
-    std::string file(const std::string& name) const { return (path_ / name).string(); }
-
-private:
-    std::filesystem::path path_;
-};
+// One temporary-folder helper for every test (tests/temp_dir.hpp).
+using TempDir = tfwarp_test::TempDir;
+using tfwarp_test::quote;
 
 // Exit status of `cmd` run by /bin/sh.
 inline int run(const std::string& cmd) {
@@ -57,12 +36,6 @@ inline std::string capture(const std::string& cmd) {
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw std::runtime_error("command failed: " + cmd);
     return out;
-}
-
-inline std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
 }
 
 }  // namespace media_fixtures

@@ -22,47 +22,22 @@
 #include <unistd.h>
 
 #include "sndfile_fixture.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
+using tfwarp_test::quote;
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
 using tfwarp_test::TempDir;
 
 namespace {
-
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 void spit(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;
 }
 
-// Runs `prefix tfwarp args...` in a shell (prefix: e.g. "ulimit -f 50;"); stdout and stderr go
-// to files outside the folder under test.
 Run tfwarp(const std::vector<std::string>& args, const std::string& prefix = "") {
-    static TempDir logs;
-    std::string cmd = quote(TFWARP_BINARY);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd = prefix + " " + cmd + " >" + quote(logs.file("out")) + " 2>" + quote(logs.file("err"));
-    const int raw = std::system(("/bin/sh -c " + quote(cmd)).c_str());
-    Run r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(logs.file("out"));
-    r.err = slurp(logs.file("err"));
-    return r;
+    return tfwarp_test::run_tfwarp(args, prefix);
 }
 
 std::string lower(std::string s) {

@@ -15,44 +15,17 @@
 #include <unistd.h>
 
 #include "sndfile_fixture.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
+using tfwarp_test::quote;
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
 using tfwarp_test::TempDir;
 
 namespace {
 
-struct Run {
-    int status = -1;
-    std::string out, err;
-};
-
-std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-// Runs tfwarp with `args` (each quoted for the shell); stdout and stderr are kept in files
-// outside `dir`, so the test can check that `dir` holds nothing unexpected.
-Run tfwarp(const std::vector<std::string>& args) {
-    static TempDir logs;
-    std::string cmd = quote(TFWARP_BINARY);
-    for (const auto& a : args) cmd += " " + quote(a);
-    cmd += " >" + quote(logs.file("out")) + " 2>" + quote(logs.file("err"));
-    const int raw = std::system(cmd.c_str());
-    Run r;
-    r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-    r.out = slurp(logs.file("out"));
-    r.err = slurp(logs.file("err"));
-    return r;
-}
+Run tfwarp(const std::vector<std::string>& args) { return tfwarp_test::run_tfwarp(args); }
 
 bool exists(const std::string& path) {
     struct stat st {};

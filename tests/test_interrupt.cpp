@@ -19,18 +19,13 @@
 #include <unistd.h>
 
 #include "sndfile_fixture.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
+using tfwarp_test::slurp;
 using tfwarp_test::TempDir;
 
 namespace {
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
 
 // Starts tfwarp with `args`, stdout and stderr to /dev/null; returns its pid.
 pid_t spawn_tfwarp(const std::vector<std::string>& args) {

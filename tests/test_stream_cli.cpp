@@ -10,18 +10,16 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
+
+using tfwarp_test::slurp;
 
 namespace {
 
 int sh(const std::string& cmd) {
     const int raw = std::system(cmd.c_str());
     return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    return std::string((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
 }
 
 }  // namespace

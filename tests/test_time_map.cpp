@@ -41,6 +41,9 @@ TEST_CASE("bad maps are errors naming the pair", "[time_map]") {
     REQUIRE_THROWS_WITH(TimeMap::from_points({{0.5, 1.0}, {0.6, 0.9}}, 1.0), Catch::Contains("backwards"));
     REQUIRE_THROWS_WITH(TimeMap::from_points({{5.0, 1.0}}, 1.0), Catch::Contains("past the end"));
     REQUIRE_THROWS_AS(TimeMap::from_points({{NAN, 1.0}}, 1.0), Error);
+    // A subnormal first step: finite numbers, but an infinite local rate.
+    REQUIRE_THROWS_WITH(TimeMap::from_points({{4.9e-324, 0.5}}, 1.0), Catch::Contains("infinite local rate"));
+    REQUIRE_THROWS_WITH(TimeMap::from_points({{0.5, 4.9e-324}}, 1.0), Catch::Contains("infinite local rate"));
     REQUIRE_THROWS_AS(TimeMap::from_factor(0.0, 1.0), Error);
     REQUIRE_THROWS_AS(TimeMap::from_factor(-1.0, 1.0), Error);
     REQUIRE_THROWS_AS(TimeMap::from_factor(NAN, 1.0), Error);

@@ -12,6 +12,8 @@
 #include <mutex>
 #include <thread>
 
+#include <sched.h>
+
 #include "av/error.hpp"
 #include "av/jobs_csv.hpp"
 #include "command_table.hpp"
@@ -55,6 +57,18 @@ void parse_shard(const std::string& text, std::size_t& index, std::size_t& count
     if (count == 0 || index >= count) throw av::Error("--shard K/N needs 0 <= K < N");
 }
 
+// The cores this process may run on: a cluster job or `taskset` narrows the CPU set below
+// what the machine has, and one thread per machine core would then oversubscribe it.
+unsigned usable_cores() {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0) {
+        const int n = CPU_COUNT(&set);
+        if (n > 0) return static_cast<unsigned>(n);
+    }
+    return std::max(1u, std::thread::hardware_concurrency());
+}
+
 int run_batch(const BatchRequest& req) {
     std::vector<av::JobLine> jobs = av::read_jobs_csv(req.jobs);
     if (jobs.empty()) throw av::Error(req.jobs + ": no jobs in the file");
@@ -66,7 +80,7 @@ int run_batch(const BatchRequest& req) {
     for (const av::JobLine& job : mine)
         if (job.args.front() == "batch") throw av::Error(req.jobs + ":" + std::to_string(job.line) + ": a job may not be a batch");
 
-    unsigned threads = req.threads ? req.threads : std::max(1u, std::thread::hardware_concurrency());
+    unsigned threads = req.threads ? req.threads : usable_cores();
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
 
     std::vector<JobOutcome> outcomes(mine.size());
@@ -117,7 +131,7 @@ RunCommand add_batch_command(CLI::App& app) {
     auto req = std::make_shared<BatchRequest>();
     CLI::App* cmd = app.add_subcommand("batch", "Run many tfwarp jobs from a CSV file on all cores");
     cmd->add_option("JOBS", req->jobs, "CSV: command,input,output,options per line")->required();
-    cmd->add_option("-j,--jobs", req->threads, "Threads (default: all cores)")->check(CLI::Range(1u, 1024u));
+    cmd->add_option("-j,--jobs", req->threads, "Threads (default: every core this process may use)")->check(CLI::Range(1u, 1024u));
     cmd->add_option("--shard", req->shard, "Run only job K of every N (K/N, 0-based), for cluster array jobs");
     cmd->add_flag("-q,--quiet", req->quiet, "Report only failed jobs while running");
     return [req]() { return run_batch(*req); };

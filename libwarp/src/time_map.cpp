@@ -78,6 +78,14 @@ TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds
         }
     }
     if (points.size() < 2) throw Error("the time map is empty");
+    // Steps so small that a local rate (or its inverse) overflows would make every later
+    // computation infinite; the commands bound the rate more tightly, the engine at least here.
+    for (std::size_t i = 1; i < points.size(); ++i) {
+        const double din = points[i].input_seconds - points[i - 1].input_seconds;
+        const double dout = points[i].output_seconds - points[i - 1].output_seconds;
+        if (!std::isfinite(dout / din) || !std::isfinite(din / dout) || !(dout / din > 0.0))
+            throw Error("time map segment " + std::to_string(i) + " has an infinite local rate");
+    }
     return TimeMap(std::move(points));
 }
 

@@ -80,3 +80,23 @@ TEST_CASE("batch with --shard runs only its share, and a bad jobs file exits 2",
     REQUIRE(exit_status(std::string(TFWARP_BINARY) + " batch " + dir.file("nope.csv") + " 2> /dev/null") == 2);
     REQUIRE(exit_status(std::string(TFWARP_BINARY) + " batch " + dir.file("jobs.csv") + " --shard 2/2 2> /dev/null") == 2);
 }
+
+TEST_CASE("batch's default thread count is the CPU set it may run on, not the machine's cores", "[batch][cli]") {
+    if (exit_status("command -v taskset > /dev/null 2>&1") != 0) {
+        if (std::getenv("CI")) FAIL("taskset (util-linux) is missing");
+        WARN("taskset missing: skipped");
+        return;
+    }
+    tfwarp_test::TempDir dir;
+    const std::string media = std::string(TFWARP_SOURCE_DIR) + "/media/";
+    {
+        std::ofstream jobs(dir.file("jobs.csv"));
+        for (int i = 0; i < 3; ++i)
+            jobs << "stretch," << media << "tone.wav," << dir.file("t" + std::to_string(i) + ".wav") << ",--factor 1.25\n";
+    }
+    REQUIRE(exit_status("taskset -c 0 " + std::string(TFWARP_BINARY) + " batch " + dir.file("jobs.csv") + " -q > " +
+                        dir.file("stdout.txt") + " 2>&1") == 0);
+    std::ifstream out(dir.file("stdout.txt"));
+    const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+    REQUIRE_THAT(text, Catch::Contains("3 jobs on 1 threads"));
+}

@@ -133,18 +133,23 @@ def envelope(x, rate, fs=1000):
     return np.log(e + 1e-4 * e.max())
 
 
-def windowed_lags(ref, out, fs=1000, win=0.4, hop=0.1, max_lag=0.25, min_peak=0.6, margin=0.05):
+def windowed_lags(ref, out, fs=1000, win=0.4, hop=0.1, max_lag=0.25, min_peak=0.6, margin=0.05,
+                  gate=None, ref_for_lag=None):
     """Lag (s) of out against ref per speech window (positive = out late), and the windows skipped:
-    out quiet there, a weak correlation peak, or a second peak (another syllable) nearly as high."""
+    out quiet there, a weak correlation peak, or a second peak (another syllable) nearly as high.
+    gate: the envelope whose loud windows are measured (default ref); ref_for_lag: the envelope
+    out is correlated with (default ref)."""
+    gate = ref if gate is None else gate
+    lag_ref = ref if ref_for_lag is None else ref_for_lag
     W, H, L = int(win * fs), int(hop * fs), int(max_lag * fs)
-    loud_r = ref.max() - 3.0; loud_o = out.max() - 3.0
+    loud_r = gate.max() - 3.0; loud_o = out.max() - 3.0
     lags, times, skipped = [], [], {"quiet": 0, "weak": 0, "ambiguous": 0}
-    for s in range(L, min(len(ref), len(out)) - W - L, H):
-        r = ref[s:s+W]
-        if np.mean(r > loud_r - 2.5) < 0.3:
+    for s in range(L, min(len(ref), len(out), len(lag_ref)) - W - L, H):
+        if np.mean(gate[s:s+W] > loud_r - 2.5) < 0.3:
             continue  # pause in the guide: not counted at all
         if np.mean(out[s:s+W] > loud_o - 2.5) < 0.3:
             skipped["quiet"] += 1; continue
+        r = lag_ref[s:s+W]
         r = r - r.mean()
         cs = np.empty(2 * L + 1)
         for i, k in enumerate(range(-L, L + 1)):
@@ -192,46 +197,123 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
     r_out, y = wavio.read(out)
     ref_env = envelope(x, rate)
     out_env = envelope(mono(y), r_out)
-    times, lags, skipped = windowed_lags(ref_env, out_env)
-    # Calibration without tfwarp's engine or map: the dub's own envelope moved by the known map.
-    # Where even that is off by more than 45 ms the envelope cannot show timing (rubberband's
-    # placement, EQ and noise change the envelope's shape there); those windows are left out
-    # of OUT's figures and counted.
     _, dub_x = wavio.read(dub)
     dub_env = envelope(mono(dub_x), rate)
-    moved = np.interp(np.interp(np.arange(len(ref_env)) / 1000.0, t, d) * 1000.0, np.arange(len(dub_env)), dub_env)
-    c_times, c_lags, _ = windowed_lags(ref_env, moved)
-    unmeasurable = set(np.round(c_times[np.abs(c_lags) > 0.045], 3))
-    keep = np.array([round(x, 3) not in unmeasurable for x in times], dtype=bool)
-    raw_err = np.abs(lags) * 1000
-    err = raw_err[keep]
-    # Map error: where tfwarp's map sends each dub instant vs where the known map came from.
     m = read_map(mp)
+    g_axis = np.arange(len(ref_env)) / 1000.0
+    # The dub's envelope moved by the known map (no tfwarp engine or map): what OUT should be.
+    moved = np.interp(np.interp(g_axis, t, d) * 1000.0, np.arange(len(dub_env)), dub_env)
+    # The dub's envelope moved by tfwarp's own map: what the engine was asked to produce.
+    moved_tf = np.interp(np.interp(g_axis, m[:, 1], m[:, 0]) * 1000.0, np.arange(len(dub_env)), dub_env)
+
+    # Primary: OUT against the dub moved by the known map, in the guide's speech windows. Both
+    # come through the same recording chain (rubberband, EQ, noise), so the envelopes have the
+    # same shape and the correlation finds the timing; GUIDE against OUT compares a clean
+    # recording with a filtered, noisy one, whose envelopes differ in shape exactly where the
+    # worst windows are (see "calibration").
+    times, lags, skipped = windowed_lags(ref_env, out_env, gate=ref_env, ref_for_lag=moved)
+    err = np.abs(lags) * 1000
+    # Raw, as measured before: OUT against GUIDE, with and without the calibration exclusion.
+    g_times, g_lags, g_skipped = windowed_lags(ref_env, out_env)
+    c_times, c_lags, c_skipped = windowed_lags(ref_env, moved)
+    cal = dict(zip(np.round(c_times, 3), c_lags))
+    # A window the calibration could not measure (weak or ambiguous) is unmeasurable too; the
+    # first version kept those, and they were its worst windows.
+    keep = np.array([round(v, 3) in cal and abs(cal[round(v, 3)]) <= 0.045 for v in g_times], dtype=bool)
+    raw_err = np.abs(g_lags) * 1000
+    # Engine: OUT against the dub moved by tfwarp's map (issue 3: within 10 ms of map(t)).
+    e_times, e_lags, _ = windowed_lags(ref_env, out_env, gate=ref_env, ref_for_lag=moved_tf)
+    eng = np.abs(e_lags) * 1000
+    # Map error: where tfwarp's map sends each dub instant vs where the known map came from.
     src = t[:: 5]
     dub_t = np.interp(src, t, d)
     mapped = np.interp(dub_t, m[:, 0], m[:, 1])
     speech = np.interp(src * 1000, np.arange(len(ref_env)), ref_env) > ref_env.max() - 5.5
     map_err = np.abs(mapped - src)[speech] * 1000
+
+    def known_map_error_ms(g):
+        return (np.interp(np.interp(g, t, d), m[:, 0], m[:, 1]) - g) * 1000.0
+    eng_at = dict(zip(np.round(e_times, 3), e_lags))
+    out_at = dict(zip(np.round(times, 3), lags))
+    worst = []
+    for k in np.argsort(-raw_err)[:8]:
+        c = round(float(g_times[k]), 3)
+        span = known_map_error_ms(np.linspace(c - 0.2, c + 0.2, 41))
+        worst.append({"guide_s": c, "out_vs_guide_ms": round(1000 * float(g_lags[k]), 1),
+                      "calibration_ms": None if c not in cal else round(1000 * float(cal[c]), 1),
+                      "out_vs_truth_ms": None if c not in out_at else round(1000 * float(out_at[c]), 1),
+                      "engine_ms": None if c not in eng_at else round(1000 * float(eng_at[c]), 1),
+                      "map_error_ms": [round(float(span.min()), 1), round(float(span.max()), 1)],
+                      "map_rate": round(float((np.interp(np.interp(c + 0.05, t, d), m[:, 0], m[:, 1]) -
+                                               np.interp(np.interp(c - 0.05, t, d), m[:, 0], m[:, 1])) / 0.1), 2)})
+    e_worst = []
+    for k in np.argsort(-eng)[:4]:
+        c = float(e_times[k])
+        e_worst.append({"guide_s": round(c, 2), "engine_ms": round(float(e_lags[k]) * 1000, 1),
+                        "map_rate": round(float((np.interp(np.interp(c + 0.05, t, d), m[:, 0], m[:, 1]) -
+                                                 np.interp(np.interp(c - 0.05, t, d), m[:, 0], m[:, 1])) / 0.1), 2)})
     report = json.load(open(rep))
     return {
         "seconds": seconds,
         "windows": int(len(err)),
         "skipped": skipped,
-        "unmeasurable": int((~keep).sum()),
-        "raw_p95_ms": float(np.percentile(raw_err, 95)),
-        "raw_max_ms": float(np.max(raw_err)),
-        "calib_p95_ms": float(np.percentile(np.abs(c_lags) * 1000, 95)),
         "median_ms": float(np.median(err)),
         "p95_ms": float(np.percentile(err, 95)),
         "max_ms": float(np.max(err)),
+        "guide_windows": int(len(raw_err)),
+        "guide_skipped": g_skipped,
+        "guide_unmeasurable": int((~keep).sum()),
+        "guide_median_ms": float(np.median(raw_err[keep])),
+        "guide_p95_ms": float(np.percentile(raw_err[keep], 95)),
+        "guide_max_ms": float(np.max(raw_err[keep])),
+        "raw_p95_ms": float(np.percentile(raw_err, 95)),
+        "raw_max_ms": float(np.max(raw_err)),
+        "calib_p95_ms": float(np.percentile(np.abs(c_lags) * 1000, 95)),
+        "calib_max_ms": float(np.max(np.abs(c_lags) * 1000)),
+        "engine_median_ms": float(np.median(eng)),
+        "engine_p95_ms": float(np.percentile(eng, 95)),
+        "engine_max_ms": float(np.max(eng)),
+        "engine_over_10ms": int((eng > 10).sum()),
+        "engine_windows": int(len(eng)),
+        "engine_worst": e_worst,
         "map_median_ms": float(np.median(map_err)),
         "map_p95_ms": float(np.percentile(map_err, 95)),
         "map_max_ms": float(np.max(map_err)),
+        "worst_windows": worst,
+        "rubberband_clicks": rubberband_click_error(tmp, t, d, seconds),
         "confidence": report.get("confidence"),
         "wall_s": wall,
         "tfwarp_ms": report["timing_ms"]["total"],
         "cmd": " ".join(os.path.basename(c) if c.startswith(tmp) else c for c in cmd),
     }
+
+
+def rubberband_click_error(tmp, t, d, seconds, rate=44100):
+    """How exactly rubberband follows the known map: a click every 0.25 s through the same
+    time map file, each click found again in its output (ms: median, worst)."""
+    clicks = np.arange(0.1, seconds - 0.3, 0.25)
+    x = np.zeros(int(seconds * rate))
+    k = np.arange(int(0.004 * rate))
+    for c in clicks:
+        i = int(round(c * rate))
+        x[i:i + len(k)] += 0.8 * np.sin(2 * np.pi * 3000 * k / rate) * np.exp(-k / (0.0006 * rate))
+    src = os.path.join(tmp, "clicks.wav")
+    wavio.write(src, rate, x)
+    warped = os.path.join(tmp, "clicks_rb.wav")
+    sh(["rubberband", "-q", "-3", "-M", os.path.join(tmp, "timemap.txt"), "-D", f"{d[-1]:.6f}", src, warped])
+    r, y = wavio.read(warped)
+    e = np.abs(mono(y))
+    errs = []
+    for c in clicks:
+        want = np.interp(c, t, d)
+        lo, hi = int((want - 0.1) * r), int((want + 0.1) * r)
+        seg = e[max(lo, 0):hi]
+        if len(seg) == 0:
+            continue
+        at = int(np.argmax(seg > 0.5 * seg.max()))  # onset: first sample over half the peak
+        errs.append(abs((max(lo, 0) + at) / r - want) * 1000)
+    errs = np.array(errs)
+    return {"median_ms": float(np.median(errs)), "max_ms": float(np.max(errs)), "clicks": int(len(errs))}
 
 
 def first_sound(x, rate):
@@ -325,26 +407,55 @@ def main():
         "warped by a known smooth time map (local rate about 0.8-1.25) with `rubberband -3 -M map -D`,",
         "high-passed at 250 Hz, 2-5 kHz boosted, pink noise at 20 dB SNR. Aligned back with",
         "`tfwarp align guide.wav dub.wav out.wav --map-out map.csv --report report.json` (defaults:",
-        "--max-shift 0.5, --max-rate 2). Error of OUT against GUIDE: windowed cross-correlation of",
-        "loudness envelopes (400 ms windows, 100 ms hop, speech windows only); map error: tfwarp's map",
-        "against the known one over speech. Targets: median <= 10 ms, p95 <= 30 ms, worst <= 45 ms.",
+        "--max-shift 0.5, --max-rate 2). OUT's timing error: windowed cross-correlation of loudness",
+        "envelopes (below); map error: tfwarp's map against the known one over speech. Targets: median <= 10 ms, p95 <= 30 ms, worst <= 45 ms.",
         "",
+        "**How OUT's timing is measured.** OUT's envelope is correlated, window by window (400 ms, 100 ms",
+        "hop, the guide's speech windows, lag search +-250 ms), with the *dub's* envelope moved by the known",
+        "map: what OUT must be if its timing follows the guide exactly. Both come through the same chain",
+        "(rubberband, EQ, noise), so the envelopes have one shape and the peak is the timing. The first",
+        "version correlated OUT with GUIDE (clean vs filtered and noisy): its worst windows (125-167 ms)",
+        "were the measurement, not the alignment: in every one of them the dub moved by the *known* map",
+        "(no tfwarp) measures the same lag against GUIDE (calibration column), the engine follows tfwarp's",
+        "map there within a few ms, and the map is within 30 ms; two of them (11.35 s, 10.15 s) were kept",
+        "only because the calibration could not measure them (weak/ambiguous) and the script then kept",
+        "them instead of leaving them out. Those OUT-vs-GUIDE figures are kept below (with that fixed,",
+        "and fully raw). The truth itself is checked: rubberband's placement of a click every 0.25 s",
+        "through the same time map file (median / worst error).",
         "",
-        "Windows skipped by the measurement: OUT quiet, correlation peak under 0.6, or a second peak",
-        "(40+ ms away, another syllable) within 0.05 of the best (lag search +-250 ms). Calibration: the",
-        "dub's envelope moved by the known map (no tfwarp engine or map) is measured the same way;",
-        "windows where that is already off by > 45 ms cannot show timing and are left out (counted).",
-        "With every measured window kept, the raw p95 / worst are given too.",
-        "",
-        "| dub | windows (skipped q/w/a, unmeasurable) | OUT vs GUIDE median / p95 / worst ms | raw p95 / worst | map error median / p95 / worst ms | confidence | tfwarp time |",
-        "|---|---|---|---|---|---|---|",
+        "| dub | windows (skipped q/w/a) | **OUT vs truth** median / p95 / worst ms | engine vs tfwarp's map median / p95 / worst (windows > 10 ms) | map error median / p95 / worst ms | OUT vs GUIDE median / p95 / worst (unmeasurable left out) | raw OUT vs GUIDE p95 / worst | calibration GUIDE vs truth p95 / worst | rubberband clicks median / worst | confidence | tfwarp time |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cases:
+        sk = c["skipped"]
+        rb = c["rubberband_clicks"]
         lines.append(
-            f"| {c['seconds']} s | {c['windows']} ({c['skipped']['quiet']}/{c['skipped']['weak']}/{c['skipped']['ambiguous']}, {c['unmeasurable']}) "
-            f"| {c['median_ms']:.1f} / {c['p95_ms']:.1f} / {c['max_ms']:.1f} | {c['raw_p95_ms']:.1f} / {c['raw_max_ms']:.1f} "
+            f"| {c['seconds']} s | {c['windows']} ({sk['quiet']}/{sk['weak']}/{sk['ambiguous']}) "
+            f"| **{c['median_ms']:.1f} / {c['p95_ms']:.1f} / {c['max_ms']:.1f}** "
+            f"| {c['engine_median_ms']:.1f} / {c['engine_p95_ms']:.1f} / {c['engine_max_ms']:.1f} ({c['engine_over_10ms']} of {c['engine_windows']}) "
             f"| {c['map_median_ms']:.1f} / {c['map_p95_ms']:.1f} / {c['map_max_ms']:.1f} "
+            f"| {c['guide_median_ms']:.1f} / {c['guide_p95_ms']:.1f} / {c['guide_max_ms']:.1f} ({c['guide_unmeasurable']}) "
+            f"| {c['raw_p95_ms']:.1f} / {c['raw_max_ms']:.1f} | {c['calib_p95_ms']:.1f} / {c['calib_max_ms']:.1f} "
+            f"| {rb['median_ms']:.1f} / {rb['max_ms']:.1f} "
             f"| {c['confidence']:.2f} | {c['tfwarp_ms'] / 1000:.2f} s ({c['wall_s']:.2f} s wall) |")
+    c = cases[0]
+    lines += [
+        "",
+        f"The worst raw OUT-vs-GUIDE windows of the first {c['seconds']} s dub, window by window (guide time of the",
+        "window centre; calibration = the dub moved by the known map against GUIDE; truth = OUT against that",
+        "moved dub; engine = OUT against the dub moved by tfwarp's map; map error = tfwarp's map minus the",
+        "known one over the window, min..max; rate = tfwarp's local rate there):",
+        "",
+        "| window | OUT vs GUIDE ms | calibration ms | OUT vs truth ms | engine ms | map error ms | rate |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    fmt = lambda v: "skipped" if v is None else f"{v:.1f}"
+    for w in c["worst_windows"]:
+        lines.append(f"| {w['guide_s']:.2f} s | {w['out_vs_guide_ms']:.1f} | {fmt(w['calibration_ms'])} | {fmt(w['out_vs_truth_ms'])} "
+                     f"| {fmt(w['engine_ms'])} | {w['map_error_ms'][0]:.1f} .. {w['map_error_ms'][1]:.1f} | {w['map_rate']:.2f} |")
+    lines += ["", "Where the engine strays most from tfwarp's map (window centre, lag, local rate): " +
+              "; ".join(f"{c2['seconds']} s dub: " + ", ".join(f"{w['guide_s']:.2f} s {w['engine_ms']:+.1f} ms at {w['map_rate']:.2f}"
+                                                              for w in c2["engine_worst"][:3]) for c2 in cases) + "."]
     lines += [
         "",
         f"Two voices (en-us at 165 wpm as guide, en-gb+f3 at 125 wpm with other pauses as dub; {voices['words']}",

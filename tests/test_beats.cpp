@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "av/audio_file.hpp"
 #include "av/motion_stream.hpp"
 #include "media_fixtures.hpp"
 #include "warp/beat_map.hpp"
@@ -33,6 +34,50 @@ warp::Track click_track(double seconds, double period, double first, double rate
             t.channels[0][s0 + i] += static_cast<float>(0.5 * std::exp(-300.0 * i / rate) * std::sin(2 * M_PI * 2000.0 * i / rate));
     }
     return t;
+}
+
+// A synthetic band at `bpm`: a pitch-falling kick on every beat, noise snare on 2 and 4, an
+// off-beat hi-hat, a pad with vibrato and a bass note per bar, in noise. Beats from `first` s.
+warp::Track drum_track(double seconds, double bpm, double first, double rate = 22050) {
+    warp::Track t = warp::make_track(1, static_cast<std::size_t>(seconds * rate), rate);
+    std::vector<float>& x = t.channels[0];
+    unsigned seed = 7;
+    auto noise = [&seed] {
+        seed = seed * 1664525u + 1013904223u;
+        return static_cast<double>(seed >> 8) / 16777216.0 - 0.5;
+    };
+    const double beat = 60.0 / bpm;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+        const double tt = static_cast<double>(i) / rate;
+        const double vib = 1 + 0.004 * std::sin(2 * M_PI * 5 * tt);
+        const int bar = static_cast<int>(std::floor((tt - first) / (4 * beat))) & 3;
+        const double bass_hz[4] = {55.0, 41.2, 49.0, 36.7};
+        x[i] = static_cast<float>(0.08 * (std::sin(2 * M_PI * 220 * vib * tt) + std::sin(2 * M_PI * 277.2 * vib * tt)) +
+                                  0.12 * std::sin(2 * M_PI * bass_hz[bar] * tt) + 0.02 * noise());
+    }
+    int n = 0;
+    for (double c = first; c < seconds; c += beat, ++n) {
+        const auto s0 = static_cast<std::size_t>(std::lround(c * rate));
+        for (std::size_t i = 0; i < static_cast<std::size_t>(0.25 * rate) && s0 + i < x.size(); ++i) {
+            const double k = static_cast<double>(i) / rate;
+            double v = 0.9 * std::sin(2 * M_PI * (45 * k + 1.8 * (1 - std::exp(-k / 0.03)))) * std::exp(-k / 0.08);
+            if (n % 2 == 1) v += 0.7 * noise() * std::exp(-k / 0.04);
+            x[s0 + i] += static_cast<float>(v);
+        }
+        const auto h0 = static_cast<std::size_t>(std::lround((c + 0.5 * beat) * rate));
+        for (std::size_t i = 0; i < static_cast<std::size_t>(0.05 * rate) && h0 + i < x.size(); ++i)
+            x[h0 + i] += static_cast<float>(0.25 * noise() * std::exp(-static_cast<double>(i) / rate / 0.012));
+    }
+    for (float& v : x) v *= 0.5f;
+    return t;
+}
+
+nlohmann::json sync_beats_report(const std::string& music, const TempDir& dir) {
+    const std::string out = dir.file("out.bvh"), rep = dir.file("r.json");
+    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") + " " +
+                quote(out) + " --to " + quote(music) + " --beats --report " + quote(rep) + " >/dev/null") == 0);
+    std::ifstream f(rep);
+    return nlohmann::json::parse(f);
 }
 
 }  // namespace
@@ -121,4 +166,39 @@ TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fi
         for (double t : outs) nearest = std::min(nearest, std::abs(t - beat));
         CHECK(nearest < 0.020);
     }
+}
+
+TEST_CASE("sync --beats by whole cycles puts the footfalls on a 100 BPM click track twice the walk's length", "[beats][sync_cli]") {
+    TempDir dir;
+    const std::string clicks = dir.file("clicks.wav");
+    // 100 BPM from 0.1 s, 12 s: more than twice the 5.73 s walk, so cycles must be added.
+    REQUIRE(run("sox -n -r 44100 -c 1 " + quote(clicks) +
+                " synth 0.02 sine 2000 fade 0 0.02 0.018 pad 0.1 0.48 repeat 19") == 0);
+    const nlohmann::json j = sync_beats_report(clicks, dir);
+    CHECK(j["whole_cycles"].get<bool>());
+    CHECK(j["placed"].get<bool>());
+    CHECK(j["cycle_frames_added"].get<long long>() > 0);
+    CHECK(j["output_frames"].get<std::size_t>() == 360);
+    const double before = j["mean_offset_ms"]["input_as_is"].get<double>();
+    const double fit = j["mean_offset_ms"]["duration_fit_only"].get<double>();
+    const double after = j["mean_offset_ms"]["output"].get<double>();
+    // Before this was the plain fit's offset (the cycle stretch spread its remainder over the
+    // jumps): about 140 ms either way. Now the footfalls are found on the clicks.
+    CHECK(after < 40.0);
+    CHECK(after < 0.3 * before);
+    CHECK(after < 0.3 * fit);
+}
+
+TEST_CASE("sync --beats lowers the footfall-to-beat offset on a drum track with pad, bass and noise", "[beats][sync_cli]") {
+    TempDir dir;
+    const std::string music = dir.file("drums.wav");
+    av::write_audio_file(music, drum_track(12.0, 100.0, 0.15));
+    const nlohmann::json j = sync_beats_report(music, dir);
+    CHECK(j["bpm"].get<double>() == Approx(100.0).margin(1.5));
+    CHECK(j["placed"].get<bool>());
+    CHECK(j["output_frames"].get<std::size_t>() == 360);
+    const double before = j["mean_offset_ms"]["input_as_is"].get<double>();
+    const double after = j["mean_offset_ms"]["output"].get<double>();
+    CHECK(after < 40.0);
+    CHECK(after < 0.3 * before);
 }

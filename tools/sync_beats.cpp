@@ -2,9 +2,11 @@
 // duration by whole cycles (lct) or by the map itself (resample).
 #include "sync_beats.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -57,47 +59,107 @@ int run_sync_beats(const SyncRequest& r) {
     // frame kept, no seam); otherwise the cadence is kept near 1, the footfalls anchored, and
     // the duration fitted afterwards by whole cycles.
     warp::BeatMap bm = warp::plan_beat_map(falls.times, beats.times, in_seconds, ref_seconds, resample ? factor : 1.0);
-    bool cycles = false;
-    if (!resample && !bm.placed) {
-        warp::BeatMap paced = warp::plan_beat_map(falls.times, beats.times, in_seconds, 0.0, 1.0);
-        if (paced.placed) {
-            bm = paced;
-            cycles = true;
-        }
-    }
     const auto out_frames = static_cast<std::size_t>(std::llround(ref_seconds * fps));
     if (out_frames < 2) throw av::Error(r.reference + ": the soundtrack is shorter than two frames of the motion");
 
     std::vector<std::string> warnings;
     if (beats.times.size() < 2) warnings.push_back(r.reference + ": no beats found; the duration is fitted only");
-    else if (!bm.placed) warnings.push_back("footfalls not placed on beats: " + bm.why);
 
-    if (resample || (bm.placed && !cycles)) {
-        const warp::TimeMap map = bm.placed ? bm.map : warp::TimeMap::from_durations(in_seconds, ref_seconds);
-        retime_motion_file(r.input, r.output, map.inverse());
-    } else {
-        std::string staged;
-        StretchRequest s;
-        s.output = r.output;
-        s.length = static_cast<long long>(out_frames);
-        s.input = r.input;
-        if (bm.placed) {
-            // The pace change first (every frame kept, resampled by the map), then the duration by
-            // whole cycles: a repeated or dropped cycle moves later footfalls by two steps, which
-            // the anchoring made a whole number of beats.
-            staged = r.output + ".beats-paced" + std::filesystem::path(r.input).extension().string();
-            retime_motion_file(r.input, staged, bm.map.inverse());
+    // Whole cycles: the walk is first lengthened or shortened by whole cycles (the stretcher's
+    // seams) to about the length at which its cadence meets the tempo, then its footfalls are
+    // placed on the beats by a pinned map of bounded pace (every frame kept, resampled).
+    // Doing the pace last is what keeps the footfalls on the beats: a cycle stretch to a
+    // length that is no whole number of cycles spreads the remainder over its jumps, which
+    // would move every later footfall off its beat again.
+    long long cycle_frames_added = 0;
+    std::vector<double> staged_falls = falls.times;
+    bool cycles = false;
+    if (!resample && !bm.placed) {
+        const warp::BeatMap paced = warp::plan_beat_map(falls.times, beats.times, in_seconds, 0.0, 1.0);
+        if (paced.placed) {
+            const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
+            const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * fps));
+            const long long in_frames = static_cast<long long>(in.raw.frames());
+            // How many cycles: the count whose predicted footfalls (the input's, then one every
+            // step) a pinned map places best. The stretch itself runs once, for the chosen count.
+            const long long k0 = std::llround((ref_seconds / paced.pace - in_seconds) / cycle_seconds);
+            long long k = k0;
+            double best_score = std::numeric_limits<double>::infinity();
+            for (long long kk = k0 - 1; kk <= k0 + 1; ++kk) {
+                const long long frames = in_frames + kk * cycle;
+                if (frames < cycle + 2) continue;
+                const double seconds = static_cast<double>(frames) / fps;
+                std::vector<double> predicted;
+                for (double t : falls.times)
+                    if (t < seconds) predicted.push_back(t);
+                while (!predicted.empty() && predicted.back() + paced.step_seconds < seconds)
+                    predicted.push_back(predicted.back() + paced.step_seconds);
+                const warp::BeatMap trial = warp::plan_beat_map(predicted, beats.times, seconds, ref_seconds, 1.0);
+                if (!trial.placed) continue;
+                std::vector<double> mapped;
+                for (double t : predicted) mapped.push_back(trial.map.output_of_input(t));
+                const double score = warp::mean_offset_to_beats(mapped, beats.times, trial.steps == 2);
+                if (score < best_score) {
+                    best_score = score;
+                    k = kk;
+                }
+            }
+            const long long staged_frames = std::max<long long>(cycle + 2, in_frames + k * cycle);
+            const std::string staged =
+                r.output + ".beats-cycles" + std::filesystem::path(r.input).extension().string();
+            struct Remove {
+                std::string path;
+                ~Remove() { if (!path.empty()) std::filesystem::remove(path); }
+            } remove_staged{staged};
+            int rc = 0;
+            if (staged_frames != in_frames) {
+                StretchRequest s;
+                s.input = r.input;
+                s.output = staged;
+                s.length = staged_frames;
+                rc = run_stretch_motion(s);
+                if (rc != 0) return rc;
+            } else {
+                std::filesystem::copy_file(r.input, staged, std::filesystem::copy_options::overwrite_existing);
+            }
+            const av::MotionStream mid = av::read_motion(staged);
+            const std::vector<double> mid_falls = footfalls_of(mid);
+            const warp::BeatMap pinned =
+                warp::plan_beat_map(mid_falls, beats.times, mid.raw.seconds(), ref_seconds, 1.0);
+            StretchRequest s;
             s.input = staged;
+            s.output = r.output;
+            s.length = static_cast<long long>(out_frames);
+            if (pinned.placed) {
+                retime_motion_file(staged, r.output, pinned.map.inverse());
+                bm = pinned;
+            } else {
+                // The cycled walk still fits no pinned map: the duration by whole cycles only.
+                rc = run_stretch_motion(s);
+                if (rc != 0) return rc;
+                bm = paced;
+                bm.placed = false;
+                bm.why = pinned.why;
+            }
+            cycle_frames_added = staged_frames - in_frames;
+            staged_falls = mid_falls;
+            cycles = true;
         }
-        int rc = 0;
-        try {
-            rc = run_stretch_motion(s);
-        } catch (...) {
-            if (!staged.empty()) std::filesystem::remove(staged);
-            throw;
+    }
+    if (beats.times.size() >= 2 && !bm.placed) warnings.push_back("footfalls not placed on beats: " + bm.why);
+
+    if (!cycles) {
+        if (resample || bm.placed) {
+            const warp::TimeMap map = bm.placed ? bm.map : warp::TimeMap::from_durations(in_seconds, ref_seconds);
+            retime_motion_file(r.input, r.output, map.inverse());
+        } else {
+            StretchRequest s;
+            s.output = r.output;
+            s.length = static_cast<long long>(out_frames);
+            s.input = r.input;
+            const int rc = run_stretch_motion(s);
+            if (rc != 0) return rc;
         }
-        if (!staged.empty()) std::filesystem::remove(staged);
-        if (rc != 0) return rc;
     }
 
     const av::MotionStream out = av::read_motion(r.output);
@@ -129,6 +191,8 @@ int run_sync_beats(const SyncRequest& r) {
         j["footfalls_out"] = out_falls;
         j["placed"] = bm.placed;
         j["whole_cycles"] = !resample && (cycles || !bm.placed);
+        j["cycle_frames_added"] = cycle_frames_added;
+        j["footfalls_after_cycles"] = staged_falls;
         if (!bm.placed) j["not_placed_because"] = bm.why;
         j["steps_per_anchor"] = bm.steps;
         j["beats_per_anchor"] = bm.beats;

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "warp/error.hpp"
+#include "warp/motion_partition.hpp"
 #include "warp/warp.hpp"
 
 namespace warp {
@@ -31,6 +33,24 @@ std::vector<std::size_t> moving(const std::vector<std::size_t>& channels, const 
     for (std::size_t c : channels)
         if (spread[c] > 1e-7) out.push_back(c);
     return out;
+}
+
+double median(std::vector<double> v);
+// What a unit of difference is worth per channel when poses are compared: the channel's own
+// spread, but never less than that of the 90th-percentile moving channel. Rotation curves
+// (radians) then count by how much the joint swings, so curves that hardly move (a finger, the
+// capture jitter of an end joint) weigh little and cannot hide the phase of the legs; the few
+// curves in other units (root height and speed in cm) count as one big swing each.
+std::vector<double> pose_scales(const std::vector<double>& spread) {
+    std::vector<double> moving_spread;
+    for (double s : spread)
+        if (s > 1e-7) moving_spread.push_back(s);
+    std::sort(moving_spread.begin(), moving_spread.end());
+    const double floor =
+        moving_spread.empty() ? 1.0 : moving_spread[static_cast<std::size_t>(0.9 * static_cast<double>(moving_spread.size() - 1))];
+    std::vector<double> scale(spread.size());
+    for (std::size_t c = 0; c < spread.size(); ++c) scale[c] = std::max(spread[c], floor);
+    return scale;
 }
 
 std::size_t window_radius(std::size_t window, double fraction) {
@@ -77,6 +97,45 @@ Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels,
     return best.found ? best : members.front();
 }
 
+PoseDistance pose_distance(const Track& curves, const std::vector<std::size_t>& channels) {
+    const std::vector<double> spread = spreads(curves);
+    return PoseDistance(curves, moving(channels, spread), pose_scales(spread));
+}
+
+PhaseMatchParams phase_match_params(std::size_t window, const MotionPlanParams& params) {
+    PhaseMatchParams p;
+    p.radius = window_radius(window, params.radius_fraction);
+    p.search_fraction = params.search_fraction;
+    return p;
+}
+
+// The shared planner, told how motion joins: a jump lands where the pose matches best (the
+// landing on the last window moves each jump by a few frames at most, to its best lag), the
+// output gets back on the map about one cycle after an edge, and every free window is a cycle
+// (none is noise-like, to be cut anywhere).
+PlannerParams motion_planner_params(const Track& curves, const std::vector<std::size_t>& channels,
+                                    const Partition& p, std::size_t window, const MotionPlanParams& params) {
+    PlannerParams planner = params.planner;
+    if (planner.join_cost) return planner;
+    std::size_t radius = 0;
+    for (std::size_t r : p.radii) radius = std::max(radius, r);
+    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels), std::max<std::size_t>(1, radius));
+    planner.jump_radius = 0;
+    planner.recovery_frames = window;
+    planner.free_shift_cost = planner.protect_cost;
+    planner.shift_frames =
+        static_cast<std::size_t>(std::max(2L, std::lround(params.search_fraction * static_cast<double>(window)) + 1));
+    return planner;
+}
+
+std::vector<std::size_t> all_channels(const Track& curves, const std::vector<GroupCycle>& groups) {
+    std::vector<std::size_t> all;
+    for (const GroupCycle& g : groups) all.insert(all.end(), g.group.channels.begin(), g.group.channels.end());
+    if (all.empty())
+        for (std::size_t c = 0; c < curves.channel_count(); ++c) all.push_back(c);
+    return all;
+}
+
 }  // namespace
 
 std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
@@ -96,6 +155,7 @@ std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
     const std::size_t n = curves.frames();
     const std::vector<double> spread = spreads(curves);
     const std::vector<std::size_t> used = moving(channels, spread);
+    const std::vector<double> scale = pose_scales(spread);
     std::vector<double> mismatch(J, 0.0);
     for (std::size_t j = 0; j < J; ++j) {
         const long L = static_cast<long>(p.length(j));
@@ -107,7 +167,7 @@ std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
                 const long u = static_cast<long>(t) + side * L;
                 if (u < 0 || u >= static_cast<long>(n)) continue;
                 for (std::size_t c : used) {
-                    const double d = (curves.channels[c][u] - curves.channels[c][t]) / spread[c];
+                    const double d = (curves.channels[c][u] - curves.channels[c][t]) / scale[c];
                     sum += d * d;
                 }
                 ++count;
@@ -165,23 +225,29 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         if (!(a.cycle_frames > 0)) a.cycle_frames = std::max(1.0, std::round(curves.rate));
     }
     a.window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(a.cycle_frames)), 4, n);
-    // Bounds at whole multiples of the sub-frame cycle (33.2 -> 33, 33, 33, 33, 34, ...), so that
-    // every window is within half a frame of one true cycle and a repeat keeps its phase.
-    std::vector<std::size_t> bounds{0};
-    const double step = params.fixed_window > 0 ? static_cast<double>(a.window) : std::max(4.0, a.cycle_frames);
-    for (std::size_t k = 1;; ++k) {
-        const auto b = static_cast<std::size_t>(std::lround(step * static_cast<double>(k)));
-        if (b >= n) break;
-        bounds.push_back(b);
-    }
-    if (bounds.size() > 1 && static_cast<double>(n - bounds.back()) < 0.5 * step) bounds.pop_back();
-    bounds.push_back(n);
-    a.partition = make_partition_from_bounds(std::move(bounds), window_radius(a.window, params.radius_fraction));
     std::vector<std::size_t> all;
     for (const ChannelGroup& g : groups) all.insert(all.end(), g.channels.begin(), g.channels.end());
     if (all.empty())
         for (std::size_t c = 0; c < curves.channel_count(); ++c) all.push_back(c);
+    // Bounds where the pose is most like itself one window later, windows within a few
+    // percent of the cycle: each window is one true cycle, so a repeat keeps its phase.
+    const PhaseMatchedPartition pm =
+        phase_matched_partition(pose_distance(curves, all), std::max(4.0, a.cycle_frames), phase_match_params(a.window, params));
+    a.partition = pm.partition;
+    a.seam_mismatch = pm.seam_mismatch;
     a.cost = motion_window_costs(curves, a.partition, all, params.protect_ratio);
+    // A window whose end does not meet its start (seam much worse than the median one) is not
+    // repeated or dropped either.
+    std::vector<double> seams;
+    for (double m : pm.seam_mismatch)
+        if (std::isfinite(m)) seams.push_back(m);
+    const double typical = std::max(1e-6, median(seams));
+    for (std::size_t j = 0; j < a.cost.size(); ++j) {
+        const double ratio = pm.seam_mismatch[j] / typical;
+        const double seam_cost =
+            std::isfinite(ratio) ? std::clamp((ratio - 1.0) / std::max(1e-6, params.protect_ratio - 1.0), 0.0, 1.0) : 1.0;
+        a.cost[j] = std::max(a.cost[j], seam_cost);
+    }
     return a;
 }
 
@@ -189,8 +255,8 @@ MotionWarp warp_motion(const Track& curves,
                        const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
                        const MotionPlanParams& params) {
     MotionWarp w;
-    PlannerParams planner = params.planner;
-    if (analysis.cycle_found && planner.period_frames <= 0.0) planner.period_frames = analysis.cycle_frames;
+    const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), analysis.partition,
+                                                        analysis.window, params);
     const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     w.curves = apply_plan(curves, shared);
     w.plans.push_back(shared);
@@ -200,13 +266,14 @@ MotionWarp warp_motion(const Track& curves,
     // Independent: each group with its own cycle gets its own partition and plan.
     for (const GroupCycle& gc : analysis.groups) {
         if (gc.group.channels.empty()) continue;
-        const std::size_t window = gc.cycle.found
-                                       ? std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(gc.cycle.frames)), 4,
-                                                                 curves.frames())
-                                       : analysis.window;
-        const Partition p = make_uniform_partition(curves.frames(), window, window_radius(window, params.radius_fraction));
+        const double cycle = gc.cycle.found ? gc.cycle.frames : analysis.cycle_frames;
+        const std::size_t window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cycle)), 4, curves.frames());
+        const Partition p = phase_matched_partition(pose_distance(curves, gc.group.channels), std::max(4.0, cycle),
+                                                    phase_match_params(window, params))
+                                .partition;
         const std::vector<double> cost = motion_window_costs(curves, p, gc.group.channels, params.protect_ratio);
-        const Plan plan = plan_warp(p, cost, map, curves.rate, output_frames, params.planner);
+        const Plan plan = plan_warp(p, cost, map, curves.rate, output_frames,
+                                    motion_planner_params(curves, gc.group.channels, p, window, params));
         const Track part = apply_plan(select_channels(curves, gc.group.channels), plan);
         for (std::size_t k = 0; k < gc.group.channels.size(); ++k) w.curves.channels[gc.group.channels[k]] = part.channels[k];
         w.plans.push_back(plan);

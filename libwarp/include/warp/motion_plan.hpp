@@ -43,6 +43,7 @@ struct MotionPlanParams {
     CycleParams cycle{0.25, 2.5, 0.5};
     std::size_t fixed_window = 0;     // > 0: this window (frames) instead of the cycle
     double radius_fraction = 0.5;     // fold radius = this x window
+    double search_fraction = 0.06;    // window lengths within this share of the cycle (>= 1 frame) of it
     double protect_ratio = 3.0;       // a window this many times less alike than the median is never repeated
     GroupPhase phase = GroupPhase::Shared;
     PlannerParams planner{};
@@ -59,7 +60,8 @@ struct MotionAnalysis {
     bool cycle_found = false;
     std::size_t window = 0;     // frames per window
     double cycle_frames = 0.0;  // the driving cycle to sub-frame precision (window when none)
-    Partition partition;
+    Partition partition;        // phase-matched bounds (warp/motion_partition.hpp)
+    std::vector<double> seam_mismatch;  // per window: pose mismatch between its bounds (inf: edge)
     std::vector<double> cost;   // per window
 };
 

@@ -1,0 +1,74 @@
+#pragma once
+// Phase-matched windows for motion (design §4, the motion counterpart of the audio path's
+// pitch-synchronous partition): a window repeats (or drops) without a seam only when its end
+// looks like its start, over the span the fold mixes. Fixed windows of the cycle drift off the
+// phase of a cycle of 33.2 frames, or of a walk whose cadence wanders; so every bound is
+// placed where the pose is most like itself one window later, with window lengths searched
+// around the nominal cycle. The first bound need not be frame 0: the edge windows (never
+// repeated) take whatever is left at both ends, so a clip of two cycles still has a whole
+// interior cycle to repeat.
+#include <cstddef>
+#include <limits>
+#include <vector>
+
+#include "warp/partition.hpp"
+#include "warp/planner.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+// The curves of a pose, each divided by its scale, for comparing frames with each other.
+class PoseDistance {
+public:
+    PoseDistance() = default;
+    // scale: one per channel of `curves` (only `channels` are read); > 0.
+    PoseDistance(const Track& curves, const std::vector<std::size_t>& channels, const std::vector<double>& scale);
+
+    std::size_t frames() const { return frames_; }
+    // RMS (over channels and i in [-radius, radius)) of the difference between frame b + i and
+    // frame a + i, over the i for which both exist; infinity when none does.
+    double mismatch(std::size_t a, std::size_t b, std::size_t radius) const;
+    // mismatch(a, a + lag, radius) squared for every a (size frames()), where the whole span
+    // exists (radius <= a, a + lag + radius <= frames()); infinity elsewhere.
+    std::vector<double> squared_mismatch_at_lag(std::size_t lag, std::size_t radius) const;
+
+private:
+    std::vector<std::vector<float>> x_;  // scaled curves
+    std::size_t frames_ = 0;
+};
+
+// The join cost the planner uses for motion: how unlike the frames around `to` are to those
+// around `from` (PoseDistance::mismatch over the partition's fold radius; the radius the
+// planner passes is 0 for motion, whose jumps fold with the partition's own radii).
+class PoseJoinCost : public JoinCostModel {
+public:
+    PoseJoinCost(PoseDistance distance, std::size_t radius) : distance_(std::move(distance)), radius_(radius) {}
+    double cost(std::size_t from, std::size_t to, std::size_t radius) const override;
+
+private:
+    PoseDistance distance_;
+    std::size_t radius_;
+};
+
+struct PhaseMatchParams {
+    std::size_t radius = 16;         // compared span each side of a bound = the fold radius
+    double search_fraction = 0.06;   // window lengths within this share of the cycle (>= 1 frame) of it
+};
+
+struct PhaseMatchedPartition {
+    Partition partition;
+    // Per window: PoseDistance::mismatch between its two bounds (the seam a repeat or a drop of
+    // it makes); infinity for the edge windows.
+    std::vector<double> seam_mismatch;
+};
+
+// The most interior windows of lengths round(cycle) +- the search that fit between two edge
+// windows of at least `radius` frames each, their bounds chosen (dynamic programming) for the
+// lowest total squared seam mismatch. The radius shrinks (to no less than 2) when the clip
+// cannot otherwise hold one interior window; with none at all, one window [0, n).
+// Interior radii are min(radius, half of each neighbour); the first and last interior bounds
+// may fold over the whole edge window.
+PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, double cycle_frames,
+                                              const PhaseMatchParams& params = {});
+
+}  // namespace warp

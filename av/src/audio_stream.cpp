@@ -1,35 +1,25 @@
 #include "av/audio_stream.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <optional>
 
 #include <sndfile.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "sndfile_handle.hpp"
 
 namespace av {
 
 namespace {
 
-struct SndfileCloser {
-    void operator()(SNDFILE* file) const { sf_close(file); }
-};
-using SndfileHandle = std::unique_ptr<SNDFILE, SndfileCloser>;
-
 constexpr std::size_t kBlockFrames = 16384;
-
-bool is_integer_pcm(int type) {
-    return type == SF_FORMAT_PCM_S8 || type == SF_FORMAT_PCM_U8 || type == SF_FORMAT_PCM_16 ||
-           type == SF_FORMAT_PCM_24 || type == SF_FORMAT_PCM_32;
-}
 
 int bits_of(int type) {
     switch (type) {
@@ -40,35 +30,109 @@ int bits_of(int type) {
     }
 }
 
-// Rounds to the nearest step of the format, clamping to its range; counts clamps and NaNs.
-// Adding and subtracting 1.5 * 2^52 rounds any |v| < 2^51 to an integer in the current rounding
-// mode, exactly as nearbyint does, without a libm call per sample.
-inline std::int32_t quantise(float x, double scale, double lo, double hi, std::size_t& clipped) {
-    constexpr double kRound = 6755399441055744.0;
-    const double r = (static_cast<double>(x) * scale + kRound) - kRound;
-    if (r >= lo && r <= hi) return static_cast<std::int32_t>(r);
-    ++clipped;
-    return std::isnan(r) ? 0 : static_cast<std::int32_t>(r < lo ? lo : hi);
+// True when every |in[f]| <= limit (false for a NaN).
+bool all_within(const float* in, std::size_t n, float limit) {
+    std::uint32_t outside = 0;
+    for (std::size_t f = 0; f < n; ++f) outside |= !(std::fabs(in[f]) <= limit);
+    return outside == 0;
 }
 
-// libsndfile shortens a data chunk that claims more than the file holds and says so only in
-// its log ("data : 264600 (should be 132278)").
-bool log_says_truncated(SNDFILE* file) {
-    char log[8192] = {0};
-    sf_command(file, SFC_GET_LOG_INFO, log, sizeof log - 1);
-    for (const char* line = log; *line;) {
-        const char* end = std::strchr(line, '\n');
-        const std::string text(line, end ? end : line + std::strlen(line));
-        line = end ? end + 1 : line + text.size();
-        const auto first = text.find_first_not_of(' ');
-        const auto should = text.find("(should be ");
-        const auto colon = text.find(':');
-        if (first == std::string::npos || should == std::string::npos || colon == std::string::npos) continue;
-        if (text.compare(first, 4, "data") != 0 && text.compare(first, 4, "SSND") != 0) continue;
-        if (std::atoll(text.c_str() + colon + 1) > std::atoll(text.c_str() + should + 11)) return true;
+// out[f * stride] = in[f] * scale rounded to the nearest integer, clamped to [lo, hi] (NaN: 0),
+// shifted left by `shift`, for f < n; returns how many samples were clamped or NaN. Adding and
+// subtracting 1.5 * 2^52 rounds any |v| < 2^51 exactly as nearbyint does in the default
+// rounding mode. A block that stays within 0.99 of full scale cannot clamp, and its loop, free
+// of branches, vectorises; any other block takes the checking loop. Stride 0: given at run time.
+template <std::size_t Stride, typename T>
+std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n, double scale,
+                             double lo, double hi, int shift) {
+    constexpr double kRound = 6755399441055744.0;
+    const std::size_t step = Stride ? Stride : stride;
+    if (all_within(in, n, 0.99f)) {
+        for (std::size_t f = 0; f < n; ++f) {
+            const double r = (static_cast<double>(in[f]) * scale + kRound) - kRound;
+            out[f * step] = static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
+        }
+        return 0;
     }
-    return false;
+    std::size_t clipped = 0;
+    for (std::size_t f = 0; f < n; ++f) {
+        double r = (static_cast<double>(in[f]) * scale + kRound) - kRound;
+        if (!(r >= lo && r <= hi)) {
+            ++clipped;
+            r = std::isnan(r) ? 0.0 : r < lo ? lo : hi;
+        }
+        out[f * step] = static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
+    }
+    return clipped;
 }
+
+template <typename T>
+std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t channels, std::size_t n,
+                                 double scale, double lo, double hi, int shift) {
+    std::size_t clipped = 0;
+    for (std::size_t c = 0; c < channels; ++c) {
+        if (channels == 1)
+            clipped += quantise_channel<1>(out + c, 1, in[c], n, scale, lo, hi, shift);
+        else if (channels == 2)
+            clipped += quantise_channel<2>(out + c, 2, in[c], n, scale, lo, hi, shift);
+        else
+            clipped += quantise_channel<0>(out + c, channels, in[c], n, scale, lo, hi, shift);
+    }
+    return clipped;
+}
+
+// out[f] = in[f * stride] / 2^31 (integer PCM arrives in an int32's top bits). Rounding the
+// int to float and then scaling by a power of two equals rounding the exact quotient.
+template <std::size_t Stride>
+void int_to_float_channel(float* out, const int* in, std::size_t stride, std::size_t n) {
+    constexpr float kIntScale = 1.0f / 2147483648.0f;
+    const std::size_t step = Stride ? Stride : stride;
+    for (std::size_t f = 0; f < n; ++f) out[f] = static_cast<float>(in[f * step]) * kIntScale;
+}
+
+template <std::size_t Stride>
+void float_channel(float* out, const float* in, std::size_t stride, std::size_t n) {
+    const std::size_t step = Stride ? Stride : stride;
+    for (std::size_t f = 0; f < n; ++f) out[f] = in[f * step];
+}
+
+// A file's bytes in memory for libsndfile's virtual I/O: reads from a fixed buffer, never writes.
+struct MemoryFile {
+    const unsigned char* data = nullptr;
+    sf_count_t size = 0;
+    sf_count_t pos = 0;
+};
+
+sf_count_t memory_length(void* user) { return static_cast<MemoryFile*>(user)->size; }
+
+sf_count_t memory_seek(sf_count_t offset, int whence, void* user) {
+    auto* m = static_cast<MemoryFile*>(user);
+    sf_count_t base = 0;
+    switch (whence) {
+        case SEEK_SET: base = 0; break;
+        case SEEK_CUR: base = m->pos; break;
+        case SEEK_END: base = m->size; break;
+        default: return -1;
+    }
+    // Guard the sum: a header field can ask for any offset.
+    if ((offset > 0 && base > std::numeric_limits<sf_count_t>::max() - offset) || base + offset < 0)
+        return -1;
+    m->pos = base + offset;
+    return m->pos;
+}
+
+sf_count_t memory_read(void* ptr, sf_count_t count, void* user) {
+    auto* m = static_cast<MemoryFile*>(user);
+    if (count <= 0 || m->pos >= m->size) return 0;
+    const sf_count_t n = std::min(count, m->size - m->pos);
+    std::memcpy(ptr, m->data + m->pos, static_cast<std::size_t>(n));
+    m->pos += n;
+    return n;
+}
+
+sf_count_t memory_write(const void*, sf_count_t, void*) { return 0; }
+
+sf_count_t memory_tell(void* user) { return static_cast<MemoryFile*>(user)->pos; }
 
 }  // namespace
 
@@ -80,8 +144,24 @@ struct AudioReader::Impl {
     bool integer = false;
     bool ended = false;
     std::size_t total = 0;
+    sf_count_t claimed = 0;  // frames the header promises (0: unknown, a pipe)
+    MemoryFile memory;
     std::vector<int> ibuf;
     std::vector<float> fbuf;
+
+    void describe(bool known_length) {
+        if (sf.channels < 1 || sf.samplerate <= 0) throw Error(path + ": audio header has no channels or no sample rate");
+        integer = is_integer_pcm(sf.format & SF_FORMAT_SUBMASK);
+        info.rate = sf.samplerate;
+        info.channels = static_cast<std::size_t>(sf.channels);
+        claimed = known_length && sf.frames > 0 ? sf.frames : 0;
+        // A pipe reports an unknown (huge) length.
+        const bool plausible = known_length && sf.frames > 0 && sf.frames < (sf_count_t{1} << 40);
+        info.frames = plausible ? static_cast<std::size_t>(sf.frames) : 0;
+        info.seconds = static_cast<double>(info.frames) / info.rate;
+        info.format = AudioFormat{sf.format};
+        info.format_name = audio_format_name(info.format);
+    }
 };
 
 AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>()) {
@@ -91,24 +171,30 @@ AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>
         m.file.reset(sf_open_fd(STDIN_FILENO, SFM_READ, &m.sf, 0));
         if (!m.file) throw Error("standard input: not a readable audio stream (" + std::string(sf_strerror(nullptr)) + ")");
     } else {
-        struct stat st {};
-        if (stat(path.c_str(), &st) != 0)
-            throw Error(path + (errno == ENOENT ? ": no such file" : ": " + std::string(std::strerror(errno))));
-        if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory, not an audio file");
-        if (S_ISREG(st.st_mode) && st.st_size == 0) throw Error(path + ": file is empty");
+        check_readable_file(path);
         m.file.reset(sf_open(path.c_str(), SFM_READ, &m.sf));
         if (!m.file) throw Error(path + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     }
-    if (m.sf.channels < 1 || m.sf.samplerate <= 0) throw Error(path + ": audio header has no channels or no sample rate");
-    m.integer = is_integer_pcm(m.sf.format & SF_FORMAT_SUBMASK);
-    m.info.rate = m.sf.samplerate;
-    m.info.channels = static_cast<std::size_t>(m.sf.channels);
-    // A pipe reports an unknown (huge) length.
-    const bool known = path != "-" && m.sf.frames > 0 && m.sf.frames < (sf_count_t{1} << 40);
-    m.info.frames = known ? static_cast<std::size_t>(m.sf.frames) : 0;
-    m.info.seconds = static_cast<double>(m.info.frames) / m.info.rate;
-    m.info.format = AudioFormat{m.sf.format};
-    m.info.format_name = audio_format_name(m.info.format);
+    m.describe(path != "-");
+}
+
+AudioReader::AudioReader(const void* data, std::size_t size, const std::string& name)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.path = name;
+    if (size == 0) throw Error(name + ": file is empty");
+    m.memory = MemoryFile{static_cast<const unsigned char*>(data), static_cast<sf_count_t>(size), 0};
+    SF_VIRTUAL_IO io{};
+    io.get_filelen = memory_length;
+    io.seek = memory_seek;
+    io.read = memory_read;
+    io.write = memory_write;
+    io.tell = memory_tell;
+    // libsndfile keeps its own copy of the callbacks; the user pointer is m.memory, which lives
+    // as long as the handle.
+    m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
+    if (!m.file) throw Error(name + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
+    m.describe(true);
 }
 
 AudioReader::~AudioReader() = default;
@@ -120,7 +206,6 @@ std::size_t AudioReader::read(std::vector<std::vector<float>>& planar, std::size
     planar.resize(channels);
     if (m.ended || max_frames == 0) return 0;
     const std::size_t want = std::min(max_frames, kBlockFrames);
-    constexpr double kIntScale = 1.0 / 2147483648.0;  // integer PCM arrives in an int32's top bits
     sf_count_t got;
     if (m.integer) {
         m.ibuf.resize(want * channels);
@@ -134,8 +219,18 @@ std::size_t AudioReader::read(std::vector<std::vector<float>>& planar, std::size
         auto& dst = planar[c];
         const std::size_t base = dst.size();
         dst.resize(base + n);
-        for (std::size_t f = 0; f < n; ++f)
-            dst[base + f] = m.integer ? static_cast<float>(m.ibuf[f * channels + c] * kIntScale) : m.fbuf[f * channels + c];
+        float* out = dst.data() + base;
+        if (m.integer) {
+            const int* in = m.ibuf.data() + c;
+            if (channels == 1) int_to_float_channel<1>(out, in, 1, n);
+            else if (channels == 2) int_to_float_channel<2>(out, in, 2, n);
+            else int_to_float_channel<0>(out, in, channels, n);
+        } else {
+            const float* in = m.fbuf.data() + c;
+            if (channels == 1) float_channel<1>(out, in, 1, n);
+            else if (channels == 2) float_channel<2>(out, in, 2, n);
+            else float_channel<0>(out, in, channels, n);
+        }
     }
     m.total += n;
     if (n == 0) {
@@ -143,8 +238,8 @@ std::size_t AudioReader::read(std::vector<std::vector<float>>& planar, std::size
         const int err = sf_error(m.file.get());
         if (err != SF_ERR_NO_ERROR) throw Error(m.path + ": cannot decode audio (" + sf_error_number(err) + ")");
         if (m.total == 0) throw Error(m.path + ": contains no audio samples");
-        if (m.info.frames > 0 && m.total < m.info.frames)
-            throw Error(m.path + ": truncated: the header promises " + std::to_string(m.info.frames) +
+        if (m.claimed > 0 && static_cast<sf_count_t>(m.total) < m.claimed)
+            throw Error(m.path + ": truncated: the header promises " + std::to_string(m.claimed) +
                         " frames, the file holds " + std::to_string(m.total));
         if (log_says_truncated(m.file.get()))
             throw Error(m.path + ": truncated: the audio data ends before the header says it does");
@@ -162,6 +257,7 @@ struct AudioWriter::Impl {
     std::vector<short> sbuf;
     std::vector<int> ibuf;
     std::vector<float> fbuf;
+    std::vector<const float*> sources;
 };
 
 AudioWriter::AudioWriter(const std::string& path, const AudioFormat& format, std::size_t channels, double rate)
@@ -198,32 +294,33 @@ void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size
     Impl& m = *impl_;
     const std::size_t channels = m.channels;
     if (planar.size() != channels) throw Error(m.path + ": wrong channel count");
+    for (const auto& c : planar)
+        if (c.size() < begin + frames) throw Error(m.path + ": channels shorter than the frames to write");
     std::size_t& clipped = m.result.clipped_samples;
+    m.sources.resize(channels);
     for (std::size_t start = begin; start < begin + frames; start += kBlockFrames) {
         const std::size_t n = std::min(kBlockFrames, begin + frames - start);
+        for (std::size_t c = 0; c < channels; ++c) m.sources[c] = planar[c].data() + start;
+        const float* const* src = m.sources.data();
         sf_count_t wrote;
         if (m.type == SF_FORMAT_PCM_16) {
             m.sbuf.resize(n * channels);
-            for (std::size_t f = 0; f < n; ++f)
-                for (std::size_t c = 0; c < channels; ++c)
-                    m.sbuf[f * channels + c] = static_cast<short>(quantise(planar[c][start + f], 32768.0, -32768.0, 32767.0, clipped));
+            clipped += quantise_interleaved(m.sbuf.data(), src, channels, n, 32768.0, -32768.0, 32767.0, 0);
             wrote = sf_writef_short(m.file.get(), m.sbuf.data(), static_cast<sf_count_t>(n));
         } else if (is_integer_pcm(m.type)) {
             // Round at the file's own depth, then place the value in the top bits of an int32.
             const int bits = bits_of(m.type);
             const double scale = std::ldexp(1.0, bits - 1);
             m.ibuf.resize(n * channels);
-            for (std::size_t f = 0; f < n; ++f)
-                for (std::size_t c = 0; c < channels; ++c)
-                    m.ibuf[f * channels + c] = static_cast<int>(
-                        static_cast<std::uint32_t>(quantise(planar[c][start + f], scale, -scale, scale - 1.0, clipped)) << (32 - bits));
+            clipped += quantise_interleaved(m.ibuf.data(), src, channels, n, scale, -scale, scale - 1.0, 32 - bits);
             wrote = sf_writef_int(m.file.get(), m.ibuf.data(), static_cast<sf_count_t>(n));
         } else {
+            // Float formats hold any value; lossy codecs and the rest clip at full scale.
             const bool clamp = m.type != SF_FORMAT_FLOAT && m.type != SF_FORMAT_DOUBLE;
             m.fbuf.resize(n * channels);
             for (std::size_t f = 0; f < n; ++f)
                 for (std::size_t c = 0; c < channels; ++c) {
-                    float x = planar[c][start + f];
+                    float x = src[c][f];
                     if (clamp && !(std::abs(x) <= 1.0f)) { ++clipped; x = std::isnan(x) ? 0.0f : std::clamp(x, -1.0f, 1.0f); }
                     m.fbuf[f * channels + c] = x;
                 }

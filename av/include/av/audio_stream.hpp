@@ -1,7 +1,8 @@
 #pragma once
-// Audio files block by block, for streams longer than memory: the same formats and the same
-// exactness as read_audio_file / write_audio_file (integer PCM read as int32 / 2^31, written
-// rounded at its own depth), plus "-" for standard input and output (WAV).
+// Audio files block by block, for streams longer than memory: integer PCM read as int32 / 2^31,
+// written rounded at its own depth, so 8-, 16- and 24-bit samples pass through bit for bit;
+// "-" is standard input and output (WAV). read_audio_file / write_audio_file are these two
+// run over a whole file, so the sample conversion exists once.
 #include <cstddef>
 #include <memory>
 #include <string>
@@ -15,6 +16,9 @@ class AudioReader {
 public:
     // "-" reads standard input. Throws av::Error("<path>: <problem>").
     explicit AudioReader(const std::string& path);
+    // A file's bytes in memory (`size` bytes at `data`, not copied: they must outlive the
+    // reader); errors name `name`.
+    AudioReader(const void* data, std::size_t size, const std::string& name);
     ~AudioReader();
     AudioReader(const AudioReader&) = delete;
     AudioReader& operator=(const AudioReader&) = delete;

@@ -139,7 +139,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tfwarp", default="./build/tfwarp")
     ap.add_argument("--keep", help="keep inputs/outputs in this directory (default: temp dir)")
-    ap.add_argument("--reuse", action="store_true", help="with --keep: reuse existing outputs")
+    ap.add_argument("--reuse", action="store_true",
+                    help="with --keep: reuse the peers' existing outputs (tfwarp rows always rerun)")
     ap.add_argument("--no-write", action="store_true", help="do not touch RESULTS.md")
     args = ap.parse_args()
 
@@ -174,7 +175,7 @@ def main():
                 inp = os.path.join(work, "%s.wav" % k)
                 out = os.path.join(work, "%s_%s_r%g.wav" % (
                     k, name.replace(" ", "_").replace("-", ""), r))
-                if not (args.reuse and os.path.exists(out)):
+                if not (args.reuse and not name.startswith("tfwarp") and os.path.exists(out)):
                     if os.path.exists(out):
                         os.remove(out)
                     good, wall, _, err = tl.run(build(inp, out, sg.N, m, sg.SR))

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <utility>
 
 #include "warp/audio_analysis.hpp"
 #include "warp/onset.hpp"
@@ -149,6 +150,52 @@ TEST_CASE("stretched noise has no short-lag periodicity (no buzz)", "[audio]") {
             worst = std::max(worst, c / e0);
         }
         REQUIRE(worst < 0.2);
+    }
+}
+
+namespace {
+
+// Median and largest, over 100 ms blocks (every fourth), of the block's highest normalised
+// correlation with itself delayed by 2 ms to 50 ms: a short window repeated back to back shows
+// as a peak near 1 at its length.
+std::pair<double, double> local_periodicity(const std::vector<float>& y) {
+    const std::size_t block = 4410, lo = 88, hi = 2205;
+    std::vector<double> peaks;
+    for (std::size_t s = 0; s + block + hi <= y.size(); s += 4 * block) {
+        double ea = 0.0;
+        for (std::size_t i = 0; i < block; ++i) ea += double(y[s + i]) * y[s + i];
+        double best = 0.0;
+        for (std::size_t lag = lo; lag <= hi; ++lag) {
+            double c = 0.0, eb = 0.0;
+            for (std::size_t i = 0; i < block; ++i) {
+                c += double(y[s + i]) * y[s + lag + i];
+                eb += double(y[s + lag + i]) * y[s + lag + i];
+            }
+            if (ea > 0.0 && eb > 0.0) best = std::max(best, c / std::sqrt(ea * eb));
+        }
+        peaks.push_back(best);
+    }
+    std::sort(peaks.begin(), peaks.end());
+    return {peaks[peaks.size() / 2], peaks.back()};
+}
+
+}  // namespace
+
+TEST_CASE("white noise stretched x4 repeats nothing within 50 ms (no buzz)", "[audio]") {
+    std::mt19937 rng(9);
+    std::normal_distribution<float> g(0.0f, 0.1f);
+    Track in = make_track(1, 88200, kRate);
+    for (float& v : in.channels[0]) v = g(rng);
+    const auto [in_median, in_max] = local_periodicity(in.channels[0]);
+    for (double r : {3.5, 4.0}) {
+        INFO("r = " << r);
+        const Stretched s = stretch(in, r);
+        REQUIRE(s.out.frames() == static_cast<std::size_t>(std::llround(r * in.frames())));
+        const auto [median, max] = local_periodicity(s.out.channels[0]);
+        // Repeating each 20-45 ms noise window back to back gave a median of 0.65 and a
+        // largest of 1.0 (the input: 0.05 and 0.06).
+        REQUIRE(median <= in_median + 0.05);
+        REQUIRE(max <= in_max + 0.2);
     }
 }
 

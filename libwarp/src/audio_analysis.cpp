@@ -18,27 +18,33 @@ std::vector<double> mono_mix(const Track& track) {
     return mono;
 }
 
+// Sum of p[i] * q[i] for i < n in eight independent partial sums of floats, a shape the
+// compiler turns into SIMD multiply-adds (the partition search and the join cost are mostly
+// this; float keeps 7 digits, far more than a similarity threshold needs).
+float dot(const float* p, const float* q, std::size_t n) {
+    float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8)
+        for (std::size_t k = 0; k < 8; ++k) acc[k] += p[i + k] * q[i + k];
+    float s = ((acc[0] + acc[4]) + (acc[1] + acc[5])) + ((acc[2] + acc[6]) + (acc[3] + acc[7]));
+    for (; i < n; ++i) s += p[i] * q[i];
+    return s;
+}
+
+// Prefix sums of x^2 in double, so a window's energy is a difference of two of them.
+std::vector<double> prefix_energy(const std::vector<float>& x) {
+    std::vector<double> sq(x.size() + 1, 0.0);
+    for (std::size_t i = 0; i < x.size(); ++i) sq[i + 1] = sq[i] + double(x[i]) * x[i];
+    return sq;
+}
+
 // Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from a prefix sum of x^2.
 class Similarity {
 public:
-    explicit Similarity(const std::vector<double>& x) : x_(x), sq_(x.size() + 1, 0.0) {
-        for (std::size_t i = 0; i < x.size(); ++i) sq_[i + 1] = sq_[i] + x[i] * x[i];
-    }
+    explicit Similarity(const std::vector<float>& x) : x_(x), sq_(prefix_energy(x)) {}
     double energy(std::size_t a, std::size_t h) const { return sq_[a + h] - sq_[a - h]; }
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
-        const double* p = x_.data() + a - h;
-        const double* q = x_.data() + b - h;
-        // Four partial sums: independent chains the compiler can pipeline.
-        double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-        std::size_t i = 0;
-        for (; i + 4 <= 2 * h; i += 4) {
-            s0 += p[i] * q[i];
-            s1 += p[i + 1] * q[i + 1];
-            s2 += p[i + 2] * q[i + 2];
-            s3 += p[i + 3] * q[i + 3];
-        }
-        for (; i < 2 * h; ++i) s0 += p[i] * q[i];
-        const double s = (s0 + s1) + (s2 + s3);
+        const double s = dot(x_.data() + a - h, x_.data() + b - h, 2 * h);
         const double ea = energy(a, h), eb = energy(b, h);
         if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 1.0 : 0.0;
         return s / std::sqrt(ea * eb);
@@ -46,7 +52,7 @@ public:
     std::size_t size() const { return x_.size(); }
 
 private:
-    const std::vector<double>& x_;
+    const std::vector<float>& x_;
     std::vector<double> sq_;
 };
 
@@ -62,13 +68,13 @@ struct Lcg {
 // The planner's join cost: how unlike the signal around `to` is to the signal around `from`
 // (1 - normalised correlation over +-h), i.e. what a jump from one to the other leaves to hide.
 struct JoinCost final : JoinCostModel {
-    std::vector<double> x, sq;
+    std::vector<float> x;
+    std::vector<double> sq;
     double cost(std::size_t from, std::size_t to, std::size_t h) const override {
         const std::size_t n = x.size();
         std::size_t w = std::min({h, from, to, n - std::min(n, from), n - std::min(n, to)});
         if (w < 8) return 1.0;
-        double s = 0.0;
-        for (std::size_t i = 0; i < 2 * w; ++i) s += x[from - w + i] * x[to - w + i];
+        const double s = dot(x.data() + from - w, x.data() + to - w, 2 * w);
         const double ea = sq[from + w] - sq[from - w], eb = sq[to + w] - sq[to - w];
         if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 0.0 : 1.0;
         return 1.0 - s / std::sqrt(ea * eb);
@@ -96,12 +102,13 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     const std::size_t radius = frames_of(params.jump_radius_seconds);
 
     const std::vector<double> mono = mono_mix(track);
-    const Similarity full(mono);
+    const std::vector<float> monof(mono.begin(), mono.end());
+    const Similarity full(monof);
     // A 4x decimated copy finds the period cheaply; the full rate refines it.
     constexpr std::size_t D = 4;
-    std::vector<double> dec(n / D);
+    std::vector<float> dec(n / D);
     for (std::size_t i = 0; i < dec.size(); ++i)
-        dec[i] = 0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]);
+        dec[i] = static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
     const Similarity coarse(dec);
     const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, lo / D), hid = hi / D;
 
@@ -202,10 +209,10 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     result.planner.jump_radius = radius;
     result.planner.recovery_frames = frames_of(params.recovery_seconds);
     result.planner.choice_frames = frames_of(params.choice_seconds);
+    result.planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds);
     auto join = std::make_shared<JoinCost>();
-    join->sq.assign(n + 1, 0.0);
-    for (std::size_t i = 0; i < n; ++i) join->sq[i + 1] = join->sq[i] + mono[i] * mono[i];
-    join->x = mono;
+    join->sq = prefix_energy(monof);
+    join->x = monof;
     result.planner.join_cost = join;
     return result;
 }

@@ -294,8 +294,25 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             continue;
         }
         for (std::size_t k = j; k < pick; ++k) copy(k, 1);
-        const long c = copies_at(pick, out);
-        copy(pick, c == 1 ? (target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0) : c);
+        long c = copies_at(pick, out);
+        if (c == 1) c = target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0;
+        // Replaying a stretch costs more than doubling one window where only a few windows are
+        // doubled (factors under 2); from there on, doubles come back to back and buzz.
+        const bool many = c >= 3 || (c == 2 && target[pick + 1] - target[pick] >= 2.0 * static_cast<double>(input.length(pick)));
+        if (many && params.noise_repeat_frames > 0 && window_cost[pick] >= params.free_shift_cost) {
+            // Noise-like: repeating one short window back to back would buzz at its length;
+            // replay the stretch of at least noise_repeat_frames that ends with it instead.
+            copy(pick, 1);
+            std::size_t g = pick;
+            std::size_t group = input.length(pick);
+            while (group < params.noise_repeat_frames && g > 1 && !is_protected[g - 1]) group += input.length(--g);
+            if (group >= params.noise_repeat_frames) {
+                while (target[pick + 1] - out > 0.5 * static_cast<double>(group))
+                    for (std::size_t k = g; k <= pick; ++k) copy(k, 1);
+            }  // else too close to a protected window: wait until a long enough stretch is behind
+        } else {
+            copy(pick, c);
+        }
         j = pick + 1;
     }
 

@@ -25,6 +25,7 @@ struct AudioAnalysisParams {
     double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
     double noise_min_seconds = 0.020;    // noise-like windows: lengths drawn in this range
     double noise_max_seconds = 0.045;
+    double noise_repeat_seconds = 0.055;  // repeated noise replays at least this much (no buzz)
     double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
     double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side
     double recovery_seconds = 0.015;     // back on the map this soon after a protected stretch

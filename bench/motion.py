@@ -15,13 +15,21 @@ Metrics (rotations as quaternions, so Euler wraps never count as motion):
                joint rotation vectors, input vs output, Welch spectra, power-weighted; 0 = same.
   travel/cycle median ground displacement over one cycle, output / input.
   foot slide   mean horizontal foot speed (cm or file units per frame) while the foot is in
-               contact (lowest 15 % of its height range), output / input.
+               contact (lowest 15 % of its height range), output / input. The input is measured
+               over its steady frames (root travelling at >= half its median speed per cycle), so
+               a standing start (media/walk.bvh) does not lower the reference. In-place output is
+               measured on a treadmill: the ground moves under it at the input's mean travel
+               velocity, so a foot planted on it counts as planted (in-place removes the travel
+               by design; measured against the fixed floor every planted foot slides at walking
+               speed). A loop is compared with the input frames it repeats (its section
+               of the input), since sections of a capture slide differently.
 
 Usage: /usr/bin/python3 bench/motion.py --tfwarp build/tfwarp
 """
 import argparse
 import json
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -157,7 +165,36 @@ def world_positions(b, names):
     return {j["name"]: glob_p[k] for k, j in enumerate(js) if any(s in j["name"] for s in names)}
 
 
-def foot_slide(b):
+def root_ground(b):
+    """Ground (x, z) path of the first joint whose position channels move, or None."""
+    for j in b["joints"]:
+        pc = {ch[0]: c for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("position")}
+        if len(pc) != 3:
+            continue
+        xz = b["values"][:, [pc["X"], pc["Z"]]]
+        if np.abs(xz[-1] - xz[0]).sum() > 1e-6:
+            return xz
+    return None
+
+
+def steady_frames(b, cycle):
+    """Frames where the root travels at least half its median speed (over half a cycle, so the
+    sway cancels): the walking, not a standing start or a stop."""
+    xz = root_ground(b)
+    n = len(b["values"])
+    span = max(2, cycle // 2)
+    if xz is None or n <= span:
+        return np.ones(n, bool)
+    speed = np.linalg.norm(xz[span:] - xz[:-span], axis=1)
+    mask = np.zeros(n, bool)  # the span's centre frame; the outer half-spans stay unknown
+    mask[span // 2:span // 2 + len(speed)] = speed >= 0.5 * np.median(speed)
+    return mask
+
+
+def foot_slide(b, frames=None, ground_velocity=None):
+    """Mean horizontal foot speed while in contact, over `frames` (a mask; default all).
+    ground_velocity (x, z per frame): the ground moves under the feet like a treadmill, for
+    in-place output whose travel was removed (a planted foot then moves with the ground)."""
     feet = world_positions(b, ["Foot", "foot", "Ankle", "ankle"])
     speeds = []
     for name, p in feet.items():
@@ -166,10 +203,24 @@ def foot_slide(b):
         h = p[:, 1]
         lo, hi = h.min(), h.max()
         contact = h[:-1] < lo + 0.15 * (hi - lo)
-        v = np.linalg.norm(p[1:, [0, 2]] - p[:-1, [0, 2]], axis=1)
+        if frames is not None:
+            contact &= frames[:-1]
+        xz = p[:, [0, 2]]
+        if ground_velocity is not None:
+            xz = xz + np.arange(len(xz))[:, None] * np.asarray(ground_velocity)[None, :]
+        v = np.linalg.norm(xz[1:] - xz[:-1], axis=1)
         if contact.any():
             speeds.append(v[contact].mean())
     return float(np.mean(speeds)) if speeds else float("nan")
+
+
+def ground_velocity(b, frames):
+    """Mean root ground velocity (x, z per frame) over the frames of the mask."""
+    xz = root_ground(b)
+    if xz is None:
+        return np.zeros(2)
+    idx = np.flatnonzero(frames)
+    return (xz[idx[-1]] - xz[idx[0]]) / max(1, idx[-1] - idx[0])
 
 
 def travel_per_cycle(b, cycle):
@@ -223,7 +274,7 @@ def crossfade_concat(src_path, out_path, frames_out, loop_frames=None, blend=8):
             fh.write(" ".join("%.6g" % x for x in row) + "\n")
 
 
-def measure(inp, out, cycle, cyclic):
+def measure(inp, out, cycle, cyclic, inplace=False, section=None):
     a, b = parse_bvh(inp), parse_bvh(out)
     ra, rb = rotations(a), rotations(b)
     sa, ja = frame_stats(ra)
@@ -232,6 +283,13 @@ def measure(inp, out, cycle, cyclic):
     over = np.zeros(len(sb), bool)
     over[:len(sb)] |= sb > p_step
     over[:len(jb)] |= jb > p_jump
+    steady = steady_frames(a, cycle)
+    if section is not None:  # a loop is compared with the input frames it repeats
+        steady = np.zeros(len(a["values"]), bool)
+        steady[section[0]:section[1]] = True
+    slide_in = foot_slide(a, steady)
+    slide_out = foot_slide(b, steady if out == inp else None,
+                           ground_velocity=ground_velocity(a, steady) if inplace else None)
     return {
         "frames": len(b["values"]),
         "over_p99": 100.0 * over.mean(),
@@ -239,7 +297,7 @@ def measure(inp, out, cycle, cyclic):
         "wraps": wraps(b),
         "npss": npss(rotvec_curves(ra), rotvec_curves(rb)),
         "travel": travel_per_cycle(b, cycle) / max(1e-9, travel_per_cycle(a, cycle)),
-        "slide": foot_slide(b) / max(1e-9, foot_slide(a)),
+        "slide": slide_out / max(1e-9, slide_in),
     }
 
 
@@ -284,7 +342,9 @@ def main():
             if r.returncode != 0:
                 rows.append((name, "tfwarp loop --root " + root, "2 cycles", None, r.stderr.strip()))
             else:
-                meas = measure(path, out, cycle, True)
+                m_from = re.search(r"from frame (\d+), (\d+) frames", r.stdout)
+                section = (int(m_from.group(1)), int(m_from.group(1)) + int(m_from.group(2))) if m_from else None
+                meas = measure(path, out, cycle, True, inplace=root == "inplace", section=section)
                 if root == "inplace":
                     meas["travel"] = float("nan")
                 rows.append((name, "tfwarp loop --root " + root, "2 cycles", meas, ""))
@@ -297,11 +357,26 @@ def main():
              "Command (from the project root): `/usr/bin/python3 bench/motion.py --tfwarp %s`" % os.path.relpath(tf, ROOT), "",
              "Metric definitions: the docstring of bench/motion.py. 'over p99 %' for the input itself is the",
              "reference (about 1-2 %); loops are measured cyclically (the wrap counts as a frame step).",
+             "",
+             "Windows are phase-matched (libwarp/src/motion_partition.cpp): every bound sits where the pose",
+             "is most like itself one window later, window lengths within 6 % of the cycle, the first bound",
+             "free, so the edge windows take a standing start and a 69-frame clip keeps one whole interior",
+             "cycle; the planner lands each jump at its best lag (pose join cost). Before (fixed windows at",
+             "multiples of the cycle): walk.bvh x3.5 8.2 % over p99, bandai2 x3.5 one seam at 1.10x p99,",
+             "bvhpython x2 / x3.5 19.7 % / 52.3 %, games105 37.7 % / 64.8 %.",
+             "",
              "Resample keeps the distance travelled over the whole clip, so per cycle of the input's cadence it",
              "covers 1/r of it (slow motion) and its spectrum moves down by r: the NPSS column shows what the",
-             "cycle-repeating methods keep. In-place loops slide the planted feet by design (the travel is",
-             "removed). Clips of about two cycles or less (bvhpython 69 frames, games105 100 frames) leave the",
-             "planner no interior window to repeat: see the lct rows there.", "",
+             "cycle-repeating methods keep. Foot slide: the input reference is its steady walking (not",
+             "media/walk.bvh's standing start), for loops the input section they repeat; in-place loops are",
+             "measured on a treadmill moving at the input's travel velocity (in-place removes the travel, so",
+             "against the fixed floor every planted foot slides at walking speed by design: 2.2-2.7x).",
+             "bvhpython (69 frames) has no steady cycle: its one whole interior cycle lies inside its 180-degree",
+             "turn, so stretching repeats part of the turn; seams are clean, but the fold joins two phases of",
+             "the turn (foot slide about 2-2.6x, path per cycle 7 % over that cycle's own). A 2-cycle loop",
+             "does not fit in 69 frames (1 cycle does). games105 holds one unclosed gait cycle (about 90 of",
+             "100 frames; no clear cycle is found): it has no whole cycle to repeat, and its lct rows are",
+             "the no-cycle fallback.", "",
              "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, method, req, m, note in rows:

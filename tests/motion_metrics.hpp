@@ -121,6 +121,20 @@ inline double travel_per_cycle(const warp::SkeletonChannels& s, const warp::Trac
     return d.empty() ? 0.0 : d[d.size() / 2];
 }
 
+// Path length per cycle: the median, over every cycle-long span, of the ground distance walked
+// along the path (what root velocities keep, turning or not).
+inline double path_per_cycle(const warp::SkeletonChannels& s, const warp::Track& raw, std::size_t cycle) {
+    const auto p = ground_path(s, raw);
+    if (p.size() < 2) return 0.0;
+    std::vector<double> along(p.size(), 0.0);
+    for (std::size_t t = 1; t < p.size(); ++t)
+        along[t] = along[t - 1] + std::hypot(p[t].first - p[t - 1].first, p[t].second - p[t - 1].second);
+    std::vector<double> d;
+    for (std::size_t t = 0; t + cycle < p.size(); ++t) d.push_back(along[t + cycle] - along[t]);
+    std::sort(d.begin(), d.end());
+    return d.empty() ? 0.0 : d[d.size() / 2];
+}
+
 // One curve: the rotation-vector component of the first joint of `group` that swings most.
 inline std::vector<double> swing_curve(const warp::SkeletonChannels& s, const warp::Track& raw, const std::string& group) {
     const warp::JointGrouping g = warp::automatic_joint_groups(s);

@@ -66,14 +66,29 @@ TEST_CASE("walks have a cycle of 33 +- 1 frames; kicks and playground jumps have
     }
 }
 
-// Known limit (reported, not hidden): bandai2 x3.5 needs 9 frames less than whole 33-frame
-// windows give, and a 33.2-frame cycle leaves one seam whose pose step is 1.1x the input's
-// 99th percentile. The check stays strict; it reports as a failure without failing the run.
-TEST_CASE("stretched walks have seams within the input's own 99th percentile and no wraps", "[motion_stretch][!mayfail]") {
+// The project's own walk and the real walks, plus the clips of about two cycles (bvhpython:
+// 69 frames, whose only whole cycle lies inside its 180-degree turn): windows are placed at
+// phase-matched bounds, so every repeat joins within the input's own 99th percentile.
+// games105 (one unclosed cycle, no clear cycle found) has no whole cycle to repeat: see
+// bench/RESULTS.md.
+struct StretchCase {
+    std::string path;
+    bool straight;  // walks straight: the displacement per cycle is kept, not only the path length
+};
+
+std::vector<StretchCase> stretch_cases(const std::string& dir) {
+    std::vector<StretchCase> cases{{TFWARP_SOURCE_DIR "/media/walk.bvh", true}};
+    for (const char* walk : kWalks) cases.push_back({dir + "/" + walk, true});
+    cases.push_back({dir + "/bvhpython_test_freebvh.bvh", false});
+    return cases;
+}
+
+TEST_CASE("stretched walks have seams within the input's own 99th percentile and no wraps", "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    for (const char* walk : kWalks) {
-        const Prepared p = prepare(dir + "/" + walk);
+    for (const StretchCase& sc : stretch_cases(dir)) {
+        const Prepared p = prepare(sc.path);
+        REQUIRE(p.analysis.cycle_found);
         const Track& in_curves = p.curves.track;
         const auto in_stats = motion_metrics::frame_stats(p.stream.skeleton, p.stream.raw);
         const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
@@ -84,8 +99,9 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
         const int lag_in = motion_metrics::best_lag(in_arm, in_leg, half);
         const std::size_t cycle = p.analysis.window;
         const double travel_in = motion_metrics::travel_per_cycle(p.stream.skeleton, p.stream.raw, cycle);
+        const double path_in = motion_metrics::path_per_cycle(p.stream.skeleton, p.stream.raw, cycle);
         for (double factor : {2.0, 3.5}) {
-            INFO(walk << " x" << factor);
+            INFO(sc.path << " x" << factor);
             const std::size_t frames = static_cast<std::size_t>(std::lround(factor * in_curves.frames()));
             const TimeMap map = TimeMap::from_factor(factor, in_curves.seconds());
             const MotionWarp w = warp_motion(in_curves, p.analysis, map, frames);
@@ -93,12 +109,18 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             REQUIRE(raw.frames() == frames);
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
 
-            const auto out = motion_metrics::frame_stats(p.stream.skeleton, raw);
+            // Whole cycles: every jump spans within a few frames of a whole number of windows.
             const Plan& plan = w.plans.front();
+            const auto out = motion_metrics::frame_stats(p.stream.skeleton, raw);
             std::size_t at = 0, seams = 0;
             for (std::size_t k = 0; k < plan.windows.size(); ++k) {
                 if (k > 0 && plan.is_jump(k)) {
                     ++seams;
+                    const double span = static_cast<double>(plan.windows[k - 1].in_begin + plan.windows[k - 1].length) -
+                                        static_cast<double>(plan.windows[k].in_begin);
+                    const double cycles = span / p.analysis.cycle_frames;
+                    CHECK(std::abs(cycles) >= 0.5);
+                    CHECK(std::abs(span - std::round(cycles) * p.analysis.cycle_frames) <= 0.15 * p.analysis.cycle_frames);
                     for (std::size_t t = at - 1; t <= at; ++t) {
                         CHECK(out.pose_step[t] <= step99);
                         CHECK(out.velocity_jump[t - 1] <= jump99);
@@ -111,7 +133,14 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             const auto out_arm = motion_metrics::swing_curve(p.stream.skeleton, raw, "left_arm");
             const auto out_leg = motion_metrics::swing_curve(p.stream.skeleton, raw, "right_leg");
             CHECK(std::abs(motion_metrics::best_lag(out_arm, out_leg, half) - lag_in) <= 2);
-            CHECK(motion_metrics::travel_per_cycle(p.stream.skeleton, raw, cycle) == Approx(travel_in).epsilon(0.05));
+            // Travel per cycle: along the path and straight, for the walks that go straight. The
+            // turning clip has no cycle of its own pace: its one interior cycle is mid-turn, and
+            // the fold blends it with the faster straight walk around it (path per cycle 7 %
+            // over that cycle's own, 8 % under the clip's median; reported in bench/RESULTS.md).
+            if (sc.straight) {
+                CHECK(motion_metrics::path_per_cycle(p.stream.skeleton, raw, cycle) == Approx(path_in).epsilon(0.05));
+                CHECK(motion_metrics::travel_per_cycle(p.stream.skeleton, raw, cycle) == Approx(travel_in).epsilon(0.05));
+            }
         }
     }
 }
@@ -119,15 +148,17 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
 TEST_CASE("a loop of whole cycles flows from its last frame into its first", "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    for (const char* walk : kWalks) {
+    std::vector<std::string> paths{TFWARP_SOURCE_DIR "/media/walk.bvh"};
+    for (const char* walk : kWalks) paths.push_back(dir + "/" + walk);
+    for (const std::string& path : paths) {
         for (RootMode root : {RootMode::Travel, RootMode::InPlace}) {
-            INFO(walk << (root == RootMode::InPlace ? " inplace" : " travel"));
-            const Prepared p = prepare(dir + "/" + walk, root);
+            INFO(path << (root == RootMode::InPlace ? " inplace" : " travel"));
+            const Prepared p = prepare(path, root);
             const auto in_stats = motion_metrics::frame_stats(p.stream.skeleton, p.stream.raw);
             const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
             const double jump99 = motion_metrics::percentile(in_stats.velocity_jump, 0.99);
             const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2);
-            REQUIRE(loop.curves.frames() == Approx(2 * p.analysis.cycle_frames).margin(1.5));
+            REQUIRE(loop.curves.frames() == Approx(2 * p.analysis.cycle_frames).margin(1.0 + 0.06 * p.analysis.cycle_frames));
             const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
             // Played on repeat: the step from the last frame to the first is an ordinary step.

@@ -312,31 +312,29 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
                        const MotionPlanParams& params) {
     const std::size_t n = curves.frames();
     if (cycles == 0) throw Error("a loop needs at least one cycle");
-    const std::vector<double> spread = spreads(curves);
     std::vector<std::size_t> all(curves.channel_count());
     for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
-    const std::vector<std::size_t> used = moving(all, spread);
+    const PoseDistance distance = pose_distance(curves, all);
 
+    // The wrap is a jump like any repeat: its length is searched around the cycles, as the
+    // partition searches each window's, and its place where the pose matches best.
     const double exact = analysis.cycle_frames * static_cast<double>(cycles);
     const long centre = std::lround(exact);
+    const long reach = std::max(1L, std::lround(params.search_fraction * analysis.cycle_frames));
     MotionLoop best;
     best.seam_mismatch = INFINITY;
     std::size_t best_total = 0, best_radius = 0;
-    for (long total = centre - 1; total <= centre + 1; ++total) {
+    for (long total = centre - reach; total <= centre + reach; ++total) {
         if (total < static_cast<long>(4 * cycles)) continue;
         const std::size_t T = static_cast<std::size_t>(total);
         const std::size_t radius = window_radius(T / cycles, params.radius_fraction);
         if (T + 2 * radius > n) continue;
+        const std::vector<double> sq = distance.squared_mismatch_at_lag(T, radius);
         for (std::size_t s = radius; s + T + radius <= n; ++s) {
-            double sum = 0.0;
-            for (std::size_t c : used)
-                for (std::size_t i = 0; i < 2 * radius; ++i) {
-                    const double d = (curves.channels[c][s + T - radius + i] - curves.channels[c][s - radius + i]) / spread[c];
-                    sum += d * d;
-                }
-            const double m = used.empty() ? 0.0 : std::sqrt(sum / (2.0 * radius * used.size()));
+            const double m = std::sqrt(sq[s]);
             // Ties (perfect periodicity) go to the length nearest the exact cycle count.
-            if (m < best.seam_mismatch - 1e-12) {
+            const bool nearer = std::abs(static_cast<double>(T) - exact) < std::abs(static_cast<double>(best_total) - exact);
+            if (m < best.seam_mismatch - 1e-9 || (m < best.seam_mismatch + 1e-9 && nearer)) {
                 best.seam_mismatch = m;
                 best.begin = s;
                 best_total = T;

@@ -62,9 +62,10 @@ struct PhaseMatchedPartition {
     std::vector<double> seam_mismatch;
 };
 
-// The most interior windows of lengths round(cycle) +- the search that fit between two edge
-// windows of at least `radius` frames each, their bounds chosen (dynamic programming) for the
-// lowest total squared seam mismatch. The radius shrinks (to no less than 2) when the clip
+// Interior windows of lengths round(cycle) +- the search between two edge windows of at least
+// `radius` frames each, their bounds chosen by dynamic programming: the chain maximises the
+// sum over its windows of (threshold^2 - seam^2), threshold twice the clip's typical best seam,
+// so clean cycles are all kept and a start-up or stop at the ends goes to the edge windows. The radius shrinks (to no less than 2) when the clip
 // cannot otherwise hold one interior window; with none at all, one window [0, n).
 // Interior radii are min(radius, half of each neighbour); the first and last interior bounds
 // may fold over the whole edge window.

@@ -107,8 +107,9 @@ struct MotionLoop {
 
 // K whole cycles taken where the wrap (end of the last cycle joined to the start of the first)
 // matches best, joined by the same fold as any repeat, so that played on repeat there is no
-// seam. Window lengths within one frame of analysis.window are tried. Throws warp::Error when
-// the input holds fewer than cycles + 1 windows.
+// seam. Total lengths within search_fraction of a cycle (at least one frame) of cycles x the
+// cycle are tried. Throws warp::Error when the input cannot hold the cycles and a fold radius
+// on both sides.
 MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std::size_t cycles,
                        const MotionPlanParams& params = {});
 

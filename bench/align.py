@@ -19,6 +19,7 @@ import argparse
 import json
 import os
 import re
+import resource
 import subprocess
 import sys
 import tempfile
@@ -192,8 +193,11 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
     rep = os.path.join(tmp, "report.json")
     cmd = [tfwarp, "align", guide, dub, out, "--map-out", mp, "--report", rep]
     t0 = time.perf_counter()
+    ru0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     sh(cmd)
+    ru1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     wall = time.perf_counter() - t0
+    cpu = (ru1.ru_utime - ru0.ru_utime) + (ru1.ru_stime - ru0.ru_stime)
     r_out, y = wavio.read(out)
     ref_env = envelope(x, rate)
     out_env = envelope(mono(y), r_out)
@@ -283,6 +287,7 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
         "rubberband_clicks": rubberband_click_error(tmp, t, d, seconds),
         "confidence": report.get("confidence"),
         "wall_s": wall,
+        "cpu_s": cpu,
         "tfwarp_ms": report["timing_ms"]["total"],
         "cmd": " ".join(os.path.basename(c) if c.startswith(tmp) else c for c in cmd),
     }
@@ -423,7 +428,7 @@ def main():
         "and fully raw). The truth itself is checked: rubberband's placement of a click every 0.25 s",
         "through the same time map file (median / worst error).",
         "",
-        "| dub | windows (skipped q/w/a) | **OUT vs truth** median / p95 / worst ms | engine vs tfwarp's map median / p95 / worst (windows > 10 ms) | map error median / p95 / worst ms | OUT vs GUIDE median / p95 / worst (unmeasurable left out) | raw OUT vs GUIDE p95 / worst | calibration GUIDE vs truth p95 / worst | rubberband clicks median / worst | confidence | tfwarp time |",
+        "| dub | windows (skipped q/w/a) | **OUT vs truth** median / p95 / worst ms | engine vs tfwarp's map median / p95 / worst (windows > 10 ms) | map error median / p95 / worst ms | OUT vs GUIDE median / p95 / worst (unmeasurable left out) | raw OUT vs GUIDE p95 / worst | calibration GUIDE vs truth p95 / worst | rubberband clicks median / worst | confidence | tfwarp CPU (user+sys) / report's wall time |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in cases:
@@ -437,7 +442,7 @@ def main():
             f"| {c['guide_median_ms']:.1f} / {c['guide_p95_ms']:.1f} / {c['guide_max_ms']:.1f} ({c['guide_unmeasurable']}) "
             f"| {c['raw_p95_ms']:.1f} / {c['raw_max_ms']:.1f} | {c['calib_p95_ms']:.1f} / {c['calib_max_ms']:.1f} "
             f"| {rb['median_ms']:.1f} / {rb['max_ms']:.1f} "
-            f"| {c['confidence']:.2f} | {c['tfwarp_ms'] / 1000:.2f} s ({c['wall_s']:.2f} s wall) |")
+            f"| {c['confidence']:.2f} | {c['cpu_s']:.2f} s / {c['tfwarp_ms'] / 1000:.2f} s |")
     c = cases[0]
     lines += [
         "",
@@ -465,8 +470,9 @@ def main():
         f"{voices['confidence']:.2f}. Per word (ms): "
         + ", ".join(f"{w} {e}" for w, e in voices["per_word"]) + ".",
         "",
-        "60 s dub: the `timing_ms.total` in the report (read, features, DTW, LCT warp, write) is the",
-        "tfwarp time above; the target is under 2 s on this machine.",
+        "60 s dub: the whole `tfwarp align` process (read, features, DTW, LCT warp, write); CPU time of",
+        "the process (the machine is shared, load 4-10), and the report's `timing_ms.total` (wall). Target:",
+        "under 2 s on this machine.",
     ]
     text = "\n".join(lines)
     print(text)

@@ -107,6 +107,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tfwarp", default=os.path.join(here, "..", "build", "tfwarp"))
     ap.add_argument("--results", default=os.path.join(here, "RESULTS.md"))
+    ap.add_argument("--old-tfwarp", help="an earlier build, its output offset shown beside")
+    ap.add_argument("--old-label", default="earlier build")
     ap.add_argument("--no-write", action="store_true")
     a = ap.parse_args()
     walk = os.path.join(here, "..", "media", "walk.bvh")
@@ -115,6 +117,8 @@ def main():
         for kind in ["click", "drums"]:
             for bpm, seconds in [(120, 6), (104, 6), (120, 12), (112, 12), (100, 12), (126, 15)]:
                 rows.append(run_case(os.path.abspath(a.tfwarp), walk, tmp, kind, bpm, seconds))
+                if a.old_tfwarp:
+                    rows[-1]["old_after"] = run_case(os.path.abspath(a.old_tfwarp), walk, tmp, kind, bpm, seconds)["after"]
                 print(json.dumps(rows[-1]), flush=True)
 
     def f(v):
@@ -130,14 +134,23 @@ def main():
         "(footfalls found again in the output file). 6 s tracks keep the pace (pinned map, every frame",
         "kept); 12-15 s tracks need whole cycles added first (the stretcher), then the pinned map.",
         "",
-        "| track | BPM (found) | s | path | anchored / footfalls out | before | plain fit | after | frames (exact) |",
-        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    old = bool(a.old_tfwarp)
+    if old:
+        lines += [f"`after, {a.old_label}`: the same run with {a.old_label} (the cycle path paced the walk",
+                  "first, then stretched it by whole cycles to the length, which spread the remainder over the",
+                  "jumps and moved later footfalls off their beats again).", ""]
+    lines += [
+        "| track | BPM (found) | s | path | anchored / footfalls out | before | plain fit | "
+        + (f"after, {a.old_label} | " if old else "") + "after | frames (exact) |",
+        "|---|---|---|---|---|---|---|---|---|" + ("---|" if old else ""),
     ]
     for r in rows:
         path = ("cycles +" + str(r["cycle_frames_added"]) + " fr" if r["whole_cycles"] else "pinned map") + \
             ("" if r["placed"] else ", not placed")
         lines.append(f"| {r['kind']} | {r['bpm']} ({r['found_bpm']:.1f}) | {r['seconds']} | {path} | "
-                     f"{r['anchors']} / {r['footfalls_out']} | {f(r['before'])} | {f(r['fit_only'])} | {f(r['after'])} | "
+                     f"{r['anchors']} / {r['footfalls_out']} | {f(r['before'])} | {f(r['fit_only'])} | "
+                     + (f"{f(r.get('old_after'))} | " if old else "") + f"**{f(r['after'])}** | "
                      f"{r['frames']} ({'yes' if r['frames'] == r['frames_expected'] else 'NO'}) |")
     text = "\n".join(lines)
     print(text)

@@ -122,8 +122,14 @@ TEST_CASE("a time-varying map is followed", "[planner]") {
 
 TEST_CASE("with a join cost, the exact length is reached with every join within a sample of a period", "[planner][!mayfail]") {
     // A signal of period 200 frames: a jump is seamless when its distance is a multiple of 200.
-    // Fails today at r = 1.5: one jump right after the first window is 3 frames off (a leftover
-    // of the exact-length fallback after the landing, not yet traced).
+    // Fails today at r = 1.5, traced: the 51 jumps before the protected window must land it
+    // exactly on its target, 133 frames short after error diffusion. Every window is one period,
+    // so that span's remainder is -133 = +67 (mod 200) whichever windows are repeated: placing
+    // it one frame per jump needs at least 67 jumps, and the landing DP spreads it at 2-3 frames
+    // each (the 3-frame jump after the first window). Not a leftover of the fallback. Meeting the
+    // test needs the protected window to land up to a period off its target: a landing slack of
+    // one period (tried) passes r = 1.5, but then the last span at r = 1.3 is left a remainder it
+    // cannot spread; the landing has to look ahead at the next span's remainder.
     const std::size_t n = 44100, period = 200;
     const Partition p = make_uniform_partition(n, period, 50);
     std::vector<double> cost(p.window_count(), 0.0);

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -113,8 +114,8 @@ int run_stretch_motion(const StretchRequest& r) {
     if (r.method == "resample") {
         out_curves = warp::resample_motion(curves, target.map, target.output_frames, rate_flags(m.curves.layout));
     } else {
-        const warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
-        out_curves = w.curves;
+        warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
+        out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
         jumps = w.plans.front().jump_count();
         output_windows = w.plans.front().windows.size();
     }

@@ -44,6 +44,10 @@ target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/in
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src)
 target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
 target_link_libraries(libwarp PUBLIC Eigen3::Eigen)
+# KissFFT's butterflies multiply std::complex values; without this GCC follows every product
+# with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/dct4.cpp PROPERTIES
+                            COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
 
 # av: file formats and media (libsndfile, FFmpeg, BVH/CSV text, cairo drawing, MP4).
 file(GLOB AV_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/av/src/*.cpp)

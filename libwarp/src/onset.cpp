@@ -34,10 +34,14 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         const double* b = t + 1 < frames ? x + (t + 1) * H : nullptr;
         for (std::size_t i = 0; i < F; ++i) in[i] = {window[i] * a[i], b ? window[i] * b[i] : 0.0};
         fft.forward(out.data(), in.data());
+        // Frame a's spectrum is the conjugate-even part, frame b's the conjugate-odd part:
+        // A[k] = (Z[k] + conj Z[F-k]) / 2, B[k] = (Z[k] - conj Z[F-k]) / 2i.
+        float* pa = power.data() + t * bands;
+        float* pb = b ? pa + bands : nullptr;
         for (std::size_t k = 0; k < bins; ++k) {
-            const std::complex<double> z = out[k], w = std::conj(out[(F - k) % F]);
-            power[t * bands + k / kBand] += static_cast<float>(std::norm(0.5 * (z + w)));
-            if (b) power[(t + 1) * bands + k / kBand] += static_cast<float>(std::norm(0.5 * (z - w)));
+            const std::complex<double> z = out[k], w = std::conj(out[k == 0 ? 0 : F - k]);
+            pa[k / kBand] += static_cast<float>(std::norm(0.5 * (z + w)));
+            if (pb) pb[k / kBand] += static_cast<float>(std::norm(0.5 * (z - w)));
         }
     }
     double loudest = 0.0;

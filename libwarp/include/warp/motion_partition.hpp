@@ -1,10 +1,10 @@
 #pragma once
 // Phase-matched windows for motion (design §4, the motion counterpart of the audio path's
 // pitch-synchronous partition): a window repeats (or drops) without a seam only when its end
-// looks like its start, over the span the fold mixes. Fixed windows of the cycle drift off the
-// phase of a cycle of 33.2 frames, or of a walk whose cadence wanders; so every bound is
-// placed where the pose is most like itself one window later, with window lengths searched
-// around the nominal cycle. The first bound need not be frame 0: the edge windows (never
+// looks like its start, over the span the fold mixes, i.e. when its length is one cycle there.
+// Bounds at multiples of a 33.2-frame cycle make every fifth window 34 frames, 0.8 frame off;
+// a walk's cadence also wanders. So every bound is placed where the pose is most like itself
+// one window later, with window lengths searched around the nominal cycle. The first bound need not be frame 0: the edge windows (never
 // repeated) take whatever is left at both ends, so a clip of two cycles still has a whole
 // interior cycle to repeat.
 #include <cstddef>

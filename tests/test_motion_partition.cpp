@@ -1,0 +1,100 @@
+// Phase-matched motion windows: bounds follow the true (sub-frame, drifting) cycle, the first
+// bound is free so a clip of two cycles keeps an interior cycle, a start-up is left to the edge.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "warp/motion_partition.hpp"
+
+using namespace warp;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Three "joint" curves of a gait whose cycle is `cycle(t)` frames at frame t, with jitter.
+Track gait(std::size_t n, double (*cycle)(double), double still_frames = 0) {
+    Track t = make_track(3, n, 30.0);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> jitter(0.0, 0.01);
+    double phase = 0.0;
+    for (std::size_t f = 0; f < n; ++f) {
+        const double walking = f < still_frames ? 0.0 : 1.0;
+        t.channels[0][f] = static_cast<float>(walking * std::sin(phase) + jitter(rng));
+        t.channels[1][f] = static_cast<float>(walking * 0.5 * std::sin(2 * phase + 0.3) + jitter(rng));
+        t.channels[2][f] = static_cast<float>(walking * 0.8 * std::cos(phase - 1.0) + jitter(rng));
+        if (f >= still_frames) phase += 2 * kPi / cycle(static_cast<double>(f));
+    }
+    return t;
+}
+
+PoseDistance distance_of(const Track& t) { return PoseDistance(t, {0, 1, 2}, {1.0, 1.0, 1.0}); }
+
+}  // namespace
+
+// A repeat of window [a, a + L) joins frame a + L to frame a: its seam depends on L against the
+// cycle there, not on where a falls in the phase. So a steady 33.2-frame cycle gets 33-frame
+// windows (0.2 frame off) throughout; bounds at multiples of 33.2 (33, 33, 33, 33, 34, ...)
+// would make every fifth window 0.8 frame off.
+TEST_CASE("phase-matched windows of a steady 33.2-frame cycle are all 33 frames", "[motion_partition]") {
+    const Track t = gait(400, [](double) { return 33.2; });
+    PhaseMatchParams params;
+    params.radius = 16;
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.2, params);
+    const Partition& p = pm.partition;
+    REQUIRE(check_partition(p, 400).empty());
+    REQUIRE(p.window_count() >= 10);
+    for (std::size_t j = 1; j + 1 < p.window_count(); ++j) {
+        INFO("window " << j);
+        CHECK(p.length(j) == 33);
+        CHECK(pm.seam_mismatch[j] < 0.1);
+    }
+}
+
+TEST_CASE("phase-matched windows follow a cadence that drifts from 31 to 35 frames", "[motion_partition]") {
+    const Track t = gait(600, [](double f) { return 31.0 + 4.0 * f / 600.0; });
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.0);
+    const Partition& p = pm.partition;
+    REQUIRE(check_partition(p, 600).empty());
+    const std::size_t J = p.window_count();
+    REQUIRE(J >= 12);
+    CHECK(p.length(1) <= 32);
+    CHECK(p.length(J - 2) >= 34);
+    for (std::size_t j = 1; j + 1 < J; ++j) CHECK(pm.seam_mismatch[j] < 0.15);
+}
+
+TEST_CASE("a clip of about two cycles keeps one whole interior cycle between its edge windows", "[motion_partition]") {
+    const Track t = gait(69, [](double) { return 34.3; });
+    PhaseMatchParams params;
+    params.radius = 17;
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 34.3, params);
+    const Partition& p = pm.partition;
+    REQUIRE(check_partition(p, 69).empty());
+    REQUIRE(p.window_count() == 3);
+    CHECK(std::abs(static_cast<double>(p.length(1)) - 34.3) <= 1.0);
+    CHECK(p.begin(1) >= 17);
+    CHECK(p.radii[1] == 17);  // the edge window carries the whole fold
+    CHECK(p.radii[2] == 17);
+    CHECK(pm.seam_mismatch[1] < 0.1);
+}
+
+TEST_CASE("a standing start is left to the first edge window, not bought with bounds off the phase", "[motion_partition]") {
+    const Track t = gait(200, [](double) { return 32.0; }, 20);
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 32.0);
+    const Partition& p = pm.partition;
+    REQUIRE(check_partition(p, 200).empty());
+    // The fold around the first interior bound lies in the walk, every interior window is one cycle.
+    CHECK(p.begin(1) >= 20 + 16);
+    for (std::size_t j = 1; j + 1 < p.window_count(); ++j) {
+        CHECK(p.length(j) == 32);
+        CHECK(pm.seam_mismatch[j] < 0.1);
+    }
+}
+
+TEST_CASE("a clip too short for an interior window is one window", "[motion_partition]") {
+    const Track t = gait(30, [](double) { return 33.0; });
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.0);
+    REQUIRE(check_partition(pm.partition, 30).empty());
+    CHECK(pm.partition.window_count() == 1);
+}

@@ -138,6 +138,7 @@ int run_stretch_motion(const StretchRequest& r) {
         report["input_windows"] = analysis.partition.window_count();
         report["output_windows"] = output_windows;
         report["jumps"] = jumps;
+        report["window_bounds"] = analysis.partition.bounds;
         report["window_cost"] = analysis.cost;
         av::write_text_file(r.report, report.dump(2) + "\n");
     }

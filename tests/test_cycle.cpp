@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "warp/cycle.hpp"
 
@@ -53,4 +54,55 @@ TEST_CASE("a group takes the largest cycle of its members", "[cycle]") {
     const Cycle g = detect_group_cycle(t, {0, 1}, CycleParams{0.25, 2.5, 0.4});
     REQUIRE(g.found);
     REQUIRE(g.frames == Approx(33.0).margin(0.3));
+}
+
+TEST_CASE("a long clip's cycle from excerpts: the period, the confidence, and a cadence that changes", "[cycle]") {
+    // 60,000 frames at 30 fps (over half an hour) are analysed from four excerpts; 7,000 frames
+    // are analysed whole. A walk-like curve: fundamental, a harmonic, jitter.
+    std::mt19937 rng(9);
+    std::normal_distribution<double> jitter(0.0, 0.05);
+    const auto walk = [&](double period) {
+        std::vector<float> x(60000);
+        for (std::size_t i = 0; i < x.size(); ++i)
+            x[i] = static_cast<float>(std::sin(2 * kPi * i / period) + 0.3 * std::sin(4 * kPi * i / period + 1.0) +
+                                      jitter(rng));
+        return x;
+    };
+    const std::vector<float> x = walk(32.4);
+    const Cycle c = detect_cycle(x.data(), x.size(), 30.0);
+    REQUIRE(c.found);
+    CHECK(c.frames == Approx(32.4).margin(0.1));
+    CHECK(c.confidence > 0.9);
+    CHECK(c.seconds == Approx(c.frames / 30.0));
+    // Against the whole-clip analysis of a shorter piece (an integer period, so that neither
+    // prefers a multiple for landing closer to a whole lag).
+    const std::vector<float> y = walk(32.0);
+    const Cycle from_excerpts = detect_cycle(y.data(), y.size(), 30.0);
+    const Cycle whole = detect_cycle(y.data(), 7000, 30.0);
+    REQUIRE(from_excerpts.found);
+    REQUIRE(whole.found);
+    CHECK(from_excerpts.frames == Approx(whole.frames).margin(0.05));
+    CHECK(from_excerpts.confidence == Approx(whole.confidence).margin(0.02));
+
+    // A cadence that changes along the clip, 30 frames for the first half and 36 after: the
+    // excerpts come from both halves, so the clip's cycle lies between the two, as the
+    // whole-clip estimate does, and each half alone gives its own.
+    std::vector<float> z(60000);
+    double phase = 0.0;
+    for (std::size_t i = 0; i < z.size(); ++i) {
+        phase += 2 * kPi / (i < z.size() / 2 ? 30.0 : 36.0);
+        z[i] = static_cast<float>(std::sin(phase) + jitter(rng));
+    }
+    const Cycle changing = detect_cycle(z.data(), z.size(), 30.0);
+    CHECK(changing.frames > 29.5);
+    CHECK(changing.frames < 36.5);
+    CHECK(detect_cycle(z.data(), z.size() / 2, 30.0).frames == Approx(30.0).margin(0.2));
+    CHECK(detect_cycle(z.data() + z.size() / 2, z.size() / 2, 30.0).frames == Approx(36.0).margin(0.2));
+
+    // Noise stays noise and a constant stays constant however long.
+    std::vector<float> noise(60000);
+    for (float& v : noise) v = static_cast<float>(jitter(rng));
+    CHECK_FALSE(detect_cycle(noise.data(), noise.size(), 30.0).found);
+    const std::vector<float> flat(60000, 2.5f);
+    CHECK_FALSE(detect_cycle(flat.data(), flat.size(), 30.0).found);
 }

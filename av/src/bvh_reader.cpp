@@ -5,6 +5,7 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "decimal_text.hpp"
 #include "text_scan.hpp"
 
 #include <charconv>
@@ -37,7 +38,10 @@ public:
     BvhParser(std::string_view text, const std::string& name, std::vector<std::string>* warnings)
         : s_(text::skip_bom(text)), name_(name), warnings_(warnings) {}
 
-    Bvh parse() {
+    // columns: null to keep the values in b.values (doubles, row-major); otherwise they go
+    // there as floats, one vector per channel, and b.values stays empty.
+    Bvh parse(std::vector<std::vector<float>>* columns = nullptr) {
+        columns_ = columns;
         Bvh b;
         std::string_view t = token();
         if (t.empty()) fail(eof_line(), "empty file, expected HIERARCHY");
@@ -296,9 +300,8 @@ private:
         if (!text::trim(rest_of_line()).empty()) fail(time_line, "unexpected text after the frame time");
         if (text::consume_line_end(s_, pos_)) ++line_;
 
-        read_rows(b, header_frames);
+        const std::size_t rows = read_rows(b, header_frames);
 
-        const std::size_t rows = b.frames();
         if (rows == 0 && header_frames > 0)
             fail(eof_line(), "no motion rows (header says " + std::to_string(header_frames) + " frames)");
         if (rows != header_frames)
@@ -306,8 +309,33 @@ private:
                                   std::to_string(rows) + " rows; using " + std::to_string(rows));
     }
 
-    void read_rows(Bvh& b, std::uint64_t header_frames) {
-        const std::size_t cc = b.channel_count;
+    // Where the values go: b.values as doubles, or one float vector per channel.
+    struct DoubleRows {
+        std::vector<double>& values;
+        void reserve(std::size_t values_hint, std::size_t) { values.reserve(values_hint); }
+        void add(std::size_t, double v) { values.push_back(v); }
+    };
+    struct FloatColumns {
+        std::vector<std::vector<float>>& columns;
+        void reserve(std::size_t values_hint, std::size_t cc) {
+            for (auto& c : columns) c.reserve(values_hint / cc);
+        }
+        // The float nearest to the double, as a Track made from b.values holds it.
+        void add(std::size_t column, double v) { columns[column].push_back(static_cast<float>(v)); }
+    };
+
+    std::size_t read_rows(Bvh& b, std::uint64_t header_frames) {
+        if (!columns_) {
+            DoubleRows sink{b.values};
+            return read_rows_into(sink, b.channel_count, header_frames);
+        }
+        columns_->assign(b.channel_count, {});
+        FloatColumns sink{*columns_};
+        return read_rows_into(sink, b.channel_count, header_frames);
+    }
+
+    template <class Sink>
+    std::size_t read_rows_into(Sink& sink, std::size_t cc, std::uint64_t header_frames) {
         const char* const base = s_.data();
         const char* p = base + pos_;
         const char* const end = base + s_.size();
@@ -315,7 +343,7 @@ private:
         // bytes (digit and separator).
         const std::uint64_t text_bound = static_cast<std::uint64_t>(end - p) / 2 + 1;
         const std::uint64_t claimed = header_frames > text_bound / cc ? text_bound : header_frames * cc;
-        b.values.reserve(static_cast<std::size_t>(claimed));
+        sink.reserve(static_cast<std::size_t>(claimed), cc);
         std::size_t row = 0;
         while (p < end) {
             std::size_t n = 0;
@@ -323,12 +351,22 @@ private:
                 while (p < end && text::is_blank(*p)) ++p;
                 if (p == end || *p == '\n' || *p == '\r') break;
                 double v;
-                const auto r = std::from_chars(p, end, v);
-                if (r.ec == std::errc() && (r.ptr == end || text::is_space(*r.ptr)) && std::isfinite(v)) {
-                    b.values.push_back(v);
-                    p = r.ptr;
+                // Plain decimals (what exporters write) by the fast reader, anything else by
+                // from_chars, then the careful path that also names errors; all give the same
+                // nearest double.
+                const char* q = text::parse_plain_decimal(p, end, v);
+                if (q && (q == end || text::is_space(*q))) {
+                    if (n < cc) sink.add(n, v);
+                    p = q;
                 } else {
-                    p = slow_value(b, p, end, row, n);
+                    const auto r = std::from_chars(p, end, v);
+                    if (r.ec == std::errc() && (r.ptr == end || text::is_space(*r.ptr)) && std::isfinite(v)) {
+                        if (n < cc) sink.add(n, v);
+                        p = r.ptr;
+                    } else {
+                        p = slow_value(v, p, end, row, n);
+                        if (n < cc) sink.add(n, v);
+                    }
                 }
                 ++n;
             }
@@ -347,6 +385,7 @@ private:
             }
         }
         pos_ = s_.size();
+        return row;
     }
 
     static bool only_space(const char* p, const char* end) {
@@ -355,21 +394,21 @@ private:
         return true;
     }
 
-    // A value the fast path refused: a leading '+', a subnormal, or a real error to report.
-    const char* slow_value(Bvh& b, const char* p, const char* end, std::size_t row, std::size_t n) {
+    // A value the fast paths refused: a leading '+', a subnormal, or a real error to report.
+    const char* slow_value(double& v, const char* p, const char* end, std::size_t row, std::size_t n) {
         const char* q = p;
         while (q < end && !text::is_space(*q)) ++q;
         const std::string_view t(p, static_cast<std::size_t>(q - p));
-        double v = 0;
+        v = 0;
         const text::NumberStatus st = text::parse_double(t, v);
         if (st != text::NumberStatus::ok)
             fail(line_, "row " + std::to_string(row + 1) + " value " + std::to_string(n + 1) + " is " +
                             quote(t) + ": " + text::describe(st));
-        b.values.push_back(v);
         return q;
     }
 
     std::string_view s_;
+    std::vector<std::vector<float>>* columns_ = nullptr;
     const std::string& name_;
     std::vector<std::string>* warnings_;
     std::size_t pos_ = 0;
@@ -433,6 +472,11 @@ long Bvh::find_joint(std::string_view name) const {
 
 Bvh parse_bvh(std::string_view text, const std::string& name_for_errors, std::vector<std::string>* warnings) {
     return BvhParser(text, name_for_errors, warnings).parse();
+}
+
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view text,
+                      const std::string& name_for_errors, std::vector<std::string>* warnings) {
+    return BvhParser(text, name_for_errors, warnings).parse(&columns);
 }
 
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings) {

@@ -3,15 +3,18 @@
 #include "av/bvh.hpp"
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "decimal_text.hpp"
 #include "text_scan.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace av {
 
 namespace {
 
-void check_writable(const Bvh& b) {
+// Everything but the values: joints, their order and channels, frame time.
+void check_structure(const Bvh& b) {
     if (b.joints.empty()) throw Error("BVH: no joints to write");
     std::size_t cc = 0;
     for (std::size_t i = 0; i < b.joints.size(); ++i) {
@@ -51,11 +54,16 @@ void check_writable(const Bvh& b) {
     if (cc != b.channel_count)
         throw Error("BVH: channel_count is " + std::to_string(b.channel_count) + " but the joints have " +
                     std::to_string(cc) + " channels");
+    if (!(b.frame_time > 0) || !std::isfinite(b.frame_time))
+        throw Error("BVH: frame time must be positive and finite");
+}
+
+void check_writable(const Bvh& b) {
+    check_structure(b);
+    const std::size_t cc = b.channel_count;
     if (b.values.size() % cc != 0)
         throw Error("BVH: " + std::to_string(b.values.size()) + " values is not a whole number of " +
                     std::to_string(cc) + "-channel frames");
-    if (!(b.frame_time > 0) || !std::isfinite(b.frame_time))
-        throw Error("BVH: frame time must be positive and finite");
     for (std::size_t i = 0; i < b.values.size(); ++i)
         if (!std::isfinite(b.values[i]))
             throw Error("BVH: frame " + std::to_string(i / cc) + " channel " + std::to_string(i % cc) +
@@ -71,16 +79,10 @@ void append_offset(std::string& out, const std::array<double, 3>& o) {
     out += '\n';
 }
 
-}  // namespace
-
-std::string format_bvh(const Bvh& b, BvhFormat format) {
-    check_writable(b);
-    if (format.decimals < -1 || format.decimals > 17)
-        throw Error("BVH: decimals must be -1 (shortest exact) or 0 to 17, not " + std::to_string(format.decimals));
-    const std::size_t cc = b.channel_count;
+// The hierarchy and the MOTION header for `frames` frames; b is checked by the caller.
+std::string header_text(const Bvh& b, std::size_t frames, std::size_t reserve_for_rows) {
     std::string out;
-    // Rows dominate; about 10 bytes per value is typical of shortest round-trip text.
-    out.reserve(b.values.size() * 10 + b.joints.size() * 128 + 64);
+    out.reserve(reserve_for_rows + b.joints.size() * 128 + 64);
     out += "HIERARCHY\n";
 
     const auto indent = [&](std::size_t depth) { out.append(depth, '\t'); };
@@ -129,18 +131,52 @@ std::string format_bvh(const Bvh& b, BvhFormat format) {
     close_to(-1);
 
     out += "MOTION\nFrames: ";
-    out += std::to_string(b.frames());
+    out += std::to_string(frames);
     out += "\nFrame Time: ";
     text::append_double(out, b.frame_time);
     out += '\n';
+    return out;
+}
+
+}  // namespace
+
+std::string format_bvh_header(const Bvh& b, std::size_t frames) {
+    check_structure(b);
+    return header_text(b, frames, 0);
+}
+
+std::string format_bvh(const Bvh& b, BvhFormat format) {
+    check_writable(b);
+    if (format.decimals < -1 || format.decimals > 17)
+        throw Error("BVH: decimals must be -1 (shortest exact) or 0 to 17, not " + std::to_string(format.decimals));
+    const std::size_t cc = b.channel_count;
+    // Rows dominate; about 10 bytes per value is typical of shortest round-trip text.
+    std::string out = header_text(b, b.frames(), b.values.size() * 10);
+    if (format.decimals < 0) {
+        // Shortest text formatted a block of rows at a time into a small buffer that stays in
+        // cache, then appended.
+        const std::size_t frames = b.frames();
+        const std::size_t block = std::max<std::size_t>(1, 4096 / cc);
+        std::vector<char> buffer(block * cc * (text::kMaxShortestChars + 1));
+        for (std::size_t f0 = 0; f0 < frames; f0 += block) {
+            const std::size_t f1 = std::min(frames, f0 + block);
+            char* p = buffer.data();
+            for (std::size_t f = f0; f < f1; ++f) {
+                const double* row = b.values.data() + f * cc;
+                for (std::size_t c = 0; c < cc; ++c) {
+                    p = text::write_shortest(p, row[c]);
+                    *p++ = c + 1 < cc ? ' ' : '\n';
+                }
+            }
+            out.append(buffer.data(), p);
+        }
+        return out;
+    }
     for (std::size_t f = 0; f < b.frames(); ++f) {
         const double* row = b.values.data() + f * cc;
         for (std::size_t c = 0; c < cc; ++c) {
             if (c) out += ' ';
-            if (format.decimals < 0)
-                text::append_double(out, row[c]);
-            else
-                text::append_fixed(out, row[c], format.decimals);
+            text::append_fixed(out, row[c], format.decimals);
         }
         out += '\n';
     }

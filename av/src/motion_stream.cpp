@@ -1,26 +1,60 @@
 #include "av/path_extension.hpp"
 #include "av/motion_stream.hpp"
 
-#include <cctype>
-#include <charconv>
-#include <cstdlib>
+#include <algorithm>
 #include <cmath>
 
 #include <nlohmann/json.hpp>
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "decimal_text.hpp"
 
 namespace av {
 
 namespace {
 
-// The double whose shortest decimal is the float's shortest decimal: 0.1f is written "0.1",
-// not "0.100000001490116".
-double float_as_short_double(float v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::strtod(std::string(buf, r.ptr).c_str(), nullptr);
+void check_bvh_channels(const MotionStream& like, const warp::Track& raw) {
+    if (raw.channel_count() != like.bvh.channel_count)
+        throw Error("internal error: " + std::to_string(raw.channel_count()) + " channels for a BVH of " +
+                    std::to_string(like.bvh.channel_count));
+}
+
+// Rows [first, last) of `raw` as BVH motion text into `out` (room for
+// (last - first) x channels x (kMaxShortestChars + 1) chars); returns the end. Values come back
+// from float: each is printed as the float it is (its shortest decimal: 0.1f is "0.1", not
+// "0.100000001490116"), which reads back as the same float. `rows` is scratch for the block
+// in row order: reading 183 channels a value at a time each defeats the prefetcher, copying a
+// block of each channel first does not.
+char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<const float*>& columns,
+                      std::size_t first, std::size_t last) {
+    const std::size_t cc = columns.size(), n = last - first;
+    rows.resize(n * cc);
+    for (std::size_t c = 0; c < cc; ++c) {
+        const float* column = columns[c] + first;
+        for (std::size_t t = 0; t < n; ++t) rows[t * cc + c] = column[t];
+    }
+    for (std::size_t t = 0; t < n; ++t) {
+        const float* row = rows.data() + t * cc;
+        for (std::size_t c = 0; c < cc; ++c) {
+            const float v = row[c];
+            if (!std::isfinite(v))
+                throw Error("BVH: frame " + std::to_string(first + t) + " channel " + std::to_string(c) +
+                            " is not finite");
+            out = text::write_shortest(out, v);
+            *out++ = c + 1 < cc ? ' ' : '\n';
+        }
+    }
+    return out;
+}
+
+// Rows per block: about 64 KB of values, so the block's text stays in cache on its way out.
+std::size_t rows_per_block(std::size_t channels) { return std::max<std::size_t>(1, 16384 / std::max<std::size_t>(1, channels)); }
+
+std::vector<const float*> column_pointers(const warp::Track& raw) {
+    std::vector<const float*> columns;
+    for (const auto& ch : raw.channels) columns.push_back(ch.data());
+    return columns;
 }
 
 }  // namespace
@@ -58,7 +92,18 @@ MotionStream motion_from_bvh(Bvh bvh) {
 
 MotionStream read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings) {
     const std::string ext = lowercase_extension(path);
-    if (ext == "bvh") return motion_from_bvh(parse_bvh(read_text_file(path), path, warnings));
+    if (ext == "bvh") {
+        // Straight into float channels; the text is gone before the stream is built.
+        MotionStream m;
+        m.format = MotionFormat::Bvh;
+        {
+            const std::string text = read_text_file(path);
+            m.bvh = parse_bvh_columns(m.raw.channels, text, path, warnings);
+        }
+        m.raw.rate = 1.0 / m.bvh.frame_time;
+        m.skeleton = skeleton_channels(m.bvh);
+        return m;
+    }
     if (ext == "csv") {
         MotionStream m;
         m.format = MotionFormat::Csv;
@@ -77,18 +122,17 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
 std::string format_motion(const MotionStream& like, const warp::Track& raw) {
     const std::size_t frames = raw.frames();
     if (like.format == MotionFormat::Bvh) {
-        if (raw.channel_count() != like.bvh.channel_count)
-            throw Error("internal error: " + std::to_string(raw.channel_count()) + " channels for a BVH of " +
-                        std::to_string(like.bvh.channel_count));
-        Bvh b = like.bvh;
-        b.values.resize(frames * b.channel_count);
-        for (std::size_t t = 0; t < frames; ++t)
-            for (std::size_t c = 0; c < b.channel_count; ++c) {
-                // Values come back from float: print them as the float they are (shortest
-                // decimal of the float), not as its longer double expansion.
-                b.value(t, c) = float_as_short_double(raw.channels[c][t]);
-            }
-        return format_bvh(b);
+        check_bvh_channels(like, raw);
+        std::string out = format_bvh_header(like.bvh, frames);
+        const std::vector<const float*> columns = column_pointers(raw);
+        const std::size_t block = rows_per_block(columns.size());
+        std::vector<char> buffer(block * columns.size() * (text::kMaxShortestChars + 1));
+        std::vector<float> rows;
+        for (std::size_t t = 0; t < frames; t += block) {
+            char* end = format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block));
+            out.append(buffer.data(), end);
+        }
+        return out;
     }
     CurveTable t = like.csv;
     if (raw.channel_count() != t.names.size())
@@ -96,12 +140,29 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
                     std::to_string(t.names.size()) + " curves");
     t.columns.assign(raw.channel_count(), std::vector<double>(frames));
     for (std::size_t c = 0; c < raw.channel_count(); ++c)
-        for (std::size_t i = 0; i < frames; ++i) t.columns[c][i] = float_as_short_double(raw.channels[c][i]);
+        for (std::size_t i = 0; i < frames; ++i) t.columns[c][i] = text::shortest_decimal_value(raw.channels[c][i]);
     return format_motion_csv(t);
 }
 
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw) {
-    write_text_file(path, format_motion(like, raw));
+    if (like.format != MotionFormat::Bvh) {
+        write_text_file(path, format_motion(like, raw));
+        return;
+    }
+    // Block by block: a long motion's text (hundreds of MB) is never held whole. The same
+    // text as format_motion.
+    check_bvh_channels(like, raw);
+    const std::size_t frames = raw.frames();
+    const std::string header = format_bvh_header(like.bvh, frames);
+    TextFileWriter out(path);
+    out.write(header);
+    const std::vector<const float*> columns = column_pointers(raw);
+    const std::size_t block = rows_per_block(columns.size());
+    std::vector<char> buffer(block * columns.size() * (text::kMaxShortestChars + 1));
+    std::vector<float> rows;
+    for (std::size_t t = 0; t < frames; t += block)
+        out.write(buffer.data(), format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block)));
+    out.commit();
 }
 
 std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(const std::string& path) {

@@ -33,6 +33,12 @@ std::string read_text_file(const std::string& path) {
         throw Error(path + ": cannot open: " + std::strerror(err));
     }
     std::string text;
+    // A regular file is read in one piece into a string of its size (no regrowth and copies
+    // of a 150 MB motion file); pipes and files that change size keep reading in blocks.
+    if (S_ISREG(st.st_mode) && st.st_size > 0) {
+        text.resize(static_cast<std::size_t>(st.st_size));
+        text.resize(std::fread(&text[0], 1, text.size(), file.get()));
+    }
     char buf[65536];
     std::size_t got;
     while ((got = std::fread(buf, 1, sizeof buf, file.get())) > 0) text.append(buf, got);
@@ -40,26 +46,46 @@ std::string read_text_file(const std::string& path) {
     return text;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-    AtomicFile temp(path);
-    {
-        FileHandle file(std::fopen(temp.temp_path().c_str(), "wb"));
-        if (!file) {
-            const int err = errno;
-            throw Error(path + ": cannot open for writing: " + std::strerror(err));
-        }
-        errno = 0;
-        if (std::fwrite(text.data(), 1, text.size(), file.get()) != text.size()) {
-            const int err = errno;
-            throw Error(path + ": write failed: " + (err ? std::strerror(err) : "short write"));
-        }
-        // fclose flushes the buffer: a full disk often shows only here.
-        if (std::fclose(file.release()) != 0) {
-            const int err = errno;
-            throw Error(path + ": write failed: " + std::strerror(err));
-        }
+struct TextFileWriter::Impl {
+    std::string path;
+    AtomicFile temp;
+    FileHandle file;
+    explicit Impl(const std::string& p) : path(p), temp(p) {}
+};
+
+TextFileWriter::TextFileWriter(const std::string& path) : impl_(std::make_unique<Impl>(path)) {
+    impl_->file.reset(std::fopen(impl_->temp.temp_path().c_str(), "wb"));
+    if (!impl_->file) {
+        const int err = errno;
+        throw Error(path + ": cannot open for writing: " + std::strerror(err));
     }
-    temp.commit();
+}
+
+TextFileWriter::~TextFileWriter() = default;
+
+void TextFileWriter::write(std::string_view text) {
+    if (!impl_->file) throw Error(impl_->path + ": write after commit");
+    errno = 0;
+    if (std::fwrite(text.data(), 1, text.size(), impl_->file.get()) != text.size()) {
+        const int err = errno;
+        throw Error(impl_->path + ": write failed: " + (err ? std::strerror(err) : "short write"));
+    }
+}
+
+void TextFileWriter::commit() {
+    if (!impl_->file) throw Error(impl_->path + ": committed twice");
+    // fclose flushes the buffer: a full disk often shows only here.
+    if (std::fclose(impl_->file.release()) != 0) {
+        const int err = errno;
+        throw Error(impl_->path + ": write failed: " + std::strerror(err));
+    }
+    impl_->temp.commit();
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+    TextFileWriter out(path);
+    out.write(text);
+    out.commit();
 }
 
 }  // namespace av

@@ -41,6 +41,71 @@ std::vector<double> hann(std::size_t n) {
     return w;
 }
 
+// Long clips: the search needs only the lags up to max_seconds, but a whole-clip transform of a
+// 100,000-frame curve costs two 262,144-point FFTs per curve, a third of a long stretch. Instead
+// the autocorrelation is estimated from kExcerpts excerpts spread evenly over the clip (centred
+// at 1/8, 3/8, 5/8, 7/8 of it), each mean-removed and Hann-windowed on its own, their raw
+// autocorrelations summed: the same estimator as on the whole clip, over a sample of it. Each
+// excerpt holds at least 16 of the longest cycles searched, so its autocorrelation at every
+// searched lag is well measured, and excerpts from all four quarters keep the estimate
+// representative of a clip whose cadence changes along it (a per-excerpt mean also follows a
+// slow drift better than one mean for the whole clip). Clips up to kExcerpts excerpts long (every
+// real file we have) are analysed whole, exactly as before.
+constexpr std::size_t kExcerpts = 4;  // even: the excerpts are transformed two per complex FFT
+
+struct LagEstimate {
+    std::vector<double> rho;    // raw autocorrelation (summed over excerpts), lags 0 .. lags-1
+    std::vector<double> taper;  // the same for the window alone
+};
+
+// The excerpt length for `lags` lags: the FFT size is a power of two at least 17 x lags (and at
+// least 2048), and the excerpt fills it but for the lags that keep the correlation linear.
+std::size_t excerpt_length(std::size_t lags) { return std::max<std::size_t>(2048, next_power_of_two(17 * lags)) - lags; }
+
+LagEstimate excerpt_estimate(const float* x, std::size_t n, std::size_t lags) {
+    const std::size_t length = excerpt_length(lags);
+    const std::size_t m = length + lags;
+    const Fft fft(m);
+    const std::vector<double> w = hann(length);
+    std::vector<std::complex<double>> a(m), b(m);
+    std::vector<double> power(m, 0.0);
+    for (std::size_t k = 0; k < kExcerpts; k += 2) {
+        // Two real excerpts in one complex transform: a = x_k + i x_{k+1}; then
+        // |X_k(f)|^2 + |X_{k+1}(f)|^2 = (|A(f)|^2 + |A(-f)|^2) / 2.
+        std::fill(a.begin(), a.end(), std::complex<double>(0.0, 0.0));
+        for (std::size_t part = 0; part < 2; ++part) {
+            const double centre = (2.0 * static_cast<double>(k + part) + 1.0) / (2.0 * kExcerpts) * static_cast<double>(n);
+            const std::size_t start = std::min(n - length, static_cast<std::size_t>(std::max(0.0, centre - 0.5 * static_cast<double>(length))));
+            double mean = 0.0;
+            for (std::size_t i = 0; i < length; ++i) mean += x[start + i];
+            mean /= static_cast<double>(length);
+            for (std::size_t i = 0; i < length; ++i) {
+                const double v = w[i] * (x[start + i] - mean);
+                if (part == 0) a[i].real(v);
+                else a[i].imag(v);
+            }
+        }
+        fft.forward(b.data(), a.data());
+        for (std::size_t f = 0; f < m; ++f) power[f] += 0.5 * (std::norm(b[f]) + std::norm(b[(m - f) % m]));
+    }
+    // The summed power spectrum is real and even: its forward transform is m times its inverse.
+    for (std::size_t f = 0; f < m; ++f) a[f] = power[f];
+    fft.forward(b.data(), a.data());
+    LagEstimate e;
+    e.rho.resize(lags);
+    for (std::size_t i = 0; i < lags; ++i) e.rho[i] = b[i].real() / static_cast<double>(m);
+    // Every excerpt has the same window: kExcerpts times its autocorrelation, and the factor
+    // cancels in the confidence, so one is enough.
+    std::fill(a.begin(), a.end(), std::complex<double>(0.0, 0.0));
+    for (std::size_t i = 0; i < length; ++i) a[i] = w[i];
+    fft.forward(b.data(), a.data());
+    for (std::size_t f = 0; f < m; ++f) a[f] = std::norm(b[f]);
+    fft.forward(b.data(), a.data());
+    e.taper.resize(lags);
+    for (std::size_t i = 0; i < lags; ++i) e.taper[i] = b[i].real() / static_cast<double>(m);
+    return e;
+}
+
 }  // namespace
 
 std::vector<double> autocorrelation(const float* x, std::size_t n) {
@@ -59,16 +124,26 @@ std::vector<double> autocorrelation(const float* x, std::size_t n) {
 Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams& params) {
     Cycle result;
     if (n < 4 || !(rate > 0)) return result;
-    const std::vector<double> rho = autocorrelation(x, n);
-    if (rho[0] == 0.0) return result;  // constant curve
-    // The window's own autocorrelation: dividing by it undoes the Hann taper's decay, so the
-    // confidence of a perfectly periodic curve is 1 at every multiple of its period.
-    std::vector<double> w = hann(n);
-    std::vector<double> taper = raw_autocorrelation(w);
-
     const std::size_t lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(params.min_seconds * rate)));
     // At least two cycles must fit for a lag to be measured.
     const std::size_t hi = std::min<std::size_t>(n / 2, static_cast<std::size_t>(std::ceil(params.max_seconds * rate)));
+    const std::size_t lags = hi + 2;  // the search reads rho up to hi + 1
+    std::vector<double> rho, taper;
+    if (n <= kExcerpts * excerpt_length(lags)) {
+        rho = autocorrelation(x, n);
+        if (rho[0] == 0.0) return result;  // constant curve
+        // The window's own autocorrelation: dividing by it undoes the Hann taper's decay, so the
+        // confidence of a perfectly periodic curve is 1 at every multiple of its period.
+        taper = raw_autocorrelation(hann(n));
+    } else {
+        LagEstimate e = excerpt_estimate(x, n, lags);
+        if (!(e.rho[0] > 1e-300)) return result;  // constant curve
+        for (double& r : e.rho) r /= e.rho[0];
+        e.rho[0] = 1.0;
+        rho = std::move(e.rho);
+        taper = std::move(e.taper);
+    }
+
     std::size_t best = 0;
     for (std::size_t i = std::max<std::size_t>(lo, 1); i + 1 < n && i <= hi; ++i) {
         if (rho[i] > rho[i - 1] && rho[i] >= rho[i + 1] && (best == 0 || rho[i] > rho[best])) best = i;

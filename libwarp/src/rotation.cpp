@@ -16,9 +16,16 @@ Quat axis_rotation(int axis, double radians) {
     return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(axis)));
 }
 
+// std::round for the turn counts below (|x| far under 2^52): a libm call per angle without
+// SSE4.1, and this runs six times per joint and output frame.
+double round_half_away(double x) {
+    if (!(std::abs(x) < 1e15)) return std::round(x);
+    return static_cast<double>(static_cast<long long>(x >= 0.0 ? x + 0.5 : x - 0.5));
+}
+
 // The multiple of 360 added to `angle` that brings it closest to `target`.
 double nearest_turn(double angle, double target) {
-    return angle + 360.0 * std::round((target - angle) / 360.0);
+    return angle + 360.0 * round_half_away((target - angle) * (1.0 / 360.0));
 }
 
 double squared_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {

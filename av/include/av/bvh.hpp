@@ -60,6 +60,12 @@ struct Bvh {
 // Memory used is bounded by the size of `text`, never by a number the file claims.
 Bvh parse_bvh(std::string_view text, const std::string& name_for_errors,
               std::vector<std::string>* warnings = nullptr);
+// parse_bvh with the motion stored as floats, one vector per channel (columns[c][frame]), as
+// the engine's Track holds it, instead of in b.values (left empty): a long file's values are
+// never held as doubles. Each value is the float nearest to the double parse_bvh reads; the
+// same errors and warnings.
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view text,
+                      const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr);
 // Reads and parses the file; errors name `path`.
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 
@@ -75,6 +81,10 @@ struct BvhFormat {
 // Throws av::Error if `b` is inconsistent (joint order, channel_count, values size,
 // non-finite values, names that cannot be written) or `format.decimals` is out of range.
 std::string format_bvh(const Bvh& b, BvhFormat format = {});
+// The text of format_bvh up to the motion rows: the hierarchy, "Frames: <frames>" and the
+// Frame Time line, for writers that format the rows themselves (block by block, from floats).
+// Checks `b` as format_bvh does, except b.values, which is not looked at.
+std::string format_bvh_header(const Bvh& b, std::size_t frames);
 // Writes format_bvh(b, format) atomically (temporary file, renamed on success).
 void write_bvh(const std::string& path, const Bvh& b, BvhFormat format = {});
 

@@ -1,6 +1,8 @@
 #pragma once
 // Whole text files in and out, for every text format in av (CSV, JSON, BVH, reports).
+#include <memory>
 #include <string>
+#include <string_view>
 
 namespace av {
 
@@ -9,5 +11,24 @@ std::string read_text_file(const std::string& path);
 
 // Writes `text` to `path` atomically (temporary file beside it, renamed); throws av::Error.
 void write_text_file(const std::string& path, const std::string& text);
+
+// The same in pieces, for text too large to hold whole (a long motion's rows): nothing is at
+// `path` until commit() succeeds; destroyed without a commit (an error on the way), the
+// temporary file is removed. Throws av::Error naming `path`.
+class TextFileWriter {
+public:
+    explicit TextFileWriter(const std::string& path);
+    ~TextFileWriter();
+    TextFileWriter(const TextFileWriter&) = delete;
+    TextFileWriter& operator=(const TextFileWriter&) = delete;
+
+    void write(std::string_view text);
+    void write(const char* first, const char* last) { write(std::string_view(first, static_cast<std::size_t>(last - first))); }
+    void commit();  // flushes, closes and renames onto `path`
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace av

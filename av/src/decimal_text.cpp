@@ -1,0 +1,310 @@
+// Shortest decimal text by interval arithmetic in doubles, with every step that could be
+// inexact checked and handed to std::to_chars when it is too close to call.
+//
+// A float v = m 2^e is read back from any decimal inside its rounding interval [v - h-, v + h+]
+// (h = half the gap to the neighbouring float). Scaled by 10^q so that v has 9 or 10 digits
+// before the point, the interval spans at least 4 integers; the shortest text is the multiple of
+// the largest power of ten inside it, and among those the one closest to v (what std::to_chars
+// prints, after Ryu: Adams, "Ryu: fast float-to-string conversion", PLDI 2018). Each scaled
+// bound is one correctly rounded product (error below 2.5e-7 of a unit), so the integer parts
+// are exact unless a bound lies within 1e-6 of an integer, and the closest candidate is exact
+// unless v lies within 1e-6 of a midpoint: those cases (a few in a million) go to to_chars.
+//
+// A double needs 17 digits in general, more than double arithmetic can check this way; but
+// motion files hold short decimals ("12.3456"), and a double's rounding interval (2^-52
+// relative) holds at most one 15-digit decimal (spacing at least 10^-15 relative). So: round v
+// to 15 digits, check in one correctly rounded division that the result reads back as v
+// (Clinger's fast path: digits below 2^53 and a power of ten up to 10^22 are exact doubles),
+// and drop trailing zeros; otherwise (16 or 17 digits needed) to_chars.
+#include "decimal_text.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+
+namespace av {
+namespace text {
+
+namespace {
+
+constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                               1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+// 10^-k rounded: good to 1e-16 relative, far inside the 1e-6 margin the float path keeps.
+constexpr double kInversePow10[11] = {1e0, 1e-1, 1e-2, 1e-3, 1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10};
+
+constexpr std::uint64_t kPow10Int[20] = {1ull,
+                                         10ull,
+                                         100ull,
+                                         1000ull,
+                                         10000ull,
+                                         100000ull,
+                                         1000000ull,
+                                         10000000ull,
+                                         100000000ull,
+                                         1000000000ull,
+                                         10000000000ull,
+                                         100000000000ull,
+                                         1000000000000ull,
+                                         10000000000000ull,
+                                         100000000000000ull,
+                                         1000000000000000ull,
+                                         10000000000000000ull,
+                                         100000000000000000ull,
+                                         1000000000000000000ull,
+                                         10000000000000000000ull};
+
+constexpr char kDigitPairs[] =
+    "00010203040506070809101112131415161718192021222324252627282930313233343536373839"
+    "40414243444546474849505152535455565758596061626364656667686970717273747576777879"
+    "8081828384858687888990919293949596979899";
+
+// value = digits x 10^exponent
+struct Decimal {
+    std::uint64_t digits;
+    int exponent;
+};
+
+// floor(k log10 2) for |k| < 300.
+int floor_log10_pow2(int k) { return (k * 1233) >> 12; }
+
+// 2^k as a double, for normal results.
+double pow2(int k) {
+    const std::uint64_t bits = static_cast<std::uint64_t>(k + 1023) << 52;
+    double d;
+    std::memcpy(&d, &bits, sizeof d);
+    return d;
+}
+
+int digit_count(std::uint64_t c) {
+    const int bits = 64 - __builtin_clzll(c | 1);
+    const int t = (bits * 1233) >> 12;  // floor(log10 2^bits): the digits are t or t + 1
+    return t + 1 - (c < kPow10Int[t] ? 1 : 0);
+}
+
+// The n decimal digits of c into out[0 .. n), two at a time from the end.
+void write_digits(char* out, std::uint64_t c, int n) {
+    char* p = out + n;
+    while (c >= 100) {
+        const std::size_t pair = static_cast<std::size_t>(c % 100) * 2;
+        c /= 100;
+        p -= 2;
+        p[0] = kDigitPairs[pair];
+        p[1] = kDigitPairs[pair + 1];
+    }
+    if (c >= 10) {
+        const std::size_t pair = static_cast<std::size_t>(c) * 2;
+        p[-2] = kDigitPairs[pair];
+        p[-1] = kDigitPairs[pair + 1];
+    } else {
+        p[-1] = static_cast<char>('0' + c);
+    }
+}
+
+// std::to_chars' layout of digits x 10^exponent: "%f" or "%e" style, whichever is shorter,
+// fixed on a tie; exponents with at least two digits ("1e-05"). Digits go straight into `out`
+// (a detour through a small buffer costs more than the arithmetic).
+char* write_decimal(char* out, bool negative, Decimal d) {
+    const int n = digit_count(d.digits);
+    const int first = d.exponent + n - 1;  // power of ten of the first digit
+    const int fixed_chars = d.exponent >= 0 ? n + d.exponent : (first >= 0 ? n + 1 : n + 1 - first);
+    const int abs_first = first < 0 ? -first : first;
+    const int exp_chars = n + (n > 1 ? 1 : 0) + 2 + (abs_first >= 100 ? 3 : 2);
+    if (negative) *out++ = '-';
+    if (fixed_chars <= exp_chars) {
+        if (d.exponent >= 0) {
+            write_digits(out, d.digits, n);
+            out += n;
+            for (int i = 0; i < d.exponent; ++i) *out++ = '0';
+            return out;
+        }
+        if (first >= 0) {
+            // Digits one place to the right, then the whole part moved back over the point.
+            const int whole = first + 1;
+            write_digits(out + 1, d.digits, n);
+            for (int i = 0; i < whole; ++i) out[i] = out[i + 1];
+            out[whole] = '.';
+            return out + n + 1;
+        }
+        *out++ = '0';
+        *out++ = '.';
+        for (int i = 0; i < -first - 1; ++i) *out++ = '0';
+        write_digits(out, d.digits, n);
+        return out + n;
+    }
+    write_digits(out + 1, d.digits, n);
+    out[0] = out[1];
+    if (n > 1) {
+        out[1] = '.';
+        out += n + 1;
+    } else {
+        out += 1;
+    }
+    *out++ = 'e';
+    *out++ = first < 0 ? '-' : '+';
+    if (abs_first >= 100) *out++ = static_cast<char>('0' + abs_first / 100);
+    const std::size_t pair = static_cast<std::size_t>(abs_first % 100) * 2;
+    *out++ = kDigitPairs[pair];
+    *out++ = kDigitPairs[pair + 1];
+    return out;
+}
+
+// Shortest digits of a positive float, or false when the fast path cannot decide exactly.
+bool shortest_float(float f, Decimal& out) {
+    const double v = f;
+    // Above 2^24 to_chars writes fixed-notation integers digit for digit, not shortest;
+    // below 1e-13 the scale 10^q would not be an exact double.
+    if (!(v >= 1e-13 && v < 16777216.0)) return false;
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    const int biased = static_cast<int>((bits >> 23) & 0xff);  // >= 1: v is normal here
+    const std::uint32_t fraction = bits & 0x7fffff;
+    const int e = biased - 150;  // v = (fraction + 2^23) 2^e
+    const double half_up = pow2(e - 1);
+    // At a power of two the float below is twice as close.
+    const double half_down = (fraction == 0 && biased > 1) ? pow2(e - 2) : half_up;
+    const int q = 8 - floor_log10_pow2(e + 23);  // v 10^q in [1e8, 2e9); q in 2 .. 22
+    const double scale = kPow10[q];
+    const double s = v * scale;
+    const double lo_bound = (v - half_down) * scale;  // v -+ h are exact doubles
+    const double hi_bound = (v + half_up) * scale;
+    constexpr double kTooClose = 1e-6;
+    const auto lo_whole = static_cast<std::uint64_t>(lo_bound);
+    const auto hi_whole = static_cast<std::uint64_t>(hi_bound);
+    const double lo_frac = lo_bound - static_cast<double>(lo_whole);
+    const double hi_frac = hi_bound - static_cast<double>(hi_whole);
+    if (lo_frac < kTooClose || lo_frac > 1.0 - kTooClose || hi_frac < kTooClose || hi_frac > 1.0 - kTooClose)
+        return false;
+    std::uint64_t lo = lo_whole + 1, hi = hi_whole;  // the integers inside the interval
+    if (lo > hi) return false;
+    int z = 0;
+    for (;;) {
+        const std::uint64_t next_lo = (lo + 9) / 10, next_hi = hi / 10;
+        if (next_lo > next_hi) break;
+        lo = next_lo;
+        hi = next_hi;
+        ++z;
+    }
+    const double x = s * kInversePow10[z];
+    const auto x_whole = static_cast<std::uint64_t>(x);
+    const double x_frac = x - static_cast<double>(x_whole);
+    if (std::fabs(x_frac - 0.5) < kTooClose) return false;
+    std::uint64_t r = x_whole + (x_frac > 0.5 ? 1 : 0);
+    if (r < lo) r = lo;
+    if (r > hi) r = hi;
+    out = {r, z - q};
+    return true;
+}
+
+// Shortest digits of a positive double that has at most 15 significant digits, else false.
+bool shortest_double(double v, Decimal& out) {
+    // 1e-7 .. 1e15: the scale is an exact power of ten, and fixed notation never needs the
+    // exact-integer form to_chars uses beyond 2^53.
+    if (!(v >= 1e-7 && v < 1e15)) return false;
+    std::uint64_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    const int binary_exponent = static_cast<int>((bits >> 52) & 0x7ff) - 1023;
+    int q = 14 - floor_log10_pow2(binary_exponent);  // v 10^q in [1e14, 2e15)
+    double s = v * kPow10[q];
+    if (s >= 1e15) s = v * kPow10[--q];
+    const auto c = static_cast<std::uint64_t>(s + 0.5);
+    if (static_cast<double>(c) / kPow10[q] != v) return false;
+    std::uint64_t digits = c;
+    int exponent = -q;
+    if (digits % 100000000 == 0) {
+        digits /= 100000000;
+        exponent += 8;
+    }
+    if (digits % 10000 == 0) {
+        digits /= 10000;
+        exponent += 4;
+    }
+    if (digits % 100 == 0) {
+        digits /= 100;
+        exponent += 2;
+    }
+    if (digits % 10 == 0) {
+        digits /= 10;
+        exponent += 1;
+    }
+    out = {digits, exponent};
+    return true;
+}
+
+double value_of(Decimal d) {
+    const double digits = static_cast<double>(d.digits);  // below 2^31: exact
+    return d.exponent >= 0 ? digits * kPow10[d.exponent] : digits / kPow10[-d.exponent];
+}
+
+}  // namespace
+
+char* write_shortest(char* out, float v) {
+    if (v == 0.0f) {
+        if (std::signbit(v)) *out++ = '-';
+        *out++ = '0';
+        return out;
+    }
+    Decimal d;
+    if (shortest_float(std::fabs(v), d)) return write_decimal(out, v < 0.0f, d);
+    return std::to_chars(out, out + kMaxShortestChars, v).ptr;
+}
+
+char* write_shortest(char* out, double v) {
+    if (v == 0.0) {
+        if (std::signbit(v)) *out++ = '-';
+        *out++ = '0';
+        return out;
+    }
+    Decimal d;
+    if (shortest_double(std::fabs(v), d)) return write_decimal(out, v < 0.0, d);
+    return std::to_chars(out, out + kMaxShortestChars, v).ptr;
+}
+
+double shortest_decimal_value(float v) {
+    Decimal d;
+    if (v != 0.0f && shortest_float(std::fabs(v), d)) {
+        // d.exponent is in -22 .. 6 and d.digits below 2^31: one correctly rounded operation,
+        // the nearest double, as strtod gives.
+        const double a = value_of(d);
+        return v < 0.0f ? -a : a;
+    }
+    if (v == 0.0f) return static_cast<double>(v);
+    char buf[kMaxShortestChars];
+    const char* end = std::to_chars(buf, buf + sizeof buf, v).ptr;
+    double out = 0.0;
+    std::from_chars(buf, end, out);
+    return out;
+}
+
+const char* parse_plain_decimal(const char* p, const char* last, double& value) {
+    const bool negative = p != last && *p == '-';
+    if (negative) ++p;
+    std::uint64_t m = 0;
+    int digits = 0;
+    while (p != last && static_cast<unsigned>(*p - '0') < 10) {
+        m = m * 10 + static_cast<unsigned>(*p - '0');
+        ++digits;
+        ++p;
+    }
+    int decimals = 0;
+    if (p != last && *p == '.') {
+        ++p;
+        const char* const first_decimal = p;
+        while (p != last && static_cast<unsigned>(*p - '0') < 10) {
+            m = m * 10 + static_cast<unsigned>(*p - '0');
+            ++p;
+        }
+        decimals = static_cast<int>(p - first_decimal);
+        digits += decimals;
+    }
+    if (digits == 0 || digits > 19 || decimals > 22 || m > (std::uint64_t{1} << 53)) return nullptr;
+    if (p != last && (*p == 'e' || *p == 'E')) return nullptr;
+    double v = static_cast<double>(m);
+    if (decimals) v /= kPow10[decimals];
+    value = negative ? -v : v;
+    return p;
+}
+
+}  // namespace text
+}  // namespace av

@@ -1,0 +1,169 @@
+// Fast decimal text (av/src/decimal_text.hpp) against the standard library it stands in for:
+// the same characters as std::to_chars, text that reads back exactly, and the same doubles as
+// std::from_chars, on random values and on the edges (zeros, subnormals, extremes, ties, the
+// limits of the fast paths).
+#include "decimal_text.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <charconv>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+std::string std_text(float v) {
+    char buf[64];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+std::string std_text(double v) {
+    char buf[64];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+}
+std::string our_text(float v) {
+    char buf[av::text::kMaxShortestChars];
+    return std::string(buf, av::text::write_shortest(buf, v));
+}
+std::string our_text(double v) {
+    char buf[av::text::kMaxShortestChars];
+    return std::string(buf, av::text::write_shortest(buf, v));
+}
+template <class T, class U>
+bool same_bits(T a, U b) {
+    static_assert(sizeof(T) == sizeof(U), "same size");
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+float float_of_bits(std::uint32_t b) {
+    float f;
+    std::memcpy(&f, &b, sizeof f);
+    return f;
+}
+double double_of_bits(std::uint64_t b) {
+    double d;
+    std::memcpy(&d, &b, sizeof d);
+    return d;
+}
+
+std::vector<float> float_cases() {
+    std::vector<float> v = {0.0f, -0.0f, 1.0f, -1.0f, 0.1f, 0.2f, 0.3f, 1.5f, 2.5f, 100.0f, 1e5f, 1e-5f, 123456.0f,
+                            16777215.0f, 16777216.0f, 16777218.0f, 1e7f, 3e8f, 1e-13f, 9.99e-14f, 1.0001e-13f,
+                            std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
+                            float_of_bits(0x007fffff), FLT_MIN, FLT_MAX, -FLT_MAX, 33.3333f, 359.999f, -179.5f,
+                            0.0083f, 95.0f, 1e-7f};
+    for (int e = -45; e <= 38; ++e) {
+        v.push_back(std::pow(10.0f, static_cast<float>(e)));
+        v.push_back(std::ldexp(1.0f, e));
+        v.push_back(std::nextafter(std::ldexp(1.0f, e), 0.0f));
+    }
+    std::mt19937 rng(7);
+    // Every bit pattern, uniformly: all exponents, signs and the subnormals.
+    for (int i = 0; i < 300000; ++i) {
+        const float f = float_of_bits(static_cast<std::uint32_t>(rng()));
+        if (std::isfinite(f)) v.push_back(f);
+    }
+    // The range motion files live in, densely.
+    std::uniform_real_distribution<float> angle(-720.0f, 720.0f);
+    std::uniform_real_distribution<float> small(-1.0f, 1.0f);
+    for (int i = 0; i < 200000; ++i) {
+        v.push_back(angle(rng));
+        v.push_back(small(rng) * 1e-3f);
+    }
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("shortest float text is std::to_chars' text and reads back as the same float", "[decimal_text]") {
+    std::size_t mismatches = 0;
+    for (const float f : float_cases()) {
+        const std::string ours = our_text(f);
+        const std::string theirs = std_text(f);
+        if (ours != theirs && ++mismatches < 10) FAIL_CHECK(std::hexfloat << f << ": " << ours << " vs " << theirs);
+        // Back as a float directly, and the way the BVH reader does it (double, then float).
+        const float back = std::strtof(ours.c_str(), nullptr);
+        const double back_double = std::strtod(ours.c_str(), nullptr);
+        if (!same_bits(back, f) || !same_bits(static_cast<float>(back_double), f)) {
+            if (++mismatches < 10) FAIL_CHECK(std::hexfloat << f << " does not read back from " << ours);
+        }
+        // shortest_decimal_value is the double that text reads as.
+        if (!same_bits(av::text::shortest_decimal_value(f), back_double) && ++mismatches < 10)
+            FAIL_CHECK(std::hexfloat << f << ": shortest_decimal_value " << av::text::shortest_decimal_value(f)
+                                     << " vs strtod " << back_double);
+    }
+    CHECK(mismatches == 0);
+    CHECK(our_text(-0.0f) == "-0");
+    CHECK(our_text(0.1f) == "0.1");
+    CHECK(our_text(1e-5f) == "1e-05");
+    CHECK(av::text::shortest_decimal_value(0.1f) == 0.1);
+}
+
+TEST_CASE("shortest double text is std::to_chars' text and reads back as the same double", "[decimal_text]") {
+    std::vector<double> v = {0.0, -0.0, 1.0, 0.1, 1e-7, 9.999999e-8, 1e15, 999999999999999.0, 123456789012345.6,
+                             0.30000000000000004, 1.0 / 3.0, 2.0 / 3.0, 4.35, 33.3333, -0.0083,
+                             std::numeric_limits<double>::denorm_min(), DBL_MIN, DBL_MAX, -DBL_MAX};
+    std::mt19937_64 rng(11);
+    for (int i = 0; i < 200000; ++i) {
+        const double d = double_of_bits(rng());
+        if (std::isfinite(d)) v.push_back(d);
+        // Short decimals, as files hold them: up to 8 digits, 0 to 9 decimals.
+        const long long m = static_cast<long long>(rng() % 200000001ULL) - 100000000LL;
+        v.push_back(static_cast<double>(m) / std::pow(10.0, static_cast<double>(rng() % 10)));
+    }
+    std::size_t mismatches = 0;
+    for (const double d : v) {
+        const std::string ours = our_text(d);
+        const std::string theirs = std_text(d);
+        double back = 0.0;
+        std::from_chars(ours.data(), ours.data() + ours.size(), back);
+        if ((ours != theirs || !same_bits(back, d)) && ++mismatches < 10)
+            FAIL_CHECK(std::hexfloat << d << ": " << ours << " vs " << theirs);
+    }
+    CHECK(mismatches == 0);
+}
+
+TEST_CASE("plain decimals read as std::from_chars reads them, and other forms are left to it", "[decimal_text]") {
+    const auto fast = [](const std::string& s, double& v) {
+        const char* end = av::text::parse_plain_decimal(s.data(), s.data() + s.size(), v);
+        return end ? static_cast<long>(end - s.data()) : -1L;
+    };
+    double v = 0;
+    CHECK(fast("12.5", v) == 4);
+    CHECK(v == 12.5);
+    CHECK(fast(".0083 1", v) == 5);
+    CHECK(v == 0.0083);
+    CHECK(fast("-0", v) == 2);
+    CHECK((v == 0.0 && std::signbit(v)));
+    CHECK(fast("7.", v) == 2);
+    CHECK(v == 7.0);
+    CHECK(fast("-12.25\t", v) == 6);
+    CHECK(v == -12.25);
+    for (const char* other : {"1e-05", "2E3", "+1", "-", ".", "", "abc", "nan", "inf", "12345678901234567890",
+                              "0.00000000000000000000001", "9007199254740993"})
+        CHECK(fast(other, v) == -1);
+
+    std::mt19937_64 rng(3);
+    std::size_t mismatches = 0;
+    for (int i = 0; i < 300000; ++i) {
+        std::string s;
+        if (rng() % 2) s += '-';
+        const int whole = static_cast<int>(rng() % 8), decimals = static_cast<int>(rng() % 12);
+        for (int k = 0; k < whole; ++k) s += static_cast<char>('0' + rng() % 10);
+        if (decimals || rng() % 2) s += '.';
+        for (int k = 0; k < decimals; ++k) s += static_cast<char>('0' + rng() % 10);
+        double ours = 0, theirs = 0;
+        const long n = fast(s, ours);
+        const auto r = std::from_chars(s.data(), s.data() + s.size(), theirs);
+        if (n < 0) continue;  // not the fast form (no digits): the caller's from_chars decides
+        if ((r.ec != std::errc() || r.ptr != s.data() + n || !same_bits(ours, theirs)) && ++mismatches < 10)
+            FAIL_CHECK(s << ": " << ours << " vs " << theirs);
+    }
+    CHECK(mismatches == 0);
+}

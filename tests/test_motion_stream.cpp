@@ -1,0 +1,97 @@
+// Motion streams (av/motion_stream.hpp): BVH read straight into float channels and written back
+// block by block from them, with the same values and text as the whole-file paths.
+#include "av/bvh.hpp"
+#include "av/error.hpp"
+#include "av/motion_stream.hpp"
+#include "av/text_file.hpp"
+#include "shared_data.hpp"
+#include "temp_dir.hpp"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace {
+
+bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+}
+
+}  // namespace
+
+TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, for every real file", "[motion_stream]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    std::size_t files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".bvh") continue;
+        const std::string path = entry.path().string();
+        INFO(path);
+        const av::MotionStream m = av::read_motion(path);
+        const av::Bvh b = av::read_bvh(path);
+        REQUIRE(m.raw.channel_count() == b.channel_count);
+        REQUIRE(m.raw.frames() == b.frames());
+        CHECK(m.raw.rate == 1.0 / b.frame_time);
+        CHECK(m.bvh.values.empty());
+        CHECK(m.bvh.joints.size() == b.joints.size());
+        bool same = true;
+        for (std::size_t t = 0; t < b.frames(); ++t)
+            for (std::size_t c = 0; c < b.channel_count; ++c)
+                same = same && m.raw.channels[c][t] == static_cast<float>(b.value(t, c));
+        CHECK(same);
+        ++files;
+    }
+    CHECK(files >= 8);
+}
+
+TEST_CASE("a BVH motion written block by block is format_motion's text and reads back as the same floats", "[motion_stream]") {
+    const tfwarp_test::TempDir tmp;
+    const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
+    const av::MotionStream m = av::read_motion(path);
+    // Longer than many write blocks, with values of every kind: angles, tiny and large
+    // numbers, negative zero, exact integers.
+    warp::Track raw = warp::make_track(m.raw.channel_count(), 5000, m.raw.rate);
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<float> u(-400.0f, 400.0f);
+    for (std::size_t c = 0; c < raw.channel_count(); ++c)
+        for (std::size_t t = 0; t < raw.frames(); ++t) {
+            float v = u(rng);
+            if (t % 7 == 0) v *= 1e-6f;
+            if (t % 11 == 0) v = std::round(v);
+            if (t % 13 == 0) v = -0.0f;
+            if (t % 17 == 0) v *= 1e5f;
+            raw.channels[c][t] = v;
+        }
+    const std::string text = av::format_motion(m, raw);
+    av::write_motion(tmp.file("out.bvh"), m, raw);
+    CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
+
+    const av::MotionStream back = av::read_motion(tmp.file("out.bvh"));
+    REQUIRE(back.raw.channel_count() == raw.channel_count());
+    REQUIRE(back.raw.frames() == raw.frames());
+    for (std::size_t c = 0; c < raw.channel_count(); ++c) CHECK(same_floats(back.raw.channels[c], raw.channels[c]));
+    // The hierarchy is the input's.
+    const av::Bvh in = av::read_bvh(path), out = av::read_bvh(tmp.file("out.bvh"));
+    CHECK(out.joints.size() == in.joints.size());
+    CHECK(out.frame_time == in.frame_time);
+    CHECK(av::format_bvh_header(out, 3) == av::format_bvh_header(in, 3));
+}
+
+TEST_CASE("a motion that cannot be written leaves no file and names the frame", "[motion_stream]") {
+    const tfwarp_test::TempDir tmp;
+    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    warp::Track raw = m.raw;
+    raw.channels[2][raw.frames() - 1] = std::nanf("");
+    try {
+        av::write_motion(tmp.file("out.bvh"), m, raw);
+        FAIL("no error for a NaN");
+    } catch (const av::Error& e) {
+        CHECK(std::string(e.what()).find("frame " + std::to_string(raw.frames() - 1) + " channel 2") != std::string::npos);
+    }
+    CHECK(tmp.entries().empty());
+}

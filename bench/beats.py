@@ -118,7 +118,9 @@ def main():
             for bpm, seconds in [(120, 6), (104, 6), (120, 12), (112, 12), (100, 12), (126, 15)]:
                 rows.append(run_case(os.path.abspath(a.tfwarp), walk, tmp, kind, bpm, seconds))
                 if a.old_tfwarp:
-                    rows[-1]["old_after"] = run_case(os.path.abspath(a.old_tfwarp), walk, tmp, kind, bpm, seconds)["after"]
+                    o = run_case(os.path.abspath(a.old_tfwarp), walk, tmp, kind, bpm, seconds)
+                    rows[-1]["old_after"] = o["after"]
+                    rows[-1]["old_bpm"] = o["found_bpm"]
                 print(json.dumps(rows[-1]), flush=True)
 
     def f(v):
@@ -139,7 +141,8 @@ def main():
     if old:
         lines += [f"`after, {a.old_label}`: the same run with {a.old_label} (the cycle path paced the walk",
                   "first, then stretched it by whole cycles to the length, which spread the remainder over the",
-                  "jumps and moved later footfalls off their beats again).", ""]
+                  "jumps and moved later footfalls off their beats again; and the tempo of a pattern repeating",
+                  "every two beats was taken at half its rate, now each lag is scored with half its double's).", ""]
     lines += [
         "| track | BPM (found) | s | path | anchored / footfalls out | before | plain fit | "
         + (f"after, {a.old_label} | " if old else "") + "after | frames (exact) |",
@@ -148,7 +151,10 @@ def main():
     for r in rows:
         path = ("cycles +" + str(r["cycle_frames_added"]) + " fr" if r["whole_cycles"] else "pinned map") + \
             ("" if r["placed"] else ", not placed")
-        lines.append(f"| {r['kind']} | {r['bpm']} ({r['found_bpm']:.1f}) | {r['seconds']} | {path} | "
+        found = f"{r['found_bpm']:.1f}"
+        if "old_bpm" in r and abs(r["old_bpm"] - r["found_bpm"]) > 0.5:
+            found += f"; earlier {r['old_bpm']:.1f}"
+        lines.append(f"| {r['kind']} | {r['bpm']} ({found}) | {r['seconds']} | {path} | "
                      f"{r['anchors']} / {r['footfalls_out']} | {f(r['before'])} | {f(r['fit_only'])} | "
                      + (f"{f(r.get('old_after'))} | " if old else "") + f"**{f(r['after'])}** | "
                      f"{r['frames']} ({'yes' if r['frames'] == r['frames_expected'] else 'NO'}) |")

@@ -61,7 +61,8 @@ warp::Track drum_track(double seconds, double bpm, double first, double rate = 2
         for (std::size_t i = 0; i < static_cast<std::size_t>(0.25 * rate) && s0 + i < x.size(); ++i) {
             const double k = static_cast<double>(i) / rate;
             double v = 0.9 * std::sin(2 * M_PI * (45 * k + 1.8 * (1 - std::exp(-k / 0.03)))) * std::exp(-k / 0.08);
-            if (n % 2 == 1) v += 0.7 * noise() * std::exp(-k / 0.04);
+            if (n % 2 == 1)
+                v += (1.2 * noise() + 0.2 * std::sin(2 * M_PI * 190 * k)) * std::exp(-k / 0.04) * (k < 0.15 ? 1.0 : 0.0);
             x[s0 + i] += static_cast<float>(v);
         }
         const auto h0 = static_cast<std::size_t>(std::lround((c + 0.5 * beat) * rate));
@@ -201,4 +202,12 @@ TEST_CASE("sync --beats lowers the footfall-to-beat offset on a drum track with 
     const double after = j["mean_offset_ms"]["output"].get<double>();
     CHECK(after < 40.0);
     CHECK(after < 0.3 * before);
+}
+
+TEST_CASE("a drum pattern with the snare on 2 and 4 gives its beat, not half the tempo", "[beats]") {
+    for (double bpm : {120.0, 126.0}) {
+        const warp::Beats b = warp::track_beats(drum_track(12.0, bpm, 0.2));
+        INFO("bpm " << bpm);
+        CHECK(b.bpm == Approx(bpm).margin(1.5));
+    }
 }

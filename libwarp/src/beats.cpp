@@ -46,7 +46,10 @@ Beats track_beats(const Track& audio, const BeatParams& params) {
     if (n < 4) return beats;
     const double hop = audio.seconds() / static_cast<double>(n - 1);
 
-    // Tempo: autocorrelation (unbiased) under the log-Gaussian prior.
+    // Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored together
+    // with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats
+    // (snare on 2 and 4) then still gives its beat, not half the tempo, because the double of
+    // the beat is the bar's own strong lag.
     const auto lo = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
     const auto hi = std::min(n / 2, static_cast<std::size_t>(std::ceil(60.0 / params.min_bpm / hop)));
     if (hi <= lo + 1) return beats;
@@ -54,8 +57,9 @@ Beats track_beats(const Track& audio, const BeatParams& params) {
     for (double v : o) r0 += v * v;
     r0 /= static_cast<double>(n);
     if (!(r0 > 0)) return beats;
-    std::vector<double> r(hi + 2, 0.0);
-    for (std::size_t lag = lo - 1; lag <= hi + 1 && lag < n; ++lag) {
+    const std::size_t top = std::min(n - 1, 2 * hi + 2);
+    std::vector<double> r(std::max(hi + 2, top + 1), 0.0);
+    for (std::size_t lag = lo - 1; lag <= top; ++lag) {
         double s = 0.0;
         for (std::size_t k = 0; k + lag < n; ++k) s += o[k] * o[k + lag];
         r[lag] = s / static_cast<double>(n - lag) / r0;
@@ -66,7 +70,9 @@ Beats track_beats(const Track& audio, const BeatParams& params) {
     for (std::size_t lag = lo; lag <= hi; ++lag) {
         if (!(r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1])) continue;
         const double oct = std::log2(static_cast<double>(lag) / prior_lag) / params.prior_octaves;
-        const double score = r[lag] * std::exp(-0.5 * oct * oct);
+        double twice = 0.0;
+        for (std::size_t d = 2 * lag - 1; d <= 2 * lag + 1 && d <= top; ++d) twice = std::max(twice, r[d]);
+        const double score = (r[lag] + 0.5 * std::max(0.0, twice)) * std::exp(-0.5 * oct * oct);
         if (score > best_score) {
             best_score = score;
             best = lag;

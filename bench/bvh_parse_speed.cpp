@@ -1,9 +1,11 @@
-// BVH parse speed against the floor a text parser can hope for: a plain strtod loop over the
-// same motion numbers (no line tracking, no checks). Not part of the CMake build; build by hand
-// after building the library:
-//   g++ -O2 -std=c++17 -Iav/include bench/bvh_parse_speed.cpp build/libav.a build/libwarp.a -o /tmp/bvh_parse_speed
+// BVH parse and format speed against the floor a text parser can hope for: a plain strtod loop
+// over the same motion numbers (no line tracking, no checks); ratios below 1 are faster than it.
+// Not part of the CMake build; build by hand after building the library:
+//   g++ -O2 -std=c++17 -Iav/include -Ilibwarp/include -I/usr/include/eigen3 bench/bvh_parse_speed.cpp \
+//       build/libav.a build/libwarp.a -o /tmp/bvh_parse_speed
 //   /tmp/bvh_parse_speed ../shared/media/motion/fairmotion_cmu_01_01.bvh
 #include "av/bvh.hpp"
+#include "av/motion_stream.hpp"
 #include "av/text_file.hpp"
 
 #include <algorithm>
@@ -61,15 +63,32 @@ int main(int argc, char** argv) {
         }
     });
 
+    // What `tfwarp stretch` does: the rows straight into float channels, and back out of them.
+    std::vector<std::vector<float>> columns;
+    const double t_columns = best_seconds(repeats, [&] { av::parse_bvh_columns(columns, text, argv[1]); });
+
     const av::Bvh parsed = av::parse_bvh(text, argv[1]);
     std::size_t formatted_bytes = 0;
     const double t_format = best_seconds(repeats, [&] { formatted_bytes = av::format_bvh(parsed).size(); });
 
+    av::MotionStream stream;
+    stream.bvh = av::parse_bvh_columns(stream.raw.channels, text, argv[1]);
+    stream.raw.rate = 1.0 / stream.bvh.frame_time;
+    std::size_t float_bytes = 0;
+    const double t_format_floats =
+        best_seconds(repeats, [&] { float_bytes = av::format_motion(stream, stream.raw).size(); });
+
     const double mb = static_cast<double>(text.size()) / 1e6;
     std::printf("%s: %.2f MB, %zu values (strtod loop read %zu)\n", argv[1], mb, parsed_values, plain.size());
-    std::printf("parse_bvh     %8.2f ms  %7.1f MB/s\n", t_parse * 1e3, mb / t_parse);
-    std::printf("strtod loop   %8.2f ms  %7.1f MB/s\n", t_strtod * 1e3, mb / t_strtod);
-    std::printf("format_bvh    %8.2f ms  (%.2f MB of text)\n", t_format * 1e3, static_cast<double>(formatted_bytes) / 1e6);
+    std::printf("strtod loop              %8.2f ms  %7.1f MB/s\n", t_strtod * 1e3, mb / t_strtod);
+    std::printf("parse_bvh (doubles)      %8.2f ms  %7.1f MB/s  ratio to strtod %.2f\n", t_parse * 1e3, mb / t_parse,
+                t_parse / t_strtod);
+    std::printf("parse_bvh_columns (float)%8.2f ms  %7.1f MB/s  ratio to strtod %.2f\n", t_columns * 1e3,
+                mb / t_columns, t_columns / t_strtod);
+    std::printf("format_bvh (doubles)     %8.2f ms  (%.2f MB of text)  ratio to strtod %.2f\n", t_format * 1e3,
+                static_cast<double>(formatted_bytes) / 1e6, t_format / t_strtod);
+    std::printf("format_motion (floats)   %8.2f ms  (%.2f MB of text)  ratio to strtod %.2f\n", t_format_floats * 1e3,
+                static_cast<double>(float_bytes) / 1e6, t_format_floats / t_strtod);
     std::printf("ratio parse_bvh / strtod: %.2f\n", t_parse / t_strtod);
     return parsed_values == plain.size() ? 0 : 1;
 }

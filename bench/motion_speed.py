@@ -163,7 +163,8 @@ def main():
         parse_text = None
         exe = os.path.join(work, "bvh_parse_speed")
         cc = ["g++", "-O2", "-std=c++17", "-I" + os.path.join(root, "av/include"),
-              "-I" + os.path.join(root, "libwarp/include"), os.path.join(root, "bench/bvh_parse_speed.cpp"),
+              "-I" + os.path.join(root, "libwarp/include"), "-I/usr/include/eigen3",
+              os.path.join(root, "bench/bvh_parse_speed.cpp"),
               os.path.join(build, "libav.a"), os.path.join(build, "libwarp.a"), "-o", exe]
         p = subprocess.run(cc, capture_output=True, text=True)
         if p.returncode == 0:

@@ -170,27 +170,36 @@ bool shortest_float(float f, Decimal& out) {
     const double lo_bound = (v - half_down) * scale;  // v -+ h are exact doubles
     const double hi_bound = (v + half_up) * scale;
     constexpr double kTooClose = 1e-6;
-    const auto lo_whole = static_cast<std::uint64_t>(lo_bound);
-    const auto hi_whole = static_cast<std::uint64_t>(hi_bound);
+    // Signed conversions: everything here is below 2^32, and the unsigned ones cost branches.
+    const auto lo_whole = static_cast<std::int64_t>(lo_bound);
+    const auto hi_whole = static_cast<std::int64_t>(hi_bound);
     const double lo_frac = lo_bound - static_cast<double>(lo_whole);
     const double hi_frac = hi_bound - static_cast<double>(hi_whole);
     if (lo_frac < kTooClose || lo_frac > 1.0 - kTooClose || hi_frac < kTooClose || hi_frac > 1.0 - kTooClose)
         return false;
-    std::uint64_t lo = lo_whole + 1, hi = hi_whole;  // the integers inside the interval
+    std::uint64_t lo = static_cast<std::uint64_t>(lo_whole) + 1, hi = static_cast<std::uint64_t>(hi_whole);
     if (lo > hi) return false;
-    int z = 0;
-    for (;;) {
-        const std::uint64_t next_lo = (lo + 9) / 10, next_hi = hi / 10;
-        if (next_lo > next_hi) break;
-        lo = next_lo;
-        hi = next_hi;
-        ++z;
+    // The interval spans 4 to 240 units, so the answer is mostly 10 or 100 units wide: those two
+    // levels without a branch, the rare rounder numbers (0.5, 90) by the loop.
+    const std::uint64_t lo1 = (lo + 9) / 10, hi1 = hi / 10, lo2 = (lo + 99) / 100, hi2 = hi / 100;
+    const bool level1 = lo1 <= hi1, level2 = lo2 <= hi2;
+    int z = level2 ? 2 : (level1 ? 1 : 0);
+    lo = level2 ? lo2 : (level1 ? lo1 : lo);
+    hi = level2 ? hi2 : (level1 ? hi1 : hi);
+    if (level2) {
+        for (;;) {
+            const std::uint64_t next_lo = (lo + 9) / 10, next_hi = hi / 10;
+            if (next_lo > next_hi) break;
+            lo = next_lo;
+            hi = next_hi;
+            ++z;
+        }
     }
     const double x = s * kInversePow10[z];
-    const auto x_whole = static_cast<std::uint64_t>(x);
+    const auto x_whole = static_cast<std::int64_t>(x);
     const double x_frac = x - static_cast<double>(x_whole);
     if (std::fabs(x_frac - 0.5) < kTooClose) return false;
-    std::uint64_t r = x_whole + (x_frac > 0.5 ? 1 : 0);
+    std::uint64_t r = static_cast<std::uint64_t>(x_whole) + (x_frac > 0.5 ? 1 : 0);
     if (r < lo) r = lo;
     if (r > hi) r = hi;
     out = {r, z - q};
@@ -208,9 +217,9 @@ bool shortest_double(double v, Decimal& out) {
     int q = 14 - floor_log10_pow2(binary_exponent);  // v 10^q in [1e14, 2e15)
     double s = v * kPow10[q];
     if (s >= 1e15) s = v * kPow10[--q];
-    const auto c = static_cast<std::uint64_t>(s + 0.5);
+    const auto c = static_cast<std::int64_t>(s + 0.5);  // below 2^51
     if (static_cast<double>(c) / kPow10[q] != v) return false;
-    std::uint64_t digits = c;
+    auto digits = static_cast<std::uint64_t>(c);
     int exponent = -q;
     if (digits % 100000000 == 0) {
         digits /= 100000000;
@@ -233,7 +242,7 @@ bool shortest_double(double v, Decimal& out) {
 }
 
 double value_of(Decimal d) {
-    const double digits = static_cast<double>(d.digits);  // below 2^31: exact
+    const double digits = static_cast<double>(static_cast<std::int64_t>(d.digits));  // below 2^31: exact
     return d.exponent >= 0 ? digits * kPow10[d.exponent] : digits / kPow10[-d.exponent];
 }
 

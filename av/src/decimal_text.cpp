@@ -164,6 +164,30 @@ bool shortest_float(float f, Decimal& out) {
     const double half_up = pow2(e - 1);
     // At a power of two the float below is twice as close.
     const double half_down = (fraction == 0 && biased > 1) ? pow2(e - 2) : half_up;
+    // Six digits or fewer (what files with a few decimals hold): the interval (at most 1.2e-7
+    // of v wide) holds at most one 6-digit decimal (spaced at least 1e-6 of v apart), so v
+    // rounded to 6 digits is the answer when anything that short is. It is if it reads back as
+    // f, through a correctly rounded double that is not a float midpoint (where double then
+    // float rounding could differ from strtof's single rounding).
+    {
+        int q6 = 5 - floor_log10_pow2(e + 23);  // v 10^q6 in [1e5, 2e6); q6 in -2 .. 19
+        const auto scaled = [&](int q) { return q >= 0 ? v * kPow10[q] : v / kPow10[-q]; };
+        double p6 = scaled(q6);
+        if (p6 >= 1e6) p6 = scaled(--q6);
+        const auto c = static_cast<std::int64_t>(p6 + 0.5);
+        const double cd = static_cast<double>(c);
+        const double back = q6 >= 0 ? cd / kPow10[q6] : cd * kPow10[-q6];
+        if (static_cast<float>(back) == f && back != v - half_down && back != v + half_up) {
+            auto digits = static_cast<std::uint64_t>(c);
+            int exponent = -q6;
+            while (digits % 10 == 0) {
+                digits /= 10;
+                ++exponent;
+            }
+            out = {digits, exponent};
+            return true;
+        }
+    }
     const int q = 8 - floor_log10_pow2(e + 23);  // v 10^q in [1e8, 2e9); q in 2 .. 22
     const double scale = kPow10[q];
     const double s = v * scale;
@@ -268,6 +292,16 @@ char* write_shortest(char* out, double v) {
     Decimal d;
     if (shortest_double(std::fabs(v), d)) return write_decimal(out, v < 0.0, d);
     return std::to_chars(out, out + kMaxShortestChars, v).ptr;
+}
+
+char* write_shortest_row(char* out, const float* values, std::size_t n, char last) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = values[i];
+        if (!std::isfinite(v)) return nullptr;
+        out = write_shortest(out, v);
+        *out++ = i + 1 < n ? ' ' : last;
+    }
+    return out;
 }
 
 double shortest_decimal_value(float v) {

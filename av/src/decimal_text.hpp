@@ -19,6 +19,11 @@ constexpr std::size_t kMaxShortestChars = 32;
 char* write_shortest(char* out, float v);
 char* write_shortest(char* out, double v);
 
+// values[0 .. n) as write_shortest writes them, separated by single spaces and followed by
+// `last` (a row of a motion file); `out` holds n x (kMaxShortestChars + 1) chars. Returns the
+// end, or nullptr (nothing meaningful written) when a value is not finite.
+char* write_shortest_row(char* out, const float* values, std::size_t n, char last);
+
 // The double that the float's shortest text reads as (strtod of write_shortest's text): 0.1f
 // gives the double 0.1, not 0.100000001490116.
 double shortest_decimal_value(float v);

@@ -36,14 +36,14 @@ char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<con
     }
     for (std::size_t t = 0; t < n; ++t) {
         const float* row = rows.data() + t * cc;
-        for (std::size_t c = 0; c < cc; ++c) {
-            const float v = row[c];
-            if (!std::isfinite(v))
-                throw Error("BVH: frame " + std::to_string(first + t) + " channel " + std::to_string(c) +
-                            " is not finite");
-            out = text::write_shortest(out, v);
-            *out++ = c + 1 < cc ? ' ' : '\n';
+        char* end = text::write_shortest_row(out, row, cc, '\n');
+        if (!end) {
+            std::size_t c = 0;
+            while (std::isfinite(row[c])) ++c;
+            throw Error("BVH: frame " + std::to_string(first + t) + " channel " + std::to_string(c) +
+                        " is not finite");
         }
+        out = end;
     }
     return out;
 }

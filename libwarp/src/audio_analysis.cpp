@@ -97,6 +97,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     const auto frames_of = [&](double s) { return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s * rate))); };
     const std::size_t lo = frames_of(params.min_seconds), hi = std::max(lo + 1, frames_of(params.max_seconds));
     const std::size_t h = frames_of(params.match_seconds);
+    const std::size_t short_lo = frames_of(params.short_lag_seconds);
     const std::size_t noise_lo = frames_of(params.noise_min_seconds);
     const std::size_t noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds));
     const std::size_t radius = frames_of(params.jump_radius_seconds);
@@ -135,19 +136,28 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
             top = std::max(top, scores[L]);
         }
         if (top < params.periodic_similarity) return {0, top};
-        std::size_t pick = 0;
-        for (std::size_t L = lod; L <= hid; ++L) {
-            const bool peak = (L == lod || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
-            if (peak && scores[L] >= top - 0.04) { pick = L; break; }
-        }
-        std::size_t best = 0;
-        double best_s = -2.0;
-        const std::size_t c = pick * D;
-        for (std::size_t L = std::max(lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
-            const double s = full.ncc(a, a + L, h);
-            if (s > best_s) { best_s = s; best = L; }
-        }
-        return {best, best_s};
+        // The first peak from `from` within reach of the best, refined at the full rate.
+        auto refine_first_peak = [&](std::size_t from) -> std::pair<std::size_t, double> {
+            std::size_t pick = 0;
+            for (std::size_t L = from; L <= hid; ++L) {
+                const bool peak = (L == from || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
+                if (peak && scores[L] >= top - 0.04) { pick = L; break; }
+            }
+            std::size_t best = 0;
+            double best_s = -2.0;
+            const std::size_t c = pick * D;
+            for (std::size_t L = std::max(lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
+                const double s = full.ncc(a, a + L, h);
+                if (s > best_s) { best_s = s; best = L; }
+            }
+            return {best, best_s};
+        };
+        auto found = refine_first_peak(lod);
+        // A very short lag is a period only of something clean (a high tone, a chirp); in a
+        // drum's decay it is a fraction of a low period that happens to correlate.
+        if (found.first < short_lo && found.second < params.short_lag_similarity && short_lo / D < hid)
+            found = refine_first_peak(std::max(lod, short_lo / D));
+        return found;
     };
 
     // Onsets first: each gets a protected stretch centred on it, which becomes one window, so

@@ -296,9 +296,10 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         for (std::size_t k = j; k < pick; ++k) copy(k, 1);
         long c = copies_at(pick, out);
         if (c == 1) c = target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0;
-        // Replaying a stretch costs more than doubling one window where only a few windows are
-        // doubled (factors under 2); from there on, doubles come back to back and buzz.
-        const bool many = c >= 3 || (c == 2 && target[pick + 1] - target[pick] >= 2.0 * static_cast<double>(input.length(pick)));
+        // Replaying a stretch costs more than doubling one window where the map asks for less
+        // than twice the length (a few windows doubled here and there, or a local catch-up
+        // after a protected run); from 2 on, doubles come back to back and buzz.
+        const bool many = c >= 2 && mapped[pick + 1] - mapped[pick] >= 2.0 * static_cast<double>(input.length(pick));
         if (many && params.noise_repeat_frames > 0 && window_cost[pick] >= params.free_shift_cost) {
             // Noise-like: repeating one short window back to back would buzz at its length;
             // replay the stretch of at least noise_repeat_frames that ends with it instead.

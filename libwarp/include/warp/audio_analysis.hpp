@@ -21,6 +21,8 @@ namespace warp {
 struct AudioAnalysisParams {
     double min_seconds = 0.003;          // shortest window (lag searched from here; short lags keep chirps) ...
     double max_seconds = 0.015;          // ... to here (covers pitches down to ~70 Hz)
+    double short_lag_seconds = 0.004;    // lags under this only where the match is clean ...
+    double short_lag_similarity = 0.8;   // ... (at least this similar): chirps, not drum decays
     double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
     double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
     double noise_min_seconds = 0.020;    // noise-like windows: lengths drawn in this range

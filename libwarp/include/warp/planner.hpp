@@ -60,8 +60,9 @@ struct PlannerParams {
     // of it, whichever has the lowest cost per sqrt(radius) (a join that drifts apart, as in a
     // chirp, gets a short fold; a steady one the longest).
     std::shared_ptr<const JoinCostModel> join_cost;
-    // > 0: a noise-like window (cost >= free_shift_cost) due to be copied more than twice in a
-    // row is not; the stretch of at least this many frames ending with it is replayed instead,
+    // > 0: where the map asks for at least twice the input's length, a noise-like window (cost
+    // >= free_shift_cost) due to be copied back to back is not; the stretch of at least this
+    // many frames ending with it is replayed instead,
     // so repeated noise is periodic only at lags this long, never at one short window's length
     // (audio: no buzz at large factors).
     std::size_t noise_repeat_frames = 0;

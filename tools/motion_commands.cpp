@@ -102,7 +102,8 @@ int run_stretch_motion(const StretchRequest& r) {
     check_stretch_options(r);
     av::check_output_path(r.input, r.output);
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
-    const LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
         resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");

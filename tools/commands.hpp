@@ -28,6 +28,7 @@ struct StretchRequest {
     std::string root = "travel";          // travel | inplace
     std::string groups;                   // joint groups JSON, empty = automatic
     std::string method = "lct";           // lct | resample
+    bool quiet = false;                   // no summary line (a step inside another command)
 };
 
 struct CycleRequest {

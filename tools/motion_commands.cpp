@@ -143,12 +143,14 @@ int run_stretch_motion(const StretchRequest& r) {
         report["window_cost"] = analysis.cost;
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
-    std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
-                r.output.c_str(), curves.frames(), raw.frames(), format_number(curves.rate).c_str(), curves.seconds(),
-                raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "", 
-                r.method == "resample" ? "" : (std::to_string(analysis.partition.window_count()) + " windows in, " +
-                                                std::to_string(output_windows) + " out, " + std::to_string(jumps) +
-                                                " jumps").c_str());
+    if (!r.quiet) {
+        std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
+                    r.output.c_str(), curves.frames(), raw.frames(), format_number(curves.rate).c_str(), curves.seconds(),
+                    raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "", 
+                    r.method == "resample" ? "" : (std::to_string(analysis.partition.window_count()) + " windows in, " +
+                                                    std::to_string(output_windows) + " out, " + std::to_string(jumps) +
+                                                    " jumps").c_str());
+    }
     return 0;
 }
 

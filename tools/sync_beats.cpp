@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+
+#include <unistd.h>
 #include <limits>
 
 #include <nlohmann/json.hpp>
@@ -105,8 +107,13 @@ int run_sync_beats(const SyncRequest& r) {
                 }
             }
             const long long staged_frames = std::max<long long>(cycle + 2, in_frames + k * cycle);
+            // The walk with whole cycles added, beside the output as a hidden temporary (the
+            // name AtomicFile's temporaries have), removed on every way out of this scope.
+            const std::filesystem::path out_path(r.output);
             const std::string staged =
-                r.output + ".beats-cycles" + std::filesystem::path(r.input).extension().string();
+                (out_path.parent_path() / ("." + out_path.filename().string() + ".tmp-beats-" +
+                                           std::to_string(::getpid()) + std::filesystem::path(r.input).extension().string()))
+                    .string();
             struct Remove {
                 std::string path;
                 ~Remove() { if (!path.empty()) std::filesystem::remove(path); }
@@ -117,6 +124,7 @@ int run_sync_beats(const SyncRequest& r) {
                 s.input = r.input;
                 s.output = staged;
                 s.length = staged_frames;
+                s.quiet = true;  // an intermediate step: only sync's own summary is printed
                 rc = run_stretch_motion(s);
                 if (rc != 0) return rc;
             } else {

@@ -6,9 +6,10 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(tfwarp_tests catch_main.cpp ${TEST_SOURCES})
 target_include_directories(tfwarp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                         ${CMAKE_SOURCE_DIR}/libwarp/src ${CMAKE_SOURCE_DIR}/av/src)
-target_link_libraries(tfwarp_tests PRIVATE av libwarp Catch2::Catch2 nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+target_link_libraries(tfwarp_tests PRIVATE av_media av libwarp Catch2::Catch2 nlohmann_json::nlohmann_json
+                                           PkgConfig::FFMPEG PkgConfig::CAIRO)
 target_compile_definitions(tfwarp_tests PRIVATE
   TFWARP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TFWARP_BINARY="$<TARGET_FILE:tfwarp>")
-add_dependencies(tfwarp_tests tfwarp)
+add_dependencies(tfwarp_tests tfwarp tfwarp_media)
 catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})

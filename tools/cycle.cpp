@@ -6,7 +6,6 @@
 #include <nlohmann/json.hpp>
 
 #include "av/audio_input.hpp"
-#include "av/media_audio.hpp"
 #include "av/error.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
@@ -30,7 +29,6 @@ int run_cycle_audio(const CycleRequest& r) {
                         " .. --max-seconds " + format_number(params.max_seconds) +
                         " must be positive and increasing");
 
-    av::quiet_ffmpeg_log();  // our errors say what FFmpeg would print
     const av::AudioInput in = av::read_audio_any(r.input, r.stream);
     const warp::Track& track = in.track;
     // The cycle of the mix: one period for all channels, as one partition serves them all.

@@ -5,7 +5,6 @@
 #include <nlohmann/json.hpp>
 
 #include "av/audio_input.hpp"
-#include "av/media_audio.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
 #include "stream_kind.hpp"
@@ -15,7 +14,6 @@ namespace tfwarp {
 namespace {
 
 int run_info_audio(const InfoRequest& r) {
-    av::quiet_ffmpeg_log();  // our errors say what FFmpeg would print
     const av::AudioInfo info = av::probe_audio_any(r.input, r.stream);
     if (r.json) {
         nlohmann::json out;

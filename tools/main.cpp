@@ -14,7 +14,6 @@
 #include <CLI/CLI.hpp>
 
 #include "av/atomic_file.hpp"
-#include "av/media_audio.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
@@ -57,7 +56,6 @@ int main(int argc, char** argv) {
     reserve_heap_with_huge_pages(std::size_t{48} << 20);
 #endif
     av::install_interrupt_cleanup();
-    av::quiet_ffmpeg_log();  // our one-line errors say what FFmpeg would have printed
 
     CLI::App app{"Time x frequency warping of audio and motion: change durations exactly, "
                  "keep pitch and texture.",

@@ -11,12 +11,10 @@
 #include <numeric>
 
 #include "av/audio_input.hpp"
-#include "av/canvas.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "av/media_audio.hpp"
 #include "av/motion_stream.hpp"
-#include "av/plot.hpp"
+#include "av/media_plugin.hpp"
 #include "commands.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
@@ -234,8 +232,23 @@ int run_plot(const PlotRequest& r) {
     }
     const Windows win = analyse(in, r.window);
 
-    av::Canvas canvas(W, H);
-    canvas.clear(av::Rgba{1, 1, 1, 1});
+    // Drawn by the media plugin (cairo), which only `plot` and `preview` load.
+    av::PlotPicture picture;
+    picture.width = W;
+    picture.height = H;
+    auto draw_line_plot = [&picture](const av::PanelRect& area, const av::LinePlot& plot) {
+        av::PlotPanel p;
+        p.area = area;
+        p.line = plot;
+        picture.panels.push_back(std::move(p));
+    };
+    auto draw_tf_plot = [&picture](const av::PanelRect& area, const av::TfPlot& plot) {
+        av::PlotPanel p;
+        p.area = area;
+        p.tf = true;
+        p.tf_plot = plot;
+        picture.panels.push_back(std::move(p));
+    };
     const int panels = out ? 2 : 1;
     auto panel = [&](int i) { return av::PanelRect{0, static_cast<double>(H) * i / panels, static_cast<double>(W), static_cast<double>(H) / panels}; };
     const double plot_px = W - 100.0;
@@ -252,7 +265,7 @@ int run_plot(const PlotRequest& r) {
         if (in.motion)
             p.note += "; window " + std::to_string(win.motion.window) + " frames (" +
                       format_number(win.motion.window / in.rate) + " s)";
-        av::draw_line_plot(canvas, panel(0), p);
+        draw_line_plot(panel(0), p);
         if (out) {
             // The plan `stretch` makes for a uniform stretch to WARPED's length.
             const std::size_t n_out = frames_of(*out);
@@ -281,7 +294,7 @@ int run_plot(const PlotRequest& r) {
             q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) + ", " +
                       std::to_string(plan.jump_count()) + " jumps";
             q.strong_label = "jumps (window repeated or dropped)";
-            av::draw_line_plot(canvas, panel(1), q);
+            draw_line_plot(panel(1), q);
         }
     } else if (r.what == "cycle") {
         for (int i = 0; i < panels; ++i) {
@@ -341,7 +354,7 @@ int run_plot(const PlotRequest& r) {
             } else {
                 p.note = "no clear cycle in the shaded search range";
             }
-            av::draw_line_plot(canvas, panel(i), p);
+            draw_line_plot(panel(i), p);
         }
     } else if (r.what == "tf") {
         for (int i = 0; i < panels; ++i) {
@@ -368,12 +381,12 @@ int run_plot(const PlotRequest& r) {
                 p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate, image.partition.end(j) / l.rate,
                                                  image.coefficients[j]});
             p.dynamic_range_db = l.motion ? 60 : 80;
-            av::draw_tf_plot(canvas, panel(i), p);
+            draw_tf_plot(panel(i), p);
         }
     } else {
         throw av::Error("--what " + r.what + ": expected curves, cycle or tf");
     }
-    canvas.save_png(r.png);
+    av::media_plugin().save_plot_png(r.png, picture);
     std::printf("%s: %dx%d, %s of %s%s\n", r.png.c_str(), W, H, r.what.c_str(), r.input.c_str(),
                 out ? (" and " + r.warped).c_str() : "");
     return 0;

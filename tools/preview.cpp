@@ -12,8 +12,7 @@
 #include "av/bvh.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "av/media_audio.hpp"
-#include "av/preview.hpp"
+#include "av/media_plugin.hpp"
 #include "commands.hpp"
 #include "stretch_target.hpp"
 
@@ -83,7 +82,7 @@ int run_preview(const PreviewRequest& r) {
     params.path = r.output;
     parse_size(r.size, params.width, params.height);
     params.video_codec = r.codec;
-    if (r.fps > 0) params.fps = av::rational_frame_rate(r.fps);
+    if (r.fps > 0) params.fps = av::media_plugin().rational_frame_rate(r.fps);
 
     std::optional<av::Bvh> motion, original;
     std::optional<av::AudioInput> audio;
@@ -106,7 +105,7 @@ int run_preview(const PreviewRequest& r) {
 
     ProgressBar bar(!r.quiet && isatty(STDERR_FILENO));
     params.progress = [&bar](int64_t done, int64_t total) { bar(done, total); };
-    const av::PreviewResult res = av::render_preview(input, params);
+    const av::PreviewResult res = av::media_plugin().render_preview(input, params);
     if (!r.quiet)
         std::printf("%s: %dx%d, %lld frames at %s fps (%.3f s), %s%s\n", r.output.c_str(), res.width,
                     res.height, static_cast<long long>(res.video_frames),

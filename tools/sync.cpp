@@ -12,7 +12,7 @@
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
-#include "av/media_audio.hpp"
+#include "av/media_plugin.hpp"
 #include "av/text_file.hpp"
 #include "av/time_map_csv.hpp"
 #include "motion_commands.hpp"
@@ -66,7 +66,7 @@ Reference probe_reference(const SyncRequest& r) {
             if (av::is_sndfile_extension(r.reference)) throw;
         }
     }
-    const av::MediaInfo info = av::probe_media(r.reference);
+    const av::MediaInfo info = av::media_plugin().probe_media(r.reference);
     ref.kind = "media";
     if (r.ref_stream == "audio") {
         ref.seconds = info.audio_duration;

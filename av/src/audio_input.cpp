@@ -4,7 +4,7 @@
 #include <cctype>
 
 #include "av/error.hpp"
-#include "av/media_audio.hpp"
+#include "av/media_plugin.hpp"
 
 namespace av {
 namespace {
@@ -29,14 +29,14 @@ bool media_container_extension(const std::string& ext) {
 }
 
 AudioInput from_ffmpeg(const std::string& path, int stream) {
-    DecodedAudio d = decode_audio(path, stream);
+    DecodedAudio d = media_plugin().decode_audio(path, stream);
     AudioInput in;
     in.track = std::move(d.track);
     in.decoder = d.codec;
     in.format_name = d.container + " / " + d.codec;
     in.stream = stream;
     if (stream < 0) {
-        for (const MediaStream& s : probe_media(path).streams)
+        for (const MediaStream& s : media_plugin().probe_media(path).streams)
             if (s.type == "audio" && s.is_default) in.stream = s.index;
     }
     return in;

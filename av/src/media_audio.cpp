@@ -236,12 +236,6 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
 
 void quiet_ffmpeg_log() { av_log_set_level(AV_LOG_QUIET); }
 
-double MediaInfo::duration() const {
-    double d = 0.0;
-    for (const MediaStream& s : streams) d = std::max(d, s.duration);
-    return d > 0.0 ? d : container_duration;
-}
-
 MediaInfo probe_media(const std::string& path) {
     ff::InputFormat fmt = open_input(path);
     MediaInfo info;

@@ -41,6 +41,25 @@ TEST_CASE("curves and back give every real file's rotations and root path again"
     }
 }
 
+TEST_CASE("curves and motion converted on several threads are those of one thread", "[motion_curves]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    for (const char* name : kFiles) {
+        INFO(name);
+        const av::MotionStream m = av::read_motion(dir + "/" + name);
+        MotionCurveParams one, three;
+        three.threads = 3;
+        const MotionCurves a = motion_to_curves(m.skeleton, m.raw, one);
+        const MotionCurves b = motion_to_curves(m.skeleton, m.raw, three);
+        REQUIRE(a.track.channels == b.track.channels);
+        CHECK(a.layout.start_heading == b.layout.start_heading);
+        for (std::size_t j = 0; j < a.layout.reference.size(); ++j)
+            CHECK(a.layout.reference[j].coeffs() == b.layout.reference[j].coeffs());
+        CHECK(curves_to_motion(m.skeleton, a.layout, a.track).channels ==
+              curves_to_motion(m.skeleton, b.layout, a.track).channels);
+    }
+}
+
 TEST_CASE("in place removes the root's travel but keeps the joint rotations", "[motion_curves]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;

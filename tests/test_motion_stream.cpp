@@ -82,6 +82,32 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
     CHECK(av::format_bvh_header(out, 3) == av::format_bvh_header(in, 3));
 }
 
+TEST_CASE("a BVH motion written on several threads is the same text as on one", "[motion_stream]") {
+    const tfwarp_test::TempDir tmp;
+    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    // Many runs of blocks per thread, the last one partial.
+    warp::Track raw = warp::make_track(m.raw.channel_count(), 23457, m.raw.rate);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-200.0f, 200.0f);
+    for (auto& ch : raw.channels)
+        for (float& v : ch) v = u(rng);
+    const std::string text = av::format_motion(m, raw);
+    for (unsigned threads : {1u, 2u, 3u}) {
+        INFO(threads);
+        av::write_motion(tmp.file("out.bvh"), m, raw, threads);
+        CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
+    }
+    // A value that cannot be written stops every thread and leaves no file.
+    raw.channels[1][20000] = std::nanf("");
+    try {
+        av::write_motion(tmp.file("bad.bvh"), m, raw, 2);
+        FAIL("no error for a NaN");
+    } catch (const av::Error& e) {
+        CHECK(std::string(e.what()).find("frame 20000 channel 1") != std::string::npos);
+    }
+    CHECK(!std::filesystem::exists(tmp.file("bad.bvh")));
+}
+
 TEST_CASE("a motion that cannot be written leaves no file and names the frame", "[motion_stream]") {
     const tfwarp_test::TempDir tmp;
     const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");

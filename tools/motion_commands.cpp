@@ -2,6 +2,8 @@
 // curves (warp/motion_curves.hpp), joint groups and the shared cycle plan (warp/motion_plan.hpp).
 #include "motion_commands.hpp"
 
+#include <sched.h>
+
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -30,6 +32,25 @@ struct LoadedMotion {
     std::vector<warp::ChannelGroup> groups;
 };
 
+// Threads for the per-joint conversions and the BVH text: the cores of this process's CPU set,
+// but 1 when the process already runs other threads (a `tfwarp batch` job, whose jobs share
+// the cores already), so batch does not oversubscribe the machine.
+unsigned motion_threads() {
+    std::FILE* status = std::fopen("/proc/self/status", "r");
+    if (status) {
+        char line[256];
+        long threads = 1;
+        while (std::fgets(line, sizeof line, status))
+            if (std::sscanf(line, "Threads: %ld", &threads) == 1) break;
+        std::fclose(status);
+        if (threads > 1) return 1;
+    }
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return static_cast<unsigned>(CPU_COUNT(&set));
+    return 1;
+}
+
 warp::RootMode root_mode(const std::string& root) {
     if (root == "travel") return warp::RootMode::Travel;
     if (root == "inplace") return warp::RootMode::InPlace;
@@ -43,6 +64,7 @@ LoadedMotion load_motion(const std::string& path, const std::string& root, const
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     warp::MotionCurveParams params;
     params.root = root_mode(root);
+    params.threads = motion_threads();
     if (m.stream.raw.frames() == 0) throw av::Error(path + ": the motion has no frames");
     m.curves = warp::motion_to_curves(m.stream.skeleton, m.stream.raw, params);
     if (m.stream.skeleton.joints.empty()) {
@@ -121,7 +143,7 @@ int run_stretch_motion(const StretchRequest& r) {
         output_windows = w.plans.front().windows.size();
     }
     const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, out_curves);
-    av::write_motion(r.output, m.stream, raw);
+    av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
     if (!r.report.empty()) {
@@ -237,7 +259,7 @@ int run_loop_motion(const LoopRequest& r) {
                                   "loop windows of N frames anyway");
     const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
     const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
-    av::write_motion(r.output, m.stream, raw);
+    av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
     std::printf("%s -> %s: %lld cycle%s of %zu frames from frame %zu, %zu frames at %s fps (%.3f s), %s%s\n",
                 r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s", loop.window, loop.begin,

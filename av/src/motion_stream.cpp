@@ -3,6 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -145,6 +149,10 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
 }
 
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw) {
+    write_motion(path, like, raw, 1);
+}
+
+void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw, unsigned threads) {
     if (like.format != MotionFormat::Bvh) {
         write_text_file(path, format_motion(like, raw));
         return;
@@ -158,10 +166,90 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     out.write(header);
     const std::vector<const float*> columns = column_pointers(raw);
     const std::size_t block = rows_per_block(columns.size());
-    std::vector<char> buffer(block * columns.size() * (text::kMaxShortestChars + 1));
-    std::vector<float> rows;
-    for (std::size_t t = 0; t < frames; t += block)
-        out.write(buffer.data(), format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block)));
+    const std::size_t block_chars = block * columns.size() * (text::kMaxShortestChars + 1);
+    const std::size_t workers = std::max(1u, threads);
+    if (workers == 1) {
+        std::vector<char> buffer(block_chars);
+        std::vector<float> rows;
+        for (std::size_t t = 0; t < frames; t += block)
+            out.write(buffer.data(), format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block)));
+        out.commit();
+        return;
+    }
+    // Several threads: `workers` threads format runs of blocks (run i on thread i % workers,
+    // into slot i % (2 workers)) while this thread writes the runs in order, so the text is the
+    // same for any thread count and the kernel's copy of the text overlaps the formatting.
+    constexpr std::size_t kBlocksPerRun = 4;
+    const std::size_t run_frames = block * kBlocksPerRun;
+    const std::size_t run_count = (frames + run_frames - 1) / run_frames;
+    struct Slot {
+        std::vector<char> text;
+        std::vector<float> rows;
+        char* end = nullptr;
+        bool ready = false;  // formatted and not yet written
+    };
+    std::vector<Slot> slots(2 * workers);
+    std::mutex mutex;
+    std::condition_variable changed;
+    bool stop = false;
+    std::exception_ptr error;
+    auto format_runs = [&](std::size_t w) {
+        for (std::size_t i = w; i < run_count; i += workers) {
+            Slot& s = slots[i % slots.size()];
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                changed.wait(lock, [&] { return stop || !s.ready; });
+                if (stop) return;
+            }
+            try {
+                if (s.text.empty()) s.text.resize(block_chars * kBlocksPerRun);
+                char* p = s.text.data();
+                const std::size_t first = i * run_frames, last = std::min(frames, first + run_frames);
+                for (std::size_t t = first; t < last; t += block)
+                    p = format_bvh_rows(p, s.rows, columns, t, std::min(last, t + block));
+                s.end = p;
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(mutex);
+                if (!error) error = std::current_exception();
+                stop = true;
+                changed.notify_all();
+                return;
+            }
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                s.ready = true;
+            }
+            changed.notify_all();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(format_runs, w);
+    try {
+        for (std::size_t i = 0; i < run_count; ++i) {
+            Slot& s = slots[i % slots.size()];
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                changed.wait(lock, [&] { return stop || s.ready; });
+                if (stop) break;
+            }
+            out.write(s.text.data(), s.end);
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                s.ready = false;
+            }
+            changed.notify_all();
+        }
+    } catch (...) {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            stop = true;
+        }
+        changed.notify_all();
+        for (std::thread& t : pool) t.join();
+        throw;
+    }
+    for (std::thread& t : pool) t.join();
+    if (error) std::rethrow_exception(error);
     out.commit();
 }
 

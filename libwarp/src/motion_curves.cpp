@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 #include "warp/error.hpp"
 
@@ -55,6 +57,32 @@ Vec3 rotation_vector_continuous(const Quat& q, const Vec3& previous) {
     return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
 }
 
+// fn(j) for j in [0, count) on up to `threads` threads, joints split into contiguous runs.
+// Each fn writes only its own joint's data, so the result does not depend on the split; the
+// first exception (by joint run) is rethrown here.
+template <class Fn>
+void for_each_joint(std::size_t count, unsigned threads, const Fn& fn) {
+    const std::size_t workers = std::min<std::size_t>(std::max(1u, threads), count);
+    if (workers <= 1) {
+        for (std::size_t j = 0; j < count; ++j) fn(j);
+        return;
+    }
+    std::vector<std::exception_ptr> errors(workers);
+    auto run = [&](std::size_t w) {
+        try {
+            for (std::size_t j = count * w / workers; j < count * (w + 1) / workers; ++j) fn(j);
+        } catch (...) {
+            errors[w] = std::current_exception();
+        }
+    };
+    std::vector<std::thread> pool;
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run, w);
+    run(0);
+    for (std::thread& t : pool) t.join();
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
 int forward_axis(int up) { return (up + 1) % 3; }
 int sideways_axis(int up) { return (up + 2) % 3; }
 
@@ -104,36 +132,51 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         channels.push_back(raw.channels[column]);
     };
 
+    // The rotation curves of every joint with three rotations, joints in parallel.
+    struct JointRotation {
+        std::array<std::vector<float>, 3> rv;
+        std::vector<double> heading;  // travel joint only
+    };
+    std::vector<JointRotation> rotations(J);
+    for_each_joint(J, params.threads, [&](std::size_t j) {
+        const JointChannels& jc = skeleton.joints[j];
+        const bool travel = static_cast<int>(j) == L.travel_joint;
+        if (!has_three_rotations(jc)) return;
+        std::vector<Quat> q(n);
+        for (std::size_t t = 0; t < n; ++t) q[t] = euler_degrees_to_quat(euler_of(jc, raw, t), jc.rotation_order);
+        make_quat_signs_continuous(q);
+        std::vector<double> heading;
+        if (travel) {
+            // Root: tilt relative to the heading; the heading itself becomes a turning rate.
+            heading.resize(n);
+            for (std::size_t t = 0; t < n; ++t) {
+                heading[t] = heading_of(q[t], up);
+                if (t > 0) heading[t] = unwrap_near(heading[t], heading[t - 1]);
+                q[t] = up_rotation(up, -heading[t]) * q[t];
+            }
+            make_quat_signs_continuous(q);
+            L.uses_heading[j] = 1;
+            L.start_heading = heading[0];
+        }
+        L.reference[j] = mean_quat(q);
+        const Quat inverse_reference = L.reference[j].conjugate();
+        std::array<std::vector<float>, 3>& rv = rotations[j].rv;
+        for (auto& c : rv) c.resize(n);
+        Vec3 previous = Vec3::Zero();
+        for (std::size_t t = 0; t < n; ++t) {
+            const Vec3 v = rotation_vector_continuous(inverse_reference * q[t], previous);
+            previous = v;
+            for (int k = 0; k < 3; ++k) rv[k][t] = static_cast<float>(v[k]);
+        }
+        rotations[j].heading = std::move(heading);
+    });
+
     for (std::size_t j = 0; j < J; ++j) {
         const JointChannels& jc = skeleton.joints[j];
         const bool travel = static_cast<int>(j) == L.travel_joint;
         if (has_three_rotations(jc)) {
-            std::vector<Quat> q(n);
-            for (std::size_t t = 0; t < n; ++t) q[t] = euler_degrees_to_quat(euler_of(jc, raw, t), jc.rotation_order);
-            make_quat_signs_continuous(q);
-            std::vector<double> heading;
-            if (travel) {
-                // Root: tilt relative to the heading; the heading itself becomes a turning rate.
-                heading.resize(n);
-                for (std::size_t t = 0; t < n; ++t) {
-                    heading[t] = heading_of(q[t], up);
-                    if (t > 0) heading[t] = unwrap_near(heading[t], heading[t - 1]);
-                    q[t] = up_rotation(up, -heading[t]) * q[t];
-                }
-                make_quat_signs_continuous(q);
-                L.uses_heading[j] = 1;
-                L.start_heading = heading[0];
-            }
-            L.reference[j] = mean_quat(q);
-            const Quat inverse_reference = L.reference[j].conjugate();
-            std::array<std::vector<float>, 3> rv;
-            for (auto& c : rv) c.resize(n);
-            Vec3 previous = Vec3::Zero();
-            for (std::size_t t = 0; t < n; ++t) {
-                const Vec3 v = rotation_vector_continuous(inverse_reference * q[t], previous);
-                previous = v;
-                for (int k = 0; k < 3; ++k) rv[k][t] = static_cast<float>(v[k]);
-            }
+            std::array<std::vector<float>, 3>& rv = rotations[j].rv;
+            const std::vector<double> heading = std::move(rotations[j].heading);
             for (int k = 0; k < 3; ++k) {
                 column_used[jc.rotation_columns[k]] = 1;
                 L.curves.push_back({CurveKind::RotationVector, static_cast<int>(j), k, -1});
@@ -239,9 +282,9 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         }
     }
 
-    for (std::size_t j = 0; j < J; ++j) {
+    for_each_joint(J, L.params.threads, [&](std::size_t j) {
         const JointChannels& jc = skeleton.joints[j];
-        if (rv_channel[j][0] < 0) continue;
+        if (rv_channel[j][0] < 0) return;
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);
         for (std::size_t t = 0; t < n; ++t) {
             Vec3 v;
@@ -253,7 +296,7 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
             for (int k = 0; k < 3; ++k)
                 raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']][t] = static_cast<float>(e[k]);
         }
-    }
+    });
 
     if (L.travel_joint >= 0 && forward >= 0 && sideways >= 0 && n > 0) {
         const JointChannels& jc = skeleton.joints[L.travel_joint];

@@ -40,6 +40,10 @@ enum class RootMode {
 struct MotionCurveParams {
     RootMode root = RootMode::Travel;
     int up_axis = 1;  // BVH convention: Y up
+    // Threads for the per-joint rotation conversions both ways (joints are independent, so the
+    // curves and the motion are the same for any count). Tools set it from the cores they may
+    // use; 1 inside a batch job, whose jobs already run in parallel.
+    unsigned threads = 1;
 };
 
 enum class CurveKind {

@@ -12,16 +12,25 @@ namespace warp {
 
 namespace {
 
-// Spread (standard deviation) of each channel; 0 for constants.
+// Spread (standard deviation) of each channel; 0 for constants. Four channels at a time, each
+// summed in frame order as one channel alone would be (same values): one running sum waits on
+// the previous addition, four interleaved ones do not.
 std::vector<double> spreads(const Track& t) {
+    constexpr std::size_t kLanes = 4;
     std::vector<double> s(t.channel_count(), 0.0);
     const std::size_t n = t.frames();
-    for (std::size_t c = 0; c < t.channel_count(); ++c) {
-        double mean = 0.0, sq = 0.0;
-        for (float v : t.channels[c]) mean += v;
-        mean /= std::max<std::size_t>(1, n);
-        for (float v : t.channels[c]) sq += (v - mean) * (v - mean);
-        s[c] = std::sqrt(sq / std::max<std::size_t>(1, n));
+    const double count = static_cast<double>(std::max<std::size_t>(1, n));
+    for (std::size_t c0 = 0; c0 < t.channel_count(); c0 += kLanes) {
+        const std::size_t lanes = std::min(kLanes, t.channel_count() - c0);
+        const float* ch[kLanes];
+        for (std::size_t k = 0; k < kLanes; ++k) ch[k] = t.channels[c0 + std::min(k, lanes - 1)].data();
+        double mean[kLanes] = {0.0, 0.0, 0.0, 0.0}, sq[kLanes] = {0.0, 0.0, 0.0, 0.0};
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t k = 0; k < kLanes; ++k) mean[k] += ch[k][i];
+        for (std::size_t k = 0; k < kLanes; ++k) mean[k] /= count;
+        for (std::size_t i = 0; i < n; ++i)
+            for (std::size_t k = 0; k < kLanes; ++k) sq[k] += (ch[k][i] - mean[k]) * (ch[k][i] - mean[k]);
+        for (std::size_t k = 0; k < lanes; ++k) s[c0 + k] = std::sqrt(sq[k] / count);
     }
     return s;
 }

@@ -219,6 +219,9 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     result.planner.jump_radius = radius;
     result.planner.recovery_frames = frames_of(params.recovery_seconds);
     result.planner.choice_frames = frames_of(params.choice_seconds);
+    result.planner.choice_wide_frames = frames_of(params.choice_wide_seconds);
+    result.planner.choice_cheap_cost = params.choice_cheap_cost;
+    result.planner.shift_frames = frames_of(params.shift_seconds);
     result.planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds);
     auto join = std::make_shared<JoinCost>();
     join->sq = prefix_energy(monof);

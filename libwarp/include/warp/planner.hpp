@@ -46,6 +46,12 @@ struct PlannerParams {
     // earlier or later, at the cheapest window in that reach (audio: the join is made where
     // the signal best matches itself; equal costs keep the earliest window).
     std::size_t choice_frames = 0;
+    // > choice_frames: where no window within choice_frames costs at most choice_cheap_cost,
+    // the jump may move this far instead, to the cheapest window in the wider reach (a chirp's
+    // clean joins are sparse; a steady or vibrato tone's are everywhere and keep the short
+    // reach, so its timing stays close to the map).
+    std::size_t choice_wide_frames = 0;
+    double choice_cheap_cost = 0.0;
     // With recovery_frames > 0, the offset left before a protected run (or the end) is taken
     // up by moving the jumps just before it. Jumps at windows costing at least this much
     // (noise-like: no lag matches better than another) may move by up to max_residual_share

@@ -2,6 +2,7 @@
 #include "av/motion_stream.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
@@ -176,9 +177,10 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
         out.commit();
         return;
     }
-    // Several threads: `workers` threads format runs of blocks (run i on thread i % workers,
-    // into slot i % (2 workers)) while this thread writes the runs in order, so the text is the
-    // same for any thread count and the kernel's copy of the text overlaps the formatting.
+    // Several threads: `workers` threads format runs of blocks (each taking the next run, run i
+    // into slot i % (2 workers) once run i - 2 workers has left it) while this thread writes the
+    // runs in order, so the text is the same for any thread count and the kernel's copy of the
+    // text overlaps the formatting.
     constexpr std::size_t kBlocksPerRun = 4;
     const std::size_t run_frames = block * kBlocksPerRun;
     const std::size_t run_count = (frames + run_frames - 1) / run_frames;
@@ -186,19 +188,22 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
         std::vector<char> text;
         std::vector<float> rows;
         char* end = nullptr;
-        bool ready = false;  // formatted and not yet written
+        bool ready = false;       // formatted and not yet written
+        std::size_t allowed = 0;  // the run that may be formatted into it next
     };
     std::vector<Slot> slots(2 * workers);
+    for (std::size_t k = 0; k < slots.size(); ++k) slots[k].allowed = k;
+    std::atomic<std::size_t> next_run{0};
     std::mutex mutex;
     std::condition_variable changed;
     bool stop = false;
     std::exception_ptr error;
-    auto format_runs = [&](std::size_t w) {
-        for (std::size_t i = w; i < run_count; i += workers) {
+    auto format_runs = [&]() {
+        for (std::size_t i = next_run++; i < run_count; i = next_run++) {
             Slot& s = slots[i % slots.size()];
             {
                 std::unique_lock<std::mutex> lock(mutex);
-                changed.wait(lock, [&] { return stop || !s.ready; });
+                changed.wait(lock, [&] { return stop || (!s.ready && s.allowed == i); });
                 if (stop) return;
             }
             try {
@@ -223,7 +228,7 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
         }
     };
     std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(format_runs, w);
+    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(format_runs);
     try {
         for (std::size_t i = 0; i < run_count; ++i) {
             Slot& s = slots[i % slots.size()];
@@ -236,6 +241,7 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
             {
                 std::lock_guard<std::mutex> lock(mutex);
                 s.ready = false;
+                s.allowed = i + slots.size();
             }
             changed.notify_all();
         }

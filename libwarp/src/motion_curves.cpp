@@ -1,6 +1,7 @@
 #include "warp/motion_curves.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <exception>
 #include <thread>
@@ -57,9 +58,10 @@ Vec3 rotation_vector_continuous(const Quat& q, const Vec3& previous) {
     return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
 }
 
-// fn(j) for j in [0, count) on up to `threads` threads, joints split into contiguous runs.
-// Each fn writes only its own joint's data, so the result does not depend on the split; the
-// first exception (by joint run) is rethrown here.
+// fn(j) for j in [0, count) on up to `threads` threads, each taking the next joint not yet
+// taken (on a busy machine a fixed split waits for the thread that was descheduled). Each fn
+// writes only its own joint's data, so the result does not depend on who ran which joint; the
+// first exception (by joint) is rethrown here.
 template <class Fn>
 void for_each_joint(std::size_t count, unsigned threads, const Fn& fn) {
     const std::size_t workers = std::min<std::size_t>(std::max(1u, threads), count);
@@ -67,17 +69,20 @@ void for_each_joint(std::size_t count, unsigned threads, const Fn& fn) {
         for (std::size_t j = 0; j < count; ++j) fn(j);
         return;
     }
-    std::vector<std::exception_ptr> errors(workers);
-    auto run = [&](std::size_t w) {
-        try {
-            for (std::size_t j = count * w / workers; j < count * (w + 1) / workers; ++j) fn(j);
-        } catch (...) {
-            errors[w] = std::current_exception();
+    std::vector<std::exception_ptr> errors(count);
+    std::atomic<std::size_t> next{0};
+    auto run = [&]() {
+        for (std::size_t j = next++; j < count; j = next++) {
+            try {
+                fn(j);
+            } catch (...) {
+                errors[j] = std::current_exception();
+            }
         }
     };
     std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run, w);
-    run(0);
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run);
+    run();
     for (std::thread& t : pool) t.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);

@@ -260,13 +260,11 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
     };
     const double reach = static_cast<double>(params.choice_frames);
     std::size_t span_begin = 0;  // output windows before this one are fixed (up to a protected run)
-    bool dropped_last = false;   // the window before j was dropped by the last jump
     for (std::size_t j = 0; j < J;) {
         if (is_protected[j]) {
             if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1])
                 land_on_target(plan, span_begin, std::lround(target[j] - out), params, cost_of, out);
             copy(j, 1);
-            dropped_last = false;
             span_begin = plan.windows.size();
             ++j;
             continue;
@@ -278,7 +276,7 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         }
         // Scan ahead while copying once keeps the output within reach of its target; every
         // window where a jump would help is a candidate, the cheapest wins.
-        auto scan = [&](double reach_now, std::size_t& pick, double& pick_cost, bool no_merge, bool repeats_only) {
+        auto scan = [&](double reach_now, std::size_t& pick, double& pick_cost, bool repeats_only) {
             double at = out;
             pick = J;
             pick_cost = INFINITY;
@@ -287,10 +285,7 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
                 const double L = static_cast<double>(input.length(i));
                 const double e = target[i + 1] - (at + L);  // > 0: behind the target after one copy
                 const bool useful = std::abs(e) > std::max(0.5 * L - reach_now, 0.25 * L);
-                // Dropping the window right after a dropped one would make one jump over both,
-                // whose join is not what either window's cost measured.
-                const bool merges = e < 0.0 && i == j && no_merge;
-                if (useful && !merges && !(repeats_only && e < 0.0) && window_cost[i] < pick_cost) { pick = i; pick_cost = window_cost[i]; }
+                if (useful && !(repeats_only && e < 0.0) && window_cost[i] < pick_cost) { pick = i; pick_cost = window_cost[i]; }
                 if (std::abs(e) > 0.5 * L + reach_now) break;  // must have jumped by here
                 at += L;
             }
@@ -298,28 +293,25 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         };
         std::size_t pick = J;
         double pick_cost = INFINITY;
-        std::size_t i = scan(reach, pick, pick_cost, dropped_last, false);
-        if (pick == J && i == j) i = scan(reach, pick, pick_cost, false, false);  // nothing else: merge
+        std::size_t i = scan(reach, pick, pick_cost, false);
         const double wide = static_cast<double>(params.choice_wide_frames);
         if (wide > reach && pick != J && pick_cost > params.choice_cheap_cost) {
             // No clean repeat close by (a chirp: the window's whole-sample length fits its
             // period only here and there): look further for one. Repeats only: drops moved
-            // that far measured worse (chirp 0.69 -> 0.78 dB at r = 0.75).
+            // that far measured worse (chirp 0.73 -> 0.85 dB at r = 0.75).
             std::size_t wide_pick = J;
             double wide_cost = INFINITY;
-            const std::size_t wide_i = scan(wide, wide_pick, wide_cost, dropped_last, true);
+            const std::size_t wide_i = scan(wide, wide_pick, wide_cost, true);
             if (wide_pick != J && wide_cost < pick_cost) { pick = wide_pick; pick_cost = wide_cost; i = wide_i; }
         }
         if (pick == J) {  // no jump due before the next protected window (or the end)
             for (std::size_t k = j; k < i; ++k) copy(k, 1);
-            if (i > j) dropped_last = false;
             j = i;
             continue;
         }
         for (std::size_t k = j; k < pick; ++k) copy(k, 1);
         long c = copies_at(pick, out);
         if (c == 1) c = target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0;
-        dropped_last = c == 0;
         // Replaying a stretch costs more than doubling one window where the map asks for less
         // than twice the length (a few windows doubled here and there, or a local catch-up
         // after a protected run); from 2 on, doubles come back to back and buzz.

@@ -35,7 +35,7 @@ struct AudioAnalysisParams {
     double choice_wide_seconds = 0.008;  // ... or this far for a repeat where no window in that reach
     double choice_cheap_cost = 0.002;    // costs at most this (a chirp; a tone's windows all do)
     double shift_seconds = 0.000545;     // landing: a jump's lag may move this far to its best fit
-                                         // (24 samples at 44.1 kHz; 48 fits a chirp better, 0.69/0.60 dB, but plans 3x slower)
+                                         // (24 samples at 44.1 kHz; 48 fits a chirp better, 0.60 dB at r = 1.5, but plans 3x slower)
     OnsetParams onset;
     std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
     double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2

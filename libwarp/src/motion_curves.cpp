@@ -58,7 +58,8 @@ Vec3 rotation_vector_continuous(const Quat& q, const Vec3& previous) {
     return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
 }
 
-// fn(j) for j in [0, count) on up to `threads` threads, each taking the next joint not yet
+// fn(j, w) for j in [0, count) on up to `threads` threads (w: the thread, 0 .. threads - 1, for
+// scratch that one thread reuses), each taking the next joint not yet
 // taken (on a busy machine a fixed split waits for the thread that was descheduled). Each fn
 // writes only its own joint's data, so the result does not depend on who ran which joint; the
 // first exception (by joint) is rethrown here.
@@ -66,23 +67,23 @@ template <class Fn>
 void for_each_joint(std::size_t count, unsigned threads, const Fn& fn) {
     const std::size_t workers = std::min<std::size_t>(std::max(1u, threads), count);
     if (workers <= 1) {
-        for (std::size_t j = 0; j < count; ++j) fn(j);
+        for (std::size_t j = 0; j < count; ++j) fn(j, 0);
         return;
     }
     std::vector<std::exception_ptr> errors(count);
     std::atomic<std::size_t> next{0};
-    auto run = [&]() {
+    auto run = [&](std::size_t w) {
         for (std::size_t j = next++; j < count; j = next++) {
             try {
-                fn(j);
+                fn(j, w);
             } catch (...) {
                 errors[j] = std::current_exception();
             }
         }
     };
     std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run);
-    run();
+    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run, w);
+    run(0);
     for (std::thread& t : pool) t.join();
     for (const std::exception_ptr& e : errors)
         if (e) std::rethrow_exception(e);
@@ -143,11 +144,15 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         std::vector<double> heading;  // travel joint only
     };
     std::vector<JointRotation> rotations(J);
-    for_each_joint(J, params.threads, [&](std::size_t j) {
+    // One orientation buffer per thread, reused joint after joint: a fresh 3 MB one per joint
+    // costs its page faults again on every joint.
+    std::vector<std::vector<Quat>> orientations(std::max(1u, params.threads));
+    for_each_joint(J, params.threads, [&](std::size_t j, std::size_t w) {
         const JointChannels& jc = skeleton.joints[j];
         const bool travel = static_cast<int>(j) == L.travel_joint;
         if (!has_three_rotations(jc)) return;
-        std::vector<Quat> q(n);
+        std::vector<Quat>& q = orientations[w];
+        q.resize(n);
         for (std::size_t t = 0; t < n; ++t) q[t] = euler_degrees_to_quat(euler_of(jc, raw, t), jc.rotation_order);
         make_quat_signs_continuous(q);
         std::vector<double> heading;
@@ -287,7 +292,7 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         }
     }
 
-    for_each_joint(J, L.params.threads, [&](std::size_t j) {
+    for_each_joint(J, L.params.threads, [&](std::size_t j, std::size_t) {
         const JointChannels& jc = skeleton.joints[j];
         if (rv_channel[j][0] < 0) return;
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);

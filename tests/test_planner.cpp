@@ -164,3 +164,35 @@ TEST_CASE("with a join cost, the exact length is reached with every join within 
         }
     }
 }
+
+TEST_CASE("a repeat goes further to a clean window only where none close by is clean", "[planner]") {
+    // 100 windows of 100 frames, stretched x1.1: ten repeats, one due every ten windows. Every
+    // tenth window is clean (cost 0), the rest cost 0.3; the short reach (10 frames of timing
+    // error) cannot get to the clean ones, the wide one (40) can.
+    const Partition p = make_uniform_partition(10000, 100, 8);
+    std::vector<double> cost(p.window_count(), 0.3);
+    for (std::size_t j = 8; j + 1 < cost.size(); j += 10) cost[j] = 0.0;
+    PlannerParams params;
+    params.choice_frames = 10;
+    std::size_t dropped = 0;
+    auto repeated_costs = [&](const PlannerParams& pp) {
+        const Plan plan = plan_warp(p, cost, TimeMap::from_factor(1.1, 10.0), 1000, 11000, pp);
+        REQUIRE(plan.output_frames() == 11000);
+        const auto copies = copies_per_window(plan, p);
+        std::vector<double> costs;
+        dropped = static_cast<std::size_t>(std::count(copies.begin(), copies.end(), std::size_t{0}));
+        for (std::size_t j = 0; j < copies.size(); ++j)
+            if (copies[j] > 1) costs.push_back(cost[j]);
+        return costs;
+    };
+    const auto narrow = repeated_costs(params);
+    REQUIRE(*std::max_element(narrow.begin(), narrow.end()) == 0.3);
+    params.choice_wide_frames = 40;
+    params.choice_cheap_cost = 0.1;
+    const auto wide = repeated_costs(params);
+    REQUIRE(wide.size() == 10);  // ten clean repeats, no repeat-drop-repeat detours
+    REQUIRE(std::count(wide.begin(), wide.end(), 0.0) == 10);
+    REQUIRE(dropped == 0);
+    params.choice_cheap_cost = 0.5;  // every window counts as clean: the short reach is kept
+    REQUIRE(repeated_costs(params) == narrow);
+}

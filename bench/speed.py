@@ -202,7 +202,7 @@ def main():
         cpu = float(np.median([s[1] for s in startup]))
         rss = max(s[2] for s in startup)
         body.append("tfwarp's fixed cost, `tfwarp --help` (loading the executable and its shared "
-                    "libraries, FFmpeg's and cairo's included): CPU %.3f s, wall %.3f s, peak RSS "
+                    "libraries; FFmpeg and cairo are loaded only by the commands that need them): CPU %.3f s, wall %.3f s, peak RSS "
                     "%.1f MiB (median of %d).\n" % (cpu, wall, rss / 1024.0, len(startup)))
     # Targets of issue 7 on the 60 s file.
     lines = []

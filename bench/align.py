@@ -29,6 +29,7 @@ import numpy as np
 import scipy.signal
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report  # noqa: E402
 import wavio  # noqa: E402
 
 SENTENCES = [
@@ -256,7 +257,7 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
         e_worst.append({"guide_s": round(c, 2), "engine_ms": round(float(e_lags[k]) * 1000, 1),
                         "map_rate": round(float((np.interp(np.interp(c + 0.05, t, d), m[:, 0], m[:, 1]) -
                                                  np.interp(np.interp(c - 0.05, t, d), m[:, 0], m[:, 1])) / 0.1), 2)})
-    report = json.load(open(rep))
+    rep_json = json.load(open(rep))
     return {
         "seconds": seconds,
         "windows": int(len(err)),
@@ -285,10 +286,10 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
         "map_max_ms": float(np.max(map_err)),
         "worst_windows": worst,
         "rubberband_clicks": rubberband_click_error(tmp, t, d, seconds),
-        "confidence": report.get("confidence"),
+        "confidence": rep_json.get("confidence"),
         "wall_s": wall,
         "cpu_s": cpu,
-        "tfwarp_ms": report["timing_ms"]["total"],
+        "tfwarp_ms": rep_json["timing_ms"]["total"],
         "cmd": " ".join(os.path.basename(c) if c.startswith(tmp) else c for c in cmd),
     }
 
@@ -371,17 +372,6 @@ def two_voices_case(tfwarp, tmp):
         "per_word": [(w, round(float(e), 1)) for w, e in zip(WORDS, err)],
         "cmd": " ".join(os.path.basename(c) if c.startswith(tmp) else c for c in cmd),
     }
-
-
-def write_results(path, text):
-    begin, end = "<!-- align:begin -->", "<!-- align:end -->"
-    old = open(path).read() if os.path.exists(path) else ""
-    block = begin + "\n" + text.rstrip() + "\n" + end
-    if begin in old and end in old:
-        new = old[: old.index(begin)] + block + old[old.index(end) + len(end) :]
-    else:
-        new = old.rstrip() + "\n\n" + block + "\n"
-    open(path, "w").write(new)
 
 
 def main():
@@ -477,7 +467,7 @@ def main():
     text = "\n".join(lines)
     print(text)
     if not a.no_write:
-        write_results(a.results, text)
+        report.write_section("align", text, a.results)
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ import tempfile
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report  # noqa: E402
 import wavio  # noqa: E402
 
 
@@ -91,17 +92,6 @@ def run_case(tfwarp, walk, tmp, kind, bpm, seconds):
             "frames": j["output_frames"], "frames_expected": int(round(seconds * 30))}
 
 
-def write_results(path, text):
-    begin, end = "<!-- beats:begin -->", "<!-- beats:end -->"
-    old = open(path).read() if os.path.exists(path) else ""
-    block = begin + "\n" + text.rstrip() + "\n" + end
-    if begin in old and end in old:
-        new = old[: old.index(begin)] + block + old[old.index(end) + len(end):]
-    else:
-        new = old.rstrip() + "\n\n" + block + "\n"
-    open(path, "w").write(new)
-
-
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser()
@@ -161,7 +151,7 @@ def main():
     text = "\n".join(lines)
     print(text)
     if not a.no_write:
-        write_results(a.results, text)
+        report.write_section("beats", text, a.results)
 
 
 if __name__ == "__main__":

@@ -38,10 +38,11 @@ std::vector<double> prefix_energy(const std::vector<float>& x) {
     return sq;
 }
 
-// Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from a prefix sum of x^2.
+// Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from sq = prefix_energy(x)
+// (both owned by the caller: the full-rate ones are shared with the planner's join cost).
 class Similarity {
 public:
-    explicit Similarity(const std::vector<float>& x) : x_(x), sq_(prefix_energy(x)) {}
+    Similarity(const std::vector<float>& x, const std::vector<double>& sq) : x_(x), sq_(sq) {}
     double energy(std::size_t a, std::size_t h) const { return sq_[a + h] - sq_[a - h]; }
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
         const double s = dot(x_.data() + a - h, x_.data() + b - h, 2 * h);
@@ -53,7 +54,7 @@ public:
 
 private:
     const std::vector<float>& x_;
-    std::vector<double> sq_;
+    const std::vector<double>& sq_;
 };
 
 // Deterministic lengths for noise-like windows (no global state: one generator per analysis).
@@ -103,14 +104,18 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     const std::size_t radius = frames_of(params.jump_radius_seconds);
 
     const std::vector<double> mono = mono_mix(track);
-    const std::vector<float> monof(mono.begin(), mono.end());
-    const Similarity full(monof);
+    // The planner's join cost and the partition search read the same float copy and prefix sums.
+    auto join = std::make_shared<JoinCost>();
+    join->x.assign(mono.begin(), mono.end());
+    join->sq = prefix_energy(join->x);
+    const Similarity full(join->x, join->sq);
     // A 4x decimated copy finds the period cheaply; the full rate refines it.
     constexpr std::size_t D = 4;
     std::vector<float> dec(n / D);
     for (std::size_t i = 0; i < dec.size(); ++i)
         dec[i] = static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
-    const Similarity coarse(dec);
+    const std::vector<double> dec_sq = prefix_energy(dec);
+    const Similarity coarse(dec, dec_sq);
     const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, lo / D), hid = hi / D;
 
     // The lag in [lo, hi] at which the signal around a best repeats: the shortest lag whose
@@ -223,10 +228,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     result.planner.choice_cheap_cost = params.choice_cheap_cost;
     result.planner.shift_frames = frames_of(params.shift_seconds);
     result.planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds);
-    auto join = std::make_shared<JoinCost>();
-    join->sq = prefix_energy(monof);
-    join->x = monof;
-    result.planner.join_cost = join;
+    result.planner.join_cost = std::move(join);
     return result;
 }
 

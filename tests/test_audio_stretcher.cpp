@@ -31,8 +31,10 @@ Track test_signal(double seconds, double rate, unsigned seed) {
 }
 
 Track stream_in_blocks(const Track& in, const OutputClock& clock, const AudioAnalysisParams& params,
-                       std::mt19937& rng, StretchStats* stats = nullptr) {
-    AudioStretcher s(in.channel_count(), in.rate, clock, params);
+                       std::mt19937& rng, StretchStats* stats = nullptr, unsigned threads = 1) {
+    SectionParams sections;
+    sections.threads = threads;
+    AudioStretcher s(in.channel_count(), in.rate, clock, params, sections);
     Track out;
     out.rate = in.rate;
     out.channels.assign(in.channel_count(), {});
@@ -103,4 +105,60 @@ TEST_CASE("short inputs make one section and still hit the length", "[stretcher]
             REQUIRE(out.frames() == static_cast<std::size_t>(std::llround(r * n)));
         }
     }
+}
+
+TEST_CASE("sections warped on worker threads give exactly the samples of one thread", "[stretcher][threads]") {
+    // 45 s at 8 kHz: 8 sections, so several are in flight at once on every thread count.
+    const Track in = test_signal(45.0, 8000, 11);
+    const TimeMap map = TimeMap::from_points({{7.0, 5.0}, {19.0, 30.0}, {33.0, 37.0}}, in.seconds(), 52.0);
+    std::vector<OutputClock> clocks;
+    for (double r : {0.5, 0.8, 1.25, 2.0}) clocks.push_back(OutputClock::from_factor(r));
+    clocks.push_back(OutputClock::from_map(map, in.rate, in.frames(), 52 * 8000));
+    for (std::size_t k = 0; k < clocks.size(); ++k) {
+        StretchStats one_stats;
+        const Track one = stretch_audio(in, clocks[k], {}, {}, &one_stats);
+        REQUIRE(one_stats.sections == 8);
+        for (unsigned threads : {2u, 3u, 8u}) {
+            INFO("clock " << k << ", " << threads << " threads");
+            SectionParams sections;
+            sections.threads = threads;
+            StretchStats stats;
+            const Track whole = stretch_audio(in, clocks[k], {}, sections, &stats);
+            REQUIRE(whole.channels == one.channels);
+            REQUIRE(stats.sections == one_stats.sections);
+            REQUIRE(stats.input_windows == one_stats.input_windows);
+            REQUIRE(stats.output_windows == one_stats.output_windows);
+            REQUIRE(stats.jumps == one_stats.jumps);
+            // Streamed in random blocks and pulled as it comes: the same samples, in order.
+            std::mt19937 rng(threads);
+            REQUIRE(stream_in_blocks(in, clocks[k], {}, rng, nullptr, threads).channels == one.channels);
+        }
+    }
+}
+
+TEST_CASE("threads keep the fixed-window grid and the exact length", "[stretcher][threads]") {
+    const Track in = test_signal(30.0, 8000, 12);
+    AudioAnalysisParams params;
+    params.fixed_window = 500;
+    SectionParams sections;
+    sections.threads = 2;
+    for (double r : {0.7, 1.6}) {
+        const Track one = stretch_audio(in, OutputClock::from_factor(r), params);
+        const Track two = stretch_audio(in, OutputClock::from_factor(r), params, sections);
+        REQUIRE(two.frames() == static_cast<std::size_t>(std::llround(r * in.frames())));
+        REQUIRE(two.channels == one.channels);
+    }
+}
+
+TEST_CASE("a stretcher with threads can be dropped halfway without waiting for its input to end", "[stretcher][threads]") {
+    const Track in = test_signal(40.0, 8000, 13);
+    SectionParams sections;
+    sections.threads = 2;
+    {
+        AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.3), {}, sections);
+        std::vector<const float*> planar;
+        for (const auto& ch : in.channels) planar.push_back(ch.data());
+        s.push(planar.data(), in.frames() / 2);  // sections queued and running, never finished
+    }
+    SUCCEED("destroyed while sections were in flight");
 }

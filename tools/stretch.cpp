@@ -1,4 +1,9 @@
 // tfwarp stretch IN OUT: change a stream's duration to an exact length.
+#include <sched.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -27,6 +32,24 @@ namespace {
 
 // Audio keeps its quality within these ratios of output to input duration.
 constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
+
+// Sections warped at once, chosen as motion chooses its threads (motion_commands.cpp): the
+// cores of this process's CPU set, but 1 when the process already runs other threads (a
+// `tfwarp batch` job, whose jobs share the cores already), so batch does not oversubscribe.
+unsigned audio_threads() {
+    if (std::FILE* status = std::fopen("/proc/self/status", "r")) {
+        char line[256];
+        long threads = 1;
+        while (std::fgets(line, sizeof line, status))
+            if (std::sscanf(line, "Threads: %ld", &threads) == 1) break;
+        std::fclose(status);
+        if (threads > 1) return 1;
+    }
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return static_cast<unsigned>(CPU_COUNT(&set));
+    return 1;
+}
 
 int run_stretch_audio(const StretchRequest& r) {
     check_stretch_options(r);
@@ -81,7 +104,14 @@ int run_stretch_audio(const StretchRequest& r) {
     const warp::OutputClock output_clock =
         target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
                : warp::OutputClock::from_factor(*r.factor);
-    warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params);
+    warp::SectionParams section_params;
+    section_params.threads = audio_threads();
+#ifdef __GLIBC__
+    // The workers allocate from the main heap, which main() keeps and backs with huge pages: an
+    // arena of their own per thread would fault in and keep a second copy of a section's buffers.
+    if (section_params.threads > 1) mallopt(M_ARENA_MAX, 1);
+#endif
+    warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params, section_params);
     av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
 
     std::vector<std::vector<float>> in_block, out_block;

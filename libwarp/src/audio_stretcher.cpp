@@ -3,6 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <thread>
 #include <utility>
 
 #include "warp/error.hpp"
@@ -53,10 +58,89 @@ TimeMap OutputClock::local_map(long long s0, long long s1, double rate) const {
     return TimeMap::from_points(std::move(kept), in_s, out_s);
 }
 
+// One section's work: what it needs in, what it gives back. A section depends on nothing
+// else, so it can be warped on any thread.
+struct AudioStretcher::Section {
+    Track input;
+    std::optional<TimeMap> map;  // the section's share of the clock, in its own seconds
+    std::size_t out_frames = 0;
+    long long s1 = 0, o1 = 0;    // where the section ends in the input and in the output
+    Track warped;
+    std::size_t input_windows = 0, output_windows = 0, jumps = 0;
+    double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;
+    std::exception_ptr error;
+    bool done = false;  // guarded by Workers::mutex when there are workers
+
+    void run(const AudioAnalysisParams& params) {
+        try {
+            if (out_frames == 0) return;
+            using clock = std::chrono::steady_clock;
+            const auto ms = [](clock::time_point a, clock::time_point b) {
+                return std::chrono::duration<double, std::milli>(b - a).count();
+            };
+            const auto t0 = clock::now();
+            const Analysis a = analyse_audio(input, params);
+            const auto t1 = clock::now();
+            const Plan plan = plan_warp(a.partition, a.cost, *map, input.rate, out_frames, a.planner);
+            const auto t2 = clock::now();
+            warped = apply_plan(input, plan);
+            const auto t3 = clock::now();
+            analyse_ms = ms(t0, t1);
+            plan_ms = ms(t1, t2);
+            warp_ms = ms(t2, t3);
+            input_windows = a.partition.window_count();
+            output_windows = plan.windows.size();
+            jumps = plan.jump_count();
+        } catch (...) {
+            error = std::current_exception();
+        }
+        input = Track{};  // the input copy is not needed once warped
+    }
+};
+
+// Worker threads taking sections in the order they were queued.
+struct AudioStretcher::Workers {
+    std::mutex mutex;
+    std::condition_variable work, finished;
+    std::deque<Section*> queue;
+    bool stop = false;
+    std::vector<std::thread> threads;
+
+    Workers(unsigned count, const AudioAnalysisParams& params) {
+        for (unsigned i = 0; i < count; ++i) threads.emplace_back([this, &params] { loop(params); });
+    }
+    ~Workers() {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            stop = true;
+        }
+        work.notify_all();
+        for (std::thread& t : threads) t.join();
+    }
+    void loop(const AudioAnalysisParams& params) {
+        for (;;) {
+            Section* s = nullptr;
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                work.wait(lock, [this] { return stop || !queue.empty(); });
+                if (stop) return;
+                s = queue.front();
+                queue.pop_front();
+            }
+            s->run(params);
+            {
+                std::lock_guard<std::mutex> lock(mutex);
+                s->done = true;
+            }
+            finished.notify_all();
+        }
+    }
+};
+
 AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
                                AudioAnalysisParams analysis, SectionParams sections)
     : channels_(channels), rate_(rate), clock_(std::move(clock)), analysis_(analysis),
-      input_(channels), output_(channels) {
+      input_(channels), output_(channels), threads_(std::max(1u, sections.threads)) {
     if (channels == 0) throw Error("the input has no channels");
     if (!(rate > 0)) throw Error("the rate must be positive");
     std::size_t s = static_cast<std::size_t>(std::max(1.0, std::round(sections.section_seconds * rate)));
@@ -64,7 +148,11 @@ AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock cl
     if (analysis_.fixed_window > 0)
         s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) * analysis_.fixed_window;
     section_frames_ = s;
+    if (threads_ > 1) workers_ = std::make_unique<Workers>(threads_, analysis_);
 }
+
+// The workers are stopped (and joined) before the sections they may still be reading go.
+AudioStretcher::~AudioStretcher() { workers_.reset(); }
 
 void AudioStretcher::push(const float* const* planar, std::size_t frames) {
     if (finished_) throw Error("push after finish");
@@ -79,56 +167,88 @@ void AudioStretcher::finish() {
     if (finished_) return;
     finished_ = true;
     if (buffered() > 0) warp_section(buffered());
+    collect_ready(true);
 }
 
 void AudioStretcher::warp_section(std::size_t frames) {
     const long long s0 = consumed_, s1 = consumed_ + static_cast<long long>(frames);
     const long long o0 = clock_.output_frame(s0), o1 = clock_.output_frame(s1);
     if (o1 < o0) throw Error("the time map goes backwards");
-    const std::size_t out_frames = static_cast<std::size_t>(o1 - o0);
-    Track section;
-    section.rate = rate_;
-    section.channels.resize(channels_);
+    auto section = std::make_unique<Section>();
+    section->out_frames = static_cast<std::size_t>(o1 - o0);
+    section->s1 = s1;
+    section->o1 = o1;
+    section->input.rate = rate_;
+    section->input.channels.resize(channels_);
     for (std::size_t c = 0; c < channels_; ++c)
-        section.channels[c].assign(input_[c].begin() + static_cast<long>(head_),
-                                   input_[c].begin() + static_cast<long>(head_ + frames));
-    if (out_frames > 0) {
-        using clock = std::chrono::steady_clock;
-        const auto ms = [](clock::time_point a, clock::time_point b) {
-            return std::chrono::duration<double, std::milli>(b - a).count();
-        };
-        const auto t0 = clock::now();
-        const Analysis a = analyse_audio(section, analysis_);
-        const auto t1 = clock::now();
-        const Plan plan = plan_warp(a.partition, a.cost, clock_.local_map(s0, s1, rate_), rate_, out_frames, a.planner);
-        const auto t2 = clock::now();
-        Track warped = apply_plan(section, plan);
-        const auto t3 = clock::now();
-        stats_.analyse_ms += ms(t0, t1);
-        stats_.plan_ms += ms(t1, t2);
-        stats_.warp_ms += ms(t2, t3);
-        for (std::size_t c = 0; c < channels_; ++c) {
-            if (output_[c].empty())
-                output_[c] = std::move(warped.channels[c]);  // the usual case: pulled after each push
-            else
-                output_[c].insert(output_[c].end(), warped.channels[c].begin(), warped.channels[c].end());
-        }
-        stats_.input_windows += a.partition.window_count();
-        stats_.output_windows += plan.windows.size();
-        stats_.jumps += plan.jump_count();
-    }
-    ++stats_.sections;
+        section->input.channels[c].assign(input_[c].begin() + static_cast<long>(head_),
+                                          input_[c].begin() + static_cast<long>(head_ + frames));
+    if (section->out_frames > 0) section->map = clock_.local_map(s0, s1, rate_);
     consumed_ = s1;
-    produced_ = o1;
     head_ += frames;
     // Drop what is done once it outweighs what is left, so the buffer stays about a section.
     if (head_ > buffered()) {
         for (auto& ch : input_) ch.erase(ch.begin(), ch.begin() + static_cast<long>(head_));
         head_ = 0;
     }
+    if (!workers_) {
+        section->run(analysis_);
+        collect(*section);
+        return;
+    }
+    // Bounded: with every worker busy and one section queued, wait for the oldest.
+    if (in_flight_.size() > threads_) {
+        {
+            std::unique_lock<std::mutex> lock(workers_->mutex);
+            workers_->finished.wait(lock, [this] { return in_flight_.front()->done; });
+        }
+        collect_ready(false);
+    }
+    {
+        std::lock_guard<std::mutex> lock(workers_->mutex);
+        workers_->queue.push_back(section.get());
+        in_flight_.push_back(std::move(section));
+    }
+    workers_->work.notify_one();
+}
+
+void AudioStretcher::collect(Section& s) {
+    if (s.error) std::rethrow_exception(s.error);
+    if (s.out_frames > 0) {
+        for (std::size_t c = 0; c < channels_; ++c) {
+            if (output_[c].empty())
+                output_[c] = std::move(s.warped.channels[c]);  // the usual case: pulled after each push
+            else
+                output_[c].insert(output_[c].end(), s.warped.channels[c].begin(), s.warped.channels[c].end());
+        }
+        stats_.analyse_ms += s.analyse_ms;
+        stats_.plan_ms += s.plan_ms;
+        stats_.warp_ms += s.warp_ms;
+        stats_.input_windows += s.input_windows;
+        stats_.output_windows += s.output_windows;
+        stats_.jumps += s.jumps;
+    }
+    ++stats_.sections;
+    produced_ = s.o1;
+}
+
+void AudioStretcher::collect_ready(bool wait_all) {
+    while (!in_flight_.empty()) {
+        {
+            std::unique_lock<std::mutex> lock(workers_->mutex);
+            if (wait_all)
+                workers_->finished.wait(lock, [this] { return in_flight_.front()->done; });
+            else if (!in_flight_.front()->done)
+                return;
+        }
+        std::unique_ptr<Section> s = std::move(in_flight_.front());
+        in_flight_.pop_front();
+        collect(*s);
+    }
 }
 
 std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
+    if (workers_) collect_ready(false);
     out.resize(channels_);
     const std::size_t n = output_[0].size();
     for (std::size_t c = 0; c < channels_; ++c) {

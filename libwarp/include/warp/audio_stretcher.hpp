@@ -9,8 +9,13 @@
 // forced); the last section takes the remainder, merged with the one before it when shorter than
 // half a section. Each section's first and last windows are protected by the planner, so no
 // jump ever folds across a section boundary.
+//
+// Because sections are independent, they may be warped on worker threads (SectionParams::threads):
+// the output is handed over in section order and is the same, sample for sample, for any count.
 #include <cstddef>
+#include <deque>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "warp/audio_analysis.hpp"
@@ -39,6 +44,10 @@ private:
 
 struct SectionParams {
     double section_seconds = 6.0;
+    // Sections warped at once on this many worker threads; 0 or 1 = on the caller's thread.
+    // At most threads + 1 sections are in flight (each holds its own copy of its input), so
+    // memory stays bounded whatever the stream's length.
+    unsigned threads = 1;
 };
 
 struct StretchStats {
@@ -54,13 +63,17 @@ class AudioStretcher {
 public:
     AudioStretcher(std::size_t channels, double rate, OutputClock clock,
                    AudioAnalysisParams analysis = {}, SectionParams sections = {});
+    ~AudioStretcher();
+    AudioStretcher(const AudioStretcher&) = delete;
+    AudioStretcher& operator=(const AudioStretcher&) = delete;
 
     // Appends `frames` frames: planar[c] points at channel c's samples.
     void push(const float* const* planar, std::size_t frames);
-    // No more input: the last section is warped.
+    // No more input: the last section is warped (and, with threads, every section is waited for).
     void finish();
     // Moves every output frame ready so far to the end of out[c] (out is resized to the
-    // channel count). Returns the number of frames moved.
+    // channel count). Returns the number of frames moved. With threads, a section still being
+    // warped is not waited for: its output comes with a later pull.
     std::size_t pull(std::vector<std::vector<float>>& out);
 
     const StretchStats& stats() const { return stats_; }
@@ -68,8 +81,12 @@ public:
     long long output_frames() const { return produced_; }
 
 private:
+    struct Section;
+    struct Workers;
     std::size_t buffered() const { return input_.empty() ? 0 : input_[0].size() - head_; }
     void warp_section(std::size_t frames);
+    void collect(Section& done);      // appends a finished section's output, adds its stats
+    void collect_ready(bool wait_all);  // collects finished sections in order
 
     std::size_t channels_;
     double rate_;
@@ -82,6 +99,9 @@ private:
     long long produced_ = 0;     // output frames produced so far
     bool finished_ = false;
     StretchStats stats_;
+    unsigned threads_ = 1;
+    std::deque<std::unique_ptr<Section>> in_flight_;  // in section order
+    std::unique_ptr<Workers> workers_;
 };
 
 // The whole track through the same sections.

@@ -129,7 +129,8 @@ int run_stretch_motion(const StretchRequest& r) {
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
         resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
-    const warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    params.rate_curves = rate_flags(m.curves.layout);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
 
     warp::Track out_curves;
@@ -252,7 +253,8 @@ int run_loop_motion(const LoopRequest& r) {
     av::check_output_path(r.input, r.output);
     const LoadedMotion m = load_motion(r.input, r.root, r.groups);
     const warp::Track& curves = m.curves.track;
-    const warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    warp::MotionPlanParams params = plan_params(r.window, curves.frames());
+    params.rate_curves = rate_flags(m.curves.layout);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     if (!analysis.cycle_found && r.window == 0)
         throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "

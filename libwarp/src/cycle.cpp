@@ -173,4 +173,67 @@ Cycle detect_group_cycle(const Track& track, const std::vector<std::size_t>& cha
     return best;
 }
 
+Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& channels,
+                           const std::vector<double>& scale, const CycleParams& params) {
+    Cycle result;
+    const std::size_t n = track.frames();
+    const double rate = track.rate;
+    if (n < 8 || !(rate > 0) || channels.empty()) return result;
+    const std::size_t lo = std::max<std::size_t>(n / 2 + 1, static_cast<std::size_t>(std::ceil(params.min_seconds * rate)));
+    // Three frames of overlap at least: two velocities to compare, and a neighbour on each side.
+    const std::size_t hi = std::min<std::size_t>(n - 3, static_cast<std::size_t>(std::floor(params.max_seconds * rate)));
+    if (lo + 1 > hi) return result;
+    std::vector<std::vector<double>> x;
+    double var_x = 0.0, var_v = 0.0;
+    for (std::size_t c : channels) {
+        if (c >= track.channel_count() || c >= scale.size() || !(scale[c] > 0)) continue;
+        std::vector<double> v(n);
+        for (std::size_t t = 0; t < n; ++t) v[t] = track.channels[c][t] / scale[c];
+        double mean = 0.0, mean_d = 0.0;
+        for (std::size_t t = 0; t < n; ++t) mean += v[t];
+        mean /= static_cast<double>(n);
+        for (std::size_t t = 1; t < n; ++t) mean_d += v[t] - v[t - 1];
+        mean_d /= static_cast<double>(n - 1);
+        for (std::size_t t = 0; t < n; ++t) var_x += (v[t] - mean) * (v[t] - mean) / static_cast<double>(n);
+        for (std::size_t t = 1; t < n; ++t) {
+            const double d = v[t] - v[t - 1] - mean_d;
+            var_v += d * d / static_cast<double>(n - 1);
+        }
+        x.push_back(std::move(v));
+    }
+    if (x.empty() || !(var_x > 1e-18) || !(var_v > 1e-18)) return result;
+    var_x /= static_cast<double>(x.size());
+    var_v /= static_cast<double>(x.size());
+    // confidence at lag P, for P in [lo - 1, hi + 1] (the neighbours of the searched range).
+    auto confidence = [&](std::size_t P) {
+        double dx = 0.0, dv = 0.0;
+        for (const std::vector<double>& v : x) {
+            for (std::size_t t = 0; t + P < n; ++t) dx += (v[t + P] - v[t]) * (v[t + P] - v[t]);
+            for (std::size_t t = 0; t + P + 1 < n; ++t) {
+                const double d = (v[t + P + 1] - v[t + P]) - (v[t + 1] - v[t]);
+                dv += d * d;
+            }
+        }
+        dx /= static_cast<double>((n - P) * x.size());
+        dv /= static_cast<double>((n - P - 1) * x.size());
+        return 1.0 - 0.5 * (dx / (2.0 * var_x) + dv / (2.0 * var_v));
+    };
+    std::vector<double> conf(hi + 2, -INFINITY);
+    for (std::size_t P = lo - 1; P <= hi + 1; ++P) conf[P] = confidence(P);
+    std::size_t best = 0;
+    for (std::size_t P = lo; P <= hi; ++P)
+        if (conf[P] > conf[P - 1] && conf[P] >= conf[P + 1] && (best == 0 || conf[P] > conf[best])) best = P;
+    if (best == 0) return result;
+    double lag = static_cast<double>(best);
+    const double a = conf[best - 1], b = conf[best], c = conf[best + 1];
+    const double denom = a - 2.0 * b + c;
+    if (std::abs(denom) > 1e-12) lag += std::clamp(0.5 * (a - c) / denom, -0.5, 0.5);
+    result.frames = lag;
+    result.seconds = lag / rate;
+    result.confidence = std::clamp(b, -1.0, 1.0);
+    result.found = result.confidence >= params.min_confidence;
+    result.closing = true;
+    return result;
+}
+
 }  // namespace warp

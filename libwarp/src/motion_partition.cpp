@@ -31,6 +31,7 @@ double PoseDistance::mismatch(std::size_t a, std::size_t b, std::size_t radius) 
 }
 
 double PoseJoinCost::cost(std::size_t from, std::size_t to, std::size_t) const {
+    if (to < first_ || from > last_) return std::numeric_limits<double>::infinity();
     return distance_.mismatch(from, to, radius_);
 }
 
@@ -63,7 +64,9 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     const std::size_t lmin = static_cast<std::size_t>(std::max(4L, nominal - spread));
     const std::size_t lmax = static_cast<std::size_t>(std::max<long>(static_cast<long>(lmin), nominal + spread));
     std::size_t r = std::max<std::size_t>(2, params.radius);
-    if (n < lmin + 2 * r) r = n >= lmin + 4 ? (n - lmin) / 2 : 0;
+    // Bounds lie in [first, n - first]: every fold has its frames, and none is in a continuation.
+    const std::size_t margin = params.continued > 0 ? params.continued + 1 : 0;
+    if (n < lmin + 2 * std::max(r, margin)) r = n >= lmin + 4 && margin == 0 ? (n - lmin) / 2 : 0;
     if (r < 2) {
         out.partition = make_partition_from_bounds({0, n}, 0);
         out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
@@ -79,8 +82,9 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     // maximises the sum of (threshold^2 - seam^2), so clean cycles are all kept and a start-up,
     // a stop or a stumble at either end is left to the edge windows rather than bought at the
     // price of bounds off the phase.
+    const std::size_t first = std::max(r, margin);
     std::vector<double> best_seam;
-    for (std::size_t a = r; a + r <= n; ++a) {
+    for (std::size_t a = first; a + first <= n; ++a) {
         double m = std::numeric_limits<double>::infinity();
         for (std::size_t k = 0; k < lags; ++k) m = std::min(m, sq[k][a]);
         if (std::isfinite(m)) best_seam.push_back(m);
@@ -98,11 +102,11 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     const double none = -std::numeric_limits<double>::infinity();
     std::vector<double> value(n + 1, none);
     std::vector<long> prev(n + 1, -1);
-    for (std::size_t b = r; b + r <= n; ++b) {
+    for (std::size_t b = first; b + first <= n; ++b) {
         const double start = std::max(0.0, value[b]);  // a chain may also start at b
         for (std::size_t k = 0; k < lags; ++k) {
             const std::size_t e = b + lmin + k;
-            if (e + r > n || !std::isfinite(sq[k][b])) continue;
+            if (e + first > n || !std::isfinite(sq[k][b])) continue;
             const double v = start + threshold_sq - sq[k][b];
             if (v > value[e]) {
                 value[e] = v;
@@ -111,7 +115,7 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
         }
     }
     long end = -1;
-    for (std::size_t b = r; b + r <= n; ++b)
+    for (std::size_t b = first; b + first <= n; ++b)
         if (value[b] > none && (end < 0 || value[b] > value[end])) end = static_cast<long>(b);
     if (end < 0) {
         out.partition = make_partition_from_bounds({0, n}, 0);

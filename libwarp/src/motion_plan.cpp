@@ -82,7 +82,11 @@ Track select_channels(const Track& t, const std::vector<std::size_t>& channels) 
 // The group's cycle: the largest member cycle (paper), among the members that are nearly as
 // sure as the surest one, and not counting a member that locked onto a multiple of another
 // member's cycle (a noisy curve's autocorrelation can peak at two strides instead of one).
-Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels, const CycleParams& params) {
+// A group none of whose members shows a cycle, in a clip too short for the autocorrelation to
+// measure one (it needs two cycles; a lab clip of one gait cycle holds about 1.05): the lag where
+// the group's pose, all its curves together, comes back to itself (detect_closing_cycle).
+Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels, const CycleParams& params,
+                  const std::vector<double>& scale) {
     std::vector<Cycle> members;
     Cycle best_unfound;
     for (std::size_t c : channels) {
@@ -90,7 +94,10 @@ Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels,
         if (m.found) members.push_back(m);
         else if (m.confidence > best_unfound.confidence) best_unfound = m;
     }
-    if (members.empty()) return best_unfound;
+    if (members.empty()) {
+        const Cycle closing = detect_closing_cycle(curves, channels, scale, params);
+        return closing.found ? closing : best_unfound;
+    }
     double surest = 0.0;
     for (const Cycle& m : members) surest = std::max(surest, m.confidence);
     Cycle best;
@@ -123,12 +130,14 @@ PhaseMatchParams phase_match_params(std::size_t window, const MotionPlanParams& 
 // output gets back on the map about one cycle after an edge, and every free window is a cycle
 // (none is noise-like, to be cut anywhere).
 PlannerParams motion_planner_params(const Track& curves, const std::vector<std::size_t>& channels,
-                                    const Partition& p, std::size_t window, const MotionPlanParams& params) {
+                                    const Partition& p, std::size_t window, const MotionPlanParams& params,
+                                    std::size_t continued = 0) {
     PlannerParams planner = params.planner;
     if (planner.join_cost) return planner;
     std::size_t radius = 0;
     for (std::size_t r : p.radii) radius = std::max(radius, r);
-    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels), std::max<std::size_t>(1, radius));
+    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels), std::max<std::size_t>(1, radius),
+                                                       continued, curves.frames() - continued);
     planner.jump_radius = 0;
     planner.recovery_frames = window;
     planner.free_shift_cost = planner.protect_cost;
@@ -145,15 +154,73 @@ std::vector<std::size_t> all_channels(const Track& curves, const std::vector<Gro
     return all;
 }
 
+// The map of a continued clip: the continuation at each end at rate 1, the clip's map between.
+TimeMap continued_map(const TimeMap& map, double rate, std::size_t frames) {
+    const double e = static_cast<double>(frames) / rate;
+    std::vector<TimePoint> points{{e, e}};
+    for (const TimePoint& q : map.points())
+        if (q.input_seconds > 0.0) points.push_back({q.input_seconds + e, q.output_seconds + e});
+    return TimeMap::from_points(points, map.input_seconds() + 2.0 * e);
+}
+
+// A plan on the continued clip in the clip's frames: the edge windows lose their continuation.
+// Its folds at the first and last bounds may still read past the clip (it is the plan that was
+// applied to the continued clip, not one check_plan would accept on the clip alone).
+// Cut at output_frames of the clip's frames: later windows go, the last one kept ends there.
+Plan clip_plan(Plan plan, std::size_t continued, std::size_t n, std::size_t output_frames) {
+    plan.input_frames = n;
+    for (Segment& s : plan.windows) s.in_begin = s.in_begin >= continued ? s.in_begin - continued : 0;
+    if (plan.windows.empty()) return plan;
+    plan.windows.front().length -= continued;
+    plan.windows.back().length -= continued;
+    std::size_t at = 0, k = 0;
+    while (k < plan.windows.size() && at + plan.windows[k].length < output_frames) at += plan.windows[k++].length;
+    if (k < plan.windows.size()) {
+        plan.windows[k].length = output_frames - at;
+        plan.windows.resize(k + 1);
+        plan.radii.resize(k + 2);
+        plan.radii.back() = 0;
+    }
+    return plan;
+}
+
+Track middle_frames(const Track& t, std::size_t skip, std::size_t frames) {
+    Track out = make_track(t.channel_count(), frames, t.rate);
+    for (std::size_t c = 0; c < t.channel_count(); ++c)
+        std::copy(t.channels[c].begin() + static_cast<long>(skip), t.channels[c].begin() + static_cast<long>(skip + frames),
+                  out.channels[c].begin());
+    return out;
+}
+
 }  // namespace
+
+Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t frames, const std::vector<bool>& is_rate) {
+    const std::size_t n = curves.frames();
+    if (period >= n || frames > period) throw Error("internal error: a continuation needs frames <= period < clip");
+    Track out = make_track(curves.channel_count(), n + 2 * frames, curves.rate);
+    for (std::size_t c = 0; c < curves.channel_count(); ++c) {
+        const std::vector<float>& x = curves.channels[c];
+        std::vector<float>& y = out.channels[c];
+        std::copy(x.begin(), x.end(), y.begin() + static_cast<long>(frames));
+        const bool rate = c < is_rate.size() && is_rate[c];
+        const double end_offset = rate ? 0.0 : static_cast<double>(x[n - 1]) - x[n - 1 - period];
+        const double start_offset = rate ? 0.0 : static_cast<double>(x[period]) - x[0];
+        for (std::size_t t = 0; t < frames; ++t) {
+            y[frames + n + t] = static_cast<float>(x[n + t - period] + end_offset);
+            y[frames - 1 - t] = static_cast<float>(x[period - 1 - t] - start_offset);
+        }
+    }
+    return out;
+}
 
 std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
                                             const CycleParams& params) {
     std::vector<GroupCycle> out;
     const std::vector<double> spread = spreads(curves);
+    const std::vector<double> scale = pose_scales(spread);
     for (const ChannelGroup& g : groups) {
         // Constant curves have no cycle and would only add noise to the group's choice.
-        out.push_back({g, group_cycle(curves, moving(g.channels, spread), params)});
+        out.push_back({g, group_cycle(curves, moving(g.channels, spread), params, scale)});
     }
     return out;
 }
@@ -240,11 +307,46 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         for (std::size_t c = 0; c < curves.channel_count(); ++c) all.push_back(c);
     // Bounds where the pose is most like itself one window later, windows within a few
     // percent of the cycle: each window is one true cycle, so a repeat keeps its phase.
-    const PhaseMatchedPartition pm =
-        phase_matched_partition(pose_distance(curves, all), std::max(4.0, a.cycle_frames), phase_match_params(a.window, params));
-    a.partition = pm.partition;
+    PhaseMatchParams pmp = phase_match_params(a.window, params);
+    const double c = std::max(4.0, a.cycle_frames);
+    const long nominal = std::lround(c);
+    const std::size_t lmin = static_cast<std::size_t>(
+        std::max(4L, nominal - std::max(1L, std::lround(params.search_fraction * c))));
+    // A clip too short for one cycle and full folds on both sides (it holds a few frames past
+    // its cycle): continued at both ends by its cycle, for the folds.
+    const std::size_t period = static_cast<std::size_t>(nominal);
+    Track continued;
+    if (a.cycle_found && params.fixed_window == 0 && n < lmin + 2 * pmp.radius && period + 3 <= n &&
+        pmp.radius <= period) {
+        continued = continue_by_cycle(curves, period, pmp.radius, params.rate_curves);
+        pmp.continued = pmp.radius;
+    }
+    const Track& source = pmp.continued > 0 ? continued : curves;
+    PhaseMatchedPartition pm = phase_matched_partition(pose_distance(source, all), c, pmp);
+    if (pmp.continued > 0 && pm.partition.window_count() < 3) {  // no whole cycle even so
+        pmp.continued = 0;
+        pm = phase_matched_partition(pose_distance(curves, all), c, pmp);
+    }
+    const Track& measured = pmp.continued > 0 ? continued : curves;
     a.seam_mismatch = pm.seam_mismatch;
-    a.cost = motion_window_costs(curves, a.partition, all, params.protect_ratio);
+    a.cost = motion_window_costs(measured, pm.partition, all, params.protect_ratio);
+    if (pmp.continued > 0) {
+        a.continued = pmp.continued;
+        a.continued_period = period;
+        a.continued_partition = pm.partition;
+        std::vector<std::size_t> bounds{0};
+        for (std::size_t j = 1; j + 1 < pm.partition.bounds.size(); ++j) bounds.push_back(pm.partition.bounds[j] - a.continued);
+        bounds.push_back(n);
+        Partition& p = a.partition;
+        p = make_partition_from_bounds(bounds, 0);
+        for (std::size_t j = 1; j + 1 < p.bounds.size(); ++j) {
+            const std::size_t left = j == 1 ? p.length(0) : p.length(j - 1) / 2;
+            const std::size_t right = j + 2 == p.bounds.size() ? p.length(j) : p.length(j) / 2;
+            p.radii[j] = std::min({pm.partition.radii[j], left, right});
+        }
+    } else {
+        a.partition = pm.partition;
+    }
     // A window whose end does not meet its start (seam much worse than the median one) is not
     // repeated or dropped either.
     std::vector<double> seams;
@@ -264,6 +366,29 @@ MotionWarp warp_motion(const Track& curves,
                        const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
                        const MotionPlanParams& params) {
     MotionWarp w;
+    if (analysis.continued > 0) {
+        // The plan of the continued clip; its edge windows hold the continuation, cut off again.
+        const std::size_t e = analysis.continued;
+        const Track continued = continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves);
+        const PlannerParams planner = motion_planner_params(continued, all_channels(curves, analysis.groups),
+                                                            analysis.continued_partition, analysis.window, params, e);
+        // One whole cycle between two short edges: the output is the edges and whole copies of
+        // the cycle, at least output_frames of them, cut at output_frames (it ends in the last
+        // copy). Landing the exact length instead would move every jump off the cycle by a share
+        // of what is left, up to half a cycle.
+        const Partition& cp = analysis.continued_partition;
+        std::size_t planned = output_frames;
+        if (cp.window_count() == 3) {
+            const std::size_t cycle = cp.length(1), edges = curves.frames() - cycle;
+            const std::size_t copies = output_frames > edges ? (output_frames - edges + cycle - 1) / cycle : 1;
+            planned = edges + std::max<std::size_t>(1, copies) * cycle;
+        }
+        const Plan plan = plan_warp(cp, analysis.cost, continued_map(map, curves.rate, e), curves.rate, planned + 2 * e, planner);
+        w.curves = middle_frames(apply_plan(continued, plan), e, output_frames);
+        w.plans.push_back(clip_plan(plan, e, curves.frames(), output_frames));
+        w.partitions.push_back(analysis.partition);
+        return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
+    }
     const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), analysis.partition,
                                                         analysis.window, params);
     const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
@@ -321,70 +446,85 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
                        const MotionPlanParams& params) {
     const std::size_t n = curves.frames();
     if (cycles == 0) throw Error("a loop needs at least one cycle");
+    // A continued clip: the loop's frames are the clip's, its folds may read the continuation.
+    const std::size_t e = analysis.continued;
+    const Track continued = e > 0 ? continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves) : Track{};
+    const Track& source = e > 0 ? continued : curves;
+    const std::size_t m = source.frames();
     std::vector<std::size_t> all(curves.channel_count());
     for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
-    const PoseDistance distance = pose_distance(curves, all);
+    const PoseDistance distance = pose_distance(source, all);
 
     // The wrap is a jump like any repeat: its length is searched around the cycles, as the
-    // partition searches each window's, and its place where the pose matches best.
-    const double exact = analysis.cycle_frames * static_cast<double>(cycles);
-    const long centre = std::lround(exact);
-    const long reach = std::max(1L, std::lround(params.search_fraction * analysis.cycle_frames));
+    // partition searches each window's, and its place where the pose matches best. A clip that
+    // cannot hold the cycles gives its best single cycle, repeated.
     MotionLoop best;
     best.seam_mismatch = INFINITY;
     std::size_t best_total = 0, best_radius = 0;
-    for (long total = centre - reach; total <= centre + reach; ++total) {
-        if (total < static_cast<long>(4 * cycles)) continue;
-        const std::size_t T = static_cast<std::size_t>(total);
-        const std::size_t radius = window_radius(T / cycles, params.radius_fraction);
-        if (T + 2 * radius > n) continue;
-        const std::vector<double> sq = distance.squared_mismatch_at_lag(T, radius);
-        for (std::size_t s = radius; s + T + radius <= n; ++s) {
-            const double m = std::sqrt(sq[s]);
-            // Ties (perfect periodicity) go to the length nearest the exact cycle count.
-            const bool nearer = std::abs(static_cast<double>(T) - exact) < std::abs(static_cast<double>(best_total) - exact);
-            if (m < best.seam_mismatch - 1e-9 || (m < best.seam_mismatch + 1e-9 && nearer)) {
-                best.seam_mismatch = m;
-                best.begin = s;
-                best_total = T;
-                best_radius = radius;
+    const long reach = std::max(1L, std::lround(params.search_fraction * analysis.cycle_frames));
+    for (const std::size_t distinct : {cycles, std::size_t{1}}) {
+        const double exact = analysis.cycle_frames * static_cast<double>(distinct);
+        const long centre = std::lround(exact);
+        for (long total = centre - reach; total <= centre + reach; ++total) {
+            if (total < static_cast<long>(4 * distinct)) continue;
+            const std::size_t T = static_cast<std::size_t>(total);
+            const std::size_t radius = window_radius(T / distinct, params.radius_fraction);
+            if (T + 2 * radius > m || T > n) continue;
+            const std::vector<double> sq = distance.squared_mismatch_at_lag(T, radius);
+            for (std::size_t s = std::max(radius, e); s + T + radius <= m && s + T <= e + n; ++s) {
+                const double mm = std::sqrt(sq[s]);
+                // Ties (perfect periodicity) go to the length nearest the exact cycle count.
+                const bool nearer = std::abs(static_cast<double>(T) - exact) < std::abs(static_cast<double>(best_total) - exact);
+                if (mm < best.seam_mismatch - 1e-9 || (mm < best.seam_mismatch + 1e-9 && nearer)) {
+                    best.seam_mismatch = mm;
+                    best.begin = s;
+                    best.distinct = distinct;
+                    best_total = T;
+                    best_radius = radius;
+                }
             }
         }
+        if (std::isfinite(best.seam_mismatch) || distinct == 1) break;
     }
     if (!std::isfinite(best.seam_mismatch))
-        throw Error("the input (" + std::to_string(n) + " frames) is too short for " + std::to_string(cycles) +
-                    " cycles of " + std::to_string(analysis.window) + " frames and the overlap on both sides");
+        throw Error("the input (" + std::to_string(n) + " frames) is too short for one cycle of " +
+                    std::to_string(analysis.window) + " frames and the overlap on both sides");
 
-    // The loop's windows: cycles of nearly equal length.
-    std::vector<Segment> loop;
+    // The loop's windows: its distinct cycles, of nearly equal length, `cycles` of them in turn.
+    const std::size_t d = best.distinct;
+    std::vector<Segment> distinct_windows;
     std::size_t at = best.begin;
-    for (std::size_t k = 0; k < cycles; ++k) {
-        const std::size_t end = best.begin + (best_total * (k + 1) + cycles / 2) / cycles;
-        loop.push_back({at, end - at});
+    for (std::size_t k = 0; k < d; ++k) {
+        const std::size_t end = best.begin + (best_total * (k + 1) + d / 2) / d;
+        distinct_windows.push_back({at, end - at});
         at = end;
     }
+    std::vector<Segment> loop;
+    for (std::size_t k = 0; k < cycles; ++k) loop.push_back(distinct_windows[k % d]);
+    std::size_t loop_frames = 0;
+    for (const Segment& sgm : loop) loop_frames += sgm.length;
     // Unfold [last, all cycles, first]: the wrap joint then occurs at both ends, folded the same
     // way, so the middle part is exactly periodic.
     Plan& plan = best.plan;
-    plan.input_frames = n;
+    plan.input_frames = m;
     plan.windows.push_back(loop.back());
     plan.windows.insert(plan.windows.end(), loop.begin(), loop.end());
     plan.windows.push_back(loop.front());
-    std::size_t shortest = n;
-    for (const Segment& s : loop) shortest = std::min(shortest, s.length);
+    std::size_t shortest = m;
+    for (const Segment& sgm : loop) shortest = std::min(shortest, sgm.length);
     const std::size_t r = std::min(best_radius, shortest / 2);
     plan.radii.assign(plan.windows.size() + 1, r);
     plan.radii.front() = plan.radii.back() = 0;
     const std::string problem = check_plan(plan);
     if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
-    const Track unfolded = apply_plan(curves, plan);
-    const std::size_t first = loop.back().length;
-    best.curves = make_track(curves.channel_count(), best_total, curves.rate);
-    for (std::size_t c = 0; c < curves.channel_count(); ++c)
-        std::copy(unfolded.channels[c].begin() + static_cast<long>(first),
-                  unfolded.channels[c].begin() + static_cast<long>(first + best_total), best.curves.channels[c].begin());
-    best.window = best_total / cycles;
+    best.curves = middle_frames(apply_plan(source, plan), loop.back().length, loop_frames);
+    best.begin -= e;
+    best.window = loop_frames / cycles;
     best.cycles = cycles;
+    if (e > 0) {
+        plan.input_frames = n;
+        for (Segment& sgm : plan.windows) sgm.in_begin -= e;
+    }
     return best;
 }
 

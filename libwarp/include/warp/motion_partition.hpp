@@ -40,19 +40,28 @@ private:
 // The join cost the planner uses for motion: how unlike the frames around `to` are to those
 // around `from` (PoseDistance::mismatch over the partition's fold radius; the radius the
 // planner passes is 0 for motion, whose jumps fold with the partition's own radii).
+// On a continued clip (MotionAnalysis::continued) a jump may only land on the clip's frames
+// [first, last): a landing that would play the continuation costs infinity.
 class PoseJoinCost : public JoinCostModel {
 public:
-    PoseJoinCost(PoseDistance distance, std::size_t radius) : distance_(std::move(distance)), radius_(radius) {}
+    PoseJoinCost(PoseDistance distance, std::size_t radius, std::size_t first = 0,
+                 std::size_t last = std::numeric_limits<std::size_t>::max())
+        : distance_(std::move(distance)), radius_(radius), first_(first), last_(last) {}
     double cost(std::size_t from, std::size_t to, std::size_t radius) const override;
 
 private:
     PoseDistance distance_;
     std::size_t radius_;
+    std::size_t first_, last_;
 };
 
 struct PhaseMatchParams {
     std::size_t radius = 16;         // compared span each side of a bound = the fold radius
     double search_fraction = 0.06;   // window lengths within this share of the cycle (>= 1 frame) of it
+    // Frames at each end of the curves that are not the clip but its continuation by one cycle
+    // (warp/motion_plan.hpp: a clip too short for a cycle and its folds), there for the folds
+    // to read: no bound lies in them, each edge window keeps at least one frame of the clip.
+    std::size_t continued = 0;
 };
 
 struct PhaseMatchedPartition {

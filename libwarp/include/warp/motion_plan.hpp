@@ -47,6 +47,11 @@ struct MotionPlanParams {
     double protect_ratio = 3.0;       // a window this many times less alike than the median is never repeated
     GroupPhase phase = GroupPhase::Shared;
     PlannerParams planner{};
+    // Per curve: true for per-frame rates (warp::is_rate_curve: root speeds, turning). Only a
+    // continued clip reads it: a rate is continued as it is (its integral, the travel or the
+    // heading, continues from where the clip ends), so repeats keep the travel and turning per
+    // cycle. Empty: no rates.
+    std::vector<bool> rate_curves;
 };
 
 struct GroupCycle {
@@ -63,7 +68,25 @@ struct MotionAnalysis {
     Partition partition;        // phase-matched bounds (warp/motion_partition.hpp)
     std::vector<double> seam_mismatch;  // per window: pose mismatch between its bounds (inf: edge)
     std::vector<double> cost;   // per window
+    // A clip too short to hold one cycle and its folds on both sides (a lab clip of one gait
+    // cycle: 100 frames of a 96.5-frame cycle) is continued at each end by `continued` frames of
+    // its own cycle (continue_by_cycle, period continued_period), which only the folds read: the
+    // fold of a repeat then blends the small residue by which the cycle fails to close over the
+    // full fold radius instead of the few frames the clip holds past the cycle. `partition` is
+    // the clip's (its radii clipped to the clip); continued_partition is the same windows on the
+    // continued clip with the full radii, and the costs are measured there. 0: not continued.
+    std::size_t continued = 0;
+    std::size_t continued_period = 0;
+    Partition continued_partition;
 };
+
+// The clip continued by its own cycle: frames + n + frames frames, the clip in the middle; frame
+// n + t is frame n + t - period moved by the offset of the clip's last frame from the frame one
+// period before it, so the continuation starts where the clip ends (and likewise before frame 0,
+// by the offset of frame `period` from frame 0). A rate curve (is_rate[c]) is not moved: its
+// integral is the one that continues from the clip's end. Needs frames <= period < n.
+Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t frames,
+                        const std::vector<bool>& is_rate = {});
 
 std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
                                             const CycleParams& params);
@@ -99,6 +122,7 @@ Track resample_motion(const Track& curves, const TimeMap& map, std::size_t outpu
 struct MotionLoop {
     Track curves;             // cycles x window frames; its last frame flows into its first
     std::size_t begin = 0;    // input frame where the looped cycles start
+    std::size_t distinct = 0; // input cycles in the loop: `cycles`, or 1 (repeated) when the clip holds fewer
     std::size_t window = 0;   // frames per cycle
     std::size_t cycles = 0;
     double seam_mismatch = 0; // RMS (spread-scaled) difference across the wrap before folding
@@ -108,8 +132,9 @@ struct MotionLoop {
 // K whole cycles taken where the wrap (end of the last cycle joined to the start of the first)
 // matches best, joined by the same fold as any repeat, so that played on repeat there is no
 // seam. Total lengths within search_fraction of a cycle (at least one frame) of cycles x the
-// cycle are tried. Throws warp::Error when the input cannot hold the cycles and a fold radius
-// on both sides.
+// cycle are tried. A clip that cannot hold K cycles and a fold radius on both sides gives its
+// best single cycle K times (distinct = 1); a continued clip (MotionAnalysis::continued) lets
+// the folds read its continuation. Throws warp::Error when not even one cycle fits.
 MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std::size_t cycles,
                        const MotionPlanParams& params = {});
 

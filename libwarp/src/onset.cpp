@@ -109,6 +109,7 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         // kLanes transforms (2 kLanes frames) at a time.
         const LaneFft fft(F);
         std::unique_ptr<Lanes[]> re(new Lanes[F]), im(new Lanes[F]);
+        typedef float LaneFloats __attribute__((vector_size(kLanes * sizeof(float))));
         for (std::size_t t0 = 0; t0 < frames; t0 += 2 * kLanes) {
             for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t t = t0 + 2 * l;
@@ -121,11 +122,26 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
                 }
             }
             fft.transform(re.get(), im.get());
-            for (std::size_t l = 0; l < kLanes && t0 + 2 * l < frames; ++l) {
+            // The same arithmetic as add_power, for the four transforms at once; each frame's
+            // bands are still summed bin after bin in float.
+            float* pa[kLanes];
+            float* pb[kLanes];
+            for (std::size_t l = 0; l < kLanes; ++l) {
                 const std::size_t t = t0 + 2 * l;
-                float* pa = power.data() + t * bands;
-                add_power(pa, t + 1 < frames ? pa + bands : nullptr, reinterpret_cast<const double*>(re.get()) + l,
-                          reinterpret_cast<const double*>(im.get()) + l, kLanes);
+                pa[l] = t < frames ? power.data() + t * bands : nullptr;
+                pb[l] = t + 1 < frames ? power.data() + (t + 1) * bands : nullptr;
+            }
+            for (std::size_t k = 0; k < bins; ++k) {
+                const std::size_t m = k == 0 ? 0 : F - k;
+                const Lanes r = re[k], i = im[k], wr = re[m], wi = -im[m];
+                const Lanes ar = 0.5 * (r + wr), ai = 0.5 * (i + wi);
+                const Lanes br = 0.5 * (r - wr), bi = 0.5 * (i - wi);
+                const LaneFloats fa = __builtin_convertvector(ar * ar + ai * ai, LaneFloats);
+                const LaneFloats fb = __builtin_convertvector(br * br + bi * bi, LaneFloats);
+                for (std::size_t l = 0; l < kLanes; ++l) {
+                    if (pa[l]) pa[l][k / kBand] += fa[l];
+                    if (pb[l]) pb[l][k / kBand] += fb[l];
+                }
             }
         }
     } else {

@@ -1,13 +1,14 @@
 #pragma once
 // Measures of a warped motion shared by the motion tests: per-frame pose steps and angular
 // velocity jumps (joint rotations as quaternions, so Euler wraps do not count), Euler wraps,
-// arm-vs-leg lag and root travel.
+// arm-vs-leg lag, root travel and foot slide.
 #include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "av/motion_stream.hpp"
+#include "warp/forward_kinematics.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/rotation.hpp"
 
@@ -179,6 +180,52 @@ inline int best_lag(const std::vector<double>& a, const std::vector<double>& b, 
         if (count && c / count > best_c) { best_c = c / count; best = lag; }
     }
     return best;
+}
+
+// Foot slide: the mean horizontal speed (file units per frame, Y up) of the feet (joints named
+// Foot or Ankle, not Toe, as bench/motion.py picks them) while in contact, contact being the
+// lowest 15 % of the foot's height range; the mean over the feet. Only steps from frames in
+// [first, last) count (a section of the input: the cycles a warp repeats). 0 without feet.
+inline double foot_slide(const warp::SkeletonChannels& s, const warp::Track& raw, std::size_t first = 0,
+                         std::size_t last = static_cast<std::size_t>(-1)) {
+    std::vector<std::size_t> feet;
+    for (std::size_t j = 0; j < s.joints.size(); ++j) {
+        const std::string& n = s.joints[j].name;
+        const bool foot = n.find("Foot") != std::string::npos || n.find("foot") != std::string::npos ||
+                          n.find("Ankle") != std::string::npos || n.find("ankle") != std::string::npos;
+        if (foot && n.find("Toe") == std::string::npos && n.find("toe") == std::string::npos) feet.push_back(j);
+    }
+    const std::size_t frames = raw.frames();
+    if (feet.empty() || frames < 2) return 0.0;
+    std::vector<std::vector<warp::Vec3>> p(feet.size(), std::vector<warp::Vec3>(frames));
+    std::vector<warp::JointPose> poses;
+    std::vector<double> row(s.column_count);
+    for (std::size_t t = 0; t < frames; ++t) {
+        for (std::size_t c = 0; c < row.size(); ++c) row[c] = raw.channels[c][t];
+        warp::forward_kinematics(poses, s, row.data());
+        for (std::size_t k = 0; k < feet.size(); ++k) p[k][t] = poses[feet[k]].position;
+    }
+    double total = 0.0;
+    std::size_t counted = 0;
+    for (const auto& foot : p) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (const warp::Vec3& v : foot) {
+            lo = std::min(lo, v.y());
+            hi = std::max(hi, v.y());
+        }
+        double sum = 0.0;
+        std::size_t n = 0;
+        for (std::size_t t = first; t + 1 < frames && t < last; ++t) {
+            if (!(foot[t].y() < lo + 0.15 * (hi - lo))) continue;
+            sum += std::hypot(foot[t + 1].x() - foot[t].x(), foot[t + 1].z() - foot[t].z());
+            ++n;
+        }
+        if (n) {
+            total += sum / static_cast<double>(n);
+            ++counted;
+        }
+    }
+    return counted ? total / static_cast<double>(counted) : 0.0;
 }
 
 }  // namespace motion_metrics

@@ -1,6 +1,7 @@
 // Cycle detection: periods found to sub-sample precision, non-periodic input recognised.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
@@ -105,4 +106,50 @@ TEST_CASE("a long clip's cycle from excerpts: the period, the confidence, and a 
     CHECK_FALSE(detect_cycle(noise.data(), noise.size(), 30.0).found);
     const std::vector<float> flat(60000, 2.5f);
     CHECK_FALSE(detect_cycle(flat.data(), flat.size(), 30.0).found);
+}
+
+namespace {
+
+// Two curves of a gait whose cycle is `period` frames, `frames` long, with a start-to-end
+// drift of `residue` (the second pass over the cycle is not quite the first).
+Track one_cycle_clip(std::size_t frames, double period, double residue) {
+    Track t = make_track(2, frames, 100.0);
+    for (std::size_t i = 0; i < frames; ++i) {
+        const double ph = 2 * kPi * static_cast<double>(i) / period;
+        const double drift = residue * static_cast<double>(i) / static_cast<double>(frames);
+        t.channels[0][i] = static_cast<float>(std::sin(ph) + 0.4 * std::sin(2 * ph + 0.5) + drift);
+        t.channels[1][i] = static_cast<float>(0.7 * std::cos(ph - 0.3) + drift);
+    }
+    return t;
+}
+
+}  // namespace
+
+TEST_CASE("a clip of about one cycle finds it where the pose and its velocity come back", "[cycle]") {
+    // 100 frames of a 96.5-frame cycle (a lab clip of one gait cycle): beyond the reach of the
+    // autocorrelation, which needs two cycles.
+    const Track t = one_cycle_clip(100, 96.5, 0.05);
+    REQUIRE_FALSE(detect_cycle(t.channels[0].data(), t.frames(), t.rate).found);
+    const Cycle c = detect_closing_cycle(t, {0, 1}, {1.0, 1.0}, CycleParams{0.25, 2.5, 0.5});
+    REQUIRE(c.found);
+    CHECK(c.closing);
+    CHECK(c.frames == Approx(96.5).margin(1.0));
+    CHECK(c.seconds == Approx(c.frames / 100.0));
+    CHECK(c.confidence > 0.8);
+}
+
+TEST_CASE("a clip that only starts and ends in the same still pose has no closing cycle", "[cycle]") {
+    // Rest, one swing that does not recur, rest: the ends match in pose and in (zero) velocity
+    // only by standing still, and a still pose never comes back "with its motion".
+    Track t = make_track(2, 100, 100.0);
+    for (std::size_t i = 0; i < 100; ++i) {
+        const double u = std::clamp((static_cast<double>(i) - 10.0) / 80.0, 0.0, 1.0);
+        t.channels[0][i] = static_cast<float>(std::sin(kPi * u));
+        t.channels[1][i] = static_cast<float>(0.5 * std::sin(2 * kPi * u));
+    }
+    CHECK_FALSE(detect_closing_cycle(t, {0, 1}, {1.0, 1.0}, CycleParams{0.25, 2.5, 0.5}).found);
+    // A clip that holds two of the longest cycles searched leaves nothing beyond the
+    // autocorrelation's reach.
+    const Track longer = one_cycle_clip(600, 96.5, 0.0);
+    CHECK_FALSE(detect_closing_cycle(longer, {0, 1}, {1.0, 1.0}, CycleParams{0.25, 2.5, 0.5}).found);
 }

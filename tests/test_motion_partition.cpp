@@ -6,6 +6,7 @@
 #include <random>
 
 #include "warp/motion_partition.hpp"
+#include "warp/motion_plan.hpp"
 
 using namespace warp;
 
@@ -97,4 +98,32 @@ TEST_CASE("a clip too short for an interior window is one window", "[motion_part
     const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.0);
     REQUIRE(check_partition(pm.partition, 30).empty());
     CHECK(pm.partition.window_count() == 1);
+}
+
+// A clip of one cycle and a few frames (a lab clip of one gait cycle) cannot hold a cycle and
+// full folds on both sides; continued at both ends by its own cycle (for the folds only), it
+// keeps one whole-cycle window whose bounds lie in the clip and whose folds have the full radius.
+TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window with full folds", "[motion_partition]") {
+    const Track clip = gait(100, [](double) { return 96.5; });
+    const std::size_t e = 48;
+    const Track continued = continue_by_cycle(clip, 96, e);
+    REQUIRE(continued.frames() == 100 + 2 * e);
+    // The continuation starts where the clip ends: its first step is an ordinary step.
+    CHECK(std::abs(continued.channels[0][e + 100] - continued.channels[0][e + 99]) < 0.15);
+    CHECK(std::abs(continued.channels[0][e] - continued.channels[0][e - 1]) < 0.15);
+    PhaseMatchParams params;
+    params.radius = e;
+    params.continued = e;
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(continued), 96.5, params);
+    const Partition& p = pm.partition;
+    REQUIRE(check_partition(p, continued.frames()).empty());
+    REQUIRE(p.window_count() == 3);
+    CHECK(p.begin(1) > e);
+    CHECK(p.end(1) < e + 100);
+    CHECK(std::abs(static_cast<double>(p.length(1)) - 96.5) <= 1.0);
+    CHECK(p.radii[1] == e);
+    CHECK(p.radii[2] == e);
+    // Without the continuation the same clip only gets folds of a few frames.
+    const PhaseMatchedPartition bare = phase_matched_partition(distance_of(clip), 96.5, PhaseMatchParams{e, 0.06, 0});
+    CHECK(bare.partition.radii[1] < 8);
 }

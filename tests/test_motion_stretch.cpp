@@ -19,6 +19,7 @@ struct Prepared {
     av::MotionStream stream;
     MotionCurves curves;
     std::vector<ChannelGroup> groups;
+    MotionPlanParams params;  // with the rate curves, as the tools pass them
     MotionAnalysis analysis;
 };
 
@@ -30,7 +31,8 @@ Prepared prepare(const std::string& path, RootMode root = RootMode::Travel) {
     p.curves = motion_to_curves(p.stream.skeleton, p.stream.raw, cp);
     for (const JointGroup& g : automatic_joint_groups(p.stream.skeleton).groups)
         p.groups.push_back({g.name, curves_of_joints(p.curves.layout, g.joints), g.name.find("leg") != std::string::npos});
-    p.analysis = analyse_motion(p.curves.track, p.groups);
+    for (const Curve& c : p.curves.layout.curves) p.params.rate_curves.push_back(is_rate_curve(c.kind));
+    p.analysis = analyse_motion(p.curves.track, p.groups, p.params);
     return p;
 }
 
@@ -66,11 +68,24 @@ TEST_CASE("walks have a cycle of 33 +- 1 frames; kicks and playground jumps have
     }
 }
 
+TEST_CASE("a lab clip of one gait cycle (games105, 100 frames) has its cycle found where the pose comes back", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const Prepared p = prepare(dir + "/games105_walk_forward.bvh");
+    REQUIRE(p.analysis.cycle_found);
+    CHECK(p.analysis.groups[p.analysis.driving_group].cycle.closing);
+    CHECK(p.analysis.cycle_frames == Approx(96.5).margin(1.5));
+    // Too short for the cycle and its folds: continued by its cycle for the folds, one whole
+    // cycle between two short edge windows.
+    CHECK(p.analysis.continued > 0);
+    REQUIRE(p.analysis.partition.window_count() == 3);
+    CHECK(std::abs(static_cast<double>(p.analysis.partition.length(1)) - p.analysis.cycle_frames) <= 1.0);
+}
+
 // The project's own walk and the real walks, plus the clips of about two cycles (bvhpython:
-// 69 frames, whose only whole cycle lies inside its 180-degree turn): windows are placed at
+// 69 frames, whose only whole cycle lies inside its 180-degree turn) and of one (games105: 100
+// frames of a 96.5-frame cycle, continued by its cycle for the folds): windows are placed at
 // phase-matched bounds, so every repeat joins within the input's own 99th percentile.
-// games105 (one unclosed cycle, no clear cycle found) has no whole cycle to repeat: see
-// bench/RESULTS.md.
 struct StretchCase {
     std::string path;
     bool straight;  // walks straight: the displacement per cycle is kept, not only the path length
@@ -80,6 +95,7 @@ std::vector<StretchCase> stretch_cases(const std::string& dir) {
     std::vector<StretchCase> cases{{TFWARP_SOURCE_DIR "/media/walk.bvh", true}};
     for (const char* walk : kWalks) cases.push_back({dir + "/" + walk, true});
     cases.push_back({dir + "/bvhpython_test_freebvh.bvh", false});
+    cases.push_back({dir + "/games105_walk_forward.bvh", true});
     return cases;
 }
 
@@ -104,7 +120,7 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             INFO(sc.path << " x" << factor);
             const std::size_t frames = static_cast<std::size_t>(std::lround(factor * in_curves.frames()));
             const TimeMap map = TimeMap::from_factor(factor, in_curves.seconds());
-            const MotionWarp w = warp_motion(in_curves, p.analysis, map, frames);
+            const MotionWarp w = warp_motion(in_curves, p.analysis, map, frames, p.params);
             const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
             REQUIRE(raw.frames() == frames);
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
@@ -150,6 +166,7 @@ TEST_CASE("a loop of whole cycles flows from its last frame into its first", "[m
     if (dir.empty()) return;
     std::vector<std::string> paths{TFWARP_SOURCE_DIR "/media/walk.bvh"};
     for (const char* walk : kWalks) paths.push_back(dir + "/" + walk);
+    paths.push_back(dir + "/games105_walk_forward.bvh");  // one cycle, looped twice
     for (const std::string& path : paths) {
         for (RootMode root : {RootMode::Travel, RootMode::InPlace}) {
             INFO(path << (root == RootMode::InPlace ? " inplace" : " travel"));
@@ -157,7 +174,7 @@ TEST_CASE("a loop of whole cycles flows from its last frame into its first", "[m
             const auto in_stats = motion_metrics::frame_stats(p.stream.skeleton, p.stream.raw);
             const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
             const double jump99 = motion_metrics::percentile(in_stats.velocity_jump, 0.99);
-            const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2);
+            const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2, p.params);
             REQUIRE(loop.curves.frames() == Approx(2 * p.analysis.cycle_frames).margin(1.0 + 0.06 * p.analysis.cycle_frames));
             const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
@@ -216,4 +233,42 @@ TEST_CASE("a walk stretched by resampling keeps its travel but slows its cadence
     const Track raw = curves_to_motion(p.stream.skeleton, p.curves.layout, r);
     const double per_frame_in = motion_metrics::travel_per_frame(p.stream.skeleton, p.stream.raw);
     CHECK(motion_metrics::travel_per_frame(p.stream.skeleton, raw) == Approx(per_frame_in / 2).epsilon(0.05));
+}
+
+// Feet that were planted stay planted: stretched x2 and x3.5 and looped, the feet slide during
+// contact no more than in the input cycles that are repeated (the interior windows of the
+// stretch, the section a loop takes: sections of a capture slide differently, as in
+// bench/motion.py), within 3 % (loops 6 %). bvhpython is left out: its one whole cycle lies inside its
+// 180-degree turn, so its repeats join two phases of the turn (bench/RESULTS.md measures it).
+TEST_CASE("stretched and looped walks keep planted feet planted", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    std::vector<std::string> paths;
+    for (const char* walk : kWalks) paths.push_back(dir + "/" + walk);
+    paths.push_back(dir + "/games105_walk_forward.bvh");
+    for (const std::string& path : paths) {
+        const Prepared p = prepare(path);
+        const Partition& part = p.analysis.partition;
+        const double in = motion_metrics::foot_slide(p.stream.skeleton, p.stream.raw, part.begin(1),
+                                                     part.end(part.window_count() - 2));
+        REQUIRE(in > 0.0);
+        for (double factor : {2.0, 3.5}) {
+            const std::size_t frames = static_cast<std::size_t>(std::lround(factor * p.curves.track.frames()));
+            const MotionWarp w = warp_motion(p.curves.track, p.analysis, TimeMap::from_factor(factor, p.curves.track.seconds()),
+                                             frames, p.params);
+            const double out =
+                motion_metrics::foot_slide(p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
+            INFO(path << " x" << factor << ": foot slide " << out << " vs input " << in);
+            CHECK(out <= 1.03 * in);
+        }
+        const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2, p.params);
+        const double section = motion_metrics::foot_slide(p.stream.skeleton, p.stream.raw, loop.begin,
+                                                          loop.begin + loop.curves.frames() * loop.distinct / loop.cycles);
+        const double out =
+            motion_metrics::foot_slide(p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
+        INFO(path << " loop: foot slide " << out << " vs its input section " << section);
+        // The Bandai loops slide 3.5-4.6 % more than their section (the wrap's fold spans a
+        // contact; bench/RESULTS.md: 1.03-1.05), games105's one cycle 1 % less.
+        CHECK(out <= 1.06 * section);
+    }
 }

@@ -218,11 +218,28 @@ Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& c
         dv /= static_cast<double>((n - P - 1) * x.size());
         return 1.0 - 0.5 * (dx / (2.0 * var_x) + dv / (2.0 * var_v));
     };
+    // Still frames match any other still frames, pose and (zero) velocity: a clip that starts
+    // and ends at rest is not a cycle. A lag counts only where the frames it compares move at
+    // least a quarter as much as the clip does on average.
+    std::vector<double> speed(n, 0.0);
+    double mean_speed = 0.0;
+    for (std::size_t t = 0; t + 1 < n; ++t) {
+        for (const std::vector<double>& v : x) speed[t] += (v[t + 1] - v[t]) * (v[t + 1] - v[t]);
+        mean_speed += speed[t] / static_cast<double>(n - 1);
+    }
+    auto moving = [&](std::size_t P) {
+        double m = 0.0;
+        for (std::size_t t = 0; t + P + 1 < n; ++t) m += speed[t] + speed[t + P];
+        return m / (2.0 * static_cast<double>(n - P - 1)) >= 0.25 * mean_speed;
+    };
     std::vector<double> conf(hi + 2, -INFINITY);
-    for (std::size_t P = lo - 1; P <= hi + 1; ++P) conf[P] = confidence(P);
+    for (std::size_t P = lo - 1; P <= hi + 1; ++P) conf[P] = moving(P) ? confidence(P) : -INFINITY;
     std::size_t best = 0;
+    // A maximum between two measured neighbours (not at the edge of the still frames).
     for (std::size_t P = lo; P <= hi; ++P)
-        if (conf[P] > conf[P - 1] && conf[P] >= conf[P + 1] && (best == 0 || conf[P] > conf[best])) best = P;
+        if (std::isfinite(conf[P - 1]) && std::isfinite(conf[P + 1]) && conf[P] > conf[P - 1] && conf[P] >= conf[P + 1] &&
+            (best == 0 || conf[P] > conf[best]))
+            best = P;
     if (best == 0) return result;
     double lag = static_cast<double>(best);
     const double a = conf[best - 1], b = conf[best], c = conf[best + 1];

@@ -40,8 +40,9 @@ Cycle detect_group_cycle(const Track& track, const std::vector<std::size_t>& cha
 // (n/2, min(max_seconds x rate, n - 3)] and at least min_seconds, over the frames both ends have,
 // confidence(P) = 1 - (E|x(t+P) - x(t)|^2 / 2 var(x) + E|v(t+P) - v(t)|^2 / 2 var(v)) / 2
 // (v the frame-to-frame velocity; the autocorrelation's normalisation, on pose and velocity
-// alike). The cycle is the best local maximum, refined by parabolic interpolation; found when
-// its confidence reaches min_confidence. Empty lag range (a clip holding two of the longest
+// alike), at lags whose compared frames move at least a quarter as fast as the clip on average
+// (a clip starting and ending at rest is not a cycle). The cycle is the best local maximum,
+// refined by parabolic interpolation; found when its confidence reaches min_confidence. Empty lag range (a clip holding two of the longest
 // cycles searched): not found.
 Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& channels,
                            const std::vector<double>& scale, const CycleParams& params = {});

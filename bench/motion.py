@@ -186,8 +186,12 @@ def steady_frames(b, cycle):
     if xz is None or n <= span:
         return np.ones(n, bool)
     speed = np.linalg.norm(xz[span:] - xz[:-span], axis=1)
-    mask = np.zeros(n, bool)  # the span's centre frame; the outer half-spans stay unknown
+    mask = np.zeros(n, bool)  # the span's centre frame
     mask[span // 2:span // 2 + len(speed)] = speed >= 0.5 * np.median(speed)
+    # The outer half-spans take their nearest measured frame's verdict: a clip of about one
+    # cycle (games105: 100 frames, half-spans of 24) would otherwise keep only its middle half.
+    mask[:span // 2] = mask[span // 2]
+    mask[span // 2 + len(speed):] = mask[span // 2 + len(speed) - 1]
     return mask
 
 
@@ -344,13 +348,16 @@ def main():
             else:
                 m_from = re.search(r"from frame (\d+), (\d+) frames", r.stdout)
                 section = (int(m_from.group(1)), int(m_from.group(1)) + int(m_from.group(2))) if m_from else None
+                if section and "best cycle, repeated" in r.stdout:  # one input cycle, twice
+                    section = (section[0], section[0] + (section[1] - section[0]) // 2)
                 meas = measure(path, out, cycle, True, inplace=root == "inplace", section=section)
                 if root == "inplace":
                     meas["travel"] = float("nan")
                 rows.append((name, "tfwarp loop --root " + root, "2 cycles", meas, ""))
         if info["found"]:
             out = os.path.join(tmp, "%s_xfade_loop.bvh" % name)
-            crossfade_concat(path, out, 2 * cycle, loop_frames=2 * cycle + 8)
+            # Two cycles of the clip, or its one cycle twice when it holds fewer (games105).
+            crossfade_concat(path, out, 2 * cycle, loop_frames=min(n, 2 * cycle + 8 if 2 * cycle + 8 <= n else cycle + 8))
             rows.append((name, "crossfade loop", "2 cycles", measure(path, out, cycle, True), ""))
 
     lines = ["<!-- motion:begin -->", "## Motion: stretch and loop on real walks (bench/motion.py)", "",
@@ -373,12 +380,36 @@ def main():
              "removes the travel, so against the fixed floor every planted foot slides at walking speed by",
              "design: 2.2-2.7x; what is left on the treadmill, 1.0-1.3x, is the hips' surge within a stride,",
              "which in-place removes too).",
-             "bvhpython (69 frames) has no steady cycle: its one whole interior cycle lies inside its 180-degree",
-             "turn, so stretching repeats part of the turn; seams are clean, but the fold joins two phases of",
-             "the turn (foot slide 1.3-1.7x, path per cycle 7 % over that cycle's own). A 2-cycle loop",
-             "does not fit in 69 frames (1 cycle does). games105 holds one unclosed gait cycle (about 90 of",
-             "100 frames; no clear cycle is found): it has no whole cycle to repeat, and its lct rows are",
-             "the no-cycle fallback.", "",
+             "games105 (100 frames at 100 fps: one gait cycle and a few frames) is too short for the",
+             "autocorrelation, which needs two cycles of a lag: its cycle, 96.5 frames, is found where the",
+             "legs' pose and velocity come back to themselves (detect_closing_cycle, lags beyond half the",
+             "clip; confidence 0.68 / 0.94 for the left / right leg). The clip holds only 3-4 frames past",
+             "its cycle, so a fold on the clip alone has a radius of 2 frames, which cannot hide the residue",
+             "by which the cycle fails to close (0.074 rad RMS over the joints = 3.1x the input's p99 pose",
+             "step, at the best lag): the clip is continued at both ends by its own cycle (poses",
+             "level-matched, rates as they are), which only the folds read, and the fold then spreads the",
+             "residue over its full 48-frame radius. Its one interior window [1, 98) is repeated whole and",
+             "the output cut at the requested length (whole copies; landing the exact length would move",
+             "every jump off the cycle). Before: no cycle found, the no-cycle fallback (x2 / x3.5: 9.5 % /",
+             "18.9 % over p99, foot slide 3.5x / 4.9x) and no loop. Its max jump 1.09 is the input's own",
+             "frame 90, copied.",
+             "bvhpython (69 frames at 30 fps, cycle 34.3) cannot meet 'one-off events happen once': it",
+             "turns during frames 10-56 (turning rate >= 2 deg/frame; median 3.1 deg/frame over the clip),",
+             "so its straight walking is frames 0-9 and 57-68, 10 and 12 frames, a third of a cycle each,",
+             "less than one step. Every whole-cycle window of it turns 74-143 degrees; the one the folds",
+             "allow, [17, 51), turns 134 degrees, so every repeat adds a turn (x2 / x3.5 output turns",
+             "470 / 907 degrees instead of 180). The seams are clean (pose and velocity match), but that",
+             "window starts at 5.3 deg/frame and 3.5 units/frame and ends at 2.8 deg/frame and 2.4: the",
+             "fold joins two phases of a decelerating turn, so the root's motion no longer matches the",
+             "legs' and planted feet slide (1.99 / 2.65x the input's steady frames; 2.0 / 2.7x the",
+             "window's own contact speed, 0.46 units/frame). Its 2-cycle loop repeats its one cycle (it",
+             "holds 2.01 cycles, not the folds' overlap too): in place it is seamless (0.0 % over p99),",
+             "with travel the heading snaps back by the 282 degrees two cycles turn (max jump 3.65x p99",
+             "at the wrap).",
+             "Foot slide reference: the input's steady frames, the outer half-cycle of the clip taking the",
+             "verdict of its nearest measured frame (before, it was left out: a one-cycle clip kept only",
+             "its middle half; the Bandai stretch rows moved by -0.03..+0.02, bvhpython's reference now",
+             "includes its straight ends: 1.28 / 1.70 before for x2 / x3.5 with the old reference).", "",
              "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in |",
              "|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, method, req, m, note in rows:

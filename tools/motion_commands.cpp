@@ -265,8 +265,9 @@ int run_loop_motion(const LoopRequest& r) {
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
     // The loop's length follows the measured cycle (126.4 frames for 4 of 31.6 round to 127),
     // so say the frames a cycle it really has, not the window's whole-frame length.
-    std::printf("%s -> %s: %lld cycle%s from frame %zu, %zu frames (%.2f a cycle) at %s fps (%.3f s), %s%s\n",
-                r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s", loop.begin, raw.frames(),
+    std::printf("%s -> %s: %lld cycle%s%s from frame %zu, %zu frames (%.2f a cycle) at %s fps (%.3f s), %s%s\n",
+                r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s",
+                loop.distinct < loop.cycles ? " (the input's best cycle, repeated: it holds fewer)" : "", loop.begin, raw.frames(),
                 static_cast<double>(raw.frames()) / static_cast<double>(r.cycles), format_number(raw.rate).c_str(),
                 raw.seconds(),
                 window_note(analysis, "--window", r.window > 0).c_str(), root_note.c_str());

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include "av/motion_stream.hpp"
+#include "cli_run.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "warp/joint_groups.hpp"
@@ -271,4 +272,24 @@ TEST_CASE("stretched and looped walks keep planted feet planted", "[motion_stret
         // contact; bench/RESULTS.md: 1.03-1.05), games105's one cycle 1 % less.
         CHECK(out <= 1.06 * section);
     }
+}
+
+TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle and say so", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const std::string in = dir + "/games105_walk_forward.bvh";
+    tfwarp_test::TempDir tmp;
+    const std::string looped = tmp.file("loop.bvh"), stretched = tmp.file("x2.bvh");
+    const tfwarp_test::Run loop = tfwarp_test::run_tfwarp({"loop", in, looped, "--cycles", "2"});
+    INFO(loop.err);
+    REQUIRE(loop.status == 0);
+    CHECK(loop.out.find("2 cycles (the input's best cycle, repeated") != std::string::npos);
+    CHECK(loop.out.find("cycle 96.5 frames (left_leg)") != std::string::npos);
+    const av::MotionStream back = av::read_motion(looped);
+    CHECK(back.raw.frames() == Approx(2 * 96.5).margin(2.0));
+    const tfwarp_test::Run stretch = tfwarp_test::run_tfwarp({"stretch", in, stretched, "--factor", "2"});
+    INFO(stretch.err);
+    REQUIRE(stretch.status == 0);
+    CHECK(stretch.out.find("100 -> 200 frames") != std::string::npos);
+    CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }

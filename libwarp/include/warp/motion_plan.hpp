@@ -104,7 +104,7 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
 
 struct MotionWarp {
     Track curves;
-    std::vector<Plan> plans;         // one (Shared) or one per group (Independent)
+    std::vector<Plan> plans;         // one (Shared) or one per group (Independent; a continued clip: one)
     std::vector<Partition> partitions;
 };
 

@@ -140,7 +140,7 @@ struct AudioStretcher::Workers {
 AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
                                AudioAnalysisParams analysis, SectionParams sections)
     : channels_(channels), rate_(rate), clock_(std::move(clock)), analysis_(analysis),
-      input_(channels), output_(channels), threads_(std::max(1u, sections.threads)) {
+      output_(channels), threads_(std::max(1u, sections.threads)) {
     if (channels == 0) throw Error("the input has no channels");
     if (!(rate > 0)) throw Error("the rate must be positive");
     std::size_t s = static_cast<std::size_t>(std::max(1.0, std::round(sections.section_seconds * rate)));
@@ -156,7 +156,18 @@ AudioStretcher::~AudioStretcher() { workers_.reset(); }
 
 void AudioStretcher::push(const float* const* planar, std::size_t frames) {
     if (finished_) throw Error("push after finish");
-    for (std::size_t c = 0; c < channels_; ++c) input_[c].insert(input_[c].end(), planar[c], planar[c] + frames);
+    for (std::size_t done = 0; done < frames;) {
+        if (chunks_.empty() || chunks_.back()[0].size() == section_frames_) {
+            chunks_.emplace_back(channels_);
+            for (auto& ch : chunks_.back()) ch.reserve(section_frames_);
+        }
+        auto& chunk = chunks_.back();
+        const std::size_t take = std::min(frames - done, section_frames_ - chunk[0].size());
+        for (std::size_t c = 0; c < channels_; ++c)
+            chunk[c].insert(chunk[c].end(), planar[c] + done, planar[c] + done + take);
+        done += take;
+        buffered_ += take;
+    }
     stats_.peak_buffered_frames = std::max(stats_.peak_buffered_frames, buffered());
     // A section is warped once a section and a half is buffered behind it, so the last
     // section's merge rule can be decided without knowing the input's length.
@@ -179,18 +190,22 @@ void AudioStretcher::warp_section(std::size_t frames) {
     section->s1 = s1;
     section->o1 = o1;
     section->input.rate = rate_;
-    section->input.channels.resize(channels_);
-    for (std::size_t c = 0; c < channels_; ++c)
-        section->input.channels[c].assign(input_[c].begin() + static_cast<long>(head_),
-                                          input_[c].begin() + static_cast<long>(head_ + frames));
+    // A whole section is the first chunk, as pushed; the last section (finish) takes every chunk.
+    if (frames == chunks_.front()[0].size()) {
+        section->input.channels = std::move(chunks_.front());
+        chunks_.pop_front();
+    } else {
+        section->input.channels.resize(channels_);
+        for (std::size_t c = 0; c < channels_; ++c) section->input.channels[c].reserve(frames);
+        for (auto& chunk : chunks_)
+            for (std::size_t c = 0; c < channels_; ++c)
+                section->input.channels[c].insert(section->input.channels[c].end(), chunk[c].begin(), chunk[c].end());
+        chunks_.clear();
+        if (section->input.frames() != frames) throw Error("internal error: a section is not the input left");
+    }
+    buffered_ -= frames;
     if (section->out_frames > 0) section->map = clock_.local_map(s0, s1, rate_);
     consumed_ = s1;
-    head_ += frames;
-    // Drop what is done once it outweighs what is left, so the buffer stays about a section.
-    if (head_ > buffered()) {
-        for (auto& ch : input_) ch.erase(ch.begin(), ch.begin() + static_cast<long>(head_));
-        head_ = 0;
-    }
     if (!workers_) {
         section->run(analysis_);
         collect(*section);

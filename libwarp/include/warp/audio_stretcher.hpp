@@ -83,7 +83,7 @@ public:
 private:
     struct Section;
     struct Workers;
-    std::size_t buffered() const { return input_.empty() ? 0 : input_[0].size() - head_; }
+    std::size_t buffered() const { return buffered_; }
     void warp_section(std::size_t frames);
     void collect(Section& done);      // appends a finished section's output, adds its stats
     void collect_ready(bool wait_all);  // collects finished sections in order
@@ -93,8 +93,11 @@ private:
     OutputClock clock_;
     AudioAnalysisParams analysis_;
     std::size_t section_frames_;
-    std::vector<std::vector<float>> input_, output_;
-    std::size_t head_ = 0;       // first unprocessed frame in input_
+    // The input not yet warped, in chunks of one section each (the last one filling): a
+    // section is handed to its warp as it was pushed, without a copy.
+    std::deque<std::vector<std::vector<float>>> chunks_;
+    std::size_t buffered_ = 0;   // frames in chunks_
+    std::vector<std::vector<float>> output_;
     long long consumed_ = 0;     // input frames already warped
     long long produced_ = 0;     // output frames produced so far
     bool finished_ = false;

@@ -293,3 +293,41 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("100 -> 200 frames") != std::string::npos);
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
+
+// One-off events are not repeated (issue 4): a walk of 12 cycles with a 180-degree turn over one
+// cycle in the middle (turning rate and a changed stride there), stretched x2 and x3.5 by the
+// one window-cost planner: the output turns 180 degrees once, its extra cycles come from the
+// straight walking.
+TEST_CASE("a walk that turns once turns once when stretched", "[motion_stretch]") {
+    constexpr double kPi = 3.14159265358979323846;
+    const std::size_t n = 12 * 32;
+    Track t = make_track(4, n, 30.0);
+    const std::size_t turn_begin = 6 * 32 + 10, turn_end = turn_begin + 32;
+    for (std::size_t f = 0; f < n; ++f) {
+        const double ph = 2 * kPi * static_cast<double>(f) / 32.0;
+        const bool turning = f >= turn_begin && f < turn_end;
+        const double stride = turning ? 0.6 : 1.0;  // a turning step is shorter
+        t.channels[0][f] = static_cast<float>(stride * std::sin(ph));
+        t.channels[1][f] = static_cast<float>(stride * 0.5 * std::sin(ph + 1.3));
+        t.channels[2][f] = static_cast<float>(0.8 * std::cos(ph - 1.0) + (turning ? 0.3 : 0.0));
+        t.channels[3][f] = static_cast<float>(turning ? kPi / 32.0 : 0.0);  // turning rate per frame
+    }
+    const std::vector<ChannelGroup> groups{{"legs", {0, 1, 2, 3}, true}};
+    MotionPlanParams params;
+    params.rate_curves = {false, false, false, true};
+    const MotionAnalysis a = analyse_motion(t, groups, params);
+    REQUIRE(a.cycle_found);
+    REQUIRE(a.cycle_frames == Approx(32.0).margin(0.5));
+    auto total_turn = [](const Track& x) {
+        double s = 0;
+        for (float v : x.channels[3]) s += v;
+        return s;
+    };
+    for (double factor : {2.0, 3.5}) {
+        INFO("x" << factor);
+        const std::size_t frames = static_cast<std::size_t>(std::lround(factor * n));
+        const MotionWarp w = warp_motion(t, a, TimeMap::from_factor(factor, t.seconds()), frames, params);
+        REQUIRE(w.curves.frames() == frames);
+        CHECK(total_turn(w.curves) == Approx(kPi).epsilon(0.03));
+    }
+}

@@ -163,10 +163,10 @@ TimeMap continued_map(const TimeMap& map, double rate, std::size_t frames) {
     return TimeMap::from_points(points, map.input_seconds() + 2.0 * e);
 }
 
-// A plan on the continued clip in the clip's frames: the edge windows lose their continuation.
-// Its folds at the first and last bounds may still read past the clip (it is the plan that was
-// applied to the continued clip, not one check_plan would accept on the clip alone).
-// Cut at output_frames of the clip's frames: later windows go, the last one kept ends there.
+// A plan on the continued clip in the clip's frames, cut at output_frames: the edge windows
+// lose their continuation, windows past output_frames go, the last one kept ends there. Its
+// folds at the first and last jumps may read past the clip (it is the plan that was applied to
+// the continued clip, not one check_plan would accept on the clip alone).
 Plan clip_plan(Plan plan, std::size_t continued, std::size_t n, std::size_t output_frames) {
     plan.input_frames = n;
     for (Segment& s : plan.windows) s.in_begin = s.in_begin >= continued ? s.in_begin - continued : 0;
@@ -321,8 +321,7 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         continued = continue_by_cycle(curves, period, pmp.radius, params.rate_curves);
         pmp.continued = pmp.radius;
     }
-    const Track& source = pmp.continued > 0 ? continued : curves;
-    PhaseMatchedPartition pm = phase_matched_partition(pose_distance(source, all), c, pmp);
+    PhaseMatchedPartition pm = phase_matched_partition(pose_distance(pmp.continued > 0 ? continued : curves, all), c, pmp);
     if (pmp.continued > 0 && pm.partition.window_count() < 3) {  // no whole cycle even so
         pmp.continued = 0;
         pm = phase_matched_partition(pose_distance(curves, all), c, pmp);

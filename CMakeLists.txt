@@ -51,6 +51,10 @@ target_link_libraries(libwarp PUBLIC Eigen3::Eigen)
 # with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/dct4.cpp PROPERTIES
                             COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
+# The rotation kernels (libwarp/src/trig_kernels.hpp) vectorise only when sqrt need not set
+# errno and a select may compute both of its sides; neither changes a result.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/rotation.cpp PROPERTIES
+                            COMPILE_OPTIONS "-fno-math-errno;-fno-trapping-math")
 
 # av: file formats and media. The core (libsndfile, BVH/CSV text) is linked into tfwarp; the
 # parts that need FFmpeg or cairo (decoding containers, MP4 writing, preview frames, plots) are

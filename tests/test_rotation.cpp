@@ -80,3 +80,99 @@ TEST_CASE("quaternion signs are made continuous and the log map inverts the exp 
     }
     REQUIRE(quat_angle_between(Quat::Identity(), rotation_vector_to_quat(Vec3(0, 0, 1.0))) == Approx(1.0));
 }
+
+#include <cmath>
+#include <cstring>
+
+#include "trig_kernels.hpp"
+
+TEST_CASE("the polynomial sin, cos and atan2 are within 5e-16 of long double libm", "[rotation]") {
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    double worst_sin = 0, worst_cos = 0, worst_atan2 = 0;
+    for (int i = 0; i < 400000; ++i) {
+        const double x = i % 2 ? 7.0 * u(rng) : kernel::kSinCosKernelBound * u(rng);
+        double s = 0, c = 0;
+        kernel::sin_cos_kernel(x, s, c);
+        worst_sin = std::max(worst_sin, static_cast<double>(std::fabs(s - sinl(x))));
+        worst_cos = std::max(worst_cos, static_cast<double>(std::fabs(c - cosl(x))));
+        double y = u(rng), z = u(rng);
+        if (i % 3 == 0) y *= 1e-9;
+        if (i % 5 == 0) z *= 1e-9;
+        worst_atan2 = std::max(worst_atan2, static_cast<double>(std::fabs(kernel::atan2_kernel(y, z) - atan2l(y, z))));
+    }
+    CHECK(worst_sin < 5e-16);
+    CHECK(worst_cos < 5e-16);
+    CHECK(worst_atan2 < 5e-16);
+    // Edges: zeros (signs as std::atan2 gives them), axes, quadrant boundaries.
+    for (double y : {0.0, -0.0, 1.0, -1.0, 1e-300})
+        for (double x : {0.0, -0.0, 1.0, -1.0, 1e-300})
+            CHECK(kernel::atan2_kernel(y, x) == Approx(std::atan2(y, x)).margin(1e-15));
+    CHECK(std::signbit(kernel::atan2_kernel(-0.0, 1.0)));
+    CHECK(kernel::atan2_kernel(0.0, -1.0) == Approx(3.141592653589793));
+    CHECK(kernel::atan2_kernel(-0.0, -1.0) == Approx(-3.141592653589793));
+    for (int k = -8; k <= 8; ++k) {
+        double s = 0, c = 0;
+        const double x = k * 0.7853981633974483;
+        kernel::sin_cos_kernel(x, s, c);
+        CHECK(s == Approx(std::sin(x)).margin(5e-16));
+        CHECK(c == Approx(std::cos(x)).margin(5e-16));
+    }
+}
+
+TEST_CASE("the curve forms of the conversions give exactly the per-frame results, continuity included", "[rotation]") {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> angle(-400.0f, 400.0f), step(-25.0f, 25.0f), small(-0.6f, 0.6f);
+    for (const char* order : kOrders) {
+        INFO(order);
+        const std::size_t n = 700;  // more than two blocks
+        std::array<std::vector<float>, 3> e;
+        for (auto& c : e) c.resize(n);
+        float drift[3] = {angle(rng), angle(rng), angle(rng)};
+        for (std::size_t t = 0; t < n; ++t)
+            for (int k = 0; k < 3; ++k) {
+                drift[k] += step(rng);
+                e[k][t] = drift[k];
+                if (t % 97 == 5 && k == 1) e[k][t] = 90.0f;  // gimbal lock now and then
+            }
+        e[0][3] = 3e7f;  // beyond the kernels' range: libm's sin and cos there
+        std::vector<Quat> q(n);
+        euler_degrees_to_quats(q.data(), {e[0].data(), e[1].data(), e[2].data()}, n, order);
+        bool same = true;
+        for (std::size_t t = 0; t < n; ++t)
+            same = same && q[t].coeffs() == euler_degrees_to_quat({e[0][t], e[1][t], e[2][t]}, order).coeffs();
+        CHECK(same);
+
+        std::array<std::vector<float>, 3> back;
+        for (auto& c : back) c.resize(n);
+        const std::array<double, 3> start{10.0, -20.0, 30.0};
+        const std::array<double, 3> last =
+            quats_to_euler_degrees_continuous({back[0].data(), back[1].data(), back[2].data()}, q.data(), n, order, start);
+        std::array<double, 3> previous = start;
+        same = true;
+        for (std::size_t t = 0; t < n; ++t) {
+            previous = quat_to_euler_degrees_continuous(q[t], order, previous);
+            for (int k = 0; k < 3; ++k) same = same && back[k][t] == static_cast<float>(previous[k]);
+        }
+        CHECK(same);
+        CHECK(last == previous);
+
+        std::vector<Vec3> v(n);
+        quats_to_rotation_vectors(v.data(), q.data(), n);
+        std::array<std::vector<float>, 3> vf;
+        for (auto& c : vf) c.resize(n);
+        same = true;
+        for (std::size_t t = 0; t < n; ++t) {
+            same = same && v[t] == quat_to_rotation_vector(q[t]);
+            for (int k = 0; k < 3; ++k) vf[k][t] = t % 50 == 0 ? 0.0f : static_cast<float>(v[t][k] * small(rng));
+        }
+        CHECK(same);
+        vf[1][7] = 4e5f;  // beyond the kernels' range
+        std::vector<Quat> r(n);
+        rotation_vectors_to_quats(r.data(), {vf[0].data(), vf[1].data(), vf[2].data()}, n);
+        same = true;
+        for (std::size_t t = 0; t < n; ++t)
+            same = same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
+        CHECK(same);
+    }
+}

@@ -23,13 +23,6 @@ bool has_three_positions(const JointChannels& j) {
     return j.position_columns[0] >= 0 && j.position_columns[1] >= 0 && j.position_columns[2] >= 0;
 }
 
-// Euler angles of joint j at frame t, in the joint's channel order.
-std::array<double, 3> euler_of(const JointChannels& j, const Track& raw, std::size_t t) {
-    std::array<double, 3> e{};
-    for (int k = 0; k < 3; ++k) e[k] = raw.channels[j.rotation_columns[j.rotation_order[k] - 'X']][t];
-    return e;
-}
-
 std::array<double, 3> euler_of_row(const JointChannels& j, const std::vector<double>& row) {
     std::array<double, 3> e{};
     for (int k = 0; k < 3; ++k) e[k] = row[j.rotation_columns[j.rotation_order[k] - 'X']];
@@ -47,16 +40,18 @@ double unwrap_near(double angle, double previous) {
     return angle + 2.0 * kPi * std::round((previous - angle) / (2.0 * kPi));
 }
 
-// The log map continuous with the previous frame's vector: v and v - 2 pi v/|v| are the same
+// The rotation vector continuous with the previous frame's: v and v - 2 pi v/|v| are the same
 // rotation; take the one closer to `previous`, so a joint swinging past the reference's
 // opposite does not flip.
-Vec3 rotation_vector_continuous(const Quat& q, const Vec3& previous) {
-    const Vec3 v = quat_to_rotation_vector(q);
+Vec3 rotation_vector_continuous(const Vec3& v, const Vec3& previous) {
     const double n = v.norm();
     if (n < 1e-9) return v;
     const Vec3 other = v - (2.0 * kPi / n) * v;
     return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
 }
+
+// Frames per block of the per-joint conversions: the block's quaternions stay in cache.
+constexpr std::size_t kBlock = 256;
 
 // fn(j, w) for j in [0, count) on up to `threads` threads (w: the thread, 0 .. threads - 1, for
 // scratch that one thread reuses), each taking the next joint not yet
@@ -153,7 +148,9 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         if (!has_three_rotations(jc)) return;
         std::vector<Quat>& q = orientations[w];
         q.resize(n);
-        for (std::size_t t = 0; t < n; ++t) q[t] = euler_degrees_to_quat(euler_of(jc, raw, t), jc.rotation_order);
+        std::array<const float*, 3> angles;
+        for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
+        euler_degrees_to_quats(q.data(), angles, n, jc.rotation_order);
         make_quat_signs_continuous(q);
         std::vector<double> heading;
         if (travel) {
@@ -173,10 +170,17 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         std::array<std::vector<float>, 3>& rv = rotations[j].rv;
         for (auto& c : rv) c.resize(n);
         Vec3 previous = Vec3::Zero();
-        for (std::size_t t = 0; t < n; ++t) {
-            const Vec3 v = rotation_vector_continuous(inverse_reference * q[t], previous);
-            previous = v;
-            for (int k = 0; k < 3; ++k) rv[k][t] = static_cast<float>(v[k]);
+        Vec3 vectors[kBlock];
+        for (std::size_t first = 0; first < n; first += kBlock) {
+            const std::size_t m = std::min(kBlock, n - first);
+            Quat* block = q.data() + first;
+            for (std::size_t t = 0; t < m; ++t) block[t] = inverse_reference * block[t];
+            quats_to_rotation_vectors(vectors, block, m);
+            for (std::size_t t = 0; t < m; ++t) {
+                const Vec3 v = rotation_vector_continuous(vectors[t], previous);
+                previous = v;
+                for (int k = 0; k < 3; ++k) rv[k][first + t] = static_cast<float>(v[k]);
+            }
         }
         rotations[j].heading = std::move(heading);
     });
@@ -296,15 +300,22 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         const JointChannels& jc = skeleton.joints[j];
         if (rv_channel[j][0] < 0) return;
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);
-        for (std::size_t t = 0; t < n; ++t) {
-            Vec3 v;
-            for (int k = 0; k < 3; ++k) v[k] = curves.channels[rv_channel[j][k]][t];
-            Quat q = L.reference[j] * rotation_vector_to_quat(v);
-            if (L.uses_heading[j]) q = up_rotation(up, heading[t]) * q;
-            const std::array<double, 3> e = quat_to_euler_degrees_continuous(q, jc.rotation_order, previous);
-            previous = e;
-            for (int k = 0; k < 3; ++k)
-                raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']][t] = static_cast<float>(e[k]);
+        std::array<float*, 3> angles;
+        for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
+        Quat block[kBlock];
+        for (std::size_t first = 0; first < n; first += kBlock) {
+            const std::size_t m = std::min(kBlock, n - first);
+            rotation_vectors_to_quats(block,
+                                      {curves.channels[rv_channel[j][0]].data() + first,
+                                       curves.channels[rv_channel[j][1]].data() + first,
+                                       curves.channels[rv_channel[j][2]].data() + first},
+                                      m);
+            for (std::size_t t = 0; t < m; ++t) {
+                block[t] = L.reference[j] * block[t];
+                if (L.uses_heading[j]) block[t] = up_rotation(up, heading[first + t]) * block[t];
+            }
+            previous = quats_to_euler_degrees_continuous({angles[0] + first, angles[1] + first, angles[2] + first},
+                                                         block, m, jc.rotation_order, previous);
         }
     });
 

@@ -3,12 +3,16 @@
 #include <algorithm>
 #include <cmath>
 
+#include "trig_kernels.hpp"
+
 namespace warp {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kDegrees = 180.0 / kPi;
+// Frames per block of the curve forms: their scratch stays in the first-level cache.
+constexpr std::size_t kBlock = 256;
 
 int axis_of(char c) { return c - 'X'; }
 
@@ -34,50 +38,104 @@ double squared_distance(const std::array<double, 3>& a, const std::array<double,
     return d;
 }
 
-}  // namespace
+// The axes i, j, k of an order and s = +1 when it is cyclic (XYZ, YZX, ZXY), -1 otherwise:
+// in the frame with the axes renamed 0, 1, 2 in that order, cross products take the sign s.
+struct Axes {
+    int i, j, k;
+    double s;
+};
 
-bool is_euler_order(const std::string& order) {
-    if (order.size() != 3) return false;
-    std::string sorted = order;
-    std::sort(sorted.begin(), sorted.end());
-    return sorted == "XYZ";
-}
-
-Quat euler_degrees_to_quat(const std::array<double, 3>& angles_degrees, const std::string& order) {
-    Quat q = Quat::Identity();
-    for (int k = 0; k < 3; ++k) q = q * axis_rotation(axis_of(order[k]), angles_degrees[k] / kDegrees);
-    return q.normalized();
-}
-
-std::array<double, 3> quat_to_euler_degrees_continuous(const Quat& q, const std::string& order,
-                                                       const std::array<double, 3>& previous) {
+Axes axes_of(const std::string& order) {
     const int i = axis_of(order[0]), j = axis_of(order[1]), k = axis_of(order[2]);
-    // Cyclic orders (XYZ, YZX, ZXY) and the others differ only in signs of R = Ri Rj Rk:
-    //   R(i,k) = s sin b, R(j,k) = -s sin a cos b, R(k,k) = cos a cos b,
-    //   R(i,j) = -s cos b sin c, R(i,i) = cos b cos c.
-    const double s = ((j - i + 3) % 3 == 1) ? 1.0 : -1.0;
-    const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
-    const double sin_b = std::clamp(s * R(i, k), -1.0, 1.0);
-    const double b = std::asin(sin_b);
-    const double cos_b = std::sqrt(std::max(0.0, 1.0 - sin_b * sin_b));
+    return {i, j, k, ((j - i + 3) % 3 == 1) ? 1.0 : -1.0};
+}
 
+// The quaternion R_i(a0) R_j(a1) R_k(a2) (degrees), normalised, as w and its i, j, k
+// components: with the axes renamed, q_i q_j = (c0 c1, s0 c1, c0 s1, s s0 s1), then times
+// (c2, 0, 0, s2). Half angles above the kernel's bound need euler_to_quat_checked.
+TFWARP_KERNEL void euler_to_quat_renamed(double& w, double& qi, double& qj, double& qk, double a0, double a1,
+                                         double a2, double s) {
+    double s0, c0, s1, c1, s2, c2;
+    kernel::sin_cos_kernel(0.5 * (a0 / kDegrees), s0, c0);
+    kernel::sin_cos_kernel(0.5 * (a1 / kDegrees), s1, c1);
+    kernel::sin_cos_kernel(0.5 * (a2 / kDegrees), s2, c2);
+    const double w1 = c0 * c1, x1 = s0 * c1, y1 = c0 * s1, z1 = s * (s0 * s1);
+    const double w2 = w1 * c2 - z1 * s2;
+    const double x2 = x1 * c2 + s * (y1 * s2);
+    const double y2 = y1 * c2 - s * (x1 * s2);
+    const double z2 = z1 * c2 + w1 * s2;
+    const double inverse_norm = 1.0 / std::sqrt(x2 * x2 + y2 * y2 + z2 * z2 + w2 * w2);
+    w = w2 * inverse_norm;
+    qi = x2 * inverse_norm;
+    qj = y2 * inverse_norm;
+    qk = z2 * inverse_norm;
+}
+
+bool beyond_kernel(double degrees) { return !(std::fabs(0.5 * (degrees / kDegrees)) <= kernel::kSinCosKernelBound); }
+
+// euler_to_quat_renamed, with libm's sin and cos where the kernel's reduction is not exact.
+Quat euler_to_quat_checked(double a0, double a1, double a2, const Axes& o) {
+    double q[4];
+    if (beyond_kernel(a0) || beyond_kernel(a1) || beyond_kernel(a2)) {
+        Quat r = Quat::Identity();
+        const double a[3] = {a0, a1, a2};
+        const int axis[3] = {o.i, o.j, o.k};
+        for (int k = 0; k < 3; ++k) r = r * axis_rotation(axis[k], a[k] / kDegrees);
+        return r.normalized();
+    }
+    euler_to_quat_renamed(q[0], q[1 + o.i], q[1 + o.j], q[1 + o.k], a0, a1, a2, o.s);
+    return Quat(q[0], q[1], q[2], q[3]);
+}
+
+// The principal Euler angles (radians) of a quaternion, w and its i, j, k components (any
+// norm): R(i,k) = s sin b, R(j,k) = -s sin a cos b, R(k,k) = cos a cos b, R(i,j) = -s cos b
+// sin c, R(i,i) = cos b cos c, with R the normalised quaternion's matrix. `locked` when cos b
+// is too small for a and c to be told apart (gimbal lock).
+struct EulerPrincipal {
+    double a, b, c;
+    double cos_b;  // locked when !(cos_b > 1e-7)
+};
+
+TFWARP_KERNEL EulerPrincipal euler_principal(double w, double qi, double qj, double qk, double s) {
+    const double n2 = qi * qi + qj * qj + qk * qk + w * w;
+    const double t = 2.0 / n2;  // the matrix of q / |q|: 2 q q^T / |q|^2
+    const double r_ik = t * (qi * qk + s * (w * qj));
+    const double r_jk = t * (qj * qk - s * (w * qi));
+    const double r_kk = 1.0 - t * (qi * qi + qj * qj);
+    const double r_ij = t * (qi * qj - s * (w * qk));
+    const double r_ii = 1.0 - t * (qj * qj + qk * qk);
+    const double sin_b = std::min(1.0, std::max(-1.0, s * r_ik));
+    const double abs_sin_b = std::fabs(sin_b);
+    // (1 - x)(1 + x): exact factors near |x| = 1, where 1 - x^2 loses its digits.
+    const double cos_b = std::sqrt((1.0 - abs_sin_b) * (1.0 + abs_sin_b));
+    EulerPrincipal e;
+    e.b = kernel::atan2_kernel(sin_b, cos_b);  // asin(sin_b)
+    e.a = kernel::atan2_kernel(-s * r_jk, r_kk);
+    e.c = kernel::atan2_kernel(-s * r_ij, r_ii);
+    e.cos_b = cos_b;
+    return e;
+}
+
+// Among the Euler triples of the rotation, the one closest to `previous` (degrees).
+std::array<double, 3> euler_continuous(const EulerPrincipal& p, const Quat& q, const std::string& order,
+                                       const std::array<double, 3>& previous) {
     std::array<std::array<double, 3>, 2> candidates;
     std::size_t count = 0;
-    if (cos_b > 1e-7) {
-        const double a = std::atan2(-s * R(j, k), R(k, k));
-        const double c = std::atan2(-s * R(i, j), R(i, i));
-        candidates[count++] = {a * kDegrees, b * kDegrees, c * kDegrees};
+    if (p.cos_b > 1e-7) {
+        candidates[count++] = {p.a * kDegrees, p.b * kDegrees, p.c * kDegrees};
         // The other branch: (a + 180, 180 - b, c + 180) is the same rotation.
-        candidates[count++] = {a * kDegrees + 180.0, 180.0 - b * kDegrees, c * kDegrees + 180.0};
+        candidates[count++] = {p.a * kDegrees + 180.0, 180.0 - p.b * kDegrees, p.c * kDegrees + 180.0};
     } else {
         // Gimbal lock: only a +- c is determined. Keep a where it was and solve for c from
         // the rotation that remains about axis k: M = (Ri(a) Rj(b))^T R.
+        const int i = axis_of(order[0]), j = axis_of(order[1]), k = axis_of(order[2]);
+        const Eigen::Matrix3d R = q.normalized().toRotationMatrix();
         const double a = previous[0] / kDegrees;
         const Eigen::Matrix3d M =
-            (axis_rotation(i, a) * axis_rotation(j, b)).toRotationMatrix().transpose() * R;
+            (axis_rotation(i, a) * axis_rotation(j, p.b)).toRotationMatrix().transpose() * R;
         const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
         const double c = std::atan2(M(k2, k1), M(k1, k1));
-        candidates[count++] = {a * kDegrees, b * kDegrees, c * kDegrees};
+        candidates[count++] = {a * kDegrees, p.b * kDegrees, c * kDegrees};
     }
     std::array<double, 3> best{};
     double best_distance = INFINITY;
@@ -93,6 +151,71 @@ std::array<double, 3> quat_to_euler_degrees_continuous(const Quat& q, const std:
     return best;
 }
 
+// The log map of q (any norm), the shorter of q and -q: axis x angle.
+TFWARP_KERNEL void log_map(double* v, double w, double x, double y, double z) {
+    const double inverse_norm = 1.0 / std::sqrt(x * x + y * y + z * z + w * w);
+    const double sign = w < 0.0 ? -inverse_norm : inverse_norm;
+    w *= sign;
+    x *= sign;
+    y *= sign;
+    z *= sign;
+    const double s = std::sqrt(x * x + y * y + z * z);
+    // Small angle: angle ~ 2 s, axis v / s.
+    const double angle = 2.0 * kernel::atan2_kernel(s, w);
+    const double f = s < 1e-12 ? 2.0 : angle / (s < 1e-12 ? 1.0 : s);
+    v[0] = x * f;
+    v[1] = y * f;
+    v[2] = z * f;
+}
+
+// The exp map of the rotation vector (x, y, z) as (w, x, y, z), for |v| up to twice the
+// kernel's bound (exp_map_checked beyond).
+TFWARP_KERNEL void exp_map(double& qw, double& qx, double& qy, double& qz, double x, double y, double z) {
+    const double angle = std::sqrt(x * x + y * y + z * z);
+    double s, c;
+    kernel::sin_cos_kernel(0.5 * angle, s, c);
+    // Below 1e-12: (1, v / 2) normalised.
+    const bool tiny = angle < 1e-12;
+    const double tiny_w = 1.0 / std::sqrt(0.25 * (x * x + y * y + z * z) + 1.0);
+    const double scaled_sin = s / (tiny ? 1.0 : angle);
+    const double f = tiny ? 0.5 * tiny_w : scaled_sin;
+    qw = tiny ? tiny_w : c;
+    qx = x * f;
+    qy = y * f;
+    qz = z * f;
+}
+
+Quat exp_map_checked(double x, double y, double z) {
+    const double angle = std::sqrt(x * x + y * y + z * z);
+    if (!(0.5 * angle <= kernel::kSinCosKernelBound)) {
+        const double s = std::sin(0.5 * angle) / angle;
+        return Quat(std::cos(0.5 * angle), x * s, y * s, z * s);
+    }
+    double w, qx, qy, qz;
+    exp_map(w, qx, qy, qz, x, y, z);
+    return Quat(w, qx, qy, qz);
+}
+
+}  // namespace
+
+bool is_euler_order(const std::string& order) {
+    if (order.size() != 3) return false;
+    std::string sorted = order;
+    std::sort(sorted.begin(), sorted.end());
+    return sorted == "XYZ";
+}
+
+Quat euler_degrees_to_quat(const std::array<double, 3>& angles_degrees, const std::string& order) {
+    return euler_to_quat_checked(angles_degrees[0], angles_degrees[1], angles_degrees[2], axes_of(order));
+}
+
+std::array<double, 3> quat_to_euler_degrees_continuous(const Quat& q, const std::string& order,
+                                                       const std::array<double, 3>& previous) {
+    const Axes o = axes_of(order);
+    const double* c = q.coeffs().data();  // x, y, z, w
+    return euler_continuous(euler_principal(c[3], c[o.i], c[o.j], c[o.k], o.s), q, order, previous);
+}
+
 std::array<double, 3> quat_to_euler_degrees(const Quat& q, const std::string& order) {
     return quat_to_euler_degrees_continuous(q, order, {0.0, 0.0, 0.0});
 }
@@ -105,23 +228,13 @@ void make_quat_signs_continuous(std::vector<Quat>& quats) {
     for (std::size_t t = 1; t < quats.size(); ++t) quats[t] = quat_continuous_with(quats[t], quats[t - 1]);
 }
 
-Vec3 quat_to_rotation_vector(const Quat& q_in) {
-    Quat q = q_in.normalized();
-    if (q.w() < 0.0) q = Quat(-q.w(), -q.x(), -q.y(), -q.z());
-    const Vec3 v(q.x(), q.y(), q.z());
-    const double s = v.norm();
-    if (s < 1e-12) return 2.0 * v;  // small angle: angle ~ 2 s, axis v / s
-    const double angle = 2.0 * std::atan2(s, q.w());
-    return v * (angle / s);
+Vec3 quat_to_rotation_vector(const Quat& q) {
+    Vec3 v;
+    log_map(v.data(), q.w(), q.x(), q.y(), q.z());
+    return v;
 }
 
-Quat rotation_vector_to_quat(const Vec3& v) {
-    const double angle = v.norm();
-    if (angle < 1e-12) return Quat(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
-    const Vec3 axis = v / angle;
-    const double s = std::sin(0.5 * angle);
-    return Quat(std::cos(0.5 * angle), axis.x() * s, axis.y() * s, axis.z() * s);
-}
+Quat rotation_vector_to_quat(const Vec3& v) { return exp_map_checked(v.x(), v.y(), v.z()); }
 
 Quat mean_quat(const std::vector<Quat>& quats) {
     if (quats.empty()) return Quat::Identity();
@@ -138,6 +251,94 @@ Quat mean_quat(const std::vector<Quat>& quats) {
 double quat_angle_between(const Quat& a, const Quat& b) {
     const double d = std::min(1.0, std::abs(a.normalized().dot(b.normalized())));
     return 2.0 * std::acos(d);
+}
+
+void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
+                            const std::string& order) {
+    const Axes o = axes_of(order);
+    const float *a0 = angles[0], *a1 = angles[1], *a2 = angles[2];
+    double w[kBlock], v[3][kBlock];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        double *qi = v[o.i], *qj = v[o.j], *qk = v[o.k];
+        for (std::size_t t = 0; t < m; ++t)
+            euler_to_quat_renamed(w[t], qi[t], qj[t], qk[t], a0[first + t], a1[first + t], a2[first + t], o.s);
+        for (std::size_t t = 0; t < m; ++t) quats[first + t] = Quat(w[t], v[0][t], v[1][t], v[2][t]);
+        for (std::size_t t = 0; t < m; ++t)
+            if (beyond_kernel(a0[first + t]) || beyond_kernel(a1[first + t]) || beyond_kernel(a2[first + t]))
+                quats[first + t] = euler_to_quat_checked(a0[first + t], a1[first + t], a2[first + t], o);
+    }
+}
+
+void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
+    const float *v0 = v[0], *v1 = v[1], *v2 = v[2];
+    double w[kBlock], x[kBlock], y[kBlock], z[kBlock];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        for (std::size_t t = 0; t < m; ++t)
+            exp_map(w[t], x[t], y[t], z[t], v0[first + t], v1[first + t], v2[first + t]);
+        for (std::size_t t = 0; t < m; ++t) quats[first + t] = Quat(w[t], x[t], y[t], z[t]);
+        for (std::size_t t = 0; t < m; ++t)
+            if (!(std::fabs(v0[first + t]) + std::fabs(v1[first + t]) + std::fabs(v2[first + t]) <=
+                  kernel::kSinCosKernelBound))
+                quats[first + t] = exp_map_checked(v0[first + t], v1[first + t], v2[first + t]);
+    }
+}
+
+void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n) {
+    double w[kBlock], x[kBlock], y[kBlock], z[kBlock], r[3][kBlock];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        for (std::size_t t = 0; t < m; ++t) {
+            const Quat& q = quats[first + t];
+            w[t] = q.w();
+            x[t] = q.x();
+            y[t] = q.y();
+            z[t] = q.z();
+        }
+        for (std::size_t t = 0; t < m; ++t) {
+            double v[3];
+            log_map(v, w[t], x[t], y[t], z[t]);
+            r[0][t] = v[0];
+            r[1][t] = v[1];
+            r[2][t] = v[2];
+        }
+        for (std::size_t t = 0; t < m; ++t) vectors[first + t] = Vec3(r[0][t], r[1][t], r[2][t]);
+    }
+}
+
+std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
+                                                        std::size_t n, const std::string& order,
+                                                        const std::array<double, 3>& previous) {
+    const Axes o = axes_of(order);
+    std::array<double, 3> e = previous;
+    double w[kBlock], qi[kBlock], qj[kBlock], qk[kBlock];
+    double a[kBlock], b[kBlock], c[kBlock], cos_b[kBlock];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        const Quat* q = quats + first;
+        for (std::size_t t = 0; t < m; ++t) {
+            const double* coeffs = q[t].coeffs().data();  // x, y, z, w
+            w[t] = coeffs[3];
+            qi[t] = coeffs[o.i];
+            qj[t] = coeffs[o.j];
+            qk[t] = coeffs[o.k];
+        }
+        // The principal angles of the block first (no dependence between frames), then the
+        // choice among equivalent triples, which follows the previous frame.
+        for (std::size_t t = 0; t < m; ++t) {
+            const EulerPrincipal p = euler_principal(w[t], qi[t], qj[t], qk[t], o.s);
+            a[t] = p.a;
+            b[t] = p.b;
+            c[t] = p.c;
+            cos_b[t] = p.cos_b;
+        }
+        for (std::size_t t = 0; t < m; ++t) {
+            e = euler_continuous({a[t], b[t], c[t], cos_b[t]}, q[t], order, e);
+            for (int k = 0; k < 3; ++k) angles[k][first + t] = static_cast<float>(e[k]);
+        }
+    }
+    return e;
 }
 
 }  // namespace warp

@@ -7,6 +7,7 @@
 // e.g. "ZXY", and the rotation is R = R_Z(a0) * R_X(a1) * R_Y(a2), angles a0, a1, a2 in that
 // order, in degrees.
 #include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -49,5 +50,24 @@ Quat mean_quat(const std::vector<Quat>& quats);
 
 // Angle in radians of the rotation taking a to b (0 .. pi).
 double quat_angle_between(const Quat& a, const Quat& b);
+
+// Curve forms of the conversions above, for n frames at once (motion_curves converts every
+// joint's whole curve this way). They give exactly what the per-frame functions give (the same
+// arithmetic, in loops without calls that the compiler may vectorise). Both use our own
+// polynomial sin/cos/atan2 (libwarp/src/trig_kernels.hpp), within 5e-16 rad of libm's.
+
+// quats[t] = euler_degrees_to_quat({angles[0][t], angles[1][t], angles[2][t]}, order).
+void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
+                            const std::string& order);
+// quats[t] = rotation_vector_to_quat((v[0][t], v[1][t], v[2][t])).
+void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n);
+// vectors[t] = quat_to_rotation_vector(quats[t]).
+void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n);
+// e[t] = quat_to_euler_degrees_continuous(quats[t], order, e[t - 1]) with e[-1] = previous;
+// angles[k][t] = e[t][k] as float. Returns e[n - 1] (previous when n is 0), the double the next
+// frame's continuity starts from.
+std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
+                                                        std::size_t n, const std::string& order,
+                                                        const std::array<double, 3>& previous);
 
 }  // namespace warp

@@ -10,6 +10,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -166,4 +167,76 @@ TEST_CASE("plain decimals read as std::from_chars reads them, and other forms ar
             FAIL_CHECK(s << ": " << ours << " vs " << theirs);
     }
     CHECK(mismatches == 0);
+}
+
+namespace {
+
+// printf("%.*f") with its trailing zeros and a bare point dropped, "0" for a zero.
+std::string printf_fixed_trimmed(float v, int decimals) {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, static_cast<double>(v));
+    std::string s = buf;
+    if (s.find('.') != std::string::npos) {
+        while (s.back() == '0') s.pop_back();
+        if (s.back() == '.') s.pop_back();
+    }
+    if (s == "-0") s = "0";
+    return s;
+}
+
+std::string fixed_text(float v, int decimals) {
+    char buf[av::text::kMaxShortestChars];
+    return std::string(buf, av::text::write_fixed(buf, v, decimals));
+}
+
+}  // namespace
+
+TEST_CASE("fixed decimals are printf's rounded digits without trailing zeros, and read back within half a unit",
+          "[decimal_text]") {
+    CHECK(fixed_text(12.5f, 3) == "12.5");
+    CHECK(fixed_text(-0.25f, 5) == "-0.25");
+    CHECK(fixed_text(3.0f, 4) == "3");
+    CHECK(fixed_text(-0.0f, 4) == "0");
+    CHECK(fixed_text(-0.00004f, 4) == "0");
+    CHECK(fixed_text(0.00006f, 4) == "0.0001");
+    CHECK(fixed_text(-0.48968297f, 5) == "-0.48968");
+    CHECK(fixed_text(9.99999f, 3) == "10");
+    CHECK(fixed_text(0.125f, 2) == "0.12");   // a tie: to even, as printf
+    CHECK(fixed_text(0.375f, 2) == "0.38");
+    CHECK(fixed_text(2.5f, 1) == "2.5");
+    CHECK(fixed_text(1e10f, 3) == our_text(1e10f));  // beyond 2^32: the shortest text
+    std::size_t mismatches = 0, far = 0;
+    for (const float v : float_cases()) {
+        if (!(std::fabs(v) < 4294967296.0f)) continue;
+        for (int d = 1; d <= av::text::kMaxFixedDecimals; ++d) {
+            const std::string ours = fixed_text(v, d);
+            if (ours != printf_fixed_trimmed(v, d) && ++mismatches < 10)
+                FAIL_CHECK(v << " with " << d << ": " << ours << " vs " << printf_fixed_trimmed(v, d));
+            const double back = std::strtod(ours.c_str(), nullptr);
+            // Half a unit of the last digit, and strtod's own rounding of the text.
+            const double bound = 0.5 * std::pow(10.0, -d) + 4e-16 * std::fabs(static_cast<double>(v));
+            if (std::fabs(back - static_cast<double>(v)) > bound && ++far < 10)
+                FAIL_CHECK(v << " with " << d << " reads back as " << back);
+        }
+    }
+    CHECK(mismatches == 0);
+    CHECK(far == 0);
+}
+
+TEST_CASE("a number's printed decimals count its exponent, and the plain reader counts them as well", "[decimal_text]") {
+    const auto decimals = [](const std::string& s) { return av::text::printed_decimals(s.data(), s.data() + s.size()); };
+    CHECK(decimals("1.25") == 2);
+    CHECK(decimals("7") == 0);
+    CHECK(decimals("-7.") == 0);
+    CHECK(decimals("1e-05") == 5);
+    CHECK(decimals("1.5e2") == 0);
+    CHECK(decimals("2.5E-3") == 4);
+    CHECK(decimals("+.0083") == 4);
+    CHECK(decimals("1.25e+1") == 1);
+    for (const std::string s : {"12.5", ".0083", "-0", "7.", "-12.250", "3.14159265"}) {
+        double v = 0;
+        int d = -1;
+        REQUIRE(av::text::parse_plain_decimal(s.data(), s.data() + s.size(), v, d) != nullptr);
+        CHECK(d == decimals(s));
+    }
 }

@@ -52,7 +52,9 @@ TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, f
 TEST_CASE("a BVH motion written block by block is format_motion's text and reads back as the same floats", "[motion_stream]") {
     const tfwarp_test::TempDir tmp;
     const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
-    const av::MotionStream m = av::read_motion(path);
+    // Without the input's precision: every value as the shortest text of its float.
+    av::MotionStream m = av::read_motion(path);
+    m.decimals.clear();
     // Longer than many write blocks, with values of every kind: angles, tiny and large
     // numbers, negative zero, exact integers.
     warp::Track raw = warp::make_track(m.raw.channel_count(), 5000, m.raw.rate);
@@ -80,6 +82,65 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
     CHECK(out.joints.size() == in.joints.size());
     CHECK(out.frame_time == in.frame_time);
     CHECK(av::format_bvh_header(out, 3) == av::format_bvh_header(in, 3));
+}
+
+TEST_CASE("a BVH motion is written at its input's precision plus one decimal, and read back within half its last digit",
+          "[motion_stream]") {
+    const tfwarp_test::TempDir tmp;
+    const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
+    const av::MotionStream m = av::read_motion(path);
+    REQUIRE(m.decimals.size() == m.raw.channel_count());
+    // A joint's rotation channels share their precision.
+    for (const warp::JointChannels& j : m.skeleton.joints)
+        if (j.rotation_columns[0] >= 0 && j.rotation_columns[1] >= 0)
+            CHECK(m.decimals[j.rotation_columns[0]] == m.decimals[j.rotation_columns[1]]);
+    warp::Track raw = warp::make_track(m.raw.channel_count(), 3000, m.raw.rate);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-400.0f, 400.0f);
+    for (std::size_t c = 0; c < raw.channel_count(); ++c)
+        for (std::size_t t = 0; t < raw.frames(); ++t) raw.channels[c][t] = t % 9 == 0 ? u(rng) * 1e-6f : u(rng);
+    const std::string text = av::format_motion(m, raw);
+    av::write_motion(tmp.file("out.bvh"), m, raw, 2);
+    CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
+    const av::MotionStream back = av::read_motion(tmp.file("out.bvh"));
+    REQUIRE(back.raw.frames() == raw.frames());
+    std::size_t far = 0;
+    for (std::size_t c = 0; c < raw.channel_count(); ++c) {
+        const int d = m.decimals[c] + av::kExtraDecimals;
+        REQUIRE(d <= 8);
+        CHECK(back.decimals[c] <= d);
+        for (std::size_t t = 0; t < raw.frames(); ++t) {
+            const double v = raw.channels[c][t], b = back.raw.channels[c][t];
+            // Half a unit of the last printed digit, and the float the text reads as.
+            if (std::fabs(b - v) > 0.5 * std::pow(10.0, -d) + 6e-8 * std::fabs(v)) ++far;
+        }
+    }
+    CHECK(far == 0);
+}
+
+TEST_CASE("every real BVH file written back unchanged reads as the same floats", "[motion_stream]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const tfwarp_test::TempDir tmp;
+    std::size_t files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (entry.path().extension() != ".bvh") continue;
+        INFO(entry.path().string());
+        const av::MotionStream m = av::read_motion(entry.path().string());
+        av::write_motion(tmp.file("same.bvh"), m, m.raw, 2);
+        const av::MotionStream back = av::read_motion(tmp.file("same.bvh"));
+        REQUIRE(back.raw.channel_count() == m.raw.channel_count());
+        REQUIRE(back.raw.frames() == m.raw.frames());
+        bool same = true;
+        for (std::size_t c = 0; c < m.raw.channel_count(); ++c)
+            for (std::size_t t = 0; t < m.raw.frames(); ++t) same = same && back.raw.channels[c][t] == m.raw.channels[c][t];
+        CHECK(same);
+        // Not printed finer than needed: at most the input's precision plus the margin.
+        for (std::size_t c = 0; c < m.raw.channel_count(); ++c)
+            if (m.decimals[c] + av::kExtraDecimals <= 8) CHECK(back.decimals[c] <= m.decimals[c] + av::kExtraDecimals);
+        ++files;
+    }
+    CHECK(files >= 8);
 }
 
 TEST_CASE("a BVH motion written on several threads is the same text as on one", "[motion_stream]") {

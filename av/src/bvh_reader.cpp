@@ -8,6 +8,7 @@
 #include "decimal_text.hpp"
 #include "text_scan.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -40,8 +41,10 @@ public:
 
     // columns: null to keep the values in b.values (doubles, row-major); otherwise they go
     // there as floats, one vector per channel, and b.values stays empty.
-    Bvh parse(std::vector<std::vector<float>>* columns = nullptr) {
+    // decimals (with columns): per channel, the most digits after the point a value printed.
+    Bvh parse(std::vector<std::vector<float>>* columns = nullptr, std::vector<int>* decimals = nullptr) {
         columns_ = columns;
+        decimals_ = decimals;
         Bvh b;
         std::string_view t = token();
         if (t.empty()) fail(eof_line(), "empty file, expected HIERARCHY");
@@ -313,15 +316,19 @@ private:
     struct DoubleRows {
         std::vector<double>& values;
         void reserve(std::size_t values_hint, std::size_t) { values.reserve(values_hint); }
-        void add(std::size_t, double v) { values.push_back(v); }
+        void add(std::size_t, double v, int) { values.push_back(v); }
     };
     struct FloatColumns {
         std::vector<std::vector<float>>& columns;
+        std::vector<int>& decimals;
         void reserve(std::size_t values_hint, std::size_t cc) {
             for (auto& c : columns) c.reserve(values_hint / cc);
         }
         // The float nearest to the double, as a Track made from b.values holds it.
-        void add(std::size_t column, double v) { columns[column].push_back(static_cast<float>(v)); }
+        void add(std::size_t column, double v, int d) {
+            columns[column].push_back(static_cast<float>(v));
+            decimals[column] = std::max(decimals[column], d);
+        }
     };
 
     std::size_t read_rows(Bvh& b, std::uint64_t header_frames) {
@@ -330,7 +337,10 @@ private:
             return read_rows_into(sink, b.channel_count, header_frames);
         }
         columns_->assign(b.channel_count, {});
-        FloatColumns sink{*columns_};
+        std::vector<int> unused;
+        std::vector<int>& decimals = decimals_ ? *decimals_ : unused;
+        decimals.assign(b.channel_count, 0);
+        FloatColumns sink{*columns_, decimals};
         return read_rows_into(sink, b.channel_count, header_frames);
     }
 
@@ -351,21 +361,23 @@ private:
                 while (p < end && text::is_blank(*p)) ++p;
                 if (p == end || *p == '\n' || *p == '\r') break;
                 double v;
+                int decimals = 0;
                 // Plain decimals (what exporters write) by the fast reader, anything else by
                 // from_chars, then the careful path that also names errors; all give the same
                 // nearest double.
-                const char* q = text::parse_plain_decimal(p, end, v);
+                const char* q = text::parse_plain_decimal(p, end, v, decimals);
                 if (q && (q == end || text::is_space(*q))) {
-                    if (n < cc) sink.add(n, v);
+                    if (n < cc) sink.add(n, v, decimals);
                     p = q;
                 } else {
                     const auto r = std::from_chars(p, end, v);
                     if (r.ec == std::errc() && (r.ptr == end || text::is_space(*r.ptr)) && std::isfinite(v)) {
-                        if (n < cc) sink.add(n, v);
+                        if (n < cc) sink.add(n, v, text::printed_decimals(p, r.ptr));
                         p = r.ptr;
                     } else {
+                        const char* start = p;
                         p = slow_value(v, p, end, row, n);
-                        if (n < cc) sink.add(n, v);
+                        if (n < cc) sink.add(n, v, text::printed_decimals(start, p));
                     }
                 }
                 ++n;
@@ -409,6 +421,7 @@ private:
 
     std::string_view s_;
     std::vector<std::vector<float>>* columns_ = nullptr;
+    std::vector<int>* decimals_ = nullptr;
     const std::string& name_;
     std::vector<std::string>* warnings_;
     std::size_t pos_ = 0;
@@ -477,6 +490,11 @@ Bvh parse_bvh(std::string_view text, const std::string& name_for_errors, std::ve
 Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view text,
                       const std::string& name_for_errors, std::vector<std::string>* warnings) {
     return BvhParser(text, name_for_errors, warnings).parse(&columns);
+}
+
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
+                      const std::string& name_for_errors, std::vector<std::string>* warnings) {
+    return BvhParser(text, name_for_errors, warnings).parse(&columns, &decimals);
 }
 
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings) {

@@ -304,6 +304,61 @@ char* write_shortest_row(char* out, const float* values, std::size_t n, char las
     return out;
 }
 
+char* write_fixed(char* out, float v, int decimals) {
+    // Whole and fraction apart, both exact: the fraction of a float has at most 24 bits, so it
+    // times 10^decimals (at most 27 bits) is an exact double and its rounding is the rounding
+    // of the exact value. With decimals >= 1, ties to even on the fraction's digits are ties to
+    // even on the whole number's (10^decimals is even).
+    const double a = std::fabs(static_cast<double>(v));
+    if (!(a < 4294967296.0)) return write_shortest(out, v);
+    const double whole = static_cast<double>(static_cast<std::uint32_t>(a));
+    constexpr double kShift = 6755399441055744.0;  // 1.5 x 2^52: adding it rounds to an integer
+    const double scaled = ((a - whole) * kPow10[decimals] + kShift) - kShift;
+    auto int_part = static_cast<std::uint64_t>(whole);
+    auto frac_part = static_cast<std::uint32_t>(scaled);
+    if (frac_part == static_cast<std::uint32_t>(kPow10Int[decimals])) {
+        frac_part = 0;
+        ++int_part;
+    }
+    if (int_part == 0 && frac_part == 0) {
+        *out++ = '0';
+        return out;
+    }
+    if (v < 0.0f) *out++ = '-';
+    if (int_part == 0) {
+        *out++ = '0';
+    } else {
+        const int n = digit_count(int_part);
+        write_digits(out, int_part, n);
+        out += n;
+    }
+    if (frac_part == 0) return out;
+    // Trailing zeros off first, so the digits end where the text does.
+    int d = decimals;
+    while (frac_part % 10 == 0) {
+        frac_part /= 10;
+        --d;
+    }
+    *out++ = '.';
+    // d digits, leading zeros kept.
+    char* p = out + d;
+    for (int i = 0; i < d; ++i) {
+        *--p = static_cast<char>('0' + frac_part % 10);
+        frac_part /= 10;
+    }
+    return out + d;
+}
+
+char* write_row(char* out, const float* values, const signed char* decimals, std::size_t n, char last) {
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = values[i];
+        if (!std::isfinite(v)) return nullptr;
+        out = decimals[i] > 0 ? write_fixed(out, v, decimals[i]) : write_shortest(out, v);
+        *out++ = i + 1 < n ? ' ' : last;
+    }
+    return out;
+}
+
 double shortest_decimal_value(float v) {
     Decimal d;
     if (v != 0.0f && shortest_float(std::fabs(v), d)) {
@@ -320,7 +375,30 @@ double shortest_decimal_value(float v) {
     return out;
 }
 
-const char* parse_plain_decimal(const char* p, const char* last, double& value) {
+const char* parse_plain_decimal(const char* first, const char* last, double& value) {
+    int decimals = 0;
+    return parse_plain_decimal(first, last, value, decimals);
+}
+
+int printed_decimals(const char* p, const char* last) {
+    int after_point = 0;
+    while (p != last && *p != '.' && *p != 'e' && *p != 'E') ++p;
+    if (p != last && *p == '.')
+        for (++p; p != last && static_cast<unsigned>(*p - '0') < 10; ++p) ++after_point;
+    long exponent = 0;
+    if (p != last && (*p == 'e' || *p == 'E')) {
+        ++p;
+        const bool negative = p != last && *p == '-';
+        if (p != last && (*p == '-' || *p == '+')) ++p;
+        for (; p != last && static_cast<unsigned>(*p - '0') < 10 && exponent < 100000; ++p)
+            exponent = exponent * 10 + (*p - '0');
+        if (negative) exponent = -exponent;
+    }
+    const long d = after_point - exponent;
+    return d < 0 ? 0 : (d > 1000 ? 1000 : static_cast<int>(d));
+}
+
+const char* parse_plain_decimal(const char* p, const char* last, double& value, int& decimals_out) {
     const bool negative = p != last && *p == '-';
     if (negative) ++p;
     std::uint64_t m = 0;
@@ -346,6 +424,7 @@ const char* parse_plain_decimal(const char* p, const char* last, double& value) 
     double v = static_cast<double>(m);
     if (decimals) v /= kPow10[decimals];
     value = negative ? -v : v;
+    decimals_out = decimals;
     return p;
 }
 

@@ -26,13 +26,13 @@ void check_bvh_channels(const MotionStream& like, const warp::Track& raw) {
 }
 
 // Rows [first, last) of `raw` as BVH motion text into `out` (room for
-// (last - first) x channels x (kMaxShortestChars + 1) chars); returns the end. Values come back
-// from float: each is printed as the float it is (its shortest decimal: 0.1f is "0.1", not
-// "0.100000001490116"), which reads back as the same float. `rows` is scratch for the block
+// (last - first) x channels x (kMaxShortestChars + 1) chars); returns the end. Channel c with
+// decimals[c] digits after the point, or where that is -1 as the float it is (its shortest
+// decimal: 0.1f is "0.1", not "0.100000001490116"). `rows` is scratch for the block
 // in row order: reading 183 channels a value at a time each defeats the prefetcher, copying a
 // block of each channel first does not.
 char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<const float*>& columns,
-                      std::size_t first, std::size_t last) {
+                      const std::vector<signed char>& decimals, std::size_t first, std::size_t last) {
     const std::size_t cc = columns.size(), n = last - first;
     rows.resize(n * cc);
     for (std::size_t c = 0; c < cc; ++c) {
@@ -41,7 +41,7 @@ char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<con
     }
     for (std::size_t t = 0; t < n; ++t) {
         const float* row = rows.data() + t * cc;
-        char* end = text::write_shortest_row(out, row, cc, '\n');
+        char* end = text::write_row(out, row, decimals.data(), cc, '\n');
         if (!end) {
             std::size_t c = 0;
             while (std::isfinite(row[c])) ++c;
@@ -55,6 +55,18 @@ char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<con
 
 // Rows per block: about 64 KB of values, so the block's text stays in cache on its way out.
 std::size_t rows_per_block(std::size_t channels) { return std::max<std::size_t>(1, 16384 / std::max<std::size_t>(1, channels)); }
+
+// Digits after the point per channel for text::write_row: like.decimals plus the margin, or
+// -1 (shortest text) where that is more than write_fixed writes or nothing is known.
+std::vector<signed char> written_decimals(const MotionStream& like, std::size_t channels) {
+    std::vector<signed char> d(channels, -1);
+    if (like.decimals.size() != channels) return d;
+    for (std::size_t c = 0; c < channels; ++c) {
+        const int want = like.decimals[c] + kExtraDecimals;
+        if (like.decimals[c] >= 0 && want <= text::kMaxFixedDecimals) d[c] = static_cast<signed char>(want);
+    }
+    return d;
+}
 
 std::vector<const float*> column_pointers(const warp::Track& raw) {
     std::vector<const float*> columns;
@@ -103,10 +115,17 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
         m.format = MotionFormat::Bvh;
         {
             const std::string text = read_text_file(path);
-            m.bvh = parse_bvh_columns(m.raw.channels, text, path, warnings);
+            m.bvh = parse_bvh_columns(m.raw.channels, m.decimals, text, path, warnings);
         }
         m.raw.rate = 1.0 / m.bvh.frame_time;
         m.skeleton = skeleton_channels(m.bvh);
+        for (const warp::JointChannels& j : m.skeleton.joints) {
+            int most = -1;
+            for (long c : j.rotation_columns)
+                if (c >= 0) most = std::max(most, m.decimals[c]);
+            for (long c : j.rotation_columns)
+                if (c >= 0) m.decimals[c] = most;
+        }
         return m;
     }
     if (ext == "csv") {
@@ -130,11 +149,12 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
         check_bvh_channels(like, raw);
         std::string out = format_bvh_header(like.bvh, frames);
         const std::vector<const float*> columns = column_pointers(raw);
+        const std::vector<signed char> decimals = written_decimals(like, columns.size());
         const std::size_t block = rows_per_block(columns.size());
         std::vector<char> buffer(block * columns.size() * (text::kMaxShortestChars + 1));
         std::vector<float> rows;
         for (std::size_t t = 0; t < frames; t += block) {
-            char* end = format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block));
+            char* end = format_bvh_rows(buffer.data(), rows, columns, decimals, t, std::min(frames, t + block));
             out.append(buffer.data(), end);
         }
         return out;
@@ -166,6 +186,7 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     TextFileWriter out(path);
     out.write(header);
     const std::vector<const float*> columns = column_pointers(raw);
+    const std::vector<signed char> decimals = written_decimals(like, columns.size());
     const std::size_t block = rows_per_block(columns.size());
     const std::size_t block_chars = block * columns.size() * (text::kMaxShortestChars + 1);
     const std::size_t workers = std::max(1u, threads);
@@ -173,7 +194,8 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
         std::vector<char> buffer(block_chars);
         std::vector<float> rows;
         for (std::size_t t = 0; t < frames; t += block)
-            out.write(buffer.data(), format_bvh_rows(buffer.data(), rows, columns, t, std::min(frames, t + block)));
+            out.write(buffer.data(),
+                      format_bvh_rows(buffer.data(), rows, columns, decimals, t, std::min(frames, t + block)));
         out.commit();
         return;
     }
@@ -211,7 +233,7 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
                 char* p = s.text.data();
                 const std::size_t first = i * run_frames, last = std::min(frames, first + run_frames);
                 for (std::size_t t = first; t < last; t += block)
-                    p = format_bvh_rows(p, s.rows, columns, t, std::min(last, t + block));
+                    p = format_bvh_rows(p, s.rows, columns, decimals, t, std::min(last, t + block));
                 s.end = p;
             } catch (...) {
                 std::lock_guard<std::mutex> lock(mutex);

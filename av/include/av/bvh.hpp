@@ -66,6 +66,10 @@ Bvh parse_bvh(std::string_view text, const std::string& name_for_errors,
 // same errors and warnings.
 Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view text,
                       const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr);
+// The same, and per channel the most digits after the point that a value of it printed
+// (decimals[c]; "12.5" 1, "7" 0, "1e-05" 5): the precision the file was written with.
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
+                      const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr);
 // Reads and parses the file; errors name `path`.
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 

@@ -21,7 +21,18 @@ struct MotionStream {
     Bvh bvh;                          // BVH: hierarchy and frame time (values left empty)
     CurveTable csv;                   // CSV: names, time column, start (columns left empty)
     warp::SkeletonChannels skeleton;  // BVH: channel indices per joint; CSV: no joints
+    // BVH read by read_motion: per channel, the most digits after the point its values printed
+    // (a joint's three rotation channels share the largest of theirs, since a warped rotation
+    // mixes them). write_motion prints channel c with decimals[c] + kExtraDecimals digits after
+    // the point (trailing zeros dropped), or, beyond text::kMaxFixedDecimals or when this is
+    // empty, the shortest text that reads back as the same float.
+    std::vector<int> decimals;
 };
+
+// The written precision's margin over the input's: a value computed from the input (a warp
+// mixes frames near window joins; rotations go through quaternions) is written to within a
+// twentieth of the input's last printed digit.
+constexpr int kExtraDecimals = 1;
 
 // By extension: .bvh or .csv (any case). csv_rate: frames per second for a CSV without a time
 // column. Throws av::Error "path:line: problem".
@@ -30,7 +41,8 @@ MotionStream read_motion(const std::string& path, double csv_rate = 0,
 MotionStream motion_from_bvh(Bvh bvh);
 
 // The layout of `like` with the frames of `raw` (same channel count; any frame count and the
-// same rate). Written atomically (temporary file, renamed). Throws av::Error.
+// same rate), BVH values at like.decimals' precision. Written atomically (temporary file,
+// renamed). Throws av::Error.
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw);
 // The same, BVH text formatted on up to `threads` threads (same bytes for any count).
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw, unsigned threads);

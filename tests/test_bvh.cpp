@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -545,4 +546,75 @@ TEST_CASE("read_bvh names the path when the file is missing or a directory", "[b
         std::ofstream(tmp.file("empty.bvh"));
     }
     CHECK_THROWS_WITH(av::read_bvh(tmp.file("empty.bvh")), Catch::Contains("empty.bvh:1:"));
+}
+
+TEST_CASE("a long BVH read in two halves gives one pass's values, precision, errors and line numbers", "[bvh]") {
+    // 2 MB of rows (the split needs at least 1 MB), CRLF line ends, decimals that differ by
+    // half: the second half prints one more digit in channel 4.
+    std::string text = "HIERARCHY\r\nROOT Hips\r\n{\r\n\tOFFSET 0 0 0\r\n\tCHANNELS 6 Xposition Yposition Zposition "
+                       "Zrotation Xrotation Yrotation\r\n\tEnd Site\r\n\t{\r\n\t\tOFFSET 0 1 0\r\n\t}\r\n}\r\nMOTION\r\n";
+    const std::size_t rows = 50000;
+    text += "Frames: " + std::to_string(rows) + "\r\nFrame Time: 0.033333\r\n";
+    const std::size_t first_row_line = 14;
+    std::mt19937 rng(8);
+    std::uniform_real_distribution<double> u(-180.0, 180.0);
+    std::vector<std::size_t> row_start;
+    for (std::size_t t = 0; t < rows; ++t) {
+        row_start.push_back(text.size());
+        char line[256];
+        std::snprintf(line, sizeof line, "%.2f %.3f %.4f %.4f %.*f 1e-0%d\r\n", u(rng), u(rng), u(rng), u(rng),
+                      t < rows / 2 ? 4 : 5, u(rng), 1 + static_cast<int>(t % 3));
+        text += line;
+    }
+    REQUIRE(text.size() > (2u << 20));  // 2 MB
+    const auto read = [&](const std::string& s, unsigned threads, std::vector<int>& decimals) {
+        std::vector<std::vector<float>> columns;
+        std::vector<std::string> warnings;
+        av::parse_bvh_columns(columns, decimals, s, "long.bvh", &warnings, threads);
+        return columns;
+    };
+    std::vector<int> one_decimals, two_decimals;
+    const auto one = read(text, 1, one_decimals);
+    const auto two = read(text, 2, two_decimals);
+    REQUIRE(one.size() == 6);
+    CHECK(one[0].size() == rows);
+    CHECK(one == two);
+    CHECK(one_decimals == std::vector<int>{2, 3, 4, 4, 5, 3});
+    CHECK(two_decimals == one_decimals);
+
+    // An error in either half is the error one pass reports, on the same line.
+    for (const std::size_t bad : {std::size_t{100}, rows / 2 + 500, rows - 1}) {
+        std::string broken = text;
+        broken.replace(row_start[bad], 4, "x.5 ");
+        std::string messages[2];
+        for (unsigned threads : {1u, 2u}) {
+            try {
+                std::vector<int> d;
+                read(broken, threads, d);
+                FAIL("no error");
+            } catch (const av::Error& e) {
+                messages[threads - 1] = e.what();
+            }
+        }
+        INFO(messages[0]);
+        CHECK(messages[0] == messages[1]);
+        CHECK(messages[0].find("long.bvh:" + std::to_string(first_row_line + bad) + ":") == 0);
+    }
+    // A short last row is still "the last row", a short row in the middle "row N".
+    std::string short_last = text.substr(0, row_start[rows - 1]) + "1 2 3\r\n";
+    std::string short_middle = text;
+    short_middle.replace(row_start[rows / 2 + 3], row_start[rows / 2 + 4] - row_start[rows / 2 + 3], "1 2 3\r\n");
+    for (const std::string* s : {&short_last, &short_middle}) {
+        std::string messages[2];
+        for (unsigned threads : {1u, 2u}) {
+            try {
+                std::vector<int> d;
+                read(*s, threads, d);
+                FAIL("no error");
+            } catch (const av::Error& e) {
+                messages[threads - 1] = e.what();
+            }
+        }
+        CHECK(messages[0] == messages[1]);
+    }
 }

@@ -60,11 +60,12 @@ warp::RootMode root_mode(const std::string& root) {
 LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file) {
     LoadedMotion m;
     std::vector<std::string> warnings;
-    m.stream = av::read_motion(path, 0, &warnings);
+    const unsigned threads = motion_threads();
+    m.stream = av::read_motion(path, 0, &warnings, threads);
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     warp::MotionCurveParams params;
     params.root = root_mode(root);
-    params.threads = motion_threads();
+    params.threads = threads;
     if (m.stream.raw.frames() == 0) throw av::Error(path + ": the motion has no frames");
     m.curves = warp::motion_to_curves(m.stream.skeleton, m.stream.raw, params);
     if (m.stream.skeleton.joints.empty()) {

@@ -12,6 +12,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <thread>
 #include <unordered_set>
 
 namespace av {
@@ -42,9 +43,11 @@ public:
     // columns: null to keep the values in b.values (doubles, row-major); otherwise they go
     // there as floats, one vector per channel, and b.values stays empty.
     // decimals (with columns): per channel, the most digits after the point a value printed.
-    Bvh parse(std::vector<std::vector<float>>* columns = nullptr, std::vector<int>* decimals = nullptr) {
+    Bvh parse(std::vector<std::vector<float>>* columns = nullptr, std::vector<int>* decimals = nullptr,
+              unsigned threads = 1) {
         columns_ = columns;
         decimals_ = decimals;
+        threads_ = threads;
         Bvh b;
         std::string_view t = token();
         if (t.empty()) fail(eof_line(), "empty file, expected HIERARCHY");
@@ -332,29 +335,82 @@ private:
     };
 
     std::size_t read_rows(Bvh& b, std::uint64_t header_frames) {
-        if (!columns_) {
-            DoubleRows sink{b.values};
-            return read_rows_into(sink, b.channel_count, header_frames);
-        }
-        columns_->assign(b.channel_count, {});
-        std::vector<int> unused;
-        std::vector<int>& decimals = decimals_ ? *decimals_ : unused;
-        decimals.assign(b.channel_count, 0);
-        FloatColumns sink{*columns_, decimals};
-        return read_rows_into(sink, b.channel_count, header_frames);
-    }
-
-    template <class Sink>
-    std::size_t read_rows_into(Sink& sink, std::size_t cc, std::uint64_t header_frames) {
-        const char* const base = s_.data();
-        const char* p = base + pos_;
-        const char* const end = base + s_.size();
+        const std::size_t cc = b.channel_count;
         // The header is a hint only up to what the text can hold: a value takes at least two
         // bytes (digit and separator).
-        const std::uint64_t text_bound = static_cast<std::uint64_t>(end - p) / 2 + 1;
-        const std::uint64_t claimed = header_frames > text_bound / cc ? text_bound : header_frames * cc;
-        sink.reserve(static_cast<std::size_t>(claimed), cc);
-        std::size_t row = 0;
+        const std::uint64_t text_bound = static_cast<std::uint64_t>(s_.size() - pos_) / 2 + 1;
+        const auto hint = static_cast<std::size_t>(header_frames > text_bound / cc ? text_bound : header_frames * cc);
+        if (!columns_) {
+            DoubleRows sink{b.values};
+            sink.reserve(hint, cc);
+            return read_rows_into(sink, cc, s_.size(), 0);
+        }
+        columns_->assign(cc, {});
+        std::vector<int> unused;
+        std::vector<int>& decimals = decimals_ ? *decimals_ : unused;
+        decimals.assign(cc, 0);
+        FloatColumns sink{*columns_, decimals};
+        sink.reserve(hint, cc);
+        const std::size_t split = threads_ > 1 ? row_split() : s_.size();
+        if (split == s_.size()) return read_rows_into(sink, cc, s_.size(), 0);
+
+        // Two threads: the rows after `split` (a line start) into columns of their own, lines
+        // counted from there; then appended. An error there is found again by reading on from
+        // `split` here, so that its line and row numbers are those of one pass.
+        std::vector<std::vector<float>> second_columns(cc);
+        std::vector<int> second_decimals(cc, 0);
+        FloatColumns second_sink{second_columns, second_decimals};
+        second_sink.reserve(static_cast<std::size_t>(static_cast<double>(hint) * static_cast<double>(s_.size() - split) /
+                                                     static_cast<double>(s_.size() - pos_)),
+                            cc);
+        BvhParser second(s_, name_, nullptr);
+        second.pos_ = split;
+        std::size_t second_rows = 0;
+        bool second_ok = false;
+        std::thread worker([&] {
+            try {
+                second_rows = second.read_rows_into(second_sink, cc, s_.size(), 0);
+                second_ok = true;
+            } catch (...) {
+            }
+        });
+        std::size_t rows = 0;
+        try {
+            rows = read_rows_into(sink, cc, split, 0);
+        } catch (...) {
+            worker.join();
+            throw;
+        }
+        worker.join();
+        if (!second_ok) return rows + read_rows_into(sink, cc, s_.size(), rows);
+        for (std::size_t c = 0; c < cc; ++c) {
+            (*columns_)[c].insert((*columns_)[c].end(), second_columns[c].begin(), second_columns[c].end());
+            std::vector<float>().swap(second_columns[c]);
+            decimals[c] = std::max(decimals[c], second_decimals[c]);
+        }
+        line_ += second.line_ - 1;
+        pos_ = s_.size();
+        return rows + second_rows;
+    }
+
+    // A line start near the middle of the rows, or the end of the text when they are too short
+    // to be worth a second thread or have no LF.
+    std::size_t row_split() const {
+        constexpr std::size_t kMinBytes = 1 << 20;
+        if (s_.size() - pos_ < kMinBytes) return s_.size();
+        const std::size_t lf = s_.find('\n', pos_ + (s_.size() - pos_) / 2);
+        return lf == std::string_view::npos || lf + 1 >= s_.size() ? s_.size() : lf + 1;
+    }
+
+    // Rows from pos_ up to `stop` (a line start or the end of the text); row numbers in
+    // messages count on from first_row. Returns the rows read.
+    template <class Sink>
+    std::size_t read_rows_into(Sink& sink, std::size_t cc, std::size_t stop, std::size_t first_row) {
+        const char* const base = s_.data();
+        const char* p = base + pos_;
+        const char* const end = base + stop;
+        const char* const text_end = base + s_.size();
+        std::size_t row = first_row;
         while (p < end) {
             std::size_t n = 0;
             for (;;) {
@@ -383,7 +439,7 @@ private:
                 ++n;
             }
             if (n != 0 && n != cc) {
-                const bool last = (p == end) || only_space(p, end);
+                const bool last = (p == text_end) || only_space(p, text_end);
                 fail(line_, (last ? "last row" : "row " + std::to_string(row + 1)) + " has " +
                                 std::to_string(n) + " values, expected " + std::to_string(cc) +
                                 (last && n < cc ? " (file truncated?)" : ""));
@@ -396,8 +452,8 @@ private:
                 ++line_;
             }
         }
-        pos_ = s_.size();
-        return row;
+        pos_ = stop;
+        return row - first_row;
     }
 
     static bool only_space(const char* p, const char* end) {
@@ -422,6 +478,7 @@ private:
     std::string_view s_;
     std::vector<std::vector<float>>* columns_ = nullptr;
     std::vector<int>* decimals_ = nullptr;
+    unsigned threads_ = 1;
     const std::string& name_;
     std::vector<std::string>* warnings_;
     std::size_t pos_ = 0;
@@ -493,8 +550,8 @@ Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view
 }
 
 Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
-                      const std::string& name_for_errors, std::vector<std::string>* warnings) {
-    return BvhParser(text, name_for_errors, warnings).parse(&columns, &decimals);
+                      const std::string& name_for_errors, std::vector<std::string>* warnings, unsigned threads) {
+    return BvhParser(text, name_for_errors, warnings).parse(&columns, &decimals, threads);
 }
 
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings) {

@@ -107,7 +107,8 @@ MotionStream motion_from_bvh(Bvh bvh) {
     return m;
 }
 
-MotionStream read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings) {
+MotionStream read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings,
+                         unsigned threads) {
     const std::string ext = lowercase_extension(path);
     if (ext == "bvh") {
         // Straight into float channels; the text is gone before the stream is built.
@@ -115,7 +116,7 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
         m.format = MotionFormat::Bvh;
         {
             const std::string text = read_text_file(path);
-            m.bvh = parse_bvh_columns(m.raw.channels, m.decimals, text, path, warnings);
+            m.bvh = parse_bvh_columns(m.raw.channels, m.decimals, text, path, warnings, threads);
         }
         m.raw.rate = 1.0 / m.bvh.frame_time;
         m.skeleton = skeleton_channels(m.bvh);

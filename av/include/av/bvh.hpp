@@ -67,9 +67,12 @@ Bvh parse_bvh(std::string_view text, const std::string& name_for_errors,
 Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view text,
                       const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr);
 // The same, and per channel the most digits after the point that a value of it printed
-// (decimals[c]; "12.5" 1, "7" 0, "1e-05" 5): the precision the file was written with.
+// (decimals[c]; "12.5" 1, "7" 0, "1e-05" 5): the precision the file was written with. With
+// threads > 1, the rows of a long file are read in two halves at once (split at a line end;
+// the same values, errors and line numbers).
 Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
-                      const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr);
+                      const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr,
+                      unsigned threads = 1);
 // Reads and parses the file; errors name `path`.
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 

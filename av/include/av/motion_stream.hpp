@@ -35,9 +35,10 @@ struct MotionStream {
 constexpr int kExtraDecimals = 1;
 
 // By extension: .bvh or .csv (any case). csv_rate: frames per second for a CSV without a time
-// column. Throws av::Error "path:line: problem".
+// column. threads: a long BVH's rows are read on up to 2 (parse_bvh_columns). Throws av::Error
+// "path:line: problem".
 MotionStream read_motion(const std::string& path, double csv_rate = 0,
-                         std::vector<std::string>* warnings = nullptr);
+                         std::vector<std::string>* warnings = nullptr, unsigned threads = 1);
 MotionStream motion_from_bvh(Bvh bvh);
 
 // The layout of `like` with the frames of `raw` (same channel count; any frame count and the

@@ -98,11 +98,12 @@ struct AudioStretcher::Section {
     }
 };
 
-// Worker threads taking sections in the order they were queued.
+// Worker threads taking the sections handed to them; the caller's thread warps the others.
 struct AudioStretcher::Workers {
     std::mutex mutex;
     std::condition_variable work, finished;
     std::deque<Section*> queue;
+    std::size_t idle = 0;  // workers waiting for a section
     bool stop = false;
     std::vector<std::thread> threads;
 
@@ -122,7 +123,9 @@ struct AudioStretcher::Workers {
             Section* s = nullptr;
             {
                 std::unique_lock<std::mutex> lock(mutex);
+                ++idle;
                 work.wait(lock, [this] { return stop || !queue.empty(); });
+                --idle;
                 if (stop) return;
                 s = queue.front();
                 queue.pop_front();
@@ -148,7 +151,7 @@ AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock cl
     if (analysis_.fixed_window > 0)
         s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) * analysis_.fixed_window;
     section_frames_ = s;
-    if (threads_ > 1) workers_ = std::make_unique<Workers>(threads_, analysis_);
+    if (threads_ > 1) workers_ = std::make_unique<Workers>(threads_ - 1, analysis_);
 }
 
 // The workers are stopped (and joined) before the sections they may still be reading go.
@@ -211,20 +214,36 @@ void AudioStretcher::warp_section(std::size_t frames) {
         collect(*section);
         return;
     }
-    // Bounded: with every worker busy and one section queued, wait for the oldest.
-    if (in_flight_.size() > threads_) {
+    // Bounded: at most `threads` sections between their cut and their hand-over, so at most
+    // that many sections' buffers are alive at once.
+    while (in_flight_.size() >= threads_) {
         {
             std::unique_lock<std::mutex> lock(workers_->mutex);
             workers_->finished.wait(lock, [this] { return in_flight_.front()->done; });
         }
         collect_ready(false);
     }
+    // To a worker that waits for one; with every worker busy, the caller warps it itself.
+    Section* mine = section.get();
+    bool handed = false;
     {
         std::lock_guard<std::mutex> lock(workers_->mutex);
-        workers_->queue.push_back(section.get());
+        if (workers_->idle > workers_->queue.size()) {
+            workers_->queue.push_back(mine);
+            handed = true;
+        }
         in_flight_.push_back(std::move(section));
     }
-    workers_->work.notify_one();
+    if (handed) {
+        workers_->work.notify_one();
+        return;
+    }
+    mine->run(analysis_);
+    {
+        std::lock_guard<std::mutex> lock(workers_->mutex);
+        mine->done = true;
+    }
+    collect_ready(false);
 }
 
 void AudioStretcher::collect(Section& s) {

@@ -44,9 +44,9 @@ private:
 
 struct SectionParams {
     double section_seconds = 6.0;
-    // Sections warped at once on this many worker threads; 0 or 1 = on the caller's thread.
-    // At most threads + 1 sections are in flight (each holds its own copy of its input), so
-    // memory stays bounded whatever the stream's length.
+    // Sections warped at once on this many threads: the caller's (in push and finish) and
+    // threads - 1 workers; 0 or 1 = the caller's only. At most `threads` sections are in
+    // flight, so memory stays bounded whatever the stream's length.
     unsigned threads = 1;
 };
 
@@ -73,7 +73,7 @@ public:
     void finish();
     // Moves every output frame ready so far to the end of out[c] (out is resized to the
     // channel count). Returns the number of frames moved. With threads, a section still being
-    // warped is not waited for: its output comes with a later pull.
+    // warped by a worker is not waited for: its output comes with a later pull.
     std::size_t pull(std::vector<std::vector<float>>& out);
 
     const StretchStats& stats() const { return stats_; }

@@ -222,3 +222,68 @@ TEST_CASE("a stereo image keeps its inter-channel delay through the adaptive war
         REQUIRE(best_lag == 13);
     }
 }
+
+namespace {
+
+// Energy of y outside the best-fitting sinusoid of frequency f (cycles per sample), relative to
+// y's energy, over blocks of 2048 (a join's phase step leaves energy off the sinusoid).
+double off_sine_share(const std::vector<float>& y, double f, std::size_t from, std::size_t to) {
+    double off = 0.0, total = 0.0;
+    for (std::size_t s = from; s + 2048 <= to; s += 2048) {
+        double sc = 0.0, cc = 0.0, ss = 0.0, e = 0.0;
+        for (std::size_t i = 0; i < 2048; ++i) {
+            const double c = std::cos(2 * kPi * f * double(s + i)), sn = std::sin(2 * kPi * f * double(s + i));
+            cc += y[s + i] * c;
+            ss += y[s + i] * sn;
+            e += double(y[s + i]) * y[s + i];
+        }
+        sc = (cc * cc + ss * ss) / 1024.0;  // energy of the fitted sinusoid over the block
+        off += std::max(0.0, e - sc);
+        total += e;
+    }
+    return off / total;
+}
+
+}  // namespace
+
+TEST_CASE("jumps land between samples: a tone whose period is not whole stretches without phase steps",
+          "[audio]") {
+    // 2 kHz: a period of 22.05 samples, so whole-sample jumps of a few periods are 0.3 off.
+    const std::size_t n = 66150;
+    const double f = 2000.0 / kRate;
+    Track in = make_track(1, n, kRate);
+    for (std::size_t i = 0; i < n; ++i) in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * f * i));
+    for (double r : {0.75, 1.5}) {
+        INFO("r = " << r);
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
+        Analysis a = analyse_audio(in);
+        REQUIRE(a.planner.subsample_joins);
+        const TimeMap map = TimeMap::from_factor(r, in.seconds());
+        const Plan sub = plan_warp(a.partition, a.cost, map, in.rate, m, a.planner);
+        std::size_t shifted = 0;
+        for (const Segment& s : sub.windows) shifted += s.offset != 0.0 ? 1 : 0;
+        REQUIRE(shifted > sub.windows.size() / 2);
+        a.planner.subsample_joins = false;
+        const Plan whole = plan_warp(a.partition, a.cost, map, in.rate, m, a.planner);
+        const Track y_sub = apply_plan(in, sub), y_whole = apply_plan(in, whole);
+        REQUIRE(y_sub.frames() == m);
+        // The output is one sinusoid only up to a phase that may drift; compare block by block.
+        const double e_sub = off_sine_share(y_sub.channels[0], f, 4096, m - 4096);
+        const double e_whole = off_sine_share(y_whole.channels[0], f, 4096, m - 4096);
+        CAPTURE(e_sub, e_whole);
+        REQUIRE(e_sub < 1e-3);
+        REQUIRE(e_sub < 0.02 * e_whole);
+    }
+}
+
+TEST_CASE("a clean high tone gets windows of a few periods under 3 ms", "[audio]") {
+    const std::size_t n = 44100;
+    Track in = make_track(1, n, kRate);
+    for (std::size_t i = 0; i < n; ++i) in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * 3600.0 * i / kRate));
+    const Analysis a = analyse_audio(in);
+    std::vector<std::size_t> lengths;
+    for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j) lengths.push_back(a.partition.length(j));
+    std::sort(lengths.begin(), lengths.end());
+    REQUIRE(lengths[lengths.size() / 2] < 132);  // 3 ms
+    REQUIRE(lengths.front() >= 44);               // 1 ms
+}

@@ -130,3 +130,53 @@ TEST_CASE("stereo channels share one plan and stay sample-aligned", "[warp]") {
     }
     REQUIRE(best_lag == 13);
 }
+
+TEST_CASE("a window with a sub-sample offset reads the input between samples", "[warp]") {
+    // A 3 kHz sine read 0.3 samples late: the band-limited read matches the analytic sine.
+    const std::size_t n = 4000;
+    const double f = 3000.0 / 44100.0;
+    Track in = make_track(1, n, 44100);
+    for (std::size_t i = 0; i < n; ++i) in.channels[0][i] = static_cast<float>(std::sin(2 * kPi * f * i));
+    Plan plan;
+    plan.input_frames = n;
+    plan.windows = {{0, 1000}, {1000, 2000, 0.3}, {3000, 1000}};
+    plan.radii = {0, 0, 0, 0};
+    REQUIRE(check_plan(plan).empty());
+    REQUIRE(plan.is_jump(1));
+    const Track out = apply_plan(in, plan);
+    double err = 0.0;
+    for (std::size_t i = 1000; i < 3000; ++i)
+        err = std::max(err, std::abs(out.channels[0][i] - std::sin(2 * kPi * f * (i + 0.3))));
+    REQUIRE(err < 3e-4);  // -70 dB
+    // Outside the shifted window the samples are copied bit for bit.
+    for (std::size_t i : {0u, 999u, 3000u, 3999u}) REQUIRE(out.channels[0][i] == in.channels[0][i]);
+    plan.windows[1].offset = 0.7;
+    REQUIRE_FALSE(check_plan(plan).empty());
+}
+
+TEST_CASE("the fast path and the coefficient path agree on plans with sub-sample offsets", "[warp]") {
+    std::mt19937 rng(8);
+    std::normal_distribution<float> g;
+    Track in = make_track(2, 20000, 8000);
+    for (auto& ch : in.channels)
+        for (float& v : ch) v = g(rng);
+    const Partition p = make_uniform_partition(20000, 397, 120);
+    std::vector<double> cost(p.window_count(), 0.2);
+    PlannerParams params;
+    params.jump_radius = 100;
+    for (double r : {0.6, 1.7}) {
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * 20000));
+        Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, 2.5), 8000, m, params);
+        std::uniform_real_distribution<double> u(-0.5, 0.5);
+        for (std::size_t k = 1; k + 1 < plan.windows.size(); ++k) plan.windows[k].offset = u(rng);
+        REQUIRE(check_plan(plan).empty());
+        const Track fast = apply_plan(in, plan);
+        const Track slow = apply_plan_via_coefficients(in, plan);
+        REQUIRE(fast.frames() == m);
+        double err = 0;
+        for (std::size_t c = 0; c < 2; ++c)
+            for (std::size_t i = 0; i < m; ++i) err = std::max(err, double(std::abs(fast.channels[c][i] - slow.channels[c][i])));
+        INFO("r = " << r);
+        REQUIRE(err <= 1e-4);
+    }
+}

@@ -99,6 +99,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     const std::size_t lo = frames_of(params.min_seconds), hi = std::max(lo + 1, frames_of(params.max_seconds));
     const std::size_t h = frames_of(params.match_seconds);
     const std::size_t short_lo = frames_of(params.short_lag_seconds);
+    const std::size_t clean_lo = frames_of(params.clean_lag_seconds);
     const std::size_t noise_lo = frames_of(params.noise_min_seconds);
     const std::size_t noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds));
     const std::size_t radius = frames_of(params.jump_radius_seconds);
@@ -116,21 +117,26 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         dec[i] = static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
     const std::vector<double> dec_sq = prefix_energy(dec);
     const Similarity coarse(dec, dec_sq);
-    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, lo / D), hid = hi / D;
+    // Lags from main_lo up are searched everywhere; shorter ones (down to lo) only where the
+    // signal is clean (see clean_lag_seconds).
+    const std::size_t main_lo = std::max(lo, clean_lo);
+    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, main_lo / D), hid = hi / D;
+    const std::size_t lod_short = std::max<std::size_t>(2, lo / D);
 
-    // The lag in [lo, hi] at which the signal around a best repeats: the shortest lag whose
+    // The lag in [main_lo, hi] at which the signal around a best repeats: the shortest lag whose
     // similarity is close to the best one (the period, not one of its multiples).
     std::vector<double> scores;
     auto search = [&](std::size_t a, std::size_t predicted) -> std::pair<std::size_t, double> {
         if (predicted) {
             std::size_t best = 0;
             double best_s = -2.0;
-            for (std::size_t L = std::max(lo, predicted - std::min(predicted, std::size_t{3}));
+            const std::size_t floor = predicted >= main_lo ? main_lo : lo;
+            for (std::size_t L = std::max(floor, predicted - std::min(predicted, std::size_t{3}));
                  L <= std::min(hi, predicted + 3); ++L) {
                 const double s = full.ncc(a, a + L, h);
                 if (s > best_s) { best_s = s; best = L; }
             }
-            if (best_s >= 0.97) return {best, best_s};
+            if (best_s >= (best < main_lo ? std::max(0.97, params.clean_lag_similarity) : 0.97)) return {best, best_s};
         }
         const std::size_t ad = a / D;
         if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
@@ -151,7 +157,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
             std::size_t best = 0;
             double best_s = -2.0;
             const std::size_t c = pick * D;
-            for (std::size_t L = std::max(lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
+            for (std::size_t L = std::max(main_lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
                 const double s = full.ncc(a, a + L, h);
                 if (s > best_s) { best_s = s; best = L; }
             }
@@ -162,6 +168,24 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         // drum's decay it is a fraction of a low period that happens to correlate.
         if (found.first < short_lo && found.second < params.short_lag_similarity && short_lo / D < hid)
             found = refine_first_peak(std::max(lod, short_lo / D));
+        // Where it repeats near perfectly (a clean chirp), a few periods under main_lo: shorter
+        // repeats step a chirp's frequency back less (the step is proportional to the length).
+        if (found.second >= params.clean_lag_similarity && lod_short < lod) {
+            for (std::size_t L = lod_short - 1; L < lod; ++L) scores[L] = coarse.ncc(ad, ad + L, hd);
+            for (std::size_t L = lod_short; L < lod; ++L) {
+                if (!(scores[L] >= scores[L - 1] && scores[L] >= scores[L + 1] &&
+                      scores[L] >= 0.5))
+                    continue;
+                std::size_t best = 0;
+                double best_s = -2.0;
+                for (std::size_t l = std::max(lo, L * D - D - 2); l <= std::min(main_lo - 1, L * D + D + 2); ++l) {
+                    const double sim = full.ncc(a, a + l, h);
+                    if (sim > best_s) { best_s = sim; best = l; }
+                }
+                if (best_s >= params.clean_lag_similarity) return {best, best_s};
+                break;
+            }
+        }
         return found;
     };
 
@@ -229,6 +253,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     result.planner.shift_frames = frames_of(params.shift_seconds);
     result.planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds);
     result.planner.join_cost = std::move(join);
+    result.planner.subsample_joins = params.subsample_joins;
     return result;
 }
 

@@ -1,5 +1,6 @@
 #include "warp/plan.hpp"
 
+#include <cmath>
 #include <string>
 
 #include "warp/partition.hpp"
@@ -14,7 +15,8 @@ std::size_t Plan::output_frames() const {
 
 bool Plan::is_jump(std::size_t k) const {
     return k > 0 && k < windows.size() &&
-           windows[k].in_begin != windows[k - 1].in_begin + windows[k - 1].length;
+           (windows[k].in_begin != windows[k - 1].in_begin + windows[k - 1].length ||
+            windows[k].offset != windows[k - 1].offset);
 }
 
 std::size_t Plan::jump_count() const {
@@ -32,6 +34,7 @@ std::string check_plan(const Plan& plan) {
         const Segment& s = plan.windows[k];
         const std::string w = "output window " + std::to_string(k);
         if (s.length == 0) return w + " is empty";
+        if (!(std::abs(s.offset) <= 0.5)) return w + ": its sub-sample offset is not within half a frame";
         if (plan.radii[k] + plan.radii[k + 1] > s.length) return w + ": radii exceed its length";
         if (s.in_begin < plan.radii[k]) return w + " folds before the input's start";
         if (s.in_begin + s.length + plan.radii[k + 1] > plan.input_frames)

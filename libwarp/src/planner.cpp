@@ -93,8 +93,22 @@ void merge_contiguous(Plan& plan) {
     plan.windows = std::move(merged);
 }
 
-// Give every output bound a radius both neighbours can carry and the input has data for.
-void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params) {
+// Of radius r, r/2 and r/4, the one whose join from `from` to `to` costs least per sqrt(radius)
+// (a join that drifts apart, as in a chirp, gets a short fold; a steady one the longest).
+std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, std::size_t to, std::size_t r) {
+    if (r < 16) return r;
+    double best = INFINITY;
+    std::size_t pick = r;
+    for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
+        const double c = join.cost(from, to, q) / std::sqrt(static_cast<double>(q));
+        if (c < best) { best = c; pick = q; }
+    }
+    return pick;
+}
+
+// Give every output bound a radius both neighbours can carry and the input has data for
+// (choose: of those, the one shortest_clean_radius picks).
+void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, bool choose) {
     const std::size_t jump_radius = params.jump_radius;
     const std::size_t K = plan.windows.size();
     std::size_t typical = 0;
@@ -107,16 +121,97 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params) {
         std::size_t r = jump_radius > 0 ? jump_radius
                                         : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
         r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
-        if (jump_radius > 0 && params.join_cost && r >= 16) {
-            double best = INFINITY;
-            std::size_t pick = r;
-            for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
-                const double c = params.join_cost->cost(a_end, b.in_begin, q) / std::sqrt(static_cast<double>(q));
-                if (c < best) { best = c; pick = q; }
-            }
-            r = pick;
-        }
+        if (jump_radius > 0 && params.join_cost && choose) r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r);
         plan.radii[k] = r;
+    }
+}
+
+// Sub-sample landing (PlannerParams::subsample_joins), jump by jump in output order: the lag at
+// which window k best continues window k-1 (itself read at its own offset) is the minimum of the
+// parabola through the join cost at the best whole lag and its two neighbours; window k reads
+// from there, its start moved by the whole part (its length, hence the output's, unchanged) and
+// the rest kept as its offset. Its fold radius is chosen here too (assign_radii left the
+// longest that fits), on the phase-aligned costs. A window `eligible` rejects (protected or
+// noise-like), or with no clear minimum, stays where it is and reads whole samples.
+template <class Eligible>
+void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible) {
+    const JoinCostModel& join = *params.join_cost;
+    const long reach = static_cast<long>(params.subsample_reach);
+    const std::size_t lag_h = params.jump_radius;
+    long drift = 0;  // how far window k-1 was moved from the planner's place
+    for (std::size_t k = 1; k < plan.windows.size(); ++k) {
+        Segment& s = plan.windows[k];
+        const Segment& prev = plan.windows[k - 1];
+        const std::size_t rmax = plan.radii[k];
+        const std::size_t from = prev.in_begin + prev.length;
+        s.offset = 0.0;
+        const long carried = drift;
+        drift = 0;
+        if (rmax < 8 || !eligible(k) || s.in_begin < 4 || s.in_begin + 4 >= plan.input_frames) {
+            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
+            continue;
+        }
+        // The minimum of the join cost (over +-jump_radius) nearest the planner's lag, i.e. where
+        // window k continues the drift the windows before it carry (window k-1 reads `drift`
+        // frames away from the planner's place; a run of windows each a little off whole
+        // periods drifts steadily): downhill from there. Where the drift has grown past `reach`,
+        // the minimum nearest the planner's own place is taken if one is within reach (so the
+        // drift, a timing error, comes back by a whole period).
+        auto at = [&](long d, std::size_t h) {
+            return join.cost(from, static_cast<std::size_t>(static_cast<long>(s.in_begin) + d), h);
+        };
+        const long lo_d = -static_cast<long>(s.in_begin) + 1;
+        const long hi_d = static_cast<long>(plan.input_frames - s.in_begin) - 2;
+        struct Valley { long d; double cm, c0, cp; bool ok; };
+        auto descend = [&](long start, long limit) {
+            Valley v{std::clamp(start, lo_d, hi_d), 0, 0, 0, false};
+            v.c0 = at(v.d, lag_h);
+            v.cm = at(v.d - 1, lag_h);
+            v.cp = at(v.d + 1, lag_h);
+            while (v.cm < v.c0 && v.d > std::max(lo_d, start - limit)) { --v.d; v.cp = v.c0; v.c0 = v.cm; v.cm = at(v.d - 1, lag_h); }
+            while (v.cp < v.c0 && v.d < std::min(hi_d, start + limit)) { ++v.d; v.cm = v.c0; v.c0 = v.cp; v.cp = at(v.d + 1, lag_h); }
+            v.ok = v.c0 <= v.cm && v.c0 <= v.cp;
+            return v;
+        };
+        // The last window (the input's end, where the next section goes on) is never moved, so
+        // the drift must come back to zero before it: a quarter frame per jump at most.
+        const double bound = 0.25 * static_cast<double>(plan.windows.size() - 1 - k);
+        Valley v = descend(carried, reach);
+        if (v.ok && static_cast<double>(std::abs(v.d)) > std::min(static_cast<double>(reach), bound)) {
+            const Valley back = descend(0, reach);
+            if (back.ok && std::abs(back.d) < std::abs(v.d)) v = back;
+        }
+        long d = v.d;
+        double cm = v.cm, c0 = v.c0, cp = v.cp;
+        const double curvature = cm + cp - 2.0 * c0;
+        if (!(curvature > 0.0) || c0 > cm || c0 > cp) {  // no clear minimum: whole samples
+            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
+            continue;
+        }
+        const double lag = std::clamp(static_cast<double>(d) + 0.5 * (cm - cp) / curvature + prev.offset, -bound, bound);
+        // The fold: of rmax down to rmax/16, the radius whose join there costs least per
+        // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join).
+        std::size_t q_pick = rmax;
+        double best_score = INFINITY;
+        for (std::size_t q = rmax; q >= rmax / 16 && q >= 8; q /= 2) {
+            const double qm = at(d - 1, q), q0 = at(d, q), qp = at(d + 1, q);
+            const double qc = qm + qp - 2.0 * q0;
+            const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
+            const double score = value / std::sqrt(static_cast<double>(q));
+            if (score < best_score) { best_score = score; q_pick = q; }
+            if (rmax < 16) break;
+        }
+        plan.radii[k] = q_pick;
+        const long whole = std::lround(lag);
+        const long begin = static_cast<long>(s.in_begin) + whole;
+        // The folds either side must still read inside the input.
+        if (begin < static_cast<long>(q_pick) ||
+            static_cast<std::size_t>(begin) + s.length + plan.radii[k + 1] > plan.input_frames)
+            continue;
+        drift = whole;
+        s.in_begin = static_cast<std::size_t>(begin);
+        s.offset = lag - static_cast<double>(whole);
+        if (std::abs(s.offset) < 1e-3) s.offset = 0.0;
     }
 }
 
@@ -426,7 +521,17 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         }
     }
     if (params.jump_radius > 0) merge_contiguous(plan);
-    assign_radii(plan, input, params);
+    const bool subsample = params.subsample_joins && params.join_cost && params.jump_radius > 0;
+    assign_radii(plan, input, params, !subsample);
+    if (subsample) {
+        // Windows that start in a noise-like one keep whole samples, and so does the last (it
+        // ends the input). Protected windows inside may move with the drift (at most
+        // subsample_reach frames, an onset by a millisecond or so).
+        align_subsample(plan, params, [&](std::size_t k) {
+            const Segment& s = plan.windows[k];
+            return window_cost[window_of(s.in_begin)] < params.free_shift_cost && s.in_begin + s.length < N;
+        });
+    }
     return plan;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 #include <cstddef>
 #include <vector>
 
@@ -15,13 +16,11 @@ namespace {
 // Output bound k sits between output windows k-1 and k. Where the two are neighbours in the
 // input and the radius is the input's own, folding and unfolding cancel and the samples are
 // copied unchanged; only a jump needs the fold-select-unfold arithmetic.
+// p points at the left window's continuation (its sample at its input end), q at the right
+// window's first sample; both are readable `radius` samples either side.
 template <class T>
-void join_at_jump(T* out, std::size_t out_bound, const T* in, std::size_t left_end,
-                  std::size_t right_begin, const BellTable& bell) {
-    // left window continues the input at left_end, right window starts at right_begin.
+void join_at_jump(T* out, std::size_t out_bound, const T* p, const T* q, const BellTable& bell) {
     // Folded samples: g+[k] from the right window's start, g-[-1-k] from the left window's end.
-    const T* p = in + left_end;
-    const T* q = in + right_begin;
     for (std::size_t k = 0; k < bell.radius; ++k) {
         const std::ptrdiff_t m = -1 - static_cast<std::ptrdiff_t>(k);
         const double g_right = bell.rise[k] * q[k] + bell.fall[k] * q[m];
@@ -30,6 +29,92 @@ void join_at_jump(T* out, std::size_t out_bound, const T* in, std::size_t left_e
         out[out_bound - 1 - k] = static_cast<T>(bell.rise[k] * g_left + bell.fall[k] * g_right);
     }
 }
+
+// Band-limited reading between samples: a Kaiser-windowed sinc of 2 * kHalfTaps taps, its error
+// under -73 dB up to 10 kHz and -65 dB at 15 kHz at 44.1 kHz (32 taps: -84 dB to 18 kHz, at
+// twice the cost). The taps are made once per window (the offset is constant along it).
+constexpr std::ptrdiff_t kHalfTaps = 8;
+
+struct FractionalTaps {
+    double h[2 * kHalfTaps];  // y[i] = sum_j h[j] x[i + j - kHalfTaps + 1]
+};
+
+FractionalTaps fractional_taps(double offset) {
+    constexpr double kPi = 3.14159265358979323846, kBeta = 7.0;
+    auto bessel_i0 = [](double x) {
+        double sum = 1.0, term = 1.0;
+        for (int k = 1; k < 40 && term > 1e-13 * sum; ++k) {
+            term *= (x / (2.0 * k)) * (x / (2.0 * k));
+            sum += term;
+        }
+        return sum;
+    };
+    FractionalTaps t{};
+    double total = 0.0;
+    for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) {
+        const double d = static_cast<double>(j - kHalfTaps + 1) - offset;  // distance from the read point
+        const double w = d / static_cast<double>(kHalfTaps);
+        const double window = std::abs(w) < 1.0 ? bessel_i0(kBeta * std::sqrt(1.0 - w * w)) : 0.0;
+        const double sinc = std::abs(d) < 1e-12 ? 1.0 : std::sin(kPi * d) / (kPi * d);
+        t.h[j] = sinc * window;
+        total += t.h[j];
+    }
+    for (double& v : t.h) v /= total;  // unit gain at DC (the window's own scale cancels here)
+    return t;
+}
+
+// y[i] = x(first + i + offset) for i < count, x read as its edge sample outside [0, n). Tap
+// by tap over the whole window (each pass a multiply-add the compiler vectorises); `padded`
+// is scratch for the input stretch the taps read where it runs past an end of the input.
+template <class T>
+void read_shifted(std::vector<T>& y, std::vector<float>& padded, const float* x, std::size_t n,
+                  std::ptrdiff_t first, std::size_t count, const FractionalTaps& taps) {
+    const std::size_t span = count + 2 * kHalfTaps - 1;
+    const std::ptrdiff_t last = static_cast<std::ptrdiff_t>(n) - 1, start = first - kHalfTaps + 1;
+    const float* src = nullptr;
+    if (start >= 0 && start + static_cast<std::ptrdiff_t>(span) - 1 <= last) {
+        src = x + start;
+    } else {
+        padded.resize(span);
+        for (std::size_t i = 0; i < span; ++i)
+            padded[i] = x[std::clamp<std::ptrdiff_t>(start + static_cast<std::ptrdiff_t>(i), 0, last)];
+        src = padded.data();
+    }
+    y.assign(count, T(0));
+    T* a = y.data();
+    for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) {
+        const T h = static_cast<T>(taps.h[j]);
+        const float* p = src + j;
+        for (std::size_t i = 0; i < count; ++i) a[i] += h * p[i];
+    }
+}
+
+// Where output window k reads from: the input itself, or (a sub-sample offset) its shifted copy
+// covering the window and the fold radii either side. at(i) points at input frame in_begin + i.
+template <class T>
+class WindowSource {
+public:
+    void set(const float* x, std::size_t n, const Segment& s, std::size_t radius_left, std::size_t radius_right,
+             const FractionalTaps& taps) {
+        if (s.offset == 0.0) {
+            begin_ = nullptr;
+            direct_ = x + s.in_begin;
+            return;
+        }
+        read_shifted(buffer_, padded_, x, n,
+                     static_cast<std::ptrdiff_t>(s.in_begin) - static_cast<std::ptrdiff_t>(radius_left),
+                     radius_left + s.length + radius_right, taps);
+        begin_ = buffer_.data() + radius_left;
+    }
+    const T* at(std::ptrdiff_t i) const { return (begin_ ? begin_ : direct_) + i; }
+    bool shifted() const { return begin_ != nullptr; }
+
+private:
+    std::vector<T> buffer_;
+    std::vector<float> padded_;
+    const T* begin_ = nullptr;
+    const float* direct_ = nullptr;
+};
 
 }  // namespace
 
@@ -42,20 +127,47 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
     out.rate = input.rate;
     out.channels.resize(input.channel_count());
     BellCache bells(shape);
+    const std::size_t n = input.frames();
+    bool any_offset = false;
+    for (const Segment& s : plan.windows) any_offset |= s.offset != 0.0;
+    std::vector<FractionalTaps> taps(any_offset ? plan.windows.size() : 0);  // made once for all channels
+    for (std::size_t k = 0; k < taps.size(); ++k)
+        if (plan.windows[k].offset != 0.0) taps[k] = fractional_taps(plan.windows[k].offset);
     for (std::size_t c = 0; c < input.channel_count(); ++c) {
         const float* x = input.channels[c].data();
         std::vector<float>& yc = out.channels[c];
         yc.reserve(plan.output_frames());
-        for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
+        if (!any_offset) {
+            for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
+            float* y = yc.data();
+            std::size_t pos = 0;
+            for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+                if (plan.is_jump(k) && plan.radii[k] > 0) {
+                    const Segment& prev = plan.windows[k - 1];
+                    join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin,
+                                 bells.table(plan.radii[k]));
+                }
+                pos += plan.windows[k].length;
+            }
+            continue;
+        }
+        // Some windows read between samples: each window's source is made as it comes, the
+        // previous one kept for the fold between them.
+        yc.resize(plan.output_frames());
         float* y = yc.data();
+        WindowSource<float> sources[2];
         std::size_t pos = 0;
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+            const Segment& s = plan.windows[k];
+            WindowSource<float>& src = sources[k % 2];
+            src.set(x, n, s, plan.radii[k], plan.radii[k + 1], taps[k]);
+            std::copy(src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)), y + pos);
             if (plan.is_jump(k) && plan.radii[k] > 0) {
-                const Segment& prev = plan.windows[k - 1];
-                join_at_jump(y, pos, x, prev.in_begin + prev.length, plan.windows[k].in_begin,
+                const WindowSource<float>& prev = sources[(k + 1) % 2];
+                join_at_jump(y, pos, prev.at(static_cast<std::ptrdiff_t>(plan.windows[k - 1].length)), src.at(0),
                              bells.table(plan.radii[k]));
             }
-            pos += plan.windows[k].length;
+            pos += s.length;
         }
     }
     return out;
@@ -71,7 +183,8 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
     for (const Segment& s : plan.windows) out_partition.bounds.push_back(out_partition.bounds.back() + s.length);
     out_partition.radii = plan.radii;
 
-    std::vector<double> x(input.frames()), folded, coefficients, image(plan.output_frames());
+    std::vector<double> x(input.frames()), folded, coefficients, image(plan.output_frames()), shifted;
+    std::vector<float> padded;
     for (std::size_t c = 0; c < input.channel_count(); ++c) {
         std::copy(input.channels[c].begin(), input.channels[c].end(), x.begin());
         std::size_t pos = 0;
@@ -81,8 +194,15 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
             coefficients.resize(s.length);
             // Each selected window gets the bells of the output bounds it sits between, so
             // neighbours in the output always share a fold.
-            lct_fold_window(folded.data(), x.data(), s.in_begin, s.length, plan.radii[k],
-                            plan.radii[k + 1], bells);
+            if (s.offset == 0.0) {
+                lct_fold_window(folded.data(), x.data(), s.in_begin, s.length, plan.radii[k], plan.radii[k + 1], bells);
+            } else {
+                // The window's shifted copy with its fold radii, folded where it starts.
+                read_shifted(shifted, padded, input.channels[c].data(), input.frames(),
+                             static_cast<std::ptrdiff_t>(s.in_begin) - static_cast<std::ptrdiff_t>(plan.radii[k]),
+                             plan.radii[k] + s.length + plan.radii[k + 1], fractional_taps(s.offset));
+                lct_fold_window(folded.data(), shifted.data(), plan.radii[k], s.length, plan.radii[k], plan.radii[k + 1], bells);
+            }
             const Dct4& dct = dcts.plan(s.length);
             dct.transform(coefficients.data(), folded.data());   // the window's coefficients
             dct.transform(image.data() + pos, coefficients.data());  // and back (self-inverse)

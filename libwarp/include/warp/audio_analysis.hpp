@@ -19,8 +19,10 @@
 namespace warp {
 
 struct AudioAnalysisParams {
-    double min_seconds = 0.003;          // shortest window (lag searched from here; short lags keep chirps) ...
+    double min_seconds = 0.001;          // shortest window (lag searched from here; short lags keep chirps) ...
     double max_seconds = 0.015;          // ... to here (covers pitches down to ~70 Hz)
+    double clean_lag_seconds = 0.003;    // lags under this only where the match is near perfect ...
+    double clean_lag_similarity = 0.9;   // ... (a clean chirp: shorter repeats step its frequency less)
     double short_lag_seconds = 0.004;    // lags under this only where the match is clean ...
     double short_lag_similarity = 0.8;   // ... (at least this similar): chirps, not drum decays
     double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
@@ -34,8 +36,10 @@ struct AudioAnalysisParams {
     double choice_seconds = 0.0025;      // a jump may move this far in time to a better join (more wobbles vibrato)
     double choice_wide_seconds = 0.008;  // ... or this far for a repeat where no window in that reach
     double choice_cheap_cost = 0.002;    // costs at most this (a chirp; a tone's windows all do)
-    double shift_seconds = 0.000545;     // landing: a jump's lag may move this far to its best fit
-                                         // (24 samples at 44.1 kHz; 48 fits a chirp better, 0.60 dB at r = 1.5, but plans 3x slower)
+    double shift_seconds = 0.000272;     // landing: a jump's lag may move this far to its best fit
+                                         // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit;
+                                         // 24 was needed without it; 24 and 16 measure the same now at twice the plan time)
+    bool subsample_joins = true;         // jumps land between samples (PlannerParams::subsample_joins)
     OnsetParams onset;
     std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
     double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2

@@ -73,6 +73,17 @@ struct PlannerParams {
     // (audio: no buzz at large factors).
     std::size_t noise_repeat_frames = 0;
     std::size_t shift_frames = 24;
+    // With join_cost: every jump between periodic windows (cost < free_shift_cost, no
+    // protected window in the one it lands on) lands on the sub-sample lag at which its join
+    // matches best (the join cost's minimum, parabola through three whole lags), the fraction
+    // carried on as the landing window's Segment::offset and the whole part moved into its
+    // start; so the phase step of whole-sample jumps is gone (a chirp's joins; audio).
+    bool subsample_joins = false;
+    // The join cost's minimum is looked for downhill from the planner's lag (with the drift the
+    // windows before carry), at most this many frames; where the drift has grown past it, the
+    // minimum nearest the planner's own place wins if closer (the drift, a timing error, comes
+    // back by a period).
+    std::size_t subsample_reach = 64;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

@@ -304,17 +304,22 @@ char* write_shortest_row(char* out, const float* values, std::size_t n, char las
     return out;
 }
 
-char* write_fixed(char* out, float v, int decimals) {
+namespace {
+
+// write_fixed's work, inlined into the row loop. Digits after the point are written as 8
+// (the fraction scaled up to 8 digits, four pairs from a table, one 8-byte copy), then the
+// text is cut after the wanted ones and its trailing zeros.
+inline char* write_fixed_inline(char* out, float v, int decimals) {
     // Whole and fraction apart, both exact: the fraction of a float has at most 24 bits, so it
     // times 10^decimals (at most 27 bits) is an exact double and its rounding is the rounding
     // of the exact value. With decimals >= 1, ties to even on the fraction's digits are ties to
     // even on the whole number's (10^decimals is even).
     const double a = std::fabs(static_cast<double>(v));
     if (!(a < 4294967296.0)) return write_shortest(out, v);
-    const double whole = static_cast<double>(static_cast<std::uint32_t>(a));
+    const auto whole_int = static_cast<std::uint32_t>(a);
     constexpr double kShift = 6755399441055744.0;  // 1.5 x 2^52: adding it rounds to an integer
-    const double scaled = ((a - whole) * kPow10[decimals] + kShift) - kShift;
-    auto int_part = static_cast<std::uint64_t>(whole);
+    const double scaled = ((a - static_cast<double>(whole_int)) * kPow10[decimals] + kShift) - kShift;
+    std::uint64_t int_part = whole_int;
     auto frac_part = static_cast<std::uint32_t>(scaled);
     if (frac_part == static_cast<std::uint32_t>(kPow10Int[decimals])) {
         frac_part = 0;
@@ -325,35 +330,42 @@ char* write_fixed(char* out, float v, int decimals) {
         return out;
     }
     if (v < 0.0f) *out++ = '-';
-    if (int_part == 0) {
-        *out++ = '0';
+    if (int_part < 10) {
+        *out++ = static_cast<char>('0' + int_part);
     } else {
         const int n = digit_count(int_part);
         write_digits(out, int_part, n);
         out += n;
     }
     if (frac_part == 0) return out;
-    // Trailing zeros off first, so the digits end where the text does.
-    int d = decimals;
-    while (frac_part % 10 == 0) {
-        frac_part /= 10;
-        --d;
-    }
-    *out++ = '.';
-    // d digits, leading zeros kept.
-    char* p = out + d;
-    for (int i = 0; i < d; ++i) {
-        *--p = static_cast<char>('0' + frac_part % 10);
-        frac_part /= 10;
-    }
-    return out + d;
+    const std::uint32_t f8 = frac_part * static_cast<std::uint32_t>(kPow10Int[kMaxFixedDecimals - decimals]);
+    const std::uint32_t high = f8 / 10000, low = f8 % 10000;
+    // The eight chars in one register (first char lowest, as memory holds it on a
+    // little-endian machine and as the shifts put it on any): built on the stack instead, the
+    // 8-byte read of four 2-byte writes stalls on store forwarding.
+    const auto pair = [](std::uint32_t two_digits) {
+        return static_cast<std::uint64_t>(static_cast<unsigned char>(kDigitPairs[2 * two_digits])) |
+               static_cast<std::uint64_t>(static_cast<unsigned char>(kDigitPairs[2 * two_digits + 1])) << 8;
+    };
+    const std::uint64_t digits = pair(high / 100) | pair(high % 100) << 16 | pair(low / 100) << 32 | pair(low % 100) << 48;
+    *out = '.';
+    char chars[8];
+    for (int i = 0; i < 8; ++i) chars[i] = static_cast<char>(digits >> (8 * i));
+    std::memcpy(out + 1, chars, 8);
+    out += 1 + decimals;
+    while (out[-1] == '0') --out;  // frac_part > 0: a non-zero digit stops it
+    return out;
 }
+
+}  // namespace
+
+char* write_fixed(char* out, float v, int decimals) { return write_fixed_inline(out, v, decimals); }
 
 char* write_row(char* out, const float* values, const signed char* decimals, std::size_t n, char last) {
     for (std::size_t i = 0; i < n; ++i) {
         const float v = values[i];
         if (!std::isfinite(v)) return nullptr;
-        out = decimals[i] > 0 ? write_fixed(out, v, decimals[i]) : write_shortest(out, v);
+        out = decimals[i] > 0 ? write_fixed_inline(out, v, decimals[i]) : write_shortest(out, v);
         *out++ = i + 1 < n ? ' ' : last;
     }
     return out;

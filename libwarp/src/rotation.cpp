@@ -14,6 +14,11 @@ constexpr double kDegrees = 180.0 / kPi;
 // Frames per block of the curve forms: their scratch stays in the first-level cache.
 constexpr std::size_t kBlock = 256;
 
+// The curve forms also as AVX2 code, chosen at load time where the processor has it: four
+// doubles a vector instead of SSE2's two. The same operations in the same order (no FMA), so
+// the same results either way.
+#define TFWARP_CURVE_FORM __attribute__((target_clones("avx2", "default")))
+
 int axis_of(char c) { return c - 'X'; }
 
 Quat axis_rotation(int axis, double radians) {
@@ -253,7 +258,7 @@ double quat_angle_between(const Quat& a, const Quat& b) {
     return 2.0 * std::acos(d);
 }
 
-void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
+TFWARP_CURVE_FORM void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
                             const std::string& order) {
     const Axes o = axes_of(order);
     const float *a0 = angles[0], *a1 = angles[1], *a2 = angles[2];
@@ -270,7 +275,7 @@ void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angl
     }
 }
 
-void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
+TFWARP_CURVE_FORM void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
     const float *v0 = v[0], *v1 = v[1], *v2 = v[2];
     double w[kBlock], x[kBlock], y[kBlock], z[kBlock];
     for (std::size_t first = 0; first < n; first += kBlock) {
@@ -285,7 +290,7 @@ void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v
     }
 }
 
-void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n) {
+TFWARP_CURVE_FORM void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n) {
     double w[kBlock], x[kBlock], y[kBlock], z[kBlock], r[3][kBlock];
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
@@ -307,7 +312,7 @@ void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n) 
     }
 }
 
-std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
+TFWARP_CURVE_FORM std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
                                                         std::size_t n, const std::string& order,
                                                         const std::array<double, 3>& previous) {
     const Axes o = axes_of(order);

@@ -62,11 +62,12 @@ TFWARP_KERNEL double atan2_kernel(double y, double x) {
     const double big = ax > ay ? ax : ay, small = ax > ay ? ay : ax;
     // Every operation unconditional, the choices as selects: a division inside a branch may
     // not be speculated (it could trap), and that would keep loops from being vectorised.
-    const double t = small / (big > 0.0 ? big : 1.0);  // in [0, 1]
-    // Above tan(pi/8): atan t = pi/4 + atan((t - 1) / (t + 1)), the argument then within it.
-    const bool upper = t > kTanPiOver8;
-    const double reduced = (t - 1.0) / (t + 1.0);
-    const double z = upper ? reduced : t;
+    // t = small / big in [0, 1]; above tan(pi/8), atan t = pi/4 + atan((t - 1) / (t + 1)), the
+    // argument then within it: (small - big) / (small + big), one division either way.
+    const bool upper = small > kTanPiOver8 * big;
+    const double numerator = upper ? small - big : small;
+    const double denominator = upper ? small + big : (big > 0.0 ? big : 1.0);
+    const double z = numerator / denominator;
     const double u = z * z;
     const double a =
         -0.33333333333333187 +

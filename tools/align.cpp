@@ -28,18 +28,6 @@ constexpr double kSegmentMinConfidence = 0.5;
 constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound detectable beyond
 constexpr double kMinSpeechFraction = 0.2;
 
-// The engine as align drives it. A dub is speech in room noise, and in noise-like stretches the
-// default windows are 20-45 ms long, so one repeat or drop there moves the output by up to that
-// much: measured (bench/align.py, OUT against the dub moved by tfwarp's own map), 400 ms windows
-// strayed up to 18 ms from the map, p95 9-15 ms, where issue 3 asks for 10 ms. Windows of
-// 12-25 ms there (still of varied length, so no buzz): p95 5-7 ms, worst 9-11 ms.
-warp::AudioAnalysisParams align_engine_params() {
-    warp::AudioAnalysisParams p;
-    p.noise_min_seconds = 0.012;
-    p.noise_max_seconds = 0.025;
-    return p;
-}
-
 std::vector<warp::TimeRange> parse_protect(const std::vector<std::string>& specs) {
     std::vector<warp::TimeRange> out;
     for (const std::string& s : specs) {
@@ -190,8 +178,7 @@ int run_align(const AlignRequest& r) {
     // whichever command computed it.
     warp::StretchStats stats;
     const warp::Track out = warp::stretch_audio(
-        track, warp::OutputClock::from_map(map, track.rate, track.frames(), output_frames), align_engine_params(),
-        {}, &stats);
+        track, warp::OutputClock::from_map(map, track.rate, track.frames(), output_frames), {}, {}, &stats);
     const double t_warp = clock.lap_ms();
     av::AudioFormat format = dub.format;
     const av::AudioWriteResult written = av::write_audio_file(r.output, out, format);

@@ -27,8 +27,9 @@ struct AudioAnalysisParams {
     double short_lag_similarity = 0.8;   // ... (at least this similar): chirps, not drum decays
     double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
     double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
-    double noise_min_seconds = 0.020;    // noise-like windows: lengths drawn in this range
-    double noise_max_seconds = 0.045;
+    double noise_min_seconds = 0.012;    // noise-like windows: lengths drawn in this range (short:
+    double noise_max_seconds = 0.025;    // one repeat or drop moves the output off the map by at most
+                                         // a window; 20-45 ms strayed 18 ms from it in a dub's room noise)
     double noise_repeat_seconds = 0.055;  // repeated noise replays at least this much (no buzz)
     double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
     double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side

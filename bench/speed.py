@@ -6,6 +6,7 @@ Writes section 'speed' of bench/RESULTS.md.
 
   /usr/bin/python3 bench/speed.py [--tfwarp build/tfwarp] [--repeats 5] [--long-repeats 5]
                                   [--long-peer-repeats 1] [--only tfwarp,SoundTouch]
+                                  [--before other-build/tfwarp]
 
 CPU = user + sys seconds of the child and its children, from wait4's rusage (microsecond
 resolution; /usr/bin/time, which wraps the child, adds well under a millisecond). On a shared,
@@ -95,12 +96,30 @@ def main():
     ap.add_argument("--repeats", type=int, default=5, help="runs per tool on the 60 s files")
     ap.add_argument("--long-repeats", type=int, default=5, help="tfwarp runs on the 10-minute file")
     ap.add_argument("--long-peer-repeats", type=int, default=5, help="peer runs on the 10-minute file")
+    ap.add_argument("--before", default="", help="another tfwarp build, run as 'tfwarp (before)' in the same run")
     ap.add_argument("--only", default="", help="comma-separated tool names (default: all)")
     ap.add_argument("--no-write", action="store_true")
     args = ap.parse_args()
     only = [s.strip() for s in args.only.split(",") if s.strip()]
-    all_tools = [t for t in tl.tools(args.tfwarp, with_fixed=False) if not only or t[0] in only]
     tf = os.path.abspath(args.tfwarp)
+    listed = tl.tools(args.tfwarp, with_fixed=False)
+    # tfwarp warps sections on the cores that the load average leaves idle; the same binary held
+    # to one thread and to every core of the CPU set shows what the threads cost in CPU and gain
+    # in wall time (every peer here but Rubber Band R2 runs on one thread).
+    cores = len(os.sched_getaffinity(0))
+    listed.insert(1, ("tfwarp (1 thread)",
+                      lambda i, o, n, m, sr: [tf, "stretch", i, o, "--length", str(m), "--threads", "1"],
+                      listed[0][2], listed[0][3]))
+    if cores > 1:
+        listed.insert(2, ("tfwarp (%d threads)" % cores,
+                          lambda i, o, n, m, sr: [tf, "stretch", i, o, "--length", str(m), "--threads", str(cores)],
+                          listed[0][2], listed[0][3]))
+    if args.before:
+        before = os.path.abspath(args.before)
+        listed.insert(3 if cores > 1 else 2, ("tfwarp (before)",
+                          lambda i, o, n, m, sr: [before, "stretch", i, o, "--length", str(m)],
+                          os.access(before, os.X_OK), "missing: %s" % args.before))
+    all_tools = [t for t in listed if not only or t[0] in only]
     notes, results = [], {}  # results[(case index, tool)] = (walls, cpus, rss)
     started = time.perf_counter()
     load0 = os.getloadavg()[0]
@@ -135,7 +154,7 @@ def main():
                 for name, build, avail, why in all_tools:
                     if (ci, name) not in results:
                         continue
-                    if long_case and k >= (args.long_repeats if name == "tfwarp" else args.long_peer_repeats):
+                    if long_case and k >= (args.long_repeats if name.startswith("tfwarp") else args.long_peer_repeats):
                         continue
                     out = os.path.join(work, "out.wav")
                     if os.path.exists(out):
@@ -164,9 +183,13 @@ def main():
         "32-bit PCM WAV; the 10-minute file is the same minute ten times at different gains. "
         "Output as each tool writes it (exact length, commands in bench/tools.py). CPU = user + sys "
         "of the child (wait4), the primary figure on this shared machine; wall = spawn to exit. "
+        "tfwarp warps sections on as many threads as its CPU set (%d cores) has cores that the "
+        "1-minute load average leaves idle (1 at a load of 2 or more here); the rows '1 thread' and "
+        "'%d threads' are the same binary with --threads. The peers work on one thread (SoundTouch, "
+        "sox, ffmpeg, R3: wall = CPU + I/O waits) except Rubber Band R2 (wall below CPU). "
         "Medians over the runs shown; runs interleaved across tools. 1-minute load average %.1f "
         "before, %.1f after (nproc %d: wall times are inflated whenever the load exceeds it). Whole "
-        "run took %.0f s.\n" % (load0, load1, os.cpu_count() or 0, elapsed))
+        "run took %.0f s.\n" % (cores, cores, load0, load1, os.cpu_count() or 0, elapsed))
     for ci, (label, seconds, ratio) in enumerate(CASES):
         names = [t[0] for t in all_tools if (ci, t[0]) in results]
         if not names:
@@ -209,13 +232,20 @@ def main():
     for ci, (label, seconds, ratio) in enumerate(CASES):
         if seconds != 60.0 or (ci, "tfwarp") not in results:
             continue
-        _, c_tf, _, _ = med(ci, "tfwarp")
+        w_tf, c_tf, _, _ = med(ci, "tfwarp")
+        one = med(ci, "tfwarp (1 thread)") if (ci, "tfwarp (1 thread)") in results else None
+        many = med(ci, "tfwarp (%d threads)" % cores) if (ci, "tfwarp (%d threads)" % cores) in results else None
         for peer, want in (("SoundTouch", 2.0), ("Rubber Band R3", 50.0)):
             if (ci, peer) in results:
-                _, c_p, _, _ = med(ci, peer)
+                w_p, c_p, _, _ = med(ci, peer)
                 got = c_p / c_tf
-                lines.append("- r = %g: %s CPU / tfwarp CPU = %.2f (target >= %g: %s)"
-                             % (ratio, peer, got, want, "met" if got >= want else "NOT met"))
+                line = ("- r = %g: %s CPU / tfwarp CPU = %.2f (target >= %g: %s); wall %.2f"
+                        % (ratio, peer, got, want, "met" if got >= want else "NOT met", w_p / w_tf))
+                if one:
+                    line += "; against tfwarp on 1 thread: CPU %.2f, wall %.2f" % (c_p / one[1], w_p / one[0])
+                if many:
+                    line += "; on %d threads: CPU %.2f, wall %.2f" % (cores, c_p / many[1], w_p / many[0])
+                lines.append(line)
     if lines:
         body.append("Targets (issue 7, 60 s file, CPU):\n\n" + "\n".join(lines) + "\n")
     if notes:

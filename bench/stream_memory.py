@@ -1,8 +1,8 @@
 #!/usr/bin/python3
 """Streaming memory: peak resident memory and time of `tfwarp stretch` on a 1-hour 48 kHz
 stereo 16-bit WAV (about 690 MB, written to a temporary directory and deleted afterwards),
-file to file and standard input to standard output. Writes section 'speed_stream' of
-bench/RESULTS.md.
+file to file (default threads, and a thread per core), and standard input to standard output.
+Writes section 'speed_stream' of bench/RESULTS.md.
 
   /usr/bin/python3 bench/stream_memory.py [--tfwarp build/tfwarp] [--minutes 60] [--factor 1.1]
 
@@ -111,6 +111,14 @@ def main():
         n_file, d_file = data_digest(out)
         rows.append(["file -> file", wall, cpu, rss, n_file])
         os.remove(out)
+        # The same with a thread per core whatever the load (the default leaves busy cores alone):
+        # the memory of sections in flight at once.
+        cores = len(os.sched_getaffinity(0))
+        wall, cpu, rss = run([tf, "stretch", inp, out, "--factor", "%g" % args.factor, "--threads", str(cores)],
+                             tmp=work)
+        n_one, d_one = data_digest(out)
+        rows.append(["file -> file, --threads %d" % cores, wall, cpu, rss, n_one])
+        os.remove(out)
         with open(inp, "rb") as fi, open(piped, "wb") as fo:
             wall, cpu, rss = run([tf, "stretch", "-", "-", "--factor", "%g" % args.factor],
                                  stdin=fi, stdout=fo, tmp=work)
@@ -129,10 +137,14 @@ def main():
                           "(bench/stream_memory.py)" % (args.minutes, args.factor))]
     body.append("Input %.0f MB (%d frames), made by the script in a temporary directory and deleted "
                 "afterwards. One run each; CPU from wait4, peak RSS from /usr/bin/time %%M. "
-                "1-minute load average %.1f before, %.1f after (nproc %d). The stdin -> stdout run "
-                "wrote %s samples as the file run.\n"
-                % (size / 1e6, frames, load0, load1, os.cpu_count() or 0,
-                   "the same" if d_file == d_pipe and n_file == n_pipe else "DIFFERENT"))
+                "1-minute load average %.1f before, %.1f after (nproc %d). By default tfwarp warps "
+                "sections on the cores of its CPU set (%d) that the load average leaves idle (1 at a "
+                "load of 2 or more); --threads %d runs that many whatever the load (at most that many "
+                "sections in flight). The stdin -> stdout run wrote %s samples as the file run, the "
+                "--threads run %s.\n"
+                % (size / 1e6, frames, load0, load1, os.cpu_count() or 0, cores, cores,
+                   "the same" if d_file == d_pipe and n_file == n_pipe else "DIFFERENT",
+                   "the same" if d_file == d_one and n_file == n_one else "DIFFERENT ones"))
     body.append(report.table(cols, table_rows))
     text = "\n".join(body)
     print(text)

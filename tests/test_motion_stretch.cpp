@@ -294,6 +294,26 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
 
+TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn, and resample does not", "[motion_stretch]") {
+    // bvhpython's walk turns 180 degrees and every whole cycle in it turns (bench/RESULTS.md,
+    // motion): the cycles added by the stretch turn too, and the tool must say so.
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const std::string in = dir + "/bvhpython_test_freebvh.bvh";
+    tfwarp_test::TempDir tmp;
+    const tfwarp_test::Run lct = tfwarp_test::run_tfwarp({"stretch", in, tmp.file("x2.bvh"), "--factor", "2"});
+    REQUIRE(lct.status == 0);
+    CHECK(lct.err.find("where the input turns 180") != std::string::npos);
+    const tfwarp_test::Run resampled =
+        tfwarp_test::run_tfwarp({"stretch", in, tmp.file("r2.bvh"), "--factor", "2", "--method", "resample"});
+    REQUIRE(resampled.status == 0);
+    CHECK(resampled.err.find("turns") == std::string::npos);
+    const tfwarp_test::Run straight = tfwarp_test::run_tfwarp(
+        {"stretch", dir + "/bandai1_walk_normal_001.bvh", tmp.file("w2.bvh"), "--factor", "3.5"});
+    REQUIRE(straight.status == 0);
+    CHECK(straight.err.find("turns") == std::string::npos);
+}
+
 // One-off events are not repeated (issue 4): a walk of 12 cycles with a 180-degree turn over one
 // cycle in the middle (turning rate and a changed stride there), stretched x2 and x3.5 by the
 // one window-cost planner: the output turns 180 degrees once, its extra cycles come from the

@@ -16,6 +16,7 @@
 #include "av/text_file.hpp"
 #include "stretch_target.hpp"
 #include "warp/error.hpp"
+#include "warp/heading.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_plan.hpp"
 
@@ -148,6 +149,16 @@ int run_stretch_motion(const StretchRequest& r) {
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
+    // A clip whose every whole cycle turns (a short walk round a corner) repeats its turn; say
+    // so, since the user asked for more of the walk, not more turning.
+    const double turn_in = warp::total_turn_degrees(m.curves.layout, curves);
+    const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
+    const bool turn_changed = std::abs(turn_out - turn_in) > 45.0;
+    if (turn_changed && !r.quiet)
+        std::fprintf(stderr,
+                     "tfwarp: note: the output turns %.0f degrees where the input turns %.0f: the repeated cycles "
+                     "turn too (--method resample keeps the input's turn)\n",
+                     turn_out, turn_in);
     if (!r.report.empty()) {
         nlohmann::json report;
         report["input"] = r.input;
@@ -165,6 +176,8 @@ int run_stretch_motion(const StretchRequest& r) {
         report["jumps"] = jumps;
         report["window_bounds"] = analysis.partition.bounds;
         report["window_cost"] = analysis.cost;
+        report["input_turn_degrees"] = turn_in;
+        report["output_turn_degrees"] = turn_out;
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
     if (!r.quiet) {

@@ -111,14 +111,25 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         std::unique_ptr<Lanes[]> re(new Lanes[F]), im(new Lanes[F]);
         typedef float LaneFloats __attribute__((vector_size(kLanes * sizeof(float))));
         for (std::size_t t0 = 0; t0 < frames; t0 += 2 * kLanes) {
-            for (std::size_t l = 0; l < kLanes; ++l) {
-                const std::size_t t = t0 + 2 * l;
-                const double* a = t < frames ? x + t * H : nullptr;
-                const double* b = t + 1 < frames ? x + (t + 1) * H : nullptr;
+            if (t0 + 2 * kLanes <= frames) {
+                // Every lane has both its frames: sample i of the eight frames as two vectors.
+                const double* f = x + t0 * H;
                 for (std::size_t i = 0; i < F; ++i) {
+                    const double w = window[i];
                     const std::size_t at = fft.slot(i);
-                    re[at][l] = a ? window[i] * a[i] : 0.0;
-                    im[at][l] = b ? window[i] * b[i] : 0.0;
+                    re[at] = Lanes{w * f[i], w * f[2 * H + i], w * f[4 * H + i], w * f[6 * H + i]};
+                    im[at] = Lanes{w * f[H + i], w * f[3 * H + i], w * f[5 * H + i], w * f[7 * H + i]};
+                }
+            } else {
+                for (std::size_t l = 0; l < kLanes; ++l) {
+                    const std::size_t t = t0 + 2 * l;
+                    const double* a = t < frames ? x + t * H : nullptr;
+                    const double* b = t + 1 < frames ? x + (t + 1) * H : nullptr;
+                    for (std::size_t i = 0; i < F; ++i) {
+                        const std::size_t at = fft.slot(i);
+                        re[at][l] = a ? window[i] * a[i] : 0.0;
+                        im[at][l] = b ? window[i] * b[i] : 0.0;
+                    }
                 }
             }
             fft.transform(re.get(), im.get());

@@ -65,7 +65,10 @@ int main(int argc, char** argv) {
 
     // What `tfwarp stretch` does: the rows straight into float channels, and back out of them.
     std::vector<std::vector<float>> columns;
-    const double t_columns = best_seconds(repeats, [&] { av::parse_bvh_columns(columns, text, argv[1]); });
+    std::vector<int> decimals;
+    const double t_columns = best_seconds(repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1]); });
+    const double t_columns2 =
+        best_seconds(repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1], nullptr, 2); });
 
     const av::Bvh parsed = av::parse_bvh(text, argv[1]);
     std::size_t formatted_bytes = 0;
@@ -77,6 +80,12 @@ int main(int argc, char** argv) {
     std::size_t float_bytes = 0;
     const double t_format_floats =
         best_seconds(repeats, [&] { float_bytes = av::format_motion(stream, stream.raw).size(); });
+    // What write_motion does for a file read by read_motion: each channel at its input's
+    // precision plus av::kExtraDecimals.
+    stream.decimals = decimals;
+    std::size_t fixed_bytes = 0;
+    const double t_format_fixed =
+        best_seconds(repeats, [&] { fixed_bytes = av::format_motion(stream, stream.raw).size(); });
 
     const double mb = static_cast<double>(text.size()) / 1e6;
     std::printf("%s: %.2f MB, %zu values (strtod loop read %zu)\n", argv[1], mb, parsed_values, plain.size());
@@ -85,10 +94,14 @@ int main(int argc, char** argv) {
                 t_parse / t_strtod);
     std::printf("parse_bvh_columns (float)%8.2f ms  %7.1f MB/s  ratio to strtod %.2f\n", t_columns * 1e3,
                 mb / t_columns, t_columns / t_strtod);
+    std::printf("parse_bvh_columns, 2 threads%5.2f ms  %7.1f MB/s  ratio to strtod %.2f (wall)\n", t_columns2 * 1e3,
+                mb / t_columns2, t_columns2 / t_strtod);
     std::printf("format_bvh (doubles)     %8.2f ms  (%.2f MB of text)  ratio to strtod %.2f\n", t_format * 1e3,
                 static_cast<double>(formatted_bytes) / 1e6, t_format / t_strtod);
     std::printf("format_motion (floats)   %8.2f ms  (%.2f MB of text)  ratio to strtod %.2f\n", t_format_floats * 1e3,
                 static_cast<double>(float_bytes) / 1e6, t_format_floats / t_strtod);
+    std::printf("format_motion (fixed)    %8.2f ms  (%.2f MB of text)  ratio to strtod %.2f\n", t_format_fixed * 1e3,
+                static_cast<double>(fixed_bytes) / 1e6, t_format_fixed / t_strtod);
     std::printf("ratio parse_bvh / strtod: %.2f\n", t_parse / t_strtod);
     return parsed_values == plain.size() ? 0 : 1;
 }

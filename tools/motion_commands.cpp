@@ -114,12 +114,6 @@ std::string window_note(const warp::MotionAnalysis& a, const std::string& fixed_
     return s;
 }
 
-std::vector<bool> rate_flags(const warp::MotionCurveLayout& layout) {
-    std::vector<bool> flags;
-    for (const warp::Curve& c : layout.curves) flags.push_back(warp::is_rate_curve(c.kind));
-    return flags;
-}
-
 }  // namespace
 
 int run_stretch_motion(const StretchRequest& r) {
@@ -132,13 +126,13 @@ int run_stretch_motion(const StretchRequest& r) {
     const StretchTarget target =
         resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
     warp::MotionPlanParams params = plan_params(r.window, curves.frames());
-    params.rate_curves = rate_flags(m.curves.layout);
+    params.rate_curves = warp::rate_curve_flags(m.curves.layout);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
     if (r.method == "resample") {
-        out_curves = warp::resample_motion(curves, target.map, target.output_frames, rate_flags(m.curves.layout));
+        out_curves = warp::resample_motion(curves, target.map, target.output_frames, warp::rate_curve_flags(m.curves.layout));
     } else {
         warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
         out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
@@ -268,7 +262,7 @@ int run_loop_motion(const LoopRequest& r) {
     const LoadedMotion m = load_motion(r.input, r.root, r.groups);
     const warp::Track& curves = m.curves.track;
     warp::MotionPlanParams params = plan_params(r.window, curves.frames());
-    params.rate_curves = rate_flags(m.curves.layout);
+    params.rate_curves = warp::rate_curve_flags(m.curves.layout);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     if (!analysis.cycle_found && r.window == 0)
         throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "

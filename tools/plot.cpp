@@ -88,9 +88,12 @@ std::string base_name(const std::string& path) {
     return slash == std::string::npos ? path : path.substr(slash + 1);
 }
 
-warp::MotionPlanParams motion_params(long long window) {
+// As `stretch` sets them, so the plotted plan is the one it makes (a one-cycle clip is
+// continued at its ends, rates as they are: that needs the rate flags).
+warp::MotionPlanParams motion_params(long long window, const warp::MotionCurveLayout& layout) {
     warp::MotionPlanParams p;
     p.fixed_window = static_cast<std::size_t>(std::max(0LL, window));
+    p.rate_curves = warp::rate_curve_flags(layout);
     return p;
 }
 
@@ -105,7 +108,7 @@ struct Windows {
 Windows analyse(const Loaded& l, long long window) {
     Windows w;
     if (l.motion) {
-        w.motion = warp::analyse_motion(l.curves.track, l.groups, motion_params(window));
+        w.motion = warp::analyse_motion(l.curves.track, l.groups, motion_params(window, l.curves.layout));
         w.partition = w.motion.partition;
         w.cost = w.motion.cost;
     } else {
@@ -272,7 +275,7 @@ int run_plot(const PlotRequest& r) {
             const warp::TimeMap map = warp::TimeMap::from_durations(frames_of(in) / in.rate, n_out / in.rate);
             warp::Plan plan;
             if (in.motion) {
-                plan = warp::warp_motion(in.curves.track, win.motion, map, n_out, motion_params(r.window)).plans.at(0);
+                plan = warp::warp_motion(in.curves.track, win.motion, map, n_out, motion_params(r.window, in.curves.layout)).plans.at(0);
             } else {
                 plan = warp::plan_warp(win.partition, win.cost, map, in.rate, n_out, win.planner);
             }
@@ -309,7 +312,7 @@ int run_plot(const PlotRequest& r) {
             warp::Cycle cycle;
             double lo, hi;
             if (l.motion) {
-                const warp::MotionPlanParams mp = motion_params(0);
+                const warp::MotionPlanParams mp = motion_params(0, l.curves.layout);
                 lo = mp.cycle.min_seconds, hi = mp.cycle.max_seconds;
                 const auto& chans = w.motion.driving_group >= 0
                                         ? w.motion.groups[static_cast<std::size_t>(w.motion.driving_group)].group.channels

@@ -93,6 +93,13 @@ bool is_rate_curve(CurveKind kind) {
     return kind == CurveKind::RootForward || kind == CurveKind::RootSideways || kind == CurveKind::RootTurn;
 }
 
+std::vector<bool> rate_curve_flags(const MotionCurveLayout& layout) {
+    std::vector<bool> flags;
+    flags.reserve(layout.curves.size());
+    for (const Curve& c : layout.curves) flags.push_back(is_rate_curve(c.kind));
+    return flags;
+}
+
 MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw,
                               const MotionCurveParams& params) {
     const std::size_t n = raw.frames();

@@ -96,5 +96,7 @@ std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const
 // True for the curves that are per-frame rates (root speeds and turning): resampling in time
 // must scale them by the local rate.
 bool is_rate_curve(CurveKind kind);
+// is_rate_curve of every curve of `layout`, in curve order (MotionPlanParams::rate_curves).
+std::vector<bool> rate_curve_flags(const MotionCurveLayout& layout);
 
 }  // namespace warp

@@ -9,6 +9,7 @@
 
 #include "av/error.hpp"
 #include "av/jobs_csv.hpp"
+#include "cli_run.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -99,4 +100,29 @@ TEST_CASE("batch's default thread count is the CPU set it may run on, not the ma
     std::ifstream out(dir.file("stdout.txt"));
     const std::string text((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
     REQUIRE_THAT(text, Catch::Contains("3 jobs on 1 threads"));
+}
+
+TEST_CASE("batch runs each job on one thread unless the job line asks for more", "[batch][cli]") {
+    // The jobs already share the cores: a job's own threads would oversubscribe them.
+    tfwarp_test::TempDir dir;
+    const std::string media = std::string(TFWARP_SOURCE_DIR) + "/media/";
+    {
+        std::ofstream jobs(dir.file("jobs.csv"));
+        jobs << "stretch," << media << "voice.wav," << dir.file("a.wav") << ",--factor 1.5 --report " << dir.file("a.json") << "\n";
+        jobs << "stretch," << media << "voice.wav," << dir.file("b.wav") << ",--factor 1.5 --threads 3 --report "
+             << dir.file("b.json") << "\n";
+        jobs << "stretch," << media << "walk.bvh," << dir.file("w.bvh") << ",--factor 2 --report " << dir.file("w.json") << "\n";
+    }
+    const tfwarp_test::Run batch = tfwarp_test::run_tfwarp({"batch", dir.file("jobs.csv"), "-j", "2", "-q"});
+    INFO(batch.err);
+    REQUIRE(batch.status == 0);
+    CHECK_THAT(tfwarp_test::slurp(dir.file("a.json")), Catch::Contains("\"threads\": 1,"));
+    CHECK_THAT(tfwarp_test::slurp(dir.file("b.json")), Catch::Contains("\"threads\": 3,"));
+    CHECK_THAT(tfwarp_test::slurp(dir.file("w.json")), Catch::Contains("\"threads\": 1,"));
+    // The same job outside batch with --threads 2 writes the same bytes.
+    const tfwarp_test::Run direct = tfwarp_test::run_tfwarp(
+        {"stretch", media + "voice.wav", dir.file("c.wav"), "--factor", "1.5", "--threads", "2", "--report", dir.file("c.json")});
+    REQUIRE(direct.status == 0);
+    CHECK_THAT(tfwarp_test::slurp(dir.file("c.json")), Catch::Contains("\"threads\": 2,"));
+    CHECK(tfwarp_test::slurp(dir.file("c.wav")) == tfwarp_test::slurp(dir.file("a.wav")));
 }

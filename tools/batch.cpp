@@ -12,12 +12,11 @@
 #include <mutex>
 #include <thread>
 
-#include <sched.h>
-
 #include "av/error.hpp"
 #include "av/jobs_csv.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 
@@ -57,18 +56,6 @@ void parse_shard(const std::string& text, std::size_t& index, std::size_t& count
     if (count == 0 || index >= count) throw av::Error("--shard K/N needs 0 <= K < N");
 }
 
-// The cores this process may run on: a cluster job or `taskset` narrows the CPU set below
-// what the machine has, and one thread per machine core would then oversubscribe it.
-unsigned usable_cores() {
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0) {
-        const int n = CPU_COUNT(&set);
-        if (n > 0) return static_cast<unsigned>(n);
-    }
-    return std::max(1u, std::thread::hardware_concurrency());
-}
-
 int run_batch(const BatchRequest& req) {
     std::vector<av::JobLine> jobs = av::read_jobs_csv(req.jobs);
     if (jobs.empty()) throw av::Error(req.jobs + ": no jobs in the file");
@@ -91,7 +78,8 @@ int run_batch(const BatchRequest& req) {
             const auto start = std::chrono::steady_clock::now();
             JobOutcome& out = outcomes[i];
             try {
-                const int status = run_command_line(mine[i].args);
+                // One thread per job: the jobs already share the cores.
+                const int status = run_command_line(mine[i].args, 1);
                 out.ok = status == 0;
                 if (!out.ok) out.message = "exit status " + std::to_string(status);
             } catch (const std::exception& e) {

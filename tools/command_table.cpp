@@ -21,12 +21,22 @@ CommandTable register_commands(CLI::App& app) {
     return commands;
 }
 
-int run_command_line(const std::vector<std::string>& args) {
+int run_command_line(const std::vector<std::string>& args, unsigned threads) {
     CLI::App app{"tfwarp job", "tfwarp"};
     app.require_subcommand(1);
     const CommandTable commands = register_commands(app);
+    std::vector<std::string> words = args;
+    if (threads > 0 && !words.empty()) {
+        const std::string& name = words.front();
+        const auto subs = app.get_subcommands([&](const CLI::App* s) { return s->get_name() == name; });
+        const bool takes = !subs.empty() && subs.front()->get_option_no_throw("--threads") != nullptr;
+        const bool given = std::any_of(words.begin(), words.end(), [](const std::string& w) {
+            return w == "--threads" || w.rfind("--threads=", 0) == 0;
+        });
+        if (takes && !given) words.insert(words.end(), {"--threads", std::to_string(threads)});
+    }
     // CLI11 takes a vector in reverse order.
-    std::vector<std::string> reversed(args.rbegin(), args.rend());
+    std::vector<std::string> reversed(words.rbegin(), words.rend());
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {

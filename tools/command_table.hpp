@@ -17,7 +17,8 @@ CommandTable register_commands(CLI::App& app);
 
 // Parses `args` (without the program name) on a fresh app and runs the chosen subcommand.
 // Throws what the command throws; CLI11 parse errors come out as std::runtime_error with
-// CLI11's message. Returns the command's exit status.
-int run_command_line(const std::vector<std::string>& args);
+// CLI11's message. Returns the command's exit status. threads > 0: a command that takes
+// --threads and was not given it runs with this many (batch: 1 per job).
+int run_command_line(const std::vector<std::string>& args, unsigned threads = 0);
 
 }  // namespace tfwarp

@@ -29,6 +29,7 @@ struct StretchRequest {
     std::string groups;                   // joint groups JSON, empty = automatic
     std::string method = "lct";           // lct | resample
     bool quiet = false;                   // no summary line (a step inside another command)
+    unsigned threads = 0;                 // --threads; 0 = threads_or_default
 };
 
 struct CycleRequest {
@@ -36,6 +37,7 @@ struct CycleRequest {
     bool json = false;
     std::optional<double> min_seconds, max_seconds;  // search range; defaults per stream kind
     int stream = -1;                      // audio: container stream (--stream N), -1 = best
+    unsigned threads = 0;                 // --threads; 0 = threads_or_default
 };
 
 struct InfoRequest {

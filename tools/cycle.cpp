@@ -11,6 +11,7 @@
 #include "motion_commands.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
+#include "worker_threads.hpp"
 #include "warp/cycle.hpp"
 
 namespace tfwarp {
@@ -71,6 +72,7 @@ RunCommand add_cycle_command(CLI::App& app) {
         ->type_name("N");
     auto* min_opt = cmd->add_option("--min-seconds", *lo, "shortest cycle searched (audio: 0.002)");
     auto* max_opt = cmd->add_option("--max-seconds", *hi, "longest cycle searched (audio: 0.05)");
+    add_threads_option(cmd, req->threads);
     return [req, lo, hi, min_opt, max_opt]() {
         CycleRequest r = *req;
         if (min_opt->count()) r.min_seconds = *lo;

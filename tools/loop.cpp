@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "motion_commands.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 
@@ -16,6 +17,7 @@ RunCommand add_loop_command(CLI::App& app) {
         ->check(CLI::IsMember({"travel", "inplace"}));
     cmd->add_option("--window", req->window, "cycle length in frames (default: detected)")->type_name("N");
     cmd->add_option("--groups", req->groups, "joint groups {\"name\": [joints]}")->type_name("FILE.json");
+    add_threads_option(cmd, req->threads);
     return [req]() { return run_loop_motion(*req); };
 }
 

@@ -2,8 +2,6 @@
 // curves (warp/motion_curves.hpp), joint groups and the shared cycle plan (warp/motion_plan.hpp).
 #include "motion_commands.hpp"
 
-#include <sched.h>
-
 #include <cmath>
 #include <cstdio>
 #include <utility>
@@ -15,6 +13,7 @@
 #include "av/motion_stream.hpp"
 #include "av/text_file.hpp"
 #include "stretch_target.hpp"
+#include "worker_threads.hpp"
 #include "warp/error.hpp"
 #include "warp/heading.hpp"
 #include "warp/joint_groups.hpp"
@@ -33,35 +32,17 @@ struct LoadedMotion {
     std::vector<warp::ChannelGroup> groups;
 };
 
-// Threads for the per-joint conversions and the BVH text: the cores of this process's CPU set,
-// but 1 when the process already runs other threads (a `tfwarp batch` job, whose jobs share
-// the cores already), so batch does not oversubscribe the machine.
-unsigned motion_threads() {
-    std::FILE* status = std::fopen("/proc/self/status", "r");
-    if (status) {
-        char line[256];
-        long threads = 1;
-        while (std::fgets(line, sizeof line, status))
-            if (std::sscanf(line, "Threads: %ld", &threads) == 1) break;
-        std::fclose(status);
-        if (threads > 1) return 1;
-    }
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0) return static_cast<unsigned>(CPU_COUNT(&set));
-    return 1;
-}
-
 warp::RootMode root_mode(const std::string& root) {
     if (root == "travel") return warp::RootMode::Travel;
     if (root == "inplace") return warp::RootMode::InPlace;
     throw av::Error("--root " + root + ": expected travel or inplace");
 }
 
-LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file) {
+// threads: for the per-joint conversions and the BVH text both ways.
+LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file,
+                         unsigned threads) {
     LoadedMotion m;
     std::vector<std::string> warnings;
-    const unsigned threads = motion_threads();
     m.stream = av::read_motion(path, 0, &warnings, threads);
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     warp::MotionCurveParams params;
@@ -120,7 +101,7 @@ int run_stretch_motion(const StretchRequest& r) {
     check_stretch_options(r);
     av::check_output_path(r.input, r.output);
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
-    LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
@@ -170,6 +151,7 @@ int run_stretch_motion(const StretchRequest& r) {
         report["jumps"] = jumps;
         report["window_bounds"] = analysis.partition.bounds;
         report["window_cost"] = analysis.cost;
+        report["threads"] = m.curves.layout.params.threads;
         report["input_turn_degrees"] = turn_in;
         report["output_turn_degrees"] = turn_out;
         av::write_text_file(r.report, report.dump(2) + "\n");
@@ -186,7 +168,7 @@ int run_stretch_motion(const StretchRequest& r) {
 }
 
 int run_cycle_motion(const CycleRequest& r) {
-    const LoadedMotion m = load_motion(r.input, "travel", "");
+    const LoadedMotion m = load_motion(r.input, "travel", "", threads_or_default(r.threads));
     warp::MotionPlanParams params;
     if (r.min_seconds) params.cycle.min_seconds = *r.min_seconds;
     if (r.max_seconds) params.cycle.max_seconds = *r.max_seconds;
@@ -259,7 +241,7 @@ int run_info_motion(const InfoRequest& r) {
 int run_loop_motion(const LoopRequest& r) {
     if (r.cycles < 1 || r.cycles > 1000) throw av::Error("--cycles " + std::to_string(r.cycles) + " must be 1 .. 1000");
     av::check_output_path(r.input, r.output);
-    const LoadedMotion m = load_motion(r.input, r.root, r.groups);
+    const LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     const warp::Track& curves = m.curves.track;
     warp::MotionPlanParams params = plan_params(r.window, curves.frames());
     params.rate_curves = warp::rate_curve_flags(m.curves.layout);

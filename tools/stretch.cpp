@@ -1,15 +1,13 @@
 // tfwarp stretch IN OUT: change a stream's duration to an exact length.
-#include <sched.h>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
 #include <optional>
 #include <vector>
+#ifdef __GLIBC__  // defined by the C++ headers above on glibc
+#include <malloc.h>
+#endif
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +22,7 @@
 #include "stopwatch.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
+#include "worker_threads.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/planner.hpp"
@@ -35,35 +34,7 @@ namespace {
 // Audio keeps its quality within these ratios of output to input duration.
 constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
 
-// Sections warped at once, chosen as motion chooses its threads (motion_commands.cpp): the
-// cores of this process's CPU set, but 1 when the process already runs other threads (a
-// `tfwarp batch` job, whose jobs share the cores already), so batch does not oversubscribe.
-// Cores that other processes keep busy (the 1-minute load average) are left to them: on a
-// loaded machine a second thread only shares a core, costs CPU and saves no wall time (60 s
-// stretch at load 5-7 on 2 cores: CPU 0.093 s -> 0.110 s, wall 0.17 s -> 0.20 s).
-unsigned audio_threads() {
-    if (std::FILE* status = std::fopen("/proc/self/status", "r")) {
-        char line[256];
-        long threads = 1;
-        while (std::fgets(line, sizeof line, status))
-            if (std::sscanf(line, "Threads: %ld", &threads) == 1) break;
-        std::fclose(status);
-        if (threads > 1) return 1;
-    }
-    cpu_set_t set;
-    CPU_ZERO(&set);
-    if (sched_getaffinity(0, sizeof set, &set) != 0 || CPU_COUNT(&set) <= 0) return 1;
-    const long cores = CPU_COUNT(&set);
-    double load = 0.0;
-    if (std::FILE* f = std::fopen("/proc/loadavg", "r")) {
-        if (std::fscanf(f, "%lf", &load) != 1) load = 0.0;
-        std::fclose(f);
-    }
-    const long busy = std::lround(std::max(0.0, load));
-    return static_cast<unsigned>(std::clamp(cores - busy + 1, 1L, cores));
-}
-
-int run_stretch_audio(const StretchRequest& r, unsigned threads) {
+int run_stretch_audio(const StretchRequest& r) {
     check_stretch_options(r);
     if (r.output != "-") av::check_output_path(r.input, r.output);
     if (!r.report.empty()) {
@@ -117,7 +88,7 @@ int run_stretch_audio(const StretchRequest& r, unsigned threads) {
         target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
                : warp::OutputClock::from_factor(*r.factor);
     warp::SectionParams section_params;
-    section_params.threads = threads ? threads : audio_threads();
+    section_params.threads = threads_or_default(r.threads);
 #ifdef __GLIBC__
     // The workers allocate from the main heap, which main() keeps and backs with huge pages: an
     // arena of their own per thread would fault in and keep a second copy of a section's buffers.
@@ -186,6 +157,7 @@ int run_stretch_audio(const StretchRequest& r, unsigned threads) {
         report["window_mode"] = r.window > 0 ? "fixed" : "adaptive";
         report["input_windows"] = stats.input_windows;
         report["sections"] = stats.sections;
+        report["threads"] = section_params.threads;
         report["output_windows"] = stats.output_windows;
         report["jumps"] = jumps;
         report["clipped_samples"] = written.clipped_samples;
@@ -232,12 +204,7 @@ RunCommand add_stretch_command(CLI::App& app) {
                                     "time map file: CSV lines input_s,output_s or JSON "
                                     "{\"points\": [[in, out], ...]}")
                         ->type_name("FILE");
-    auto threads = std::make_shared<unsigned>(0);
-    cmd->add_option("--threads", *threads,
-                    "audio: sections warped at once (default: the cores of the CPU set that the load "
-                    "average leaves idle, 1 inside batch); the output is the same for any count")
-        ->type_name("N")
-        ->check(CLI::Range(1u, 256u));
+    add_threads_option(cmd, req->threads);
     cmd->add_option("--window", req->window,
                     "fixed window length in samples (the paper's WS); default: adaptive")
         ->type_name("N");
@@ -250,14 +217,14 @@ RunCommand add_stretch_command(CLI::App& app) {
     cmd->add_option("--method", req->method, "motion: lct (whole cycles) or resample (plain time resampling)")
         ->check(CLI::IsMember({"lct", "resample"}));
 
-    return [req, opt, factor, duration, length, timemap, threads]() {
+    return [req, opt, factor, duration, length, timemap]() {
         StretchRequest r = *req;
         if (factor->count()) r.factor = *opt->factor;
         if (duration->count()) r.duration = *opt->duration;
         if (length->count()) r.length = *opt->length;
         if (timemap->count()) r.timemap = *opt->timemap;
         if (is_motion_path(r.input)) return run_stretch_motion(r);
-        return run_stretch_audio(r, *threads);
+        return run_stretch_audio(r);
     };
 }
 

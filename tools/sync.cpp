@@ -23,6 +23,7 @@
 #include "sync_audio_input.hpp"
 #include "sync_beats.hpp"
 #include "sync_commands.hpp"
+#include "worker_threads.hpp"
 #include "warp/audio_stretcher.hpp"
 
 namespace tfwarp {
@@ -191,6 +192,7 @@ int run_sync(const SyncRequest& r) {
         s.input = r.input;
         s.output = r.output;
         s.length = static_cast<long long>(out_frames);
+        s.threads = r.threads;
         std::string map_file;
         if (r.markers) {
             map_file = r.output + ".sync-map.csv";
@@ -267,6 +269,7 @@ RunCommand add_sync_command(CLI::App& app) {
         ->type_name("lct|resample");
     cmd->add_option("--report", req->report, "write durations, factor and error as JSON")->type_name("FILE.json");
     cmd->add_flag("--beats", req->beats, "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
+    add_threads_option(cmd, req->threads);
     return [req, markers, m]() {
         SyncRequest r = *req;
         if (m->count()) r.markers = *markers;

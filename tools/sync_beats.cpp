@@ -121,6 +121,7 @@ int run_sync_beats(const SyncRequest& r) {
             int rc = 0;
             if (staged_frames != in_frames) {
                 StretchRequest s;
+                s.threads = r.threads;
                 s.input = r.input;
                 s.output = staged;
                 s.length = staged_frames;
@@ -135,6 +136,7 @@ int run_sync_beats(const SyncRequest& r) {
             const warp::BeatMap pinned =
                 warp::plan_beat_map(mid_falls, beats.times, mid.raw.seconds(), ref_seconds, 1.0);
             StretchRequest s;
+            s.threads = r.threads;
             s.input = staged;
             s.output = r.output;
             s.length = static_cast<long long>(out_frames);
@@ -162,6 +164,7 @@ int run_sync_beats(const SyncRequest& r) {
             retime_motion_file(r.input, r.output, map.inverse());
         } else {
             StretchRequest s;
+            s.threads = r.threads;
             s.output = r.output;
             s.length = static_cast<long long>(out_frames);
             s.input = r.input;

@@ -17,6 +17,7 @@ struct SyncRequest {
     std::string method = "lct";           // "lct" or "resample"
     std::string report;                   // JSON path, empty = none
     bool beats = false;
+    unsigned threads = 0;                 // --threads for the motion stretch; 0 = threads_or_default
 };
 
 struct AlignRequest {

@@ -170,14 +170,16 @@ int run_stretch_audio(const StretchRequest& r) {
         written.clipped_samples
             ? ", " + std::to_string(written.clipped_samples) + " samples clipped"
             : std::string();
-    // With the audio on standard output, the summary goes to standard error.
+    // With the audio on standard output, the summary goes to standard error. (The plan's output
+    // "windows" are runs of input between jumps, so the line counts the input's windows and the
+    // jumps; the report has both counts.)
     std::fprintf(r.output == "-" ? stderr : stdout,
         "%s -> %s: %.3f s -> %.3f s (x%s), %zu -> %zu frames at %s Hz, %zu channel%s, %s; "
-        "%zu windows in, %zu out, %zu jumps%s; %.0f ms\n",
+        "%zu windows, %zu jumps%s; %.0f ms\n",
         r.input.c_str(), r.output.c_str(), in_seconds, out_seconds,
         format_number(out_seconds / in_seconds).c_str(), in_frames, written_frames,
         format_number(info.rate).c_str(), channels, channels == 1 ? "" : "s",
-        av::audio_format_name(written.format).c_str(), stats.input_windows, stats.output_windows, jumps,
+        av::audio_format_name(written.format).c_str(), stats.input_windows, jumps,
         clipped_note.c_str(), t_total);
     return 0;
 }

@@ -39,16 +39,17 @@ std::vector<double> PoseDistance::squared_mismatch_at_lag(std::size_t lag, std::
     const std::size_t n = frames_;
     std::vector<double> out(n, std::numeric_limits<double>::infinity());
     if (lag >= n || x_.empty()) return out;
-    // Prefix sums of the per-frame squared difference: O(n x channels) per lag.
-    std::vector<double> prefix(n - lag + 1, 0.0);
-    for (std::size_t t = 0; t + lag < n; ++t) {
-        double e = 0.0;
-        for (const std::vector<float>& x : x_) {
+    // Prefix sums of the per-frame squared difference: O(n x channels) per lag. Summed one
+    // channel at a time over all frames (each curve read in order, not 60-180 arrays strided
+    // frame by frame); each frame still adds its channels in channel order, so the same values.
+    std::vector<double> e(n - lag, 0.0);
+    for (const std::vector<float>& x : x_)
+        for (std::size_t t = 0; t + lag < n; ++t) {
             const double v = static_cast<double>(x[t + lag]) - x[t];
-            e += v * v;
+            e[t] += v * v;
         }
-        prefix[t + 1] = prefix[t] + e;
-    }
+    std::vector<double> prefix(n - lag + 1, 0.0);
+    for (std::size_t t = 0; t + lag < n; ++t) prefix[t + 1] = prefix[t] + e[t];
     const double norm = 1.0 / (2.0 * static_cast<double>(radius) * static_cast<double>(x_.size()));
     for (std::size_t a = radius; a + lag + radius <= n; ++a) out[a] = (prefix[a + radius] - prefix[a - radius]) * norm;
     return out;

@@ -36,7 +36,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
 # libwarp: the engine. Pure C++17; KissFFT's header-only C++ template (kissfft.hh) is used
-# in double precision, so only the include directory is needed.
+# in double precision, and the onset detector's STFT uses the C library's float real FFT.
 file(GLOB LIBWARP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/*.cpp)
 add_library(libwarp STATIC ${LIBWARP_SOURCES})
 # PIC: the media plugin links libwarp and the av core too. No semantic interposition, so the
@@ -46,7 +46,7 @@ target_compile_options(libwarp PRIVATE -fno-semantic-interposition)
 target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src)
 target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
-target_link_libraries(libwarp PUBLIC Eigen3::Eigen)
+target_link_libraries(libwarp PUBLIC Eigen3::Eigen PRIVATE PkgConfig::KISSFFT)
 # KissFFT's butterflies multiply std::complex values; without this GCC follows every product
 # with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/dct4.cpp PROPERTIES

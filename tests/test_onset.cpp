@@ -1,6 +1,6 @@
 // The onset detector: clicks in noise and over a tone are found to the sample region where they
-// start, for the four-at-once FFT of power-of-two frames and the KissFFT path of other frames,
-// whatever the number of frames (odd counts leave lanes of the last batch empty).
+// start, for power-of-two, other even and odd frame lengths (KissFFT's real transform takes even
+// sizes only; odd ones go through its complex transform), whatever the number of frames.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -28,11 +28,11 @@ std::vector<double> clicks_over_tone(std::size_t n, const std::vector<std::size_
 
 }  // namespace
 
-TEST_CASE("onsets are found within a few ms with power-of-two and other frame lengths", "[onset]") {
+TEST_CASE("onsets are found within a few ms with power-of-two, other even and odd frame lengths", "[onset]") {
     const std::vector<std::size_t> truth{5000, 17000, 30011, 44100, 61234};
     for (std::size_t extra : {0u, 1u, 255u, 256u, 1023u}) {  // different frame counts
         const std::vector<double> x = clicks_over_tone(70000 + extra, truth, 1);
-        for (std::size_t frame : {256u, 512u, 1024u, 480u}) {
+        for (std::size_t frame : {256u, 512u, 1024u, 480u, 481u}) {
             OnsetParams p;
             p.frame = frame;
             p.hop = frame / 2;

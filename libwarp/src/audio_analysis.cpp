@@ -10,9 +10,10 @@ namespace warp {
 namespace {
 
 std::vector<double> mono_mix(const Track& track) {
-    std::vector<double> mono(track.frames(), 0.0);
-    for (const auto& ch : track.channels)
-        for (std::size_t i = 0; i < ch.size(); ++i) mono[i] += ch[i];
+    if (track.channels.empty()) return {};
+    std::vector<double> mono(track.channels[0].begin(), track.channels[0].end());
+    for (std::size_t c = 1; c < track.channels.size(); ++c)
+        for (std::size_t i = 0; i < track.channels[c].size(); ++i) mono[i] += track.channels[c][i];
     const double g = track.channel_count() ? 1.0 / static_cast<double>(track.channel_count()) : 0.0;
     for (double& v : mono) v *= g;
     return mono;
@@ -33,8 +34,11 @@ float dot(const float* p, const float* q, std::size_t n) {
 
 // Prefix sums of x^2 in double, so a window's energy is a difference of two of them.
 std::vector<double> prefix_energy(const std::vector<float>& x) {
-    std::vector<double> sq(x.size() + 1, 0.0);
-    for (std::size_t i = 0; i < x.size(); ++i) sq[i + 1] = sq[i] + double(x[i]) * x[i];
+    std::vector<double> sq;
+    sq.reserve(x.size() + 1);
+    double s = 0.0;
+    sq.push_back(s);
+    for (float v : x) sq.push_back(s += double(v) * v);
     return sq;
 }
 

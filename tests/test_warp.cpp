@@ -29,6 +29,16 @@ Track fig14_track(std::size_t n) {
     return t;
 }
 
+// Two channels of white noise, the same for the same seed.
+Track noise_track(std::size_t frames, double rate, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::normal_distribution<float> g;
+    Track t = make_track(2, frames, rate);
+    for (auto& ch : t.channels)
+        for (float& v : ch) v = g(rng);
+    return t;
+}
+
 double largest_step(const std::vector<float>& x) {
     double m = 0;
     for (std::size_t i = 1; i < x.size(); ++i) m = std::max(m, std::abs(double(x[i]) - double(x[i - 1])));
@@ -47,23 +57,16 @@ Track stretch_fixed(const Track& in, std::size_t window, double factor) {
 }  // namespace
 
 TEST_CASE("the identity plan returns the input bit for bit", "[warp]") {
-    std::mt19937 rng(1);
-    std::normal_distribution<float> g;
-    Track in = make_track(2, 5000, 44100);
-    for (auto& ch : in.channels)
-        for (float& v : ch) v = g(rng);
+    const Track in = noise_track(5000, 44100, 1);
     const Partition p = make_uniform_partition(5000, 300, 75);
     const Track out = apply_plan(in, make_identity_plan(p));
     REQUIRE(out.channels == in.channels);
 }
 
 TEST_CASE("the fast path and the coefficient path agree on random plans", "[warp]") {
-    std::mt19937 rng(2);
-    std::normal_distribution<float> g;
-    Track in = make_track(2, 20000, 8000);
-    for (auto& ch : in.channels)
-        for (float& v : ch) v = g(rng);
+    const Track in = noise_track(20000, 8000, 2);
     const Partition p = make_uniform_partition(20000, 397, 120);
+    std::mt19937 rng(2);
     std::vector<double> cost(p.window_count());
     for (double& c : cost) c = std::uniform_real_distribution<double>(0, 1.2)(rng);
     for (double r : {0.3, 0.77, 1.0, 1.6, 3.9}) {
@@ -155,12 +158,9 @@ TEST_CASE("a window with a sub-sample offset reads the input between samples", "
 }
 
 TEST_CASE("the fast path and the coefficient path agree on plans with sub-sample offsets", "[warp]") {
-    std::mt19937 rng(8);
-    std::normal_distribution<float> g;
-    Track in = make_track(2, 20000, 8000);
-    for (auto& ch : in.channels)
-        for (float& v : ch) v = g(rng);
+    const Track in = noise_track(20000, 8000, 8);
     const Partition p = make_uniform_partition(20000, 397, 120);
+    std::mt19937 rng(8);
     std::vector<double> cost(p.window_count(), 0.2);
     PlannerParams params;
     params.jump_radius = 100;

@@ -73,8 +73,11 @@ LoadedMotion load_motion(const std::string& path, const std::string& root, const
     return m;
 }
 
-warp::MotionPlanParams plan_params(long long window, std::size_t frames) {
+// The plan settings of `curves` (the rate flags come with the layout, so every command gets them).
+warp::MotionPlanParams plan_params(long long window, const warp::MotionCurves& curves) {
+    const std::size_t frames = curves.track.frames();
     warp::MotionPlanParams p;
+    p.rate_curves = warp::rate_curve_flags(curves.layout);
     if (window < 0) throw av::Error("--window " + std::to_string(window) + " must be >= 0");
     if (window > 0 && (window < 4 || static_cast<std::size_t>(window) > frames))
         throw av::Error("--window " + std::to_string(window) + " must be between 4 and the input's length (" +
@@ -106,14 +109,13 @@ int run_stretch_motion(const StretchRequest& r) {
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
         resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
-    warp::MotionPlanParams params = plan_params(r.window, curves.frames());
-    params.rate_curves = warp::rate_curve_flags(m.curves.layout);
+    const warp::MotionPlanParams params = plan_params(r.window, m.curves);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
     if (r.method == "resample") {
-        out_curves = warp::resample_motion(curves, target.map, target.output_frames, warp::rate_curve_flags(m.curves.layout));
+        out_curves = warp::resample_motion(curves, target.map, target.output_frames, params.rate_curves);
     } else {
         warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
         out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
@@ -243,8 +245,7 @@ int run_loop_motion(const LoopRequest& r) {
     av::check_output_path(r.input, r.output);
     const LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     const warp::Track& curves = m.curves.track;
-    warp::MotionPlanParams params = plan_params(r.window, curves.frames());
-    params.rate_curves = warp::rate_curve_flags(m.curves.layout);
+    const warp::MotionPlanParams params = plan_params(r.window, m.curves);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     if (!analysis.cycle_found && r.window == 0)
         throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "

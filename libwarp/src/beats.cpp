@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "warp/features.hpp"
+#include "warp/parabola.hpp"
 
 namespace warp {
 
@@ -119,8 +120,7 @@ Beats track_beats(const Track& audio, const BeatParams& params) {
         const auto u = static_cast<std::size_t>(t);
         if (u > 0 && u + 1 < n) {
             const double a = o[u - 1], b = o[u], c = o[u + 1];
-            const double dd = a - 2 * b + c;
-            if (dd < 0 && b >= a && b >= c) x += std::clamp(0.5 * (a - c) / dd, -0.5, 0.5);
+            if (b >= a && b >= c && a - 2 * b + c < 0) x += parabola_vertex_offset(a, b, c);
         }
         times.push_back(x * hop);
         t = from[static_cast<std::size_t>(t)];

@@ -5,6 +5,7 @@
 #include <complex>
 
 #include "warp/dct4.hpp"
+#include "warp/parabola.hpp"
 
 namespace warp {
 
@@ -150,9 +151,7 @@ Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams
     }
     if (best == 0) return result;
     double lag = static_cast<double>(best);
-    const double a = rho[best - 1], b = rho[best], c = rho[best + 1];
-    const double denom = a - 2.0 * b + c;
-    if (std::abs(denom) > 1e-12) lag += std::clamp(0.5 * (a - c) / denom, -0.5, 0.5);
+    lag += parabola_vertex_offset(rho[best - 1], rho[best], rho[best + 1]);
     const double normalised = (rho[best] / taper[best]) * (taper[0] / 1.0);
     result.frames = lag;
     result.seconds = lag / rate;
@@ -242,9 +241,8 @@ Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& c
             best = P;
     if (best == 0) return result;
     double lag = static_cast<double>(best);
-    const double a = conf[best - 1], b = conf[best], c = conf[best + 1];
-    const double denom = a - 2.0 * b + c;
-    if (std::abs(denom) > 1e-12) lag += std::clamp(0.5 * (a - c) / denom, -0.5, 0.5);
+    const double b = conf[best];
+    lag += parabola_vertex_offset(conf[best - 1], b, conf[best + 1]);
     result.frames = lag;
     result.seconds = lag / rate;
     result.confidence = std::clamp(b, -1.0, 1.0);

@@ -2,6 +2,7 @@
 // log/exp map.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <random>
 
 #include "warp/rotation.hpp"
@@ -143,6 +144,25 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
             same = same && q[t].coeffs() == euler_degrees_to_quat({e[0][t], e[1][t], e[2][t]}, order).coeffs();
         CHECK(same);
 
+        // Signs made continuous (frame by frame against the frame before as signed) and the mean,
+        // fused into the conversion.
+        std::vector<Quat> signed_q = q;
+        for (std::size_t t = 1; t < n; ++t) signed_q[t] = quat_continuous_with(signed_q[t], signed_q[t - 1]);
+        std::vector<Quat> rule = q;
+        make_quat_signs_continuous(rule);
+        std::vector<Quat> fused(n);
+        Quat mean;
+        euler_degrees_to_continuous_quats(fused.data(), &mean, {e[0].data(), e[1].data(), e[2].data()}, n, order);
+        same = true;
+        int flips = 0;
+        for (std::size_t t = 0; t < n; ++t) {
+            same = same && fused[t].coeffs() == signed_q[t].coeffs() && rule[t].coeffs() == signed_q[t].coeffs();
+            flips += signed_q[t].coeffs() != q[t].coeffs();
+        }
+        CHECK(same);
+        CHECK(flips > 0);  // the signs did change somewhere
+        CHECK(mean.coeffs() == mean_quat(signed_q).coeffs());
+
         std::array<std::vector<float>, 3> back;
         for (auto& c : back) c.resize(n);
         const std::array<double, 3> start{10.0, -20.0, 30.0};
@@ -174,5 +194,96 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         for (std::size_t t = 0; t < n; ++t)
             same = same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
         CHECK(same);
+    }
+}
+
+TEST_CASE("the fused curve forms give exactly the step-by-step conversions, wraps, locks and flips included",
+          "[rotation]") {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::uniform_real_distribution<float> step(-0.15f, 0.15f);
+    for (const char* order : kOrders) {
+        INFO(order);
+        const std::size_t n = 900;  // several blocks
+        // Rotation vectors wandering far enough to wrap every Euler angle, with jumps, frames at
+        // gimbal lock, tiny vectors and a few beyond the kernels' range.
+        std::array<std::vector<float>, 3> v;
+        for (auto& c : v) c.resize(n);
+        float x[3] = {0.5f, -1.0f, 2.0f};
+        for (std::size_t t = 0; t < n; ++t) {
+            for (int k = 0; k < 3; ++k) {
+                x[k] += step(rng);
+                if (t % 131 == 17) x[k] = static_cast<float>(3.0 * unit(rng));  // a jump
+                v[k][t] = x[k];
+            }
+            if (t % 200 == 3)
+                for (int k = 0; k < 3; ++k) v[k][t] = 1e-14f;
+        }
+        v[2][9] = 4e5f;
+        const Quat left = Quat(Eigen::AngleAxisd(0.7, Vec3(unit(rng), unit(rng), unit(rng)).normalized()));
+        std::vector<Quat> turn(n);
+        for (std::size_t t = 0; t < n; ++t) turn[t] = Quat(Eigen::AngleAxisd(0.02 * t, Vec3::UnitY()));
+        // Frames whose composed rotation is at gimbal lock: choose their vectors so.
+        for (std::size_t t : {100u, 101u, 400u}) {
+            const Quat locked = euler_degrees_to_quat({12.0, 90.0, -30.0}, order);
+            const Vec3 r = quat_to_rotation_vector(left.conjugate() * locked);
+            for (int k = 0; k < 3; ++k) v[k][t] = static_cast<float>(r[k]);
+        }
+        for (const bool with_turn : {false, true}) {
+            std::array<std::vector<float>, 3> fused, steps;
+            for (auto& c : fused) c.resize(n);
+            for (auto& c : steps) c.resize(n);
+            const std::array<double, 3> start{10.0, -20.0, 730.0};
+            const std::array<double, 3> last = rotation_vectors_to_euler_degrees_continuous(
+                {fused[0].data(), fused[1].data(), fused[2].data()}, {v[0].data(), v[1].data(), v[2].data()}, n, left,
+                with_turn ? turn.data() : nullptr, order, start);
+            std::vector<Quat> q(n);
+            for (std::size_t t = 0; t < n; ++t) {
+                q[t] = left * rotation_vector_to_quat(Vec3(v[0][t], v[1][t], v[2][t]));
+                if (with_turn) q[t] = turn[t] * q[t];
+            }
+            const std::array<double, 3> step_last = quats_to_euler_degrees_continuous(
+                {steps[0].data(), steps[1].data(), steps[2].data()}, q.data(), n, order, start);
+            CHECK(last == step_last);
+            std::array<double, 3> previous = start;
+            bool same = true;
+            int wraps = 0;
+            for (std::size_t t = 0; t < n; ++t) {
+                const std::array<double, 3> e = quat_to_euler_degrees_continuous(q[t], order, previous);
+                for (int k = 0; k < 3; ++k) {
+                    same = same && fused[k][t] == static_cast<float>(e[k]) && steps[k][t] == fused[k][t];
+                    if (std::abs(e[k] - previous[k]) < 60.0 && std::floor((e[k] + 180.0) / 360.0) !=
+                                                                 std::floor((previous[k] + 180.0) / 360.0))
+                        ++wraps;
+                }
+                previous = e;
+            }
+            CHECK(same);
+            CHECK(last == previous);
+            CHECK(wraps > 5);  // the curve did cross +-180 (the slow path was taken)
+        }
+
+        // The forward direction: left * q, the log map, the rotation vector continuity.
+        std::vector<Quat> q(n);
+        for (std::size_t t = 0; t < n; ++t) q[t] = rotation_vector_to_quat(Vec3(v[0][t], v[1][t], v[2][t]));
+        make_quat_signs_continuous(q);
+        std::array<std::vector<float>, 3> r;
+        for (auto& c : r) c.resize(n);
+        const Vec3 start(0.1, 0.2, -0.3);
+        const Vec3 last = quats_to_rotation_vectors_continuous({r[0].data(), r[1].data(), r[2].data()}, q.data(), n,
+                                                               left, start);
+        Vec3 previous = start;
+        bool same = true;
+        int flips = 0;
+        for (std::size_t t = 0; t < n; ++t) {
+            const Vec3 plain = quat_to_rotation_vector(left * q[t]);
+            const Vec3 c = rotation_vector_continuous(plain, previous);
+            flips += c != plain;
+            for (int k = 0; k < 3; ++k) same = same && r[k][t] == static_cast<float>(c[k]);
+            previous = c;
+        }
+        CHECK(same);
+        CHECK(last == previous);
+        CHECK(flips > 0);  // some frames took the other vector of the same rotation
     }
 }

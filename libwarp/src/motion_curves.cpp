@@ -40,16 +40,6 @@ double unwrap_near(double angle, double previous) {
     return angle + 2.0 * kPi * std::round((previous - angle) / (2.0 * kPi));
 }
 
-// The rotation vector continuous with the previous frame's: v and v - 2 pi v/|v| are the same
-// rotation; take the one closer to `previous`, so a joint swinging past the reference's
-// opposite does not flip.
-Vec3 rotation_vector_continuous(const Vec3& v, const Vec3& previous) {
-    const double n = v.norm();
-    if (n < 1e-9) return v;
-    const Vec3 other = v - (2.0 * kPi / n) * v;
-    return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
-}
-
 // Frames per block of the per-joint conversions: the block's quaternions stay in cache.
 constexpr std::size_t kBlock = 256;
 
@@ -157,10 +147,12 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         q.resize(n);
         std::array<const float*, 3> angles;
         for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
-        euler_degrees_to_quats(q.data(), angles, n, jc.rotation_order);
-        make_quat_signs_continuous(q);
         std::vector<double> heading;
-        if (travel) {
+        if (!travel) {
+            euler_degrees_to_continuous_quats(q.data(), &L.reference[j], angles, n, jc.rotation_order);
+        } else {
+            euler_degrees_to_quats(q.data(), angles, n, jc.rotation_order);
+            make_quat_signs_continuous(q);
             // Root: tilt relative to the heading; the heading itself becomes a turning rate.
             heading.resize(n);
             for (std::size_t t = 0; t < n; ++t) {
@@ -171,24 +163,13 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
             make_quat_signs_continuous(q);
             L.uses_heading[j] = 1;
             L.start_heading = heading[0];
+            L.reference[j] = mean_quat(q);
         }
-        L.reference[j] = mean_quat(q);
         const Quat inverse_reference = L.reference[j].conjugate();
         std::array<std::vector<float>, 3>& rv = rotations[j].rv;
         for (auto& c : rv) c.resize(n);
-        Vec3 previous = Vec3::Zero();
-        Vec3 vectors[kBlock];
-        for (std::size_t first = 0; first < n; first += kBlock) {
-            const std::size_t m = std::min(kBlock, n - first);
-            Quat* block = q.data() + first;
-            for (std::size_t t = 0; t < m; ++t) block[t] = inverse_reference * block[t];
-            quats_to_rotation_vectors(vectors, block, m);
-            for (std::size_t t = 0; t < m; ++t) {
-                const Vec3 v = rotation_vector_continuous(vectors[t], previous);
-                previous = v;
-                for (int k = 0; k < 3; ++k) rv[k][first + t] = static_cast<float>(v[k]);
-            }
-        }
+        quats_to_rotation_vectors_continuous({rv[0].data(), rv[1].data(), rv[2].data()}, q.data(), n, inverse_reference,
+                                             Vec3::Zero());
         rotations[j].heading = std::move(heading);
     });
 
@@ -309,20 +290,21 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);
         std::array<float*, 3> angles;
         for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
-        Quat block[kBlock];
+        const std::array<const float*, 3> rv = {curves.channels[rv_channel[j][0]].data(),
+                                                curves.channels[rv_channel[j][1]].data(),
+                                                curves.channels[rv_channel[j][2]].data()};
+        if (!L.uses_heading[j]) {
+            rotation_vectors_to_euler_degrees_continuous(angles, rv, n, L.reference[j], nullptr, jc.rotation_order,
+                                                         previous);
+            return;
+        }
+        Quat turn[kBlock];
         for (std::size_t first = 0; first < n; first += kBlock) {
             const std::size_t m = std::min(kBlock, n - first);
-            rotation_vectors_to_quats(block,
-                                      {curves.channels[rv_channel[j][0]].data() + first,
-                                       curves.channels[rv_channel[j][1]].data() + first,
-                                       curves.channels[rv_channel[j][2]].data() + first},
-                                      m);
-            for (std::size_t t = 0; t < m; ++t) {
-                block[t] = L.reference[j] * block[t];
-                if (L.uses_heading[j]) block[t] = up_rotation(up, heading[first + t]) * block[t];
-            }
-            previous = quats_to_euler_degrees_continuous({angles[0] + first, angles[1] + first, angles[2] + first},
-                                                         block, m, jc.rotation_order, previous);
+            for (std::size_t t = 0; t < m; ++t) turn[t] = up_rotation(up, heading[first + t]);
+            previous = rotation_vectors_to_euler_degrees_continuous(
+                {angles[0] + first, angles[1] + first, angles[2] + first}, {rv[0] + first, rv[1] + first, rv[2] + first},
+                m, L.reference[j], turn, jc.rotation_order, previous);
         }
     });
 

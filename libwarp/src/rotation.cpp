@@ -201,6 +201,96 @@ Quat exp_map_checked(double x, double y, double z) {
     return Quat(w, qx, qy, qz);
 }
 
+// The choice among equivalent Euler triples along a curve, fast where it cannot differ from
+// euler_continuous. The triple chosen at frame t is almost always the same branch with the same
+// whole turns added as at frame t - 1: e = candidate + 360 n. When that e is within 60 degrees
+// of the previous frame on every angle, euler_continuous gives exactly it: its turn rounding
+// then finds the same n (the rest is under a sixth of a turn), and the other branch differs by
+// 180 degrees on the first and third angles, so it is at least 120 degrees away on both and
+// can never be closer. Otherwise (a wrap, a branch change, gimbal lock, a jump) the frame goes
+// through euler_continuous itself and the branch and turns are found again from its result.
+struct EulerContinuity {
+    const std::string& order;
+    std::array<double, 3> e;  // the previous frame's triple
+    int branch = -1;          // 0: (a, b, c), 1: (a + 180, 180 - b, c + 180); -1: none known
+    double turns[3] = {0.0, 0.0, 0.0};  // 360 x the whole turns added to each angle
+
+    EulerContinuity(const std::string& o, const std::array<double, 3>& previous) : order(o), e(previous) {}
+
+    // After euler_continuous: the branch and turns that give e from candidates c[branch][k].
+    void find_turns(const double (*c)[3]) {
+        branch = -1;
+        for (int b = 0; b < 2 && branch < 0; ++b) {
+            bool match = true;
+            for (int k = 0; k < 3 && match; ++k) {
+                const double n = round_half_away((e[k] - c[b][k]) * (1.0 / 360.0));
+                // Beyond 2^20 turns the rounding argument above needs more care; not worth it.
+                match = std::fabs(n) < 1048576.0 && c[b][k] + 360.0 * n == e[k];
+                turns[k] = 360.0 * n;
+            }
+            if (match) branch = b;
+        }
+    }
+};
+
+// A block of quaternions as arrays (w, x, y, z), so loops over frames vectorise.
+struct QuatBlock {
+    double w[kBlock], x[kBlock], y[kBlock], z[kBlock];
+};
+
+// Euler angles of the block's m quaternions into angles[k][0 .. m), continuous from
+// continuity.e on: exactly euler_continuous(euler_principal(...)) frame after frame.
+TFWARP_KERNEL void euler_block(EulerContinuity& continuity, const std::array<float*, 3>& angles, const QuatBlock& q,
+                               std::size_t m, const Axes& o) {
+    const double* xyz[3] = {q.x, q.y, q.z};
+    const double *qi = xyz[o.i], *qj = xyz[o.j], *qk = xyz[o.k];
+    // Both branches' candidates (degrees) and cos b of every frame first: no dependence between
+    // frames, so this loop vectorises.
+    double c[2][3][kBlock], cos_b[kBlock], radians[3][kBlock];
+    for (std::size_t t = 0; t < m; ++t) {
+        const EulerPrincipal p = euler_principal(q.w[t], qi[t], qj[t], qk[t], o.s);
+        radians[0][t] = p.a;
+        radians[1][t] = p.b;
+        radians[2][t] = p.c;
+        cos_b[t] = p.cos_b;
+        c[0][0][t] = p.a * kDegrees;
+        c[0][1][t] = p.b * kDegrees;
+        c[0][2][t] = p.c * kDegrees;
+        c[1][0][t] = p.a * kDegrees + 180.0;
+        c[1][1][t] = 180.0 - p.b * kDegrees;
+        c[1][2][t] = p.c * kDegrees + 180.0;
+    }
+    std::array<double, 3> e = continuity.e;
+    for (std::size_t t = 0; t < m; ++t) {
+        bool fast = false;
+        if (continuity.branch >= 0 && cos_b[t] > 1e-7) {
+            const int b = continuity.branch;
+            const double e0 = c[b][0][t] + continuity.turns[0];
+            const double e1 = c[b][1][t] + continuity.turns[1];
+            const double e2 = c[b][2][t] + continuity.turns[2];
+            fast = std::fabs(e0 - e[0]) < 60.0 && std::fabs(e1 - e[1]) < 60.0 && std::fabs(e2 - e[2]) < 60.0;
+            if (fast) e = {e0, e1, e2};
+        }
+        if (!fast) {
+            e = euler_continuous({radians[0][t], radians[1][t], radians[2][t], cos_b[t]},
+                                 Quat(q.w[t], q.x[t], q.y[t], q.z[t]), continuity.order, e);
+            continuity.e = e;
+            const double candidates[2][3] = {{c[0][0][t], c[0][1][t], c[0][2][t]},
+                                             {c[1][0][t], c[1][1][t], c[1][2][t]}};
+            continuity.find_turns(candidates);
+        }
+        for (int k = 0; k < 3; ++k) angles[k][t] = static_cast<float>(e[k]);
+    }
+    continuity.e = e;
+}
+
+// The end of mean_quat: the normalised sum, or the first quaternion where the sum vanishes.
+Quat mean_of_sum(Eigen::Vector4d sum, const Quat& front) {
+    if (sum.norm() < 1e-12) return front.normalized();
+    sum.normalize();
+    return Quat(sum[0], sum[1], sum[2], sum[3]);
+}
+
 }  // namespace
 
 bool is_euler_order(const std::string& order) {
@@ -230,7 +320,19 @@ Quat quat_continuous_with(const Quat& q, const Quat& previous) {
 }
 
 void make_quat_signs_continuous(std::vector<Quat>& quats) {
-    for (std::size_t t = 1; t < quats.size(); ++t) quats[t] = quat_continuous_with(quats[t], quats[t - 1]);
+    // Frame t is flipped when its dot product with frame t - 1 as already signed is negative.
+    // That product is exactly the sign of t - 1 times the product of the two frames as given
+    // (negation is exact), so the products of neighbours as given do not wait for the flips:
+    // only a sign runs from frame to frame.
+    if (quats.empty()) return;
+    Quat previous = quats[0];
+    double sign = 1.0;
+    for (std::size_t t = 1; t < quats.size(); ++t) {
+        const Quat q = quats[t];
+        sign = sign * q.dot(previous) < 0.0 ? -1.0 : 1.0;
+        if (sign < 0.0) quats[t] = Quat(-q.w(), -q.x(), -q.y(), -q.z());
+        previous = q;
+    }
 }
 
 Vec3 quat_to_rotation_vector(const Quat& q) {
@@ -241,6 +343,13 @@ Vec3 quat_to_rotation_vector(const Quat& q) {
 
 Quat rotation_vector_to_quat(const Vec3& v) { return exp_map_checked(v.x(), v.y(), v.z()); }
 
+Vec3 rotation_vector_continuous(const Vec3& v, const Vec3& previous) {
+    const double n = v.norm();
+    if (n < 1e-9) return v;
+    const Vec3 other = v - (2.0 * kPi / n) * v;
+    return (other - previous).squaredNorm() < (v - previous).squaredNorm() ? other : v;
+}
+
 Quat mean_quat(const std::vector<Quat>& quats) {
     if (quats.empty()) return Quat::Identity();
     Eigen::Vector4d sum = Eigen::Vector4d::Zero();
@@ -248,9 +357,7 @@ Quat mean_quat(const std::vector<Quat>& quats) {
         const Quat a = quat_continuous_with(q, quats.front());
         sum += Eigen::Vector4d(a.w(), a.x(), a.y(), a.z());
     }
-    if (sum.norm() < 1e-12) return quats.front().normalized();
-    sum.normalize();
-    return Quat(sum[0], sum[1], sum[2], sum[3]);
+    return mean_of_sum(sum, quats.front());
 }
 
 double quat_angle_between(const Quat& a, const Quat& b) {
@@ -258,21 +365,75 @@ double quat_angle_between(const Quat& a, const Quat& b) {
     return 2.0 * std::acos(d);
 }
 
+namespace {
+
+// The Euler angles of a block as quaternions, in w and v[0..2] (x, y, z): exactly what
+// euler_degrees_to_quat gives frame by frame.
+TFWARP_KERNEL void euler_block_to_quats(QuatBlock& q, const float* a0, const float* a1, const float* a2, std::size_t m,
+                                        const Axes& o) {
+    double* v[3] = {q.x, q.y, q.z};
+    double *qi = v[o.i], *qj = v[o.j], *qk = v[o.k];
+    int beyond = 0;
+    for (std::size_t t = 0; t < m; ++t) {
+        euler_to_quat_renamed(q.w[t], qi[t], qj[t], qk[t], a0[t], a1[t], a2[t], o.s);
+        beyond |= beyond_kernel(a0[t]) | beyond_kernel(a1[t]) | beyond_kernel(a2[t]);
+    }
+    if (beyond)
+        for (std::size_t t = 0; t < m; ++t)
+            if (beyond_kernel(a0[t]) || beyond_kernel(a1[t]) || beyond_kernel(a2[t])) {
+                const Quat r = euler_to_quat_checked(a0[t], a1[t], a2[t], o);
+                q.w[t] = r.w();
+                q.x[t] = r.x();
+                q.y[t] = r.y();
+                q.z[t] = r.z();
+            }
+}
+
+}  // namespace
+
 TFWARP_CURVE_FORM void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
                             const std::string& order) {
     const Axes o = axes_of(order);
-    const float *a0 = angles[0], *a1 = angles[1], *a2 = angles[2];
-    double w[kBlock], v[3][kBlock];
+    QuatBlock q;
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
-        double *qi = v[o.i], *qj = v[o.j], *qk = v[o.k];
-        for (std::size_t t = 0; t < m; ++t)
-            euler_to_quat_renamed(w[t], qi[t], qj[t], qk[t], a0[first + t], a1[first + t], a2[first + t], o.s);
-        for (std::size_t t = 0; t < m; ++t) quats[first + t] = Quat(w[t], v[0][t], v[1][t], v[2][t]);
-        for (std::size_t t = 0; t < m; ++t)
-            if (beyond_kernel(a0[first + t]) || beyond_kernel(a1[first + t]) || beyond_kernel(a2[first + t]))
-                quats[first + t] = euler_to_quat_checked(a0[first + t], a1[first + t], a2[first + t], o);
+        euler_block_to_quats(q, angles[0] + first, angles[1] + first, angles[2] + first, m, o);
+        for (std::size_t t = 0; t < m; ++t) quats[first + t] = Quat(q.w[t], q.x[t], q.y[t], q.z[t]);
     }
+}
+
+TFWARP_CURVE_FORM void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean,
+                                                         const std::array<const float*, 3>& angles, std::size_t n,
+                                                         const std::string& order) {
+    if (n == 0) {
+        if (mean) *mean = Quat::Identity();
+        return;
+    }
+    const Axes o = axes_of(order);
+    QuatBlock q;
+    // make_quat_signs_continuous's rule (the sign follows from the neighbours as given) and
+    // mean_quat's sum, frame after frame in the same order, while the block is in cache.
+    Quat previous, front;
+    double sign = 1.0;
+    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        euler_block_to_quats(q, angles[0] + first, angles[1] + first, angles[2] + first, m, o);
+        for (std::size_t t = 0; t < m; ++t) {
+            const Quat given(q.w[t], q.x[t], q.y[t], q.z[t]);
+            if (first + t == 0) {
+                front = given;
+            } else {
+                sign = sign * given.dot(previous) < 0.0 ? -1.0 : 1.0;
+            }
+            previous = given;
+            const Quat signed_q = sign < 0.0 ? Quat(-given.w(), -given.x(), -given.y(), -given.z()) : given;
+            quats[first + t] = signed_q;
+            const Quat a = quat_continuous_with(signed_q, front);
+            sum += Eigen::Vector4d(a.w(), a.x(), a.y(), a.z());
+        }
+    }
+    if (mean) *mean = mean_of_sum(sum, front);
 }
 
 TFWARP_CURVE_FORM void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
@@ -316,34 +477,105 @@ TFWARP_CURVE_FORM std::array<double, 3> quats_to_euler_degrees_continuous(const 
                                                         std::size_t n, const std::string& order,
                                                         const std::array<double, 3>& previous) {
     const Axes o = axes_of(order);
-    std::array<double, 3> e = previous;
-    double w[kBlock], qi[kBlock], qj[kBlock], qk[kBlock];
-    double a[kBlock], b[kBlock], c[kBlock], cos_b[kBlock];
+    EulerContinuity continuity(order, previous);
+    QuatBlock q;
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
-        const Quat* q = quats + first;
         for (std::size_t t = 0; t < m; ++t) {
-            const double* coeffs = q[t].coeffs().data();  // x, y, z, w
-            w[t] = coeffs[3];
-            qi[t] = coeffs[o.i];
-            qj[t] = coeffs[o.j];
-            qk[t] = coeffs[o.k];
+            const double* coeffs = quats[first + t].coeffs().data();  // x, y, z, w
+            q.x[t] = coeffs[0];
+            q.y[t] = coeffs[1];
+            q.z[t] = coeffs[2];
+            q.w[t] = coeffs[3];
         }
-        // The principal angles of the block first (no dependence between frames), then the
-        // choice among equivalent triples, which follows the previous frame.
+        euler_block(continuity, {angles[0] + first, angles[1] + first, angles[2] + first}, q, m, o);
+    }
+    return continuity.e;
+}
+
+TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_continuous(
+    const std::array<float*, 3>& angles, const std::array<const float*, 3>& v, std::size_t n, const Quat& left,
+    const Quat* turn, const std::string& order, const std::array<double, 3>& previous) {
+    const Axes o = axes_of(order);
+    EulerContinuity continuity(order, previous);
+    QuatBlock e, q;
+    // left * e as Eigen's quaternion product computes it (its SSE2 form, which every x86-64
+    // build uses): the same sums in the same order, so the same bits.
+    const double* l = left.coeffs().data();
+    const double ax = l[0], ay = l[1], az = l[2], aw = l[3];
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        const float *v0 = v[0] + first, *v1 = v[1] + first, *v2 = v[2] + first;
+        int beyond = 0;
         for (std::size_t t = 0; t < m; ++t) {
-            const EulerPrincipal p = euler_principal(w[t], qi[t], qj[t], qk[t], o.s);
-            a[t] = p.a;
-            b[t] = p.b;
-            c[t] = p.c;
-            cos_b[t] = p.cos_b;
+            exp_map(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
+            beyond |= !(std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]) <= kernel::kSinCosKernelBound);
+        }
+        for (std::size_t t = 0; beyond && t < m; ++t)
+            if (!(std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]) <= kernel::kSinCosKernelBound)) {
+                const Quat r = exp_map_checked(v0[t], v1[t], v2[t]);
+                e.w[t] = r.w();
+                e.x[t] = r.x();
+                e.y[t] = r.y();
+                e.z[t] = r.z();
+            }
+        for (std::size_t t = 0; t < m; ++t) {
+            const double bx = e.x[t], by = e.y[t], bz = e.z[t], bw = e.w[t];
+            q.x[t] = (aw * bx + ay * bz) - (az * by - ax * bw);
+            q.y[t] = (aw * by + ay * bw) + (az * bx - ax * bz);
+            q.z[t] = (aw * bz - ay * bx) + (az * bw + ax * by);
+            q.w[t] = (aw * bw - ay * by) - (az * bz + ax * bx);
+        }
+        if (turn)
+            for (std::size_t t = 0; t < m; ++t) {
+                const Quat r = turn[first + t] * Quat(q.w[t], q.x[t], q.y[t], q.z[t]);
+                q.w[t] = r.w();
+                q.x[t] = r.x();
+                q.y[t] = r.y();
+                q.z[t] = r.z();
+            }
+        euler_block(continuity, {angles[0] + first, angles[1] + first, angles[2] + first}, q, m, o);
+    }
+    return continuity.e;
+}
+
+TFWARP_CURVE_FORM Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors, const Quat* quats,
+                                                           std::size_t n, const Quat& left, const Vec3& previous) {
+    QuatBlock q;
+    double r[3][kBlock];
+    const double* l = left.coeffs().data();
+    const double ax = l[0], ay = l[1], az = l[2], aw = l[3];
+    Vec3 p = previous;
+    for (std::size_t first = 0; first < n; first += kBlock) {
+        const std::size_t m = std::min(kBlock, n - first);
+        for (std::size_t t = 0; t < m; ++t) {
+            const double* b = quats[first + t].coeffs().data();  // x, y, z, w
+            const double bx = b[0], by = b[1], bz = b[2], bw = b[3];
+            q.x[t] = (aw * bx + ay * bz) - (az * by - ax * bw);
+            q.y[t] = (aw * by + ay * bw) + (az * bx - ax * bz);
+            q.z[t] = (aw * bz - ay * bx) + (az * bw + ax * by);
+            q.w[t] = (aw * bw - ay * by) - (az * bz + ax * bx);
         }
         for (std::size_t t = 0; t < m; ++t) {
-            e = euler_continuous({a[t], b[t], c[t], cos_b[t]}, q[t], order, e);
-            for (int k = 0; k < 3; ++k) angles[k][first + t] = static_cast<float>(e[k]);
+            double v[3];
+            log_map(v, q.w[t], q.x[t], q.y[t], q.z[t]);
+            r[0][t] = v[0];
+            r[1][t] = v[1];
+            r[2][t] = v[2];
+        }
+        // Within 3 of the previous vector, v is the one rotation_vector_continuous keeps: its
+        // alternative lies 2 pi from v, so at least 2 pi - 3 from the previous one.
+        float *v0 = vectors[0] + first, *v1 = vectors[1] + first, *v2 = vectors[2] + first;
+        for (std::size_t t = 0; t < m; ++t) {
+            const double d0 = r[0][t] - p[0], d1 = r[1][t] - p[1], d2 = r[2][t] - p[2];
+            const Vec3 v(r[0][t], r[1][t], r[2][t]);
+            p = d0 * d0 + d1 * d1 + d2 * d2 < 9.0 ? v : rotation_vector_continuous(v, p);
+            v0[t] = static_cast<float>(p[0]);
+            v1[t] = static_cast<float>(p[1]);
+            v2[t] = static_cast<float>(p[2]);
         }
     }
-    return e;
+    return p;
 }
 
 }  // namespace warp

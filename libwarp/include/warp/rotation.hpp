@@ -43,6 +43,10 @@ void make_quat_signs_continuous(std::vector<Quat>& quats);
 Vec3 quat_to_rotation_vector(const Quat& q);
 // Exp map: the unit quaternion of a rotation vector (any length).
 Quat rotation_vector_to_quat(const Vec3& v);
+// v or v - 2 pi v / |v| (the same rotation), whichever is closer to `previous`, so a curve of
+// rotation vectors does not flip where a joint swings past the reference's opposite; v itself
+// when |v| < 1e-9.
+Vec3 rotation_vector_continuous(const Vec3& v, const Vec3& previous);
 
 // Mean orientation of sign-continuous unit quaternions (normalised sum after aligning every
 // sign with the first); the reference joint curves are expressed against.
@@ -69,5 +73,26 @@ void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n);
 std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
                                                         std::size_t n, const std::string& order,
                                                         const std::array<double, 3>& previous);
+
+
+// Fused curve forms for one joint's whole curve, no array of quaternions in between (the same
+// results as the steps they replace, bit for bit; tests/test_rotation.cpp checks it). Products
+// are Eigen's Quat operator*, in the same order.
+
+// angles as quats_to_euler_degrees_continuous gives them for the quaternions
+// turn[t] * (left * rotation_vector_to_quat(v[t])), turn[t] left out when turn is null.
+std::array<double, 3> rotation_vectors_to_euler_degrees_continuous(const std::array<float*, 3>& angles,
+                                                                   const std::array<const float*, 3>& v, std::size_t n,
+                                                                   const Quat& left, const Quat* turn,
+                                                                   const std::string& order,
+                                                                   const std::array<double, 3>& previous);
+// quats as euler_degrees_to_quats gives them, then made continuous by make_quat_signs_continuous,
+// in one pass; *mean = mean_quat of them (when mean is not null).
+void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean, const std::array<const float*, 3>& angles,
+                                       std::size_t n, const std::string& order);
+// vectors[k][t] = r[t][k] as float, r[t] = rotation_vector_continuous(quat_to_rotation_vector(left *
+// quats[t]), r[t - 1]) with r[-1] = previous. Returns r[n - 1] (previous when n is 0).
+Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors, const Quat* quats, std::size_t n,
+                                          const Quat& left, const Vec3& previous);
 
 }  // namespace warp

@@ -306,9 +306,32 @@ char* write_shortest_row(char* out, const float* values, std::size_t n, char las
 
 namespace {
 
-// write_fixed's work, inlined into the row loop. Digits after the point are written as 8
-// (the fraction scaled up to 8 digits, four pairs from a table, one 8-byte copy), then the
-// text is cut after the wanted ones and its trailing zeros.
+constexpr std::uint32_t kPow10U32[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
+// The 8 decimal digits of x < 10^8 as byte values 0..9, the first digit in the lowest byte
+// (memory order on a little-endian machine; the shifts make it so on any): two 4-digit
+// lanes, split into four 2-digit and eight 1-digit lanes by multiplications that stay inside
+// their lanes (y / 100 = y 5243 >> 19 for y < 10^4, y / 10 = y 103 >> 10 for y < 100).
+inline std::uint64_t eight_digit_bytes(std::uint32_t x) {
+    std::uint64_t v = static_cast<std::uint64_t>(x / 10000) | static_cast<std::uint64_t>(x % 10000) << 32;
+    const std::uint64_t hundreds = ((v * 5243) >> 19) & 0x0000007F0000007Full;
+    v = hundreds | (v - hundreds * 100) << 16;
+    const std::uint64_t tens = ((v * 103) >> 10) & 0x000F000F000F000Full;
+    return tens | (v - tens * 10) << 8;
+}
+
+constexpr std::uint64_t kAsciiZeros = 0x3030303030303030ull;
+
+// The 8 bytes of `chars` (first char lowest) at out[0 .. 8).
+inline void store8(char* out, std::uint64_t chars) {
+    char bytes[8];
+    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>(chars >> (8 * i));
+    std::memcpy(out, bytes, 8);
+}
+
+// write_fixed's work, inlined into the row loop, without a branch that depends on the digits:
+// sign, whole part and fraction are each written as 8 bytes at once (the caller's buffer has
+// room: at most 18 bytes are touched), and the pointer advanced by their real lengths.
 inline char* write_fixed_inline(char* out, float v, int decimals) {
     // Whole and fraction apart, both exact: the fraction of a float has at most 24 bits, so it
     // times 10^decimals (at most 27 bits) is an exact double and its rounding is the rounding
@@ -319,42 +342,33 @@ inline char* write_fixed_inline(char* out, float v, int decimals) {
     const auto whole_int = static_cast<std::uint32_t>(a);
     constexpr double kShift = 6755399441055744.0;  // 1.5 x 2^52: adding it rounds to an integer
     const double scaled = ((a - static_cast<double>(whole_int)) * kPow10[decimals] + kShift) - kShift;
-    std::uint64_t int_part = whole_int;
+    const std::uint32_t unit = kPow10U32[decimals];
     auto frac_part = static_cast<std::uint32_t>(scaled);
-    if (frac_part == static_cast<std::uint32_t>(kPow10Int[decimals])) {
-        frac_part = 0;
-        ++int_part;
-    }
-    if (int_part == 0 && frac_part == 0) {
-        *out++ = '0';
-        return out;
-    }
-    if (v < 0.0f) *out++ = '-';
-    if (int_part < 10) {
-        *out++ = static_cast<char>('0' + int_part);
+    const std::uint32_t carry = frac_part >= unit ? 1 : 0;  // the fraction rounded up to 1
+    frac_part -= carry * unit;
+    const std::uint64_t int_part = static_cast<std::uint64_t>(whole_int) + carry;
+    // No sign on a value that rounds to zero: "0", never "-0".
+    *out = '-';
+    out += (std::signbit(v) && (int_part | frac_part) != 0) ? 1 : 0;
+    if (int_part < 100000000) {
+        // The whole part's digits without its leading zeros, at least one digit.
+        const std::uint64_t digits = eight_digit_bytes(static_cast<std::uint32_t>(int_part));
+        const int leading_zeros = __builtin_ctzll(digits | (1ull << 56)) / 8;
+        store8(out, (digits | kAsciiZeros) >> (8 * leading_zeros));
+        out += 8 - leading_zeros;
     } else {
         const int n = digit_count(int_part);
         write_digits(out, int_part, n);
         out += n;
     }
-    if (frac_part == 0) return out;
-    const std::uint32_t f8 = frac_part * static_cast<std::uint32_t>(kPow10Int[kMaxFixedDecimals - decimals]);
-    const std::uint32_t high = f8 / 10000, low = f8 % 10000;
-    // The eight chars in one register (first char lowest, as memory holds it on a
-    // little-endian machine and as the shifts put it on any): built on the stack instead, the
-    // 8-byte read of four 2-byte writes stalls on store forwarding.
-    const auto pair = [](std::uint32_t two_digits) {
-        return static_cast<std::uint64_t>(static_cast<unsigned char>(kDigitPairs[2 * two_digits])) |
-               static_cast<std::uint64_t>(static_cast<unsigned char>(kDigitPairs[2 * two_digits + 1])) << 8;
-    };
-    const std::uint64_t digits = pair(high / 100) | pair(high % 100) << 16 | pair(low / 100) << 32 | pair(low % 100) << 48;
+    // The fraction as 8 digits (scaled up from `decimals`), then cut after its last non-zero
+    // digit; no point when it has none.
+    const std::uint64_t frac_digits =
+        eight_digit_bytes(frac_part * kPow10U32[kMaxFixedDecimals - decimals]);
     *out = '.';
-    char chars[8];
-    for (int i = 0; i < 8; ++i) chars[i] = static_cast<char>(digits >> (8 * i));
-    std::memcpy(out + 1, chars, 8);
-    out += 1 + decimals;
-    while (out[-1] == '0') --out;  // frac_part > 0: a non-zero digit stops it
-    return out;
+    store8(out + 1, frac_digits | kAsciiZeros);
+    const int significant = frac_digits ? (71 - __builtin_clzll(frac_digits)) / 8 : 0;
+    return out + (significant ? significant + 1 : 0);
 }
 
 }  // namespace
@@ -362,12 +376,14 @@ inline char* write_fixed_inline(char* out, float v, int decimals) {
 char* write_fixed(char* out, float v, int decimals) { return write_fixed_inline(out, v, decimals); }
 
 char* write_row(char* out, const float* values, const signed char* decimals, std::size_t n, char last) {
+    if (n == 0) return out;
     for (std::size_t i = 0; i < n; ++i) {
         const float v = values[i];
         if (!std::isfinite(v)) return nullptr;
         out = decimals[i] > 0 ? write_fixed_inline(out, v, decimals[i]) : write_shortest(out, v);
-        *out++ = i + 1 < n ? ' ' : last;
+        *out++ = ' ';
     }
+    out[-1] = last;
     return out;
 }
 
@@ -410,9 +426,71 @@ int printed_decimals(const char* p, const char* last) {
     return d < 0 ? 0 : (d > 1000 ? 1000 : static_cast<int>(d));
 }
 
+namespace {
+
+// The 8 bytes at p, the first in the lowest byte.
+inline std::uint64_t load8(const char* p) {
+    std::uint64_t w;
+    std::memcpy(&w, p, sizeof w);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    w = __builtin_bswap64(w);
+#endif
+    return w;
+}
+
+// Bytes of `w` minus '0', and the high bit set in each byte that is not a digit. Borrows and
+// carries run only from a non-digit byte into the ones after it, so the first non-digit
+// (the lowest high bit) is found exactly, and the digits before it are exact.
+inline std::uint64_t digit_values(std::uint64_t w) { return w - kAsciiZeros; }
+inline std::uint64_t non_digits(std::uint64_t values) {
+    return (values | (values + 0x7676767676767676ull)) & 0x8080808080808080ull;
+}
+
+// The number written by the first n (0 .. 7) digit values of `values` (first digit lowest).
+inline std::uint64_t leading_digits_value(std::uint64_t values, int n) {
+    // The n digits moved to the top bytes, zeros (leading zeros of the number) below them.
+    std::uint64_t v = (values << (8 * (7 - n))) << 8;
+    v = v * 10 + (v >> 8);  // byte 2k: the 2-digit number of digits 2k, 2k + 1
+    v = ((v & 0x000000FF000000FFull) * (100 + (1000000ull << 32)) +
+         ((v >> 16) & 0x000000FF000000FFull) * (1 + (10000ull << 32))) >> 32;
+    return v;
+}
+
+}  // namespace
+
 const char* parse_plain_decimal(const char* p, const char* last, double& value, int& decimals_out) {
     const bool negative = p != last && *p == '-';
     if (negative) ++p;
+    // Up to 7 digits before the point and 7 after (what motion files hold), 8 bytes at a time:
+    // the same digits, decimals and division as the loop below, without a branch per char.
+    if (last - p >= 16) {
+        const std::uint64_t whole_values = digit_values(load8(p));
+        const std::uint64_t whole_stop = non_digits(whole_values);
+        if (whole_stop) {
+            const int whole_digits = __builtin_ctzll(whole_stop) / 8;
+            const char* q = p + whole_digits;
+            std::uint64_t m = leading_digits_value(whole_values, whole_digits);
+            int decimals = 0;
+            bool plain = whole_digits > 0;
+            if (*q == '.') {
+                const std::uint64_t frac_values = digit_values(load8(q + 1));
+                const std::uint64_t frac_stop = non_digits(frac_values);
+                decimals = __builtin_ctzll(frac_stop | (1ull << 63)) / 8;  // 7: maybe more, checked below
+                m = m * kPow10Int[decimals] + leading_digits_value(frac_values, decimals);
+                q += 1 + decimals;
+                plain = (whole_digits > 0 || decimals > 0) && frac_stop != 0;
+            }
+            if (plain) {
+                if (*q == 'e' || *q == 'E') return nullptr;
+                double v = static_cast<double>(m);
+                if (decimals) v /= kPow10[decimals];
+                value = negative ? -v : v;
+                decimals_out = decimals;
+                return q;
+            }
+            // 8 or more decimals, or no digits at all: the loop decides.
+        }
+    }
     std::uint64_t m = 0;
     int digits = 0;
     while (p != last && static_cast<unsigned>(*p - '0') < 10) {

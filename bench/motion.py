@@ -242,6 +242,44 @@ def travel_per_cycle(b, cycle):
     return 0.0
 
 
+def travel_joint(b):
+    """Index of the first joint whose ground position moves (the root's travel), or None."""
+    for k, j in enumerate(b["joints"]):
+        pc = {ch[0]: c for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("position")}
+        if len(pc) == 3 and np.abs(b["values"][-1, [pc["X"], pc["Z"]]] - b["values"][0, [pc["X"], pc["Z"]]]).sum() > 1e-6:
+            return k
+    return None
+
+
+def total_turn(b):
+    """Heading change (degrees, about +Y) of the travel joint's world orientation from the first
+    frame to the last: the twist of its quaternion about the up axis, unwrapped."""
+    k = travel_joint(b)
+    if k is None:
+        return 0.0
+    js, rots = b["joints"], rotations(b)
+    chain = []
+    while k >= 0:
+        chain.append(k)
+        k = js[k]["parent"]
+    world = Rotation.identity(len(b["values"]))
+    for j in reversed(chain):
+        if rots[j] is not None:
+            world = world * rots[j]
+    q = world.as_quat()  # x, y, z, w
+    h = np.unwrap(2.0 * np.arctan2(q[:, 1], q[:, 3]))
+    return float(np.degrees(h[-1] - h[0]))
+
+
+def final_direction(b, cycle):
+    """Direction (degrees about +Y) the root travels over the last cycle, or nan."""
+    xz = root_ground(b)
+    if xz is None or len(xz) < 2:
+        return float("nan")
+    d = xz[-1] - xz[max(0, len(xz) - 1 - cycle)]
+    return float(np.degrees(np.arctan2(d[0], d[1])))
+
+
 def wraps(b_out):
     rc = [c for j in b_out["joints"] for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
     v = b_out["values"][:, rc]
@@ -302,6 +340,10 @@ def measure(inp, out, cycle, cyclic, inplace=False, section=None):
         "npss": npss(rotvec_curves(ra), rotvec_curves(rb)),
         "travel": travel_per_cycle(b, cycle) / max(1e-9, travel_per_cycle(a, cycle)),
         "slide": slide_out / max(1e-9, slide_in),
+        "turn_in": total_turn(a),
+        "turn_out": total_turn(b),
+        # How far the output's last cycle of travel points from the input's (0: same direction).
+        "end_dir": (final_direction(b, cycle) - final_direction(a, cycle) + 180.0) % 360.0 - 180.0,
     }
 
 
@@ -410,15 +452,15 @@ def main():
              "verdict of its nearest measured frame (before, it was left out: a one-cycle clip kept only",
              "its middle half; the Bandai stretch rows moved by -0.03..+0.02, bvhpython's reference now",
              "includes its straight ends: 1.28 / 1.70 before for x2 / x3.5 with the old reference).", "",
-             "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+             "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in | turn out (in) deg | end direction off deg |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, method, req, m, note in rows:
         if m is None:
-            lines.append("| %s | %s | %s | | | failed: %s | | | | | |" % (name, method, req, note.replace("|", "/")))
+            lines.append("| %s | %s | %s | | | failed: %s | | | | | | | |" % (name, method, req, note.replace("|", "/")))
             continue
-        lines.append("| %s | %s | %s | %s | %d | %.1f | %.2f | %d | %.4f | %.3f | %.2f |" % (
+        lines.append("| %s | %s | %s | %s | %d | %.1f | %.2f | %d | %.4f | %.3f | %.2f | %.0f (%.0f) | %.0f |" % (
             name, method, req, note, m["frames"], m["over_p99"], m["max_jump_ratio"], m["wraps"], m["npss"],
-            m["travel"], m["slide"]))
+            m["travel"], m["slide"], m["turn_out"], m["turn_in"], m["end_dir"]))
     lines.append("<!-- motion:end -->")
     section = "\n".join(lines)
     print(section)

@@ -294,16 +294,18 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
 
-TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn, and resample does not", "[motion_stretch]") {
+TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn and that it took it out, and resample does not", "[motion_stretch]") {
     // bvhpython's walk turns 180 degrees and every whole cycle in it turns (bench/RESULTS.md,
-    // motion): the cycles added by the stretch turn too, and the tool must say so.
+    // motion): the cycles added by the stretch turn too; the tool takes that turn back out
+    // (warp/turn_budget.hpp) and says so.
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const std::string in = dir + "/bvhpython_test_freebvh.bvh";
     tfwarp_test::TempDir tmp;
     const tfwarp_test::Run lct = tfwarp_test::run_tfwarp({"stretch", in, tmp.file("x2.bvh"), "--factor", "2"});
     REQUIRE(lct.status == 0);
-    CHECK(lct.err.find("where the input turns 180") != std::string::npos);
+    CHECK(lct.err.find("where the input turns 180); their turn was taken out, so the output turns 180 degrees") !=
+          std::string::npos);
     const tfwarp_test::Run resampled =
         tfwarp_test::run_tfwarp({"stretch", in, tmp.file("r2.bvh"), "--factor", "2", "--method", "resample"});
     REQUIRE(resampled.status == 0);

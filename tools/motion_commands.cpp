@@ -18,6 +18,7 @@
 #include "warp/heading.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_plan.hpp"
+#include "warp/turn_budget.hpp"
 
 namespace tfwarp {
 namespace {
@@ -114,6 +115,7 @@ int run_stretch_motion(const StretchRequest& r) {
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
+    warp::TurnBudget turn;
     if (r.method == "resample") {
         out_curves = warp::resample_motion(curves, target.map, target.output_frames, params.rate_curves);
     } else {
@@ -121,21 +123,27 @@ int run_stretch_motion(const StretchRequest& r) {
         out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
         jumps = w.plans.front().jump_count();
         output_windows = w.plans.front().windows.size();
+        // The turn happens once: what the repeated (or dropped) windows add to it is taken back
+        // out of them (warp/turn_budget.hpp); a clip that already turns as the input does is
+        // left as it is.
+        turn = warp::keep_input_turn(out_curves, m.curves.layout, curves, w.plans.front(), analysis.window);
     }
-    const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, out_curves);
+    warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, out_curves);
+    const double root_shift = warp::plant_stance_feet(raw, m.stream.skeleton, m.curves.layout, turn);
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
-    // A clip whose every whole cycle turns (a short walk round a corner) repeats its turn; say
-    // so, since the user asked for more of the walk, not more turning.
     const double turn_in = warp::total_turn_degrees(m.curves.layout, curves);
     const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
-    const bool turn_changed = std::abs(turn_out - turn_in) > 45.0;
-    if (turn_changed && !r.quiet)
+    // Said when the copies could not carry the difference (or the turn was kept out of them).
+    if (!r.quiet && turn.applied)
         std::fprintf(stderr,
-                     "tfwarp: note: the output turns %.0f degrees where the input turns %.0f: the repeated cycles "
-                     "turn too (--method resample keeps the input's turn)\n",
-                     turn_out, turn_in);
+                     "tfwarp: note: the repeated cycles turn too (%.0f degrees where the input turns %.0f); their "
+                     "turn was taken out, so the output turns %.0f degrees\n",
+                     turn.planned_degrees, turn_in, turn_out);
+    else if (!r.quiet && std::abs(turn_out - turn_in) > 45.0)
+        std::fprintf(stderr, "tfwarp: note: the output turns %.0f degrees where the input turns %.0f\n", turn_out,
+                     turn_in);
     if (!r.report.empty()) {
         nlohmann::json report;
         report["input"] = r.input;
@@ -156,6 +164,10 @@ int run_stretch_motion(const StretchRequest& r) {
         report["threads"] = m.curves.layout.params.threads;
         report["input_turn_degrees"] = turn_in;
         report["output_turn_degrees"] = turn_out;
+        report["planned_turn_degrees"] = r.method == "resample" ? turn_out : turn.planned_degrees;
+        report["turn_kept"] = turn.applied;
+        report["turn_scale"] = turn.scale;
+        report["planted_root_shift"] = root_shift;
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
     if (!r.quiet) {

@@ -1,0 +1,76 @@
+#pragma once
+// The turn happens once (issue 4): a stretch that repeats windows of a walk repeats whatever
+// turning those windows hold, and one that drops windows loses theirs. On a long walk the
+// window costs keep a turn out of the repeats (the extra cycles come from the straight
+// walking), but a clip whose every whole cycle turns (a walk round a corner, shorter than a
+// cycle of straight walking on either side) cannot avoid it: stretched x2 the character turns
+// 470 degrees instead of 180 and walks off the wrong way.
+//
+// The heading is carried as a turning rate (CurveKind::RootTurn), so the turn the plan adds can
+// be taken back out where it was added: the output frames that show an input frame a second
+// time (after a backwards jump), or that stand next to frames the plan dropped (a forwards
+// jump), get a weight that ramps smoothly in and out over half a cycle, and their slow turning
+// (the rate averaged over one cycle, so each step's own sway of the hips stays) is scaled by
+// one factor chosen so that the output turns as much as the input. The turn then happens in
+// the window's first showing; its repeats walk on in the direction it reached.
+//
+// Taking the turn out of the hips leaves the legs as they were, posed for a body that turns:
+// the stance foot, which stayed planted while the hips turned above it, would swing round the
+// hips by the removed turn (and the fold that joins two phases of a slowing turn already makes
+// the root's travel disagree with the legs'). plant_stance_feet moves the root's ground
+// position so that the foot in contact stays where it landed, which turns the removed turn
+// into a rotation about the stance foot, as a body turning on a planted foot does.
+#include <cstddef>
+#include <vector>
+
+#include "warp/motion_curves.hpp"
+#include "warp/plan.hpp"
+#include "warp/track.hpp"
+
+namespace warp {
+
+struct TurnBudgetParams {
+    // Outputs whose turn is within this of the input's are left as they are (byte for byte):
+    // repeating cycles of a straight walk moves its heading by the hips' sway, up to 21 degrees
+    // on the Bandai walks and CMU 01_01 at x0.6 .. x3.5 (bench/RESULTS.md, motion).
+    double tolerance_degrees = 45.0;
+    // The most of the copies' slow turning that may be taken out (1: all of it) or, for drops,
+    // added (2: twice it); beyond that the plan's copies do not carry the difference.
+    double max_removed = 1.0, max_added = 2.0;
+};
+
+struct TurnBudget {
+    double input_degrees = 0.0;    // total turn of the input
+    double planned_degrees = 0.0;  // of the warped curves before the correction
+    double output_degrees = 0.0;   // after it
+    bool applied = false;          // false: within tolerance, no turning curve, or nothing to scale
+    double scale = 0.0;            // the factor of the weighted slow turning taken out (< 0: added)
+    // Per output frame: the turning rate taken out at that frame (radians; the input frame's
+    // rate minus the output's). Empty when not applied.
+    std::vector<double> removed;
+};
+
+// Output frame u shows input frame source[u] (the plan's copy, ignoring the folds' blend),
+// and repeated[u] says whether an earlier output frame showed it already. Frames past the
+// plan's end (none for a valid plan) show its last frame.
+void plan_sources(std::vector<std::size_t>& source, std::vector<char>& repeated, const Plan& plan,
+                  std::size_t output_frames);
+
+// Takes out of `out` (the warped curves, laid out as `layout`) the turn that `plan`'s repeated
+// or dropped windows add to `in` (the input's curves), as the header says; `window` is the
+// cycle in frames (the averaging span and twice the ramp). Changes only the RootTurn curve,
+// and nothing at all when the turns already agree within the tolerance.
+TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Track& in, const Plan& plan,
+                           std::size_t window, const TurnBudgetParams& params = {});
+
+// raw: the output motion (curves_to_motion of the corrected curves). At every frame step the
+// root's ground position moves against the horizontal step of the foot in contact (the feet
+// are detect_footfalls' leaves, held at the joint above; a foot is in contact within the
+// lower 20-30 % of its height range, and of two in contact the stiller one counts most), and
+// the shift carries on to every later frame. Only when `budget` was applied (the other outputs
+// keep their bytes). Returns the largest shift in file units (0: nothing done: not applied,
+// no feet, no travel joint).
+double plant_stance_feet(Track& raw, const SkeletonChannels& skeleton, const MotionCurveLayout& layout,
+                         const TurnBudget& budget);
+
+}  // namespace warp

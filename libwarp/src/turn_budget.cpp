@@ -1,0 +1,232 @@
+#include "warp/turn_budget.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "warp/footfalls.hpp"
+#include "warp/forward_kinematics.hpp"
+
+namespace warp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+long turn_channel(const MotionCurveLayout& layout, const Track& curves) {
+    for (std::size_t c = 0; c < layout.curves.size() && c < curves.channels.size(); ++c)
+        if (layout.curves[c].kind == CurveKind::RootTurn) return static_cast<long>(c);
+    return -1;
+}
+
+// Frame t's rate turns from t to t + 1, so the last frame's leads nowhere (as total_turn_degrees).
+double total_of(const std::vector<float>& turn) {
+    double s = 0.0;
+    for (std::size_t t = 0; t + 1 < turn.size(); ++t) s += turn[t];
+    return s;
+}
+
+// Centred mean over `span` frames (fewer at the ends): the turn a step's sway rides on.
+std::vector<double> slow_part(const std::vector<float>& v, std::size_t span) {
+    const std::size_t n = v.size();
+    std::vector<double> prefix(n + 1, 0.0), out(n, 0.0);
+    for (std::size_t t = 0; t < n; ++t) prefix[t + 1] = prefix[t] + v[t];
+    const std::size_t half = span / 2;
+    for (std::size_t t = 0; t < n; ++t) {
+        const std::size_t a = t >= half ? t - half : 0, b = std::min(n, t + half + 1);
+        out[t] = (prefix[b] - prefix[a]) / static_cast<double>(b - a);
+    }
+    return out;
+}
+
+// 0/1 marks smoothed by a raised-cosine kernel `width` frames wide (sums to 1), so a weight
+// ramps in over `width` frames centred on each edge of a marked run.
+std::vector<double> smooth_marks(const std::vector<double>& marks, std::size_t width) {
+    const std::size_t n = marks.size();
+    if (width < 2) return marks;
+    std::vector<double> kernel(width);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < width; ++i) {
+        kernel[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
+        sum += kernel[i];
+    }
+    for (double& k : kernel) k /= sum;
+    const long half = static_cast<long>(width / 2);
+    std::vector<double> out(n, 0.0);
+    for (std::size_t t = 0; t < n; ++t) {
+        double s = 0.0;
+        for (std::size_t i = 0; i < width; ++i) {
+            // Beyond the ends the marks continue as the end frame's.
+            const long u = std::clamp(static_cast<long>(t) + static_cast<long>(i) - half, 0L, static_cast<long>(n) - 1);
+            s += kernel[i] * marks[static_cast<std::size_t>(u)];
+        }
+        out[t] = s;
+    }
+    return out;
+}
+
+}  // namespace
+
+void plan_sources(std::vector<std::size_t>& source, std::vector<char>& repeated, const Plan& plan,
+                  std::size_t output_frames) {
+    source.assign(output_frames, 0);
+    repeated.assign(output_frames, 0);
+    if (plan.input_frames == 0) return;
+    std::vector<char> seen(plan.input_frames, 0);
+    std::size_t u = 0;
+    for (const Segment& s : plan.windows) {
+        for (std::size_t i = 0; i < s.length && u < output_frames; ++i, ++u) {
+            const std::size_t f = std::min(s.in_begin + i, plan.input_frames - 1);
+            source[u] = f;
+            repeated[u] = seen[f];
+            seen[f] = 1;
+        }
+    }
+    for (; u < output_frames; ++u) {
+        source[u] = plan.input_frames - 1;
+        repeated[u] = 1;
+    }
+}
+
+TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Track& in, const Plan& plan,
+                           std::size_t window, const TurnBudgetParams& params) {
+    constexpr double kDegreesPerRadian = 180.0 / kPi;
+    TurnBudget b;
+    const long c = turn_channel(layout, out);
+    if (c < 0 || layout.params.root == RootMode::InPlace || turn_channel(layout, in) != c) return b;
+    std::vector<float>& turn = out.channels[static_cast<std::size_t>(c)];
+    const std::size_t n = turn.size();
+    b.input_degrees = total_of(in.channels[static_cast<std::size_t>(c)]) * kDegreesPerRadian;
+    b.planned_degrees = total_of(turn) * kDegreesPerRadian;
+    b.output_degrees = b.planned_degrees;
+    const double excess = (b.planned_degrees - b.input_degrees) / kDegreesPerRadian;
+    if (!(std::abs(excess) * kDegreesPerRadian > params.tolerance_degrees) || n < 4) return b;
+    window = std::clamp<std::size_t>(window, 4, n);
+
+    // Where the plan added or lost turning: frames shown a second time, and the frames on both
+    // sides of a drop (half a window each way).
+    std::vector<std::size_t> source;
+    std::vector<char> repeated;
+    plan_sources(source, repeated, plan, n);
+    std::vector<double> marks(n, 0.0);
+    for (std::size_t u = 0; u < n; ++u) marks[u] = repeated[u] ? 1.0 : 0.0;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+        const Segment& s = plan.windows[k];
+        if (k > 0) {
+            const Segment& p = plan.windows[k - 1];
+            if (s.in_begin > p.in_begin + p.length) {
+                const std::size_t a = at >= window / 2 ? at - window / 2 : 0, e = std::min(n, at + window / 2);
+                for (std::size_t u = a; u < e; ++u) marks[u] = 1.0;
+            }
+        }
+        at += s.length;
+    }
+    // Widened by half the ramp first, so the weight is whole over every marked frame and the
+    // ramps lie in the frames next to them (a copy's turn is taken out whole).
+    const std::size_t ramp = window / 2;
+    std::vector<double> widened = marks;
+    for (std::size_t u = 0; u < n; ++u) {
+        if (marks[u] == 0.0) continue;
+        const std::size_t a = u >= ramp / 2 ? u - ramp / 2 : 0, e = std::min(n, u + ramp / 2 + 1);
+        for (std::size_t v = a; v < e; ++v) widened[v] = 1.0;
+    }
+    const std::vector<double> weight = smooth_marks(widened, ramp);
+    const std::vector<double> slow = slow_part(turn, window);
+    double carried = 0.0;
+    for (std::size_t u = 0; u + 1 < n; ++u) carried += weight[u] * slow[u];
+    if (!(std::abs(carried) > 1e-9)) return b;
+    const double scale = std::clamp(excess / carried, -params.max_added, params.max_removed);
+    b.removed.assign(n, 0.0);
+    for (std::size_t u = 0; u < n; ++u) {
+        b.removed[u] = scale * weight[u] * slow[u];
+        turn[u] = static_cast<float>(turn[u] - b.removed[u]);
+    }
+    b.applied = true;
+    b.scale = scale;
+    b.output_degrees = total_of(turn) * kDegreesPerRadian;
+    return b;
+}
+
+double plant_stance_feet(Track& raw, const SkeletonChannels& skeleton, const MotionCurveLayout& layout,
+                         const TurnBudget& budget) {
+    const std::size_t n = raw.frames();
+    if (!budget.applied || layout.travel_joint < 0 || n < 4 || raw.channel_count() != skeleton.column_count)
+        return 0.0;
+    const int up = layout.params.up_axis;
+    const Footfalls footfalls = detect_footfalls(skeleton, raw, up);
+    if (footfalls.feet.empty()) return 0.0;
+    const auto travel = static_cast<std::size_t>(layout.travel_joint);
+    const JointChannels& tj = skeleton.joints[travel];
+    for (long col : tj.position_columns)
+        if (col < 0) return 0.0;
+
+    // Each foot is held at the joint above its leaf (the ankle or the ball of the foot,
+    // whichever the skeleton has): the leaf itself, a toe, is planted only at push-off.
+    const std::size_t feet = footfalls.feet.size();
+    std::vector<std::size_t> held(feet);
+    for (std::size_t k = 0; k < feet; ++k) {
+        const JointChannels& leaf = skeleton.joints[static_cast<std::size_t>(footfalls.feet[k])];
+        held[k] = leaf.parent >= 0 ? static_cast<std::size_t>(leaf.parent) : static_cast<std::size_t>(footfalls.feet[k]);
+    }
+    std::vector<std::vector<Vec3>> foot(feet, std::vector<Vec3>(n));
+    std::vector<Vec3> root(n);
+    std::vector<Quat> frame_of_travel(n);  // orientation of the travel joint's parent frame
+    std::vector<JointPose> poses;
+    std::vector<double> row(skeleton.column_count);
+    for (std::size_t f = 0; f < n; ++f) {
+        for (std::size_t c = 0; c < row.size(); ++c) row[c] = raw.channels[c][f];
+        forward_kinematics(poses, skeleton, row.data());
+        root[f] = poses[travel].position;
+        frame_of_travel[f] = tj.parent >= 0 ? poses[static_cast<std::size_t>(tj.parent)].orientation : Quat::Identity();
+        for (std::size_t k = 0; k < feet; ++k) foot[k][f] = poses[held[k]].position;
+    }
+    // Contact: whole up to a fifth of the foot's height range (5th to 95th percentile) above
+    // its lowest, none from 30 % up.
+    std::vector<std::vector<double>> contact(feet, std::vector<double>(n, 0.0));
+    for (std::size_t k = 0; k < feet; ++k) {
+        std::vector<double> h(n);
+        for (std::size_t f = 0; f < n; ++f) h[f] = foot[k][f][up];
+        std::vector<double> sorted = h;
+        std::sort(sorted.begin(), sorted.end());
+        const double lo = sorted[n / 20], hi = sorted[n - 1 - n / 20];
+        if (!(hi - lo > 1e-9)) continue;
+        for (std::size_t f = 0; f < n; ++f)
+            contact[k][f] = std::clamp((0.3 - (h[f] - lo) / (hi - lo)) / 0.1, 0.0, 1.0);
+    }
+    // A foot moving this fast counts half as much as a still one (5 % of the root's median
+    // ground speed): of two feet near the ground, the one standing is held, not the one
+    // landing.
+    std::vector<double> speed(n - 1);
+    for (std::size_t t = 0; t + 1 < n; ++t) {
+        Vec3 d = root[t + 1] - root[t];
+        d[up] = 0.0;
+        speed[t] = d.norm();
+    }
+    std::nth_element(speed.begin(), speed.begin() + static_cast<long>(speed.size() / 2), speed.end());
+    const double still = std::max(1e-9, 0.05 * speed[speed.size() / 2]);
+
+    Vec3 shift = Vec3::Zero();
+    double largest = 0.0;
+    for (std::size_t f = 1; f < n; ++f) {
+        const std::size_t t = f - 1;
+        double weights = 0.0, most = 0.0;
+        Vec3 slide = Vec3::Zero();
+        for (std::size_t k = 0; k < feet; ++k) {
+            Vec3 d = foot[k][f] - foot[k][t];
+            d[up] = 0.0;
+            const double w = contact[k][t] / (d.norm() + still);
+            weights += w;
+            most = std::max(most, contact[k][t]);
+            slide += w * d;
+        }
+        if (weights > 0.0) shift -= (most / weights) * slide;
+        if (shift.isZero(0.0)) continue;
+        const Vec3 local = frame_of_travel[f].conjugate() * shift;
+        for (int a = 0; a < 3; ++a)
+            raw.channels[static_cast<std::size_t>(tj.position_columns[a])][f] += static_cast<float>(local[a]);
+        largest = std::max(largest, shift.norm());
+    }
+    return largest;
+}
+
+}  // namespace warp

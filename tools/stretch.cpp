@@ -97,7 +97,7 @@ int run_stretch_audio(const StretchRequest& r) {
     warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params, section_params);
     av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
 
-    std::vector<std::vector<float>> in_block, out_block;
+    std::vector<std::vector<float>> out_block;
     std::vector<const float*> planar(info.channels);
     double t_read = 0, t_write = 0;
     std::size_t written_frames = 0;
@@ -114,13 +114,21 @@ int run_stretch_audio(const StretchRequest& r) {
         stretcher.push(planar.data(), info.frames);
         drain();
     }
+    // One block buffer per channel, reused: the reader writes it whole, the stretcher copies it.
+    std::vector<std::unique_ptr<float[]>> in_buffers;
+    std::vector<float*> in_planar;
+    if (reader) {
+        for (std::size_t c = 0; c < info.channels; ++c) {
+            in_buffers.emplace_back(new float[av::AudioReader::block_frames()]);
+            in_planar.push_back(in_buffers.back().get());
+        }
+    }
     while (reader) {
         Stopwatch rd;
-        in_block.assign(info.channels, {});
-        const std::size_t n = reader->read(in_block, 1 << 16);
+        const std::size_t n = reader->read(in_planar.data(), av::AudioReader::block_frames());
         t_read += rd.lap_ms();
         if (n == 0) break;
-        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = in_block[c].data();
+        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = in_planar[c];
         stretcher.push(planar.data(), n);
         drain();
     }

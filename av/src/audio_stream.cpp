@@ -31,7 +31,7 @@ int bits_of(int type) {
 }
 
 // True when every |in[f]| <= limit (false for a NaN).
-bool all_within(const float* in, std::size_t n, float limit) {
+[[gnu::always_inline]] inline bool all_within(const float* in, std::size_t n, float limit) {
     std::uint32_t outside = 0;
     for (std::size_t f = 0; f < n; ++f) outside |= !(std::fabs(in[f]) <= limit);
     return outside == 0;
@@ -43,7 +43,7 @@ bool all_within(const float* in, std::size_t n, float limit) {
 // rounding mode. A block that stays within 0.99 of full scale cannot clamp, and its loop, free
 // of branches, vectorises; any other block takes the checking loop. Stride 0: given at run time.
 template <std::size_t Stride, typename T>
-std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n, double scale,
+[[gnu::always_inline]] inline std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n, double scale,
                              double lo, double hi, int shift) {
     constexpr double kRound = 6755399441055744.0;
     const std::size_t step = Stride ? Stride : stride;
@@ -67,7 +67,7 @@ std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::s
 }
 
 template <typename T>
-std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t channels, std::size_t n,
+[[gnu::always_inline]] inline std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t channels, std::size_t n,
                                  double scale, double lo, double hi, int shift) {
     std::size_t clipped = 0;
     for (std::size_t c = 0; c < channels; ++c) {
@@ -81,10 +81,29 @@ std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t cha
     return clipped;
 }
 
+// The writer's conversions compiled for plain x86-64 and for AVX2 (chosen at load time; the
+// helpers above are inlined into each): the same double operations in the same order, on wider
+// registers (no FMA, so the same bits).
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define AV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define AV_VECTOR_CLONES
+#endif
+
+AV_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels, std::size_t n) {
+    return quantise_interleaved(out, in, channels, n, 32768.0, -32768.0, 32767.0, 0);
+}
+
+AV_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels, std::size_t n,
+                                            int bits) {
+    const double scale = std::ldexp(1.0, bits - 1);
+    return quantise_interleaved(out, in, channels, n, scale, -scale, scale - 1.0, 32 - bits);
+}
+
 // out[f] = in[f * stride] / 2^31 (integer PCM arrives in an int32's top bits). Rounding the
 // int to float and then scaling by a power of two equals rounding the exact quotient.
 template <std::size_t Stride>
-void int_to_float_channel(float* out, const int* in, std::size_t stride, std::size_t n) {
+[[gnu::always_inline]] inline void int_to_float_channel(float* out, const int* in, std::size_t stride, std::size_t n) {
     constexpr float kIntScale = 1.0f / 2147483648.0f;
     const std::size_t step = Stride ? Stride : stride;
     for (std::size_t f = 0; f < n; ++f) out[f] = static_cast<float>(in[f * step]) * kIntScale;
@@ -94,6 +113,15 @@ template <std::size_t Stride>
 void float_channel(float* out, const float* in, std::size_t stride, std::size_t n) {
     const std::size_t step = Stride ? Stride : stride;
     for (std::size_t f = 0; f < n; ++f) out[f] = in[f * step];
+}
+
+// Integer PCM to planar floats, compiled like the writer's conversions.
+AV_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels, std::size_t n) {
+    for (std::size_t c = 0; c < channels; ++c) {
+        if (channels == 1) int_to_float_channel<1>(out[c], in + c, 1, n);
+        else if (channels == 2) int_to_float_channel<2>(out[c], in + c, 2, n);
+        else int_to_float_channel<0>(out[c], in + c, channels, n);
+    }
 }
 
 // A file's bytes in memory for libsndfile's virtual I/O: reads from a fixed buffer, never writes.
@@ -199,11 +227,33 @@ AudioReader::AudioReader(const void* data, std::size_t size, const std::string& 
 
 AudioReader::~AudioReader() = default;
 const AudioInfo& AudioReader::info() const { return impl_->info; }
+std::size_t AudioReader::block_frames() { return kBlockFrames; }
 
 std::size_t AudioReader::read(std::vector<std::vector<float>>& planar, std::size_t max_frames) {
     Impl& m = *impl_;
     const std::size_t channels = m.info.channels;
     planar.resize(channels);
+    if (m.ended || max_frames == 0) return 0;
+    const std::size_t want = std::min(max_frames, kBlockFrames);
+    std::vector<float*> at(channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+        planar[c].resize(planar[c].size() + want);
+        at[c] = planar[c].data() + planar[c].size() - want;
+    }
+    std::size_t n = 0;
+    try {
+        n = read(at.data(), want);
+    } catch (...) {
+        for (auto& ch : planar) ch.resize(ch.size() - want);
+        throw;
+    }
+    for (auto& ch : planar) ch.resize(ch.size() - want + n);
+    return n;
+}
+
+std::size_t AudioReader::read(float* const* planar, std::size_t max_frames) {
+    Impl& m = *impl_;
+    const std::size_t channels = m.info.channels;
     if (m.ended || max_frames == 0) return 0;
     const std::size_t want = std::min(max_frames, kBlockFrames);
     sf_count_t got;
@@ -215,21 +265,14 @@ std::size_t AudioReader::read(std::vector<std::vector<float>>& planar, std::size
         got = sf_readf_float(m.file.get(), m.fbuf.data(), static_cast<sf_count_t>(want));
     }
     const std::size_t n = got > 0 ? static_cast<std::size_t>(got) : 0;
-    for (std::size_t c = 0; c < channels; ++c) {
-        auto& dst = planar[c];
-        const std::size_t base = dst.size();
-        dst.resize(base + n);
-        float* out = dst.data() + base;
-        if (m.integer) {
-            const int* in = m.ibuf.data() + c;
-            if (channels == 1) int_to_float_channel<1>(out, in, 1, n);
-            else if (channels == 2) int_to_float_channel<2>(out, in, 2, n);
-            else int_to_float_channel<0>(out, in, channels, n);
-        } else {
+    if (m.integer) {
+        int_to_float_planar(planar, m.ibuf.data(), channels, n);
+    } else {
+        for (std::size_t c = 0; c < channels; ++c) {
             const float* in = m.fbuf.data() + c;
-            if (channels == 1) float_channel<1>(out, in, 1, n);
-            else if (channels == 2) float_channel<2>(out, in, 2, n);
-            else float_channel<0>(out, in, channels, n);
+            if (channels == 1) float_channel<1>(planar[c], in, 1, n);
+            else if (channels == 2) float_channel<2>(planar[c], in, 2, n);
+            else float_channel<0>(planar[c], in, channels, n);
         }
     }
     m.total += n;
@@ -305,14 +348,12 @@ void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size
         sf_count_t wrote;
         if (m.type == SF_FORMAT_PCM_16) {
             m.sbuf.resize(n * channels);
-            clipped += quantise_interleaved(m.sbuf.data(), src, channels, n, 32768.0, -32768.0, 32767.0, 0);
+            clipped += quantise_pcm16(m.sbuf.data(), src, channels, n);
             wrote = sf_writef_short(m.file.get(), m.sbuf.data(), static_cast<sf_count_t>(n));
         } else if (is_integer_pcm(m.type)) {
             // Round at the file's own depth, then place the value in the top bits of an int32.
-            const int bits = bits_of(m.type);
-            const double scale = std::ldexp(1.0, bits - 1);
             m.ibuf.resize(n * channels);
-            clipped += quantise_interleaved(m.ibuf.data(), src, channels, n, scale, -scale, scale - 1.0, 32 - bits);
+            clipped += quantise_pcm32(m.ibuf.data(), src, channels, n, bits_of(m.type));
             wrote = sf_writef_int(m.file.get(), m.ibuf.data(), static_cast<sf_count_t>(n));
         } else {
             // Float formats hold any value; lossy codecs and the rest clip at full scale.

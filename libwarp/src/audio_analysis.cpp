@@ -4,25 +4,63 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
+
+#include "vector_clones.hpp"
 
 namespace warp {
 
 namespace {
 
-std::vector<double> mono_mix(const Track& track) {
-    if (track.channels.empty()) return {};
-    std::vector<double> mono(track.channels[0].begin(), track.channels[0].end());
-    for (std::size_t c = 1; c < track.channels.size(); ++c)
-        for (std::size_t i = 0; i < track.channels[c].size(); ++i) mono[i] += track.channels[c][i];
-    const double g = track.channel_count() ? 1.0 / static_cast<double>(track.channel_count()) : 0.0;
-    for (double& v : mono) v *= g;
-    return mono;
+// An array of n values left unset, for one written whole right away (a vector would zero-fill
+// it first: the section's sample copies are the analysis' largest buffers).
+template <class T>
+class Scratch {
+public:
+    explicit Scratch(std::size_t n = 0) : data_(new T[n]), size_(n) {}
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    std::size_t size() const { return size_; }
+    T& operator[](std::size_t i) { return data_[i]; }
+    const T& operator[](std::size_t i) const { return data_[i]; }
+
+private:
+    std::unique_ptr<T[]> data_;
+    std::size_t size_;
+};
+
+// The channels' mean, one pass per frame (the same additions in the same order as channel by
+// channel), with its float copy for the partition search and the join cost.
+WARP_VECTOR_CLONES void mono_mix(Scratch<double>& mono, Scratch<float>& mono_float, const Track& track) {
+    const std::size_t n = track.frames(), channels = track.channel_count();
+    mono = Scratch<double>(n);
+    mono_float = Scratch<float>(n);
+    if (channels == 0) return;
+    const double g = 1.0 / static_cast<double>(channels);
+    const float* c0 = track.channels[0].data();
+    if (channels == 2) {
+        const float* c1 = track.channels[1].data();
+        for (std::size_t i = 0; i < n; ++i) {
+            const double v = (static_cast<double>(c0[i]) + c1[i]) * g;
+            mono[i] = v;
+            mono_float[i] = static_cast<float>(v);
+        }
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        double v = c0[i];
+        for (std::size_t c = 1; c < channels; ++c) v += track.channels[c][i];
+        v *= g;
+        mono[i] = v;
+        mono_float[i] = static_cast<float>(v);
+    }
 }
 
 // Sum of p[i] * q[i] for i < n in eight independent partial sums of floats, a shape the
 // compiler turns into SIMD multiply-adds (the partition search and the join cost are mostly
 // this; float keeps 7 digits, far more than a similarity threshold needs).
-float dot(const float* p, const float* q, std::size_t n) {
+WARP_VECTOR_CLONES float dot(const float* p, const float* q, std::size_t n) {
     float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     std::size_t i = 0;
     for (; i + 8 <= n; i += 8)
@@ -32,21 +70,24 @@ float dot(const float* p, const float* q, std::size_t n) {
     return s;
 }
 
-// Prefix sums of x^2 in double, so a window's energy is a difference of two of them.
-std::vector<double> prefix_energy(const std::vector<float>& x) {
-    std::vector<double> sq;
-    sq.reserve(x.size() + 1);
-    double s = 0.0;
-    sq.push_back(s);
-    for (float v : x) sq.push_back(s += double(v) * v);
-    return sq;
-}
+// Prefix sums of x^2 in double, so a window's energy is a difference of two of them (written
+// once each: no zero fill of the n + 1 values first).
+struct PrefixEnergy {
+    std::unique_ptr<double[]> sums;
+    explicit PrefixEnergy(const Scratch<float>& x) : sums(new double[x.size() + 1]) {
+        double s = 0.0;
+        double* out = sums.get();
+        out[0] = s;
+        for (std::size_t i = 0; i < x.size(); ++i) out[i + 1] = (s += double(x[i]) * x[i]);
+    }
+    double operator[](std::size_t i) const { return sums[i]; }
+};
 
-// Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from sq = prefix_energy(x)
+// Normalised correlation of x[a-h, a+h) with x[b-h, b+h), energies from sq (PrefixEnergy of x)
 // (both owned by the caller: the full-rate ones are shared with the planner's join cost).
 class Similarity {
 public:
-    Similarity(const std::vector<float>& x, const std::vector<double>& sq) : x_(x), sq_(sq) {}
+    Similarity(const Scratch<float>& x, const PrefixEnergy& sq) : x_(x), sq_(sq) {}
     double energy(std::size_t a, std::size_t h) const { return sq_[a + h] - sq_[a - h]; }
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
         const double s = dot(x_.data() + a - h, x_.data() + b - h, 2 * h);
@@ -57,8 +98,8 @@ public:
     std::size_t size() const { return x_.size(); }
 
 private:
-    const std::vector<float>& x_;
-    const std::vector<double>& sq_;
+    const Scratch<float>& x_;
+    const PrefixEnergy& sq_;
 };
 
 // Deterministic lengths for noise-like windows (no global state: one generator per analysis).
@@ -73,8 +114,9 @@ struct Lcg {
 // The planner's join cost: how unlike the signal around `to` is to the signal around `from`
 // (1 - normalised correlation over +-h), i.e. what a jump from one to the other leaves to hide.
 struct JoinCost final : JoinCostModel {
-    std::vector<float> x;
-    std::vector<double> sq;
+    Scratch<float> x;
+    PrefixEnergy sq;
+    explicit JoinCost(Scratch<float> mono) : x(std::move(mono)), sq(x) {}
     double cost(std::size_t from, std::size_t to, std::size_t h) const override {
         const std::size_t n = x.size();
         std::size_t w = std::min({h, from, to, n - std::min(n, from), n - std::min(n, to)});
@@ -108,18 +150,18 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     const std::size_t noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds));
     const std::size_t radius = frames_of(params.jump_radius_seconds);
 
-    const std::vector<double> mono = mono_mix(track);
+    Scratch<double> mono;
+    Scratch<float> mono_float;
+    mono_mix(mono, mono_float, track);
     // The planner's join cost and the partition search read the same float copy and prefix sums.
-    auto join = std::make_shared<JoinCost>();
-    join->x.assign(mono.begin(), mono.end());
-    join->sq = prefix_energy(join->x);
+    auto join = std::make_shared<JoinCost>(std::move(mono_float));
     const Similarity full(join->x, join->sq);
     // A 4x decimated copy finds the period cheaply; the full rate refines it.
     constexpr std::size_t D = 4;
-    std::vector<float> dec(n / D);
+    Scratch<float> dec(n / D);
     for (std::size_t i = 0; i < dec.size(); ++i)
         dec[i] = static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
-    const std::vector<double> dec_sq = prefix_energy(dec);
+    const PrefixEnergy dec_sq(dec);
     const Similarity coarse(dec, dec_sq);
     // Lags from main_lo up are searched everywhere; shorter ones (down to lo) only where the
     // signal is clean (see clean_lag_seconds).

@@ -71,7 +71,8 @@ struct AudioStretcher::Section {
     std::exception_ptr error;
     bool done = false;  // guarded by Workers::mutex when there are workers
 
-    void run(const AudioAnalysisParams& params) {
+    // bells: the calling thread's tables, kept across its sections.
+    void run(const AudioAnalysisParams& params, BellCache& bells) {
         try {
             if (out_frames == 0) return;
             using clock = std::chrono::steady_clock;
@@ -83,7 +84,7 @@ struct AudioStretcher::Section {
             const auto t1 = clock::now();
             const Plan plan = plan_warp(a.partition, a.cost, *map, input.rate, out_frames, a.planner);
             const auto t2 = clock::now();
-            warped = apply_plan(input, plan);
+            warped = apply_plan(input, plan, bells);
             const auto t3 = clock::now();
             analyse_ms = ms(t0, t1);
             plan_ms = ms(t1, t2);
@@ -119,6 +120,7 @@ struct AudioStretcher::Workers {
         for (std::thread& t : threads) t.join();
     }
     void loop(const AudioAnalysisParams& params) {
+        BellCache bells;
         for (;;) {
             Section* s = nullptr;
             {
@@ -130,7 +132,7 @@ struct AudioStretcher::Workers {
                 s = queue.front();
                 queue.pop_front();
             }
-            s->run(params);
+            s->run(params, bells);
             {
                 std::lock_guard<std::mutex> lock(mutex);
                 s->done = true;
@@ -210,7 +212,7 @@ void AudioStretcher::warp_section(std::size_t frames) {
     if (section->out_frames > 0) section->map = clock_.local_map(s0, s1, rate_);
     consumed_ = s1;
     if (!workers_) {
-        section->run(analysis_);
+        section->run(analysis_, bells_);
         collect(*section);
         return;
     }
@@ -238,7 +240,7 @@ void AudioStretcher::warp_section(std::size_t frames) {
         workers_->work.notify_one();
         return;
     }
-    mine->run(analysis_);
+    mine->run(analysis_, bells_);
     {
         std::lock_guard<std::mutex> lock(workers_->mutex);
         mine->done = true;

@@ -2,53 +2,51 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
 #include <memory>
 #include <vector>
 
-#include <kissfft/kiss_fftr.h>
+#include <kissfft/kiss_fft.h>
+
+#include <kissfft/kissfft.hh>
+
+#include "fft_lanes.hpp"
+#include "vector_clones.hpp"
 
 namespace warp {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
-// kiss_fftr_free and kiss_fft_free are both free() (KISS_FFT_FREE).
+// kiss_fft_free is free() (KISS_FFT_FREE).
 struct KissFree {
     void operator()(void* p) const { std::free(p); }
 };
 
-// The power spectrum of one real frame, in single precision: an onset is a rise of tens of dB,
-// far above float rounding. KissFFT's real transform needs an even size; an odd frame goes
-// through its complex transform with a zero imaginary part.
-class FramePower {
+// The spectrum of one real frame of odd length through KissFFT's complex transform (zero
+// imaginary part); even frames go four at a time through kissfft.hh's real transform.
+class OddFrameSpectrum {
 public:
-    explicit FramePower(std::size_t n) : n_(n), out_(n / 2 + 1) {
-        if (n % 2 == 0) {
-            real_.reset(kiss_fftr_alloc(static_cast<int>(n), 0, nullptr, nullptr));
-        } else {
-            complex_.reset(kiss_fft_alloc(static_cast<int>(n), 0, nullptr, nullptr));
-            in_.resize(n);
-            full_.resize(n);
-        }
-    }
-    // The spectrum of frame[0 .. n), bins 0 .. n/2.
+    explicit OddFrameSpectrum(std::size_t n)
+        : n_(n), cfg_(kiss_fft_alloc(static_cast<int>(n), 0, nullptr, nullptr)), in_(n), out_(n) {}
+    // Bins 0 .. n/2 of frame[0 .. n).
     const kiss_fft_cpx* transform(const float* frame) {
-        if (real_) {
-            kiss_fftr(real_.get(), frame, out_.data());
-            return out_.data();
-        }
         for (std::size_t i = 0; i < n_; ++i) in_[i] = {frame[i], 0.0f};
-        kiss_fft(complex_.get(), in_.data(), full_.data());
-        return full_.data();
+        kiss_fft(cfg_.get(), in_.data(), out_.data());
+        return out_.data();
     }
 
 private:
     std::size_t n_;
-    std::unique_ptr<kiss_fftr_state, KissFree> real_;
-    std::unique_ptr<kiss_fft_state, KissFree> complex_;
-    std::vector<kiss_fft_cpx> out_, in_, full_;
+    std::unique_ptr<kiss_fft_state, KissFree> cfg_;
+    std::vector<kiss_fft_cpx> in_, out_;
 };
+
+// frame[i] = window[i] * x[i] rounded to float, for i < n.
+WARP_VECTOR_CLONES void window_frame(float* frame, const double* window, const double* x, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
+}
 
 }  // namespace
 
@@ -66,14 +64,57 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
     constexpr std::size_t kBand = 8;
     const std::size_t bands = (bins + kBand - 1) / kBand;
     std::vector<float> power(frames * bands, 0.0f);
-    FramePower fft(F);
-    std::vector<float> frame(F);
-    for (std::size_t t = 0; t < frames; ++t) {
-        const double* f = x + t * H;
-        for (std::size_t i = 0; i < F; ++i) frame[i] = static_cast<float>(window[i] * f[i]);
-        const kiss_fft_cpx* z = fft.transform(frame.data());
-        float* p = power.data() + t * bands;
-        for (std::size_t k = 0; k < bins; ++k) p[k / kBand] += z[k].r * z[k].r + z[k].i * z[k].i;
+    if (F % 2 == 0) {
+        // Four frames at a time through KissFFT's C++ real transform, frame f in lane f (the
+        // last batch padded with silent lanes that are not kept).
+        constexpr std::size_t L = FloatLanes::kWidth;
+        const std::size_t half = F / 2;
+        kissfft<FloatLanes> fft(half, false);
+        std::vector<FloatLanes> batch(F);
+        std::vector<std::complex<FloatLanes>> z(half);
+        for (std::size_t t0 = 0; t0 < frames; t0 += L) {
+            const std::size_t count = std::min(L, frames - t0);
+            const double* src = x + t0 * H;
+            if (count == L) {
+                for (std::size_t i = 0; i < F; ++i) {
+                    FloatLanes::Vector v;
+                    for (std::size_t f = 0; f < L; ++f) v[f] = static_cast<float>(window[i] * src[f * H + i]);
+                    batch[i].v = v;
+                }
+            } else {
+                for (std::size_t i = 0; i < F; ++i) {
+                    FloatLanes::Vector v{};
+                    for (std::size_t f = 0; f < count; ++f) v[f] = static_cast<float>(window[i] * src[f * H + i]);
+                    batch[i].v = v;
+                }
+            }
+            fft.transform_real(batch.data(), z.data());
+            // Bin k's power for k < bins: transform_real keeps bin F/2 (real) in bin 0's imaginary part.
+            const auto bin_power = [&](std::size_t k) -> FloatLanes::Vector {
+                if (k == 0) return z[0].real().v * z[0].real().v;
+                if (k == half) return z[0].imag().v * z[0].imag().v;
+                return z[k].real().v * z[k].real().v + z[k].imag().v * z[k].imag().v;
+            };
+            for (std::size_t b = 0, k = 0; b < bands; ++b) {
+                FloatLanes::Vector sum{};
+                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += bin_power(k);
+                for (std::size_t f = 0; f < count; ++f) power[(t0 + f) * bands + b] = sum[f];
+            }
+        }
+    } else {
+        // An odd frame: KissFFT's complex transform, frame by frame.
+        OddFrameSpectrum fft(F);
+        std::vector<float> frame(F);
+        for (std::size_t t = 0; t < frames; ++t) {
+            window_frame(frame.data(), window.data(), x + t * H, F);
+            const kiss_fft_cpx* z = fft.transform(frame.data());
+            float* p = power.data() + t * bands;
+            for (std::size_t b = 0, k = 0; b < bands; ++b) {
+                float sum = 0.0f;
+                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += z[k].r * z[k].r + z[k].i * z[k].i;
+                p[b] = sum;
+            }
+        }
     }
     double loudest = 0.0;
     for (std::size_t t = 0; t < frames; ++t) {

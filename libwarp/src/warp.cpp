@@ -119,6 +119,11 @@ private:
 }  // namespace
 
 Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
+    BellCache bells(shape);
+    return apply_plan(input, plan, bells);
+}
+
+Track apply_plan(const Track& input, const Plan& plan, BellCache& bells) {
     assert(check_plan(plan).empty());
     assert(input.frames() == plan.input_frames);
     // Each channel is built by appending its windows (no zero fill first: every output sample
@@ -126,7 +131,6 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
     Track out;
     out.rate = input.rate;
     out.channels.resize(input.channel_count());
-    BellCache bells(shape);
     const std::size_t n = input.frames();
     bool any_offset = false;
     for (const Segment& s : plan.windows) any_offset |= s.offset != 0.0;
@@ -152,17 +156,18 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
             continue;
         }
         // Some windows read between samples: each window's source is made as it comes, the
-        // previous one kept for the fold between them.
-        yc.resize(plan.output_frames());
-        float* y = yc.data();
+        // previous one kept for the fold between them. Appended window by window as above (the
+        // join at bound k rewrites radii[k] samples either side of it, all appended by then).
         WindowSource<float> sources[2];
         std::size_t pos = 0;
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
             const Segment& s = plan.windows[k];
             WindowSource<float>& src = sources[k % 2];
             src.set(x, n, s, plan.radii[k], plan.radii[k + 1], taps[k]);
-            std::copy(src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)), y + pos);
+            yc.insert(yc.end(), src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)));
+            float* y = yc.data();
             if (plan.is_jump(k) && plan.radii[k] > 0) {
+                assert(plan.radii[k] <= s.length);
                 const WindowSource<float>& prev = sources[(k + 1) % 2];
                 join_at_jump(y, pos, prev.at(static_cast<std::ptrdiff_t>(plan.windows[k - 1].length)), src.at(0),
                              bells.table(plan.radii[k]));

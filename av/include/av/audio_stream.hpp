@@ -28,6 +28,10 @@ public:
     // Appends up to max_frames frames to planar[c] (resized to the channel count); returns how
     // many, 0 at the end. At the end it checks the data was complete (throws when truncated).
     std::size_t read(std::vector<std::vector<float>>& planar, std::size_t max_frames);
+    // The same into planar[c][0 .. max_frames) for each channel c (the caller's buffers, reused
+    // from block to block without a zero fill); reads at most block_frames() at a time.
+    std::size_t read(float* const* planar, std::size_t max_frames);
+    static std::size_t block_frames();
 
 private:
     struct Impl;

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "warp/audio_analysis.hpp"
+#include "warp/bell.hpp"
 #include "warp/time_map.hpp"
 #include "warp/track.hpp"
 
@@ -105,6 +106,7 @@ private:
     unsigned threads_ = 1;
     std::deque<std::unique_ptr<Section>> in_flight_;  // in section order
     std::unique_ptr<Workers> workers_;
+    BellCache bells_;  // the caller's thread's fold tables, kept across sections
 };
 
 // The whole track through the same sections.

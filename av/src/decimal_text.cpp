@@ -322,11 +322,13 @@ inline std::uint64_t eight_digit_bytes(std::uint32_t x) {
 
 constexpr std::uint64_t kAsciiZeros = 0x3030303030303030ull;
 
-// The 8 bytes of `chars` (first char lowest) at out[0 .. 8).
+// The 8 bytes of `chars` (first char lowest) at out[0 .. 8), in one store: built byte by byte
+// on the stack, the 8-byte copy would wait for the byte stores (no store forwarding).
 inline void store8(char* out, std::uint64_t chars) {
-    char bytes[8];
-    for (int i = 0; i < 8; ++i) bytes[i] = static_cast<char>(chars >> (8 * i));
-    std::memcpy(out, bytes, 8);
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__
+    chars = __builtin_bswap64(chars);
+#endif
+    std::memcpy(out, &chars, sizeof chars);
 }
 
 // write_fixed's work, inlined into the row loop, without a branch that depends on the digits:
@@ -348,8 +350,10 @@ inline char* write_fixed_inline(char* out, float v, int decimals) {
     frac_part -= carry * unit;
     const std::uint64_t int_part = static_cast<std::uint64_t>(whole_int) + carry;
     // No sign on a value that rounds to zero: "0", never "-0".
+    std::uint32_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
     *out = '-';
-    out += (std::signbit(v) && (int_part | frac_part) != 0) ? 1 : 0;
+    out += (bits >> 31) & static_cast<std::uint32_t>((int_part | frac_part) != 0);
     if (int_part < 100000000) {
         // The whole part's digits without its leading zeros, at least one digit.
         const std::uint64_t digits = eight_digit_bytes(static_cast<std::uint32_t>(int_part));

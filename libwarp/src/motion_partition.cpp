@@ -2,6 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace warp {
 
@@ -30,28 +35,184 @@ double PoseDistance::mismatch(std::size_t a, std::size_t b, std::size_t radius) 
     return std::sqrt(sum / (static_cast<double>(hi - lo) * static_cast<double>(x_.size())));
 }
 
+namespace {
+
+// Eight sums side by side, two lanes to a register (GCC/Clang vector extension; SSE2 on plain
+// x86-64), four registers held apart so that each stays a register. One sum of mismatch's waits
+// on each of its additions; eight independent ones keep the adder busy, and each lane adds its
+// terms in mismatch's order, so the same values.
+constexpr std::size_t kLanes = 8;
+typedef double Double2 __attribute__((vector_size(16)));
+
+// p[0..3] as doubles, two to a register (the conversion is exact). GCC turns a generic
+// float-to-double vector conversion into one scalar conversion per lane, so SSE2 says it.
+inline void load4(Double2& lo, Double2& hi, const float* p) {
+#if defined(__SSE2__)
+    const __m128 v = _mm_loadu_ps(p);
+    lo = reinterpret_cast<Double2>(_mm_cvtps_pd(v));
+    hi = reinterpret_cast<Double2>(_mm_cvtps_pd(_mm_movehl_ps(v, v)));
+#else
+    lo = Double2{p[0], p[1]};
+    hi = Double2{p[2], p[3]};
+#endif
+}
+
+}  // namespace
+
+void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t b_first, std::size_t count,
+                                        std::size_t radius) const {
+    const long r = static_cast<long>(radius), n = static_cast<long>(frames_), la = static_cast<long>(a);
+    std::size_t k = 0;
+    while (k < count) {
+        const std::size_t b = b_first + k;
+        // Landings with `radius` frames on both sides share mismatch's span [lo, hi).
+        if (count - k < kLanes || x_.empty() || b < radius || b + (kLanes - 1) + radius > frames_) {
+            out[k] = mismatch(a, b, radius);
+            ++k;
+            continue;
+        }
+        const long lo = std::max(-r, -la), hi = std::min(r, n - la);
+        if (hi <= lo) {
+            for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::numeric_limits<double>::infinity();
+            k += kLanes;
+            continue;
+        }
+        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        for (const std::vector<float>& x : x_) {
+            const float* from = x.data() + a;
+            const float* to = x.data() + b;
+            for (long i = lo; i < hi; ++i) {
+                const double f = from[i];
+                Double2 d0, d1, d2, d3;
+                load4(d0, d1, to + i);
+                load4(d2, d3, to + i + 4);
+                d0 -= f;
+                d1 -= f;
+                d2 -= f;
+                d3 -= f;
+                s0 += d0 * d0;
+                s1 += d1 * d1;
+                s2 += d2 * d2;
+                s3 += d3 * d3;
+            }
+        }
+        const double count_terms = static_cast<double>(hi - lo) * static_cast<double>(x_.size());
+        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
+        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums[l] / count_terms);
+        k += kLanes;
+    }
+}
+
+std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
+                                             std::size_t radius) const {
+    std::vector<double> out(a.size());
+    const long r = static_cast<long>(radius);
+    std::size_t k = 0;
+    auto inside = [&](std::size_t f) { return f >= radius && f + radius <= frames_; };
+    while (k < a.size()) {
+        bool lanes = !x_.empty() && radius > 0 && a.size() - k >= kLanes;
+        for (std::size_t l = 0; lanes && l < kLanes; ++l) lanes = inside(a[k + l]) && inside(b[k + l]);
+        if (!lanes) {
+            out[k] = mismatch(a[k], b[k], radius);
+            ++k;
+            continue;
+        }
+        // Every pair has the whole span [-radius, radius): frame f + i is xi[f - radius], i + radius = j.
+        std::size_t pa[kLanes], pb[kLanes];
+        for (std::size_t l = 0; l < kLanes; ++l) {
+            pa[l] = a[k + l] - radius;
+            pb[l] = b[k + l] - radius;
+        }
+        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        for (const std::vector<float>& x : x_) {
+            for (long j = 0; j < 2 * r; ++j) {
+                const float* xi = x.data() + j;
+                const Double2 d0 = Double2{xi[pb[0]], xi[pb[1]]} - Double2{xi[pa[0]], xi[pa[1]]};
+                const Double2 d1 = Double2{xi[pb[2]], xi[pb[3]]} - Double2{xi[pa[2]], xi[pa[3]]};
+                const Double2 d2 = Double2{xi[pb[4]], xi[pb[5]]} - Double2{xi[pa[4]], xi[pa[5]]};
+                const Double2 d3 = Double2{xi[pb[6]], xi[pb[7]]} - Double2{xi[pa[6]], xi[pa[7]]};
+                s0 += d0 * d0;
+                s1 += d1 * d1;
+                s2 += d2 * d2;
+                s3 += d3 * d3;
+            }
+        }
+        const double count_terms = static_cast<double>(2 * r) * static_cast<double>(x_.size());
+        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
+        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums[l] / count_terms);
+        k += kLanes;
+    }
+    return out;
+}
+
 double PoseJoinCost::cost(std::size_t from, std::size_t to, std::size_t) const {
     if (to < first_ || from > last_) return std::numeric_limits<double>::infinity();
-    return distance_.mismatch(from, to, radius_);
+    const std::size_t n = distance_.frames(), r = radius_;
+    std::lock_guard<std::mutex> lock(known_mutex_);
+    if (known_count_ > 0 && from == known_from_ && to >= known_to_ && to - known_to_ < known_count_)
+        return known_[to - known_to_];
+    // Landings with the whole span on both sides go in lanes: this one and the kLandings - 1
+    // before it (or the nearest block of lanes that holds it).
+    if (n < 2 * r + kLandings || to < r || to + r > n) return distance_.mismatch(from, to, r);
+    const std::size_t top = n - r - (kLandings - 1);
+    const std::size_t start = std::min(top, to >= r + kLandings - 1 ? to - (kLandings - 1) : r);
+    distance_.mismatch_at_landings(known_, from, start, kLandings, r);
+    known_from_ = from;
+    known_to_ = start;
+    known_count_ = kLandings;
+    return known_[to - start];
 }
 
 std::vector<double> PoseDistance::squared_mismatch_at_lag(std::size_t lag, std::size_t radius) const {
+    return std::move(squared_mismatch_at_lags(lag, 1, radius).front());
+}
+
+std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::size_t lag_first, std::size_t count,
+                                                                        std::size_t radius) const {
     const std::size_t n = frames_;
-    std::vector<double> out(n, std::numeric_limits<double>::infinity());
-    if (lag >= n || x_.empty()) return out;
-    // Prefix sums of the per-frame squared difference: O(n x channels) per lag. Summed one
-    // channel at a time over all frames (each curve read in order, not 60-180 arrays strided
-    // frame by frame); each frame still adds its channels in channel order, so the same values.
-    std::vector<double> e(n - lag, 0.0);
-    for (const std::vector<float>& x : x_)
-        for (std::size_t t = 0; t + lag < n; ++t) {
-            const double v = static_cast<double>(x[t + lag]) - x[t];
-            e[t] += v * v;
+    std::vector<std::vector<double>> out(count);
+    // Prefix sums of the per-frame squared difference: O(n x channels) per lag. Each frame adds
+    // its channels in channel order, as one lag alone would; the frames go in blocks that stay
+    // in the cache while every curve and every lag passes over them (one pass over the curves
+    // for all lags, not one per lag with a frame array far larger than the cache).
+    constexpr std::size_t kBlock = 512;
+    std::vector<std::vector<double>> prefix(count);
+    for (std::size_t k = 0; k < count; ++k) {
+        out[k].assign(n, std::numeric_limits<double>::infinity());
+        const std::size_t lag = lag_first + k;
+        if (lag < n && !x_.empty()) prefix[k].assign(n - lag + 1, 0.0);
+    }
+    std::vector<double> e(count * kBlock);
+    for (std::size_t t0 = 0; t0 < n; t0 += kBlock) {
+        std::fill(e.begin(), e.end(), 0.0);
+        const std::size_t t1 = std::min(n, t0 + kBlock);
+        for (const std::vector<float>& x : x_)
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::size_t lag = lag_first + k;
+                if (lag >= n) continue;
+                double* ek = e.data() + k * kBlock;
+                const std::size_t end = std::min(t1, n - lag);
+                for (std::size_t t = t0; t < end; ++t) {
+                    const double v = static_cast<double>(x[t + lag]) - x[t];
+                    ek[t - t0] += v * v;
+                }
+            }
+        for (std::size_t k = 0; k < count; ++k) {
+            const std::size_t lag = lag_first + k;
+            if (prefix[k].empty()) continue;
+            const double* ek = e.data() + k * kBlock;
+            double* pk = prefix[k].data();
+            const std::size_t end = std::min(t1, n - lag);
+            for (std::size_t t = t0; t < end; ++t) pk[t + 1] = pk[t] + ek[t - t0];
         }
-    std::vector<double> prefix(n - lag + 1, 0.0);
-    for (std::size_t t = 0; t + lag < n; ++t) prefix[t + 1] = prefix[t] + e[t];
-    const double norm = 1.0 / (2.0 * static_cast<double>(radius) * static_cast<double>(x_.size()));
-    for (std::size_t a = radius; a + lag + radius <= n; ++a) out[a] = (prefix[a + radius] - prefix[a - radius]) * norm;
+    }
+    for (std::size_t k = 0; k < count; ++k) {
+        if (prefix[k].empty()) continue;
+        const std::size_t lag = lag_first + k;
+        const double norm = 1.0 / (2.0 * static_cast<double>(radius) * static_cast<double>(x_.size()));
+        const double* pk = prefix[k].data();
+        for (std::size_t a = radius; a + lag + radius <= n; ++a) out[k][a] = (pk[a + radius] - pk[a - radius]) * norm;
+    }
     return out;
 }
 
@@ -75,8 +236,7 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     }
 
     const std::size_t lags = lmax - lmin + 1;
-    std::vector<std::vector<double>> sq(lags);
-    for (std::size_t k = 0; k < lags; ++k) sq[k] = distance.squared_mismatch_at_lag(lmin + k, r);
+    const std::vector<std::vector<double>> sq = distance.squared_mismatch_at_lags(lmin, lags, r);
 
     // A window is worth having when its seam is within twice the clip's typical best seam (the
     // median over frames of the best match at any searched length): the chain of bounds
@@ -150,7 +310,13 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
         p.radii[j] = std::min({r, left, right});
     }
     out.seam_mismatch.assign(J, std::numeric_limits<double>::infinity());
-    for (std::size_t j = 1; j + 1 < J; ++j) out.seam_mismatch[j] = distance.mismatch(p.begin(j), p.end(j), r);
+    std::vector<std::size_t> begins, ends;
+    for (std::size_t j = 1; j + 1 < J; ++j) {
+        begins.push_back(p.begin(j));
+        ends.push_back(p.end(j));
+    }
+    const std::vector<double> seams = distance.mismatches(begins, ends, r);
+    std::copy(seams.begin(), seams.end(), out.seam_mismatch.begin() + (J > 2 ? 1 : 0));
     return out;
 }
 

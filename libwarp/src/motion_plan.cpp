@@ -113,9 +113,15 @@ Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels,
     return best.found ? best : members.front();
 }
 
-PoseDistance pose_distance(const Track& curves, const std::vector<std::size_t>& channels) {
-    const std::vector<double> spread = spreads(curves);
+// spread: spreads(curves), measured once by the caller.
+PoseDistance pose_distance(const Track& curves, const std::vector<std::size_t>& channels,
+                           const std::vector<double>& spread) {
     return PoseDistance(curves, moving(channels, spread), pose_scales(spread));
+}
+
+// The analysis' spreads when they are those of `curves` (the clip it measured), else measured.
+std::vector<double> spreads_of(const Track& curves, const MotionAnalysis& analysis) {
+    return analysis.spread.size() == curves.channel_count() ? analysis.spread : spreads(curves);
 }
 
 PhaseMatchParams phase_match_params(std::size_t window, const MotionPlanParams& params) {
@@ -130,13 +136,13 @@ PhaseMatchParams phase_match_params(std::size_t window, const MotionPlanParams& 
 // output gets back on the map about one cycle after an edge, and every free window is a cycle
 // (none is noise-like, to be cut anywhere).
 PlannerParams motion_planner_params(const Track& curves, const std::vector<std::size_t>& channels,
-                                    const Partition& p, std::size_t window, const MotionPlanParams& params,
+                                    const std::vector<double>& spread, const Partition& p, std::size_t window, const MotionPlanParams& params,
                                     std::size_t continued = 0) {
     PlannerParams planner = params.planner;
     if (planner.join_cost) return planner;
     std::size_t radius = 0;
     for (std::size_t r : p.radii) radius = std::max(radius, r);
-    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels), std::max<std::size_t>(1, radius),
+    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels, spread), std::max<std::size_t>(1, radius),
                                                        continued, curves.frames() - continued);
     planner.jump_radius = 0;
     planner.recovery_frames = window;
@@ -213,10 +219,11 @@ Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t fra
     return out;
 }
 
-std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
-                                            const CycleParams& params) {
+namespace {
+
+std::vector<GroupCycle> group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
+                                     const CycleParams& params, const std::vector<double>& spread) {
     std::vector<GroupCycle> out;
-    const std::vector<double> spread = spreads(curves);
     const std::vector<double> scale = pose_scales(spread);
     for (const ChannelGroup& g : groups) {
         // Constant curves have no cycle and would only add noise to the group's choice.
@@ -225,34 +232,101 @@ std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vect
     return out;
 }
 
-std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
-                                        const std::vector<std::size_t>& channels, double protect_ratio) {
+// Eight sums side by side, two lanes to a register (GCC/Clang vector extension; SSE2 on plain
+// x86-64), four registers held apart so that each stays a register; each lane adds its terms in
+// the order one sum alone would: the same values, but the adder no longer waits on each
+// addition of one sum.
+constexpr std::size_t kLanes = 8;
+typedef double Double2 __attribute__((vector_size(16)));
+
+// The RMS difference of window j's frames [b, b + L) from those `side` windows (L frames) away,
+// spread-scaled (sum frame by frame, each frame's channels in order); infinity when the side
+// reaches past the clip for more than half the window.
+double window_side_mismatch(const Track& curves, std::size_t b, std::size_t L, long side,
+                            const std::vector<std::size_t>& used, const std::vector<double>& scale) {
+    const std::size_t n = curves.frames();
+    double sum = 0.0;
+    std::size_t count = 0;
+    for (std::size_t t = b; t < b + L; ++t) {
+        const long u = static_cast<long>(t) + side * static_cast<long>(L);
+        if (u < 0 || u >= static_cast<long>(n)) continue;
+        for (std::size_t c : used) {
+            const double d = (curves.channels[c][u] - curves.channels[c][t]) / scale[c];
+            sum += d * d;
+        }
+        ++count;
+    }
+    // A side that reaches past the clip for more than half the window says nothing.
+    if (count * 2 >= L && !used.empty()) return std::sqrt(sum / (count * used.size()));
+    return INFINITY;
+}
+
+// Per window: the better of its two sides (window_side_mismatch). Sides that lie wholly inside
+// the clip go eight at a time, sides of one length together (the lanes step through their
+// frames in step); the rest one by one. The same values as one by one.
+std::vector<double> window_mismatches(const Track& curves, const Partition& p, const std::vector<std::size_t>& used,
+                                      const std::vector<double>& scale) {
     const std::size_t J = p.window_count();
     const std::size_t n = curves.frames();
-    const std::vector<double> spread = spreads(curves);
-    const std::vector<std::size_t> used = moving(channels, spread);
-    const std::vector<double> scale = pose_scales(spread);
-    std::vector<double> mismatch(J, 0.0);
+    std::vector<double> mismatch(J, INFINITY);
+    struct Side {
+        std::size_t length, window, begin, other;  // frames [begin, begin + length) against [other, ...)
+    };
+    std::vector<Side> whole;
     for (std::size_t j = 0; j < J; ++j) {
-        const long L = static_cast<long>(p.length(j));
-        double best = INFINITY;
+        const std::size_t b = p.begin(j), L = p.length(j);
         for (long side : {-1L, 1L}) {
-            double sum = 0.0;
-            std::size_t count = 0;
-            for (std::size_t t = p.begin(j); t < p.end(j); ++t) {
-                const long u = static_cast<long>(t) + side * L;
-                if (u < 0 || u >= static_cast<long>(n)) continue;
-                for (std::size_t c : used) {
-                    const double d = (curves.channels[c][u] - curves.channels[c][t]) / scale[c];
-                    sum += d * d;
-                }
-                ++count;
-            }
-            // A side that reaches past the clip for more than half the window says nothing.
-            if (count * 2 >= p.length(j) && !used.empty()) best = std::min(best, std::sqrt(sum / (count * used.size())));
+            const bool inside = side < 0 ? b >= L : b + 2 * L <= n;
+            if (inside && !used.empty() && L > 0)
+                whole.push_back({L, j, b, side < 0 ? b - L : b + L});
+            else
+                mismatch[j] = std::min(mismatch[j], window_side_mismatch(curves, b, L, side, used, scale));
         }
-        mismatch[j] = best;
     }
+    std::stable_sort(whole.begin(), whole.end(), [](const Side& x, const Side& y) { return x.length < y.length; });
+    std::vector<const float*> x(used.size());
+    for (std::size_t k = 0; k < used.size(); ++k) x[k] = curves.channels[used[k]].data();
+    for (std::size_t first = 0; first < whole.size();) {
+        const std::size_t L = whole[first].length;
+        std::size_t last = first;
+        while (last < whole.size() && last - first < kLanes && whole[last].length == L) ++last;
+        // A short batch repeats its last side in the spare lanes.
+        std::size_t at[kLanes], other[kLanes];
+        for (std::size_t l = 0; l < kLanes; ++l) {
+            const Side& sd = whole[std::min(first + l, last - 1)];
+            at[l] = sd.begin;
+            other[l] = sd.other;
+        }
+        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        for (std::size_t i = 0; i < L; ++i)
+            for (std::size_t k = 0; k < used.size(); ++k) {
+                const float* xi = x[k] + i;
+                const double sc = scale[used[k]];
+                // The difference in float, as window_side_mismatch takes it, then scaled in double.
+                const Double2 d0 = Double2{xi[other[0]] - xi[at[0]], xi[other[1]] - xi[at[1]]} / sc;
+                const Double2 d1 = Double2{xi[other[2]] - xi[at[2]], xi[other[3]] - xi[at[3]]} / sc;
+                const Double2 d2 = Double2{xi[other[4]] - xi[at[4]], xi[other[5]] - xi[at[5]]} / sc;
+                const Double2 d3 = Double2{xi[other[6]] - xi[at[6]], xi[other[7]] - xi[at[7]]} / sc;
+                s0 += d0 * d0;
+                s1 += d1 * d1;
+                s2 += d2 * d2;
+                s3 += d3 * d3;
+            }
+        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
+        for (std::size_t l = 0; l < last - first; ++l) {
+            const double m = std::sqrt(sums[l] / static_cast<double>(L * used.size()));
+            double& best = mismatch[whole[first + l].window];
+            best = std::min(best, m);
+        }
+        first = last;
+    }
+    return mismatch;
+}
+
+std::vector<double> window_costs(const Track& curves, const Partition& p, const std::vector<std::size_t>& channels,
+                                 double protect_ratio, const std::vector<double>& spread) {
+    const std::size_t J = p.window_count();
+    const std::vector<double> mismatch = window_mismatches(curves, p, moving(channels, spread), pose_scales(spread));
     std::vector<double> interior;
     for (std::size_t j = 1; j + 1 < J; ++j)
         if (std::isfinite(mismatch[j])) interior.push_back(mismatch[j]);
@@ -269,12 +343,26 @@ std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
     return cost;
 }
 
+}  // namespace
+
+std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
+                                            const CycleParams& params) {
+    return group_cycles(curves, groups, params, spreads(curves));
+}
+
+std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
+                                        const std::vector<std::size_t>& channels, double protect_ratio) {
+    return window_costs(curves, p, channels, protect_ratio, spreads(curves));
+}
+
 MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
                               const MotionPlanParams& params) {
     MotionAnalysis a;
     const std::size_t n = curves.frames();
     if (n < 2) throw Error("the motion is too short to warp (" + std::to_string(n) + " frames)");
-    a.groups = detect_group_cycles(curves, groups, params.cycle);
+    // Measured once: the cycles, the partition and the costs all scale poses by it.
+    const std::vector<double> spread = spreads(curves);
+    a.groups = group_cycles(curves, groups, params.cycle, spread);
     // A body with legs is periodic when its legs are: a cycle only the spine or one arm shows
     // (a jitter, a sway) is not a gait. Without legs (CSV tracks, one whole-body group), any group.
     bool has_legs = false;
@@ -316,19 +404,25 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
     // its cycle): continued at both ends by its cycle, for the folds.
     const std::size_t period = static_cast<std::size_t>(nominal);
     Track continued;
+    std::vector<double> continued_spread;
     if (a.cycle_found && params.fixed_window == 0 && n < lmin + 2 * pmp.radius && period + 3 <= n &&
         pmp.radius <= period) {
         continued = continue_by_cycle(curves, period, pmp.radius, params.rate_curves);
+        continued_spread = spreads(continued);
         pmp.continued = pmp.radius;
     }
-    PhaseMatchedPartition pm = phase_matched_partition(pose_distance(pmp.continued > 0 ? continued : curves, all), c, pmp);
+    PhaseMatchedPartition pm =
+        phase_matched_partition(pmp.continued > 0 ? pose_distance(continued, all, continued_spread)
+                                                  : pose_distance(curves, all, spread),
+                                c, pmp);
     if (pmp.continued > 0 && pm.partition.window_count() < 3) {  // no whole cycle even so
         pmp.continued = 0;
-        pm = phase_matched_partition(pose_distance(curves, all), c, pmp);
+        pm = phase_matched_partition(pose_distance(curves, all, spread), c, pmp);
     }
     const Track& measured = pmp.continued > 0 ? continued : curves;
+    a.spread = pmp.continued > 0 ? continued_spread : spread;
     a.seam_mismatch = pm.seam_mismatch;
-    a.cost = motion_window_costs(measured, pm.partition, all, params.protect_ratio);
+    a.cost = window_costs(measured, pm.partition, all, params.protect_ratio, a.spread);
     if (pmp.continued > 0) {
         a.continued = pmp.continued;
         a.continued_period = period;
@@ -369,8 +463,9 @@ MotionWarp warp_motion(const Track& curves,
         // The plan of the continued clip; its edge windows hold the continuation, cut off again.
         const std::size_t e = analysis.continued;
         const Track continued = continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves);
-        const PlannerParams planner = motion_planner_params(continued, all_channels(curves, analysis.groups),
-                                                            analysis.continued_partition, analysis.window, params, e);
+        const PlannerParams planner =
+            motion_planner_params(continued, all_channels(curves, analysis.groups), spreads_of(continued, analysis),
+                                  analysis.continued_partition, analysis.window, params, e);
         // One whole cycle between two short edges: the output is the edges and whole copies of
         // the cycle, at least output_frames of them, cut at output_frames (it ends in the last
         // copy). Landing the exact length instead would move every jump off the cycle by a share
@@ -388,8 +483,9 @@ MotionWarp warp_motion(const Track& curves,
         w.partitions.push_back(analysis.partition);
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
     }
-    const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), analysis.partition,
-                                                        analysis.window, params);
+    const std::vector<double> spread = spreads_of(curves, analysis);
+    const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), spread,
+                                                        analysis.partition, analysis.window, params);
     const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     w.curves = apply_plan(curves, shared);
     w.plans.push_back(shared);
@@ -401,12 +497,12 @@ MotionWarp warp_motion(const Track& curves,
         if (gc.group.channels.empty()) continue;
         const double cycle = gc.cycle.found ? gc.cycle.frames : analysis.cycle_frames;
         const std::size_t window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cycle)), 4, curves.frames());
-        const Partition p = phase_matched_partition(pose_distance(curves, gc.group.channels), std::max(4.0, cycle),
-                                                    phase_match_params(window, params))
+        const Partition p = phase_matched_partition(pose_distance(curves, gc.group.channels, spread),
+                                                    std::max(4.0, cycle), phase_match_params(window, params))
                                 .partition;
-        const std::vector<double> cost = motion_window_costs(curves, p, gc.group.channels, params.protect_ratio);
+        const std::vector<double> cost = window_costs(curves, p, gc.group.channels, params.protect_ratio, spread);
         const Plan plan = plan_warp(p, cost, map, curves.rate, output_frames,
-                                    motion_planner_params(curves, gc.group.channels, p, window, params));
+                                    motion_planner_params(curves, gc.group.channels, spread, p, window, params));
         const Track part = apply_plan(select_channels(curves, gc.group.channels), plan);
         for (std::size_t k = 0; k < gc.group.channels.size(); ++k) w.curves.channels[gc.group.channels[k]] = part.channels[k];
         w.plans.push_back(plan);
@@ -452,7 +548,7 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     const std::size_t m = source.frames();
     std::vector<std::size_t> all(curves.channel_count());
     for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
-    const PoseDistance distance = pose_distance(source, all);
+    const PoseDistance distance = pose_distance(source, all, spreads_of(source, analysis));
 
     // The wrap is a jump like any repeat: its length is searched around the cycles, as the
     // partition searches each window's, and its place where the pose matches best. A clip that
@@ -464,12 +560,33 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     for (const std::size_t distinct : {cycles, std::size_t{1}}) {
         const double exact = analysis.cycle_frames * static_cast<double>(distinct);
         const long centre = std::lround(exact);
+        // The mismatches of every length tried, those of one radius in one pass.
+        std::vector<std::vector<double>> at_length(static_cast<std::size_t>(2 * reach + 1));
+        auto usable = [&](long total, std::size_t& radius) {
+            if (total < static_cast<long>(4 * distinct)) return false;
+            const std::size_t T = static_cast<std::size_t>(total);
+            radius = window_radius(T / distinct, params.radius_fraction);
+            return T + 2 * radius <= m && T <= n;
+        };
+        for (long total = centre - reach; total <= centre + reach;) {
+            std::size_t radius = 0, next_radius = 0;
+            if (!usable(total, radius)) {
+                ++total;
+                continue;
+            }
+            long last = total;
+            while (last < centre + reach && usable(last + 1, next_radius) && next_radius == radius) ++last;
+            std::vector<std::vector<double>> run = distance.squared_mismatch_at_lags(
+                static_cast<std::size_t>(total), static_cast<std::size_t>(last - total + 1), radius);
+            for (long k = total; k <= last; ++k) at_length[static_cast<std::size_t>(k - (centre - reach))] = std::move(run[k - total]);
+            total = last + 1;
+        }
         for (long total = centre - reach; total <= centre + reach; ++total) {
             if (total < static_cast<long>(4 * distinct)) continue;
             const std::size_t T = static_cast<std::size_t>(total);
             const std::size_t radius = window_radius(T / distinct, params.radius_fraction);
             if (T + 2 * radius > m || T > n) continue;
-            const std::vector<double> sq = distance.squared_mismatch_at_lag(T, radius);
+            const std::vector<double>& sq = at_length[static_cast<std::size_t>(total - (centre - reach))];
             for (std::size_t s = std::max(radius, e); s + T + radius <= m && s + T <= e + n; ++s) {
                 const double mm = std::sqrt(sq[s]);
                 // Ties (perfect periodicity) go to the length nearest the exact cycle count.

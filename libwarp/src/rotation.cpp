@@ -190,6 +190,18 @@ TFWARP_KERNEL void exp_map(double& qw, double& qx, double& qy, double& qz, doubl
     qz = z * f;
 }
 
+// exp_map for |v| >= 1e-12, the same arithmetic.
+TFWARP_KERNEL void exp_map_not_tiny(double& qw, double& qx, double& qy, double& qz, double x, double y, double z) {
+    const double angle = std::sqrt(x * x + y * y + z * z);
+    double s, c;
+    kernel::sin_cos_kernel(0.5 * angle, s, c);
+    const double f = s / angle;
+    qw = c;
+    qx = x * f;
+    qy = y * f;
+    qz = z * f;
+}
+
 Quat exp_map_checked(double x, double y, double z) {
     const double angle = std::sqrt(x * x + y * y + z * z);
     if (!(0.5 * angle <= kernel::kSinCosKernelBound)) {
@@ -412,28 +424,51 @@ TFWARP_CURVE_FORM void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean
     const Axes o = axes_of(order);
     QuatBlock q;
     // make_quat_signs_continuous's rule (the sign follows from the neighbours as given) and
-    // mean_quat's sum, frame after frame in the same order, while the block is in cache.
-    Quat previous, front;
+    // mean_quat's sum, frame after frame in the same order, while the block is in cache. Plain
+    // doubles, not Eigen objects: those went through the stack, and a dot product's decision
+    // is taken from our own sum of products only where it cannot differ from Eigen's (beyond
+    // 1e-9 from zero; rounding is below 1e-15 for unit quaternions), Eigen's own elsewhere.
+    double fw = 0.0, fx = 0.0, fy = 0.0, fz = 0.0;  // the first frame
+    double pw = 0.0, px = 0.0, py = 0.0, pz = 0.0;  // the frame before, as given
     double sign = 1.0;
-    Eigen::Vector4d sum = Eigen::Vector4d::Zero();
+    double sw = 0.0, sx = 0.0, sy = 0.0, sz = 0.0;  // mean_quat's sum, (w, x, y, z)
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
         euler_block_to_quats(q, angles[0] + first, angles[1] + first, angles[2] + first, m, o);
         for (std::size_t t = 0; t < m; ++t) {
-            const Quat given(q.w[t], q.x[t], q.y[t], q.z[t]);
+            const double gw = q.w[t], gx = q.x[t], gy = q.y[t], gz = q.z[t];
             if (first + t == 0) {
-                front = given;
+                fw = gw;
+                fx = gx;
+                fy = gy;
+                fz = gz;
             } else {
-                sign = sign * given.dot(previous) < 0.0 ? -1.0 : 1.0;
+                // sign = (sign x dot < 0) ? -1 : 1, as branches: a positive dot (nearly every
+                // frame) keeps the sign, and no arithmetic runs from frame to frame.
+                const double d = (gx * px + gz * pz) + (gy * py + gw * pw);
+                if (__builtin_expect(!(d > 1e-9), 0)) {
+                    const double exact = Quat(gw, gx, gy, gz).dot(Quat(pw, px, py, pz));
+                    if (!(exact > 0.0)) sign = exact < 0.0 ? -sign : 1.0;
+                }
             }
-            previous = given;
-            const Quat signed_q = sign < 0.0 ? Quat(-given.w(), -given.x(), -given.y(), -given.z()) : given;
-            quats[first + t] = signed_q;
-            const Quat a = quat_continuous_with(signed_q, front);
-            sum += Eigen::Vector4d(a.w(), a.x(), a.y(), a.z());
+            pw = gw;
+            px = gx;
+            py = gy;
+            pz = gz;
+            const double qw = sign * gw, qx = sign * gx, qy = sign * gy, qz = sign * gz;
+            quats[first + t] = Quat(qw, qx, qy, qz);
+            // quat_continuous_with(signed, front): its dot with the front is sign x the given one's.
+            const double df = (gx * fx + gz * fz) + (gy * fy + gw * fw);
+            double a = sign * df < 0.0 ? -sign : sign;
+            if (__builtin_expect(!(std::fabs(df) > 1e-9), 0))
+                a = Quat(qw, qx, qy, qz).dot(Quat(fw, fx, fy, fz)) < 0.0 ? -sign : sign;
+            sw += a * gw;
+            sx += a * gx;
+            sy += a * gy;
+            sz += a * gz;
         }
     }
-    if (mean) *mean = mean_of_sum(sum, front);
+    if (mean) *mean = mean_of_sum(Eigen::Vector4d(sw, sx, sy, sz), Quat(fw, fx, fy, fz));
 }
 
 TFWARP_CURVE_FORM void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
@@ -506,11 +541,18 @@ TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_contin
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
         const float *v0 = v[0] + first, *v1 = v[1] + first, *v2 = v[2] + first;
-        int beyond = 0;
+        // A block without tiny vectors (|v| < 1e-12 has |v0| + |v1| + |v2| < 1e-11) skips their
+        // form's square root and division: the same quaternions, one division and root fewer.
+        int beyond = 0, maybe_tiny = 0;
         for (std::size_t t = 0; t < m; ++t) {
-            exp_map(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
-            beyond |= !(std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]) <= kernel::kSinCosKernelBound);
+            const double l1 = std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]);
+            beyond |= !(l1 <= kernel::kSinCosKernelBound);
+            maybe_tiny |= !(l1 >= 1e-11);
         }
+        if (maybe_tiny)
+            for (std::size_t t = 0; t < m; ++t) exp_map(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
+        else
+            for (std::size_t t = 0; t < m; ++t) exp_map_not_tiny(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
         for (std::size_t t = 0; beyond && t < m; ++t)
             if (!(std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]) <= kernel::kSinCosKernelBound)) {
                 const Quat r = exp_map_checked(v0[t], v1[t], v2[t]);
@@ -545,7 +587,7 @@ TFWARP_CURVE_FORM Vec3 quats_to_rotation_vectors_continuous(const std::array<flo
     double r[3][kBlock];
     const double* l = left.coeffs().data();
     const double ax = l[0], ay = l[1], az = l[2], aw = l[3];
-    Vec3 p = previous;
+    double p0 = previous[0], p1 = previous[1], p2 = previous[2];
     for (std::size_t first = 0; first < n; first += kBlock) {
         const std::size_t m = std::min(kBlock, n - first);
         for (std::size_t t = 0; t < m; ++t) {
@@ -565,17 +607,27 @@ TFWARP_CURVE_FORM Vec3 quats_to_rotation_vectors_continuous(const std::array<flo
         }
         // Within 3 of the previous vector, v is the one rotation_vector_continuous keeps: its
         // alternative lies 2 pi from v, so at least 2 pi - 3 from the previous one.
+        // A branch, not a select: predicted, it leaves no chain of arithmetic from frame to frame.
         float *v0 = vectors[0] + first, *v1 = vectors[1] + first, *v2 = vectors[2] + first;
         for (std::size_t t = 0; t < m; ++t) {
-            const double d0 = r[0][t] - p[0], d1 = r[1][t] - p[1], d2 = r[2][t] - p[2];
-            const Vec3 v(r[0][t], r[1][t], r[2][t]);
-            p = d0 * d0 + d1 * d1 + d2 * d2 < 9.0 ? v : rotation_vector_continuous(v, p);
-            v0[t] = static_cast<float>(p[0]);
-            v1[t] = static_cast<float>(p[1]);
-            v2[t] = static_cast<float>(p[2]);
+            const double x = r[0][t], y = r[1][t], z = r[2][t];
+            const double d0 = x - p0, d1 = y - p1, d2 = z - p2;
+            if (__builtin_expect(d0 * d0 + d1 * d1 + d2 * d2 < 9.0, 1)) {
+                p0 = x;
+                p1 = y;
+                p2 = z;
+            } else {
+                const Vec3 c = rotation_vector_continuous(Vec3(x, y, z), Vec3(p0, p1, p2));
+                p0 = c[0];
+                p1 = c[1];
+                p2 = c[2];
+            }
+            v0[t] = static_cast<float>(p0);
+            v1[t] = static_cast<float>(p1);
+            v2[t] = static_cast<float>(p2);
         }
     }
-    return p;
+    return Vec3(p0, p1, p2);
 }
 
 }  // namespace warp

@@ -9,6 +9,7 @@
 // interior cycle to repeat.
 #include <cstddef>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "warp/partition.hpp"
@@ -28,9 +29,20 @@ public:
     // RMS (over channels and i in [-radius, radius)) of the difference between frame b + i and
     // frame a + i, over the i for which both exist; infinity when none does.
     double mismatch(std::size_t a, std::size_t b, std::size_t radius) const;
+    // out[k] = mismatch(a, b_first + k, radius) for k < count: the same values (each sum runs
+    // in mismatch's order), several landings side by side, since one sum waits on each addition.
+    void mismatch_at_landings(double* out, std::size_t a, std::size_t b_first, std::size_t count,
+                              std::size_t radius) const;
+    // mismatch(a[k], b[k], radius) for every k (a and b of one size): the same values.
+    std::vector<double> mismatches(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
+                                   std::size_t radius) const;
     // mismatch(a, a + lag, radius) squared for every a (size frames()), where the whole span
     // exists (radius <= a, a + lag + radius <= frames()); infinity elsewhere.
     std::vector<double> squared_mismatch_at_lag(std::size_t lag, std::size_t radius) const;
+    // squared_mismatch_at_lag(lag_first + k, radius) for k < count, in one pass over the curves
+    // (the same values).
+    std::vector<std::vector<double>> squared_mismatch_at_lags(std::size_t lag_first, std::size_t count,
+                                                              std::size_t radius) const;
 
 private:
     std::vector<std::vector<float>> x_;  // scaled curves
@@ -42,6 +54,10 @@ private:
 // planner passes is 0 for motion, whose jumps fold with the partition's own radii).
 // On a continued clip (MotionAnalysis::continued) a jump may only land on the clip's frames
 // [first, last): a landing that would play the continuation costs infinity.
+// The planner asks for the landings of one jump one after another, the latest first (a jump's
+// shifts, warp/planner.hpp): a landing that is not at hand is computed with the kLandings - 1
+// before it (PoseDistance::mismatch_at_landings, the same values, for about the price of one),
+// kept for the next calls. Calls from several threads are serialised.
 class PoseJoinCost : public JoinCostModel {
 public:
     PoseJoinCost(PoseDistance distance, std::size_t radius, std::size_t first = 0,
@@ -49,10 +65,16 @@ public:
         : distance_(std::move(distance)), radius_(radius), first_(first), last_(last) {}
     double cost(std::size_t from, std::size_t to, std::size_t radius) const override;
 
+    static constexpr std::size_t kLandings = 8;
+
 private:
     PoseDistance distance_;
     std::size_t radius_;
     std::size_t first_, last_;
+    // Landings [known_to_, known_to_ + known_count_) of a jump from known_from_.
+    mutable std::mutex known_mutex_;
+    mutable std::size_t known_from_ = 0, known_to_ = 0, known_count_ = 0;
+    mutable double known_[kLandings] = {};
 };
 
 struct PhaseMatchParams {

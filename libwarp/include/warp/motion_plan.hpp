@@ -78,6 +78,10 @@ struct MotionAnalysis {
     std::size_t continued = 0;
     std::size_t continued_period = 0;
     Partition continued_partition;
+    // Per curve: its spread (standard deviation) over the measured clip (the continued one when
+    // continued), by which poses are compared; warp_motion and loop_motion, given the analysed
+    // curves, reuse it instead of measuring it again. Empty (or another curve count): measured.
+    std::vector<double> spread;
 };
 
 // The clip continued by its own cycle: frames + n + frames frames, the clip in the middle; frame

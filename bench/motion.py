@@ -272,11 +272,12 @@ def total_turn(b):
 
 
 def final_direction(b, cycle):
-    """Direction (degrees about +Y) the root travels over the last cycle, or nan."""
+    """Direction (degrees about +Y) the root travels over the last third of a cycle (about a
+    step: a walk-turn-walk clip's straight end), or nan."""
     xz = root_ground(b)
     if xz is None or len(xz) < 2:
         return float("nan")
-    d = xz[-1] - xz[max(0, len(xz) - 1 - cycle)]
+    d = xz[-1] - xz[max(0, len(xz) - 1 - max(2, cycle // 3))]
     return float(np.degrees(np.arctan2(d[0], d[1])))
 
 
@@ -342,7 +343,7 @@ def measure(inp, out, cycle, cyclic, inplace=False, section=None):
         "slide": slide_out / max(1e-9, slide_in),
         "turn_in": total_turn(a),
         "turn_out": total_turn(b),
-        # How far the output's last cycle of travel points from the input's (0: same direction).
+        # How far the output's last steps point from the input's (0: the same direction).
         "end_dir": (final_direction(b, cycle) - final_direction(a, cycle) + 180.0) % 360.0 - 180.0,
     }
 
@@ -435,19 +436,30 @@ def main():
              "every jump off the cycle). Before: no cycle found, the no-cycle fallback (x2 / x3.5: 9.5 % /",
              "18.9 % over p99, foot slide 3.5x / 4.9x) and no loop. Its max jump 1.09 is the input's own",
              "frame 90, copied.",
-             "bvhpython (69 frames at 30 fps, cycle 34.3) cannot meet 'one-off events happen once': it",
-             "turns during frames 10-56 (turning rate >= 2 deg/frame; median 3.1 deg/frame over the clip),",
-             "so its straight walking is frames 0-9 and 57-68, 10 and 12 frames, a third of a cycle each,",
-             "less than one step. Every whole-cycle window of it turns 74-143 degrees; the one the folds",
-             "allow, [17, 51), turns 134 degrees, so every repeat adds a turn (x2 / x3.5 output turns",
-             "470 / 907 degrees instead of 180). The seams are clean (pose and velocity match), but that",
-             "window starts at 5.3 deg/frame and 3.5 units/frame and ends at 2.8 deg/frame and 2.4: the",
-             "fold joins two phases of a decelerating turn, so the root's motion no longer matches the",
-             "legs' and planted feet slide (1.99 / 2.65x the input's steady frames; 2.0 / 2.7x the",
-             "window's own contact speed, 0.46 units/frame). Its 2-cycle loop repeats its one cycle (it",
-             "holds 2.01 cycles, not the folds' overlap too): in place it is seamless (0.0 % over p99),",
-             "with travel the heading snaps back by the 282 degrees two cycles turn (max jump 3.65x p99",
-             "at the wrap).",
+             "bvhpython (69 frames at 30 fps, cycle 34.3) turns 180 degrees during frames 10-56; its",
+             "straight walking is frames 0-9 and 57-68, a third of a cycle each, so every whole-cycle",
+             "window turns 74-143 degrees and the one the folds allow, [17, 51), 134: whole cycles alone",
+             "repeat the turn (before: x2 / x3.5 turned 470 / 907 degrees, the character walking off the",
+             "wrong way, and planted feet slid 1.99 / 2.65x the input's, because each repeat joins two",
+             "phases of a slowing turn). Now the turn happens once (libwarp/src/turn_budget.cpp): output",
+             "frames that show an input frame a second time (or stand next to a drop) get a weight ramped",
+             "in and out over half a cycle, and their slow turning (the rate's one-cycle mean, so each",
+             "step's hip sway stays) is scaled by one factor so that the output turns as the input",
+             "(x2 / x3.5: 0.91 / 0.96 of the copies' slow turn taken out); the root's ground position is",
+             "then moved against the step of the foot in contact (the stiller of two), so the removed turn",
+             "becomes a rotation about the stance foot. Only outputs whose turn differs from the input's",
+             "by more than 45 degrees are touched: every other walk here (their repeats move the heading",
+             "by up to 21 degrees) keeps its bytes at x0.6, x2 and x3.5. bvhpython x0.6 (a drop: 56",
+             "degrees before) now turns 180, foot slide 2.29 -> 0.28x. 'turn out (in)': the travel",
+             "joint's heading change, first frame to last; 'end direction off': the output's last third",
+             "of a cycle of travel against the input's. What is left on bvhpython: foot slide 1.2 / 1.7x",
+             "the input's, from the folds (they join feet planted at different places, so for a few",
+             "frames at each join both feet are low and move apart; moving the root cannot hold both);",
+             "travel per cycle 0.93 / 0.97 (the input's cycle is measured on a curved path, the output's",
+             "repeats walk straight). The 2-cycle loop is unchanged: in place it is seamless, with travel",
+             "the heading snaps back by the 282 degrees two cycles turn at the wrap (max jump 3.65x p99).",
+             "The kick (bandai1_kick_normal_001, not a walk and not in the table) turns 1079 degrees and",
+             "now keeps them (before: x2 / x3.5 1292 / 1739).",
              "Foot slide reference: the input's steady frames, the outer half-cycle of the clip taking the",
              "verdict of its nearest measured frame (before, it was left out: a one-cycle clip kept only",
              "its middle half; the Bandai stretch rows moved by -0.03..+0.02, bvhpython's reference now",

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "av/error.hpp"
+#include "av/mapped_file.hpp"
 #include "av/text_file.hpp"
 #include "decimal_text.hpp"
 
@@ -115,8 +116,8 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
         MotionStream m;
         m.format = MotionFormat::Bvh;
         {
-            const std::string text = read_text_file(path);
-            m.bvh = parse_bvh_columns(m.raw.channels, m.decimals, text, path, warnings, threads);
+            const MappedTextFile file(path);
+            m.bvh = parse_bvh_columns(m.raw.channels, m.decimals, file.text(), path, warnings, threads);
         }
         m.raw.rate = 1.0 / m.bvh.frame_time;
         m.skeleton = skeleton_channels(m.bvh);

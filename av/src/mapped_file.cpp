@@ -1,0 +1,37 @@
+#include "av/mapped_file.hpp"
+
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "av/text_file.hpp"
+
+namespace av {
+
+MappedTextFile::MappedTextFile(const std::string& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
+        // MAP_POPULATE: the page tables are filled in this one call, not by a fault per 64 KB
+        // while the rows are parsed on two threads.
+        void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        if (p != MAP_FAILED) {
+            map_ = p;
+            map_size_ = static_cast<std::size_t>(st.st_size);
+            text_ = std::string_view(static_cast<const char*>(p), map_size_);
+        }
+    }
+    if (fd >= 0) ::close(fd);
+    if (map_) return;
+    // Not mappable (a pipe, an empty or missing file, a directory): read_text_file reads it or
+    // throws the error every reader reports.
+    copy_ = read_text_file(path);
+    text_ = copy_;
+}
+
+MappedTextFile::~MappedTextFile() {
+    if (map_) ::munmap(map_, map_size_);
+}
+
+}  // namespace av

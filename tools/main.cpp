@@ -3,7 +3,6 @@
 #include <cstdio>
 #ifdef __GLIBC__
 #include <malloc.h>
-#include <sys/mman.h>
 #endif
 #include <cstdint>
 #include <cstdlib>
@@ -16,26 +15,11 @@
 #include "av/atomic_file.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
+#include "heap_reserve.hpp"
 #include "motion_commands.hpp"
 #include "sync_commands.hpp"
 
 namespace {
-
-#ifdef __GLIBC__
-// Grows the heap by `bytes` (below the mmap threshold, so from the main heap; kept after the free
-// by the trim threshold) and asks for transparent huge pages on it: the audio sections then fault
-// in 2 MiB at a time instead of 4 KiB (60 s stretch: 7,300 -> 2,300 faults, about -8% CPU, +2.6
-// MiB peak RSS). Nothing is touched here; a kernel without THP ignores the advice.
-void reserve_heap_with_huge_pages(std::size_t bytes) {
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
-    void* block = std::malloc(bytes);
-    if (!block) return;
-    const auto at = reinterpret_cast<std::uintptr_t>(block);
-    const std::uintptr_t begin = (at + kHuge - 1) & ~(kHuge - 1), end = (at + bytes) & ~(kHuge - 1);
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-    std::free(block);
-}
-#endif
 
 int print_error(std::string message) {
     for (char& c : message)
@@ -53,7 +37,7 @@ int main(int argc, char** argv) {
     // faults for a 60 s stretch). Keeping them costs a few MB and saves about a sixth of the CPU.
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
-    reserve_heap_with_huge_pages(std::size_t{48} << 20);
+    tfwarp::reserve_heap_with_huge_pages(std::size_t{48} << 20);
 #endif
     av::install_interrupt_cleanup();
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include "av/error.hpp"
 #include "av/motion_stream.hpp"
 #include "av/text_file.hpp"
+#include "heap_reserve.hpp"
 #include "stretch_target.hpp"
 #include "worker_threads.hpp"
 #include "warp/error.hpp"
@@ -43,6 +45,9 @@ warp::RootMode root_mode(const std::string& root) {
 LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file,
                          unsigned threads) {
     LoadedMotion m;
+    std::error_code size_error;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path, size_error);
+    prepare_heap_for_motion(size_error ? 0 : file_bytes);  // before the first big buffer
     std::vector<std::string> warnings;
     m.stream = av::read_motion(path, 0, &warnings, threads);
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());

@@ -133,13 +133,14 @@ int run_stretch_motion(const StretchRequest& r) {
         // left as it is.
         turn = warp::keep_input_turn(out_curves, m.curves.layout, curves, w.plans.front(), analysis.window);
     }
-    warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, out_curves);
+    const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
+    // In the curves' own buffers: no second 150 MB for a long clip.
+    warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, std::move(out_curves));
     const double root_shift = warp::plant_stance_feet(raw, m.stream.skeleton, m.curves.layout, turn);
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
     const double turn_in = warp::total_turn_degrees(m.curves.layout, curves);
-    const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
     // Said when the copies could not carry the difference (or the turn was kept out of them).
     if (!r.quiet && turn.applied)
         std::fprintf(stderr,

@@ -241,11 +241,23 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
 }
 
 Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& L, const Track& curves) {
+    return curves_to_motion(skeleton, L, Track(curves));
+}
+
+// The columns are made in the curves' own buffers where they can be: a plain curve is its
+// column, a joint's three rotation-vector curves become its three angle columns (each block
+// read whole before its angles are written, see rotation.hpp), so a long output is not laid
+// into fresh memory a second time (100k-frame x 60-joint BVH x2: 146 MB of page faults and
+// fill saved). Only the columns no curve holds (the travel joint's ground plane, columns
+// without curves) are new.
+Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& L, Track&& curves) {
     if (curves.channel_count() != L.curves.size())
         throw Error("the curves do not match their layout");
     const std::size_t n = curves.frames();
     const std::size_t columns = L.first_row.size();
-    Track raw = make_track(columns, n, curves.rate);
+    Track raw;
+    raw.rate = curves.rate;
+    raw.channels.resize(columns);
     const int up = L.params.up_axis;
     const bool in_place = L.params.root == RootMode::InPlace;
 
@@ -258,7 +270,7 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         const Curve& cv = L.curves[c];
         switch (cv.kind) {
         case CurveKind::Plain:
-            raw.channels[cv.column] = curves.channels[c];
+            raw.channels[cv.column] = std::move(curves.channels[c]);
             written[cv.column] = 1;
             break;
         case CurveKind::RotationVector: rv_channel[cv.joint][cv.component] = static_cast<long>(c); break;
@@ -267,8 +279,11 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         case CurveKind::RootSideways: sideways = static_cast<long>(c); break;
         }
     }
+    for (std::size_t j = 0; j < J; ++j)
+        if (rv_channel[j][0] >= 0)
+            for (long c : skeleton.joints[j].rotation_columns) written[static_cast<std::size_t>(c)] = 1;
     for (std::size_t c = 0; c < columns; ++c)
-        if (!written[c]) std::fill(raw.channels[c].begin(), raw.channels[c].end(), static_cast<float>(L.first_row[c]));
+        if (!written[c]) raw.channels[c].assign(n, static_cast<float>(L.first_row[c]));
 
     // Heading: integrate the turning rate. In place, the mean turn is removed, so the heading
     // keeps its sway but does not drift (and a loop's heading closes exactly).
@@ -288,24 +303,26 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         const JointChannels& jc = skeleton.joints[j];
         if (rv_channel[j][0] < 0) return;
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);
+        // Angle k (the order's k-th axis) is written over rotation-vector component k.
         std::array<float*, 3> angles;
-        for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
-        const std::array<const float*, 3> rv = {curves.channels[rv_channel[j][0]].data(),
-                                                curves.channels[rv_channel[j][1]].data(),
-                                                curves.channels[rv_channel[j][2]].data()};
+        for (int k = 0; k < 3; ++k) angles[k] = curves.channels[rv_channel[j][k]].data();
+        const std::array<const float*, 3> rv = {angles[0], angles[1], angles[2]};
         if (!L.uses_heading[j]) {
             rotation_vectors_to_euler_degrees_continuous(angles, rv, n, L.reference[j], nullptr, jc.rotation_order,
                                                          previous);
-            return;
+        } else {
+            Quat turn[kBlock];
+            for (std::size_t first = 0; first < n; first += kBlock) {
+                const std::size_t m = std::min(kBlock, n - first);
+                for (std::size_t t = 0; t < m; ++t) turn[t] = up_rotation(up, heading[first + t]);
+                previous = rotation_vectors_to_euler_degrees_continuous(
+                    {angles[0] + first, angles[1] + first, angles[2] + first},
+                    {rv[0] + first, rv[1] + first, rv[2] + first}, m, L.reference[j], turn, jc.rotation_order,
+                    previous);
+            }
         }
-        Quat turn[kBlock];
-        for (std::size_t first = 0; first < n; first += kBlock) {
-            const std::size_t m = std::min(kBlock, n - first);
-            for (std::size_t t = 0; t < m; ++t) turn[t] = up_rotation(up, heading[first + t]);
-            previous = rotation_vectors_to_euler_degrees_continuous(
-                {angles[0] + first, angles[1] + first, angles[2] + first}, {rv[0] + first, rv[1] + first, rv[2] + first},
-                m, L.reference[j], turn, jc.rotation_order, previous);
-        }
+        for (int k = 0; k < 3; ++k)
+            raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']] = std::move(curves.channels[rv_channel[j][k]]);
     });
 
     if (L.travel_joint >= 0 && forward >= 0 && sideways >= 0 && n > 0) {

@@ -576,6 +576,7 @@ TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_contin
                 q.y[t] = r.y();
                 q.z[t] = r.z();
             }
+        // Last in the block: angles may be v's own arrays (curves_to_motion in place).
         euler_block(continuity, {angles[0] + first, angles[1] + first, angles[2] + first}, q, m, o);
     }
     return continuity.e;

@@ -89,6 +89,9 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
 // input's first frame.
 Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& layout,
                        const Track& curves);
+// The same columns, made in the buffers of `curves` (left with some channels emptied): a long
+// clip's output needs no second copy of its memory.
+Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& layout, Track&& curves);
 
 // Channels of `layout` whose curves belong to one of `joints`.
 std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const std::vector<std::size_t>& joints);

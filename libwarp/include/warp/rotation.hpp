@@ -81,6 +81,7 @@ std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*,
 
 // angles as quats_to_euler_degrees_continuous gives them for the quaternions
 // turn[t] * (left * rotation_vector_to_quat(v[t])), turn[t] left out when turn is null.
+// angles[k] may be v[k] itself: each block of frames is read whole before its angles are written.
 std::array<double, 3> rotation_vectors_to_euler_degrees_continuous(const std::array<float*, 3>& angles,
                                                                    const std::array<const float*, 3>& v, std::size_t n,
                                                                    const Quat& left, const Quat* turn,

@@ -84,6 +84,7 @@ warp::MotionPlanParams plan_params(long long window, const warp::MotionCurves& c
     const std::size_t frames = curves.track.frames();
     warp::MotionPlanParams p;
     p.rate_curves = warp::rate_curve_flags(curves.layout);
+    p.threads = curves.layout.params.threads;
     if (window < 0) throw av::Error("--window " + std::to_string(window) + " must be >= 0");
     if (window > 0 && (window < 4 || static_cast<std::size_t>(window) > frames))
         throw av::Error("--window " + std::to_string(window) + " must be between 4 and the input's length (" +

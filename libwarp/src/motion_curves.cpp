@@ -1,11 +1,9 @@
 #include "warp/motion_curves.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <exception>
-#include <thread>
 
+#include "parallel_for.hpp"
 #include "warp/error.hpp"
 
 namespace warp {
@@ -42,37 +40,6 @@ double unwrap_near(double angle, double previous) {
 
 // Frames per block of the per-joint conversions: the block's quaternions stay in cache.
 constexpr std::size_t kBlock = 256;
-
-// fn(j, w) for j in [0, count) on up to `threads` threads (w: the thread, 0 .. threads - 1, for
-// scratch that one thread reuses), each taking the next joint not yet
-// taken (on a busy machine a fixed split waits for the thread that was descheduled). Each fn
-// writes only its own joint's data, so the result does not depend on who ran which joint; the
-// first exception (by joint) is rethrown here.
-template <class Fn>
-void for_each_joint(std::size_t count, unsigned threads, const Fn& fn) {
-    const std::size_t workers = std::min<std::size_t>(std::max(1u, threads), count);
-    if (workers <= 1) {
-        for (std::size_t j = 0; j < count; ++j) fn(j, 0);
-        return;
-    }
-    std::vector<std::exception_ptr> errors(count);
-    std::atomic<std::size_t> next{0};
-    auto run = [&](std::size_t w) {
-        for (std::size_t j = next++; j < count; j = next++) {
-            try {
-                fn(j, w);
-            } catch (...) {
-                errors[j] = std::current_exception();
-            }
-        }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t w = 1; w < workers; ++w) pool.emplace_back(run, w);
-    run(0);
-    for (std::thread& t : pool) t.join();
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
-}
 
 int forward_axis(int up) { return (up + 1) % 3; }
 int sideways_axis(int up) { return (up + 2) % 3; }
@@ -139,7 +106,7 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
     // One orientation buffer per thread, reused joint after joint: a fresh 3 MB one per joint
     // costs its page faults again on every joint.
     std::vector<std::vector<Quat>> orientations(std::max(1u, params.threads));
-    for_each_joint(J, params.threads, [&](std::size_t j, std::size_t w) {
+    parallel_for(J, params.threads, [&](std::size_t j, std::size_t w) {
         const JointChannels& jc = skeleton.joints[j];
         const bool travel = static_cast<int>(j) == L.travel_joint;
         if (!has_three_rotations(jc)) return;
@@ -299,7 +266,7 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         }
     }
 
-    for_each_joint(J, L.params.threads, [&](std::size_t j, std::size_t) {
+    parallel_for(J, L.params.threads, [&](std::size_t j, std::size_t) {
         const JointChannels& jc = skeleton.joints[j];
         if (rv_channel[j][0] < 0) return;
         std::array<double, 3> previous = euler_of_row(jc, L.first_row);

@@ -478,7 +478,7 @@ MotionWarp warp_motion(const Track& curves,
             planned = edges + std::max<std::size_t>(1, copies) * cycle;
         }
         const Plan plan = plan_warp(cp, analysis.cost, continued_map(map, curves.rate, e), curves.rate, planned + 2 * e, planner);
-        w.curves = middle_frames(apply_plan(continued, plan), e, output_frames);
+        w.curves = middle_frames(apply_plan(continued, plan, BellShape::Smooth, params.threads), e, output_frames);
         w.plans.push_back(clip_plan(plan, e, curves.frames(), output_frames));
         w.partitions.push_back(analysis.partition);
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
@@ -487,7 +487,7 @@ MotionWarp warp_motion(const Track& curves,
     const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), spread,
                                                         analysis.partition, analysis.window, params);
     const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
-    w.curves = apply_plan(curves, shared);
+    w.curves = apply_plan(curves, shared, BellShape::Smooth, params.threads);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);
     if (params.phase == GroupPhase::Shared) return w;
@@ -633,7 +633,7 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     plan.radii.front() = plan.radii.back() = 0;
     const std::string problem = check_plan(plan);
     if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
-    best.curves = middle_frames(apply_plan(source, plan), loop.back().length, loop_frames);
+    best.curves = middle_frames(apply_plan(source, plan, BellShape::Smooth, params.threads), loop.back().length, loop_frames);
     best.begin -= e;
     best.window = loop_frames / cycles;
     best.cycles = cycles;

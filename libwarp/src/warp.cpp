@@ -8,6 +8,7 @@
 
 #include "warp/dct4.hpp"
 #include "warp/lct.hpp"
+#include "parallel_for.hpp"
 
 namespace warp {
 
@@ -116,66 +117,97 @@ private:
     const float* direct_ = nullptr;
 };
 
+// What every channel reads of a plan, made once: the taps of windows that read between
+// samples, and the bell of each bound where a jump is joined. Read-only while the channels are
+// warped, so any number of threads can share them.
+struct PlanTables {
+    bool any_offset = false;
+    std::vector<FractionalTaps> taps;         // per window; empty when no window has an offset
+    std::vector<const BellTable*> join_bell;  // per bound: the fold at a jump, else null
+};
+
+PlanTables plan_tables(const Plan& plan, BellCache& bells) {
+    PlanTables t;
+    for (const Segment& s : plan.windows) t.any_offset |= s.offset != 0.0;
+    t.taps.resize(t.any_offset ? plan.windows.size() : 0);
+    for (std::size_t k = 0; k < t.taps.size(); ++k)
+        if (plan.windows[k].offset != 0.0) t.taps[k] = fractional_taps(plan.windows[k].offset);
+    auto joined = [&](std::size_t k) { return plan.is_jump(k) && plan.radii[k] > 0; };
+    // Every table first, then their addresses: building one may move those built before.
+    for (std::size_t k = 0; k < plan.windows.size(); ++k)
+        if (joined(k)) bells.table(plan.radii[k]);
+    t.join_bell.assign(plan.windows.size(), nullptr);
+    for (std::size_t k = 0; k < plan.windows.size(); ++k)
+        if (joined(k)) t.join_bell[k] = &bells.table(plan.radii[k]);
+    return t;
+}
+
+// Output channel yc (empty) from input channel x (n frames), built by appending its windows (no
+// zero fill first: every output sample is written once by a copy, the joins then rewrite a few
+// around each jump).
+void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const Plan& plan, const PlanTables& t) {
+    yc.reserve(plan.output_frames());
+    if (!t.any_offset) {
+        for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
+        float* y = yc.data();
+        std::size_t pos = 0;
+        for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+            if (t.join_bell[k]) {
+                const Segment& prev = plan.windows[k - 1];
+                join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin, *t.join_bell[k]);
+            }
+            pos += plan.windows[k].length;
+        }
+        return;
+    }
+    // Some windows read between samples: each window's source is made as it comes, the
+    // previous one kept for the fold between them. Appended window by window as above (the
+    // join at bound k rewrites radii[k] samples either side of it, all appended by then).
+    WindowSource<float> sources[2];
+    std::size_t pos = 0;
+    for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+        const Segment& s = plan.windows[k];
+        WindowSource<float>& src = sources[k % 2];
+        src.set(x, n, s, plan.radii[k], plan.radii[k + 1], t.taps[k]);
+        yc.insert(yc.end(), src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)));
+        float* y = yc.data();
+        if (t.join_bell[k]) {
+            assert(plan.radii[k] <= s.length);
+            const WindowSource<float>& prev = sources[(k + 1) % 2];
+            join_at_jump(y, pos, prev.at(static_cast<std::ptrdiff_t>(plan.windows[k - 1].length)), src.at(0),
+                         *t.join_bell[k]);
+        }
+        pos += s.length;
+    }
+}
+
+Track apply_plan_on_threads(const Track& input, const Plan& plan, BellCache& bells, unsigned threads) {
+    assert(check_plan(plan).empty());
+    assert(input.frames() == plan.input_frames);
+    Track out;
+    out.rate = input.rate;
+    out.channels.resize(input.channel_count());
+    const PlanTables tables = plan_tables(plan, bells);
+    parallel_for(input.channel_count(), threads, [&](std::size_t c, std::size_t) {
+        warp_channel(out.channels[c], input.channels[c].data(), input.frames(), plan, tables);
+    });
+    return out;
+}
+
 }  // namespace
 
 Track apply_plan(const Track& input, const Plan& plan, BellShape shape) {
     BellCache bells(shape);
-    return apply_plan(input, plan, bells);
+    return apply_plan_on_threads(input, plan, bells, 1);
+}
+
+Track apply_plan(const Track& input, const Plan& plan, BellShape shape, unsigned threads) {
+    BellCache bells(shape);
+    return apply_plan_on_threads(input, plan, bells, threads);
 }
 
 Track apply_plan(const Track& input, const Plan& plan, BellCache& bells) {
-    assert(check_plan(plan).empty());
-    assert(input.frames() == plan.input_frames);
-    // Each channel is built by appending its windows (no zero fill first: every output sample
-    // is written once by a copy, the joins then rewrite a few around each jump).
-    Track out;
-    out.rate = input.rate;
-    out.channels.resize(input.channel_count());
-    const std::size_t n = input.frames();
-    bool any_offset = false;
-    for (const Segment& s : plan.windows) any_offset |= s.offset != 0.0;
-    std::vector<FractionalTaps> taps(any_offset ? plan.windows.size() : 0);  // made once for all channels
-    for (std::size_t k = 0; k < taps.size(); ++k)
-        if (plan.windows[k].offset != 0.0) taps[k] = fractional_taps(plan.windows[k].offset);
-    for (std::size_t c = 0; c < input.channel_count(); ++c) {
-        const float* x = input.channels[c].data();
-        std::vector<float>& yc = out.channels[c];
-        yc.reserve(plan.output_frames());
-        if (!any_offset) {
-            for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
-            float* y = yc.data();
-            std::size_t pos = 0;
-            for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-                if (plan.is_jump(k) && plan.radii[k] > 0) {
-                    const Segment& prev = plan.windows[k - 1];
-                    join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin,
-                                 bells.table(plan.radii[k]));
-                }
-                pos += plan.windows[k].length;
-            }
-            continue;
-        }
-        // Some windows read between samples: each window's source is made as it comes, the
-        // previous one kept for the fold between them. Appended window by window as above (the
-        // join at bound k rewrites radii[k] samples either side of it, all appended by then).
-        WindowSource<float> sources[2];
-        std::size_t pos = 0;
-        for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-            const Segment& s = plan.windows[k];
-            WindowSource<float>& src = sources[k % 2];
-            src.set(x, n, s, plan.radii[k], plan.radii[k + 1], taps[k]);
-            yc.insert(yc.end(), src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)));
-            float* y = yc.data();
-            if (plan.is_jump(k) && plan.radii[k] > 0) {
-                assert(plan.radii[k] <= s.length);
-                const WindowSource<float>& prev = sources[(k + 1) % 2];
-                join_at_jump(y, pos, prev.at(static_cast<std::ptrdiff_t>(plan.windows[k - 1].length)), src.at(0),
-                             bells.table(plan.radii[k]));
-            }
-            pos += s.length;
-        }
-    }
-    return out;
+    return apply_plan_on_threads(input, plan, bells, 1);
 }
 
 Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShape shape) {

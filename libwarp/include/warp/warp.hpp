@@ -10,6 +10,9 @@ namespace warp {
 // coefficient, so the DCT-IV pair cancels: fold, select folded windows, unfold. O(N); samples
 // away from jumps are copied bit for bit.
 Track apply_plan(const Track& input, const Plan& plan, BellShape shape = BellShape::Smooth);
+// The same with the channels shared out over up to `threads` threads (the same samples for any
+// count): a long motion's 180-odd curves.
+Track apply_plan(const Track& input, const Plan& plan, BellShape shape, unsigned threads);
 // The same with the caller's bell tables (of bells.shape()), kept from one call to the next: a
 // stream of sections needs the same few dozen fold radii again and again.
 Track apply_plan(const Track& input, const Plan& plan, BellCache& bells);

@@ -28,6 +28,7 @@ struct StretchRequest {
     std::string root = "travel";          // travel | inplace
     std::string groups;                   // joint groups JSON, empty = automatic
     std::string method = "lct";           // lct | resample
+    std::string feet = "lock";            // lock | free (planted feet held after the warp)
     bool quiet = false;                   // no summary line (a step inside another command)
     unsigned threads = 0;                 // --threads; 0 = threads_or_default
 };

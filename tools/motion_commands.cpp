@@ -17,6 +17,7 @@
 #include "stretch_target.hpp"
 #include "worker_threads.hpp"
 #include "warp/error.hpp"
+#include "warp/foot_lock.hpp"
 #include "warp/heading.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_plan.hpp"
@@ -93,6 +94,14 @@ warp::MotionPlanParams plan_params(long long window, const warp::MotionCurves& c
     return p;
 }
 
+// What the input's planted feet do, for the foot-locking pass after the warp (warp/foot_lock.hpp);
+// a reference without legs (--feet free, CSV, resample) locks nothing.
+warp::FootContactReference foot_reference(const std::string& feet, bool warped, const LoadedMotion& m) {
+    if (feet != "lock" && feet != "free") throw av::Error("--feet " + feet + ": expected lock or free");
+    if (feet == "free" || !warped) return {};
+    return warp::measure_foot_contacts(m.stream.skeleton, m.stream.raw, m.curves.layout.params.up_axis);
+}
+
 std::string window_note(const warp::MotionAnalysis& a, const std::string& fixed_option_name, bool fixed) {
     std::string s;
     if (a.cycle_found)
@@ -112,6 +121,7 @@ int run_stretch_motion(const StretchRequest& r) {
     av::check_output_path(r.input, r.output);
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
     LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
+    const warp::FootContactReference feet = foot_reference(r.feet, r.method == "lct", m);
     m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
@@ -122,6 +132,7 @@ int run_stretch_motion(const StretchRequest& r) {
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
     warp::TurnBudget turn;
+    std::vector<std::size_t> source;  // the input frame each output frame shows, for the feet
     if (r.method == "resample") {
         out_curves = warp::resample_motion(curves, target.map, target.output_frames, params.rate_curves);
     } else {
@@ -133,11 +144,15 @@ int run_stretch_motion(const StretchRequest& r) {
         // out of them (warp/turn_budget.hpp); a clip that already turns as the input does is
         // left as it is.
         turn = warp::keep_input_turn(out_curves, m.curves.layout, curves, w.plans.front(), analysis.window);
+        std::vector<char> repeated;
+        warp::plan_sources(source, repeated, w.plans.front(), target.output_frames);
     }
     const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
     // In the curves' own buffers: no second 150 MB for a long clip.
     warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, std::move(out_curves));
     const double root_shift = warp::plant_stance_feet(raw, m.stream.skeleton, m.curves.layout, turn);
+    const warp::FootLockReport held = warp::lock_feet(raw, m.stream.skeleton, feet, m.curves.layout.params.root,
+                                                      m.curves.layout.travel_joint, false, source);
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
@@ -175,6 +190,10 @@ int run_stretch_motion(const StretchRequest& r) {
         report["turn_kept"] = turn.applied;
         report["turn_scale"] = turn.scale;
         report["planted_root_shift"] = root_shift;
+        report["feet"] = r.feet;
+        report["foot_contacts"] = held.contacts;
+        report["foot_contacts_held"] = held.held;
+        report["foot_frames_changed"] = held.frames_changed;
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
     if (!r.quiet) {
@@ -270,7 +289,10 @@ int run_loop_motion(const LoopRequest& r) {
         throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
                                   "loop windows of N frames anyway");
     const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
-    const warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
+    warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
+    warp::lock_feet(raw, m.stream.skeleton, foot_reference(r.feet, true, m), m.curves.layout.params.root,
+                    m.curves.layout.travel_joint, true,
+                    warp::loop_sources(loop.begin, loop.distinct, loop.cycles, raw.frames(), curves.frames()));
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
     // The loop's length follows the measured cycle (126.4 frames for 4 of 31.6 round to 127),

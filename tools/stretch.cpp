@@ -226,6 +226,8 @@ RunCommand add_stretch_command(CLI::App& app) {
     cmd->add_option("--groups", req->groups, "motion: joint groups {\"name\": [joints]}")->type_name("FILE.json");
     cmd->add_option("--method", req->method, "motion: lct (whole cycles) or resample (plain time resampling)")
         ->check(CLI::IsMember({"lct", "resample"}));
+    cmd->add_option("--feet", req->feet, "motion: planted feet kept planted (lock, default: a contact sliding over twice the input's is held by leg IK) or left as warped (free)")
+        ->check(CLI::IsMember({"lock", "free"}));
 
     return [req, opt, factor, duration, length, timemap]() {
         StretchRequest r = *req;

@@ -4,31 +4,44 @@
 
 namespace warp {
 
-void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row) {
+namespace {
+
+void pose_joint(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row, std::size_t j) {
     constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
-    out.resize(skeleton.joints.size());
-    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) {
-        const JointChannels& joint = skeleton.joints[j];
-        Vec3 local(joint.offset[0], joint.offset[1], joint.offset[2]);
-        for (int axis = 0; axis < 3; ++axis)
-            if (joint.position_columns[axis] >= 0) local[axis] = row[joint.position_columns[axis]];
-        // rotation_order may name fewer than three axes (joints with partial rotation channels).
-        Quat local_rotation = Quat::Identity();
-        for (char c : joint.rotation_order) {
-            const int axis = c - 'X';
-            if (axis < 0 || axis > 2 || joint.rotation_columns[axis] < 0) continue;
-            const double angle = row[joint.rotation_columns[axis]] * kRadiansPerDegree;
-            local_rotation = local_rotation * Quat(Eigen::AngleAxisd(angle, Vec3::Unit(axis)));
-        }
-        if (joint.parent < 0) {
-            out[j].position = local;
-            out[j].orientation = local_rotation.normalized();
-        } else {
-            const JointPose& parent = out[static_cast<std::size_t>(joint.parent)];
-            out[j].position = parent.position + parent.orientation * local;
-            out[j].orientation = (parent.orientation * local_rotation).normalized();
-        }
+    const JointChannels& joint = skeleton.joints[j];
+    Vec3 local(joint.offset[0], joint.offset[1], joint.offset[2]);
+    for (int axis = 0; axis < 3; ++axis)
+        if (joint.position_columns[axis] >= 0) local[axis] = row[joint.position_columns[axis]];
+    // rotation_order may name fewer than three axes (joints with partial rotation channels).
+    Quat local_rotation = Quat::Identity();
+    for (char c : joint.rotation_order) {
+        const int axis = c - 'X';
+        if (axis < 0 || axis > 2 || joint.rotation_columns[axis] < 0) continue;
+        const double angle = row[joint.rotation_columns[axis]] * kRadiansPerDegree;
+        local_rotation = local_rotation * Quat(Eigen::AngleAxisd(angle, Vec3::Unit(axis)));
     }
+    if (joint.parent < 0) {
+        out[j].position = local;
+        out[j].orientation = local_rotation.normalized();
+    } else {
+        const JointPose& parent = out[static_cast<std::size_t>(joint.parent)];
+        out[j].position = parent.position + parent.orientation * local;
+        out[j].orientation = (parent.orientation * local_rotation).normalized();
+    }
+}
+
+}  // namespace
+
+void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row) {
+    out.resize(skeleton.joints.size());
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j) pose_joint(out, skeleton, row, j);
+}
+
+void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row,
+                        const std::vector<char>& needed) {
+    out.resize(skeleton.joints.size());
+    for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
+        if (j < needed.size() && needed[j]) pose_joint(out, skeleton, row, j);
 }
 
 }  // namespace warp

@@ -21,6 +21,12 @@ struct JointPose {
 // row: skeleton.column_count raw values of one frame. out: one pose per joint (resized).
 void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row);
 
+// The same for the joints `needed` marks only (one flag per joint; every needed joint's parent
+// must be needed too, as for the chain from the root down to a foot): the others' poses are
+// left as they were, and their channels are not read.
+void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row,
+                        const std::vector<char>& needed);
+
 // Where a point fixed in joint `pose`'s frame at `offset` lies in the world (an End Site).
 inline Vec3 point_in_joint_frame(const JointPose& pose, const Vec3& offset) {
     return pose.position + pose.orientation * offset;

@@ -1,0 +1,427 @@
+#include "warp/foot_lock.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "warp/footfalls.hpp"
+#include "warp/forward_kinematics.hpp"
+
+namespace warp {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double percentile(std::vector<double> v, double p) {
+    if (v.empty()) return 0.0;
+    const auto k = static_cast<std::size_t>(std::clamp(p, 0.0, 1.0) * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + static_cast<long>(k), v.end());
+    return v[k];
+}
+
+Vec3 horizontal(Vec3 v, int up) {
+    v[up] = 0.0;
+    return v;
+}
+
+// World positions of every leg's ankle at every frame, and the travel joint's ground position
+// and world orientation at the frames `root_frames` names.
+struct LegPaths {
+    std::vector<std::vector<Vec3>> ankle;  // [leg][frame]
+    std::vector<Vec3> hinge;               // [leg]: sum of the bent knee's unit hinge, hip joint's frame
+    std::vector<JointPose> root;           // one per entry of root_frames
+};
+
+LegPaths leg_paths(const SkeletonChannels& skeleton, const Track& raw, const std::vector<LegChain>& legs,
+                   int travel_joint, const std::vector<std::size_t>& root_frames) {
+    const std::size_t n = raw.frames();
+    LegPaths out;
+    out.ankle.assign(legs.size(), std::vector<Vec3>(n));
+    out.hinge.assign(legs.size(), Vec3::Zero());
+    out.root.resize(root_frames.size());
+    // Only the chains from the root down to the ankles (and the travel joint) are posed, and
+    // only their channels read: a 60-joint skeleton needs 10 or so of its joints here.
+    std::vector<char> needed(skeleton.joints.size(), 0);
+    std::vector<long> columns;
+    auto need = [&](long j) {
+        for (; j >= 0 && !needed[static_cast<std::size_t>(j)]; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+            needed[static_cast<std::size_t>(j)] = 1;
+            for (const auto* cols : {&skeleton.joints[static_cast<std::size_t>(j)].position_columns,
+                                     &skeleton.joints[static_cast<std::size_t>(j)].rotation_columns})
+                for (long c : *cols)
+                    if (c >= 0) columns.push_back(c);
+        }
+    };
+    for (const LegChain& leg : legs) need(static_cast<long>(leg.ankle));
+    need(travel_joint);
+    std::vector<JointPose> poses;
+    std::vector<double> row(skeleton.column_count, 0.0);
+    for (std::size_t f = 0; f < n; ++f) {
+        for (long c : columns) row[static_cast<std::size_t>(c)] = raw.channels[static_cast<std::size_t>(c)][f];
+        forward_kinematics(poses, skeleton, row.data(), needed);
+        for (std::size_t k = 0; k < legs.size(); ++k) {
+            const JointPose &hip = poses[legs[k].hip], &knee = poses[legs[k].knee], &ankle = poses[legs[k].ankle];
+            out.ankle[k][f] = ankle.position;
+            const Vec3 up = hip.position - knee.position, down = ankle.position - knee.position;
+            const Vec3 bend = up.cross(down);
+            // Knees bent by more than 10 degrees only: a straight one's plane is noise.
+            if (bend.norm() > std::sin(10.0 * kPi / 180.0) * up.norm() * down.norm())
+                out.hinge[k] += hip.orientation.conjugate() * bend.normalized();
+        }
+        for (std::size_t r = 0; r < root_frames.size(); ++r)
+            if (root_frames[r] == f && travel_joint >= 0) out.root[r] = poses[static_cast<std::size_t>(travel_joint)];
+    }
+    return out;
+}
+
+struct Contact {
+    std::size_t begin = 0, end = 0;  // frames [begin, end) of a path
+    double slide = 0.0;              // mean horizontal speed relative to the ground over them
+};
+
+// Runs of at least two frames where the ankle is below `low_limit` and its horizontal step
+// against the ground (ground_step per frame) is shorter than `fast`, or where `planted` says the
+// frame shows a planted input frame (a fold that drags a planted foot drags it fast). Frame t's
+// step is t -> t + 1 (the last frame takes the one before), as bench/motion.py measures slide.
+std::vector<Contact> find_contacts(const std::vector<Vec3>& p, int up, double low_limit, double fast,
+                                   const Vec3& ground_step, const std::vector<char>& planted = {}) {
+    const std::size_t n = p.size();
+    std::vector<Contact> out;
+    if (n < 2) return out;
+    auto step = [&](std::size_t t) {
+        const std::size_t a = t + 1 < n ? t : t - 1;
+        return horizontal(p[a + 1] - p[a] - ground_step, up).norm();
+    };
+    auto in_contact = [&](std::size_t t) {
+        return p[t][up] < low_limit && (step(t) < fast || (t < planted.size() && planted[t]));
+    };
+    std::size_t t = 0;
+    while (t < n) {
+        if (!in_contact(t)) {
+            ++t;
+            continue;
+        }
+        Contact c;
+        c.begin = t;
+        double sum = 0.0;
+        while (t < n && in_contact(t)) sum += step(t++);
+        c.end = t;
+        c.slide = sum / static_cast<double>(c.end - c.begin);
+        if (c.end - c.begin >= 2) out.push_back(c);
+    }
+    return out;
+}
+
+// Heading of an orientation about the up axis (radians): the angle that takes axis
+// (up + 1) % 3 to where the orientation turns it, projected on the ground.
+double heading_of(const Quat& q, int up) {
+    const int b = (up + 1) % 3, c = (up + 2) % 3;
+    const Vec3 f = q * Vec3::Unit(b);
+    return std::atan2(f[c], f[b]);
+}
+
+double wrapped(double a) { return std::remainder(a, 2.0 * kPi); }
+
+// A turn about the up axis and a ground shift: where the world of one frame lies in another's.
+struct GroundMove {
+    Quat turn = Quat::Identity();
+    Vec3 from = Vec3::Zero(), to = Vec3::Zero();  // x -> to + turn * (x - from)
+    Vec3 apply(const Vec3& x) const { return to + turn * (x - from); }
+    Vec3 undo(const Vec3& x) const { return from + turn.conjugate() * (x - to); }
+};
+
+// move convolved with a raised-cosine kernel `width` frames wide (sums to 1; beyond the ends
+// the moves are taken as zero); w is widened to every frame the smoothed move reaches.
+std::vector<Vec3> smoothed(const std::vector<Vec3>& move, std::vector<double>& w, std::size_t width) {
+    const std::size_t n = move.size();
+    std::vector<double> kernel(width);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < width; ++i) {
+        kernel[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
+        sum += kernel[i];
+    }
+    const long half = static_cast<long>(width / 2);
+    std::vector<Vec3> out(n, Vec3::Zero());
+    std::vector<double> reach(n, 0.0);
+    for (std::size_t t = 0; t < n; ++t) {
+        if (!(w[t] > 0.0)) continue;
+        for (std::size_t i = 0; i < width; ++i) {
+            const long u = static_cast<long>(t) + static_cast<long>(i) - half;
+            if (u < 0 || u >= static_cast<long>(n)) continue;
+            out[static_cast<std::size_t>(u)] += (kernel[i] / sum) * move[t];
+            reach[static_cast<std::size_t>(u)] = 1.0;
+        }
+    }
+    for (std::size_t t = 0; t < n; ++t) w[t] = std::max(w[t], reach[t]);
+    return out;
+}
+
+// The target, pulled towards the hip where reaching it would straighten the knee: beyond half
+// the way from the ankle's own distance to the leg's full length the distance approaches full
+// length smoothly (slope 1 where it starts), so a held foot that the stretched leg cannot quite
+// reach stops short instead of snapping the knee straight.
+Vec3 within_reach(const Vec3& target, const Vec3& hip, const Vec3& knee, const Vec3& ankle) {
+    const double full = ((knee - hip).norm() + (ankle - knee).norm()) * (1.0 - 1e-6);
+    const double now = (ankle - hip).norm();
+    const Vec3 to = target - hip;
+    const double wanted = to.norm();
+    const double room = full - now;
+    if (!(room > 0.0) || !(wanted > now + 0.5 * room)) return target;
+    const double knee_point = now + 0.5 * room, rest = full - knee_point;
+    const double d = knee_point + rest * (1.0 - std::exp(-(wanted - knee_point) / rest));
+    return hip + to * (d / wanted);
+}
+
+}  // namespace
+
+FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input, int up_axis,
+                                           const FootLockParams& params) {
+    FootContactReference ref;
+    ref.up_axis = up_axis;
+    const std::size_t n = input.frames();
+    if (skeleton.joints.empty() || n < 4 || input.channel_count() != skeleton.column_count) return ref;
+    // The feet are the lowest leaves on average: every k-th frame of a long clip finds them as
+    // well as all of its frames (and costs a fraction of posing every joint of every frame).
+    const std::size_t stride = std::max<std::size_t>(1, n / 2000);
+    Track sparse;
+    const Track* looked = &input;
+    if (stride > 1) {
+        sparse.rate = input.rate / static_cast<double>(stride);
+        sparse.channels.resize(input.channel_count());
+        for (std::size_t c = 0; c < input.channel_count(); ++c)
+            for (std::size_t f = 0; f < n; f += stride) sparse.channels[c].push_back(input.channels[c][f]);
+        looked = &sparse;
+    }
+    const Footfalls footfalls = detect_footfalls(skeleton, *looked, up_axis);
+    if (footfalls.feet.empty()) return ref;
+    std::vector<double> row(skeleton.column_count);
+    for (std::size_t c = 0; c < row.size(); ++c) row[c] = input.channels[c][0];
+    const std::vector<LegChain> legs = find_leg_chains(skeleton, footfalls.feet, row.data());
+    std::vector<JointPose> rest;
+    forward_kinematics(rest, skeleton, row.data());
+    const LegPaths paths = leg_paths(skeleton, input, legs, -1, {});
+    double slide = 0.0;
+    std::size_t frames = 0;
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+        const std::vector<Vec3>& p = paths.ankle[k];
+        std::vector<double> h(n);
+        for (std::size_t f = 0; f < n; ++f) h[f] = p[f][up_axis];
+        const double lo = percentile(h, 0.05), hi = percentile(h, 0.95);
+        if (!(hi - lo > 1e-6 * (1.0 + std::abs(hi)))) continue;
+        const double limit = lo + params.low * (hi - lo);
+        std::vector<double> swing;
+        for (std::size_t f = 0; f + 1 < n; ++f)
+            if (!(h[f] < limit)) swing.push_back(horizontal(p[f + 1] - p[f], up_axis).norm());
+        const double swing_speed = percentile(swing, 0.5);
+        if (!(swing_speed > 0.0)) continue;
+        ref.legs.push_back(legs[k]);
+        ref.low.push_back(lo);
+        ref.high.push_back(hi);
+        ref.swing.push_back(swing_speed);
+        const LegChain& leg = legs[k];
+        ref.hinge.push_back(paths.hinge[k].norm() > 0.0 ? Vec3(paths.hinge[k].normalized()) : Vec3::UnitX());
+        ref.length.push_back((rest[leg.knee].position - rest[leg.hip].position).norm() +
+                             (rest[leg.ankle].position - rest[leg.knee].position).norm());
+        std::vector<float> at(n, -1.0f);
+        for (const Contact& c : find_contacts(p, up_axis, limit, params.slow * swing_speed, Vec3::Zero())) {
+            for (std::size_t f = c.begin; f < c.end; ++f) {
+                const std::size_t t = f + 1 < n ? f : f - 1;
+                at[f] = static_cast<float>(horizontal(p[t + 1] - p[t], up_axis).norm());
+            }
+            slide += c.slide * static_cast<double>(c.end - c.begin);
+            frames += c.end - c.begin;
+            ++ref.contacts;
+        }
+        ref.slide_at.push_back(std::move(at));
+    }
+    ref.slide = frames > 0 ? slide / static_cast<double>(frames) : 0.0;
+    if (frames == 0) ref.legs.clear();
+    return ref;
+}
+
+std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, std::size_t cycles, std::size_t frames,
+                                      std::size_t input_frames) {
+    std::vector<std::size_t> source(frames, 0);
+    if (input_frames == 0) return source;
+    // One cycle repeated: the loop's frames run through it `cycles` times.
+    const std::size_t period = distinct < cycles && cycles > 0 ? std::max<std::size_t>(1, frames / cycles) : frames;
+    for (std::size_t u = 0; u < frames; ++u) source[u] = std::min(begin + u % period, input_frames - 1);
+    return source;
+}
+
+FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const FootContactReference& reference,
+                         RootMode root, int travel_joint, bool cyclic, const std::vector<std::size_t>& source,
+                         const FootLockParams& params) {
+    FootLockReport report;
+    const std::size_t n = raw.frames();
+    const int up = reference.up_axis;
+    const std::vector<LegChain>& legs = reference.legs;
+    if (legs.empty() || n < 4 || raw.channel_count() != skeleton.column_count) return report;
+    if (root == RootMode::InPlace) travel_joint = -1;  // its ground position and heading stay put
+    const LegPaths paths = leg_paths(skeleton, raw, legs, travel_joint, {0, n - 2, n - 1});
+    std::vector<double> limit(legs.size());
+    for (std::size_t k = 0; k < legs.size(); ++k)
+        limit[k] = reference.low[k] + params.low * (reference.high[k] - reference.low[k]);
+
+    // In place, the ground under the feet moves back at the walking speed: the median step of
+    // the low feet, per axis.
+    Vec3 ground_step = Vec3::Zero();
+    if (root == RootMode::InPlace) {
+        std::array<std::vector<double>, 3> steps;
+        for (std::size_t k = 0; k < legs.size(); ++k)
+            for (std::size_t f = 0; f + 1 < n; ++f)
+                if (paths.ankle[k][f][up] < limit[k]) {
+                    const Vec3 d = horizontal(paths.ankle[k][f + 1] - paths.ankle[k][f], up);
+                    for (int a = 0; a < 3; ++a) steps[a].push_back(d[a]);
+                }
+        for (int a = 0; a < 3; ++a) ground_step[a] = a == up ? 0.0 : percentile(steps[a], 0.5);
+    }
+
+    // A loop's frame 0 follows its last frame in a world moved by the root's travel over the
+    // loop: the root's ground pose one frame step past the last frame, against frame 0's.
+    GroundMove wrap;
+    if (cyclic && travel_joint >= 0) {
+        const JointPose &first = paths.root[0], &before = paths.root[1], &last = paths.root[2];
+        const double turn_step = wrapped(heading_of(last.orientation, up) - heading_of(before.orientation, up));
+        const Quat step_turn(Eigen::AngleAxisd(turn_step, Vec3::Unit(up)));
+        const Vec3 next = horizontal(last.position + step_turn * (last.position - before.position), up);
+        const double turn = wrapped(heading_of(last.orientation, up) + turn_step - heading_of(first.orientation, up));
+        wrap.turn = Quat(Eigen::AngleAxisd(turn, Vec3::Unit(up)));
+        wrap.from = horizontal(first.position, up);
+        wrap.to = next;
+    }
+
+    const auto ease = static_cast<std::size_t>(std::max(2.0, std::round(params.ease_seconds * raw.rate)));
+    std::vector<std::vector<double>> weight(legs.size(), std::vector<double>(n, 0.0));
+    std::vector<std::vector<Vec3>> target(legs.size(), std::vector<Vec3>(n, Vec3::Zero()));
+    for (std::size_t k = 0; k < legs.size(); ++k) {
+        const std::vector<Vec3>& a = paths.ankle[k];
+        // A loop is read from a frame in the middle of the foot's longest swing, so that no
+        // contact (nor its ease) crosses the ends of what is read; frames past the wrap are
+        // carried into the next repeat's world.
+        std::size_t start = 0;
+        if (cyclic) {
+            std::size_t best = 0, run = 0;
+            for (std::size_t i = 0; i < 2 * n; ++i) {
+                const std::size_t f = i % n;
+                run = a[f][up] < limit[k] ? 0 : run + 1;
+                if (run > best && run <= n) {
+                    best = run;
+                    start = (f + n - run / 2) % n;
+                }
+            }
+        }
+        std::vector<Vec3> p(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t f = (start + i) % n;
+            p[i] = f < start ? wrap.apply(a[f]) : a[f];
+        }
+        const std::vector<float>& input_slide = reference.slide_at[k];
+        const double fast = params.slow * reference.swing[k];
+        std::vector<double> w(n, 0.0);
+        std::vector<Vec3> move(n, Vec3::Zero());  // horizontal correction of the ankle
+        std::vector<char> planted(n, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t f = (start + i) % n;
+            planted[i] = f < source.size() && source[f] < input_slide.size() && input_slide[source[f]] >= 0.0f;
+        }
+        for (const Contact& c : find_contacts(p, up, limit[k], fast, ground_step, planted)) {
+            ++report.contacts;
+            // The input's slide over the frames this contact shows (its mean where they are
+            // not in contact there).
+            double natural = 0.0;
+            for (std::size_t i = c.begin; i < c.end; ++i) {
+                const std::size_t f = (start + i) % n;
+                const float s = f < source.size() && source[f] < input_slide.size() ? input_slide[source[f]] : -1.0f;
+                natural += s >= 0.0f ? s : reference.slide;
+            }
+            natural /= static_cast<double>(c.end - c.begin);
+            const double frames = static_cast<double>(c.end - c.begin);
+            if (!(c.slide > params.tolerance * natural) ||
+                !((c.slide - natural) * frames > params.drift * reference.length[k]))
+                continue;
+            ++report.held;
+            // The contact's path against the ground, shrunk about its mean point until it
+            // slides as the input does (a still foot, where the input's stood still).
+            const double keep = std::clamp(natural / c.slide, 0.0, 1.0);
+            Vec3 mean = Vec3::Zero();
+            auto on_ground = [&](std::size_t i) -> Vec3 {
+                return horizontal(p[i], up) - (static_cast<double>(i) - static_cast<double>(c.begin)) * ground_step;
+            };
+            for (std::size_t i = c.begin; i < c.end; ++i) mean += on_ground(i);
+            mean /= static_cast<double>(c.end - c.begin);
+            auto correction = [&](std::size_t i) -> Vec3 { return (1.0 - keep) * (mean - on_ground(i)); };
+            const std::size_t lo = c.begin >= ease ? c.begin - ease : 0, hi = std::min(n, c.end + ease);
+            for (std::size_t i = lo; i < hi; ++i) {
+                // Whole inside the contact; outside, the edge's correction fades out along a
+                // raised cosine, so the swing before and after keeps its own path.
+                const double off = i < c.begin ? static_cast<double>(c.begin - i)
+                                   : i >= c.end ? static_cast<double>(i + 1 - c.end)
+                                                : 0.0;
+                const double wi = 0.5 + 0.5 * std::cos(kPi * off / static_cast<double>(ease + 1));
+                if (!(wi > w[i])) continue;
+                w[i] = wi;
+                move[i] = wi * correction(std::clamp(i, c.begin, c.end - 1));
+            }
+        }
+        // The corrections, smoothed over the ease's span, so that the correction's velocity, not
+        // only the correction, runs on without a step at a contact's edges (a step there shows
+        // as a jump of the leg's angular velocity).
+        const std::vector<Vec3> smooth = smoothed(move, w, ease);
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!(w[i] > 0.0)) continue;
+            const std::size_t f = (start + i) % n;
+            Vec3 t = p[i] + smooth[i];
+            if (f < start) t = wrap.undo(t);
+            weight[k][f] = w[i];
+            target[k][f] = t;
+            report.largest_move = std::max(report.largest_move, (t - a[f]).norm());
+        }
+    }
+
+    // Each changed frame: the legs' IK on the frame's own pose, written back as Euler angles in
+    // each joint's channel order, continuous with the angles the frame had.
+    std::vector<JointPose> poses;
+    std::vector<double> row(skeleton.column_count);
+    for (std::size_t f = 0; f < n; ++f) {
+        bool any = false;
+        for (std::size_t k = 0; k < legs.size(); ++k) any = any || weight[k][f] > 0.0;
+        if (!any) continue;
+        for (std::size_t c = 0; c < row.size(); ++c) row[c] = raw.channels[c][f];
+        forward_kinematics(poses, skeleton, row.data());
+        for (std::size_t k = 0; k < legs.size(); ++k) {
+            if (!(weight[k][f] > 0.0)) continue;
+            const LegChain& leg = legs[k];
+            const JointPose &hip = poses[leg.hip], &knee = poses[leg.knee], &ankle = poses[leg.ankle];
+            const Vec3 hinge = hip.orientation * reference.hinge[k];
+            const TwoBoneRotations r = solve_two_bone_ik(
+                hip.position, knee.position, ankle.position,
+                within_reach(target[k][f], hip.position, knee.position, ankle.position), hinge);
+            if (!r.reached) ++report.unreached;
+            const int parent = skeleton.joints[leg.hip].parent;
+            const Quat parent_world = parent >= 0 ? poses[static_cast<std::size_t>(parent)].orientation : Quat::Identity();
+            const Quat hip_world = r.hip * hip.orientation, knee_world = r.hip * r.knee * knee.orientation;
+            const std::pair<std::size_t, Quat> local[3] = {
+                {leg.hip, parent_world.conjugate() * hip_world},
+                {leg.knee, hip_world.conjugate() * knee_world},
+                {leg.ankle, knee_world.conjugate() * ankle.orientation},
+            };
+            for (const auto& [j, q] : local) {
+                const JointChannels& joint = skeleton.joints[j];
+                std::array<long, 3> column{};
+                std::array<double, 3> before{};
+                for (int i = 0; i < 3; ++i) {
+                    column[i] = joint.rotation_columns[joint.rotation_order[i] - 'X'];
+                    before[i] = row[column[i]];
+                }
+                const std::array<double, 3> e =
+                    quat_to_euler_degrees_continuous(q.normalized(), joint.rotation_order, before);
+                for (int i = 0; i < 3; ++i) raw.channels[static_cast<std::size_t>(column[i])][f] = static_cast<float>(e[i]);
+            }
+        }
+        ++report.frames_changed;
+    }
+    return report;
+}
+
+}  // namespace warp

@@ -19,10 +19,12 @@ Metrics (rotations as quaternions, so Euler wraps never count as motion):
                over its steady frames (root travelling at >= half its median speed per cycle), so
                a standing start (media/walk.bvh) does not lower the reference. In-place output is
                measured on a treadmill: the ground moves under it at the input's mean travel
-               velocity, so a foot planted on it counts as planted (in-place removes the travel
-               by design; measured against the fixed floor every planted foot slides at walking
-               speed). A loop is compared with the input frames it repeats (its section
-               of the input), since sections of a capture slide differently.
+               per frame in the input's own heading frame (forward, sideways), laid along the
+               heading the output keeps, so a foot planted on it counts as planted (in-place
+               removes the travel by design; measured against the fixed floor every planted
+               foot slides at walking speed). A loop is compared with the input frames it
+               repeats (its section of the input), since sections of a capture slide
+               differently.
 
 Usage: /usr/bin/python3 bench/motion.py --tfwarp build/tfwarp
 """
@@ -251,12 +253,12 @@ def travel_joint(b):
     return None
 
 
-def total_turn(b):
-    """Heading change (degrees, about +Y) of the travel joint's world orientation from the first
-    frame to the last: the twist of its quaternion about the up axis, unwrapped."""
+def headings(b):
+    """Heading (radians about +Y, unwrapped) of the travel joint's world orientation per frame:
+    the twist of its quaternion about the up axis; None without a travel joint."""
     k = travel_joint(b)
     if k is None:
-        return 0.0
+        return None
     js, rots = b["joints"], rotations(b)
     chain = []
     while k >= 0:
@@ -267,8 +269,35 @@ def total_turn(b):
         if rots[j] is not None:
             world = world * rots[j]
     q = world.as_quat()  # x, y, z, w
-    h = np.unwrap(2.0 * np.arctan2(q[:, 1], q[:, 3]))
+    return np.unwrap(2.0 * np.arctan2(q[:, 1], q[:, 3]))
+
+
+def total_turn(b):
+    """Heading change (degrees, about +Y) of the travel joint's world orientation from the first
+    frame to the last: the twist of its quaternion about the up axis, unwrapped."""
+    h = headings(b)
+    if h is None:
+        return 0.0
     return float(np.degrees(h[-1] - h[0]))
+
+
+def treadmill_velocity(a, frames, b):
+    """The ground velocity (x, z per frame) under in-place output b: the input's travel per frame
+    over the mask's frames in its own heading's frame (forward and sideways), averaged, laid along
+    b's heading (in place it holds its first frame's). The input's mean world velocity would be
+    off wherever the section's mean travel direction is not the heading b keeps (bandai1 normal:
+    9 degrees; bvhpython turns 180 degrees within its section)."""
+    xz, ha, hb = root_ground(a), headings(a), headings(b)
+    if xz is None or ha is None or hb is None:
+        return ground_velocity(a, frames)
+    idx = np.flatnonzero(frames[:-1])
+    d = xz[idx + 1] - xz[idx]
+    c, s = np.cos(ha[idx]), np.sin(ha[idx])
+    # R_y(-h) on (x, z): the step in the character's frame.
+    local = np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1).mean(axis=0)
+    h = float(np.mean(hb))
+    c, s = np.cos(h), np.sin(h)
+    return np.array([c * local[0] + s * local[1], -s * local[0] + c * local[1]])
 
 
 def final_direction(b, cycle):
@@ -332,7 +361,7 @@ def measure(inp, out, cycle, cyclic, inplace=False, section=None):
         steady[section[0]:section[1]] = True
     slide_in = foot_slide(a, steady)
     slide_out = foot_slide(b, steady if out == inp else None,
-                           ground_velocity=ground_velocity(a, steady) if inplace else None)
+                           ground_velocity=treadmill_velocity(a, steady, b) if inplace else None)
     return {
         "frames": len(b["values"]),
         "over_p99": 100.0 * over.mean(),
@@ -419,10 +448,22 @@ def main():
              "covers 1/r of it (slow motion) and its spectrum moves down by r: the NPSS column shows what the",
              "cycle-repeating methods keep. Foot slide: the input reference is its steady walking (not",
              "media/walk.bvh's standing start), for loops the input section they repeat; in-place loops are",
-             "measured on a treadmill moving at the input's mean travel velocity over that section (in-place",
-             "removes the travel, so against the fixed floor every planted foot slides at walking speed by",
-             "design: 2.2-2.7x; what is left on the treadmill, 1.0-1.3x, is the hips' surge within a stride,",
-             "which in-place removes too).",
+             "measured on a treadmill: the input's travel per frame over that section in its own heading's",
+             "frame, laid along the heading the in-place output keeps (in-place removes the travel, so",
+             "against the fixed floor every planted foot slides at walking speed by design: 2.2-2.7x).",
+             "Before, the treadmill ran at the input's mean world velocity over the section, which points",
+             "elsewhere than the kept heading wherever the section's travel direction differs from its first",
+             "frame's heading: bandai1 normal 9 degrees (1.27 then, 1.03 now, same output; bandai1 active",
+             "1.10 -> 1.02, bandai2 1.04 -> 0.97). bvhpython's section turns 180 degrees, so no treadmill",
+             "of one velocity holds its feet (5.23 then, 5.36 now, same output).",
+             "Planted feet (libwarp/src/foot_lock.cpp, `--feet lock`, default): after the warp, a contact",
+             "(ankle low, and slow or showing an input frame where that foot was planted) that slides more",
+             "than twice the input's slide at the frames it shows is shrunk to the input's slide by two-bone",
+             "leg IK, eased over 0.25 s; the rest keep their bytes. bvhpython x2 / x3.5 1.18 / 1.73 -> 0.74",
+             "/ 0.95, its travel loop 3.20 -> 1.22, in place 5.36 -> 2.57; of the Bandai folds only those",
+             "sliding over 2x are held (bandai1 active x2 / x3.5, bandai2 x2: 0.57 / 0.89 / 0.96 -> 0.52 /",
+             "0.87 / 0.94, over p99 1.7 / 1.2 / 1.8 -> 1.7 / 1.4 / 2.0 %); holding those that slide",
+             "1.1-2x too lifted the frames over p99 from 1.2-2.1 % to 2.4-3.3 %, at the landings.",
              "games105 (100 frames at 100 fps: one gait cycle and a few frames) is too short for the",
              "autocorrelation, which needs two cycles of a lag: its cycle, 96.5 frames, is found where the",
              "legs' pose and velocity come back to themselves (detect_closing_cycle, lags beyond half the",

@@ -13,15 +13,16 @@
 // (warp/leg_ik.hpp) puts the ankle there: hip and knee turn, and the ankle joint takes back
 // their turn so the foot keeps its world orientation. The correction eases in and out over a
 // quarter of a second around the contact and is smoothed over the same span, so neither the
-// pose nor the leg's angular velocity steps. Contacts within the input's slide are left as they
-// are, so outputs whose feet already stand keep their bytes.
+// pose nor the leg's angular velocity steps. Other contacts are left as they are, so outputs
+// whose feet already stand keep their bytes.
 //
 // Why twice: a captured ankle rolls from heel to toe, so a planted one still moves (the Bandai
 // walks' by 0.6-1.1 cm a frame), and a correction at a landing, where the leg decelerates
-// hardest, adds to the frame's angular-velocity jump: holding the Bandai folds that slid
-// 1.1-1.5x the input's lifted their share of frames over the input's 99th percentile jump from
-// 1.2-2.1 % to 2.4-3.3 % (bench/motion.py); the folds that slide 2-9x (bvhpython's) are the
-// ones a viewer sees.
+// hardest, adds to the frame's angular-velocity jump: holding also the Bandai folds that slide
+// 1.1-2x the input's lifted their share of frames over the input's 99th percentile jump from
+// 1.2-2.1 % to 2.4-3.3 % (bench/motion.py). Held from 2x (bvhpython's folds slide 4-9x, a few
+// Bandai ones 3x), one frame each of bandai1 active x3.5 and bandai2 x2 goes over (1.08x and
+// 1.04x the p99) where a foot the fold dragged 36 cm is held.
 //
 // In-place motion (RootMode::InPlace) walks on a treadmill: a planted foot moves back at the
 // walking speed, so the path is measured against the ground's velocity (the median step of the

@@ -351,13 +351,16 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
             for (std::size_t i = c.begin; i < c.end; ++i) mean += on_ground(i);
             mean /= static_cast<double>(c.end - c.begin);
             auto correction = [&](std::size_t i) -> Vec3 { return (1.0 - keep) * (mean - on_ground(i)); };
-            const std::size_t lo = c.begin >= ease ? c.begin - ease : 0, hi = std::min(n, c.end + ease);
+            // Whole inside the contact and for half the smoothing's span beyond it (so the
+            // smoothing leaves the contact's own frames nearly whole); further out, the edge's
+            // correction fades out along a raised cosine, so the swing keeps its own path.
+            const std::size_t held_lo = c.begin >= ease / 2 ? c.begin - ease / 2 : 0,
+                              held_hi = std::min(n, c.end + ease / 2);
+            const std::size_t lo = held_lo >= ease ? held_lo - ease : 0, hi = std::min(n, held_hi + ease);
             for (std::size_t i = lo; i < hi; ++i) {
-                // Whole inside the contact; outside, the edge's correction fades out along a
-                // raised cosine, so the swing before and after keeps its own path.
-                const double off = i < c.begin ? static_cast<double>(c.begin - i)
-                                   : i >= c.end ? static_cast<double>(i + 1 - c.end)
-                                                : 0.0;
+                const double off = i < held_lo ? static_cast<double>(held_lo - i)
+                                   : i >= held_hi ? static_cast<double>(i + 1 - held_hi)
+                                                  : 0.0;
                 const double wi = 0.5 + 0.5 * std::cos(kPi * off / static_cast<double>(ease + 1));
                 if (!(wi > w[i])) continue;
                 w[i] = wi;

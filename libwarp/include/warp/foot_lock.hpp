@@ -21,8 +21,7 @@
 // hardest, adds to the frame's angular-velocity jump: holding also the Bandai folds that slide
 // 1.1-2x the input's lifted their share of frames over the input's 99th percentile jump from
 // 1.2-2.1 % to 2.4-3.3 % (bench/motion.py). Held from 2x (bvhpython's folds slide 4-9x, a few
-// Bandai ones 3x), one frame each of bandai1 active x3.5 and bandai2 x2 goes over (1.08x and
-// 1.04x the p99) where a foot the fold dragged 36 cm is held.
+// Bandai ones 3x), one frame of bandai2 x2 goes over (1.04x the p99).
 //
 // In-place motion (RootMode::InPlace) walks on a treadmill: a planted foot moves back at the
 // walking speed, so the path is measured against the ground's velocity (the median step of the

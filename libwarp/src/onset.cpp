@@ -4,6 +4,7 @@
 #include <cmath>
 #include <complex>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <vector>
 
@@ -48,6 +49,33 @@ WARP_VECTOR_CLONES void window_frame(float* frame, const double* window, const d
     for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
 }
 
+// lanes[i] = {rows[i], rows[n + i], rows[2n + i], rows[3n + i]} for i < n: FloatLanes::kWidth
+// rows of n floats, one per lane, transposed four columns at a time in registers.
+void interleave_lanes(FloatLanes* lanes, const float* rows, std::size_t n) {
+    static_assert(FloatLanes::kWidth == 4, "one row per lane");
+    using V = FloatLanes::Vector;
+    const float *r0 = rows, *r1 = rows + n, *r2 = rows + 2 * n, *r3 = rows + 3 * n;
+    const auto load = [](const float* p) { V v; std::memcpy(&v, p, sizeof v); return v; };
+#if defined(__clang__)
+#define WARP_SHUFFLE(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
+#else
+    using Mask = int __attribute__((vector_size(16)));
+#define WARP_SHUFFLE(a, b, i, j, k, l) __builtin_shuffle(a, b, Mask{i, j, k, l})
+#endif
+    std::size_t i = 0;
+    for (; i + 4 <= n; i += 4) {
+        const V a = load(r0 + i), b = load(r1 + i), c = load(r2 + i), d = load(r3 + i);
+        const V ab_lo = WARP_SHUFFLE(a, b, 0, 4, 1, 5), ab_hi = WARP_SHUFFLE(a, b, 2, 6, 3, 7);
+        const V cd_lo = WARP_SHUFFLE(c, d, 0, 4, 1, 5), cd_hi = WARP_SHUFFLE(c, d, 2, 6, 3, 7);
+        lanes[i].v = WARP_SHUFFLE(ab_lo, cd_lo, 0, 1, 4, 5);
+        lanes[i + 1].v = WARP_SHUFFLE(ab_lo, cd_lo, 2, 3, 6, 7);
+        lanes[i + 2].v = WARP_SHUFFLE(ab_hi, cd_hi, 0, 1, 4, 5);
+        lanes[i + 3].v = WARP_SHUFFLE(ab_hi, cd_hi, 2, 3, 6, 7);
+    }
+#undef WARP_SHUFFLE
+    for (; i < n; ++i) lanes[i].v = V{r0[i], r1[i], r2[i], r3[i]};
+}
+
 }  // namespace
 
 std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
@@ -72,32 +100,25 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         kissfft<FloatLanes> fft(half, false);
         std::vector<FloatLanes> batch(F);
         std::vector<std::complex<FloatLanes>> z(half);
+        // Each frame is windowed contiguously (a loop the compiler vectorises) into a row of its
+        // own and the rows are then interleaved into the lanes: the same products and roundings
+        // as gathering lane by lane, without F strided loads of L frames per batch.
+        std::vector<float> rows(L * F);
+        std::vector<FloatLanes> bin_powers(bins);
         for (std::size_t t0 = 0; t0 < frames; t0 += L) {
             const std::size_t count = std::min(L, frames - t0);
-            const double* src = x + t0 * H;
-            if (count == L) {
-                for (std::size_t i = 0; i < F; ++i) {
-                    FloatLanes::Vector v;
-                    for (std::size_t f = 0; f < L; ++f) v[f] = static_cast<float>(window[i] * src[f * H + i]);
-                    batch[i].v = v;
-                }
-            } else {
-                for (std::size_t i = 0; i < F; ++i) {
-                    FloatLanes::Vector v{};
-                    for (std::size_t f = 0; f < count; ++f) v[f] = static_cast<float>(window[i] * src[f * H + i]);
-                    batch[i].v = v;
-                }
-            }
+            for (std::size_t f = 0; f < count; ++f) window_frame(&rows[f * F], window.data(), x + (t0 + f) * H, F);
+            std::fill(rows.begin() + static_cast<long>(count * F), rows.end(), 0.0f);
+            interleave_lanes(batch.data(), rows.data(), F);
             fft.transform_real(batch.data(), z.data());
             // Bin k's power for k < bins: transform_real keeps bin F/2 (real) in bin 0's imaginary part.
-            const auto bin_power = [&](std::size_t k) -> FloatLanes::Vector {
-                if (k == 0) return z[0].real().v * z[0].real().v;
-                if (k == half) return z[0].imag().v * z[0].imag().v;
-                return z[k].real().v * z[k].real().v + z[k].imag().v * z[k].imag().v;
-            };
+            bin_powers[0] = z[0].real().v * z[0].real().v;
+            for (std::size_t k = 1; k < half; ++k)
+                bin_powers[k] = z[k].real().v * z[k].real().v + z[k].imag().v * z[k].imag().v;
+            bin_powers[half] = z[0].imag().v * z[0].imag().v;
             for (std::size_t b = 0, k = 0; b < bands; ++b) {
                 FloatLanes::Vector sum{};
-                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += bin_power(k);
+                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += bin_powers[k].v;
                 for (std::size_t f = 0; f < count; ++f) power[(t0 + f) * bands + b] = sum[f];
             }
         }
@@ -127,10 +148,17 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
     for (float& p : power) p = 10.0f * std::log10(std::max(p, floor));
 
     std::vector<double> flux(frames, 0.0);
+    std::vector<float> rise(bands);
     for (std::size_t t = 1; t < frames; ++t) {
+        // The rises (falls count 0) as a select, not a branch: which bands rise is random.
+        const float* now = &power[t * bands];
+        const float* before = &power[(t - 1) * bands];
+        for (std::size_t k = 0; k < bands; ++k) {
+            const float d = now[k] - before[k];
+            rise[k] = d > 0.0f ? d : 0.0f;
+        }
         double s = 0.0;
-        for (std::size_t k = 0; k < bands; ++k)
-            s += std::max(0.0f, power[t * bands + k] - power[(t - 1) * bands + k]);
+        for (std::size_t k = 0; k < bands; ++k) s += rise[k];
         flux[t] = s / static_cast<double>(bands);
     }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -70,6 +71,29 @@ WARP_VECTOR_CLONES float dot(const float* p, const float* q, std::size_t n) {
     return s;
 }
 
+// out[j] = dot(p, q + j, n) for j < 4 in one pass over p: each lag's eight partial sums are
+// dot's, added in the same order (the same bits), but p is loaded once for four lags (the
+// coarse period scan correlates one window with every lag in turn).
+WARP_VECTOR_CLONES void dot4(float* out, const float* p, const float* q, std::size_t n) {
+    typedef float V8 __attribute__((vector_size(32)));
+    V8 acc[4] = {};
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        V8 pv, qv;  // unaligned loads
+        std::memcpy(&pv, p + i, sizeof pv);
+        for (std::size_t j = 0; j < 4; ++j) {
+            std::memcpy(&qv, q + j + i, sizeof qv);
+            acc[j] += pv * qv;
+        }
+    }
+    for (std::size_t j = 0; j < 4; ++j) {
+        const V8& a = acc[j];
+        float s = ((a[0] + a[4]) + (a[1] + a[5])) + ((a[2] + a[6]) + (a[3] + a[7]));
+        for (std::size_t t = i; t < n; ++t) s += p[t] * q[j + t];
+        out[j] = s;
+    }
+}
+
 // Prefix sums of x^2 in double, so a window's energy is a difference of two of them (written
 // once each: no zero fill of the n + 1 values first).
 struct PrefixEnergy {
@@ -90,14 +114,23 @@ public:
     Similarity(const Scratch<float>& x, const PrefixEnergy& sq) : x_(x), sq_(sq) {}
     double energy(std::size_t a, std::size_t h) const { return sq_[a + h] - sq_[a - h]; }
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
-        const double s = dot(x_.data() + a - h, x_.data() + b - h, 2 * h);
-        const double ea = energy(a, h), eb = energy(b, h);
-        if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 1.0 : 0.0;
-        return s / std::sqrt(ea * eb);
+        return normalise(dot(x_.data() + a - h, x_.data() + b - h, 2 * h), a, b, h);
+    }
+    // out[j] = ncc(a, b + j, h) for j < 4.
+    void ncc4(double* out, std::size_t a, std::size_t b, std::size_t h) const {
+        float s[4];
+        dot4(s, x_.data() + a - h, x_.data() + b - h, 2 * h);
+        for (std::size_t j = 0; j < 4; ++j) out[j] = normalise(s[j], a, b + j, h);
     }
     std::size_t size() const { return x_.size(); }
 
 private:
+    double normalise(double s, std::size_t a, std::size_t b, std::size_t h) const {
+        const double ea = energy(a, h), eb = energy(b, h);
+        if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 1.0 : 0.0;
+        return s / std::sqrt(ea * eb);
+    }
+
     const Scratch<float>& x_;
     const PrefixEnergy& sq_;
 };
@@ -188,10 +221,10 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
         scores.assign(hid + 2, -2.0);
         double top = -2.0;
-        for (std::size_t L = lod; L <= hid; ++L) {
-            scores[L] = coarse.ncc(ad, ad + L, hd);
-            top = std::max(top, scores[L]);
-        }
+        std::size_t L = lod;
+        for (; L + 3 <= hid; L += 4) coarse.ncc4(&scores[L], ad, ad + L, hd);
+        for (; L <= hid; ++L) scores[L] = coarse.ncc(ad, ad + L, hd);
+        for (L = lod; L <= hid; ++L) top = std::max(top, scores[L]);
         if (top < params.periodic_similarity) return {0, top};
         // The first peak from `from` within reach of the best, refined at the full rate.
         auto refine_first_peak = [&](std::size_t from) -> std::pair<std::size_t, double> {

@@ -116,11 +116,15 @@ public:
     double ncc(std::size_t a, std::size_t b, std::size_t h) const {
         return normalise(dot(x_.data() + a - h, x_.data() + b - h, 2 * h), a, b, h);
     }
-    // out[j] = ncc(a, b + j, h) for j < 4.
-    void ncc4(double* out, std::size_t a, std::size_t b, std::size_t h) const {
-        float s[4];
-        dot4(s, x_.data() + a - h, x_.data() + b - h, 2 * h);
-        for (std::size_t j = 0; j < 4; ++j) out[j] = normalise(s[j], a, b + j, h);
+    // out[j] = ncc(a, b + j, h) for j < count, four lags per pass where four are left.
+    void ncc_range(double* out, std::size_t a, std::size_t b, std::size_t count, std::size_t h) const {
+        std::size_t j = 0;
+        for (; j + 4 <= count; j += 4) {
+            float s[4];
+            dot4(s, x_.data() + a - h, x_.data() + b + j - h, 2 * h);
+            for (std::size_t k = 0; k < 4; ++k) out[j + k] = normalise(s[k], a, b + j + k, h);
+        }
+        for (; j < count; ++j) out[j] = ncc(a, b + j, h);
     }
     std::size_t size() const { return x_.size(); }
 
@@ -204,27 +208,31 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
 
     // The lag in [main_lo, hi] at which the signal around a best repeats: the shortest lag whose
     // similarity is close to the best one (the period, not one of its multiples).
-    std::vector<double> scores;
+    std::vector<double> scores, sims;
+    // The lag in [from, to] most similar at the full rate (the first of equals), and its similarity.
+    auto best_full_lag = [&](std::size_t a, std::size_t from, std::size_t to) -> std::pair<std::size_t, double> {
+        std::size_t best = 0;
+        double best_s = -2.0;
+        if (from > to) return {best, best_s};
+        sims.resize(to - from + 1);
+        full.ncc_range(sims.data(), a, a + from, sims.size(), h);
+        for (std::size_t L = from; L <= to; ++L)
+            if (sims[L - from] > best_s) { best_s = sims[L - from]; best = L; }
+        return {best, best_s};
+    };
     auto search = [&](std::size_t a, std::size_t predicted) -> std::pair<std::size_t, double> {
         if (predicted) {
-            std::size_t best = 0;
-            double best_s = -2.0;
             const std::size_t floor = predicted >= main_lo ? main_lo : lo;
-            for (std::size_t L = std::max(floor, predicted - std::min(predicted, std::size_t{3}));
-                 L <= std::min(hi, predicted + 3); ++L) {
-                const double s = full.ncc(a, a + L, h);
-                if (s > best_s) { best_s = s; best = L; }
-            }
+            const auto [best, best_s] = best_full_lag(
+                a, std::max(floor, predicted - std::min(predicted, std::size_t{3})), std::min(hi, predicted + 3));
             if (best_s >= (best < main_lo ? std::max(0.97, params.clean_lag_similarity) : 0.97)) return {best, best_s};
         }
         const std::size_t ad = a / D;
         if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
         scores.assign(hid + 2, -2.0);
         double top = -2.0;
-        std::size_t L = lod;
-        for (; L + 3 <= hid; L += 4) coarse.ncc4(&scores[L], ad, ad + L, hd);
-        for (; L <= hid; ++L) scores[L] = coarse.ncc(ad, ad + L, hd);
-        for (L = lod; L <= hid; ++L) top = std::max(top, scores[L]);
+        if (lod <= hid) coarse.ncc_range(&scores[lod], ad, ad + lod, hid - lod + 1, hd);
+        for (std::size_t L = lod; L <= hid; ++L) top = std::max(top, scores[L]);
         if (top < params.periodic_similarity) return {0, top};
         // The first peak from `from` within reach of the best, refined at the full rate.
         auto refine_first_peak = [&](std::size_t from) -> std::pair<std::size_t, double> {
@@ -233,14 +241,8 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
                 const bool peak = (L == from || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
                 if (peak && scores[L] >= top - 0.04) { pick = L; break; }
             }
-            std::size_t best = 0;
-            double best_s = -2.0;
             const std::size_t c = pick * D;
-            for (std::size_t L = std::max(main_lo, c > D + 2 ? c - D - 2 : 0); L <= std::min(hi, c + D + 2); ++L) {
-                const double s = full.ncc(a, a + L, h);
-                if (s > best_s) { best_s = s; best = L; }
-            }
-            return {best, best_s};
+            return best_full_lag(a, std::max(main_lo, c > D + 2 ? c - D - 2 : 0), std::min(hi, c + D + 2));
         };
         auto found = refine_first_peak(lod);
         // A very short lag is a period only of something clean (a high tone, a chirp); in a
@@ -250,17 +252,13 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         // Where it repeats near perfectly (a clean chirp), a few periods under main_lo: shorter
         // repeats step a chirp's frequency back less (the step is proportional to the length).
         if (found.second >= params.clean_lag_similarity && lod_short < lod) {
-            for (std::size_t L = lod_short - 1; L < lod; ++L) scores[L] = coarse.ncc(ad, ad + L, hd);
+            coarse.ncc_range(&scores[lod_short - 1], ad, ad + lod_short - 1, lod - lod_short + 1, hd);
             for (std::size_t L = lod_short; L < lod; ++L) {
                 if (!(scores[L] >= scores[L - 1] && scores[L] >= scores[L + 1] &&
                       scores[L] >= 0.5))
                     continue;
-                std::size_t best = 0;
-                double best_s = -2.0;
-                for (std::size_t l = std::max(lo, L * D - D - 2); l <= std::min(main_lo - 1, L * D + D + 2); ++l) {
-                    const double sim = full.ncc(a, a + l, h);
-                    if (sim > best_s) { best_s = sim; best = l; }
-                }
+                const auto [best, best_s] =
+                    best_full_lag(a, std::max(lo, L * D - D - 2), std::min(main_lo - 1, L * D + D + 2));
                 if (best_s >= params.clean_lag_similarity) return {best, best_s};
                 break;
             }

@@ -41,7 +41,10 @@ constexpr std::size_t kSlots = 64;
 
 struct Slot {
     std::atomic<int> state{kSlotFree};
-    char path[PATH_MAX];
+    // Initialised (to zeros) so that g_slots is constant-initialised: left out, the table got a
+    // start-up constructor that wrote every slot's state, faulting in its 64 pages (260 KB) in
+    // every run, even `tfwarp --help`.
+    char path[PATH_MAX] = {};
 };
 static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs lock-free atomics");
 

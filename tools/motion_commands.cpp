@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
 #include <utility>
 
 #include <nlohmann/json.hpp>
@@ -94,10 +95,14 @@ warp::MotionPlanParams plan_params(long long window, const warp::MotionCurves& c
     return p;
 }
 
+void check_feet_option(const std::string& feet) {
+    if (feet != "lock" && feet != "free") throw av::Error("--feet " + feet + ": expected lock or free");
+}
+
 // What the input's planted feet do, for the foot-locking pass after the warp (warp/foot_lock.hpp);
 // a reference without legs (--feet free, CSV, resample) locks nothing.
 warp::FootContactReference foot_reference(const std::string& feet, bool warped, const LoadedMotion& m) {
-    if (feet != "lock" && feet != "free") throw av::Error("--feet " + feet + ": expected lock or free");
+    check_feet_option(feet);
     if (feet == "free" || !warped) return {};
     return warp::measure_foot_contacts(m.stream.skeleton, m.stream.raw, m.curves.layout.params.up_axis);
 }
@@ -121,13 +126,20 @@ int run_stretch_motion(const StretchRequest& r) {
     av::check_output_path(r.input, r.output);
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
     LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
-    const warp::FootContactReference feet = foot_reference(r.feet, r.method == "lct", m);
-    m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
+    check_feet_option(r.feet);
     const warp::Track& curves = m.curves.track;
     const StretchTarget target =
         resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
     const warp::MotionPlanParams params = plan_params(r.window, m.curves);
+    // The input's foot contacts (from its channels) and the analysis (from its curves) read only
+    // the input: on a second thread the contacts take no time of their own (100k frames: 90 ms
+    // beside the analysis' 155). Same results for any thread count.
+    std::future<warp::FootContactReference> feet_job =
+        std::async(params.threads > 1 ? std::launch::async : std::launch::deferred,
+                   [&] { return foot_reference(r.feet, r.method == "lct", m); });
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
+    const warp::FootContactReference feet = feet_job.get();
+    m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;

@@ -223,6 +223,24 @@ TEST_CASE("fixed decimals are printf's rounded digits without trailing zeros, an
     CHECK(far == 0);
 }
 
+TEST_CASE("fixed decimals give printf's digits on both sides of eight digits in all (one conversion or two)",
+          "[decimal_text]") {
+    // write_fixed converts whole part and fraction as one number when together they have at
+    // most 8 digits: the floats around that limit, and around the ties just below it.
+    std::size_t mismatches = 0;
+    for (int d = 1; d < av::text::kMaxFixedDecimals; ++d) {
+        const double limit = std::pow(10.0, av::text::kMaxFixedDecimals - d);
+        for (const double at : {limit, limit - 0.5 * std::pow(10.0, -d), limit - 1.5 * std::pow(10.0, -d)}) {
+            float v = std::nextafter(std::nextafter(static_cast<float>(at), 0.0f), 0.0f);
+            for (int k = 0; k < 5; ++k, v = std::nextafter(v, INFINITY))
+                for (const float s : {v, -v})
+                    if (fixed_text(s, d) != printf_fixed_trimmed(s, d) && ++mismatches < 10)
+                        FAIL_CHECK(s << " with " << d << ": " << fixed_text(s, d) << " vs " << printf_fixed_trimmed(s, d));
+        }
+    }
+    CHECK(mismatches == 0);
+}
+
 TEST_CASE("a number's printed decimals count its exponent, and the plain reader counts them as well", "[decimal_text]") {
     const auto decimals = [](const std::string& s) { return av::text::printed_decimals(s.data(), s.data() + s.size()); };
     CHECK(decimals("1.25") == 2);

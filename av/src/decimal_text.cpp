@@ -331,18 +331,45 @@ inline void store8(char* out, std::uint64_t chars) {
     std::memcpy(out, &chars, sizeof chars);
 }
 
-// write_fixed's work, inlined into the row loop, without a branch that depends on the digits:
-// sign, whole part and fraction are each written as 8 bytes at once (the caller's buffer has
-// room: at most 18 bytes are touched), and the pointer advanced by their real lengths.
+// write_fixed's work, inlined into the row loop, without a branch that depends on the digits
+// (only one on the value's size): sign, whole part and fraction are each written as 8 bytes at
+// once (the caller's buffer has room: at most 18 bytes are touched), and the pointer advanced
+// by their real lengths.
 inline char* write_fixed_inline(char* out, float v, int decimals) {
+    const double a = std::fabs(static_cast<double>(v));
+    std::uint32_t bits;
+    std::memcpy(&bits, &v, sizeof bits);
+    constexpr double kShift = 6755399441055744.0;  // 1.5 x 2^52: adding it rounds to an integer
+    // Most motion values: whole part and fraction together as one number of at most 8 digits
+    // (a 5-decimal angle below 1000), one digit conversion instead of two. Exact: a float has
+    // 24 significant bits and 10^decimals at most 19 besides its factor 2^decimals, so a x
+    // 10^decimals is an exact double; rounding it to even is rounding its fraction to even
+    // (the whole part times 10^decimals is an even integer), the same digits as below.
+    const double scaled_all = a * kPow10[decimals];
+    if (decimals < kMaxFixedDecimals && scaled_all < 99999999.5) {
+        const auto total = static_cast<std::uint32_t>((scaled_all + kShift) - kShift);
+        // Bytes 0 .. 7 - decimals the whole part (at least its last digit kept), the rest the
+        // fraction.
+        const std::uint64_t digits = eight_digit_bytes(total);
+        const int whole_bytes = kMaxFixedDecimals - decimals;
+        const int leading_zeros = __builtin_ctzll(digits | (1ull << (8 * (whole_bytes - 1)))) / 8;
+        *out = '-';
+        out += (bits >> 31) & static_cast<std::uint32_t>(total != 0);
+        const std::uint64_t chars = digits | kAsciiZeros;
+        store8(out, chars >> (8 * leading_zeros));
+        out += whole_bytes - leading_zeros;
+        const std::uint64_t frac_digits = digits >> (8 * whole_bytes);
+        *out = '.';
+        store8(out + 1, chars >> (8 * whole_bytes));
+        const int significant = frac_digits ? (71 - __builtin_clzll(frac_digits)) / 8 : 0;
+        return out + (significant ? significant + 1 : 0);
+    }
+    if (!(a < 4294967296.0)) return write_shortest(out, v);
     // Whole and fraction apart, both exact: the fraction of a float has at most 24 bits, so it
     // times 10^decimals (at most 27 bits) is an exact double and its rounding is the rounding
     // of the exact value. With decimals >= 1, ties to even on the fraction's digits are ties to
     // even on the whole number's (10^decimals is even).
-    const double a = std::fabs(static_cast<double>(v));
-    if (!(a < 4294967296.0)) return write_shortest(out, v);
     const auto whole_int = static_cast<std::uint32_t>(a);
-    constexpr double kShift = 6755399441055744.0;  // 1.5 x 2^52: adding it rounds to an integer
     const double scaled = ((a - static_cast<double>(whole_int)) * kPow10[decimals] + kShift) - kShift;
     const std::uint32_t unit = kPow10U32[decimals];
     auto frac_part = static_cast<std::uint32_t>(scaled);
@@ -350,8 +377,6 @@ inline char* write_fixed_inline(char* out, float v, int decimals) {
     frac_part -= carry * unit;
     const std::uint64_t int_part = static_cast<std::uint64_t>(whole_int) + carry;
     // No sign on a value that rounds to zero: "0", never "-0".
-    std::uint32_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
     *out = '-';
     out += (bits >> 31) & static_cast<std::uint32_t>((int_part | frac_part) != 0);
     if (int_part < 100000000) {

@@ -14,6 +14,7 @@
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "sndfile_handle.hpp"
+#include "warp/vector_clones.hpp"
 
 namespace av {
 
@@ -81,20 +82,14 @@ template <typename T>
     return clipped;
 }
 
-// The writer's conversions compiled for plain x86-64 and for AVX2 (chosen at load time; the
-// helpers above are inlined into each): the same double operations in the same order, on wider
-// registers (no FMA, so the same bits).
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
-#define AV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
-#else
-#define AV_VECTOR_CLONES
-#endif
+// The writer's conversions compiled for plain x86-64 and for AVX2 (warp/vector_clones.hpp; the
+// helpers above are inlined into each).
 
-AV_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels, std::size_t n) {
+WARP_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels, std::size_t n) {
     return quantise_interleaved(out, in, channels, n, 32768.0, -32768.0, 32767.0, 0);
 }
 
-AV_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels, std::size_t n,
+WARP_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels, std::size_t n,
                                             int bits) {
     const double scale = std::ldexp(1.0, bits - 1);
     return quantise_interleaved(out, in, channels, n, scale, -scale, scale - 1.0, 32 - bits);
@@ -116,7 +111,7 @@ void float_channel(float* out, const float* in, std::size_t stride, std::size_t 
 }
 
 // Integer PCM to planar floats, compiled like the writer's conversions.
-AV_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels, std::size_t n) {
+WARP_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels, std::size_t n) {
     for (std::size_t c = 0; c < channels; ++c) {
         if (channels == 1) int_to_float_channel<1>(out[c], in + c, 1, n);
         else if (channels == 2) int_to_float_channel<2>(out[c], in + c, 2, n);

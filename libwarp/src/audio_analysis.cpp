@@ -8,7 +8,7 @@
 #include <utility>
 #include <vector>
 
-#include "vector_clones.hpp"
+#include "warp/vector_clones.hpp"
 
 namespace warp {
 

@@ -4,9 +4,7 @@
 #include <cmath>
 #include <cstring>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "squared_sum_lanes.hpp"
 
 namespace warp {
 
@@ -35,29 +33,7 @@ double PoseDistance::mismatch(std::size_t a, std::size_t b, std::size_t radius) 
     return std::sqrt(sum / (static_cast<double>(hi - lo) * static_cast<double>(x_.size())));
 }
 
-namespace {
-
-// Eight sums side by side, two lanes to a register (GCC/Clang vector extension; SSE2 on plain
-// x86-64), four registers held apart so that each stays a register. One sum of mismatch's waits
-// on each of its additions; eight independent ones keep the adder busy, and each lane adds its
-// terms in mismatch's order, so the same values.
-constexpr std::size_t kLanes = 8;
-typedef double Double2 __attribute__((vector_size(16)));
-
-// p[0..3] as doubles, two to a register (the conversion is exact). GCC turns a generic
-// float-to-double vector conversion into one scalar conversion per lane, so SSE2 says it.
-inline void load4(Double2& lo, Double2& hi, const float* p) {
-#if defined(__SSE2__)
-    const __m128 v = _mm_loadu_ps(p);
-    lo = reinterpret_cast<Double2>(_mm_cvtps_pd(v));
-    hi = reinterpret_cast<Double2>(_mm_cvtps_pd(_mm_movehl_ps(v, v)));
-#else
-    lo = Double2{p[0], p[1]};
-    hi = Double2{p[2], p[3]};
-#endif
-}
-
-}  // namespace
+constexpr std::size_t kLanes = SquaredSumLanes::kLanes;
 
 void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t b_first, std::size_t count,
                                         std::size_t radius) const {
@@ -77,7 +53,7 @@ void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t 
             k += kLanes;
             continue;
         }
-        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        SquaredSumLanes sums;
         for (const std::vector<float>& x : x_) {
             const float* from = x.data() + a;
             const float* to = x.data() + b;
@@ -90,15 +66,11 @@ void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t 
                 d1 -= f;
                 d2 -= f;
                 d3 -= f;
-                s0 += d0 * d0;
-                s1 += d1 * d1;
-                s2 += d2 * d2;
-                s3 += d3 * d3;
+                sums.add(d0, d1, d2, d3);
             }
         }
         const double count_terms = static_cast<double>(hi - lo) * static_cast<double>(x_.size());
-        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
-        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums[l] / count_terms);
+        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums.lane(l) / count_terms);
         k += kLanes;
     }
 }
@@ -123,7 +95,7 @@ std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, 
             pa[l] = a[k + l] - radius;
             pb[l] = b[k + l] - radius;
         }
-        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        SquaredSumLanes sums;
         for (const std::vector<float>& x : x_) {
             for (long j = 0; j < 2 * r; ++j) {
                 const float* xi = x.data() + j;
@@ -131,15 +103,11 @@ std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, 
                 const Double2 d1 = Double2{xi[pb[2]], xi[pb[3]]} - Double2{xi[pa[2]], xi[pa[3]]};
                 const Double2 d2 = Double2{xi[pb[4]], xi[pb[5]]} - Double2{xi[pa[4]], xi[pa[5]]};
                 const Double2 d3 = Double2{xi[pb[6]], xi[pb[7]]} - Double2{xi[pa[6]], xi[pa[7]]};
-                s0 += d0 * d0;
-                s1 += d1 * d1;
-                s2 += d2 * d2;
-                s3 += d3 * d3;
+                sums.add(d0, d1, d2, d3);
             }
         }
         const double count_terms = static_cast<double>(2 * r) * static_cast<double>(x_.size());
-        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
-        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums[l] / count_terms);
+        for (std::size_t l = 0; l < kLanes; ++l) out[k + l] = std::sqrt(sums.lane(l) / count_terms);
         k += kLanes;
     }
     return out;

@@ -8,6 +8,8 @@
 #include "warp/motion_partition.hpp"
 #include "warp/warp.hpp"
 
+#include "squared_sum_lanes.hpp"
+
 namespace warp {
 
 namespace {
@@ -232,12 +234,8 @@ std::vector<GroupCycle> group_cycles(const Track& curves, const std::vector<Chan
     return out;
 }
 
-// Eight sums side by side, two lanes to a register (GCC/Clang vector extension; SSE2 on plain
-// x86-64), four registers held apart so that each stays a register; each lane adds its terms in
-// the order one sum alone would: the same values, but the adder no longer waits on each
-// addition of one sum.
-constexpr std::size_t kLanes = 8;
-typedef double Double2 __attribute__((vector_size(16)));
+// Eight window sides at a time (squared_sum_lanes.hpp: the same values as one by one).
+constexpr std::size_t kLanes = SquaredSumLanes::kLanes;
 
 // The RMS difference of window j's frames [b, b + L) from those `side` windows (L frames) away,
 // spread-scaled (sum frame by frame, each frame's channels in order); infinity when the side
@@ -297,7 +295,7 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
             at[l] = sd.begin;
             other[l] = sd.other;
         }
-        Double2 s0 = {}, s1 = {}, s2 = {}, s3 = {};
+        SquaredSumLanes sums;
         for (std::size_t i = 0; i < L; ++i)
             for (std::size_t k = 0; k < used.size(); ++k) {
                 const float* xi = x[k] + i;
@@ -307,14 +305,10 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
                 const Double2 d1 = Double2{xi[other[2]] - xi[at[2]], xi[other[3]] - xi[at[3]]} / sc;
                 const Double2 d2 = Double2{xi[other[4]] - xi[at[4]], xi[other[5]] - xi[at[5]]} / sc;
                 const Double2 d3 = Double2{xi[other[6]] - xi[at[6]], xi[other[7]] - xi[at[7]]} / sc;
-                s0 += d0 * d0;
-                s1 += d1 * d1;
-                s2 += d2 * d2;
-                s3 += d3 * d3;
+                sums.add(d0, d1, d2, d3);
             }
-        const double sums[kLanes] = {s0[0], s0[1], s1[0], s1[1], s2[0], s2[1], s3[0], s3[1]};
         for (std::size_t l = 0; l < last - first; ++l) {
-            const double m = std::sqrt(sums[l] / static_cast<double>(L * used.size()));
+            const double m = std::sqrt(sums.lane(l) / static_cast<double>(L * used.size()));
             double& best = mismatch[whole[first + l].window];
             best = std::min(best, m);
         }

@@ -13,7 +13,7 @@
 #include <kissfft/kissfft.hh>
 
 #include "fft_lanes.hpp"
-#include "vector_clones.hpp"
+#include "warp/vector_clones.hpp"
 
 namespace warp {
 

@@ -8,6 +8,7 @@
 #include "warp/motion_partition.hpp"
 #include "warp/warp.hpp"
 
+#include "parallel_for.hpp"
 #include "squared_sum_lanes.hpp"
 
 namespace warp {
@@ -87,12 +88,13 @@ Track select_channels(const Track& t, const std::vector<std::size_t>& channels) 
 // A group none of whose members shows a cycle, in a clip too short for the autocorrelation to
 // measure one (it needs two cycles; a lab clip of one gait cycle holds about 1.05): the lag where
 // the group's pose, all its curves together, comes back to itself (detect_closing_cycle).
-Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels, const CycleParams& params,
-                  const std::vector<double>& scale) {
+// cycles: detect_cycle of each of `channels`, in their order.
+Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels, const Cycle* cycles,
+                  const CycleParams& params, const std::vector<double>& scale) {
     std::vector<Cycle> members;
     Cycle best_unfound;
-    for (std::size_t c : channels) {
-        const Cycle m = detect_cycle(curves.channels[c].data(), curves.frames(), curves.rate, params);
+    for (std::size_t k = 0; k < channels.size(); ++k) {
+        const Cycle& m = cycles[k];
         if (m.found) members.push_back(m);
         else if (m.confidence > best_unfound.confidence) best_unfound = m;
     }
@@ -223,14 +225,26 @@ Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t fra
 
 namespace {
 
+// Every curve's own cycle is measured on `threads` threads (each curve alone, so the same
+// cycles for any count); the groups then choose among theirs in order.
 std::vector<GroupCycle> group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
-                                     const CycleParams& params, const std::vector<double>& spread) {
+                                     const CycleParams& params, const std::vector<double>& spread, unsigned threads) {
+    // Constant curves have no cycle and would only add noise to the group's choice.
+    std::vector<std::vector<std::size_t>> members;
+    std::vector<std::size_t> all, first;
+    for (const ChannelGroup& g : groups) {
+        members.push_back(moving(g.channels, spread));
+        first.push_back(all.size());
+        all.insert(all.end(), members.back().begin(), members.back().end());
+    }
+    std::vector<Cycle> cycles(all.size());
+    parallel_for(all.size(), threads, [&](std::size_t k, std::size_t) {
+        cycles[k] = detect_cycle(curves.channels[all[k]].data(), curves.frames(), curves.rate, params);
+    });
     std::vector<GroupCycle> out;
     const std::vector<double> scale = pose_scales(spread);
-    for (const ChannelGroup& g : groups) {
-        // Constant curves have no cycle and would only add noise to the group's choice.
-        out.push_back({g, group_cycle(curves, moving(g.channels, spread), params, scale)});
-    }
+    for (std::size_t g = 0; g < groups.size(); ++g)
+        out.push_back({groups[g], group_cycle(curves, members[g], cycles.data() + first[g], params, scale)});
     return out;
 }
 
@@ -341,7 +355,7 @@ std::vector<double> window_costs(const Track& curves, const Partition& p, const 
 
 std::vector<GroupCycle> detect_group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
                                             const CycleParams& params) {
-    return group_cycles(curves, groups, params, spreads(curves));
+    return group_cycles(curves, groups, params, spreads(curves), 1);
 }
 
 std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
@@ -356,7 +370,7 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
     if (n < 2) throw Error("the motion is too short to warp (" + std::to_string(n) + " frames)");
     // Measured once: the cycles, the partition and the costs all scale poses by it.
     const std::vector<double> spread = spreads(curves);
-    a.groups = group_cycles(curves, groups, params.cycle, spread);
+    a.groups = group_cycles(curves, groups, params.cycle, spread, params.threads);
     // A body with legs is periodic when its legs are: a cycle only the spine or one arm shows
     // (a jitter, a sway) is not a gait. Without legs (CSV tracks, one whole-body group), any group.
     bool has_legs = false;
@@ -478,9 +492,14 @@ MotionWarp warp_motion(const Track& curves,
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
     }
     const std::vector<double> spread = spreads_of(curves, analysis);
-    const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), spread,
-                                                        analysis.partition, analysis.window, params);
-    const Plan shared = plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
+    // The planner's pose distance (a scaled copy of the curves: 73 MB for 100k frames x 60
+    // joints) is gone before the output is made, which then reuses its memory instead of
+    // fresh pages the kernel must zero.
+    const Plan shared = [&] {
+        const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), spread,
+                                                            analysis.partition, analysis.window, params);
+        return plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
+    }();
     w.curves = apply_plan(curves, shared, BellShape::Smooth, params.threads);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);

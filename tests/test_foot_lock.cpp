@@ -123,6 +123,30 @@ TEST_CASE("a walk with no contact sliding more than the input's is left byte for
     CHECK(out.channels == input.raw.channels);
 }
 
+TEST_CASE("foot contacts measured with only the legs' channels left are those of the whole input", "[foot_lock]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const av::MotionStream input = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
+    const FootContactReference whole = measure_foot_contacts(input.skeleton, input.raw, 1);
+    const FootContactLegs legs = find_contact_legs(input.skeleton, input.raw, 1);
+    REQUIRE(legs.legs.size() == 2);
+    Track kept = input.raw;
+    std::size_t released = 0;
+    for (std::size_t c = 0; c < kept.channel_count(); ++c)
+        if (!legs.channels[c]) {
+            kept.channels[c].clear();
+            ++released;
+        }
+    CHECK(released > kept.channel_count() / 2);  // the arms, spine and head are not read
+    const FootContactReference part = measure_foot_contacts(input.skeleton, kept, legs, 1);
+    REQUIRE(part.legs.size() == whole.legs.size());
+    CHECK(part.contacts == whole.contacts);
+    CHECK(part.slide == whole.slide);
+    CHECK(part.low == whole.low);
+    CHECK(part.swing == whole.swing);
+    CHECK(part.slide_at == whole.slide_at);
+}
+
 namespace {
 
 // Per contact of one foot (frames in the lowest 15 % of its height range, as bench/motion.py

@@ -223,6 +223,23 @@ TEST_CASE("groups planned apart drift out of phase; one shared plan keeps the la
     for (std::size_t k = 0; k < shared.curves.channel_count(); ++k) REQUIRE(shared.curves.channels[k].size() == frames);
 }
 
+TEST_CASE("a walk warped releasing its curves gives the same curves and keeps only the marked ones", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const Prepared p = prepare(dir + "/bandai1_walk_normal_001.bvh");
+    const std::size_t frames = 2 * p.curves.track.frames();
+    const TimeMap map = TimeMap::from_factor(2.0, p.curves.track.seconds());
+    const MotionWarp expected = warp_motion(p.curves.track, p.analysis, map, frames, p.params);
+    Track consumed = p.curves.track;
+    std::vector<bool> keep(consumed.channel_count(), false);
+    keep.back() = true;
+    const MotionWarp w = warp_motion_releasing_input(consumed, keep, p.analysis, map, frames, p.params);
+    REQUIRE(w.curves.channels == expected.curves.channels);
+    REQUIRE(consumed.channel_count() == p.curves.track.channel_count());
+    for (std::size_t c = 0; c + 1 < consumed.channel_count(); ++c) CHECK(consumed.channels[c].empty());
+    CHECK(consumed.channels.back() == p.curves.track.channels.back());
+}
+
 TEST_CASE("a walk stretched by resampling keeps its travel but slows its cadence", "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;

@@ -63,6 +63,26 @@ TEST_CASE("the identity plan returns the input bit for bit", "[warp]") {
     REQUIRE(out.channels == in.channels);
 }
 
+TEST_CASE("a plan carried out releasing the input gives the same output and empties only unkept channels", "[warp]") {
+    Track in = noise_track(20000, 8000, 3);
+    in.channels.push_back(in.channels[0]);
+    in.channels.push_back(in.channels[1]);
+    const Partition p = make_uniform_partition(20000, 397, 120);
+    const std::vector<double> cost(p.window_count(), 0.0);
+    const Plan plan = plan_warp(p, cost, TimeMap::from_factor(1.7, 2.5), 8000, 34000);
+    const Track expected = apply_plan(in, plan, BellShape::Smooth, 2);
+    for (unsigned threads : {1u, 2u}) {
+        Track consumed = in;
+        const Track out = apply_plan_releasing_input(consumed, plan, BellShape::Smooth, threads, {false, true});
+        REQUIRE(out.channels == expected.channels);
+        REQUIRE(consumed.channel_count() == 4);
+        CHECK(consumed.channels[0].empty());
+        CHECK(consumed.channels[1] == in.channels[1]);  // kept
+        CHECK(consumed.channels[2].empty());            // beyond `keep`: released
+        CHECK(consumed.channels[3].empty());
+    }
+}
+
 TEST_CASE("the fast path and the coefficient path agree on random plans", "[warp]") {
     const Track in = noise_track(20000, 8000, 2);
     const Partition p = make_uniform_partition(20000, 397, 120);

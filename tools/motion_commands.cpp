@@ -99,12 +99,17 @@ void check_feet_option(const std::string& feet) {
     if (feet != "lock" && feet != "free") throw av::Error("--feet " + feet + ": expected lock or free");
 }
 
-// What the input's planted feet do, for the foot-locking pass after the warp (warp/foot_lock.hpp);
-// a reference without legs (--feet free, CSV, resample) locks nothing.
-warp::FootContactReference foot_reference(const std::string& feet, bool warped, const LoadedMotion& m) {
+// The legs whose planted feet the foot-locking pass after the warp holds (warp/foot_lock.hpp);
+// none (--feet free, CSV, resample) locks nothing.
+warp::FootContactLegs contact_legs(const std::string& feet, bool warped, const LoadedMotion& m) {
     check_feet_option(feet);
     if (feet == "free" || !warped) return {};
-    return warp::measure_foot_contacts(m.stream.skeleton, m.stream.raw, m.curves.layout.params.up_axis);
+    return warp::find_contact_legs(m.stream.skeleton, m.stream.raw, m.curves.layout.params.up_axis);
+}
+
+// What the input's planted feet do: the reference the foot-locking pass holds them to.
+warp::FootContactReference foot_reference(const warp::FootContactLegs& legs, const LoadedMotion& m) {
+    return warp::measure_foot_contacts(m.stream.skeleton, m.stream.raw, legs, m.curves.layout.params.up_axis);
 }
 
 std::string window_note(const warp::MotionAnalysis& a, const std::string& fixed_option_name, bool fixed) {
@@ -127,19 +132,27 @@ int run_stretch_motion(const StretchRequest& r) {
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
     LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     check_feet_option(r.feet);
-    const warp::Track& curves = m.curves.track;
+    const warp::Track& curves = m.curves.track;  // after the warp: only its turning rate
+    const std::size_t input_frames = curves.frames();
+    const double input_seconds = curves.seconds();
     const StretchTarget target =
-        resolve_stretch_target(r, curves.frames(), curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
+        resolve_stretch_target(r, input_frames, curves.rate, kMotionMinRatio, kMotionMaxRatio, "motion");
     const warp::MotionPlanParams params = plan_params(r.window, m.curves);
     // The input's foot contacts (from its channels) and the analysis (from its curves) read only
     // the input: on a second thread the contacts take no time of their own (100k frames: 90 ms
-    // beside the analysis' 155). Same results for any thread count.
+    // beside the analysis' 155). Same results for any thread count. The contacts read only the
+    // channels of the legs' chains once the legs are found: the others are released first, and
+    // the analysis' copy of the poses takes their memory instead of fresh pages (the curves hold
+    // the motion now; writing needs only the layout).
+    const warp::FootContactLegs legs = contact_legs(r.feet, r.method == "lct", m);
+    for (std::size_t c = 0; c < m.stream.raw.channels.size(); ++c)
+        if (!(c < legs.channels.size() && legs.channels[c])) std::vector<float>().swap(m.stream.raw.channels[c]);
     std::future<warp::FootContactReference> feet_job =
         std::async(params.threads > 1 ? std::launch::async : std::launch::deferred,
-                   [&] { return foot_reference(r.feet, r.method == "lct", m); });
+                   [&] { return foot_reference(legs, m); });
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     const warp::FootContactReference feet = feet_job.get();
-    m.stream.raw.channels = {};  // the curves hold the motion now; writing needs only the layout
+    m.stream.raw.channels = {};
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
@@ -148,7 +161,12 @@ int run_stretch_motion(const StretchRequest& r) {
     if (r.method == "resample") {
         out_curves = warp::resample_motion(curves, target.map, target.output_frames, params.rate_curves);
     } else {
-        warp::MotionWarp w = warp::warp_motion(curves, analysis, target.map, target.output_frames, params);
+        // The input's curves are released as the output is made, which reuses their memory; only
+        // its turning rate is read again (the turn kept, the report).
+        std::vector<bool> keep(m.curves.layout.curves.size());
+        for (std::size_t c = 0; c < keep.size(); ++c) keep[c] = m.curves.layout.curves[c].kind == warp::CurveKind::RootTurn;
+        warp::MotionWarp w = warp::warp_motion_releasing_input(m.curves.track, keep, analysis, target.map,
+                                                               target.output_frames, params);
         out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
         jumps = w.plans.front().jump_count();
         output_windows = w.plans.front().windows.size();
@@ -182,7 +200,7 @@ int run_stretch_motion(const StretchRequest& r) {
         nlohmann::json report;
         report["input"] = r.input;
         report["output"] = r.output;
-        report["input_frames"] = curves.frames();
+        report["input_frames"] = input_frames;
         report["output_frames"] = raw.frames();
         report["rate"] = curves.rate;
         report["method"] = r.method;
@@ -210,7 +228,7 @@ int run_stretch_motion(const StretchRequest& r) {
     }
     if (!r.quiet) {
         std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
-                    r.output.c_str(), curves.frames(), raw.frames(), format_number(curves.rate).c_str(), curves.seconds(),
+                    r.output.c_str(), input_frames, raw.frames(), format_number(curves.rate).c_str(), input_seconds,
                     raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "", 
                     r.method == "resample" ? "" : (std::to_string(analysis.partition.window_count()) + " windows in, " +
                                                     std::to_string(output_windows) + " out, " + std::to_string(jumps) +
@@ -302,7 +320,7 @@ int run_loop_motion(const LoopRequest& r) {
                                   "loop windows of N frames anyway");
     const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
     warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
-    warp::lock_feet(raw, m.stream.skeleton, foot_reference(r.feet, true, m), m.curves.layout.params.root,
+    warp::lock_feet(raw, m.stream.skeleton, foot_reference(contact_legs(r.feet, true, m), m), m.curves.layout.params.root,
                     m.curves.layout.travel_joint, true,
                     warp::loop_sources(loop.begin, loop.distinct, loop.cycles, raw.frames(), curves.frames()));
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);

@@ -32,6 +32,30 @@ struct LegPaths {
     std::vector<JointPose> root;           // one per entry of root_frames
 };
 
+// The joints on the chains from the root down to the legs' ankles (and the travel joint), and
+// their channels: a 60-joint skeleton needs 10 or so of its joints to pose the feet.
+struct ChainColumns {
+    std::vector<char> needed;  // per joint
+    std::vector<long> columns;
+};
+
+ChainColumns chain_columns(const SkeletonChannels& skeleton, const std::vector<LegChain>& legs, int travel_joint) {
+    ChainColumns out;
+    out.needed.assign(skeleton.joints.size(), 0);
+    auto need = [&](long j) {
+        for (; j >= 0 && !out.needed[static_cast<std::size_t>(j)]; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+            out.needed[static_cast<std::size_t>(j)] = 1;
+            for (const auto* cols : {&skeleton.joints[static_cast<std::size_t>(j)].position_columns,
+                                     &skeleton.joints[static_cast<std::size_t>(j)].rotation_columns})
+                for (long c : *cols)
+                    if (c >= 0) out.columns.push_back(c);
+        }
+    };
+    for (const LegChain& leg : legs) need(static_cast<long>(leg.ankle));
+    need(travel_joint);
+    return out;
+}
+
 LegPaths leg_paths(const SkeletonChannels& skeleton, const Track& raw, const std::vector<LegChain>& legs,
                    int travel_joint, const std::vector<std::size_t>& root_frames) {
     const std::size_t n = raw.frames();
@@ -39,21 +63,11 @@ LegPaths leg_paths(const SkeletonChannels& skeleton, const Track& raw, const std
     out.ankle.assign(legs.size(), std::vector<Vec3>(n));
     out.hinge.assign(legs.size(), Vec3::Zero());
     out.root.resize(root_frames.size());
-    // Only the chains from the root down to the ankles (and the travel joint) are posed, and
-    // only their channels read: a 60-joint skeleton needs 10 or so of its joints here.
-    std::vector<char> needed(skeleton.joints.size(), 0);
-    std::vector<long> columns;
-    auto need = [&](long j) {
-        for (; j >= 0 && !needed[static_cast<std::size_t>(j)]; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
-            needed[static_cast<std::size_t>(j)] = 1;
-            for (const auto* cols : {&skeleton.joints[static_cast<std::size_t>(j)].position_columns,
-                                     &skeleton.joints[static_cast<std::size_t>(j)].rotation_columns})
-                for (long c : *cols)
-                    if (c >= 0) columns.push_back(c);
-        }
-    };
-    for (const LegChain& leg : legs) need(static_cast<long>(leg.ankle));
-    need(travel_joint);
+    // Only the chains down to the ankles (and the travel joint) are posed, and only their
+    // channels read.
+    const ChainColumns chains = chain_columns(skeleton, legs, travel_joint);
+    const std::vector<char>& needed = chains.needed;
+    const std::vector<long>& columns = chains.columns;
     std::vector<JointPose> poses;
     std::vector<double> row(skeleton.column_count, 0.0);
     for (std::size_t f = 0; f < n; ++f) {
@@ -174,12 +188,11 @@ Vec3 within_reach(const Vec3& target, const Vec3& hip, const Vec3& knee, const V
 
 }  // namespace
 
-FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input, int up_axis,
-                                           const FootLockParams& params) {
-    FootContactReference ref;
-    ref.up_axis = up_axis;
+FootContactLegs find_contact_legs(const SkeletonChannels& skeleton, const Track& input, int up_axis) {
+    FootContactLegs out;
     const std::size_t n = input.frames();
-    if (skeleton.joints.empty() || n < 4 || input.channel_count() != skeleton.column_count) return ref;
+    out.channels.assign(input.channel_count(), false);
+    if (skeleton.joints.empty() || n < 4 || input.channel_count() != skeleton.column_count) return out;
     // The feet are the lowest leaves on average: every k-th frame of a long clip finds them as
     // well as all of its frames (and costs a fraction of posing every joint of every frame).
     const std::size_t stride = std::max<std::size_t>(1, n / 2000);
@@ -193,12 +206,30 @@ FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, con
         looked = &sparse;
     }
     const Footfalls footfalls = detect_footfalls(skeleton, *looked, up_axis);
-    if (footfalls.feet.empty()) return ref;
-    std::vector<double> row(skeleton.column_count);
-    for (std::size_t c = 0; c < row.size(); ++c) row[c] = input.channels[c][0];
-    const std::vector<LegChain> legs = find_leg_chains(skeleton, footfalls.feet, row.data());
+    if (footfalls.feet.empty()) return out;
+    out.first_row.resize(skeleton.column_count);
+    for (std::size_t c = 0; c < out.first_row.size(); ++c) out.first_row[c] = input.channels[c][0];
+    out.legs = find_leg_chains(skeleton, footfalls.feet, out.first_row.data());
+    if (out.legs.empty()) return out;
+    out.channels[0] = true;  // the track's length
+    for (long c : chain_columns(skeleton, out.legs, -1).columns) out.channels[static_cast<std::size_t>(c)] = true;
+    return out;
+}
+
+FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input, int up_axis,
+                                           const FootLockParams& params) {
+    return measure_foot_contacts(skeleton, input, find_contact_legs(skeleton, input, up_axis), up_axis, params);
+}
+
+FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input,
+                                           const FootContactLegs& found, int up_axis, const FootLockParams& params) {
+    FootContactReference ref;
+    ref.up_axis = up_axis;
+    const std::size_t n = input.frames();
+    if (found.legs.empty()) return ref;
+    const std::vector<LegChain>& legs = found.legs;
     std::vector<JointPose> rest;
-    forward_kinematics(rest, skeleton, row.data());
+    forward_kinematics(rest, skeleton, found.first_row.data());
     const LegPaths paths = leg_paths(skeleton, input, legs, -1, {});
     double slide = 0.0;
     std::size_t frames = 0;

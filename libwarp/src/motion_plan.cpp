@@ -463,9 +463,13 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
     return a;
 }
 
-MotionWarp warp_motion(const Track& curves,
-                       const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
-                       const MotionPlanParams& params) {
+namespace {
+
+// release: when not null (it is `curves` itself), the shared plan's output is made releasing the
+// channels `keep` does not mark; only a Shared, not continued, warp reads nothing after that.
+MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
+                                 std::size_t output_frames, const MotionPlanParams& params, Track* release,
+                                 const std::vector<bool>* keep) {
     MotionWarp w;
     if (analysis.continued > 0) {
         // The plan of the continued clip; its edge windows hold the continuation, cut off again.
@@ -500,7 +504,8 @@ MotionWarp warp_motion(const Track& curves,
                                                             analysis.partition, analysis.window, params);
         return plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     }();
-    w.curves = apply_plan(curves, shared, BellShape::Smooth, params.threads);
+    w.curves = release ? apply_plan_releasing_input(*release, shared, BellShape::Smooth, params.threads, *keep)
+                       : apply_plan(curves, shared, BellShape::Smooth, params.threads);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);
     if (params.phase == GroupPhase::Shared) return w;
@@ -522,6 +527,19 @@ MotionWarp warp_motion(const Track& curves,
         w.partitions.push_back(p);
     }
     return w;
+}
+
+}  // namespace
+
+MotionWarp warp_motion(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
+                       std::size_t output_frames, const MotionPlanParams& params) {
+    return warp_motion_releasing(curves, analysis, map, output_frames, params, nullptr, nullptr);
+}
+
+MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep, const MotionAnalysis& analysis,
+                                       const TimeMap& map, std::size_t output_frames, const MotionPlanParams& params) {
+    const bool releases = analysis.continued == 0 && params.phase == GroupPhase::Shared;
+    return warp_motion_releasing(curves, analysis, map, output_frames, params, releases ? &curves : nullptr, &keep);
 }
 
 Track resample_motion(const Track& curves, const TimeMap& map, std::size_t output_frames,

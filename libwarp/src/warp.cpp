@@ -181,15 +181,20 @@ void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const P
     }
 }
 
-Track apply_plan_on_threads(const Track& input, const Plan& plan, BellCache& bells, unsigned threads) {
+// release: when not null, input channels it does not keep are emptied (their memory returned
+// to the heap) as soon as their output is made.
+Track apply_plan_on_threads(const Track& input, const Plan& plan, BellCache& bells, unsigned threads,
+                            Track* release = nullptr, const std::vector<bool>* keep = nullptr) {
     assert(check_plan(plan).empty());
     assert(input.frames() == plan.input_frames);
     Track out;
     out.rate = input.rate;
     out.channels.resize(input.channel_count());
+    const std::size_t n = input.frames();
     const PlanTables tables = plan_tables(plan, bells);
     parallel_for(input.channel_count(), threads, [&](std::size_t c, std::size_t) {
-        warp_channel(out.channels[c], input.channels[c].data(), input.frames(), plan, tables);
+        warp_channel(out.channels[c], input.channels[c].data(), n, plan, tables);
+        if (release && !(c < keep->size() && (*keep)[c])) std::vector<float>().swap(release->channels[c]);
     });
     return out;
 }
@@ -208,6 +213,12 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape, unsigned
 
 Track apply_plan(const Track& input, const Plan& plan, BellCache& bells) {
     return apply_plan_on_threads(input, plan, bells, 1);
+}
+
+Track apply_plan_releasing_input(Track& input, const Plan& plan, BellShape shape, unsigned threads,
+                                 const std::vector<bool>& keep) {
+    BellCache bells(shape);
+    return apply_plan_on_threads(input, plan, bells, threads, &input, &keep);
 }
 
 Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShape shape) {

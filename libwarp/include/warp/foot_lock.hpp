@@ -72,6 +72,19 @@ struct FootContactReference {
 FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input, int up_axis,
                                            const FootLockParams& params = {});
 
+// The same in two steps, for a caller that frees memory in between: first the legs whose feet
+// touch the ground (found on a sparse sample of the frames) and the input's first frame; the
+// measurement then reads only the channels marked in `channels` (the chains from the root to
+// the ankles, and channel 0, which gives the track its length), so the others may be released.
+struct FootContactLegs {
+    std::vector<LegChain> legs;    // empty: no legs, nothing to measure
+    std::vector<double> first_row; // frame 0 of every channel
+    std::vector<bool> channels;    // per input channel: read by the measurement
+};
+FootContactLegs find_contact_legs(const SkeletonChannels& skeleton, const Track& input, int up_axis);
+FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input,
+                                           const FootContactLegs& legs, int up_axis, const FootLockParams& params = {});
+
 struct FootLockReport {
     std::size_t contacts = 0;        // contacts found in the output (over both legs)
     std::size_t held = 0;            // of them, held (they slid more than the input's)

@@ -311,6 +311,24 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
 
+TEST_CASE("tfwarp loop says when its cycles turn, so that its heading snaps back at the wrap, and in place does not", "[motion_stretch]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    tfwarp_test::TempDir tmp;
+    const std::string turning = dir + "/bvhpython_test_freebvh.bvh";
+    const tfwarp_test::Run travel = tfwarp_test::run_tfwarp({"loop", turning, tmp.file("t.bvh")});
+    REQUIRE(travel.status == 0);
+    CHECK(travel.err.find("note: the loop turns") != std::string::npos);
+    CHECK(travel.err.find("heading snaps back at the wrap") != std::string::npos);
+    const tfwarp_test::Run inplace = tfwarp_test::run_tfwarp({"loop", turning, tmp.file("i.bvh"), "--root", "inplace"});
+    REQUIRE(inplace.status == 0);
+    CHECK(inplace.err.find("turns") == std::string::npos);
+    const tfwarp_test::Run straight =
+        tfwarp_test::run_tfwarp({"loop", dir + "/bandai1_walk_normal_001.bvh", tmp.file("s.bvh")});
+    REQUIRE(straight.status == 0);
+    CHECK(straight.err.find("turns") == std::string::npos);
+}
+
 TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn and that it took it out, and resample does not", "[motion_stretch]") {
     // bvhpython's walk turns 180 degrees and every whole cycle in it turns (bench/RESULTS.md,
     // motion): the cycles added by the stretch turn too; the tool takes that turn back out

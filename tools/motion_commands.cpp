@@ -333,6 +333,16 @@ int run_loop_motion(const LoopRequest& r) {
                 static_cast<double>(raw.frames()) / static_cast<double>(r.cycles), format_number(raw.rate).c_str(),
                 raw.seconds(),
                 window_note(analysis, "--window", r.window > 0).c_str(), root_note.c_str());
+    // Travel keeps the cycles' turn as it keeps their travel: a loop of a walk round a corner,
+    // played on repeat frame by frame, snaps its heading back at the wrap as it does its
+    // position. Said, since only its position is expected to.
+    const double turn = warp::total_turn_degrees(m.curves.layout, loop.curves);
+    if (std::abs(turn) > 45.0)
+        std::fprintf(stderr,
+                     "tfwarp: note: the loop turns %.0f degrees (its cycles turn, as the input does there): "
+                     "played on repeat its heading snaps back at the wrap unless the player carries the root's "
+                     "motion on; --root inplace makes a loop that does not turn\n",
+                     turn);
     return 0;
 }
 

@@ -127,3 +127,26 @@ TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window
     const PhaseMatchedPartition bare = phase_matched_partition(distance_of(clip), 96.5, PhaseMatchParams{e, 0.06, 0});
     CHECK(bare.partition.radii[1] < 8);
 }
+
+TEST_CASE("pose distances shared out over threads are the values of one thread", "[motion_partition]") {
+    // Long enough for several runs of frames and of pairs per thread.
+    const Track t = gait(40000, [](double f) { return 33.0 + 2.0 * std::sin(f / 3000.0); });
+    const std::vector<double> scale{0.7, 1.3, 0.9};
+    const PoseDistance one(t, {0, 1, 2}, scale, 1);
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<std::size_t> frame(0, t.frames() - 1);
+    std::vector<std::size_t> a(5000), b(5000);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        a[k] = frame(rng);
+        b[k] = frame(rng);
+    }
+    for (unsigned threads : {2u, 3u, 8u}) {
+        INFO("threads = " << threads);
+        const PoseDistance many(t, {0, 1, 2}, scale, threads);
+        CHECK(many.mismatches(a, b, 12) == one.mismatches(a, b, 12));
+        CHECK(many.squared_mismatch_at_lags(30, 7, 12) == one.squared_mismatch_at_lags(30, 7, 12));
+    }
+    // And the threaded values are those of the one-pair form.
+    const std::vector<double> m = one.mismatches(a, b, 12);
+    for (std::size_t k = 0; k < a.size(); k += 97) CHECK(m[k] == one.mismatch(a[k], b[k], 12));
+}

@@ -4,20 +4,35 @@
 #include <cmath>
 #include <cstring>
 
+#include "parallel_for.hpp"
 #include "squared_sum_lanes.hpp"
 
 namespace warp {
 
 PoseDistance::PoseDistance(const Track& curves, const std::vector<std::size_t>& channels,
-                           const std::vector<double>& scale)
-    : frames_(curves.frames()) {
-    for (std::size_t c : channels) {
+                           const std::vector<double>& scale, unsigned threads)
+    : x_(channels.size()), frames_(curves.frames()), threads_(std::max(1u, threads)) {
+    parallel_for(channels.size(), threads_, [&](std::size_t k, std::size_t) {
+        const std::size_t c = channels[k];
         std::vector<float> v(curves.channels[c].begin(), curves.channels[c].end());
         const double s = scale[c];
         for (float& f : v) f = static_cast<float>(f / s);
-        x_.push_back(std::move(v));
-    }
+        x_[k] = std::move(v);
+    });
 }
+
+namespace {
+
+// [0, count) in `parts` runs of about equal length, at least `least` items each: the runs'
+// bounds (parts + 1 of them, fewer runs when count is small).
+std::vector<std::size_t> runs(std::size_t count, unsigned parts, std::size_t least) {
+    const std::size_t k = std::max<std::size_t>(1, std::min<std::size_t>(parts, count / std::max<std::size_t>(1, least)));
+    std::vector<std::size_t> bounds(k + 1);
+    for (std::size_t i = 0; i <= k; ++i) bounds[i] = count * i / k;
+    return bounds;
+}
+
+}  // namespace
 
 double PoseDistance::mismatch(std::size_t a, std::size_t b, std::size_t radius) const {
     const long r = static_cast<long>(radius), n = static_cast<long>(frames_);
@@ -77,23 +92,40 @@ void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t 
 
 std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
                                              std::size_t radius) const {
-    std::vector<double> out(a.size());
+    // Each pair's sum is its own (in lanes or not), so runs of pairs on threads give the same values.
+    const std::vector<std::size_t> bounds = runs(a.size(), threads_, 256);
+    std::vector<std::vector<double>> parts(bounds.size() - 1);
+    parallel_for(parts.size(), threads_,
+                 [&](std::size_t i, std::size_t) { parts[i] = mismatches_in(a, b, bounds[i], bounds[i + 1], radius); });
+    std::vector<double> out;
+    out.reserve(a.size());
+    for (const std::vector<double>& part : parts) out.insert(out.end(), part.begin(), part.end());
+    return out;
+}
+
+// mismatches for the pairs [first, last).
+std::vector<double> PoseDistance::mismatches_in(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
+                                                std::size_t first, std::size_t last, std::size_t radius) const {
+    std::vector<double> out(last - first);
     const long r = static_cast<long>(radius);
     std::size_t k = 0;
     auto inside = [&](std::size_t f) { return f >= radius && f + radius <= frames_; };
-    while (k < a.size()) {
-        bool lanes = !x_.empty() && radius > 0 && a.size() - k >= kLanes;
-        for (std::size_t l = 0; lanes && l < kLanes; ++l) lanes = inside(a[k + l]) && inside(b[k + l]);
+    const std::size_t* const pa_all = a.data() + first;
+    const std::size_t* const pb_all = b.data() + first;
+    const std::size_t count = last - first;
+    while (k < count) {
+        bool lanes = !x_.empty() && radius > 0 && count - k >= kLanes;
+        for (std::size_t l = 0; lanes && l < kLanes; ++l) lanes = inside(pa_all[k + l]) && inside(pb_all[k + l]);
         if (!lanes) {
-            out[k] = mismatch(a[k], b[k], radius);
+            out[k] = mismatch(pa_all[k], pb_all[k], radius);
             ++k;
             continue;
         }
         // Every pair has the whole span [-radius, radius): frame f + i is xi[f - radius], i + radius = j.
         std::size_t pa[kLanes], pb[kLanes];
         for (std::size_t l = 0; l < kLanes; ++l) {
-            pa[l] = a[k + l] - radius;
-            pb[l] = b[k + l] - radius;
+            pa[l] = pa_all[k + l] - radius;
+            pb[l] = pb_all[k + l] - radius;
         }
         SquaredSumLanes sums;
         for (const std::vector<float>& x : x_) {
@@ -150,29 +182,38 @@ std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::siz
         const std::size_t lag = lag_first + k;
         if (lag < n && !x_.empty()) prefix[k].assign(n - lag + 1, 0.0);
     }
-    std::vector<double> e(count * kBlock);
-    for (std::size_t t0 = 0; t0 < n; t0 += kBlock) {
-        std::fill(e.begin(), e.end(), 0.0);
-        const std::size_t t1 = std::min(n, t0 + kBlock);
-        for (const std::vector<float>& x : x_)
-            for (std::size_t k = 0; k < count; ++k) {
-                const std::size_t lag = lag_first + k;
-                if (lag >= n) continue;
-                double* ek = e.data() + k * kBlock;
-                const std::size_t end = std::min(t1, n - lag);
-                for (std::size_t t = t0; t < end; ++t) {
-                    const double v = static_cast<double>(x[t + lag]) - x[t];
-                    ek[t - t0] += v * v;
+    // Each frame's squared difference (summed over the channels) goes to prefix[k][t + 1], the
+    // blocks on threads (each frame's sum is its own); the prefix sums then run in frame order,
+    // pk[t + 1] = pk[t] + e[t] as one pass would add them.
+    const std::size_t blocks = (n + kBlock - 1) / kBlock;
+    const std::vector<std::size_t> bounds = runs(blocks, threads_, 16);
+    parallel_for(bounds.size() - 1, threads_, [&](std::size_t part, std::size_t) {
+        std::vector<double> e(count * kBlock);
+        for (std::size_t block = bounds[part]; block < bounds[part + 1]; ++block) {
+            const std::size_t t0 = block * kBlock, t1 = std::min(n, t0 + kBlock);
+            std::fill(e.begin(), e.end(), 0.0);
+            for (const std::vector<float>& x : x_)
+                for (std::size_t k = 0; k < count; ++k) {
+                    const std::size_t lag = lag_first + k;
+                    if (lag >= n) continue;
+                    double* ek = e.data() + k * kBlock;
+                    const std::size_t end = std::min(t1, n - lag);
+                    for (std::size_t t = t0; t < end; ++t) {
+                        const double v = static_cast<double>(x[t + lag]) - x[t];
+                        ek[t - t0] += v * v;
+                    }
                 }
+            for (std::size_t k = 0; k < count; ++k) {
+                if (prefix[k].empty()) continue;
+                const std::size_t end = std::min(t1, n - (lag_first + k));
+                std::copy(e.data() + k * kBlock, e.data() + k * kBlock + (end > t0 ? end - t0 : 0),
+                          prefix[k].data() + t0 + 1);
             }
-        for (std::size_t k = 0; k < count; ++k) {
-            const std::size_t lag = lag_first + k;
-            if (prefix[k].empty()) continue;
-            const double* ek = e.data() + k * kBlock;
-            double* pk = prefix[k].data();
-            const std::size_t end = std::min(t1, n - lag);
-            for (std::size_t t = t0; t < end; ++t) pk[t + 1] = pk[t] + ek[t - t0];
         }
+    });
+    for (std::size_t k = 0; k < count; ++k) {
+        double* pk = prefix[k].data();
+        for (std::size_t t = 0; t + 1 < prefix[k].size(); ++t) pk[t + 1] = pk[t] + pk[t + 1];
     }
     for (std::size_t k = 0; k < count; ++k) {
         if (prefix[k].empty()) continue;

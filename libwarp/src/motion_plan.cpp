@@ -119,8 +119,8 @@ Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels,
 
 // spread: spreads(curves), measured once by the caller.
 PoseDistance pose_distance(const Track& curves, const std::vector<std::size_t>& channels,
-                           const std::vector<double>& spread) {
-    return PoseDistance(curves, moving(channels, spread), pose_scales(spread));
+                           const std::vector<double>& spread, unsigned threads = 1) {
+    return PoseDistance(curves, moving(channels, spread), pose_scales(spread), threads);
 }
 
 // The analysis' spreads when they are those of `curves` (the clip it measured), else measured.
@@ -146,7 +146,8 @@ PlannerParams motion_planner_params(const Track& curves, const std::vector<std::
     if (planner.join_cost) return planner;
     std::size_t radius = 0;
     for (std::size_t r : p.radii) radius = std::max(radius, r);
-    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels, spread), std::max<std::size_t>(1, radius),
+    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels, spread, params.threads),
+                                                       std::max<std::size_t>(1, radius),
                                                        continued, curves.frames() - continued);
     planner.jump_radius = 0;
     planner.recovery_frames = window;
@@ -275,9 +276,10 @@ double window_side_mismatch(const Track& curves, std::size_t b, std::size_t L, l
 
 // Per window: the better of its two sides (window_side_mismatch). Sides that lie wholly inside
 // the clip go eight at a time, sides of one length together (the lanes step through their
-// frames in step); the rest one by one. The same values as one by one.
+// frames in step), the batches on up to `threads` threads; the rest one by one. The same values
+// as one by one.
 std::vector<double> window_mismatches(const Track& curves, const Partition& p, const std::vector<std::size_t>& used,
-                                      const std::vector<double>& scale) {
+                                      const std::vector<double>& scale, unsigned threads) {
     const std::size_t J = p.window_count();
     const std::size_t n = curves.frames();
     std::vector<double> mismatch(J, INFINITY);
@@ -298,10 +300,20 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
     std::stable_sort(whole.begin(), whole.end(), [](const Side& x, const Side& y) { return x.length < y.length; });
     std::vector<const float*> x(used.size());
     for (std::size_t k = 0; k < used.size(); ++k) x[k] = curves.channels[used[k]].data();
+    // The batches first (up to eight sides of one length), then each batch's sides measured on
+    // the threads into their own slots; each window then takes the better of its sides.
+    std::vector<std::size_t> batch_first;
     for (std::size_t first = 0; first < whole.size();) {
-        const std::size_t L = whole[first].length;
         std::size_t last = first;
-        while (last < whole.size() && last - first < kLanes && whole[last].length == L) ++last;
+        while (last < whole.size() && last - first < kLanes && whole[last].length == whole[first].length) ++last;
+        batch_first.push_back(first);
+        first = last;
+    }
+    batch_first.push_back(whole.size());
+    std::vector<double> side_mismatch(whole.size());
+    parallel_for(batch_first.size() - 1, threads, [&](std::size_t batch, std::size_t) {
+        const std::size_t first = batch_first[batch], last = batch_first[batch + 1];
+        const std::size_t L = whole[first].length;
         // A short batch repeats its last side in the spare lanes.
         std::size_t at[kLanes], other[kLanes];
         for (std::size_t l = 0; l < kLanes; ++l) {
@@ -321,20 +333,21 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
                 const Double2 d3 = Double2{xi[other[6]] - xi[at[6]], xi[other[7]] - xi[at[7]]} / sc;
                 sums.add(d0, d1, d2, d3);
             }
-        for (std::size_t l = 0; l < last - first; ++l) {
-            const double m = std::sqrt(sums.lane(l) / static_cast<double>(L * used.size()));
-            double& best = mismatch[whole[first + l].window];
-            best = std::min(best, m);
-        }
-        first = last;
+        for (std::size_t l = 0; l < last - first; ++l)
+            side_mismatch[first + l] = std::sqrt(sums.lane(l) / static_cast<double>(L * used.size()));
+    });
+    for (std::size_t i = 0; i < whole.size(); ++i) {
+        double& best = mismatch[whole[i].window];
+        best = std::min(best, side_mismatch[i]);
     }
     return mismatch;
 }
 
 std::vector<double> window_costs(const Track& curves, const Partition& p, const std::vector<std::size_t>& channels,
-                                 double protect_ratio, const std::vector<double>& spread) {
+                                 double protect_ratio, const std::vector<double>& spread, unsigned threads = 1) {
     const std::size_t J = p.window_count();
-    const std::vector<double> mismatch = window_mismatches(curves, p, moving(channels, spread), pose_scales(spread));
+    const std::vector<double> mismatch =
+        window_mismatches(curves, p, moving(channels, spread), pose_scales(spread), threads);
     std::vector<double> interior;
     for (std::size_t j = 1; j + 1 < J; ++j)
         if (std::isfinite(mismatch[j])) interior.push_back(mismatch[j]);
@@ -420,17 +433,17 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         pmp.continued = pmp.radius;
     }
     PhaseMatchedPartition pm =
-        phase_matched_partition(pmp.continued > 0 ? pose_distance(continued, all, continued_spread)
-                                                  : pose_distance(curves, all, spread),
+        phase_matched_partition(pmp.continued > 0 ? pose_distance(continued, all, continued_spread, params.threads)
+                                                  : pose_distance(curves, all, spread, params.threads),
                                 c, pmp);
     if (pmp.continued > 0 && pm.partition.window_count() < 3) {  // no whole cycle even so
         pmp.continued = 0;
-        pm = phase_matched_partition(pose_distance(curves, all, spread), c, pmp);
+        pm = phase_matched_partition(pose_distance(curves, all, spread, params.threads), c, pmp);
     }
     const Track& measured = pmp.continued > 0 ? continued : curves;
     a.spread = pmp.continued > 0 ? continued_spread : spread;
     a.seam_mismatch = pm.seam_mismatch;
-    a.cost = window_costs(measured, pm.partition, all, params.protect_ratio, a.spread);
+    a.cost = window_costs(measured, pm.partition, all, params.protect_ratio, a.spread, params.threads);
     if (pmp.continued > 0) {
         a.continued = pmp.continued;
         a.continued_period = period;

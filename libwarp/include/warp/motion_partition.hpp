@@ -22,8 +22,11 @@ namespace warp {
 class PoseDistance {
 public:
     PoseDistance() = default;
-    // scale: one per channel of `curves` (only `channels` are read); > 0.
-    PoseDistance(const Track& curves, const std::vector<std::size_t>& channels, const std::vector<double>& scale);
+    // scale: one per channel of `curves` (only `channels` are read); > 0. threads: the copy and
+    // the whole-clip queries (mismatches, squared_mismatch_at_lags) share their frames or pairs
+    // out over up to this many threads; each value is summed as on one, so the same values.
+    PoseDistance(const Track& curves, const std::vector<std::size_t>& channels, const std::vector<double>& scale,
+                 unsigned threads = 1);
 
     std::size_t frames() const { return frames_; }
     // RMS (over channels and i in [-radius, radius)) of the difference between frame b + i and
@@ -45,8 +48,12 @@ public:
                                                               std::size_t radius) const;
 
 private:
+    std::vector<double> mismatches_in(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
+                                      std::size_t first, std::size_t last, std::size_t radius) const;
+
     std::vector<std::vector<float>> x_;  // scaled curves
     std::size_t frames_ = 0;
+    unsigned threads_ = 1;
 };
 
 // The join cost the planner uses for motion: how unlike the frames around `to` are to those

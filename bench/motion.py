@@ -498,7 +498,7 @@ def main():
              "frames at each join both feet are low and move apart; moving the root cannot hold both);",
              "travel per cycle 0.93 / 0.97 (the input's cycle is measured on a curved path, the output's",
              "repeats walk straight). The 2-cycle loop is unchanged: in place it is seamless, with travel",
-             "the heading snaps back by the 282 degrees two cycles turn at the wrap (max jump 3.65x p99).",
+             "the heading snaps back by the 282 degrees two cycles turn at the wrap (max jump 3.65x p99), which tfwarp loop now says.",
              "The kick (bandai1_kick_normal_001, not a walk and not in the table) turns 1079 degrees and",
              "now keeps them (before: x2 / x3.5 1292 / 1739).",
              "Foot slide reference: the input's steady frames, the outer half-cycle of the clip taking the",

@@ -150,3 +150,53 @@ TEST_CASE("pose distances shared out over threads are the values of one thread",
     const std::vector<double> m = one.mismatches(a, b, 12);
     for (std::size_t k = 0; k < a.size(); k += 97) CHECK(m[k] == one.mismatch(a[k], b[k], 12));
 }
+
+TEST_CASE("a pose join cost's run of landings is its one-by-one costs, edges and a continued clip's limits too", "[motion_partition]") {
+    const Track t = gait(3000, [](double) { return 33.0; });
+    const PoseJoinCost join(distance_of(t), 12, 40, 2900);
+    for (std::size_t from : {std::size_t{5}, std::size_t{700}, std::size_t{2950}}) {
+        for (std::size_t first : {std::size_t{0}, std::size_t{30}, std::size_t{1200}, std::size_t{2980}}) {
+            double run[19];
+            join.costs(from, first, 19, 0, run);
+            for (std::size_t k = 0; k < 19; ++k) {
+                INFO("from " << from << " to " << first + k);
+                const double one = join.cost(from, first + k, 0);
+                CHECK(((run[k] == one) || (std::isnan(run[k]) && std::isnan(one))));
+            }
+        }
+    }
+}
+
+TEST_CASE("a plan whose landing costs are asked on threads is the plan of one thread", "[motion_partition][planner]") {
+    const Track t = gait(20000, [](double f) { return 33.0 + 1.5 * std::sin(f / 900.0); });
+    const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.0);
+    const std::vector<double> cost(pm.partition.window_count(), 0.0);
+    PlannerParams params;
+    params.join_cost = std::make_shared<PoseJoinCost>(distance_of(t), 16);
+    params.recovery_frames = 33;
+    params.free_shift_cost = params.protect_cost;
+    params.shift_frames = 3;
+    for (double r : {0.7, 2.0, 3.3}) {
+        INFO("r = " << r);
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * t.frames())) + 5;
+        params.threads = 1;
+        const Plan one = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
+        params.threads = 2;
+        const Plan two = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
+        REQUIRE(one.windows.size() == two.windows.size());
+        CHECK(one.output_frames() == m);
+        for (std::size_t k = 0; k < one.windows.size(); ++k) {
+            CHECK(one.windows[k].in_begin == two.windows[k].in_begin);
+            CHECK(one.windows[k].length == two.windows[k].length);
+        }
+        CHECK(one.radii == two.radii);
+        // The join costs did choose: without them some jump lands elsewhere.
+        PlannerParams blind = params;
+        blind.join_cost = nullptr;
+        const Plan unjoined = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, blind);
+        bool differs = unjoined.windows.size() != one.windows.size();
+        for (std::size_t k = 0; !differs && k < one.windows.size(); ++k)
+            differs = unjoined.windows[k].in_begin != one.windows[k].in_begin;
+        CHECK(differs);
+    }
+}

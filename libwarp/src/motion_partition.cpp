@@ -163,6 +163,28 @@ double PoseJoinCost::cost(std::size_t from, std::size_t to, std::size_t) const {
     return known_[to - start];
 }
 
+void PoseJoinCost::costs(std::size_t from, std::size_t to_first, std::size_t count, std::size_t, double* out) const {
+    // Landings before first_ (or a jump from beyond last_) cost infinity, as in cost(); the rest
+    // are mismatch(from, to, radius_), which mismatch_at_landings gives for any landing (in lanes
+    // where the whole span exists, one by one elsewhere), as cost() does.
+    std::size_t k = 0;
+    for (; k < count && (to_first + k < first_ || from > last_); ++k) out[k] = std::numeric_limits<double>::infinity();
+    const std::size_t n = distance_.frames(), r = radius_;
+    while (k < count) {
+        const std::size_t to = to_first + k;
+        if (n < 2 * r + kLandings || to < r || to + r > n) {
+            out[k++] = distance_.mismatch(from, to, r);
+            continue;
+        }
+        // A whole block of lanes from `to` (or the last one that fits), as few landings as
+        // a run asks for would go one by one.
+        const std::size_t start = std::min(n - r - (kLandings - 1), to);
+        double block[kLandings];
+        distance_.mismatch_at_landings(block, from, start, kLandings, r);
+        for (; k < count && to_first + k < start + kLandings; ++k) out[k] = block[to_first + k - start];
+    }
+}
+
 std::vector<double> PoseDistance::squared_mismatch_at_lag(std::size_t lag, std::size_t radius) const {
     return std::move(squared_mismatch_at_lags(lag, 1, radius).front());
 }

@@ -150,6 +150,7 @@ PlannerParams motion_planner_params(const Track& curves, const std::vector<std::
                                                        std::max<std::size_t>(1, radius),
                                                        continued, curves.frames() - continued);
     planner.jump_radius = 0;
+    planner.threads = params.threads;  // PoseJoinCost::costs needs no lock
     planner.recovery_frames = window;
     planner.free_shift_cost = planner.protect_cost;
     planner.shift_frames =

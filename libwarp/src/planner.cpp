@@ -6,6 +6,8 @@
 
 #include "warp/error.hpp"
 
+#include "parallel_for.hpp"
+
 namespace warp {
 
 namespace {
@@ -226,17 +228,29 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
     std::vector<double> cost(static_cast<std::size_t>(width), INFINITY), next;
     std::vector<signed char> choice(K * static_cast<std::size_t>(width), 0);
     cost[static_cast<std::size_t>(-lo)] = 0.0;
-    std::vector<double> c(static_cast<std::size_t>(2 * W + 1));
-    for (std::size_t i = 0; i < K; ++i) {
+    // Every jump's landing costs first (they do not depend on the choices), on the planner's
+    // threads: c[d + W] for jump i is its cost when window ks[i] starts d frames earlier.
+    const std::size_t C = static_cast<std::size_t>(2 * W + 1);
+    std::vector<double> landing_costs(K * C);
+    parallel_for(K, K >= 64 ? params.threads : 1, [&](std::size_t i, std::size_t) {
         const Segment& prev = plan.windows[ks[i] - 1];
         const Segment& s = plan.windows[ks[i]];
         const std::size_t from = prev.in_begin + prev.length;
-        for (long d = -W; d <= W; ++d) {
-            const long begin = static_cast<long>(s.in_begin) - d;
-            const bool ok = begin >= 0 && static_cast<long>(s.length) + d >= 2 &&
-                            static_cast<std::size_t>(begin) + s.length + static_cast<std::size_t>(d) <= plan.input_frames;
-            c[static_cast<std::size_t>(d + W)] = ok ? params.join_cost->cost(from, static_cast<std::size_t>(begin), params.jump_radius) : INFINITY;
-        }
+        // The landings a move may make: the window starts d frames earlier (begin = in_begin - d)
+        // and ends where it did, so it must start at or after frame 0 and keep 2 frames, and
+        // end inside the input. A run of landings [first_to, last_to].
+        const long in_begin = static_cast<long>(s.in_begin), length = static_cast<long>(s.length);
+        const long first_to = std::max(0L, in_begin - W), last_to = std::min(in_begin + W, in_begin + length - 2);
+        double* c = landing_costs.data() + i * C;
+        std::fill(c, c + C, INFINITY);
+        if (last_to < first_to || s.in_begin + s.length > plan.input_frames) return;
+        double lane[2 * 127 + 1];
+        params.join_cost->costs(from, static_cast<std::size_t>(first_to), static_cast<std::size_t>(last_to - first_to + 1),
+                                params.jump_radius, lane);
+        for (long to = first_to; to <= last_to; ++to) c[static_cast<std::size_t>(in_begin - to + W)] = lane[to - first_to];
+    });
+    for (std::size_t i = 0; i < K; ++i) {
+        const double* c = landing_costs.data() + i * C;
         next.assign(static_cast<std::size_t>(width), INFINITY);
         for (long sum = lo; sum <= hi; ++sum) {
             const double base = cost[static_cast<std::size_t>(sum - lo)];

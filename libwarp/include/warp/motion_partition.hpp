@@ -64,13 +64,16 @@ private:
 // The planner asks for the landings of one jump one after another, the latest first (a jump's
 // shifts, warp/planner.hpp): a landing that is not at hand is computed with the kLandings - 1
 // before it (PoseDistance::mismatch_at_landings, the same values, for about the price of one),
-// kept for the next calls. Calls from several threads are serialised.
+// kept for the next calls. Calls from several threads are serialised; costs() (a run of
+// landings in lanes, nothing kept) needs no lock.
 class PoseJoinCost : public JoinCostModel {
 public:
     PoseJoinCost(PoseDistance distance, std::size_t radius, std::size_t first = 0,
                  std::size_t last = std::numeric_limits<std::size_t>::max())
         : distance_(std::move(distance)), radius_(radius), first_(first), last_(last) {}
     double cost(std::size_t from, std::size_t to, std::size_t radius) const override;
+    void costs(std::size_t from, std::size_t to_first, std::size_t count, std::size_t radius,
+               double* out) const override;
 
     static constexpr std::size_t kLandings = 8;
 

@@ -18,6 +18,13 @@ namespace warp {
 struct JoinCostModel {
     virtual ~JoinCostModel() = default;
     virtual double cost(std::size_t from, std::size_t to, std::size_t radius) const = 0;
+    // out[k] = cost(from, to_first + k, radius) for k < count: the same values. The planner asks
+    // for a jump's landings this way, from up to PlannerParams::threads threads at once, so a
+    // model used with threads > 1 must allow concurrent calls (the default asks cost()).
+    virtual void costs(std::size_t from, std::size_t to_first, std::size_t count, std::size_t radius,
+                       double* out) const {
+        for (std::size_t k = 0; k < count; ++k) out[k] = cost(from, to_first + k, radius);
+    }
 };
 
 struct PlannerParams {
@@ -73,6 +80,9 @@ struct PlannerParams {
     // (audio: no buzz at large factors).
     std::size_t noise_repeat_frames = 0;
     std::size_t shift_frames = 24;
+    // The landings' join costs (join_cost->costs) of all the jumps that share an offset are
+    // asked on up to this many threads before the shifts are chosen: the same plan for any count.
+    unsigned threads = 1;
     // With join_cost: every jump between periodic windows (cost < free_shift_cost, no
     // protected window in the one it lands on) lands on the sub-sample lag at which its join
     // matches best (the join cost's minimum, parabola through three whole lags), the fraction

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "warp/vector_clones.hpp"
+
 #include "trig_kernels.hpp"
 
 namespace warp {
@@ -14,10 +16,10 @@ constexpr double kDegrees = 180.0 / kPi;
 // Frames per block of the curve forms: their scratch stays in the first-level cache.
 constexpr std::size_t kBlock = 256;
 
-// The curve forms also as AVX2 code, chosen at load time where the processor has it: four
-// doubles a vector instead of SSE2's two. The same operations in the same order (no FMA), so
-// the same results either way.
-#define TFWARP_CURVE_FORM __attribute__((target_clones("avx2", "default")))
+// The curve forms (TFWARP_CURVE_FORM) also as AVX2 code, chosen at load time where the
+// processor has it: four doubles a vector instead of SSE2's two. The same operations in the
+// same order (no FMA), so the same results either way.
+#define TFWARP_CURVE_FORM WARP_VECTOR_CLONES
 
 int axis_of(char c) { return c - 'X'; }
 

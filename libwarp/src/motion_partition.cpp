@@ -146,16 +146,15 @@ std::vector<double> PoseDistance::mismatches_in(const std::vector<std::size_t>& 
 }
 
 double PoseJoinCost::cost(std::size_t from, std::size_t to, std::size_t) const {
-    if (to < first_ || from > last_) return std::numeric_limits<double>::infinity();
-    const std::size_t n = distance_.frames(), r = radius_;
+    if (barred(from, to)) return std::numeric_limits<double>::infinity();
+    const std::size_t r = radius_;
     std::lock_guard<std::mutex> lock(known_mutex_);
     if (known_count_ > 0 && from == known_from_ && to >= known_to_ && to - known_to_ < known_count_)
         return known_[to - known_to_];
     // Landings with the whole span on both sides go in lanes: this one and the kLandings - 1
     // before it (or the nearest block of lanes that holds it).
-    if (n < 2 * r + kLandings || to < r || to + r > n) return distance_.mismatch(from, to, r);
-    const std::size_t top = n - r - (kLandings - 1);
-    const std::size_t start = std::min(top, to >= r + kLandings - 1 ? to - (kLandings - 1) : r);
+    if (!in_lanes(to)) return distance_.mismatch(from, to, r);
+    const std::size_t start = block_start(to >= r + kLandings - 1 ? to - (kLandings - 1) : r);
     distance_.mismatch_at_landings(known_, from, start, kLandings, r);
     known_from_ = from;
     known_to_ = start;
@@ -168,19 +167,18 @@ void PoseJoinCost::costs(std::size_t from, std::size_t to_first, std::size_t cou
     // are mismatch(from, to, radius_), which mismatch_at_landings gives for any landing (in lanes
     // where the whole span exists, one by one elsewhere), as cost() does.
     std::size_t k = 0;
-    for (; k < count && (to_first + k < first_ || from > last_); ++k) out[k] = std::numeric_limits<double>::infinity();
-    const std::size_t n = distance_.frames(), r = radius_;
+    for (; k < count && barred(from, to_first + k); ++k) out[k] = std::numeric_limits<double>::infinity();
     while (k < count) {
         const std::size_t to = to_first + k;
-        if (n < 2 * r + kLandings || to < r || to + r > n) {
-            out[k++] = distance_.mismatch(from, to, r);
+        if (!in_lanes(to)) {
+            out[k++] = distance_.mismatch(from, to, radius_);
             continue;
         }
         // A whole block of lanes from `to` (or the last one that fits), as few landings as
         // a run asks for would go one by one.
-        const std::size_t start = std::min(n - r - (kLandings - 1), to);
+        const std::size_t start = block_start(to);
         double block[kLandings];
-        distance_.mismatch_at_landings(block, from, start, kLandings, r);
+        distance_.mismatch_at_landings(block, from, start, kLandings, radius_);
         for (; k < count && to_first + k < start + kLandings; ++k) out[k] = block[to_first + k - start];
     }
 }

@@ -7,6 +7,7 @@
 // one window later, with window lengths searched around the nominal cycle. The first bound need not be frame 0: the edge windows (never
 // repeated) take whatever is left at both ends, so a clip of two cycles still has a whole
 // interior cycle to repeat.
+#include <algorithm>
 #include <cstddef>
 #include <limits>
 #include <mutex>
@@ -78,6 +79,18 @@ public:
     static constexpr std::size_t kLandings = 8;
 
 private:
+    // A landing a continued clip does not allow (it would play the continuation): infinity.
+    bool barred(std::size_t from, std::size_t to) const { return to < first_ || from > last_; }
+    // A block of kLandings landings holding `to` has the whole span on both sides of each
+    // (else `to` goes one by one); its start, from `wanted`, moved back to the last that fits.
+    bool in_lanes(std::size_t to) const {
+        const std::size_t n = distance_.frames();
+        return n >= 2 * radius_ + kLandings && to >= radius_ && to + radius_ <= n;
+    }
+    std::size_t block_start(std::size_t wanted) const {
+        return std::min(distance_.frames() - radius_ - (kLandings - 1), wanted);
+    }
+
     PoseDistance distance_;
     std::size_t radius_;
     std::size_t first_, last_;

@@ -52,8 +52,9 @@ struct MotionPlanParams {
     // heading, continues from where the clip ends), so repeats keep the travel and turning per
     // cycle. Empty: no rates.
     std::vector<bool> rate_curves;
-    // Curves warped at once on this many threads (warp_motion, loop_motion), and curves'
-    // cycles measured at once (analyse_motion); the same output for any count.
+    // Threads for the curves warped at once (warp_motion, loop_motion), the curves' cycles, the
+    // pose distances and window costs (analyse_motion) and the planner's join costs; the same
+    // output for any count.
     unsigned threads = 1;
 };
 

@@ -80,8 +80,8 @@ struct PlannerParams {
     // (audio: no buzz at large factors).
     std::size_t noise_repeat_frames = 0;
     std::size_t shift_frames = 24;
-    // The landings' join costs (join_cost->costs) of all the jumps that share an offset are
-    // asked on up to this many threads before the shifts are chosen: the same plan for any count.
+    // The join costs of every jump's possible landings (join_cost->costs) are asked on up to
+    // this many threads before the exact-length shifts are chosen: the same plan for any count.
     unsigned threads = 1;
     // With join_cost: every jump between periodic windows (cost < free_shift_cost, no
     // protected window in the one it lands on) lands on the sub-sample lag at which its join

@@ -20,7 +20,8 @@ Track apply_plan(const Track& input, const Plan& plan, BellCache& bells);
 // index beyond keep's size is not marked) as soon as its output is made: released channels are
 // left empty and their memory goes back to the heap, where the output's next channels take it.
 // A long motion's output then reuses the input's memory instead of fresh pages, which the
-// kernel must zero first (on the VMs measured, about 2 ms a MB). The same output.
+// kernel must zero first (on the VMs measured, 0.6 ms a MB in 4 KiB pages, 0.1-3 in huge
+// pages). The same output.
 Track apply_plan_releasing_input(Track& input, const Plan& plan, BellShape shape, unsigned threads,
                                  const std::vector<bool>& keep);
 

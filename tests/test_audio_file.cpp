@@ -3,6 +3,8 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <random>
+#include <algorithm>
 #include <string>
 
 #include <sndfile.h>
@@ -196,6 +198,52 @@ TEST_CASE("writing counts and clamps samples beyond full scale", "[audio_file]")
         av::write_audio_file(dir.file("f.wav"), t, {SF_FORMAT_WAV | SF_FORMAT_FLOAT});
     CHECK(wf.clipped_samples == 0);
     CHECK(av::read_audio_file(dir.file("f.wav")).track.channels[0][4] == -2.0f);
+}
+
+TEST_CASE("every channel layout and depth rounds and clamps each sample as nearbyint and a clamp would",
+          "[audio_file]") {
+    // Mono, stereo (quantised frame by frame) and three channels (channel by channel); blocks
+    // that stay under 0.99 of full scale and blocks with NaN, infinities and overloads.
+    TempDir dir;
+    std::mt19937 rng(7);
+    std::normal_distribution<float> quiet(0.0f, 0.2f);
+    for (const int channels : {1, 2, 3}) {
+        for (const bool loud : {false, true}) {
+            warp::Track t = warp::make_track(static_cast<std::size_t>(channels), 20000, 8000);
+            for (auto& c : t.channels)
+                for (float& v : c) v = std::clamp(quiet(rng), -0.9f, 0.9f) * (loud ? 6.0f : 1.0f);
+            if (loud) {
+                t.channels.back()[3] = std::nanf("");
+                t.channels.back()[4] = INFINITY;
+                t.channels.front()[5] = -INFINITY;
+                t.channels.front()[6] = 1.0f;
+                t.channels.front()[7] = -1.0f;
+            }
+            for (const int bits : {16, 24, 32}) {
+                const int type = bits == 16 ? SF_FORMAT_PCM_16 : bits == 24 ? SF_FORMAT_PCM_24 : SF_FORMAT_PCM_32;
+                const std::string out = dir.file("q" + std::to_string(channels) + std::to_string(bits) + ".wav");
+                const av::AudioWriteResult w = av::write_audio_file(out, t, {SF_FORMAT_WAV | type});
+                const double scale = std::ldexp(1.0, bits - 1);
+                std::size_t clipped = 0, wrong = 0;
+                const auto back = tfwarp_test::read_raw(out);
+                REQUIRE(back.samples.size() == t.frames() * static_cast<std::size_t>(channels));
+                for (std::size_t f = 0; f < t.frames(); ++f)
+                    for (int c = 0; c < channels; ++c) {
+                        double r = std::nearbyint(static_cast<double>(t.channels[static_cast<std::size_t>(c)][f]) * scale);
+                        if (!(r >= -scale && r <= scale - 1.0)) {
+                            ++clipped;
+                            r = std::isnan(r) ? 0.0 : std::clamp(r, -scale, scale - 1.0);
+                        }
+                        const long long expect = static_cast<long long>(r) * (1LL << (32 - bits));
+                        wrong += back.samples[f * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)] != expect;
+                    }
+                CAPTURE(channels, loud, bits);
+                CHECK(wrong == 0);
+                CHECK(w.clipped_samples == clipped);
+                CHECK((clipped > 0) == loud);
+            }
+        }
+    }
 }
 
 TEST_CASE("+1.0 into 16 bits is counted as clipped only because 32768 does not fit",

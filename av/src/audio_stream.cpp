@@ -38,47 +38,70 @@ int bits_of(int type) {
     return outside == 0;
 }
 
-// out[f * stride] = in[f] * scale rounded to the nearest integer, clamped to [lo, hi] (NaN: 0),
-// shifted left by `shift`, for f < n; returns how many samples were clamped or NaN. Adding and
-// subtracting 1.5 * 2^52 rounds any |v| < 2^51 exactly as nearbyint does in the default
-// rounding mode. A block that stays within 0.99 of full scale cannot clamp, and its loop, free
-// of branches, vectorises; any other block takes the checking loop. Stride 0: given at run time.
-template <std::size_t Stride, typename T>
-[[gnu::always_inline]] inline std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n, double scale,
-                             double lo, double hi, int shift) {
+// in * scale rounded to the nearest integer and shifted left by `shift`. Adding and subtracting
+// 1.5 * 2^52 rounds any |v| < 2^51 exactly as nearbyint does in the default rounding mode.
+template <typename T>
+[[gnu::always_inline]] inline T quantise_unclamped(float in, double scale, int shift) {
     constexpr double kRound = 6755399441055744.0;
+    const double r = (static_cast<double>(in) * scale + kRound) - kRound;
+    return static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
+}
+
+// The same, clamped to [lo, hi] (NaN: 0), counting in `clipped` the values clamped or NaN. The
+// clamp is a chain of selects and the count a sum of non-short-circuit tests (`|`, not `||`), so
+// the loop has no branch and vectorises.
+template <typename T>
+[[gnu::always_inline]] inline T quantise_clamped(float in, double scale, double lo, double hi, int shift,
+                                                 std::size_t& clipped) {
+    constexpr double kRound = 6755399441055744.0;
+    double r = (static_cast<double>(in) * scale + kRound) - kRound;
+    clipped += !(r >= lo) | !(r <= hi);
+    r = r < lo ? lo : r;
+    r = r > hi ? hi : r;
+    r = r == r ? r : 0.0;
+    return static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
+}
+
+// out[f * stride] = in[f] quantised for f < n (Stride 0: given at run time); returns how many
+// samples were clamped or NaN.
+template <std::size_t Stride, typename T>
+[[gnu::always_inline]] inline std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n,
+                                                           double scale, double lo, double hi, int shift) {
     const std::size_t step = Stride ? Stride : stride;
     if (all_within(in, n, 0.99f)) {
-        for (std::size_t f = 0; f < n; ++f) {
-            const double r = (static_cast<double>(in[f]) * scale + kRound) - kRound;
-            out[f * step] = static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
-        }
+        for (std::size_t f = 0; f < n; ++f) out[f * step] = quantise_unclamped<T>(in[f], scale, shift);
         return 0;
     }
     std::size_t clipped = 0;
-    for (std::size_t f = 0; f < n; ++f) {
-        double r = (static_cast<double>(in[f]) * scale + kRound) - kRound;
-        if (!(r >= lo && r <= hi)) {
-            ++clipped;
-            r = std::isnan(r) ? 0.0 : r < lo ? lo : hi;
-        }
-        out[f * step] = static_cast<T>(static_cast<std::uint32_t>(static_cast<std::int32_t>(r)) << shift);
-    }
+    for (std::size_t f = 0; f < n; ++f) out[f * step] = quantise_clamped<T>(in[f], scale, lo, hi, shift, clipped);
     return clipped;
 }
 
+// out[f * channels + c] = in[c][f] quantised, for f < n; returns how many samples were clamped
+// or NaN. A block that stays within 0.99 of full scale cannot clamp and takes the plain loop.
+// Stereo goes frame by frame, both channels in one loop, so the stores are contiguous (channel
+// by channel they were single-lane stores two ints apart, 1.4x slower).
 template <typename T>
 [[gnu::always_inline]] inline std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t channels, std::size_t n,
                                  double scale, double lo, double hi, int shift) {
     std::size_t clipped = 0;
-    for (std::size_t c = 0; c < channels; ++c) {
-        if (channels == 1)
-            clipped += quantise_channel<1>(out + c, 1, in[c], n, scale, lo, hi, shift);
-        else if (channels == 2)
-            clipped += quantise_channel<2>(out + c, 2, in[c], n, scale, lo, hi, shift);
-        else
-            clipped += quantise_channel<0>(out + c, channels, in[c], n, scale, lo, hi, shift);
+    if (channels == 2) {
+        const float *a = in[0], *b = in[1];
+        if (all_within(a, n, 0.99f) && all_within(b, n, 0.99f)) {
+            for (std::size_t f = 0; f < n; ++f) {
+                out[2 * f] = quantise_unclamped<T>(a[f], scale, shift);
+                out[2 * f + 1] = quantise_unclamped<T>(b[f], scale, shift);
+            }
+            return 0;
+        }
+        for (std::size_t f = 0; f < n; ++f) {
+            out[2 * f] = quantise_clamped<T>(a[f], scale, lo, hi, shift, clipped);
+            out[2 * f + 1] = quantise_clamped<T>(b[f], scale, lo, hi, shift, clipped);
+        }
+        return clipped;
     }
+    if (channels == 1) return quantise_channel<1>(out, 1, in[0], n, scale, lo, hi, shift);
+    for (std::size_t c = 0; c < channels; ++c) clipped += quantise_channel<0>(out + c, channels, in[c], n, scale, lo, hi, shift);
     return clipped;
 }
 

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -173,4 +174,35 @@ TEST_CASE("check_output_path refuses a folder without write permission", "[atomi
     }
     CHECK_THROWS_WITH(av::check_output_path("", dir.file("ro/out.wav")),
                       Catch::Contains("not writable"));
+}
+
+TEST_CASE("AtomicFile::reserve leaves the size alone and commit gives back what was not written",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string target = dir.file("big.bin");
+    const std::string text(3 << 20, 'x');  // 3 MiB written of 8 MiB reserved
+    {
+        av::AtomicFile f(target);
+        f.reserve(8ull << 20);
+        struct stat st {};
+        REQUIRE(stat(f.temp_path().c_str(), &st) == 0);
+        CHECK(st.st_size == 0);  // blocks past the end only: nothing a reader could see
+        // Where the file system supports it, the space is allocated now.
+        INFO("blocks after reserve: " << st.st_blocks * 512);
+        // Written as a writer does, without truncating (a truncation would free the blocks).
+        const int fd = open(f.temp_path().c_str(), O_WRONLY);
+        REQUIRE(fd >= 0);
+        CHECK(write(fd, text.data(), text.size()) == static_cast<ssize_t>(text.size()));
+        REQUIRE(fstat(fd, &st) == 0);
+        close(fd);
+        const bool reserved = st.st_blocks * 512 > static_cast<long long>(text.size()) + 65536;
+        if (!reserved) WARN("this file system ignored the reservation: nothing to give back");
+        f.commit();
+    }
+    CHECK(read_file(target) == text);
+    struct stat st {};
+    REQUIRE(stat(target.c_str(), &st) == 0);
+    CHECK(st.st_size == static_cast<off_t>(text.size()));
+    // Nothing past the end is kept (a page or file-system block of slack at most).
+    CHECK(st.st_blocks * 512 <= static_cast<long long>(text.size()) + 65536);
 }

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "av/audio_file.hpp"
+#include "av/audio_stream.hpp"
 #include "av/error.hpp"
 #include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
@@ -244,6 +245,30 @@ TEST_CASE("every channel layout and depth rounds and clamps each sample as nearb
             }
         }
     }
+}
+
+TEST_CASE("a writer told to expect more frames than it gets writes the same file and keeps no extra space",
+          "[audio_file]") {
+    TempDir dir;
+    warp::Track t = warp::make_track(2, 300000, 44100);  // 2.4 MB of 32-bit samples
+    for (std::size_t i = 0; i < t.frames(); ++i) t.channels[i % 2][i] = 0.5f * std::sin(0.01f * static_cast<float>(i));
+    const av::AudioFormat f32{SF_FORMAT_WAV | SF_FORMAT_PCM_32};
+    const std::string plain = dir.file("plain.wav"), hinted = dir.file("hinted.wav");
+    av::write_audio_file(plain, t, f32);
+    {
+        av::AudioWriter w(hinted, f32, 2, 44100);
+        w.reserve(3 * t.frames());
+        w.write(t.channels, 0, t.frames());
+        w.finish();
+    }
+    const auto bytes = [](const std::string& p) {
+        std::ifstream in(p, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    CHECK(bytes(hinted) == bytes(plain));
+    struct stat st {};
+    REQUIRE(stat(hinted.c_str(), &st) == 0);
+    CHECK(st.st_blocks * 512 <= st.st_size + 65536);
 }
 
 TEST_CASE("+1.0 into 16 bits is counted as clipped only because 32768 does not fit",

@@ -96,6 +96,7 @@ int run_stretch_audio(const StretchRequest& r) {
 #endif
     warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params, section_params);
     av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
+    if (length_known) writer.reserve(static_cast<std::size_t>(std::max(0LL, output_clock.output_frame(static_cast<long long>(info.frames)))));
 
     std::vector<std::vector<float>> out_block;
     std::vector<const float*> planar(info.channels);

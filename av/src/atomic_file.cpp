@@ -1,5 +1,6 @@
 #include "av/atomic_file.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <climits>
@@ -172,8 +173,37 @@ AtomicFile::~AtomicFile() {
     unregister_temp(temp_);
 }
 
+void AtomicFile::reserve(unsigned long long bytes) {
+#ifdef __linux__
+    // Below a MiB the allocation the writes make is cheaper than the extra open and call.
+    if (committed_ || bytes < (1ull << 20)) return;
+    // A descriptor of its own (the writer keeps its own): the allocation belongs to the file.
+    const int fd = open(temp_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    // KEEP_SIZE: the blocks lie past the end until written, so a reader of a file cut short
+    // never sees bytes that were not written.
+    if (fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(std::min(bytes, 1ull << 44))) == 0)
+        reserved_ = std::max(reserved_, bytes);
+    close(fd);
+#else
+    (void)bytes;
+#endif
+}
+
 void AtomicFile::commit() {
     if (committed_) return;
+    if (reserved_) {
+        // Blocks reserved past what was written stay allocated past the end until the file
+        // is truncated; truncating to its own size frees them.
+        struct stat st {};
+        if (stat(temp_.c_str(), &st) == 0 && static_cast<unsigned long long>(st.st_size) < reserved_) {
+            const int fd = open(temp_.c_str(), O_WRONLY | O_CLOEXEC);
+            if (fd >= 0) {
+                (void)ftruncate(fd, st.st_size);
+                close(fd);
+            }
+        }
+    }
     SignalBlock block;
     if (rename(temp_.c_str(), target_.c_str()) != 0) {
         const int err = errno;

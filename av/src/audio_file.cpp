@@ -189,6 +189,7 @@ AudioWriteResult write_audio_file(const std::string& path, const warp::Track& tr
     for (const auto& c : track.channels)
         if (c.size() != frames) throw Error(path + ": channels of different lengths");
     AudioWriter writer(path, format, channels, track.rate);
+    writer.reserve(frames);
     writer.write(track.channels, 0, frames);
     return writer.finish();
 }

@@ -351,6 +351,23 @@ AudioWriter::AudioWriter(const std::string& path, const AudioFormat& format, std
 
 AudioWriter::~AudioWriter() = default;
 
+void AudioWriter::reserve(std::size_t frames) {
+    Impl& m = *impl_;
+    if (!m.temp) return;
+    std::size_t bytes_per_sample = 0;
+    switch (m.type) {
+        case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_U8: bytes_per_sample = 1; break;
+        case SF_FORMAT_PCM_16: bytes_per_sample = 2; break;
+        case SF_FORMAT_PCM_24: bytes_per_sample = 3; break;
+        case SF_FORMAT_PCM_32: case SF_FORMAT_FLOAT: bytes_per_sample = 4; break;
+        case SF_FORMAT_DOUBLE: bytes_per_sample = 8; break;
+        default: return;  // compressed: the size is not known in advance
+    }
+    // The samples only, not the header: an exact hint reserves no more than is written.
+    if (frames > (std::size_t{1} << 40) / (bytes_per_sample * m.channels)) return;
+    m.temp->reserve(static_cast<unsigned long long>(frames * m.channels * bytes_per_sample));
+}
+
 void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size_t begin, std::size_t frames) {
     Impl& m = *impl_;
     const std::size_t channels = m.channels;

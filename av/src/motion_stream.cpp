@@ -192,12 +192,23 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     const std::size_t block = rows_per_block(columns.size());
     const std::size_t block_chars = block * columns.size() * (text::kMaxShortestChars + 1);
     const std::size_t workers = std::max(1u, threads);
+    // The disk space of the whole text, reserved once the first rows show what a row takes
+    // (a reservation past the end is given back at the commit).
+    const auto reserve_like = [&](std::size_t first_chars, std::size_t first_frames) {
+        if (first_frames < frames && first_frames > 0)
+            out.reserve(header.size() + static_cast<unsigned long long>(
+                                            static_cast<double>(first_chars) / static_cast<double>(first_frames) *
+                                            static_cast<double>(frames)));
+    };
     if (workers == 1) {
         std::vector<char> buffer(block_chars);
         std::vector<float> rows;
-        for (std::size_t t = 0; t < frames; t += block)
-            out.write(buffer.data(),
-                      format_bvh_rows(buffer.data(), rows, columns, decimals, t, std::min(frames, t + block)));
+        for (std::size_t t = 0; t < frames; t += block) {
+            const std::size_t last = std::min(frames, t + block);
+            const char* end = format_bvh_rows(buffer.data(), rows, columns, decimals, t, last);
+            if (t == 0) reserve_like(static_cast<std::size_t>(end - buffer.data()), last);
+            out.write(buffer.data(), end);
+        }
         out.commit();
         return;
     }
@@ -261,6 +272,7 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
                 changed.wait(lock, [&] { return stop || s.ready; });
                 if (stop) break;
             }
+            if (i == 0) reserve_like(static_cast<std::size_t>(s.end - s.text.data()), std::min(frames, run_frames));
             out.write(s.text.data(), s.end);
             {
                 std::lock_guard<std::mutex> lock(mutex);

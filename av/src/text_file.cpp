@@ -63,6 +63,8 @@ TextFileWriter::TextFileWriter(const std::string& path) : impl_(std::make_unique
 
 TextFileWriter::~TextFileWriter() = default;
 
+void TextFileWriter::reserve(unsigned long long bytes) { impl_->temp.reserve(bytes); }
+
 void TextFileWriter::write(std::string_view text) {
     if (!impl_->file) throw Error(impl_->path + ": write after commit");
     errno = 0;
@@ -84,6 +86,7 @@ void TextFileWriter::commit() {
 
 void write_text_file(const std::string& path, const std::string& text) {
     TextFileWriter out(path);
+    out.reserve(text.size());
     out.write(text);
     out.commit();
 }

@@ -47,6 +47,10 @@ public:
     AudioWriter(const AudioWriter&) = delete;
     AudioWriter& operator=(const AudioWriter&) = delete;
 
+    // A hint that about `frames` frames will be written: for fixed-size samples (PCM, float)
+    // their disk space is reserved now (AtomicFile::reserve). Ignored for "-" and compressed
+    // formats.
+    void reserve(std::size_t frames);
     // Writes frames [begin, begin + frames) of every planar[c].
     void write(const std::vector<std::vector<float>>& planar, std::size_t begin, std::size_t frames);
     AudioWriteResult finish();

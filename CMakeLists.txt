@@ -43,8 +43,10 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 
-# libwarp: the engine. Pure C++17; KissFFT's header-only C++ template (kissfft.hh) is used
-# in double precision, and the onset detector's STFT uses the C library's float real FFT.
+# libwarp: the engine. Pure C++17; KissFFT's header-only C++ template (kissfft.hh) is used in
+# double precision (the cycle detector, the DCT-IV) and on float lanes (the onset detector's
+# STFT, eight lanes in onset_spectrum_avx2.cpp where the processor has AVX2); its C complex
+# transform takes the onset frames of odd length.
 file(GLOB LIBWARP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/libwarp/src/*.cpp)
 add_library(libwarp STATIC ${LIBWARP_SOURCES})
 # PIC: the media plugin links libwarp and the av core too. No semantic interposition, so the

@@ -13,3 +13,11 @@ target_compile_definitions(tfwarp_tests PRIVATE
   TFWARP_BINARY="$<TARGET_FILE:tfwarp>")
 add_dependencies(tfwarp_tests tfwarp tfwarp_media)
 catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The AVX2 onset path exports no AVX code (see the script). GCC on x86-64 only: elsewhere the
+# file compiles to a stub.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME avx2_code_is_local
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/avx2_code_is_local.sh "$<TARGET_OBJECTS:libwarp>"
+           COMMAND_EXPAND_LISTS)
+endif()

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -13,6 +14,7 @@
 #include <kissfft/kissfft.hh>
 
 #include "../libwarp/src/fft_lanes.hpp"
+#include "../libwarp/src/onset_spectrum_lanes.hpp"
 
 using warp::FloatLanes;
 
@@ -53,5 +55,30 @@ TEST_CASE("kissfft on float lanes gives each lane's kiss_fftr spectrum", "[fft_l
             REQUIRE(worst <= 1e-5f * largest);
         }
         kiss_fftr_free(cfg);
+    }
+}
+
+TEST_CASE("the onset band powers on eight AVX2 lanes equal the four-lane ones bit for bit", "[fft_lanes]") {
+    // Frame counts that fill the last batch of eight and that leave it partly silent, a
+    // power-of-two frame and one with a radix-3 stage (480).
+    for (const std::size_t F : {512u, 480u}) {
+        for (const std::size_t frames : {1u, 7u, 8u, 33u, 1030u}) {
+            const std::size_t H = F / 2, n = (frames - 1) * H + F, bands = (F / 2 + 1 + 7) / 8;
+            std::mt19937 rng(static_cast<unsigned>(F + frames));
+            std::normal_distribution<double> g(0.0, 0.1);
+            std::vector<double> x(n), window(F);
+            for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.013 * static_cast<double>(i) * (1.0 + i / 5000.0)) + g(rng);
+            for (std::size_t i = 0; i < F; ++i) window[i] = 0.5 - 0.5 * std::cos(2 * 3.14159265358979323846 * (i + 0.5) / F);
+            std::vector<float> four(frames * bands, -1.0f), eight(frames * bands, -1.0f);
+            warp::band_powers_in_lanes<FloatLanes>(four.data(), x.data(), window.data(), frames, F, H, bands, 8,
+                                                   kissfft<FloatLanes>(F / 2, false));
+            if (!warp::onset_band_powers_avx2(eight.data(), x.data(), window.data(), frames, F, H, bands, 8)) {
+                WARN("no AVX2 in this build or on this processor: only the four-lane path runs here");
+                return;
+            }
+            INFO("frame " << F << ", " << frames << " frames");
+            CHECK(std::memcmp(four.data(), eight.data(), four.size() * sizeof(float)) == 0);
+            CHECK(*std::min_element(four.begin(), four.end()) >= 0.0f);  // every value written
+        }
     }
 }

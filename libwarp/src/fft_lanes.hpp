@@ -1,10 +1,13 @@
 #pragma once
-// Four floats that KissFFT's C++ transform (kissfft.hh) takes as its scalar, so that one
-// kissfft<FloatLanes> runs KissFFT's own algorithm on four real frames at once, lane f being
+// Floats in lanes that KissFFT's C++ transform (kissfft.hh) takes as its scalar, so that one
+// kissfft<FloatLanes> runs KissFFT's own algorithm on several real frames at once, lane f being
 // frame f: a 512-sample frame costs about a third of a kiss_fftr call. The lanes never mix: every
-// operation is lane by lane (GCC/Clang vector extension; one SSE2 register on plain x86-64, so
-// passing one by value is the same on every x86-64 target; eight lanes, two registers, measured
-// no faster).
+// operation is lane by lane (GCC/Clang vector extension). FloatLanes, four lanes, is one SSE2
+// register on plain x86-64, so passing one by value is the same on every x86-64 target (eight
+// lanes on plain x86-64 are two registers and were measured no faster); the onset detector's
+// AVX2 path (onset_spectrum_avx2.cpp) uses eight, one AVX register. `Tag` keeps a width's
+// instantiations apart: a type from an unnamed namespace gives them internal linkage, so code
+// compiled for AVX2 can never stand in for another file's.
 //
 // kissfft.hh needs of its scalar: arithmetic with itself and with plain numbers, construction
 // from a number, and acos (qualified std::, hence the conversion to float), exp, cos, sin (found
@@ -18,59 +21,81 @@
 
 namespace warp {
 
-struct FloatLanes {
-    static constexpr int kWidth = 4;
-    typedef float Vector __attribute__((vector_size(4 * kWidth)));
-    Vector v;
+// GCC drops vector_size from a typedef whose size depends on a template parameter: one
+// specialisation per width.
+template <int Width>
+struct LaneVector;
+template <>
+struct LaneVector<4> {
+    typedef float type __attribute__((vector_size(16)));
+};
+template <>
+struct LaneVector<8> {
+    typedef float type __attribute__((vector_size(32)));
+};
 
-    FloatLanes() : v{} {}
-    FloatLanes(Vector x) : v(x) {}
+template <int Width, class Tag = void>
+struct FloatLanesOf {
+    static constexpr int kWidth = Width;
+    typedef typename LaneVector<Width>::type Vector;
+    // Aligned to its size whatever the target: GCC aligns a 32-byte vector to 32 only where AVX
+    // is enabled, and the vectors std::vector allocates must suit the AVX2 code's loads.
+    alignas(4 * Width) Vector v;
+
+    FloatLanesOf() : v{} {}
+    FloatLanesOf(Vector x) : v(x) {}
     template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-    FloatLanes(A a) : v{} {
+    FloatLanesOf(A a) : v{} {
         v += static_cast<float>(a);
     }
     // Only for kissfft.hh's std::acos(scalar(-1)) (pi): every lane holds the same value there.
     operator float() const { return v[0]; }
-    FloatLanes& operator+=(FloatLanes o) { v += o.v; return *this; }
-    FloatLanes& operator-=(FloatLanes o) { v -= o.v; return *this; }
-    FloatLanes& operator*=(FloatLanes o) { v *= o.v; return *this; }
-    FloatLanes& operator/=(FloatLanes o) { v /= o.v; return *this; }
+    FloatLanesOf& operator+=(FloatLanesOf o) { v += o.v; return *this; }
+    FloatLanesOf& operator-=(FloatLanesOf o) { v -= o.v; return *this; }
+    FloatLanesOf& operator*=(FloatLanesOf o) { v *= o.v; return *this; }
+    FloatLanesOf& operator/=(FloatLanesOf o) { v /= o.v; return *this; }
 };
 
-inline FloatLanes operator+(FloatLanes a, FloatLanes b) { return a.v + b.v; }
-inline FloatLanes operator-(FloatLanes a, FloatLanes b) { return a.v - b.v; }
-inline FloatLanes operator*(FloatLanes a, FloatLanes b) { return a.v * b.v; }
-inline FloatLanes operator/(FloatLanes a, FloatLanes b) { return a.v / b.v; }
-inline FloatLanes operator-(FloatLanes a) { return -a.v; }
+using FloatLanes = FloatLanesOf<4>;
+
+#define WARP_LANES template <int W, class T>
+#define WARP_L FloatLanesOf<W, T>
+WARP_LANES inline WARP_L operator+(WARP_L a, WARP_L b) { return a.v + b.v; }
+WARP_LANES inline WARP_L operator-(WARP_L a, WARP_L b) { return a.v - b.v; }
+WARP_LANES inline WARP_L operator*(WARP_L a, WARP_L b) { return a.v * b.v; }
+WARP_LANES inline WARP_L operator/(WARP_L a, WARP_L b) { return a.v / b.v; }
+WARP_LANES inline WARP_L operator-(WARP_L a) { return -a.v; }
 
 // With a plain number on either side (exact matches, so never the float conversion).
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline FloatLanes operator*(A a, FloatLanes b) { return FloatLanes(a) * b; }
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline FloatLanes operator*(FloatLanes a, A b) { return a * FloatLanes(b); }
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline FloatLanes operator/(FloatLanes a, A b) { return a / FloatLanes(b); }
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline FloatLanes operator+(FloatLanes a, A b) { return a + FloatLanes(b); }
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline FloatLanes operator-(FloatLanes a, A b) { return a - FloatLanes(b); }
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline WARP_L operator*(A a, WARP_L b) { return WARP_L(a) * b; }
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline WARP_L operator*(WARP_L a, A b) { return a * WARP_L(b); }
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline WARP_L operator/(WARP_L a, A b) { return a / WARP_L(b); }
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline WARP_L operator+(WARP_L a, A b) { return a + WARP_L(b); }
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline WARP_L operator-(WARP_L a, A b) { return a - WARP_L(b); }
 // std::polar's debug assertion (rho >= 0).
-template <class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline bool operator>=(FloatLanes a, A b) {
-    for (int i = 0; i < FloatLanes::kWidth; ++i)
+template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
+inline bool operator>=(WARP_L a, A b) {
+    for (int i = 0; i < W; ++i)
         if (!(a.v[i] >= static_cast<float>(b))) return false;
     return true;
 }
 
 // Lane by lane, for the twiddle factors (made once per transform size).
-template <class F>
-inline FloatLanes map_lanes(FloatLanes a, F f) {
-    FloatLanes r;
-    for (int i = 0; i < FloatLanes::kWidth; ++i) r.v[i] = f(a.v[i]);
+template <int W, class T, class F>
+inline WARP_L map_lanes(WARP_L a, F f) {
+    WARP_L r;
+    for (int i = 0; i < W; ++i) r.v[i] = f(a.v[i]);
     return r;
 }
-inline FloatLanes cos(FloatLanes a) { return map_lanes(a, [](float x) { return std::cos(x); }); }
-inline FloatLanes sin(FloatLanes a) { return map_lanes(a, [](float x) { return std::sin(x); }); }
-inline FloatLanes exp(FloatLanes a) { return map_lanes(a, [](float x) { return std::exp(x); }); }
+WARP_LANES inline WARP_L cos(WARP_L a) { return map_lanes(a, [](float x) { return std::cos(x); }); }
+WARP_LANES inline WARP_L sin(WARP_L a) { return map_lanes(a, [](float x) { return std::sin(x); }); }
+WARP_LANES inline WARP_L exp(WARP_L a) { return map_lanes(a, [](float x) { return std::exp(x); }); }
+#undef WARP_L
+#undef WARP_LANES
 
 }  // namespace warp

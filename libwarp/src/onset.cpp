@@ -13,6 +13,7 @@
 #include <kissfft/kissfft.hh>
 
 #include "fft_lanes.hpp"
+#include "onset_spectrum_lanes.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace warp {
@@ -44,39 +45,11 @@ private:
     std::vector<kiss_fft_cpx> in_, out_;
 };
 
-// frame[i] = window[i] * x[i] rounded to float, for i < n.
-WARP_VECTOR_CLONES void window_frame(float* frame, const double* window, const double* x, std::size_t n) {
+}  // namespace
+
+WARP_VECTOR_CLONES void onset_window_frame(float* frame, const double* window, const double* x, std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
 }
-
-// lanes[i] = {rows[i], rows[n + i], rows[2n + i], rows[3n + i]} for i < n: FloatLanes::kWidth
-// rows of n floats, one per lane, transposed four columns at a time in registers.
-void interleave_lanes(FloatLanes* lanes, const float* rows, std::size_t n) {
-    static_assert(FloatLanes::kWidth == 4, "one row per lane");
-    using V = FloatLanes::Vector;
-    const float *r0 = rows, *r1 = rows + n, *r2 = rows + 2 * n, *r3 = rows + 3 * n;
-    const auto load = [](const float* p) { V v; std::memcpy(&v, p, sizeof v); return v; };
-#if defined(__clang__)
-#define WARP_SHUFFLE(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
-#else
-    using Mask = int __attribute__((vector_size(16)));
-#define WARP_SHUFFLE(a, b, i, j, k, l) __builtin_shuffle(a, b, Mask{i, j, k, l})
-#endif
-    std::size_t i = 0;
-    for (; i + 4 <= n; i += 4) {
-        const V a = load(r0 + i), b = load(r1 + i), c = load(r2 + i), d = load(r3 + i);
-        const V ab_lo = WARP_SHUFFLE(a, b, 0, 4, 1, 5), ab_hi = WARP_SHUFFLE(a, b, 2, 6, 3, 7);
-        const V cd_lo = WARP_SHUFFLE(c, d, 0, 4, 1, 5), cd_hi = WARP_SHUFFLE(c, d, 2, 6, 3, 7);
-        lanes[i].v = WARP_SHUFFLE(ab_lo, cd_lo, 0, 1, 4, 5);
-        lanes[i + 1].v = WARP_SHUFFLE(ab_lo, cd_lo, 2, 3, 6, 7);
-        lanes[i + 2].v = WARP_SHUFFLE(ab_hi, cd_hi, 0, 1, 4, 5);
-        lanes[i + 3].v = WARP_SHUFFLE(ab_hi, cd_hi, 2, 3, 6, 7);
-    }
-#undef WARP_SHUFFLE
-    for (; i < n; ++i) lanes[i].v = V{r0[i], r1[i], r2[i], r3[i]};
-}
-
-}  // namespace
 
 std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
                                        const OnsetParams& params) {
@@ -93,41 +66,16 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
     const std::size_t bands = (bins + kBand - 1) / kBand;
     std::vector<float> power(frames * bands, 0.0f);
     if (F % 2 == 0) {
-        // Four frames at a time through KissFFT's C++ real transform, frame f in lane f (the
-        // last batch padded with silent lanes that are not kept).
-        constexpr std::size_t L = FloatLanes::kWidth;
-        const std::size_t half = F / 2;
-        kissfft<FloatLanes> fft(half, false);
-        std::vector<FloatLanes> batch(F);
-        std::vector<std::complex<FloatLanes>> z(half);
-        // Each frame is windowed contiguously (a loop the compiler vectorises) into a row of its
-        // own and the rows are then interleaved into the lanes: the same products and roundings
-        // as gathering lane by lane, without F strided loads of L frames per batch.
-        std::vector<float> rows(L * F);
-        std::vector<FloatLanes> bin_powers(bins);
-        for (std::size_t t0 = 0; t0 < frames; t0 += L) {
-            const std::size_t count = std::min(L, frames - t0);
-            for (std::size_t f = 0; f < count; ++f) window_frame(&rows[f * F], window.data(), x + (t0 + f) * H, F);
-            std::fill(rows.begin() + static_cast<long>(count * F), rows.end(), 0.0f);
-            interleave_lanes(batch.data(), rows.data(), F);
-            fft.transform_real(batch.data(), z.data());
-            // Bin k's power for k < bins: transform_real keeps bin F/2 (real) in bin 0's imaginary part.
-            bin_powers[0] = z[0].real().v * z[0].real().v;
-            for (std::size_t k = 1; k < half; ++k)
-                bin_powers[k] = z[k].real().v * z[k].real().v + z[k].imag().v * z[k].imag().v;
-            bin_powers[half] = z[0].imag().v * z[0].imag().v;
-            for (std::size_t b = 0, k = 0; b < bands; ++b) {
-                FloatLanes::Vector sum{};
-                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += bin_powers[k].v;
-                for (std::size_t f = 0; f < count; ++f) power[(t0 + f) * bands + b] = sum[f];
-            }
-        }
+        // Eight frames at a time on AVX2 where there is AVX2, else four (the same bits).
+        if (!onset_band_powers_avx2(power.data(), x, window.data(), frames, F, H, bands, kBand))
+            band_powers_in_lanes<FloatLanes>(power.data(), x, window.data(), frames, F, H, bands, kBand,
+                                             kissfft<FloatLanes>(F / 2, false));
     } else {
         // An odd frame: KissFFT's complex transform, frame by frame.
         OddFrameSpectrum fft(F);
         std::vector<float> frame(F);
         for (std::size_t t = 0; t < frames; ++t) {
-            window_frame(frame.data(), window.data(), x + t * H, F);
+            onset_window_frame(frame.data(), window.data(), x + t * H, F);
             const kiss_fft_cpx* z = fft.transform(frame.data());
             float* p = power.data() + t * bands;
             for (std::size_t b = 0, k = 0; b < bands; ++b) {

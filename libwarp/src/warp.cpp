@@ -4,10 +4,13 @@
 #include <cassert>
 #include <cmath>
 #include <cstddef>
+#include <cstring>
+#include <type_traits>
 #include <vector>
 
 #include "warp/dct4.hpp"
 #include "warp/lct.hpp"
+#include "warp/vector_clones.hpp"
 #include "parallel_for.hpp"
 
 namespace warp {
@@ -64,6 +67,29 @@ FractionalTaps fractional_taps(double offset) {
     return t;
 }
 
+// a[i] = ((0 + h[0] src[i]) + h[1] src[i + 1]) + ... + h[15] src[i + 15] for i < count, in
+// float: each output's taps summed in tap order, as a tap-by-tap pass over the whole window
+// would (the same bits), but eight outputs at a time held in a register across all the taps,
+// so the window is not loaded and stored again for every tap.
+WARP_VECTOR_CLONES void fir_taps(float* a, const float* src, const float* h, std::size_t count) {
+    typedef float V8 __attribute__((vector_size(32)));
+    std::size_t i = 0;
+    for (; i + 8 <= count; i += 8) {
+        V8 acc{};
+        for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) {
+            V8 p;  // unaligned load
+            std::memcpy(&p, src + i + j, sizeof p);
+            acc += h[j] * p;
+        }
+        std::memcpy(a + i, &acc, sizeof acc);
+    }
+    for (; i < count; ++i) {
+        float acc = 0.0f;
+        for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) acc += h[j] * src[i + j];
+        a[i] = acc;
+    }
+}
+
 // y[i] = x(first + i + offset) for i < count, x read as its edge sample outside [0, n). Tap
 // by tap over the whole window (each pass a multiply-add the compiler vectorises); `padded`
 // is scratch for the input stretch the taps read where it runs past an end of the input.
@@ -81,12 +107,19 @@ void read_shifted(std::vector<T>& y, std::vector<float>& padded, const float* x,
             padded[i] = x[std::clamp<std::ptrdiff_t>(start + static_cast<std::ptrdiff_t>(i), 0, last)];
         src = padded.data();
     }
-    y.assign(count, T(0));
-    T* a = y.data();
-    for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) {
-        const T h = static_cast<T>(taps.h[j]);
-        const float* p = src + j;
-        for (std::size_t i = 0; i < count; ++i) a[i] += h * p[i];
+    if constexpr (std::is_same_v<T, float>) {
+        y.resize(count);
+        float h[2 * kHalfTaps];
+        for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) h[j] = static_cast<float>(taps.h[j]);
+        fir_taps(y.data(), src, h, count);
+    } else {
+        y.assign(count, T(0));
+        T* a = y.data();
+        for (std::ptrdiff_t j = 0; j < 2 * kHalfTaps; ++j) {
+            const T h = static_cast<T>(taps.h[j]);
+            const float* p = src + j;
+            for (std::size_t i = 0; i < count; ++i) a[i] += h * p[i];
+        }
     }
 }
 

@@ -152,6 +152,7 @@ def main():
         for _ in range(args.repeats):
             if os.path.exists(out):
                 os.remove(out)
+            os.sync()  # no earlier output written back to disk beside the timed run
             w, c, r, text = cpu_of([tf, "stretch", big, out, "--factor", "2"], work)
             runs["stretch"].append((w, c, r))
             summary = text.strip().splitlines()[-1] if text.strip() else ""

@@ -86,6 +86,16 @@ def run_timed(argv, tmpdir):
     return ok, wall, ru.ru_utime + ru.ru_stime, rss, (tail[0] if tail else "")
 
 
+def paired_ratios(results, ci, peer, tool):
+    """peer CPU / tool CPU for each round in which both ran (their runs are in round order)."""
+    if (ci, peer) not in results or (ci, tool) not in results:
+        return []
+    a, b = results[(ci, peer)][1], results[(ci, tool)][1]
+    if len(a) != len(b):
+        return []
+    return [x / y for x, y in zip(a, b) if y > 0]
+
+
 def fmt_ratio(a, b):
     return "%.2f" % (a / b) if b > 0 else "–"
 
@@ -159,6 +169,10 @@ def main():
                     out = os.path.join(work, "out.wav")
                     if os.path.exists(out):
                         os.remove(out)
+                    # The previous run's output is written back to disk by the kernel after it
+                    # exits; flushed here, untimed, so that it does not run beside the next
+                    # tool (the first tool of each round was measured up to 2x slow).
+                    os.sync()
                     ok, wall, cpu, rss, err = run_timed(build(inp, out, n, m, SR), work)
                     if not ok:
                         notes.append("%s failed on %s r=%g: %s" % (name, label, ratio, err))
@@ -245,6 +259,12 @@ def main():
                     line += "; against tfwarp on 1 thread: CPU %.2f, wall %.2f" % (c_p / one[1], w_p / one[0])
                 if many:
                     line += "; on %d threads: CPU %.2f, wall %.2f" % (cores, c_p / many[1], w_p / many[0])
+                # The machine's speed drifts from minute to minute; within one round the tools
+                # run back to back, so the ratio of each round's two runs drifts much less.
+                paired = paired_ratios(results, ci, peer, "tfwarp")
+                if paired:
+                    line += ("; paired by round: CPU ratio median %.2f (%.2f-%.2f over %d rounds)"
+                             % (float(np.median(paired)), min(paired), max(paired), len(paired)))
                 lines.append(line)
     if lines:
         body.append("Targets (issue 7, 60 s file, CPU):\n\n" + "\n".join(lines) + "\n")

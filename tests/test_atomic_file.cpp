@@ -206,3 +206,20 @@ TEST_CASE("AtomicFile::reserve leaves the size alone and commit gives back what 
     // Nothing past the end is kept (a page or file-system block of slack at most).
     CHECK(st.st_blocks * 512 <= static_cast<long long>(text.size()) + 65536);
 }
+
+TEST_CASE("AtomicFile::reserve of an absurd size (a lying header) reserves nothing and fails nothing",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string target = dir.file("absurd.bin");
+    {
+        av::AtomicFile f(target);
+        f.reserve(1ull << 60);
+        struct stat st {};
+        REQUIRE(stat(f.temp_path().c_str(), &st) == 0);
+        CHECK(st.st_size == 0);
+        CHECK(st.st_blocks == 0);
+        write_file(f.temp_path(), "ok");
+        f.commit();
+    }
+    CHECK(read_file(target) == "ok");
+}

@@ -11,6 +11,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include "av/error.hpp"
@@ -177,13 +178,20 @@ void AtomicFile::reserve(unsigned long long bytes) {
 #ifdef __linux__
     // Below a MiB the allocation the writes make is cheaper than the extra open and call.
     if (committed_ || bytes < (1ull << 20)) return;
+    // Never more than half the space left: a size from an input's header (a lying one) must
+    // not fill the disk for everything else while this run writes.
+    struct statvfs fs {};
+    if (statvfs(temp_.c_str(), &fs) != 0 ||
+        bytes > static_cast<unsigned long long>(fs.f_bavail) * fs.f_frsize / 2)
+        return;
     // A descriptor of its own (the writer keeps its own): the allocation belongs to the file.
     const int fd = open(temp_.c_str(), O_WRONLY | O_CLOEXEC);
     if (fd < 0) return;
     // KEEP_SIZE: the blocks lie past the end until written, so a reader of a file cut short
     // never sees bytes that were not written.
-    if (fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(std::min(bytes, 1ull << 44))) == 0)
-        reserved_ = std::max(reserved_, bytes);
+    // A refusal may still leave part allocated (ENOSPC midway): commit() gives back either.
+    (void)fallocate(fd, FALLOC_FL_KEEP_SIZE, 0, static_cast<off_t>(bytes));
+    reserved_ = std::max(reserved_, bytes);
     close(fd);
 #else
     (void)bytes;

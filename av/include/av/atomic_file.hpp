@@ -23,7 +23,8 @@ public:
     // instead of page by page as the writes arrive (on ext4 a third less system time for the
     // writes, and less for the machine's writeback too). The file's size does not change. A
     // reservation larger than what was written is given back by commit(); one the file system
-    // refuses is ignored (a full disk then fails the writes, as without it).
+    // refuses, or more than half its free space, is not made (a full disk then fails the
+    // writes, as without it).
     void reserve(unsigned long long bytes);
     // Rename onto the target, without fsync; throws av::Error on failure.
     void commit();

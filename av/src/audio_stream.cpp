@@ -353,7 +353,8 @@ AudioWriter::~AudioWriter() = default;
 
 void AudioWriter::reserve(std::size_t frames) {
     Impl& m = *impl_;
-    if (!m.temp) return;
+    // FLAC holds PCM subtypes too, compressed: its size is not known in advance.
+    if (!m.temp || (m.result.format.sndfile_format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC) return;
     std::size_t bytes_per_sample = 0;
     switch (m.type) {
         case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_U8: bytes_per_sample = 1; break;

@@ -90,9 +90,10 @@ WARP_VECTOR_CLONES void fir_taps(float* a, const float* src, const float* h, std
     }
 }
 
-// y[i] = x(first + i + offset) for i < count, x read as its edge sample outside [0, n). Tap
-// by tap over the whole window (each pass a multiply-add the compiler vectorises); `padded`
-// is scratch for the input stretch the taps read where it runs past an end of the input.
+// y[i] = x(first + i + offset) for i < count, x read as its edge sample outside [0, n): in
+// float by fir_taps, in double (the coefficient path, a reference) tap by tap over the whole
+// window, the same sums in the same order; `padded` is scratch for the input stretch the taps
+// read where it runs past an end of the input.
 template <class T>
 void read_shifted(std::vector<T>& y, std::vector<float>& padded, const float* x, std::size_t n,
                   std::ptrdiff_t first, std::size_t count, const FractionalTaps& taps) {

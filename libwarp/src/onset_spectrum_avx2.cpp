@@ -1,14 +1,16 @@
 // The onset detector's band powers on eight lanes, KissFFT's transform compiled for AVX2 (one
 // register per eight-lane value; on plain x86-64 eight lanes take two and gain nothing), chosen
-// at run time where the processor has AVX2. Same bits as the four-lane path (onset_spectrum.hpp).
+// at run time where the processor has AVX2. Same bits as the four-lane path
+// (onset_spectrum_lanes.hpp). GCC on x86-64 only; a build for AVX2 throughout (-mavx2) skips it
+// and runs four lanes.
 //
 // How the AVX2 code is kept to this path: every standard header but <complex> and every
-// declaration another file shares is included before the target pragma, so those functions are compiled for plain
-// x86-64 and are the same in every file; only what is defined after it (kissfft.hh's class, the
-// lanes, the batch template and this file's function) is compiled for AVX2, and the eight-lane
-// type carries a tag from an unnamed namespace, so every instantiation made here is local to
-// this file: no other file can be linked to one of them. AVX2 without FMA: a multiply and an
-// add stay two roundings.
+// declaration another file shares is included before the target pragma, so those functions
+// are compiled for plain x86-64 and are the same in every file; only what is defined after it
+// (kissfft.hh's class, std::complex, the lanes, the batch template and this file's function)
+// is compiled for AVX2, and the eight-lane type carries a tag from an unnamed namespace, so
+// every instantiation made here is local to this file: no other file can be linked to one of
+// them. AVX2 without FMA: a multiply and an add stay two roundings.
 #include <algorithm>
 #include <cmath>
 #include <cstddef>

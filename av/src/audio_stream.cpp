@@ -355,15 +355,12 @@ void AudioWriter::reserve(std::size_t frames) {
     Impl& m = *impl_;
     // FLAC holds PCM subtypes too, compressed: its size is not known in advance.
     if (!m.temp || (m.result.format.sndfile_format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC) return;
-    std::size_t bytes_per_sample = 0;
-    switch (m.type) {
-        case SF_FORMAT_PCM_S8: case SF_FORMAT_PCM_U8: bytes_per_sample = 1; break;
-        case SF_FORMAT_PCM_16: bytes_per_sample = 2; break;
-        case SF_FORMAT_PCM_24: bytes_per_sample = 3; break;
-        case SF_FORMAT_PCM_32: case SF_FORMAT_FLOAT: bytes_per_sample = 4; break;
-        case SF_FORMAT_DOUBLE: bytes_per_sample = 8; break;
-        default: return;  // compressed: the size is not known in advance
-    }
+    // Fixed-size samples only: integer PCM (bits_of), float and double.
+    const std::size_t bytes_per_sample = is_integer_pcm(m.type)        ? static_cast<std::size_t>(bits_of(m.type) / 8)
+                                         : m.type == SF_FORMAT_FLOAT  ? 4
+                                         : m.type == SF_FORMAT_DOUBLE ? 8
+                                                                      : 0;
+    if (bytes_per_sample == 0) return;  // compressed: the size is not known in advance
     // The samples only, not the header: an exact hint reserves no more than is written.
     if (frames > (std::size_t{1} << 40) / (bytes_per_sample * m.channels)) return;
     m.temp->reserve(static_cast<unsigned long long>(frames * m.channels * bytes_per_sample));

@@ -179,6 +179,27 @@ TEST_CASE("tfwarp stretch --report writes the lengths, windows and timing", "[cl
     CHECK(a.frames() == 44100);
 }
 
+TEST_CASE("tfwarp stretch --report on motion times each stage, within the total", "[cli]") {
+    TempDir dir;
+    const std::string out = dir.file("out.bvh"), report = dir.file("report.json");
+    const Run run = tfwarp({"stretch", std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh", out, "--factor", "2",
+                            "--report", report});
+    INFO(run.err);
+    REQUIRE(run.status == 0);
+    const auto j = nlohmann::json::parse(slurp(report));
+    CHECK(j["output_frames"].get<int>() == 2 * j["input_frames"].get<int>());
+    double stages = 0;
+    for (const char* phase : {"read", "curves", "analyse", "warp", "euler", "feet", "write"}) {
+        INFO(phase);
+        REQUIRE(j["timing_ms"].contains(phase));
+        CHECK(j["timing_ms"][phase].get<double>() >= 0.0);
+        stages += j["timing_ms"][phase].get<double>();
+    }
+    // The stages are laps of one clock, so together they cannot exceed its total.
+    CHECK(stages > 0.0);
+    CHECK(stages <= j["timing_ms"]["total"].get<double>() + 1e-6);
+}
+
 TEST_CASE("tfwarp info and cycle report the file's facts", "[cli]") {
     TempDir dir;
     const std::string in = make_wav(dir, "in.wav", 44100, 2, 44100);

@@ -15,6 +15,7 @@
 #include "av/motion_stream.hpp"
 #include "av/text_file.hpp"
 #include "heap_reserve.hpp"
+#include "stopwatch.hpp"
 #include "stretch_target.hpp"
 #include "worker_threads.hpp"
 #include "warp/error.hpp"
@@ -35,6 +36,7 @@ struct LoadedMotion {
     warp::MotionCurves curves;
     warp::JointGrouping grouping;
     std::vector<warp::ChannelGroup> groups;
+    double read_ms = 0, curves_ms = 0;  // for the report's timing
 };
 
 warp::RootMode root_mode(const std::string& root) {
@@ -47,6 +49,7 @@ warp::RootMode root_mode(const std::string& root) {
 LoadedMotion load_motion(const std::string& path, const std::string& root, const std::string& groups_file,
                          unsigned threads) {
     LoadedMotion m;
+    Stopwatch clock;
     std::error_code size_error;
     const std::uintmax_t file_bytes = std::filesystem::file_size(path, size_error);
     prepare_heap_for_motion(size_error ? 0 : file_bytes);  // before the first big buffer
@@ -57,7 +60,9 @@ LoadedMotion load_motion(const std::string& path, const std::string& root, const
     params.root = root_mode(root);
     params.threads = threads;
     if (m.stream.raw.frames() == 0) throw av::Error(path + ": the motion has no frames");
+    m.read_ms = clock.lap_ms();
     m.curves = warp::motion_to_curves(m.stream.skeleton, m.stream.raw, params);
+    m.curves_ms = clock.lap_ms();
     if (m.stream.skeleton.joints.empty()) {
         warp::ChannelGroup all{"curves", {}, false};
         for (std::size_t c = 0; c < m.curves.track.channel_count(); ++c) all.channels.push_back(c);
@@ -130,7 +135,9 @@ int run_stretch_motion(const StretchRequest& r) {
     check_stretch_options(r);
     av::check_output_path(r.input, r.output);
     if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
+    Stopwatch clock;
     LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
+    clock.lap_ms();
     check_feet_option(r.feet);
     const warp::Track& curves = m.curves.track;  // after the warp: only its turning rate
     const std::size_t input_frames = curves.frames();
@@ -153,6 +160,7 @@ int run_stretch_motion(const StretchRequest& r) {
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     const warp::FootContactReference feet = feet_job.get();
     m.stream.raw.channels = {};
+    const double t_analyse = clock.lap_ms();
 
     warp::Track out_curves;
     std::size_t jumps = 0, output_windows = 0;
@@ -178,12 +186,16 @@ int run_stretch_motion(const StretchRequest& r) {
         warp::plan_sources(source, repeated, w.plans.front(), target.output_frames);
     }
     const double turn_out = warp::total_turn_degrees(m.curves.layout, out_curves);
+    const double t_warp = clock.lap_ms();
     // In the curves' own buffers: no second 150 MB for a long clip.
     warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, std::move(out_curves));
+    const double t_euler = clock.lap_ms();
     const double root_shift = warp::plant_stance_feet(raw, m.stream.skeleton, m.curves.layout, turn);
     const warp::FootLockReport held = warp::lock_feet(raw, m.stream.skeleton, feet, m.curves.layout.params.root,
                                                       m.curves.layout.travel_joint, false, source);
+    const double t_feet = clock.lap_ms();
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
+    const double t_write = clock.lap_ms();
 
     const std::string note = window_note(analysis, "--window", r.window > 0);
     const double turn_in = warp::total_turn_degrees(m.curves.layout, curves);
@@ -224,6 +236,10 @@ int run_stretch_motion(const StretchRequest& r) {
         report["foot_contacts"] = held.contacts;
         report["foot_contacts_held"] = held.held;
         report["foot_frames_changed"] = held.frames_changed;
+        // Stages in order; "total" also holds the checks before the read.
+        report["timing_ms"] = {{"read", m.read_ms},   {"curves", m.curves_ms}, {"analyse", t_analyse},
+                               {"warp", t_warp},      {"euler", t_euler},      {"feet", t_feet},
+                               {"write", t_write},    {"total", clock.total_ms()}};
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
     if (!r.quiet) {

@@ -136,6 +136,51 @@ TEST_CASE("sections warped on worker threads give exactly the samples of one thr
     }
 }
 
+TEST_CASE("pull_section hands over one section's output at a time, in order, on any thread count",
+          "[stretcher][threads]") {
+    // 45 s at 8 kHz, 6 s sections, x1.25: 7.5 s of output a section, the last one shorter.
+    const Track in = test_signal(45.0, 8000, 13);
+    const auto clock = OutputClock::from_factor(1.25);
+    const Track whole = stretch_audio(in, clock, {}, {});
+    const std::size_t section_out = static_cast<std::size_t>(std::llround(1.25 * 6.0 * 8000));
+    for (unsigned threads : {1u, 2u, 3u}) {
+        INFO(threads << " threads");
+        SectionParams sections;
+        sections.threads = threads;
+        AudioStretcher s(in.channel_count(), in.rate, clock, {}, sections);
+        std::vector<std::vector<float>> joined(in.channel_count());
+        std::vector<std::size_t> sizes;
+        const auto take_all = [&] {
+            for (;;) {
+                std::vector<std::vector<float>> block;
+                const std::size_t n = s.pull_section(block);
+                if (n == 0) break;
+                REQUIRE(block.size() == in.channel_count());
+                for (std::size_t c = 0; c < block.size(); ++c) {
+                    REQUIRE(block[c].size() == n);
+                    joined[c].insert(joined[c].end(), block[c].begin(), block[c].end());
+                }
+                sizes.push_back(n);
+            }
+        };
+        std::vector<const float*> planar;
+        for (std::size_t pos = 0; pos < in.frames(); pos += 4000) {
+            planar.clear();
+            for (const auto& ch : in.channels) planar.push_back(ch.data() + pos);
+            s.push(planar.data(), std::min<std::size_t>(4000, in.frames() - pos));
+            take_all();
+        }
+        s.finish();
+        take_all();
+        CHECK(joined == whole.channels);
+        // One section per call: every block but the last is one whole section's output.
+        REQUIRE(sizes.size() == s.stats().sections);
+        REQUIRE(sizes.size() == 8);
+        for (std::size_t k = 0; k + 1 < sizes.size(); ++k) CHECK(sizes[k] == section_out);
+        CHECK(sizes.back() < section_out);
+    }
+}
+
 TEST_CASE("threads keep the fixed-window grid and the exact length", "[stretcher][threads]") {
     const Track in = test_signal(30.0, 8000, 12);
     AudioAnalysisParams params;

@@ -102,13 +102,17 @@ int run_stretch_audio(const StretchRequest& r) {
     std::vector<const float*> planar(info.channels);
     double t_read = 0, t_write = 0;
     std::size_t written_frames = 0;
+    // Section by section, each written from the buffers its warp made (no joining copy).
     const auto drain = [&]() {
-        out_block.assign(info.channels, {});
-        const std::size_t n = stretcher.pull(out_block);
-        Stopwatch w;
-        writer.write(out_block, 0, n);
-        t_write += w.lap_ms();
-        written_frames += n;
+        for (;;) {
+            out_block.assign(info.channels, {});
+            const std::size_t n = stretcher.pull_section(out_block);
+            if (n == 0) break;
+            Stopwatch w;
+            writer.write(out_block, 0, n);
+            t_write += w.lap_ms();
+            written_frames += n;
+        }
     };
     if (decoded) {
         for (std::size_t c = 0; c < info.channels; ++c) planar[c] = decoded->track.channels[c].data();

@@ -145,7 +145,7 @@ struct AudioStretcher::Workers {
 AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
                                AudioAnalysisParams analysis, SectionParams sections)
     : channels_(channels), rate_(rate), clock_(std::move(clock)), analysis_(analysis),
-      output_(channels), threads_(std::max(1u, sections.threads)) {
+      threads_(std::max(1u, sections.threads)) {
     if (channels == 0) throw Error("the input has no channels");
     if (!(rate > 0)) throw Error("the rate must be positive");
     std::size_t s = static_cast<std::size_t>(std::max(1.0, std::round(sections.section_seconds * rate)));
@@ -251,12 +251,7 @@ void AudioStretcher::warp_section(std::size_t frames) {
 void AudioStretcher::collect(Section& s) {
     if (s.error) std::rethrow_exception(s.error);
     if (s.out_frames > 0) {
-        for (std::size_t c = 0; c < channels_; ++c) {
-            if (output_[c].empty())
-                output_[c] = std::move(s.warped.channels[c]);  // the usual case: pulled after each push
-            else
-                output_[c].insert(output_[c].end(), s.warped.channels[c].begin(), s.warped.channels[c].end());
-        }
+        ready_.push_back(std::move(s.warped.channels));
         stats_.analyse_ms += s.analyse_ms;
         stats_.plan_ms += s.plan_ms;
         stats_.warp_ms += s.warp_ms;
@@ -283,17 +278,26 @@ void AudioStretcher::collect_ready(bool wait_all) {
     }
 }
 
-std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
+std::size_t AudioStretcher::pull_section(std::vector<std::vector<float>>& out) {
     if (workers_) collect_ready(false);
     out.resize(channels_);
-    const std::size_t n = output_[0].size();
+    if (ready_.empty()) return 0;
+    std::vector<std::vector<float>>& block = ready_.front();
+    const std::size_t n = block[0].size();
     for (std::size_t c = 0; c < channels_; ++c) {
         if (out[c].empty())
-            out[c].swap(output_[c]);  // hand the block over without copying it
+            out[c].swap(block[c]);  // hand the block over without copying it
         else
-            out[c].insert(out[c].end(), output_[c].begin(), output_[c].end());
-        output_[c].clear();
+            out[c].insert(out[c].end(), block[c].begin(), block[c].end());
     }
+    ready_.pop_front();
+    return n;
+}
+
+std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
+    std::size_t n = 0;
+    while (const std::size_t got = pull_section(out)) n += got;
+    out.resize(channels_);
     return n;
 }
 

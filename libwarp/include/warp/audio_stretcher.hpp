@@ -76,6 +76,10 @@ public:
     // channel count). Returns the number of frames moved. With threads, a section still being
     // warped by a worker is not waited for: its output comes with a later pull.
     std::size_t pull(std::vector<std::vector<float>>& out);
+    // The same for the oldest ready section only (0: none ready): each section's buffers are
+    // handed over as the warp made them, never appended to another's (with threads two
+    // sections are often ready at once, and joining them copied half the output).
+    std::size_t pull_section(std::vector<std::vector<float>>& out);
 
     const StretchStats& stats() const { return stats_; }
     long long input_frames() const { return consumed_ + static_cast<long long>(buffered()); }
@@ -98,7 +102,7 @@ private:
     // section is handed to its warp as it was pushed, without a copy.
     std::deque<std::vector<std::vector<float>>> chunks_;
     std::size_t buffered_ = 0;   // frames in chunks_
-    std::vector<std::vector<float>> output_;
+    std::deque<std::vector<std::vector<float>>> ready_;  // finished sections' output, in order
     long long consumed_ = 0;     // input frames already warped
     long long produced_ = 0;     // output frames produced so far
     bool finished_ = false;

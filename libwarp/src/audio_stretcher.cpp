@@ -297,7 +297,6 @@ std::size_t AudioStretcher::pull_section(std::vector<std::vector<float>>& out) {
 std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
     std::size_t n = 0;
     while (const std::size_t got = pull_section(out)) n += got;
-    out.resize(channels_);
     return n;
 }
 

@@ -3,7 +3,10 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <algorithm>
+#include <cstdint>
 #include <random>
+#include <stdexcept>
 
 #include "warp/audio_stretcher.hpp"
 
@@ -206,4 +209,109 @@ TEST_CASE("a stretcher with threads can be dropped halfway without waiting for i
         s.push(planar.data(), in.frames() / 2);  // sections queued and running, never finished
     }
     SUCCEED("destroyed while sections were in flight");
+}
+
+namespace {
+
+// A track read back in pieces of random size (what a file reader returns), or failing after
+// `fail_after` frames.
+struct TrackSource final : AudioSource {
+    const Track& track;
+    std::mt19937 rng;
+    std::size_t pos = 0, fail_after = SIZE_MAX;
+    TrackSource(const Track& t, unsigned seed) : track(t), rng(seed) {}
+    std::size_t read(float* const* planar, std::size_t frames) override {
+        if (pos >= fail_after) throw std::runtime_error("read failed");
+        const std::size_t n = std::min({frames, track.frames() - pos, std::uniform_int_distribution<std::size_t>(1, 9000)(rng)});
+        for (std::size_t c = 0; c < track.channel_count(); ++c)
+            std::copy_n(track.channels[c].data() + pos, n, planar[c]);
+        pos += n;
+        return n;
+    }
+};
+
+// Called on the stretcher's threads, so it only records (Catch's assertions are for the test's
+// own thread).
+struct TrackSink final : AudioSink {
+    std::vector<std::vector<float>> channels;
+    std::size_t calls = 0, fail_at_call = SIZE_MAX, wrong_sizes = 0;
+    void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
+        if (calls++ == fail_at_call) throw std::runtime_error("write failed");
+        channels.resize(block.size());
+        for (std::size_t c = 0; c < block.size(); ++c) {
+            wrong_sizes += block[c].size() != frames;
+            channels[c].insert(channels[c].end(), block[c].begin(), block[c].end());
+        }
+    }
+};
+
+}  // namespace
+
+TEST_CASE("run reads and writes section by section and gives exactly the samples of push and pull",
+          "[stretcher][threads]") {
+    // 45 s at 8 kHz (8 sections), 47 s (the last section merged) and 3 s (one section).
+    for (double seconds : {45.0, 47.0, 3.0}) {
+        const Track in = test_signal(seconds, 8000, 17);
+        const TimeMap map = TimeMap::from_points({{1.0, 2.0}, {seconds, seconds * 1.4}}, in.seconds());
+        std::vector<OutputClock> clocks{OutputClock::from_factor(0.8), OutputClock::from_factor(1.25)};
+        clocks.push_back(OutputClock::from_map(map, in.rate, in.frames(), static_cast<std::size_t>(seconds * 1.4 * 8000)));
+        for (std::size_t k = 0; k < clocks.size(); ++k) {
+            StretchStats one_stats;
+            const Track one = stretch_audio(in, clocks[k], {}, {}, &one_stats);
+            for (unsigned threads : {1u, 2u, 3u, 8u}) {
+                INFO(seconds << " s, clock " << k << ", " << threads << " threads");
+                SectionParams sections;
+                sections.threads = threads;
+                AudioStretcher s(in.channel_count(), in.rate, clocks[k], {}, sections);
+                TrackSource source(in, threads);
+                TrackSink sink;
+                s.run(source, sink);
+                REQUIRE(sink.channels == one.channels);
+                CHECK(sink.wrong_sizes == 0);
+                CHECK(sink.calls == one_stats.sections);
+                CHECK(s.stats().sections == one_stats.sections);
+                CHECK(s.stats().jumps == one_stats.jumps);
+                CHECK(s.input_frames() == static_cast<long long>(in.frames()));
+                CHECK(s.output_frames() == static_cast<long long>(one.frames()));
+                // Each thread holds at most a section and a half of input at a time.
+                CHECK(s.stats().peak_buffered_frames <= 6 * 8000 + 3 * 8000);
+            }
+        }
+    }
+}
+
+TEST_CASE("run stops every thread and reports a failing read or write", "[stretcher][threads]") {
+    const Track in = test_signal(45.0, 8000, 19);
+    for (unsigned threads : {1u, 3u}) {
+        INFO(threads << " threads");
+        SectionParams sections;
+        sections.threads = threads;
+        {
+            AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.5), {}, sections);
+            TrackSource source(in, 1);
+            source.fail_after = 20 * 8000;
+            TrackSink sink;
+            CHECK_THROWS_WITH(s.run(source, sink), "read failed");
+            CHECK(sink.calls < 4);  // what came before the failing read, at most
+        }
+        {
+            AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.5), {}, sections);
+            TrackSource source(in, 2);
+            TrackSink sink;
+            sink.fail_at_call = 2;
+            CHECK_THROWS_WITH(s.run(source, sink), "write failed");
+            CHECK(sink.calls == 3);  // no write after the failing one
+        }
+    }
+}
+
+TEST_CASE("run refuses a stretcher that input was pushed to", "[stretcher]") {
+    const Track in = test_signal(2.0, 8000, 23);
+    AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.5));
+    std::vector<const float*> planar;
+    for (const auto& ch : in.channels) planar.push_back(ch.data());
+    s.push(planar.data(), 100);
+    TrackSource source(in, 3);
+    TrackSink sink;
+    CHECK_THROWS(s.run(source, sink));
 }

@@ -98,47 +98,49 @@ int run_stretch_audio(const StretchRequest& r) {
     av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
     if (length_known) writer.reserve(static_cast<std::size_t>(std::max(0LL, output_clock.output_frame(static_cast<long long>(info.frames)))));
 
-    std::vector<std::vector<float>> out_block;
-    std::vector<const float*> planar(info.channels);
     double t_read = 0, t_write = 0;
     std::size_t written_frames = 0;
-    // Section by section, each written from the buffers its warp made (no joining copy).
-    const auto drain = [&]() {
-        for (;;) {
-            out_block.assign(info.channels, {});
-            const std::size_t n = stretcher.pull_section(out_block);
-            if (n == 0) break;
+    if (decoded) {
+        // Decoded whole: pushed at once, each section written from the buffers its warp made.
+        std::vector<const float*> planar(info.channels);
+        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = decoded->track.channels[c].data();
+        stretcher.push(planar.data(), info.frames);
+        stretcher.finish();
+        std::vector<std::vector<float>> out_block;
+        while (const std::size_t n = stretcher.pull_section(out_block)) {
             Stopwatch w;
             writer.write(out_block, 0, n);
             t_write += w.lap_ms();
             written_frames += n;
+            out_block.assign(info.channels, {});
         }
-    };
-    if (decoded) {
-        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = decoded->track.channels[c].data();
-        stretcher.push(planar.data(), info.frames);
-        drain();
+    } else {
+        // Streamed: the thread that warps a section reads it and writes it (in section order).
+        struct ReaderSource final : warp::AudioSource {
+            av::AudioReader& reader;
+            double& ms;
+            ReaderSource(av::AudioReader& r, double& t) : reader(r), ms(t) {}
+            std::size_t read(float* const* planar, std::size_t frames) override {
+                Stopwatch w;
+                const std::size_t n = reader.read(planar, frames);
+                ms += w.lap_ms();
+                return n;
+            }
+        } source(*reader, t_read);
+        struct WriterSink final : warp::AudioSink {
+            av::AudioWriter& writer;
+            double& ms;
+            std::size_t& frames_written;
+            WriterSink(av::AudioWriter& w, double& t, std::size_t& f) : writer(w), ms(t), frames_written(f) {}
+            void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
+                Stopwatch w;
+                writer.write(block, 0, frames);
+                ms += w.lap_ms();
+                frames_written += frames;
+            }
+        } sink(writer, t_write, written_frames);
+        stretcher.run(source, sink);
     }
-    // One block buffer per channel, reused: the reader writes it whole, the stretcher copies it.
-    std::vector<std::unique_ptr<float[]>> in_buffers;
-    std::vector<float*> in_planar;
-    if (reader) {
-        for (std::size_t c = 0; c < info.channels; ++c) {
-            in_buffers.emplace_back(new float[av::AudioReader::block_frames()]);
-            in_planar.push_back(in_buffers.back().get());
-        }
-    }
-    while (reader) {
-        Stopwatch rd;
-        const std::size_t n = reader->read(in_planar.data(), av::AudioReader::block_frames());
-        t_read += rd.lap_ms();
-        if (n == 0) break;
-        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = in_planar[c];
-        stretcher.push(planar.data(), n);
-        drain();
-    }
-    stretcher.finish();
-    drain();
     Stopwatch fin;
     const av::AudioWriteResult written = writer.finish();
     t_write += fin.lap_ms();

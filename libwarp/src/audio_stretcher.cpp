@@ -1,6 +1,8 @@
 #include "warp/audio_stretcher.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <system_error>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -153,7 +155,6 @@ AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock cl
     if (analysis_.fixed_window > 0)
         s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) * analysis_.fixed_window;
     section_frames_ = s;
-    if (threads_ > 1) workers_ = std::make_unique<Workers>(threads_ - 1, analysis_);
 }
 
 // The workers are stopped (and joined) before the sections they may still be reading go.
@@ -186,7 +187,8 @@ void AudioStretcher::finish() {
     collect_ready(true);
 }
 
-void AudioStretcher::warp_section(std::size_t frames) {
+std::unique_ptr<AudioStretcher::Section> AudioStretcher::cut_section(std::vector<std::vector<float>> channels) {
+    const std::size_t frames = channels.empty() ? 0 : channels[0].size();
     const long long s0 = consumed_, s1 = consumed_ + static_cast<long long>(frames);
     const long long o0 = clock_.output_frame(s0), o1 = clock_.output_frame(s1);
     if (o1 < o0) throw Error("the time map goes backwards");
@@ -195,22 +197,30 @@ void AudioStretcher::warp_section(std::size_t frames) {
     section->s1 = s1;
     section->o1 = o1;
     section->input.rate = rate_;
-    // A whole section is the first chunk, as pushed; the last section (finish) takes every chunk.
-    if (frames == chunks_.front()[0].size()) {
-        section->input.channels = std::move(chunks_.front());
-        chunks_.pop_front();
-    } else {
-        section->input.channels.resize(channels_);
-        for (std::size_t c = 0; c < channels_; ++c) section->input.channels[c].reserve(frames);
-        for (auto& chunk : chunks_)
-            for (std::size_t c = 0; c < channels_; ++c)
-                section->input.channels[c].insert(section->input.channels[c].end(), chunk[c].begin(), chunk[c].end());
-        chunks_.clear();
-        if (section->input.frames() != frames) throw Error("internal error: a section is not the input left");
-    }
-    buffered_ -= frames;
+    section->input.channels = std::move(channels);
     if (section->out_frames > 0) section->map = clock_.local_map(s0, s1, rate_);
     consumed_ = s1;
+    return section;
+}
+
+void AudioStretcher::warp_section(std::size_t frames) {
+    // A whole section is the first chunk, as pushed; the last section (finish) takes every chunk.
+    std::vector<std::vector<float>> channels;
+    if (frames == chunks_.front()[0].size()) {
+        channels = std::move(chunks_.front());
+        chunks_.pop_front();
+    } else {
+        channels.resize(channels_);
+        for (std::size_t c = 0; c < channels_; ++c) channels[c].reserve(frames);
+        for (auto& chunk : chunks_)
+            for (std::size_t c = 0; c < channels_; ++c)
+                channels[c].insert(channels[c].end(), chunk[c].begin(), chunk[c].end());
+        chunks_.clear();
+        if (channels[0].size() != frames) throw Error("internal error: a section is not the input left");
+    }
+    buffered_ -= frames;
+    std::unique_ptr<Section> section = cut_section(std::move(channels));
+    if (threads_ > 1 && !workers_) workers_ = std::make_unique<Workers>(threads_ - 1, analysis_);
     if (!workers_) {
         section->run(analysis_, bells_);
         collect(*section);
@@ -250,8 +260,12 @@ void AudioStretcher::warp_section(std::size_t frames) {
 
 void AudioStretcher::collect(Section& s) {
     if (s.error) std::rethrow_exception(s.error);
+    if (s.out_frames > 0) ready_.push_back(std::move(s.warped.channels));
+    count(s);
+}
+
+void AudioStretcher::count(const Section& s) {
     if (s.out_frames > 0) {
-        ready_.push_back(std::move(s.warped.channels));
         stats_.analyse_ms += s.analyse_ms;
         stats_.plan_ms += s.plan_ms;
         stats_.warp_ms += s.warp_ms;
@@ -298,6 +312,105 @@ std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
     std::size_t n = 0;
     while (const std::size_t got = pull_section(out)) n += got;
     return n;
+}
+
+void AudioStretcher::run(AudioSource& source, AudioSink& sink) {
+    if (finished_ || consumed_ != 0 || buffered_ != 0) throw Error("run on a stretcher already in use");
+    finished_ = true;
+    const std::size_t S = section_frames_, half = section_frames_ / 2;
+    // The reads: one thread at a time, in section order. A section is cut off once a section
+    // and a half is read behind its start, as push does: the half read past it (`ahead`) starts
+    // the next section, read straight into that section's buffers.
+    std::mutex read_mutex;
+    std::vector<std::vector<float>> ahead(channels_);
+    bool input_ended = false;
+    std::size_t next_read = 0;
+    // Reads into `into` until it holds `want` frames or the input ends.
+    const auto fill = [&](std::vector<std::vector<float>>& into, std::size_t want) {
+        std::size_t held = into[0].size();
+        std::vector<float*> at(channels_);
+        while (!input_ended && held < want) {
+            for (std::size_t c = 0; c < channels_; ++c) {
+                into[c].resize(want);
+                at[c] = into[c].data() + held;
+            }
+            const std::size_t n = source.read(at.data(), want - held);
+            if (n == 0) input_ended = true;
+            held += n;
+        }
+        for (auto& ch : into) ch.resize(held);
+    };
+    // The writes: in section order, by the thread that warped the section.
+    std::mutex write_mutex;
+    std::condition_variable write_turn;
+    std::size_t next_write = 0;
+    std::exception_ptr error;  // the first one, under write_mutex
+    std::atomic<bool> failed{false};
+    const auto fail = [&](std::exception_ptr e) {
+        {
+            std::lock_guard<std::mutex> lock(write_mutex);
+            if (!error) error = e;
+            failed = true;
+        }
+        write_turn.notify_all();
+    };
+
+    const auto work = [&](BellCache& bells) {
+        try {
+            for (;;) {
+                std::unique_ptr<Section> section;
+                std::size_t index = 0;
+                {
+                    std::lock_guard<std::mutex> lock(read_mutex);
+                    if (failed || (input_ended && ahead[0].empty())) return;
+                    index = next_read++;
+                    std::vector<std::vector<float>> in(channels_);
+                    in.swap(ahead);
+                    for (auto& ch : in) ch.reserve(S);
+                    fill(in, S);
+                    if (!input_ended) {
+                        for (auto& ch : ahead) ch.reserve(S);
+                        fill(ahead, half);
+                        if (ahead[0].size() < half) {  // the input ends within half a section: the last one
+                            for (std::size_t c = 0; c < channels_; ++c) {
+                                in[c].insert(in[c].end(), ahead[c].begin(), ahead[c].end());
+                                ahead[c].clear();
+                            }
+                        }
+                    }
+                    const std::size_t held = in[0].size() + ahead[0].size();
+                    stats_.peak_buffered_frames = std::max(stats_.peak_buffered_frames, held);
+                    if (in[0].empty()) return;
+                    section = cut_section(std::move(in));
+                }
+                section->run(analysis_, bells);
+                std::unique_lock<std::mutex> lock(write_mutex);
+                write_turn.wait(lock, [&] { return failed || next_write == index; });
+                if (failed) return;
+                if (section->error) std::rethrow_exception(section->error);
+                count(*section);
+                if (section->out_frames > 0) sink.write(section->warped.channels, section->out_frames);
+                ++next_write;
+                lock.unlock();
+                write_turn.notify_all();
+            }
+        } catch (...) {
+            fail(std::current_exception());
+        }
+    };
+    std::vector<std::thread> helpers;
+    try {
+        for (unsigned t = 1; t < threads_; ++t)
+            helpers.emplace_back([&] {
+                BellCache bells;
+                work(bells);
+            });
+    } catch (const std::system_error&) {
+        // No thread to spare: the ones started do the work.
+    }
+    work(bells_);
+    for (std::thread& t : helpers) t.join();
+    if (error) std::rethrow_exception(error);
 }
 
 Track stretch_audio(const Track& input, const OutputClock& clock, const AudioAnalysisParams& analysis,

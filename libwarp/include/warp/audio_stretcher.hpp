@@ -12,6 +12,8 @@
 //
 // Because sections are independent, they may be warped on worker threads (SectionParams::threads):
 // the output is handed over in section order and is the same, sample for sample, for any count.
+// Two ways to feed it: push / finish / pull (the caller's thread reads and writes, workers warp),
+// or run with a source and a sink (each thread reads, warps and writes whole sections in turn).
 #include <cstddef>
 #include <deque>
 #include <functional>
@@ -45,8 +47,8 @@ private:
 
 struct SectionParams {
     double section_seconds = 6.0;
-    // Sections warped at once on this many threads: the caller's (in push and finish) and
-    // threads - 1 workers; 0 or 1 = the caller's only. At most `threads` sections are in
+    // Sections warped at once on this many threads: the caller's (in push and finish, or run)
+    // and threads - 1 more; 0 or 1 = the caller's only. At most `threads` sections are in
     // flight, so memory stays bounded whatever the stream's length.
     unsigned threads = 1;
 };
@@ -58,6 +60,19 @@ struct StretchStats {
     std::size_t jumps = 0;
     double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;  // time spent in each phase
     std::size_t peak_buffered_frames = 0;  // most input frames held at once (memory bound)
+};
+
+// Where AudioStretcher::run reads its input and puts its output. Each is called by one thread
+// at a time, in section order, but not always by the same thread.
+struct AudioSource {
+    virtual ~AudioSource() = default;
+    // Up to `frames` frames into planar[c]; 0 only at the end of the stream.
+    virtual std::size_t read(float* const* planar, std::size_t frames) = 0;
+};
+struct AudioSink {
+    virtual ~AudioSink() = default;
+    // One section's output, `frames` frames a channel; the block may be taken (swapped out).
+    virtual void write(std::vector<std::vector<float>>& block, std::size_t frames) = 0;
 };
 
 class AudioStretcher {
@@ -80,6 +95,14 @@ public:
     // handed over as the warp made them, never appended to another's (with threads two
     // sections are often ready at once, and joining them copied half the output).
     std::size_t pull_section(std::vector<std::vector<float>>& out);
+    // The whole stream instead of push / finish / pull: read from `source` to its end, each
+    // section's output handed to `sink` in order, the same sections and samples. With threads
+    // the thread that warps a section also reads its input and writes its output (the reads,
+    // and the writes, one after another in section order), so a section's samples stay on the
+    // core that uses them instead of crossing to a worker and back. Only on a stretcher that
+    // nothing was pushed to; errors of source, warp or sink come out of run after every thread
+    // has stopped.
+    void run(AudioSource& source, AudioSink& sink);
 
     const StretchStats& stats() const { return stats_; }
     long long input_frames() const { return consumed_ + static_cast<long long>(buffered()); }
@@ -90,7 +113,10 @@ private:
     struct Workers;
     std::size_t buffered() const { return buffered_; }
     void warp_section(std::size_t frames);
-    void collect(Section& done);      // appends a finished section's output, adds its stats
+    // A section of these input channels, cut at consumed_ (which moves past it).
+    std::unique_ptr<Section> cut_section(std::vector<std::vector<float>> channels);
+    void count(const Section& done);  // adds a finished section's stats
+    void collect(Section& done);      // queues a finished section's output, adds its stats
     void collect_ready(bool wait_all);  // collects finished sections in order
 
     std::size_t channels_;

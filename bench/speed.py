@@ -161,7 +161,9 @@ def main():
                 results[(ci, name)] = ([], [], 0)
             reps = max(args.repeats, args.long_repeats, args.long_peer_repeats) if long_case else args.repeats
             for k in range(reps):
-                for name, build, avail, why in all_tools:
+                # Each round starts one tool later, so no tool is always the one that runs after
+                # the previous round's last (the first run of a round is often the slow one).
+                for name, build, avail, why in all_tools[k % len(all_tools):] + all_tools[:k % len(all_tools)]:
                     if (ci, name) not in results:
                         continue
                     if long_case and k >= (args.long_repeats if name.startswith("tfwarp") else args.long_peer_repeats):
@@ -201,7 +203,7 @@ def main():
         "1-minute load average leaves idle (1 at a load of 2 or more here); the rows '1 thread' and "
         "'%d threads' are the same binary with --threads. The peers work on one thread (SoundTouch, "
         "sox, ffmpeg, R3: wall = CPU + I/O waits) except Rubber Band R2 (wall below CPU). "
-        "Medians over the runs shown; runs interleaved across tools. 1-minute load average %.1f "
+        "Medians over the runs shown; runs interleaved across tools, each round starting one tool later. 1-minute load average %.1f "
         "before, %.1f after (nproc %d: wall times are inflated whenever the load exceeds it). Whole "
         "run took %.0f s.\n" % (cores, cores, load0, load1, os.cpu_count() or 0, elapsed))
     for ci, (label, seconds, ratio) in enumerate(CASES):

@@ -215,11 +215,11 @@ namespace {
 
 // A track read back in pieces of random size (what a file reader returns), or failing after
 // `fail_after` frames.
-struct TrackSource final : AudioSource {
+struct ChoppySource final : AudioSource {
     const Track& track;
     std::mt19937 rng;
     std::size_t pos = 0, fail_after = SIZE_MAX;
-    TrackSource(const Track& t, unsigned seed) : track(t), rng(seed) {}
+    ChoppySource(const Track& t, unsigned seed) : track(t), rng(seed) {}
     std::size_t read(float* const* planar, std::size_t frames) override {
         if (pos >= fail_after) throw std::runtime_error("read failed");
         const std::size_t n = std::min({frames, track.frames() - pos, std::uniform_int_distribution<std::size_t>(1, 9000)(rng)});
@@ -263,7 +263,7 @@ TEST_CASE("run reads and writes section by section and gives exactly the samples
                 SectionParams sections;
                 sections.threads = threads;
                 AudioStretcher s(in.channel_count(), in.rate, clocks[k], {}, sections);
-                TrackSource source(in, threads);
+                ChoppySource source(in, threads);
                 TrackSink sink;
                 s.run(source, sink);
                 REQUIRE(sink.channels == one.channels);
@@ -275,6 +275,12 @@ TEST_CASE("run reads and writes section by section and gives exactly the samples
                 CHECK(s.output_frames() == static_cast<long long>(one.frames()));
                 // Each thread holds at most a section and a half of input at a time.
                 CHECK(s.stats().peak_buffered_frames <= 6 * 8000 + 3 * 8000);
+                // The same from a whole track in memory (what FFmpeg decoded).
+                AudioStretcher whole(in.channel_count(), in.rate, clocks[k], {}, sections);
+                TrackSource from_track(in);
+                TrackSink whole_sink;
+                whole.run(from_track, whole_sink);
+                CHECK(whole_sink.channels == one.channels);
             }
         }
     }
@@ -288,7 +294,7 @@ TEST_CASE("run stops every thread and reports a failing read or write", "[stretc
         sections.threads = threads;
         {
             AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.5), {}, sections);
-            TrackSource source(in, 1);
+            ChoppySource source(in, 1);
             source.fail_after = 20 * 8000;
             TrackSink sink;
             CHECK_THROWS_WITH(s.run(source, sink), "read failed");
@@ -296,7 +302,7 @@ TEST_CASE("run stops every thread and reports a failing read or write", "[stretc
         }
         {
             AudioStretcher s(in.channel_count(), in.rate, OutputClock::from_factor(1.5), {}, sections);
-            TrackSource source(in, 2);
+            ChoppySource source(in, 2);
             TrackSink sink;
             sink.fail_at_call = 2;
             CHECK_THROWS_WITH(s.run(source, sink), "write failed");
@@ -311,7 +317,7 @@ TEST_CASE("run refuses a stretcher that input was pushed to", "[stretcher]") {
     std::vector<const float*> planar;
     for (const auto& ch : in.channels) planar.push_back(ch.data());
     s.push(planar.data(), 100);
-    TrackSource source(in, 3);
+    ChoppySource source(in, 3);
     TrackSink sink;
     CHECK_THROWS(s.run(source, sink));
 }

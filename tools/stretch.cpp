@@ -100,45 +100,36 @@ int run_stretch_audio(const StretchRequest& r) {
 
     double t_read = 0, t_write = 0;
     std::size_t written_frames = 0;
-    if (decoded) {
-        // Decoded whole: pushed at once, each section written from the buffers its warp made.
-        std::vector<const float*> planar(info.channels);
-        for (std::size_t c = 0; c < info.channels; ++c) planar[c] = decoded->track.channels[c].data();
-        stretcher.push(planar.data(), info.frames);
-        stretcher.finish();
-        std::vector<std::vector<float>> out_block;
-        while (const std::size_t n = stretcher.pull_section(out_block)) {
+    // The thread that warps a section reads it (from the file, or from what FFmpeg decoded)
+    // and writes it, in section order.
+    struct ReaderSource final : warp::AudioSource {
+        av::AudioReader& reader;
+        double& ms;
+        ReaderSource(av::AudioReader& r, double& t) : reader(r), ms(t) {}
+        std::size_t read(float* const* planar, std::size_t frames) override {
             Stopwatch w;
-            writer.write(out_block, 0, n);
-            t_write += w.lap_ms();
-            written_frames += n;
-            out_block.assign(info.channels, {});
+            const std::size_t n = reader.read(planar, frames);
+            ms += w.lap_ms();
+            return n;
         }
+    };
+    struct WriterSink final : warp::AudioSink {
+        av::AudioWriter& writer;
+        double& ms;
+        std::size_t& frames_written;
+        WriterSink(av::AudioWriter& w, double& t, std::size_t& f) : writer(w), ms(t), frames_written(f) {}
+        void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
+            Stopwatch w;
+            writer.write(block, 0, frames);
+            ms += w.lap_ms();
+            frames_written += frames;
+        }
+    } sink(writer, t_write, written_frames);
+    if (decoded) {
+        warp::TrackSource source(decoded->track);
+        stretcher.run(source, sink);
     } else {
-        // Streamed: the thread that warps a section reads it and writes it (in section order).
-        struct ReaderSource final : warp::AudioSource {
-            av::AudioReader& reader;
-            double& ms;
-            ReaderSource(av::AudioReader& r, double& t) : reader(r), ms(t) {}
-            std::size_t read(float* const* planar, std::size_t frames) override {
-                Stopwatch w;
-                const std::size_t n = reader.read(planar, frames);
-                ms += w.lap_ms();
-                return n;
-            }
-        } source(*reader, t_read);
-        struct WriterSink final : warp::AudioSink {
-            av::AudioWriter& writer;
-            double& ms;
-            std::size_t& frames_written;
-            WriterSink(av::AudioWriter& w, double& t, std::size_t& f) : writer(w), ms(t), frames_written(f) {}
-            void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
-                Stopwatch w;
-                writer.write(block, 0, frames);
-                ms += w.lap_ms();
-                frames_written += frames;
-            }
-        } sink(writer, t_write, written_frames);
+        ReaderSource source(*reader, t_read);
         stretcher.run(source, sink);
     }
     Stopwatch fin;

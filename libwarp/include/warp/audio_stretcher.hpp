@@ -69,6 +69,16 @@ struct AudioSource {
     // Up to `frames` frames into planar[c]; 0 only at the end of the stream.
     virtual std::size_t read(float* const* planar, std::size_t frames) = 0;
 };
+// A track in memory as a source, read from its first frame.
+class TrackSource final : public AudioSource {
+public:
+    explicit TrackSource(const Track& track) : track_(track) {}
+    std::size_t read(float* const* planar, std::size_t frames) override;
+
+private:
+    const Track& track_;
+    std::size_t pos_ = 0;
+};
 struct AudioSink {
     virtual ~AudioSink() = default;
     // One section's output, `frames` frames a channel; the block may be taken (swapped out).

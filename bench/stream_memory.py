@@ -1,8 +1,11 @@
 #!/usr/bin/python3
 """Streaming memory: peak resident memory and time of `tfwarp stretch` on a 1-hour 48 kHz
 stereo 16-bit WAV (about 690 MB, written to a temporary directory and deleted afterwards),
-file to file (default threads, and a thread per core), and standard input to standard output.
-Writes section 'speed_stream' of bench/RESULTS.md.
+file to file (default threads, and a thread per core), and standard input to standard output;
+then the same stretch through `tfwarp sync --to REF` (a reference factor x as long) and
+`tfwarp align --map-in MAP` (the map 0 -> 0, T -> factor x T), which must write the same
+samples, and a full `tfwarp align` of the output back onto the input (its DTW is held whole:
+reported, not bounded). Writes section 'speed_stream' of bench/RESULTS.md.
 
   /usr/bin/python3 bench/stream_memory.py [--tfwarp build/tfwarp] [--minutes 60] [--factor 1.1]
 
@@ -48,6 +51,19 @@ def make_input(path, minutes):
         for k in range(minutes):
             g = (0.6 + 0.4 * ((k * 7) % 10) / 10.0) * (1 if k % 2 == 0 else -1)
             f.write(np.round(np.clip(one * g, -1, 1) * 32767).astype("<i2").tobytes())
+    return frames
+
+
+def write_reference(path, seconds, rate=8000):
+    """A silent 8-bit mono WAV of `seconds` (a duration for sync to fit to, 8 bytes a ms)."""
+    frames = int(round(seconds * rate))
+    with open(path, "wb") as f:
+        f.write(wav_header(frames, channels=1, rate=rate, bits=8))
+        chunk = bytes([128]) * (1 << 20)
+        left = frames
+        while left > 0:
+            f.write(chunk[:min(left, len(chunk))])
+            left -= len(chunk)
     return frames
 
 
@@ -124,6 +140,27 @@ def main():
                                  stdin=fi, stdout=fo, tmp=work)
         n_pipe, d_pipe = data_digest(piped)
         rows.append(["stdin -> stdout", wall, cpu, rss, n_pipe])
+        os.remove(piped)
+        # The same stretch asked for by sync (fit to a reference's duration) and by align (a
+        # saved map): the same streaming warp, so the same samples.
+        ref, tmap = os.path.join(work, "ref.wav"), os.path.join(work, "map.csv")
+        write_reference(ref, args.factor * frames / SR)
+        with open(tmap, "w") as f:
+            f.write("0,0\n%.9f,%.9f\n" % (frames / SR, args.factor * frames / SR))
+        same = {}
+        for name, argv in (("sync IN OUT --to REF", [tf, "sync", inp, piped, "--to", ref]),
+                           ("align REF IN OUT --map-in MAP", [tf, "align", ref, inp, piped, "--map-in", tmap])):
+            wall, cpu, rss = run(argv, tmp=work)
+            n, d = data_digest(piped)
+            rows.append([name, wall, cpu, rss, n])
+            same[name] = n == n_file and d == d_file
+            os.remove(piped)
+        # A full alignment of the stretched output back onto the input: features stream, the
+        # DTW (frames x band) does not.
+        wall, cpu, rss = run([tf, "stretch", inp, out, "--factor", "%g" % args.factor], tmp=work)
+        wall, cpu, rss = run([tf, "align", inp, out, piped, "--force"], tmp=work)
+        n_align, _ = data_digest(piped)
+        align_row = [wall, cpu, rss, n_align]
         load1 = os.getloadavg()[0]
     audio_s = frames / SR
     cols = ["run", "output frames (want %d)" % want, "exact length", "wall s", "CPU s (user+sys)",
@@ -141,11 +178,20 @@ def main():
                 "sections on the cores of its CPU set (%d) that the load average leaves idle (1 at a "
                 "load of 2 or more); --threads %d runs that many whatever the load (at most that many "
                 "sections in flight). The stdin -> stdout run wrote %s samples as the file run, the "
-                "--threads run %s.\n"
+                "--threads run %s; sync and align --map-in %s.\n"
                 % (size / 1e6, frames, load0, load1, os.cpu_count() or 0, cores, cores,
                    "the same" if d_file == d_pipe and n_file == n_pipe else "DIFFERENT",
-                   "the same" if d_file == d_one and n_file == n_one else "DIFFERENT ones"))
+                   "the same" if d_file == d_one and n_file == n_one else "DIFFERENT ones",
+                   "the same" if all(same.values()) else
+                   "DIFFERENT ones (%s)" % ", ".join(k for k, v in same.items() if not v)))
     body.append(report.table(cols, table_rows))
+    wall, cpu, rss, n_align = align_row
+    body.append("\nFull alignment, `tfwarp align IN OUT ALIGNED --force` (the stretched output aligned back "
+                "onto the input, %d output frames, want %d): %.1f s wall, %.1f s CPU, peak RSS %.0f MiB. "
+                "Both files are read block by block (features, then the warp), but the feature frames "
+                "(40 a 10 ms) and the banded DTW (frames x the band of +-max-shift) are held whole: "
+                "this memory grows with the length (%d minutes here).\n"
+                % (n_align, frames, wall, cpu, rss / 1024.0, args.minutes))
     text = "\n".join(body)
     print(text)
     if not args.no_write:

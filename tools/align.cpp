@@ -1,4 +1,5 @@
 // tfwarp align GUIDE DUB OUT: DUB warped so that its timing follows GUIDE (design §7).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -6,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
@@ -16,6 +18,7 @@
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "sync_commands.hpp"
+#include "worker_threads.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
@@ -72,6 +75,35 @@ void check_request(const AlignRequest& r) {
     }
 }
 
+double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.frames) / info.rate; }
+
+void refuse_silence(const std::string& path, const std::string& role, float peak) {
+    if (peak < kSilentPeak) throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
+}
+
+// A guide or dub, opened to be read in passes (features, then the warp) rather than whole.
+AudioFileInput open_align_input(const std::string& path, const std::string& role) {
+    if (path == "-") throw av::Error("-: align reads the " + role + " twice; give a file, not standard input");
+    AudioFileInput in(path);
+    if (in.info().frames == 0) throw av::Error(path + ": the " + role + " has no samples");
+    return in;
+}
+
+// Feature frames of a whole file read block by block (its samples are never all in memory);
+// a silent one is refused before anything is aligned to it.
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role) {
+    const av::AudioInfo& info = in.info();
+    warp::FeatureStream features(info.channels, info.frames, info.rate);
+    float peak = 0.0f;
+    in.for_each_block([&](const float* const* planar, std::size_t frames) {
+        for (std::size_t c = 0; c < info.channels; ++c)
+            for (std::size_t i = 0; i < frames; ++i) peak = std::max(peak, std::abs(planar[c][i]));
+        features.push(planar, frames);
+    });
+    refuse_silence(in.path(), role, peak);
+    return features.finish();
+}
+
 nlohmann::json map_points_json(const warp::TimeMap& map) {
     nlohmann::json pts = nlohmann::json::array();
     for (const warp::TimePoint& p : map.points()) pts.push_back({p.input_seconds, p.output_seconds});
@@ -82,10 +114,10 @@ int run_align(const AlignRequest& r) {
     check_request(r);
     const std::vector<warp::TimeRange> protect = parse_protect(r.protect);
     Stopwatch clock;
-    const SyncAudio guide = read_sync_audio(r.guide, "guide");
-    const SyncAudio dub = read_sync_audio(r.dub, "dub");
+    AudioFileInput guide = open_align_input(r.guide, "guide");
+    AudioFileInput dub = open_align_input(r.dub, "dub");
     const double t_read = clock.lap_ms();
-    const double guide_seconds = guide.track.seconds(), dub_seconds = dub.track.seconds();
+    const double guide_seconds = seconds_of(guide.info()), dub_seconds = seconds_of(dub.info());
 
     nlohmann::json report;
     report["guide"] = r.guide;
@@ -93,8 +125,8 @@ int run_align(const AlignRequest& r) {
     report["output"] = r.output;
     report["guide_seconds"] = guide_seconds;
     report["dub_seconds"] = dub_seconds;
-    report["guide_rate"] = guide.track.rate;
-    report["dub_rate"] = dub.track.rate;
+    report["guide_rate"] = guide.info().rate;
+    report["dub_rate"] = dub.info().rate;
 
     warp::TimeMap map = warp::TimeMap::from_durations(dub_seconds, guide_seconds);
     double confidence = 1.0;
@@ -107,9 +139,8 @@ int run_align(const AlignRequest& r) {
             throw av::Error(r.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
                             format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
     } else {
-        const warp::FeatureParams fp;
-        const warp::FeatureFrames fg = warp::compute_features(guide.track, fp);
-        const warp::FeatureFrames fd = warp::compute_features(dub.track, fp);
+        const warp::FeatureFrames fg = stream_features(guide, "guide");
+        const warp::FeatureFrames fd = stream_features(dub, "dub");
         t_features = clock.lap_ms();
         warp::DtwParams dp;
         dp.max_shift_seconds = r.max_shift;
@@ -172,16 +203,19 @@ int run_align(const AlignRequest& r) {
         warnings.push_back(buf);
     }
 
-    const warp::Track& track = dub.track;
-    const auto output_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * track.rate));
-    // The same sectioned stretcher as `stretch`: a map is applied the same streaming way
-    // whichever command computed it.
-    warp::StretchStats stats;
-    const warp::Track out = warp::stretch_audio(
-        track, warp::OutputClock::from_map(map, track.rate, track.frames(), output_frames), {}, {}, &stats);
-    const double t_warp = clock.lap_ms();
-    av::AudioFormat format = dub.format;
-    const av::AudioWriteResult written = av::write_audio_file(r.output, out, format);
+    // The dub read again block by block and warped as `stretch` does: a map is applied the same
+    // streaming way whichever command computed it.
+    const double rate = dub.info().rate;
+    const auto output_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * rate));
+    AudioFileWarpParams params;
+    params.threads = threads_or_default(r.threads);
+    if (!r.map_in.empty()) params.before_commit = [&](float peak) { refuse_silence(r.dub, "dub", peak); };
+    const AudioFileWarpResult done = warp_audio_file(
+        dub, r.output, warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames), output_frames, params);
+    const double t_warp = clock.lap_ms() - done.write_ms;
+    const warp::StretchStats& stats = done.stats;
+    const av::AudioWriteResult& written = done.written;
+    const double out_seconds = static_cast<double>(done.output_frames) / rate;
     if (!r.map_out.empty()) av::write_time_map(r.map_out, map);
 
     RetimeResult retimed;
@@ -195,13 +229,12 @@ int run_align(const AlignRequest& r) {
                                    {"output_frames", retimed.output_frames},
                                    {"rate", retimed.rate}};
     }
-    const double t_write = clock.lap_ms();
+    const double t_write = clock.lap_ms() + done.write_ms;
 
     report["written"] = true;
-    report["output_frames"] = out.frames();
-    report["output_seconds"] = out.seconds();
-    report["duration_error_samples"] =
-        static_cast<double>(out.frames()) - guide_seconds * track.rate;
+    report["output_frames"] = done.output_frames;
+    report["output_seconds"] = out_seconds;
+    report["duration_error_samples"] = static_cast<double>(done.output_frames) - guide_seconds * rate;
     report["clipped_samples"] = written.clipped_samples;
     report["warnings"] = warnings;
     report["jumps"] = stats.jumps;
@@ -213,7 +246,7 @@ int run_align(const AlignRequest& r) {
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     std::printf("%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
                 "confidence %.2f, %zu poor segment%s; %.0f ms\n",
-                r.dub.c_str(), r.output.c_str(), r.guide.c_str(), dub_seconds, out.seconds(), guide_seconds,
+                r.dub.c_str(), r.output.c_str(), r.guide.c_str(), dub_seconds, out_seconds, guide_seconds,
                 map.min_rate(), map.max_rate(), confidence, warnings.size() - (matched ? 0 : 1),
                 warnings.size() - (matched ? 0 : 1) == 1 ? "" : "s", clock.total_ms());
     if (!r.retime_motion.empty())
@@ -247,6 +280,7 @@ RunCommand add_align_command(CLI::App& app) {
         ->type_name("F.json");
     cmd->add_option("--min-confidence", req->min_confidence, "below this the dub is taken as unrelated")->capture_default_str();
     cmd->add_flag("--force", req->force, "write the output even when the dub does not match the guide");
+    add_threads_option(cmd, req->threads);
     return [req]() { return run_align(*req); };
 }
 

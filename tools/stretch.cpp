@@ -5,16 +5,13 @@
 #include <memory>
 #include <optional>
 #include <vector>
-#ifdef __GLIBC__  // defined by the C++ headers above on glibc
-#include <malloc.h>
-#endif
 
 #include <nlohmann/json.hpp>
 
+#include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/audio_input.hpp"
-#include "av/audio_stream.hpp"
 #include "av/error.hpp"
 #include "av/text_file.hpp"
 #include "commands.hpp"
@@ -23,10 +20,6 @@
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "worker_threads.hpp"
-#include "warp/audio_analysis.hpp"
-#include "warp/audio_stretcher.hpp"
-#include "warp/planner.hpp"
-#include "warp/warp.hpp"
 
 namespace tfwarp {
 namespace {
@@ -42,33 +35,10 @@ int run_stretch_audio(const StretchRequest& r) {
         av::check_output_path(r.input, r.report);
     }
 
-    // Audio streams through in blocks: memory stays about one section whatever the length.
-    // What libsndfile cannot stream (MP4, MKV, a chosen --stream) is decoded whole by FFmpeg and
-    // goes through the same sections.
     av::check_audio_output_extension(r.output == "-" ? std::string("stdout.wav") : r.output);
     Stopwatch clock;
-    std::unique_ptr<av::AudioReader> reader;
-    std::optional<av::AudioInput> decoded;
-    if (r.stream < 0) {
-        try {
-            reader = std::make_unique<av::AudioReader>(r.input);
-        } catch (const av::Error&) {
-            if (r.input == "-") throw;
-        }
-    }
-    if (!reader) decoded = av::read_audio_any(r.input, r.stream);
-    av::AudioInfo info;
-    if (reader) {
-        info = reader->info();
-    } else {
-        info.frames = decoded->track.frames();
-        info.rate = decoded->track.rate;
-        info.channels = decoded->track.channel_count();
-        info.seconds = decoded->track.seconds();
-        info.format = decoded->format;
-        info.format_name = decoded->format_name;
-    }
-    if (r.output != "-") av::audio_format_for_path(r.output, info.format);  // unwritable format: fail first
+    AudioFileInput input(r.input, r.stream);
+    const av::AudioInfo& info = input.info();
     const bool length_known = info.frames > 0;
     if (!length_known && !r.factor)
         throw av::Error(r.input + ": the length of a stream is not known in advance: use --factor");
@@ -82,67 +52,18 @@ int run_stretch_audio(const StretchRequest& r) {
         throw av::Error("--window " + std::to_string(r.window) +
                         " must be between 2 and the input's length (" + std::to_string(info.frames) + " frames)");
 
-    warp::AudioAnalysisParams analysis_params;
-    analysis_params.fixed_window = static_cast<std::size_t>(r.window);
+    AudioFileWarpParams params;
+    params.analysis.fixed_window = static_cast<std::size_t>(r.window);
+    params.threads = threads_or_default(r.threads);
     const warp::OutputClock output_clock =
         target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
                : warp::OutputClock::from_factor(*r.factor);
-    warp::SectionParams section_params;
-    section_params.threads = threads_or_default(r.threads);
-#ifdef __GLIBC__
-    // The workers allocate from the main heap, which main() keeps and backs with huge pages: an
-    // arena of their own per thread would fault in and keep a second copy of a section's buffers.
-    if (section_params.threads > 1) mallopt(M_ARENA_MAX, 1);
-#endif
-    warp::AudioStretcher stretcher(info.channels, info.rate, output_clock, analysis_params, section_params);
-    av::AudioWriter writer(r.output, info.format, info.channels, info.rate);
-    if (length_known) writer.reserve(static_cast<std::size_t>(std::max(0LL, output_clock.output_frame(static_cast<long long>(info.frames)))));
-
-    double t_read = 0, t_write = 0;
-    std::size_t written_frames = 0;
-    // The thread that warps a section reads it (from the file, or from what FFmpeg decoded)
-    // and writes it, in section order.
-    struct ReaderSource final : warp::AudioSource {
-        av::AudioReader& reader;
-        double& ms;
-        ReaderSource(av::AudioReader& r, double& t) : reader(r), ms(t) {}
-        std::size_t read(float* const* planar, std::size_t frames) override {
-            Stopwatch w;
-            const std::size_t n = reader.read(planar, frames);
-            ms += w.lap_ms();
-            return n;
-        }
-    };
-    struct WriterSink final : warp::AudioSink {
-        av::AudioWriter& writer;
-        double& ms;
-        std::size_t& frames_written;
-        WriterSink(av::AudioWriter& w, double& t, std::size_t& f) : writer(w), ms(t), frames_written(f) {}
-        void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
-            Stopwatch w;
-            writer.write(block, 0, frames);
-            ms += w.lap_ms();
-            frames_written += frames;
-        }
-    } sink(writer, t_write, written_frames);
-    if (decoded) {
-        warp::TrackSource source(decoded->track);
-        stretcher.run(source, sink);
-    } else {
-        ReaderSource source(*reader, t_read);
-        stretcher.run(source, sink);
-    }
-    Stopwatch fin;
-    const av::AudioWriteResult written = writer.finish();
-    t_write += fin.lap_ms();
+    const AudioFileWarpResult done =
+        warp_audio_file(input, r.output, output_clock, target ? target->output_frames : 0, params);
     const double t_total = clock.total_ms();
-
-    const std::size_t in_frames = static_cast<std::size_t>(stretcher.input_frames());
-    const std::size_t want = target ? target->output_frames : static_cast<std::size_t>(stretcher.output_frames());
-    if (written_frames != want)
-        throw av::Error("internal error: the warp produced " + std::to_string(written_frames) + " frames, not " +
-                        std::to_string(want));
-    const warp::StretchStats& stats = stretcher.stats();
+    const std::size_t in_frames = done.input_frames, written_frames = done.output_frames;
+    const av::AudioWriteResult& written = done.written;
+    const warp::StretchStats& stats = done.stats;
     const double in_seconds = static_cast<double>(in_frames) / info.rate;
     const double out_seconds = static_cast<double>(written_frames) / info.rate;
     const std::size_t channels = info.channels;
@@ -163,12 +84,12 @@ int run_stretch_audio(const StretchRequest& r) {
         report["window_mode"] = r.window > 0 ? "fixed" : "adaptive";
         report["input_windows"] = stats.input_windows;
         report["sections"] = stats.sections;
-        report["threads"] = section_params.threads;
+        report["threads"] = params.threads;
         report["output_windows"] = stats.output_windows;
         report["jumps"] = jumps;
         report["clipped_samples"] = written.clipped_samples;
-        report["timing_ms"] = {{"read", t_read},   {"analyse", stats.analyse_ms}, {"plan", stats.plan_ms},
-                               {"warp", stats.warp_ms}, {"write", t_write},  {"total", t_total}};
+        report["timing_ms"] = {{"read", done.read_ms},   {"analyse", stats.analyse_ms}, {"plan", stats.plan_ms},
+                               {"warp", stats.warp_ms}, {"write", done.write_ms},  {"total", t_total}};
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
 

@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
+#include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/audio_file.hpp"
@@ -136,17 +138,19 @@ int run_sync(const SyncRequest& r) {
 
     double in_seconds = 0, in_rate = 0;
     std::size_t in_frames = 0;
-    SyncAudio audio;
+    std::optional<AudioFileInput> audio;  // streamed through the warp (lct), or read whole (resample)
     if (motion) {
         const RetimeResult m = probe_motion_file(r.input);
         in_seconds = m.input_seconds;
         in_rate = m.rate;
         in_frames = m.input_frames;
     } else {
-        audio = read_sync_audio(r.input, "input");
-        in_seconds = audio.track.seconds();
-        in_rate = audio.track.rate;
-        in_frames = audio.track.frames();
+        if (r.input == "-") throw av::Error("-: sync needs the input's length, which standard input does not give; give a file");
+        audio.emplace(r.input);
+        in_rate = audio->info().rate;
+        in_frames = audio->info().frames;
+        if (in_frames == 0) throw av::Error(r.input + ": the input has no samples");
+        in_seconds = static_cast<double>(in_frames) / in_rate;
     }
     const double factor = ref.seconds / in_seconds;
     if (!(factor >= kMinRatio && factor <= kMaxRatio))
@@ -162,18 +166,22 @@ int run_sync(const SyncRequest& r) {
 
     std::size_t produced = 0;
     std::size_t jumps = 0;
-    if (!motion) {
-        warp::Track out;
-        if (r.method == "resample") {
-            out = resample_by_map(audio.track, map, out_frames);
-        } else {
-            warp::StretchStats stats;
-            out = warp::stretch_audio(audio.track, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
-                                      {}, {}, &stats);
-            jumps = stats.jumps;
-        }
+    if (!motion && r.method == "resample") {
+        const SyncAudio whole = read_sync_audio(r.input, "input");
+        const warp::Track out = resample_by_map(whole.track, map, out_frames);
         produced = out.frames();
-        av::write_audio_file(r.output, out, audio.format);
+        av::write_audio_file(r.output, out, whole.format);
+    } else if (!motion) {
+        // Block by block, as `stretch` does: memory stays a few sections whatever the length.
+        AudioFileWarpParams params;
+        params.threads = threads_or_default(r.threads);
+        params.before_commit = [&](float peak) {
+            if (peak < kSilentPeak) throw av::Error(r.input + ": the input is silent (peak below -80 dBFS)");
+        };
+        const AudioFileWarpResult done = warp_audio_file(
+            *audio, r.output, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames), out_frames, params);
+        jumps = done.stats.jumps;
+        produced = done.output_frames;
     } else if (r.method == "resample") {
         // Slower or faster, every frame of the motion kept in order.
         const RetimeResult m = retime_motion_file(r.input, r.output,

@@ -23,7 +23,7 @@ SyncAudio read_sync_audio(const std::string& path, const std::string& role) {
     out.format = in.format;
     out.decoder = in.decoder;
     if (out.track.frames() == 0) throw av::Error(path + ": the " + role + " has no samples");
-    if (peak_level(out.track) < 1e-4f)
+    if (peak_level(out.track) < kSilentPeak)
         throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
     return out;
 }

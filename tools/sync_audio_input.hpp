@@ -10,6 +10,9 @@
 
 namespace tfwarp {
 
+// Below this peak (-80 dBFS) an input counts as silent: nothing to align, sync or beat-match.
+constexpr float kSilentPeak = 1e-4f;
+
 struct SyncAudio {
     warp::Track track;
     av::AudioFormat format;     // sndfile_format 0 when decoded by FFmpeg

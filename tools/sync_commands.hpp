@@ -17,7 +17,7 @@ struct SyncRequest {
     std::string method = "lct";           // "lct" or "resample"
     std::string report;                   // JSON path, empty = none
     bool beats = false;
-    unsigned threads = 0;                 // --threads for the motion stretch; 0 = threads_or_default
+    unsigned threads = 0;                 // --threads for the stretch; 0 = threads_or_default
 };
 
 struct AlignRequest {
@@ -30,6 +30,7 @@ struct AlignRequest {
     std::string report;
     bool force = false;                   // write even when the dub does not match the guide
     double min_confidence = 0.45;   // bench: unrelated speech ~0.3, noisy matching dubs ~0.8
+    unsigned threads = 0;           // --threads for the warp; 0 = threads_or_default
 };
 
 RunCommand add_sync_command(CLI::App& app);

@@ -50,64 +50,38 @@ std::vector<MelBand> make_mel_bands(std::size_t bands, double lo_hz, double hi_h
 
 }  // namespace
 
-FeatureFrames compute_features(const Track& track, const FeatureParams& params) {
+struct FeatureStream::Impl {
+    FeatureParams params;
+    std::size_t channels = 0, n = 0;
+    double rate = 0.0;
+    bool empty = true;  // nothing to compute: finish gives an empty result
+    std::size_t count = 0, window = 0, nfft = 16, bands = 0, ceps = 0;
+    bool mfcc = false;
     FeatureFrames out;
-    const std::size_t n = track.frames();
-    if (n == 0 || !(track.rate > 0) || !(params.hop_seconds > 0)) return out;
-    const double rate = track.rate;
-    const double seconds = static_cast<double>(n) / rate;
-
-    // Mono with a first-order pre-emphasis, so the formant region counts as much as the
-    // low-frequency energy that dominates speech.
-    std::vector<float> mono(n, 0.0f);
-    const float scale = 1.0f / static_cast<float>(track.channel_count());
-    for (const auto& ch : track.channels)
-        for (std::size_t i = 0; i < n; ++i) mono[i] += ch[i] * scale;
-    for (std::size_t i = n - 1; i > 0; --i) mono[i] -= 0.97f * mono[i - 1];
-
-    const std::size_t count =
-        std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(seconds / params.hop_seconds)) + 1);
-    out.hop_seconds = seconds / static_cast<double>(count - 1);
-
-    const auto window = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(params.window_seconds * rate)));
-    std::size_t nfft = 16;
-    while (nfft < window) nfft *= 2;
-    std::vector<float> hann(window);
-    for (std::size_t i = 0; i < window; ++i)
-        hann[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(window)));
-
-    const double hi_hz = std::min(params.max_hz, 0.45 * rate);
-    const double lo_hz = std::min(params.min_hz, 0.5 * hi_hz);
-    const std::size_t bands = std::max<std::size_t>(1, params.mel_bands);
-    const std::vector<MelBand> mel = make_mel_bands(bands, lo_hz, hi_hz, nfft, rate);
-
-    const bool mfcc = params.kind == FeatureKind::Mfcc;
-    const std::size_t ceps = std::min(bands, std::max<std::size_t>(2, params.mfcc_count));
-    out.dims = mfcc ? ceps - 1 : bands;
-    out.values.assign(count * out.dims, 0.0f);
-    out.energy_db.assign(count, 0.0f);
-
-    // DCT-II basis for the cepstrum (orthonormal up to a constant, which normalising removes).
-    std::vector<float> dct;
-    if (mfcc) {
-        dct.resize((ceps - 1) * bands);
-        for (std::size_t c = 1; c < ceps; ++c)
-            for (std::size_t b = 0; b < bands; ++b)
-                dct[(c - 1) * bands + b] = static_cast<float>(
-                    std::cos(M_PI * static_cast<double>(c) * (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
-    }
-
-    // Two real frames per complex FFT (one in the real part, the next in the imaginary part),
-    // split by conjugate symmetry: half the transforms.
-    kissfft<double> fft(nfft, false);
-    std::vector<std::complex<double>> buf(nfft), spec(nfft);
-    std::vector<double> power_a(nfft / 2 + 1), power_b(nfft / 2 + 1), band_power(count * bands);
+    std::vector<float> hann;
+    std::vector<MelBand> mel;
+    std::unique_ptr<kissfft<double>> fft;
+    std::vector<std::complex<double>> buf, spec;
+    std::vector<double> power_a, power_b, band_power;
     double loudest = 0.0;
-    auto frame_start = [&](std::size_t k) {
+    // The mono samples with pre-emphasis from frame held_begin on: what the frames not yet
+    // computed still need.
+    std::vector<float> held;
+    std::size_t held_begin = 0;
+    std::size_t pushed = 0;
+    float previous = 0.0f;      // the last mono sample before pre-emphasis
+    std::size_t next_frame = 0;  // frames are computed in pairs from here
+
+    long frame_start(std::size_t k) const {
         const double centre = static_cast<double>(k) * out.hop_seconds * rate;
         return static_cast<long>(std::lround(centre)) - static_cast<long>(window / 2);
-    };
-    auto bands_of = [&](std::size_t k, const std::vector<double>& power) {
+    }
+    // The pre-emphasised mono sample at frame a, silence outside what was pushed.
+    float sample(long a) const {
+        if (a < 0 || a >= static_cast<long>(pushed)) return 0.0f;
+        return held[static_cast<std::size_t>(a) - held_begin];
+    }
+    void bands_of(std::size_t k, const std::vector<double>& power) {
         for (std::size_t b = 0; b < bands; ++b) {
             double e = 0.0;
             const MelBand& band = mel[b];
@@ -117,41 +91,129 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
             band_power[k * bands + b] = e;
             loudest = std::max(loudest, e);
         }
-    };
-    for (std::size_t k = 0; k < count; k += 2) {
-        const bool pair = k + 1 < count;
-        const long sa = frame_start(k), sb = pair ? frame_start(k + 1) : 0;
-        std::fill(buf.begin(), buf.end(), std::complex<double>(0.0, 0.0));
-        for (std::size_t i = 0; i < window; ++i) {
-            const long a = sa + static_cast<long>(i), b = sb + static_cast<long>(i);
-            const double va = a >= 0 && a < static_cast<long>(n) ? hann[i] * mono[static_cast<std::size_t>(a)] : 0.0;
-            const double vb = pair && b >= 0 && b < static_cast<long>(n) ? hann[i] * mono[static_cast<std::size_t>(b)] : 0.0;
-            buf[i] = {va, vb};
+    }
+    // Every pair of frames whose samples are all in (all of them at the end), then the samples
+    // no later frame needs dropped.
+    void compute_ready(bool at_end) {
+        while (next_frame < count) {
+            const std::size_t k = next_frame;
+            const bool pair = k + 1 < count;
+            const long sa = frame_start(k), sb = pair ? frame_start(k + 1) : 0;
+            const long need = std::min(static_cast<long>(n), (pair ? sb : sa) + static_cast<long>(window));
+            if (!at_end && need > static_cast<long>(pushed)) break;
+            // Two real frames per complex FFT (one in the real part, the next in the imaginary
+            // part), split by conjugate symmetry: half the transforms.
+            for (std::size_t i = 0; i < window; ++i) {
+                const long a = sa + static_cast<long>(i), b = sb + static_cast<long>(i);
+                const double va = hann[i] * sample(a);
+                const double vb = pair ? hann[i] * sample(b) : 0.0;
+                buf[i] = {va, vb};
+            }
+            fft->transform(buf.data(), spec.data());
+            for (std::size_t b = 0; b <= nfft / 2; ++b) {
+                const std::complex<double> z = spec[b], w = std::conj(spec[(nfft - b) % nfft]);
+                power_a[b] = std::norm(0.5 * (z + w));
+                power_b[b] = std::norm(0.5 * (z - w));
+            }
+            bands_of(k, power_a);
+            if (pair) bands_of(k + 1, power_b);
+            next_frame += 2;
         }
-        fft.transform(buf.data(), spec.data());
-        for (std::size_t b = 0; b <= nfft / 2; ++b) {
-            const std::complex<double> z = spec[b], w = std::conj(spec[(nfft - b) % nfft]);
-            power_a[b] = std::norm(0.5 * (z + w));
-            power_b[b] = std::norm(0.5 * (z - w));
-        }
-        bands_of(k, power_a);
-        if (pair) bands_of(k + 1, power_b);
+        const long keep_from = next_frame < count ? std::max(0L, frame_start(next_frame)) : static_cast<long>(pushed);
+        const auto drop = std::min(held.size(), static_cast<std::size_t>(std::max(0L, keep_from - static_cast<long>(held_begin))));
+        held.erase(held.begin(), held.begin() + static_cast<long>(drop));
+        held_begin += drop;
+    }
+};
+
+FeatureStream::FeatureStream(std::size_t channels, std::size_t frames, double rate, const FeatureParams& params)
+    : impl_(std::make_unique<Impl>()) {
+    Impl& m = *impl_;
+    m.params = params;
+    m.channels = channels;
+    m.n = frames;
+    m.rate = rate;
+    m.empty = frames == 0 || channels == 0 || !(rate > 0) || !(params.hop_seconds > 0);
+    if (m.empty) return;
+    const double seconds = static_cast<double>(frames) / rate;
+    m.count = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(seconds / params.hop_seconds)) + 1);
+    m.out.hop_seconds = seconds / static_cast<double>(m.count - 1);
+
+    m.window = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(params.window_seconds * rate)));
+    while (m.nfft < m.window) m.nfft *= 2;
+    m.hann.resize(m.window);
+    for (std::size_t i = 0; i < m.window; ++i)
+        m.hann[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(m.window)));
+
+    const double hi_hz = std::min(params.max_hz, 0.45 * rate);
+    const double lo_hz = std::min(params.min_hz, 0.5 * hi_hz);
+    m.bands = std::max<std::size_t>(1, params.mel_bands);
+    m.mel = make_mel_bands(m.bands, lo_hz, hi_hz, m.nfft, rate);
+    m.mfcc = params.kind == FeatureKind::Mfcc;
+    m.ceps = std::min(m.bands, std::max<std::size_t>(2, params.mfcc_count));
+    m.out.dims = m.mfcc ? m.ceps - 1 : m.bands;
+
+    m.fft = std::make_unique<kissfft<double>>(m.nfft, false);
+    m.buf.assign(m.nfft, std::complex<double>(0.0, 0.0));
+    m.spec.resize(m.nfft);
+    m.power_a.resize(m.nfft / 2 + 1);
+    m.power_b.resize(m.nfft / 2 + 1);
+    m.band_power.resize(m.count * m.bands);
+}
+
+FeatureStream::~FeatureStream() = default;
+
+void FeatureStream::push(const float* const* planar, std::size_t frames) {
+    Impl& m = *impl_;
+    if (m.empty) return;
+    frames = std::min(frames, m.n - m.pushed);
+    // Mono with a first-order pre-emphasis, so the formant region counts as much as the
+    // low-frequency energy that dominates speech.
+    const float scale = 1.0f / static_cast<float>(m.channels);
+    m.held.reserve(m.held.size() + frames);
+    for (std::size_t i = 0; i < frames; ++i) {
+        float x = 0.0f;
+        for (std::size_t c = 0; c < m.channels; ++c) x += planar[c][i] * scale;
+        m.held.push_back(m.pushed + i == 0 ? x : x - 0.97f * m.previous);
+        m.previous = x;
+    }
+    m.pushed += frames;
+    m.compute_ready(false);
+}
+
+FeatureFrames FeatureStream::finish() {
+    Impl& m = *impl_;
+    if (m.empty) return {};
+    m.compute_ready(true);
+    FeatureFrames out = std::move(m.out);
+    const std::size_t count = m.count, bands = m.bands;
+    out.values.assign(count * out.dims, 0.0f);
+    out.energy_db.assign(count, 0.0f);
+
+    // DCT-II basis for the cepstrum (orthonormal up to a constant, which normalising removes).
+    std::vector<float> dct;
+    if (m.mfcc) {
+        dct.resize((m.ceps - 1) * bands);
+        for (std::size_t c = 1; c < m.ceps; ++c)
+            for (std::size_t b = 0; b < bands; ++b)
+                dct[(c - 1) * bands + b] = static_cast<float>(
+                    std::cos(M_PI * static_cast<double>(c) * (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
     }
 
     // Floor 80 dB under the loudest band: silence and faint noise become one flat level
     // instead of amplified noise.
-    const double floor = std::max(loudest * 1e-8, 1e-30);
+    const double floor = std::max(m.loudest * 1e-8, 1e-30);
     std::vector<float> logmel(bands);
     for (std::size_t k = 0; k < count; ++k) {
         double mean_power = 0.0;
         for (std::size_t b = 0; b < bands; ++b) {
-            const double e = band_power[k * bands + b];
+            const double e = m.band_power[k * bands + b];
             mean_power += e;
             logmel[b] = static_cast<float>(std::log(e + floor));
         }
         out.energy_db[k] = static_cast<float>(10.0 * std::log10(mean_power / static_cast<double>(bands) + 1e-30));
         float* row = out.values.data() + k * out.dims;
-        if (mfcc) {
+        if (m.mfcc) {
             for (std::size_t c = 0; c < out.dims; ++c) {
                 float acc = 0.0f;
                 for (std::size_t b = 0; b < bands; ++b) acc += dct[c * bands + b] * logmel[b];
@@ -161,8 +223,9 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
             std::copy(logmel.begin(), logmel.end(), row);
         }
     }
+    m.band_power = {};
 
-    if (params.normalise) {
+    if (m.params.normalise) {
         for (std::size_t d = 0; d < out.dims; ++d) {
             double sum = 0.0, sq = 0.0;
             for (std::size_t k = 0; k < count; ++k) sum += out.values[k * out.dims + d];
@@ -179,7 +242,16 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
             }
         }
     }
+    m.empty = true;  // finished: a second finish gives an empty result
     return out;
+}
+
+FeatureFrames compute_features(const Track& track, const FeatureParams& params) {
+    FeatureStream stream(track.channel_count(), track.frames(), track.rate, params);
+    std::vector<const float*> planar;
+    for (const auto& ch : track.channels) planar.push_back(ch.data());
+    stream.push(planar.data(), track.frames());
+    return stream.finish();
 }
 
 }  // namespace warp

@@ -7,6 +7,7 @@
 // adjusted so that the first frame sits at 0 s and the last exactly at the end: two feature
 // sequences then map onto their streams' time axes without an end remainder.
 #include <cstddef>
+#include <memory>
 #include <vector>
 
 #include "warp/track.hpp"
@@ -39,5 +40,25 @@ struct FeatureFrames {
 
 // Channels are mixed to mono first. Empty track (or rate <= 0): empty result.
 FeatureFrames compute_features(const Track& track, const FeatureParams& params = {});
+
+// The same frames computed block by block, from a stream whose length is known in advance (the
+// frame times depend on it): only about a window of samples is held, so a long file need not
+// be in memory; the frames themselves (40 numbers every 10 ms) are. compute_features is this
+// run over the whole track.
+class FeatureStream {
+public:
+    FeatureStream(std::size_t channels, std::size_t frames, double rate, const FeatureParams& params = {});
+    ~FeatureStream();
+    FeatureStream(const FeatureStream&) = delete;
+    FeatureStream& operator=(const FeatureStream&) = delete;
+    // The next `frames` frames of each channel (planar[c]); at most the length given.
+    void push(const float* const* planar, std::size_t frames);
+    // After the last push (the samples never pushed count as silence).
+    FeatureFrames finish();
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace warp

@@ -1,0 +1,160 @@
+#include "audio_file_warp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+#include <vector>
+#ifdef __GLIBC__  // defined by the C++ headers above on glibc
+#include <malloc.h>
+#endif
+
+#include "av/error.hpp"
+#include "stopwatch.hpp"
+
+namespace tfwarp {
+namespace {
+
+// A pass over a file through libsndfile's reader (owned), its read time added to `ms` (the
+// stretcher reads on one thread at a time).
+class ReaderSource final : public warp::AudioSource {
+public:
+    ReaderSource(std::unique_ptr<av::AudioReader> reader, double& ms) : reader_(std::move(reader)), ms_(ms) {}
+    std::size_t read(float* const* planar, std::size_t frames) override {
+        Stopwatch w;
+        const std::size_t n = reader_->read(planar, frames);
+        ms_ += w.lap_ms();
+        return n;
+    }
+
+private:
+    std::unique_ptr<av::AudioReader> reader_;
+    double& ms_;
+};
+
+// What a source reads, with the largest |sample| seen.
+class PeakSource final : public warp::AudioSource {
+public:
+    PeakSource(warp::AudioSource& inner, std::size_t channels) : inner_(inner), channels_(channels) {}
+    std::size_t read(float* const* planar, std::size_t frames) override {
+        const std::size_t n = inner_.read(planar, frames);
+        for (std::size_t c = 0; c < channels_; ++c)
+            for (std::size_t i = 0; i < n; ++i) peak_ = std::max(peak_, std::abs(planar[c][i]));
+        return n;
+    }
+    float peak() const { return peak_; }
+
+private:
+    warp::AudioSource& inner_;
+    std::size_t channels_;
+    float peak_ = 0.0f;
+};
+
+// Each section's output written as it comes, in order; the time and the frames counted.
+class WriterSink final : public warp::AudioSink {
+public:
+    explicit WriterSink(av::AudioWriter& writer) : writer_(writer) {}
+    void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
+        Stopwatch w;
+        writer_.write(block, 0, frames);
+        ms += w.lap_ms();
+        written += frames;
+    }
+    double ms = 0.0;
+    std::size_t written = 0;
+
+private:
+    av::AudioWriter& writer_;
+};
+
+}  // namespace
+
+AudioFileInput::AudioFileInput(std::string path, int stream) : path_(std::move(path)) {
+    if (stream < 0) {
+        try {
+            first_reader_ = std::make_unique<av::AudioReader>(path_);
+        } catch (const av::Error&) {
+            if (path_ == "-") throw;
+        }
+    }
+    if (first_reader_) {
+        info_ = first_reader_->info();
+        return;
+    }
+    // FFmpeg (or libsndfile's own error, for a broken .wav/.flac/...).
+    decoded_ = av::read_audio_any(path_, stream);
+    info_.frames = decoded_->track.frames();
+    info_.rate = decoded_->track.rate;
+    info_.channels = decoded_->track.channel_count();
+    info_.seconds = decoded_->track.seconds();
+    info_.format = decoded_->format;
+    info_.format_name = decoded_->format_name;
+}
+
+std::unique_ptr<warp::AudioSource> AudioFileInput::open_pass() {
+    if (decoded_) return std::make_unique<warp::TrackSource>(decoded_->track);
+    std::unique_ptr<av::AudioReader> reader;
+    if (!passed_) {
+        reader = std::move(first_reader_);
+    } else if (path_ == "-") {
+        throw av::Error("-: standard input can be read only once");
+    } else {
+        reader = std::make_unique<av::AudioReader>(path_);
+    }
+    passed_ = true;
+    return std::make_unique<ReaderSource>(std::move(reader), read_ms_);
+}
+
+void AudioFileInput::for_each_block(const std::function<void(const float* const*, std::size_t)>& block) {
+    const std::unique_ptr<warp::AudioSource> source = open_pass();
+    const std::size_t frames = av::AudioReader::block_frames();
+    std::vector<std::vector<float>> buffers(info_.channels, std::vector<float>(frames));
+    std::vector<float*> planar(info_.channels);
+    for (std::size_t c = 0; c < info_.channels; ++c) planar[c] = buffers[c].data();
+    for (;;) {
+        const std::size_t n = source->read(planar.data(), frames);
+        if (n == 0) break;
+        block(planar.data(), n);
+    }
+}
+
+AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output, const warp::OutputClock& clock,
+                                    std::size_t expected_frames, const AudioFileWarpParams& params) {
+    const av::AudioInfo& info = in.info();
+    if (output != "-") av::audio_format_for_path(output, info.format);  // an unwritable format fails first
+    warp::SectionParams sections;
+    sections.threads = std::max(1u, params.threads);
+#ifdef __GLIBC__
+    // The workers allocate from the main heap, which main() keeps and backs with huge pages: an
+    // arena of their own per thread would fault in and keep a second copy of a section's buffers.
+    if (sections.threads > 1) mallopt(M_ARENA_MAX, 1);
+#endif
+    warp::AudioStretcher stretcher(info.channels, info.rate, clock, params.analysis, sections);
+    av::AudioWriter writer(output, info.format, info.channels, info.rate);
+    if (expected_frames > 0) writer.reserve(expected_frames);
+    const double read_before = in.read_ms();
+    WriterSink sink(writer);
+    const std::unique_ptr<warp::AudioSource> pass = in.open_pass();
+    float peak = 0.0f;
+    if (params.before_commit) {
+        PeakSource source(*pass, info.channels);
+        stretcher.run(source, sink);
+        peak = source.peak();
+    } else {
+        stretcher.run(*pass, sink);
+    }
+    if (expected_frames > 0 && sink.written != expected_frames)
+        throw av::Error("internal error: the warp produced " + std::to_string(sink.written) + " frames, not " +
+                        std::to_string(expected_frames));
+    if (params.before_commit) params.before_commit(peak);
+    AudioFileWarpResult result;
+    Stopwatch fin;
+    result.written = writer.finish();
+    result.write_ms = sink.ms + fin.lap_ms();
+    result.read_ms = in.read_ms() - read_before;
+    result.input_frames = static_cast<std::size_t>(stretcher.input_frames());
+    result.output_frames = sink.written;
+    result.stats = stretcher.stats();
+    return result;
+}
+
+}  // namespace tfwarp

@@ -146,3 +146,38 @@ TEST_CASE("Features of one signal at two rates agree frame for frame", "[dtw][fe
     CHECK(wrong <= 2);
     CHECK(a.hop_seconds == Approx(0.01).epsilon(0.01));
 }
+
+TEST_CASE("Features computed block by block are exactly the whole track's, for any block sizes", "[dtw][features]") {
+    std::mt19937 rng(7);
+    std::normal_distribution<float> noise(0.0f, 0.05f);
+    for (const std::size_t channels : {std::size_t{1}, std::size_t{2}}) {
+        // Lengths: shorter than one analysis window, a few frames, and a second and a half.
+        for (const std::size_t n : {std::size_t{100}, std::size_t{3001}, std::size_t{24000}}) {
+            warp::Track t = warp::make_track(channels, n, 16000.0);
+            for (std::size_t c = 0; c < channels; ++c)
+                for (std::size_t i = 0; i < n; ++i)
+                    t.channels[c][i] = static_cast<float>(0.3 * std::sin(0.05 * static_cast<double>(i * (c + 1)))) + noise(rng);
+            for (const warp::FeatureKind kind : {warp::FeatureKind::LogMel, warp::FeatureKind::Mfcc}) {
+                INFO("channels " << channels << ", frames " << n << ", kind " << static_cast<int>(kind));
+                warp::FeatureParams params;
+                params.kind = kind;
+                const warp::FeatureFrames whole = warp::compute_features(t, params);
+                warp::FeatureStream stream(channels, n, t.rate, params);
+                std::uniform_int_distribution<std::size_t> size(1, 700);
+                for (std::size_t at = 0; at < n;) {
+                    const std::size_t k = std::min(n - at, size(rng));
+                    std::vector<const float*> planar;
+                    for (const auto& ch : t.channels) planar.push_back(ch.data() + at);
+                    stream.push(planar.data(), k);
+                    at += k;
+                }
+                const warp::FeatureFrames blocks = stream.finish();
+                REQUIRE(blocks.frames() == whole.frames());
+                REQUIRE(blocks.dims == whole.dims);
+                REQUIRE(blocks.hop_seconds == whole.hop_seconds);
+                REQUIRE(blocks.values == whole.values);
+                REQUIRE(blocks.energy_db == whole.energy_db);
+            }
+        }
+    }
+}

@@ -196,6 +196,48 @@ TEST_CASE("align and sync refuse empty and silent files with exit 2 and no outpu
     CHECK_THAT(msg, Catch::Contains("silent"));
 }
 
+TEST_CASE("sync, align --map-in and stretch apply the same stretch the same way, sample for sample",
+          "[sync_cli]") {
+    // All three stream the file through one path (tools/audio_file_warp); a 48 kHz stereo file
+    // of several sections, the reference made x1.1 as long, the map 0 -> 0, T -> 1.1 T.
+    TempDir dir;
+    const std::string in = dir.file("in.wav"), ref = dir.file("ref.wav"), map = dir.file("map.csv");
+    REQUIRE(run("sox -n -r 48000 -c 2 -b 16 " + quote(in) + " synth 14 pluck 220 pluck 330 tremolo 3 60 vol 0.5") == 0);
+    REQUIRE(run("sox -n -r 8000 -c 1 " + quote(ref) + " synth 15.4 sine 100 vol 0.1") == 0);
+    std::ofstream(map) << "0,0\n14,15.4\n";
+    const std::string stretched = dir.file("stretched.wav"), synced = dir.file("synced.wav"),
+                      aligned = dir.file("aligned.wav");
+    REQUIRE(run(kTfwarp + " stretch " + quote(in) + " " + quote(stretched) + " --factor 1.1 >/dev/null") == 0);
+    REQUIRE(run(kTfwarp + " sync " + quote(in) + " " + quote(synced) + " --to " + quote(ref) + " --threads 2 >/dev/null") == 0);
+    REQUIRE(run(kTfwarp + " align " + quote(ref) + " " + quote(in) + " " + quote(aligned) + " --map-in " + quote(map) +
+                " --threads 1 >/dev/null") == 0);
+    const av::AudioFile a = av::read_audio_file(stretched), b = av::read_audio_file(synced), c = av::read_audio_file(aligned);
+    REQUIRE(a.track.frames() == 739200);  // 15.4 s at 48 kHz
+    CHECK(b.track.channels == a.track.channels);
+    CHECK(c.track.channels == a.track.channels);
+}
+
+TEST_CASE("sync and align refuse standard input, and align --map-in a silent dub, with exit 2", "[sync_cli]") {
+    TempDir dir;
+    const std::string guide = make_guide(dir), silent = dir.file("silent.wav"), out = dir.file("out.wav"),
+                      map = dir.file("map.csv");
+    REQUIRE(run("sox -n -r 22050 " + quote(silent) + " trim 0 3.0") == 0);
+    std::ofstream(map) << "0,0\n3,3.3\n";
+    int status = 0;
+    std::string msg = capture_all(kTfwarp + " sync - " + quote(out) + " --to " + quote(guide) + " < " + quote(guide), status);
+    CHECK(status == 2);
+    CHECK_THAT(msg, Catch::Contains("standard input"));
+    msg = capture_all(kTfwarp + " align " + quote(guide) + " - " + quote(out) + " < " + quote(guide), status);
+    CHECK(status == 2);
+    CHECK_THAT(msg, Catch::Contains("standard input"));
+    // The dub is warped before its silence is known: the warped samples must not stay behind.
+    const auto before = dir.entries();
+    msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out) + " --map-in " + quote(map), status);
+    CHECK(status == 2);
+    CHECK_THAT(msg, Catch::Contains("silent"));
+    CHECK(dir.entries() == before);
+}
+
 #include "shared_data.hpp"
 
 TEST_CASE("sync fits a BVH walk to an audio file's duration to the nearest frame, both methods", "[sync_cli]") {

@@ -20,11 +20,12 @@ constexpr double kCleanContrast = 0.55;
 struct Step {
     int dub = 1, guide = 1;
 };
+constexpr int kMaxStep = 4;  // frames a step moves on either side
 
 std::vector<Step> make_steps(double max_rate) {
     std::vector<Step> steps;
-    for (int a = 1; a <= 4; ++a)
-        for (int b = 1; b <= 4; ++b) {
+    for (int a = 1; a <= kMaxStep; ++a)
+        for (int b = 1; b <= kMaxStep; ++b) {
             if (std::gcd(a, b) != 1) continue;
             const double slope = static_cast<double>(b) / a;
             if (slope > max_rate * (1 + 1e-9) || slope < (1 - 1e-9) / max_rate) continue;
@@ -149,10 +150,20 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const std::vector<Step> steps = make_steps(params.max_rate);
     constexpr double kInf = std::numeric_limits<double>::infinity();
-    std::vector<double> cost(band.cells, kInf);
+    // The accumulated cost of the rows a step can reach back to (kMaxStep + 1 rows, reused in
+    // turn: an hour of dub would otherwise hold 8 bytes a cell, half the alignment's memory);
+    // the back-track needs only each cell's choice.
+    constexpr std::size_t kRows = static_cast<std::size_t>(kMaxStep) + 1;
+    std::size_t widest = 0;
+    for (std::size_t i = 0; i < m; ++i) widest = std::max(widest, band.hi[i] - band.lo[i] + 1);
+    std::vector<double> cost_rows(kRows * widest, kInf);
+    auto cost_at = [&](std::size_t i, std::size_t j) -> double& {
+        return cost_rows[(i % kRows) * widest + (j - band.lo[i])];
+    };
     std::vector<std::uint8_t> choice(band.cells, 0);
-    cost[band.at(0, 0)] = 2.0 * dist[band.at(0, 0)];
+    cost_at(0, 0) = 2.0 * dist[band.at(0, 0)];
     for (std::size_t i = 1; i < m; ++i) {
+        std::fill_n(cost_rows.begin() + static_cast<long>((i % kRows) * widest), widest, kInf);
         for (std::size_t j = std::max<std::size_t>(band.lo[i], 1); j <= band.hi[i]; ++j) {
             double best = kInf;
             std::uint8_t best_step = 0;
@@ -161,7 +172,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                 if (static_cast<std::size_t>(st.dub) > i || static_cast<std::size_t>(st.guide) > j) continue;
                 const std::size_t pi = i - st.dub, pj = j - st.guide;
                 if (!band.contains(pi, pj)) continue;
-                const double from = cost[band.at(pi, pj)];
+                const double from = cost_at(pi, pj);
                 if (from == kInf) continue;
                 if (any_locked && (st.dub != 1 || st.guide != 1)) {
                     bool touches_lock = false;
@@ -185,11 +196,11 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                     best_step = static_cast<std::uint8_t>(s);
                 }
             }
-            cost[band.at(i, j)] = best;
+            cost_at(i, j) = best;
             choice[band.at(i, j)] = best_step;
         }
     }
-    if (cost[band.at(m - 1, n - 1)] == kInf)
+    if (cost_at(m - 1, n - 1) == kInf)
         throw Error(params.protect.empty()
                         ? "no alignment fits within the maximum shift and rate limit"
                         : "no alignment keeps the protected regions at rate 1 within the maximum "

@@ -10,6 +10,7 @@
 
 #include "av/error.hpp"
 #include "stopwatch.hpp"
+#include "warp/varispeed.hpp"
 
 namespace tfwarp {
 namespace {
@@ -117,10 +118,44 @@ void AudioFileInput::for_each_block(const std::function<void(const float* const*
     }
 }
 
+namespace {
+
+// `in` (a fresh pass) through `process(source, sink)` into `output` in the input's sample format:
+// the writer, the peak check before the rename, and the counts every audio file command reports.
+template <class Process>
+AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& output, std::size_t expected_frames,
+                                       const AudioFileWarpParams& params, Process process) {
+    const av::AudioInfo& info = in.info();
+    if (output != "-") av::audio_format_for_path(output, info.format);  // an unwritable format fails first
+    av::AudioWriter writer(output, info.format, info.channels, info.rate);
+    if (expected_frames > 0) writer.reserve(expected_frames);
+    const double read_before = in.read_ms();
+    WriterSink sink(writer);
+    const std::unique_ptr<warp::AudioSource> pass = in.open_pass();
+    AudioFileWarpResult result;
+    if (params.before_commit) {
+        PeakSource source(*pass, info.channels);
+        process(source, sink, result);
+        params.before_commit(source.peak());
+    } else {
+        process(*pass, sink, result);
+    }
+    if (expected_frames > 0 && sink.written != expected_frames)
+        throw av::Error("internal error: " + std::to_string(sink.written) + " frames were produced, not " +
+                        std::to_string(expected_frames));
+    Stopwatch fin;
+    result.written = writer.finish();
+    result.write_ms = sink.ms + fin.lap_ms();
+    result.read_ms = in.read_ms() - read_before;
+    result.output_frames = sink.written;
+    return result;
+}
+
+}  // namespace
+
 AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output, const warp::OutputClock& clock,
                                     std::size_t expected_frames, const AudioFileWarpParams& params) {
     const av::AudioInfo& info = in.info();
-    if (output != "-") av::audio_format_for_path(output, info.format);  // an unwritable format fails first
     warp::SectionParams sections;
     sections.threads = std::max(1u, params.threads);
 #ifdef __GLIBC__
@@ -128,33 +163,25 @@ AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& outpu
     // arena of their own per thread would fault in and keep a second copy of a section's buffers.
     if (sections.threads > 1) mallopt(M_ARENA_MAX, 1);
 #endif
-    warp::AudioStretcher stretcher(info.channels, info.rate, clock, params.analysis, sections);
-    av::AudioWriter writer(output, info.format, info.channels, info.rate);
-    if (expected_frames > 0) writer.reserve(expected_frames);
-    const double read_before = in.read_ms();
-    WriterSink sink(writer);
-    const std::unique_ptr<warp::AudioSource> pass = in.open_pass();
-    float peak = 0.0f;
-    if (params.before_commit) {
-        PeakSource source(*pass, info.channels);
-        stretcher.run(source, sink);
-        peak = source.peak();
-    } else {
-        stretcher.run(*pass, sink);
-    }
-    if (expected_frames > 0 && sink.written != expected_frames)
-        throw av::Error("internal error: the warp produced " + std::to_string(sink.written) + " frames, not " +
-                        std::to_string(expected_frames));
-    if (params.before_commit) params.before_commit(peak);
-    AudioFileWarpResult result;
-    Stopwatch fin;
-    result.written = writer.finish();
-    result.write_ms = sink.ms + fin.lap_ms();
-    result.read_ms = in.read_ms() - read_before;
-    result.input_frames = static_cast<std::size_t>(stretcher.input_frames());
-    result.output_frames = sink.written;
-    result.stats = stretcher.stats();
-    return result;
+    return process_audio_file(in, output, expected_frames, params,
+                              [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
+                                  warp::AudioStretcher stretcher(info.channels, info.rate, clock, params.analysis,
+                                                                 sections);
+                                  stretcher.run(source, sink);
+                                  result.input_frames = static_cast<std::size_t>(stretcher.input_frames());
+                                  result.stats = stretcher.stats();
+                              });
+}
+
+AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output, const warp::TimeMap& map,
+                                         std::size_t output_frames, const AudioFileWarpParams& params) {
+    const av::AudioInfo& info = in.info();
+    return process_audio_file(in, output, output_frames, params,
+                              [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
+                                  warp::varispeed(source, info.channels, info.frames, info.rate, map, output_frames,
+                                                  sink);
+                                  result.input_frames = info.frames;
+                              });
 }
 
 }  // namespace tfwarp

@@ -15,6 +15,7 @@
 #include "av/audio_stream.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "warp/time_map.hpp"
 
 namespace tfwarp {
 
@@ -66,5 +67,11 @@ struct AudioFileWarpResult {
 // against what the warp produced.
 AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output, const warp::OutputClock& clock,
                                     std::size_t expected_frames, const AudioFileWarpParams& params = {});
+
+// `in` (a fresh pass) played at the speed of `map` (input -> output seconds), the pitch following
+// (warp::varispeed), into exactly `output_frames` frames of `output`; params.analysis and
+// params.threads do not apply.
+AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output, const warp::TimeMap& map,
+                                         std::size_t output_frames, const AudioFileWarpParams& params = {});
 
 }  // namespace tfwarp

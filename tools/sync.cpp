@@ -91,26 +91,6 @@ Reference probe_reference(const SyncRequest& r) {
     return ref;
 }
 
-// Catmull-Rom interpolation of one channel at fractional position x (clamped at the ends).
-float cubic_at(const std::vector<float>& v, double x) {
-    const long n = static_cast<long>(v.size());
-    const long i = static_cast<long>(std::floor(x));
-    const double t = x - static_cast<double>(i);
-    auto at = [&](long k) { return static_cast<double>(v[static_cast<std::size_t>(std::clamp(k, 0L, n - 1))]); };
-    const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
-    return static_cast<float>(p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0))));
-}
-
-// Varispeed: the pitch follows the speed, as a tape would.
-warp::Track resample_by_map(const warp::Track& in, const warp::TimeMap& map, std::size_t frames) {
-    warp::Track out = warp::make_track(in.channel_count(), frames, in.rate);
-    for (std::size_t k = 0; k < frames; ++k) {
-        const double x = map.input_of_output(static_cast<double>(k) / in.rate) * in.rate;
-        for (std::size_t c = 0; c < in.channel_count(); ++c) out.channels[c][k] = cubic_at(in.channels[c], x);
-    }
-    return out;
-}
-
 std::string grid_note(double error_frames, const std::string& unit) {
     if (std::abs(error_frames) < 1e-6) return "exact (0 " + unit + ")";
     char buf[160];
@@ -138,7 +118,7 @@ int run_sync(const SyncRequest& r) {
 
     double in_seconds = 0, in_rate = 0;
     std::size_t in_frames = 0;
-    std::optional<AudioFileInput> audio;  // streamed through the warp (lct), or read whole (resample)
+    std::optional<AudioFileInput> audio;  // streamed through the warp or the varispeed
     if (motion) {
         const RetimeResult m = probe_motion_file(r.input);
         in_seconds = m.input_seconds;
@@ -166,20 +146,18 @@ int run_sync(const SyncRequest& r) {
 
     std::size_t produced = 0;
     std::size_t jumps = 0;
-    if (!motion && r.method == "resample") {
-        const SyncAudio whole = read_sync_audio(r.input, "input");
-        const warp::Track out = resample_by_map(whole.track, map, out_frames);
-        produced = out.frames();
-        av::write_audio_file(r.output, out, whole.format);
-    } else if (!motion) {
+    if (!motion) {
         // Block by block, as `stretch` does: memory stays a few sections whatever the length.
         AudioFileWarpParams params;
         params.threads = threads_or_default(r.threads);
         params.before_commit = [&](float peak) {
             if (peak < kSilentPeak) throw av::Error(r.input + ": the input is silent (peak below -80 dBFS)");
         };
-        const AudioFileWarpResult done = warp_audio_file(
-            *audio, r.output, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames), out_frames, params);
+        const AudioFileWarpResult done =
+            r.method == "resample"
+                ? varispeed_audio_file(*audio, r.output, map, out_frames, params)  // the pitch follows the speed
+                : warp_audio_file(*audio, r.output, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
+                                  out_frames, params);
         jumps = done.stats.jumps;
         produced = done.output_frames;
     } else if (r.method == "resample") {

@@ -314,14 +314,6 @@ std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
     return n;
 }
 
-std::size_t TrackSource::read(float* const* planar, std::size_t frames) {
-    const std::size_t n = std::min(frames, track_.frames() - pos_);
-    for (std::size_t c = 0; c < track_.channel_count(); ++c)
-        std::copy_n(track_.channels[c].data() + pos_, n, planar[c]);
-    pos_ += n;
-    return n;
-}
-
 void AudioStretcher::run(AudioSource& source, AudioSink& sink) {
     if (finished_ || consumed_ != 0 || buffered_ != 0) throw Error("run on a stretcher already in use");
     finished_ = true;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "warp/audio_analysis.hpp"
+#include "warp/audio_source.hpp"
 #include "warp/bell.hpp"
 #include "warp/time_map.hpp"
 #include "warp/track.hpp"
@@ -60,29 +61,6 @@ struct StretchStats {
     std::size_t jumps = 0;
     double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;  // time spent in each phase
     std::size_t peak_buffered_frames = 0;  // most input frames held at once (memory bound)
-};
-
-// Where AudioStretcher::run reads its input and puts its output. Each is called by one thread
-// at a time, in section order, but not always by the same thread.
-struct AudioSource {
-    virtual ~AudioSource() = default;
-    // Up to `frames` frames into planar[c]; 0 only at the end of the stream.
-    virtual std::size_t read(float* const* planar, std::size_t frames) = 0;
-};
-// A track in memory as a source, read from its first frame.
-class TrackSource final : public AudioSource {
-public:
-    explicit TrackSource(const Track& track) : track_(track) {}
-    std::size_t read(float* const* planar, std::size_t frames) override;
-
-private:
-    const Track& track_;
-    std::size_t pos_ = 0;
-};
-struct AudioSink {
-    virtual ~AudioSink() = default;
-    // One section's output, `frames` frames a channel; the block may be taken (swapped out).
-    virtual void write(std::vector<std::vector<float>>& block, std::size_t frames) = 0;
 };
 
 class AudioStretcher {

@@ -1,5 +1,4 @@
 // tfwarp align GUIDE DUB OUT: DUB warped so that its timing follows GUIDE (design §7).
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -77,33 +76,6 @@ void check_request(const AlignRequest& r) {
 
 double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.frames) / info.rate; }
 
-void refuse_silence(const std::string& path, const std::string& role, float peak) {
-    if (peak < kSilentPeak) throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
-}
-
-// A guide or dub, opened to be read in passes (features, then the warp) rather than whole.
-AudioFileInput open_align_input(const std::string& path, const std::string& role) {
-    if (path == "-") throw av::Error("-: align reads the " + role + " twice; give a file, not standard input");
-    AudioFileInput in(path);
-    if (in.info().frames == 0) throw av::Error(path + ": the " + role + " has no samples");
-    return in;
-}
-
-// Feature frames of a whole file read block by block (its samples are never all in memory);
-// a silent one is refused before anything is aligned to it.
-warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role) {
-    const av::AudioInfo& info = in.info();
-    warp::FeatureStream features(info.channels, info.frames, info.rate);
-    float peak = 0.0f;
-    in.for_each_block([&](const float* const* planar, std::size_t frames) {
-        for (std::size_t c = 0; c < info.channels; ++c)
-            for (std::size_t i = 0; i < frames; ++i) peak = std::max(peak, std::abs(planar[c][i]));
-        features.push(planar, frames);
-    });
-    refuse_silence(in.path(), role, peak);
-    return features.finish();
-}
-
 nlohmann::json map_points_json(const warp::TimeMap& map) {
     nlohmann::json pts = nlohmann::json::array();
     for (const warp::TimePoint& p : map.points()) pts.push_back({p.input_seconds, p.output_seconds});
@@ -114,8 +86,8 @@ int run_align(const AlignRequest& r) {
     check_request(r);
     const std::vector<warp::TimeRange> protect = parse_protect(r.protect);
     Stopwatch clock;
-    AudioFileInput guide = open_align_input(r.guide, "guide");
-    AudioFileInput dub = open_align_input(r.dub, "dub");
+    AudioFileInput guide = open_sync_input(r.guide, "guide");
+    AudioFileInput dub = open_sync_input(r.dub, "dub");
     const double t_read = clock.lap_ms();
     const double guide_seconds = seconds_of(guide.info()), dub_seconds = seconds_of(dub.info());
 

@@ -19,7 +19,8 @@
 
 namespace tfwarp {
 
-// An audio input opened for one or more passes over its samples.
+// An audio input opened for one or more passes over its samples (movable, but not while a
+// pass it opened is still being read: the pass counts its time into it).
 class AudioFileInput {
 public:
     // stream -1: the file's audio; N: stream N of a container (decoded by FFmpeg). "-" is a WAV

@@ -8,7 +8,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/audio_file.hpp"
@@ -125,11 +124,9 @@ int run_sync(const SyncRequest& r) {
         in_rate = m.rate;
         in_frames = m.input_frames;
     } else {
-        if (r.input == "-") throw av::Error("-: sync needs the input's length, which standard input does not give; give a file");
-        audio.emplace(r.input);
+        audio.emplace(open_sync_input(r.input, "input"));
         in_rate = audio->info().rate;
         in_frames = audio->info().frames;
-        if (in_frames == 0) throw av::Error(r.input + ": the input has no samples");
         in_seconds = static_cast<double>(in_frames) / in_rate;
     }
     const double factor = ref.seconds / in_seconds;
@@ -150,9 +147,7 @@ int run_sync(const SyncRequest& r) {
         // Block by block, as `stretch` does: memory stays a few sections whatever the length.
         AudioFileWarpParams params;
         params.threads = threads_or_default(r.threads);
-        params.before_commit = [&](float peak) {
-            if (peak < kSilentPeak) throw av::Error(r.input + ": the input is silent (peak below -80 dBFS)");
-        };
+        params.before_commit = [&](float peak) { refuse_silence(r.input, "input", peak); };
         const AudioFileWarpResult done =
             r.method == "resample"
                 ? varispeed_audio_file(*audio, r.output, map, out_frames, params)  // the pitch follows the speed

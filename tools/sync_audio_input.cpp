@@ -3,29 +3,34 @@
 #include <algorithm>
 #include <cmath>
 
-#include "av/audio_input.hpp"
 #include "av/error.hpp"
 
 namespace tfwarp {
 
-
-float peak_level(const warp::Track& track) {
-    float peak = 0.0f;
-    for (const auto& ch : track.channels)
-        for (float v : ch) peak = std::max(peak, std::abs(v));
-    return peak;
+AudioFileInput open_sync_input(const std::string& path, const std::string& role) {
+    if (path == "-")
+        throw av::Error("-: the " + role + " must be a file, not standard input (its length is needed first, "
+                        "and it may be read twice)");
+    AudioFileInput in(path);
+    if (in.info().frames == 0) throw av::Error(path + ": the " + role + " has no samples");
+    return in;
 }
 
-SyncAudio read_sync_audio(const std::string& path, const std::string& role) {
-    SyncAudio out;
-    av::AudioInput in = av::read_audio_any(path);
-    out.track = std::move(in.track);
-    out.format = in.format;
-    out.decoder = in.decoder;
-    if (out.track.frames() == 0) throw av::Error(path + ": the " + role + " has no samples");
-    if (peak_level(out.track) < kSilentPeak)
-        throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
-    return out;
+void refuse_silence(const std::string& path, const std::string& role, float peak) {
+    if (peak < kSilentPeak) throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
+}
+
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role, const warp::FeatureParams& params) {
+    const av::AudioInfo& info = in.info();
+    warp::FeatureStream features(info.channels, info.frames, info.rate, params);
+    float peak = 0.0f;
+    in.for_each_block([&](const float* const* planar, std::size_t frames) {
+        for (std::size_t c = 0; c < info.channels; ++c)
+            for (std::size_t i = 0; i < frames; ++i) peak = std::max(peak, std::abs(planar[c][i]));
+        features.push(planar, frames);
+    });
+    refuse_silence(in.path(), role, peak);
+    return features.finish();
 }
 
 }  // namespace tfwarp

@@ -1,29 +1,28 @@
 #pragma once
-// Audio for `sync` and `align` from whatever file the user has, through av::read_audio_any
-// (libsndfile first, keeping the sample format for writing back; then FFmpeg for MP4/MOV/MKV/
-// MP3..., the audio of a video).
-// Empty and silent streams are refused here, so nothing downstream aligns or writes garbage.
+// The audio inputs of `sync`, `align` and `sync --beats`, from whatever file the user has
+// (libsndfile, or FFmpeg for MP4/MOV/MKV/MP3..., the audio of a video), opened to be read in
+// passes block by block rather than whole. Empty and silent streams are refused, so nothing
+// downstream aligns, beat-tracks or writes garbage.
 #include <string>
 
-#include "av/audio_file.hpp"
-#include "warp/track.hpp"
+#include "audio_file_warp.hpp"
+#include "warp/features.hpp"
 
 namespace tfwarp {
 
-// Below this peak (-80 dBFS) an input counts as silent: nothing to align, sync or beat-match.
+// Below this peak (-80 dBFS) an input counts as silent.
 constexpr float kSilentPeak = 1e-4f;
 
-struct SyncAudio {
-    warp::Track track;
-    av::AudioFormat format;     // sndfile_format 0 when decoded by FFmpeg
-    std::string decoder;        // "libsndfile" or the FFmpeg codec name
-};
+// Throws av::Error "<path>: ..." when neither reader can read it or it has no samples, and for
+// "-": these commands need the length first, and may read the file twice. `role` names it in
+// the message ("guide", "dub", "input", "soundtrack").
+AudioFileInput open_sync_input(const std::string& path, const std::string& role);
 
-// Throws av::Error "<path>: ..." when neither reader can read it, it has no samples, or it is
-// silent (peak below -80 dBFS), naming `role` ("guide", "dub", "input").
-SyncAudio read_sync_audio(const std::string& path, const std::string& role);
+// Throws av::Error "<path>: the <role> is silent ..." when `peak` is below kSilentPeak.
+void refuse_silence(const std::string& path, const std::string& role, float peak);
 
-// Peak absolute sample over all channels.
-float peak_level(const warp::Track& track);
+// The feature frames of the whole input, read in one pass block by block (its samples are
+// never all in memory); a silent input is refused.
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role, const warp::FeatureParams& params = {});
 
 }  // namespace tfwarp

@@ -45,15 +45,20 @@ int run_sync_beats(const SyncRequest& r) {
     const av::MotionStream in = av::read_motion(r.input);
     if (in.skeleton.joints.empty()) throw av::Error(r.input + ": --beats needs a skeleton (BVH) to find footfalls");
     const double fps = in.raw.rate, in_seconds = in.raw.seconds();
-    const SyncAudio music = read_sync_audio(r.reference, "soundtrack");
-    const double ref_seconds = music.track.seconds();
+    // The soundtrack read block by block into its onset frames (a long one is never whole).
+    AudioFileInput music = open_sync_input(r.reference, "soundtrack");
+    const av::AudioInfo& info = music.info();
+    const double ref_seconds = static_cast<double>(info.frames) / info.rate;
     const double factor = ref_seconds / in_seconds;
     if (!(factor >= 0.25 && factor <= 4.0))
         throw av::Error("fitting " + r.input + " (" + format_number(in_seconds) + " s) to " + r.reference + " (" +
                         format_number(ref_seconds) + " s) needs a factor " + format_number(factor) +
                         ", outside the supported 0.25 .. 4");
 
-    const warp::Beats beats = warp::track_beats(music.track);
+    const warp::BeatParams beat_params;
+    const warp::FeatureFrames onsets =
+        stream_features(music, "soundtrack", warp::onset_feature_params(beat_params.hop_seconds));
+    const warp::Beats beats = warp::track_beats(onsets, beat_params);
     const warp::Footfalls falls = warp::detect_footfalls(in.skeleton, in.raw);
     const bool resample = r.method == "resample";
     // resample: the map fits the duration itself, its pace measured against the factor. lct:

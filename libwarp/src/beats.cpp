@@ -9,12 +9,19 @@
 
 namespace warp {
 
-std::vector<double> onset_strength(const Track& audio, double hop_seconds) {
+FeatureParams onset_feature_params(double hop_seconds) {
     FeatureParams fp;
     fp.hop_seconds = hop_seconds;
     fp.window_seconds = 0.032;
     fp.normalise = false;
-    const FeatureFrames f = compute_features(audio, fp);
+    return fp;
+}
+
+std::vector<double> onset_strength(const Track& audio, double hop_seconds) {
+    return onset_strength(compute_features(audio, onset_feature_params(hop_seconds)));
+}
+
+std::vector<double> onset_strength(const FeatureFrames& f) {
     const std::size_t n = f.frames();
     std::vector<double> o(n, 0.0);
     if (n < 3) return {};
@@ -41,11 +48,15 @@ std::vector<double> onset_strength(const Track& audio, double hop_seconds) {
 }
 
 Beats track_beats(const Track& audio, const BeatParams& params) {
+    return track_beats(compute_features(audio, onset_feature_params(params.hop_seconds)), params);
+}
+
+Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
     Beats beats;
-    const std::vector<double> o = onset_strength(audio, params.hop_seconds);
+    const std::vector<double> o = onset_strength(frames);
     const std::size_t n = o.size();
     if (n < 4) return beats;
-    const double hop = audio.seconds() / static_cast<double>(n - 1);
+    const double hop = frames.hop_seconds;  // the soundtrack's duration / (n - 1)
 
     // Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored together
     // with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats

@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "warp/features.hpp"
 #include "warp/track.hpp"
 
 namespace warp {
@@ -26,11 +27,18 @@ struct Beats {
     double tempo_strength = 0.0;   // normalised autocorrelation at the period, 0 .. 1
 };
 
-// Positive spectral flux of log-mel bands every hop_seconds (mono mix), mean removed by a
-// one-second moving average and scaled to unit deviation. Empty for an empty track.
+// The log-mel frames the onset envelope is made of (every hop_seconds, 32 ms windows, not
+// normalised): for compute_features, or a FeatureStream over a soundtrack too long to hold.
+FeatureParams onset_feature_params(double hop_seconds);
+
+// Positive spectral flux of those log-mel bands (mono mix), mean removed by a one-second moving
+// average and scaled to unit deviation. Empty for an empty track.
+std::vector<double> onset_strength(const FeatureFrames& frames);
 std::vector<double> onset_strength(const Track& audio, double hop_seconds);
 
-// Empty times (period 0) when the track has no periodic onsets.
+// Empty times (period 0) when the track has no periodic onsets. `frames` are the soundtrack's
+// onset_feature_params(params.hop_seconds) frames.
+Beats track_beats(const FeatureFrames& frames, const BeatParams& params = {});
 Beats track_beats(const Track& audio, const BeatParams& params = {});
 
 }  // namespace warp

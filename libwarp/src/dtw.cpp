@@ -143,26 +143,34 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const bool any_locked = std::find(locked.begin(), locked.end(), 1) != locked.end();
     const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
-    std::vector<float> dist(band.cells);
-    for (std::size_t i = 0; i < m; ++i)
-        for (std::size_t j = band.lo[i]; j <= band.hi[i]; ++j)
-            dist[band.at(i, j)] = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
-
     const std::vector<Step> steps = make_steps(params.max_rate);
     constexpr double kInf = std::numeric_limits<double>::infinity();
-    // The accumulated cost of the rows a step can reach back to (kMaxStep + 1 rows, reused in
-    // turn: an hour of dub would otherwise hold 8 bytes a cell, half the alignment's memory);
-    // the back-track needs only each cell's choice.
+    // The frame distances and accumulated costs of the rows a step can reach back to
+    // (kMaxStep + 1 rows, reused in turn): the back-track needs only each cell's choice, and
+    // the quality measure only each row's median distance, kept as the row is made. An hour of
+    // dub held 12 bytes a cell in these, most of the alignment's memory.
     constexpr std::size_t kRows = static_cast<std::size_t>(kMaxStep) + 1;
     std::size_t widest = 0;
     for (std::size_t i = 0; i < m; ++i) widest = std::max(widest, band.hi[i] - band.lo[i] + 1);
     std::vector<double> cost_rows(kRows * widest, kInf);
+    std::vector<float> dist_rows(kRows * widest, 0.0f), row;
+    std::vector<double> typical(m, 0.0);  // each row's median distance
     auto cost_at = [&](std::size_t i, std::size_t j) -> double& {
         return cost_rows[(i % kRows) * widest + (j - band.lo[i])];
     };
+    auto dist_at = [&](std::size_t i, std::size_t j) { return dist_rows[(i % kRows) * widest + (j - band.lo[i])]; };
+    auto make_row = [&](std::size_t i) {
+        float* d = dist_rows.data() + (i % kRows) * widest;
+        for (std::size_t j = band.lo[i]; j <= band.hi[i]; ++j)
+            d[j - band.lo[i]] = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
+        row.assign(d, d + (band.hi[i] - band.lo[i] + 1));
+        typical[i] = median_of(row);
+    };
     std::vector<std::uint8_t> choice(band.cells, 0);
-    cost_at(0, 0) = 2.0 * dist[band.at(0, 0)];
+    make_row(0);
+    cost_at(0, 0) = 2.0 * dist_at(0, 0);
     for (std::size_t i = 1; i < m; ++i) {
+        make_row(i);
         std::fill_n(cost_rows.begin() + static_cast<long>((i % kRows) * widest), widest, kInf);
         for (std::size_t j = std::max<std::size_t>(band.lo[i], 1); j <= band.hi[i]; ++j) {
             double best = kInf;
@@ -189,7 +197,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                     const std::size_t ci = pi + static_cast<std::size_t>((st.dub * t + K / 2) / K);
                     const std::size_t cj = pj + static_cast<std::size_t>((st.guide * t + K / 2) / K);
                     if (!band.contains(ci, cj)) inside = false;
-                    else c += w * dist[band.at(ci, cj)];
+                    else c += w * dist_at(ci, cj);
                 }
                 if (inside && c < best) {
                     best = c;
@@ -289,14 +297,11 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     for (float e : guide.energy_db) loud_g = std::max(loud_g, e);
     std::vector<double> contrast(m, 0.0);
     std::vector<std::uint8_t> speech(m, 0);
-    std::vector<float> row;
     for (std::size_t i = 0; i < m; ++i) {
         const auto j = static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), static_cast<long>(band.lo[i]),
                                                                   static_cast<long>(band.hi[i])));
-        row.assign(dist.begin() + static_cast<long>(band.at(i, band.lo[i])),
-                   dist.begin() + static_cast<long>(band.at(i, band.hi[i])) + 1);
-        const double typical = median_of(row);
-        contrast[i] = typical > 0 ? 1.0 - dist[band.at(i, j)] / typical : 0.0;
+        const float matched = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
+        contrast[i] = typical[i] > 0 ? 1.0 - matched / typical[i] : 0.0;
         speech[i] = (dub.energy_db[i] > loud_d - params.speech_db ||
                      guide.energy_db[j] > loud_g - params.speech_db)
                         ? 1

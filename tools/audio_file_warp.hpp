@@ -1,9 +1,10 @@
 #pragma once
 // An audio file warped into another block by block, as `stretch`, `sync` and `align` all do it:
 // the thread that warps a section reads it and writes its output (warp::AudioStretcher::run), so
-// memory stays about a section and a half per thread whatever the file's length. Files that
-// libsndfile cannot stream (MP4, MKV, a chosen --stream) are decoded whole by FFmpeg once and go
-// through the same sections.
+// memory stays about a section and a half per thread whatever the file's length; varispeed
+// (`sync --method resample`) streams through the same reader and writer. Files that libsndfile
+// cannot stream (MP4, MKV, a chosen --stream) are decoded whole by FFmpeg once and go through
+// the same path.
 #include <cstddef>
 #include <functional>
 #include <memory>

@@ -83,12 +83,7 @@ AudioFileInput::AudioFileInput(std::string path, int stream) : path_(std::move(p
     }
     // FFmpeg (or libsndfile's own error, for a broken .wav/.flac/...).
     decoded_ = av::read_audio_any(path_, stream);
-    info_.frames = decoded_->track.frames();
-    info_.rate = decoded_->track.rate;
-    info_.channels = decoded_->track.channel_count();
-    info_.seconds = decoded_->track.seconds();
-    info_.format = decoded_->format;
-    info_.format_name = decoded_->format_name;
+    info_ = av::info_of(*decoded_);
 }
 
 std::unique_ptr<warp::AudioSource> AudioFileInput::open_pass() {
@@ -105,17 +100,19 @@ std::unique_ptr<warp::AudioSource> AudioFileInput::open_pass() {
     return std::make_unique<ReaderSource>(std::move(reader), read_ms_);
 }
 
-void AudioFileInput::for_each_block(const std::function<void(const float* const*, std::size_t)>& block) {
-    const std::unique_ptr<warp::AudioSource> source = open_pass();
+float AudioFileInput::for_each_block(const std::function<void(const float* const*, std::size_t)>& block) {
+    const std::unique_ptr<warp::AudioSource> pass = open_pass();
+    PeakSource source(*pass, info_.channels);
     const std::size_t frames = av::AudioReader::block_frames();
     std::vector<std::vector<float>> buffers(info_.channels, std::vector<float>(frames));
     std::vector<float*> planar(info_.channels);
     for (std::size_t c = 0; c < info_.channels; ++c) planar[c] = buffers[c].data();
     for (;;) {
-        const std::size_t n = source->read(planar.data(), frames);
+        const std::size_t n = source.read(planar.data(), frames);
         if (n == 0) break;
         block(planar.data(), n);
     }
+    return source.peak();
 }
 
 namespace {

@@ -33,8 +33,9 @@ public:
     // A source reading the samples from the first frame: a new pass each call (the file is
     // opened again; a pipe cannot be, and throws on a second pass).
     std::unique_ptr<warp::AudioSource> open_pass();
-    // Calls `block(planar, frames)` over the whole input in blocks, in order (a pass).
-    void for_each_block(const std::function<void(const float* const* planar, std::size_t frames)>& block);
+    // Calls `block(planar, frames)` over the whole input in blocks, in order (a pass); returns
+    // the largest |sample| it read.
+    float for_each_block(const std::function<void(const float* const* planar, std::size_t frames)>& block);
     // Milliseconds spent reading so far, over every pass and thread.
     double read_ms() const { return read_ms_; }
 

@@ -1,8 +1,5 @@
 #include "sync_audio_input.hpp"
 
-#include <algorithm>
-#include <cmath>
-
 #include "av/error.hpp"
 
 namespace tfwarp {
@@ -23,12 +20,8 @@ void refuse_silence(const std::string& path, const std::string& role, float peak
 warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role, const warp::FeatureParams& params) {
     const av::AudioInfo& info = in.info();
     warp::FeatureStream features(info.channels, info.frames, info.rate, params);
-    float peak = 0.0f;
-    in.for_each_block([&](const float* const* planar, std::size_t frames) {
-        for (std::size_t c = 0; c < info.channels; ++c)
-            for (std::size_t i = 0; i < frames; ++i) peak = std::max(peak, std::abs(planar[c][i]));
-        features.push(planar, frames);
-    });
+    const float peak =
+        in.for_each_block([&](const float* const* planar, std::size_t frames) { features.push(planar, frames); });
     refuse_silence(in.path(), role, peak);
     return features.finish();
 }

@@ -85,12 +85,19 @@ AudioInfo probe_audio_any(const std::string& path, int stream) {
     // Decoding is the only exact length for MP3/Opus (their stated durations include encoder
     // delay), and audio files are small next to the work done on them.
     const AudioInput in = from_ffmpeg(path, stream);
+    AudioInfo info = info_of(in);
+    info.format_name += " (stream " + std::to_string(in.stream) + ")";
+    return info;
+}
+
+AudioInfo info_of(const AudioInput& in) {
     AudioInfo info;
     info.frames = in.track.frames();
     info.rate = in.track.rate;
     info.channels = in.track.channel_count();
     info.seconds = in.track.seconds();
-    info.format_name = in.format_name + " (stream " + std::to_string(in.stream) + ")";
+    info.format = in.format;
+    info.format_name = in.format_name;
     return info;
 }
 

@@ -24,6 +24,9 @@ struct AudioInput {
 // truncated); others fall back to FFmpeg. Throws av::Error "<path>: <problem>".
 AudioInput read_audio_any(const std::string& path, int stream = -1);
 
+// What a decoded input is: its length, rate, channels, format and format name.
+AudioInfo info_of(const AudioInput& in);
+
 // Duration, rate, channels and format without decoding where the file states them.
 AudioInfo probe_audio_any(const std::string& path, int stream = -1);
 

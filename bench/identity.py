@@ -8,7 +8,7 @@ does not.
 Cases: the project's media at several factors and sample formats, time maps, sync, align,
 cycle and info reports, motion stretch and loop of media/walk.bvh and of the shared captures
 in ../shared/media/motion (when present), CSV tracks, plots. Reports are compared without
-their timing_ms; float WAVs without the PEAK chunk's time stamp (libsndfile writes the clock).
+their timing_ms and threads; float WAVs without the PEAK chunk's time stamp (libsndfile writes the clock).
 """
 import json
 import re
@@ -149,6 +149,7 @@ def normalised(path, top):
 def strip_timing(doc):
     if isinstance(doc, dict):
         doc.pop("timing_ms", None)
+        doc.pop("threads", None)  # the default follows the load average; outputs do not
         for v in doc.values():
             strip_timing(v)
     elif isinstance(doc, list):

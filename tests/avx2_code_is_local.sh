@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# avx2_code_is_local.sh OBJECT...: the AVX2 file (libwarp/src/onset_spectrum_avx2.cpp) exports
+# avx2_code_is_local.sh OBJECT...: the AVX2 file (libwarp/src/audio/onset_spectrum_avx2.cpp) exports
 # no AVX code. Every function it defines for the linker (global or weak: a weak one could stand
 # in for another file's copy) must be plain x86-64, with no VEX-encoded instruction, or a
 # processor without AVX2 could run one. Given the object files of libwarp; checks the one.

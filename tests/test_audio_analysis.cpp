@@ -9,7 +9,7 @@
 #include "warp/audio_analysis.hpp"
 #include "warp/onset.hpp"
 #include "warp/planner.hpp"
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 using namespace warp;
 

@@ -18,7 +18,7 @@
 #include "temp_dir.hpp"
 #include "warp/plan.hpp"
 #include "warp/partition.hpp"
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 using tfwarp_test::TempDir;
 

@@ -6,7 +6,7 @@
 #include <random>
 #include <vector>
 
-#include "warp/dct4.hpp"
+#include "core/dct4.hpp"
 
 using warp::Dct4;
 

@@ -1,8 +1,8 @@
-// Fast decimal text (av/src/decimal_text.hpp) against the standard library it stands in for:
+// Fast decimal text (av/src/text/decimal_text.hpp) against the standard library it stands in for:
 // the same characters as std::to_chars, text that reads back exactly, and the same doubles as
 // std::from_chars, on random values and on the edges (zeros, subnormals, extremes, ties, the
 // limits of the fast paths).
-#include "decimal_text.hpp"
+#include "text/decimal_text.hpp"
 
 #include <catch2/catch.hpp>
 

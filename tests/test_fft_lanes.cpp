@@ -1,4 +1,4 @@
-// FloatLanes (libwarp/src/fft_lanes.hpp): KissFFT's C++ real transform run on four frames at
+// FloatLanes (libwarp/src/core/fft_lanes.hpp): KissFFT's C++ real transform run on four frames at
 // once gives, in every lane, that frame's spectrum as KissFFT's C real transform computes it, to
 // float rounding, for a power-of-two size and for one with radix 3 and 5 stages.
 #include <catch2/catch.hpp>
@@ -13,8 +13,8 @@
 #include <kissfft/kiss_fftr.h>
 #include <kissfft/kissfft.hh>
 
-#include "../libwarp/src/fft_lanes.hpp"
-#include "../libwarp/src/onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
+#include "audio/onset_spectrum_lanes.hpp"
 
 using warp::FloatLanes;
 

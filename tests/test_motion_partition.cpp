@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "warp/motion_partition.hpp"
+#include "motion/motion_partition.hpp"
 #include "warp/motion_plan.hpp"
 
 using namespace warp;

@@ -85,7 +85,7 @@ TEST_CASE("quaternion signs are made continuous and the log map inverts the exp 
 #include <cmath>
 #include <cstring>
 
-#include "trig_kernels.hpp"
+#include "motion/trig_kernels.hpp"
 
 TEST_CASE("the polynomial sin, cos and atan2 are within 5e-16 of long double libm", "[rotation]") {
     std::mt19937_64 rng(11);

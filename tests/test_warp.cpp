@@ -7,7 +7,7 @@
 #include "warp/audio_analysis.hpp"
 #include "warp/cycle.hpp"
 #include "warp/planner.hpp"
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 using namespace warp;
 

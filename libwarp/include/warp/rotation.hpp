@@ -58,7 +58,7 @@ double quat_angle_between(const Quat& a, const Quat& b);
 // Curve forms of the conversions above, for n frames at once (motion_curves converts every
 // joint's whole curve this way). They give exactly what the per-frame functions give (the same
 // arithmetic, in loops without calls that the compiler may vectorise). Both use our own
-// polynomial sin/cos/atan2 (libwarp/src/trig_kernels.hpp), within 5e-16 rad of libm's.
+// polynomial sin/cos/atan2 (libwarp/src/motion/trig_kernels.hpp), within 5e-16 rad of libm's.
 
 // quats[t] = euler_degrees_to_quat({angles[0][t], angles[1][t], angles[2][t]}, order).
 void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,

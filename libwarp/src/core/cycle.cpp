@@ -4,8 +4,8 @@
 #include <cmath>
 #include <complex>
 
-#include "warp/dct4.hpp"
-#include "warp/parabola.hpp"
+#include "core/dct4.hpp"
+#include "core/parabola.hpp"
 
 namespace warp {
 

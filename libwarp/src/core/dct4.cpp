@@ -1,4 +1,4 @@
-#include "warp/dct4.hpp"
+#include "core/dct4.hpp"
 
 #include <kissfft.hh>
 

@@ -12,8 +12,8 @@
 
 #include <kissfft/kissfft.hh>
 
-#include "fft_lanes.hpp"
-#include "onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
+#include "audio/onset_spectrum_lanes.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace warp {

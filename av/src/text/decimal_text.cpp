@@ -16,7 +16,7 @@
 // to 15 digits, check in one correctly rounded division that the result reads back as v
 // (Clinger's fast path: digits below 2^53 and a power of ten up to 10^22 are exact doubles),
 // and drop trailing zeros; otherwise (16 or 17 digits needed) to_chars.
-#include "decimal_text.hpp"
+#include "text/decimal_text.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cstddef>
 
-#include "warp/dct4.hpp"
+#include "core/dct4.hpp"
 
 namespace warp {
 

@@ -6,7 +6,7 @@
 
 #include "warp/error.hpp"
 
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace warp {
 

@@ -1,11 +1,11 @@
-#include "warp/motion_partition.hpp"
+#include "motion/motion_partition.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#include "parallel_for.hpp"
-#include "squared_sum_lanes.hpp"
+#include "core/parallel_for.hpp"
+#include "core/squared_sum_lanes.hpp"
 
 namespace warp {
 

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "warp/features.hpp"
-#include "warp/parabola.hpp"
+#include "core/parabola.hpp"
 
 namespace warp {
 

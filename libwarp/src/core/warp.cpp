@@ -1,4 +1,4 @@
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -8,10 +8,10 @@
 #include <type_traits>
 #include <vector>
 
-#include "warp/dct4.hpp"
+#include "core/dct4.hpp"
 #include "warp/lct.hpp"
 #include "warp/vector_clones.hpp"
-#include "parallel_for.hpp"
+#include "core/parallel_for.hpp"
 
 namespace warp {
 

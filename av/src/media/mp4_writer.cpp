@@ -8,7 +8,7 @@ extern "C" {
 }
 
 #include "av/atomic_file.hpp"
-#include "ffmpeg_handles.hpp"
+#include "media/ffmpeg_handles.hpp"
 
 namespace av {
 

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "ffmpeg_handles.hpp"
+#include "media/ffmpeg_handles.hpp"
 
 namespace av {
 namespace {

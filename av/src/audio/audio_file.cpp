@@ -8,7 +8,7 @@
 
 #include "av/audio_stream.hpp"
 #include "av/error.hpp"
-#include "sndfile_handle.hpp"
+#include "audio/sndfile_handle.hpp"
 
 namespace av {
 namespace {

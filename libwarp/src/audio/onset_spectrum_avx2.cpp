@@ -20,7 +20,7 @@
 #include <utility>
 #include <vector>
 
-#include "onset_spectrum.hpp"
+#include "audio/onset_spectrum.hpp"
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
 #define WARP_ONSET_AVX2 1
@@ -33,8 +33,8 @@
 #include <complex>
 #include <kissfft/kissfft.hh>
 
-#include "fft_lanes.hpp"
-#include "onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
+#include "audio/onset_spectrum_lanes.hpp"
 
 namespace warp {
 namespace {

@@ -13,7 +13,7 @@
 #include <cstring>
 #include <vector>
 
-#include "onset_spectrum.hpp"
+#include "audio/onset_spectrum.hpp"
 
 namespace warp {
 

@@ -2,7 +2,7 @@
 #include "av/error.hpp"
 #include "av/text_file.hpp"
 #include "av/motion_csv.hpp"
-#include "text_scan.hpp"
+#include "text/text_scan.hpp"
 
 #include <cmath>
 

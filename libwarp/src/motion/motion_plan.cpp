@@ -5,11 +5,11 @@
 #include <memory>
 
 #include "warp/error.hpp"
-#include "warp/motion_partition.hpp"
-#include "warp/warp.hpp"
+#include "motion/motion_partition.hpp"
+#include "core/warp.hpp"
 
-#include "parallel_for.hpp"
-#include "squared_sum_lanes.hpp"
+#include "core/parallel_for.hpp"
+#include "core/squared_sum_lanes.hpp"
 
 namespace warp {
 

@@ -13,7 +13,7 @@
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "sndfile_handle.hpp"
+#include "audio/sndfile_handle.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace av {

@@ -5,7 +5,7 @@
 
 #include "warp/vector_clones.hpp"
 
-#include "trig_kernels.hpp"
+#include "motion/trig_kernels.hpp"
 
 namespace warp {
 

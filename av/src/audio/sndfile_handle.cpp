@@ -1,4 +1,4 @@
-#include "sndfile_handle.hpp"
+#include "audio/sndfile_handle.hpp"
 
 #include <cerrno>
 #include <cstdlib>

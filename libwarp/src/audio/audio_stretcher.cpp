@@ -14,7 +14,7 @@
 
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 namespace warp {
 

@@ -5,8 +5,8 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
-#include "decimal_text.hpp"
-#include "text_scan.hpp"
+#include "text/decimal_text.hpp"
+#include "text/text_scan.hpp"
 
 #include <algorithm>
 #include <charconv>

@@ -1,0 +1,39 @@
+# av: file formats and media, one folder per kind. The core (libsndfile, BVH/CSV text, files)
+# is linked into tfwarp; media/ (FFmpeg: decoding containers, MP4 writing) and draw/ (cairo:
+# preview frames, plots) are the media plugin libtfwarp_media.so, which tfwarp dlopen()s on
+# first use (av/media_plugin.hpp): loading FFmpeg and cairo's 136 libraries costs every run
+# ~30 ms of CPU.
+set(AV_AUDIO_SOURCES
+  src/audio/audio_file.cpp src/audio/audio_input.cpp src/audio/audio_stream.cpp
+  src/audio/media_info.cpp src/audio/sndfile_handle.cpp)
+set(AV_MOTION_SOURCES
+  src/motion/bvh_reader.cpp src/motion/bvh_writer.cpp src/motion/motion_csv_reader.cpp
+  src/motion/motion_csv_writer.cpp src/motion/motion_stream.cpp)
+set(AV_TEXT_SOURCES
+  src/text/decimal_text.cpp src/text/jobs_csv.cpp src/text/markers_csv.cpp src/text/text_file.cpp
+  src/text/time_map_csv.cpp)
+set(AV_IO_SOURCES src/io/atomic_file.cpp src/io/mapped_file.cpp src/io/media_plugin.cpp)
+set(AV_MEDIA_SOURCES src/media/media_audio.cpp src/media/mp4_writer.cpp)
+set(AV_DRAW_SOURCES src/draw/canvas.cpp src/draw/plot.cpp src/draw/preview.cpp
+                    src/draw/skeleton_renderer.cpp)
+
+add_library(av STATIC ${AV_AUDIO_SOURCES} ${AV_MOTION_SOURCES} ${AV_TEXT_SOURCES} ${AV_IO_SOURCES})
+set_target_properties(av PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(av PRIVATE -fno-semantic-interposition)
+target_include_directories(av PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(av PUBLIC libwarp nlohmann_json::nlohmann_json
+                         PRIVATE PkgConfig::SNDFILE Threads::Threads ${CMAKE_DL_LIBS})
+# The loader looks next to the running executable first, then here (tests, fuzz targets).
+set_source_files_properties(src/io/media_plugin.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "TFWARP_MEDIA_PLUGIN_DIR=\"${CMAKE_BINARY_DIR}\"")
+
+# The media code as objects (the tests link them directly) and as the plugin.
+add_library(av_media OBJECT ${AV_MEDIA_SOURCES} ${AV_DRAW_SOURCES})
+set_target_properties(av_media PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(av_media PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(av_media PUBLIC av libwarp PkgConfig::FFMPEG PkgConfig::CAIRO Threads::Threads)
+add_library(tfwarp_media MODULE src/media/media_plugin_entry.cpp)
+set_target_properties(tfwarp_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(tfwarp_media PRIVATE av_media av libwarp PkgConfig::FFMPEG PkgConfig::CAIRO
+                                           Threads::Threads)

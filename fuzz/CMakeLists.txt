@@ -9,5 +9,6 @@ foreach(src ${FUZZ_SOURCES})
   add_executable(${name} ${src})
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/libwarp/src)  # engine internals
   target_link_libraries(${name} PRIVATE av libwarp)
 endforeach()

@@ -11,7 +11,7 @@
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
 #include "warp/time_map.hpp"
-#include "warp/warp.hpp"
+#include "core/warp.hpp"
 
 namespace {
 

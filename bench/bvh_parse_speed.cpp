@@ -65,13 +65,15 @@ int main(int argc, char** argv) {
     double cpu = 0;
     const auto line = [&](const char* what, double wall, double cpu_s, const std::string& extra) {
         std::printf("%-30s %9.2f ms wall %9.2f ms CPU  %6.1f ns/value CPU%s\n", what, wall * 1e3, cpu_s * 1e3,
-                    cpu_s * 1e9 / static_cast<double>(std::max<std::size_t>(1, parsed_values)), extra.c_str());
+                    cpu_s * 1e9 / static_cast<double>(std::max<std::size_t>(1, parsed_values)),
+                    extra.c_str());
     };
     const av::Bvh parsed = av::parse_bvh(text, argv[1]);
     parsed_values = parsed.values.size();
     std::printf("%s: %.2f MB, %zu values\n", argv[1], mb, parsed_values);
     if (!quick) {
-        const double t_parse = best_seconds(repeats, [&] { av::parse_bvh(text, argv[1]); }, &cpu);
+        const double t_parse = best_seconds(
+            repeats, [&] { av::parse_bvh(text, argv[1]); }, &cpu);
         line("parse_bvh (doubles)", t_parse, cpu, "");
         std::vector<double> plain;
         const double t_strtod = best_seconds(
@@ -91,16 +93,19 @@ int main(int argc, char** argv) {
             &cpu);
         line("strtod loop (the floor)", t_strtod, cpu, " (" + std::to_string(plain.size()) + " values)");
         std::size_t formatted_bytes = 0;
-        const double t_format = best_seconds(repeats, [&] { formatted_bytes = av::format_bvh(parsed).size(); }, &cpu);
+        const double t_format = best_seconds(
+            repeats, [&] { formatted_bytes = av::format_bvh(parsed).size(); }, &cpu);
         line("format_bvh (doubles)", t_format, cpu, "");
     }
 
     // What `tfwarp stretch` does: the rows straight into float channels, and back out of them.
     std::vector<std::vector<float>> columns;
     std::vector<int> decimals;
-    double t = best_seconds(repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1]); }, &cpu);
+    double t = best_seconds(
+        repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1]); }, &cpu);
     line("parse_bvh_columns (float)", t, cpu, "");
-    t = best_seconds(repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1], nullptr, 2); }, &cpu);
+    t = best_seconds(
+        repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1], nullptr, 2); }, &cpu);
     line("parse_bvh_columns, 2 threads", t, cpu, "");
 
     av::MotionStream stream;
@@ -108,18 +113,21 @@ int main(int argc, char** argv) {
     stream.raw.rate = 1.0 / stream.bvh.frame_time;
     std::size_t bytes = 0;
     if (!quick) {
-        t = best_seconds(repeats, [&] { bytes = av::format_motion(stream, stream.raw).size(); }, &cpu);
+        t = best_seconds(
+            repeats, [&] { bytes = av::format_motion(stream, stream.raw).size(); }, &cpu);
         line("format_motion (floats)", t, cpu, " (" + std::to_string(bytes) + " bytes)");
     }
     // What write_motion does for a file read by read_motion: each channel at its input's
     // precision plus av::kExtraDecimals.
     stream.decimals = decimals;
-    t = best_seconds(repeats, [&] { bytes = av::format_motion(stream, stream.raw).size(); }, &cpu);
+    t = best_seconds(
+        repeats, [&] { bytes = av::format_motion(stream, stream.raw).size(); }, &cpu);
     line("format_motion (fixed)", t, cpu, " (" + std::to_string(bytes) + " bytes)");
     // Into a file as `tfwarp stretch` writes it (blocks through av::TextFileWriter).
     const std::string out_path = "/tmp/bvh_parse_speed_out.bvh";
     for (unsigned threads : {1u, 2u}) {
-        t = best_seconds(repeats, [&] { av::write_motion(out_path, stream, stream.raw, threads); }, &cpu);
+        t = best_seconds(
+            repeats, [&] { av::write_motion(out_path, stream, stream.raw, threads); }, &cpu);
         line(threads == 1 ? "write_motion, 1 thread" : "write_motion, 2 threads", t, cpu, "");
     }
     std::remove(out_path.c_str());

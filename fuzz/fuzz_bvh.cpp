@@ -13,7 +13,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const av::Bvh bvh = av::parse_bvh(text, "fuzz.bvh");
         const av::Bvh again = av::parse_bvh(av::format_bvh(bvh), "again.bvh");
         if (again.frames() != bvh.frames() || again.joints.size() != bvh.joints.size()) __builtin_trap();
-    } catch (const av::Error&) {
-    }
+    } catch (const av::Error&) {}
     return 0;
 }

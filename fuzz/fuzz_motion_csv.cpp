@@ -13,8 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const av::CurveTable t = av::parse_motion_csv(text, "fuzz.csv", rate);
             const av::CurveTable again = av::parse_motion_csv(av::format_motion_csv(t), "again.csv", rate);
             if (again.frames() != t.frames() || again.names.size() != t.names.size()) __builtin_trap();
-        } catch (const av::Error&) {
-        }
+        } catch (const av::Error&) {}
     }
     return 0;
 }

@@ -7,11 +7,11 @@
 
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
+#include "core/warp.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
 #include "warp/time_map.hpp"
-#include "core/warp.hpp"
 
 namespace {
 
@@ -60,7 +60,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         // warp::Error, which the tools report as a one-line error.
         warp::Plan plan;
         try {
-            plan = warp::plan_warp(analysis.partition, analysis.cost, map, track.rate, out_frames, analysis.planner);
+            plan = warp::plan_warp(analysis.partition, analysis.cost, map, track.rate, out_frames,
+                                   analysis.planner);
         } catch (const warp::Error&) {
             continue;
         }

@@ -23,8 +23,7 @@ void check_map(const warp::TimeMap& map) {
     const auto& p = map.points();
     require(!p.empty());
     for (std::size_t i = 1; i < p.size(); ++i)
-        require(p[i].input_seconds > p[i - 1].input_seconds &&
-                p[i].output_seconds > p[i - 1].output_seconds);
+        require(p[i].input_seconds > p[i - 1].input_seconds && p[i].output_seconds > p[i - 1].output_seconds);
     const double in_end = map.input_seconds(), out_end = map.output_seconds();
     require(std::isfinite(in_end) && std::isfinite(out_end));
     // A steep segment may overflow the rate to +inf (e.g. "93E-323,39": 39 s of output from
@@ -54,8 +53,7 @@ void try_points(const std::vector<warp::TimePoint>& points) {
         for (const double output_seconds : {0.0, 2.5}) {
             try {
                 check_map(warp::TimeMap::from_points(points, input_seconds, output_seconds));
-            } catch (const warp::Error&) {
-            }
+            } catch (const warp::Error&) {}
         }
     }
 }
@@ -66,11 +64,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string_view text(reinterpret_cast<const char*>(data), size);
     try {
         try_points(av::parse_time_points_csv(text, "fuzz.csv"));
-    } catch (const av::Error&) {
-    }
+    } catch (const av::Error&) {}
     try {
         try_points(av::parse_time_points_json(text, "fuzz.json"));
-    } catch (const av::Error&) {
-    }
+    } catch (const av::Error&) {}
     return 0;
 }

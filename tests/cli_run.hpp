@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <cstdlib>
 #include <sys/wait.h>
+#include <cstdlib>
 
 #include "temp_dir.hpp"
 

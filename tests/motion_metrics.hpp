@@ -15,7 +15,8 @@
 namespace motion_metrics {
 
 // q[joint][frame] for joints with three rotation channels.
-inline std::vector<std::vector<warp::Quat>> joint_quats(const warp::SkeletonChannels& s, const warp::Track& raw) {
+inline std::vector<std::vector<warp::Quat>> joint_quats(const warp::SkeletonChannels& s,
+                                                        const warp::Track& raw) {
     std::vector<std::vector<warp::Quat>> out;
     for (const auto& j : s.joints) {
         if (j.rotation_order.size() != 3) continue;
@@ -32,7 +33,8 @@ inline std::vector<std::vector<warp::Quat>> joint_quats(const warp::SkeletonChan
 
 // Angular velocity of every joint from frame t to t+1 (t = 0 .. n-2), wrapping at the end when
 // `cyclic` (then n values: the last is from frame n-1 to frame 0).
-inline std::vector<std::vector<warp::Vec3>> angular_velocity(const std::vector<std::vector<warp::Quat>>& q, bool cyclic) {
+inline std::vector<std::vector<warp::Vec3>> angular_velocity(const std::vector<std::vector<warp::Quat>>& q,
+                                                             bool cyclic) {
     std::vector<std::vector<warp::Vec3>> w;
     for (const auto& j : q) {
         const std::size_t n = j.size();
@@ -100,7 +102,8 @@ inline double travel_per_frame(const warp::SkeletonChannels& s, const warp::Trac
 }
 
 // Ground path of the first joint whose position moves (Y up): x, z per frame.
-inline std::vector<std::pair<double, double>> ground_path(const warp::SkeletonChannels& s, const warp::Track& raw) {
+inline std::vector<std::pair<double, double>> ground_path(const warp::SkeletonChannels& s,
+                                                          const warp::Track& raw) {
     for (const auto& j : s.joints) {
         if (j.position_columns[0] < 0) continue;
         const auto& x = raw.channels[j.position_columns[0]];
@@ -137,7 +140,8 @@ inline double path_per_cycle(const warp::SkeletonChannels& s, const warp::Track&
 }
 
 // One curve: the rotation-vector component of the first joint of `group` that swings most.
-inline std::vector<double> swing_curve(const warp::SkeletonChannels& s, const warp::Track& raw, const std::string& group) {
+inline std::vector<double> swing_curve(const warp::SkeletonChannels& s, const warp::Track& raw,
+                                       const std::string& group) {
     const warp::JointGrouping g = warp::automatic_joint_groups(s);
     const warp::MotionCurves mc = warp::motion_to_curves(s, raw);
     for (const auto& grp : g.groups) {
@@ -149,7 +153,10 @@ inline std::vector<double> swing_curve(const warp::SkeletonChannels& s, const wa
             if (mc.layout.curves[c].kind != warp::CurveKind::RotationVector) continue;
             const auto& x = mc.track.channels[c];
             const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-            if (*hi - *lo > best_spread) { best_spread = *hi - *lo; best = c; }
+            if (*hi - *lo > best_spread) {
+                best_spread = *hi - *lo;
+                best = c;
+            }
         }
         return std::vector<double>(mc.track.channels[best].begin(), mc.track.channels[best].end());
     }
@@ -177,7 +184,10 @@ inline int best_lag(const std::vector<double>& a, const std::vector<double>& b, 
             c += x[t] * y[u];
             ++count;
         }
-        if (count && c / count > best_c) { best_c = c / count; best = lag; }
+        if (count && c / count > best_c) {
+            best_c = c / count;
+            best = lag;
+        }
     }
     return best;
 }
@@ -193,7 +203,8 @@ inline double foot_slide(const warp::SkeletonChannels& s, const warp::Track& raw
         const std::string& n = s.joints[j].name;
         const bool foot = n.find("Foot") != std::string::npos || n.find("foot") != std::string::npos ||
                           n.find("Ankle") != std::string::npos || n.find("ankle") != std::string::npos;
-        if (foot && n.find("Toe") == std::string::npos && n.find("toe") == std::string::npos) feet.push_back(j);
+        if (foot && n.find("Toe") == std::string::npos && n.find("toe") == std::string::npos)
+            feet.push_back(j);
     }
     const std::size_t frames = raw.frames();
     if (feet.empty() || frames < 2) return 0.0;

@@ -17,7 +17,8 @@ namespace preview_fixtures {
 // `event_frame` the arm turns 90 degrees about Z (points sideways). `frames` at `fps`.
 inline std::string event_bvh(int frames, int fps, int event_frame, double travel_per_frame = 0.0) {
     std::string s =
-        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n\tCHANNELS 6 Xposition Yposition Zposition Zrotation "
+        "Xrotation Yrotation\n"
         "\tJOINT LeftLeg\n\t{\n\t\tOFFSET 10 -90 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
         "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -10 0\n\t\t}\n\t}\n"
         "\tJOINT Arm\n\t{\n\t\tOFFSET 0 50 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"

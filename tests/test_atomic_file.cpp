@@ -66,8 +66,7 @@ TEST_CASE("AtomicFile without commit removes its temporary and leaves an existin
         temp = file.temp_path();
         write_file(temp, "half-written");
         throw std::runtime_error("failure mid-write");
-    } catch (const std::runtime_error&) {
-    }
+    } catch (const std::runtime_error&) {}
     CHECK_FALSE(temp.empty());
     CHECK_FALSE(exists(temp));
     CHECK(read_file(target) == "old");
@@ -139,12 +138,10 @@ TEST_CASE("check_output_path refuses the input itself, by any name", "[atomic_fi
     CHECK_THROWS_WITH(av::check_output_path(in, dir.file("hard.wav")), Catch::Contains("same file"));
 
     REQUIRE(mkdir(dir.file("sub").c_str(), 0755) == 0);
-    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/../in.wav")),
-                      Catch::Contains("same file"));
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/../in.wav")), Catch::Contains("same file"));
     // A symlinked folder leading back to the input.
     REQUIRE(symlink(dir.path().c_str(), dir.file("sub/up").c_str()) == 0);
-    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/up/in.wav")),
-                      Catch::Contains("same file"));
+    CHECK_THROWS_WITH(av::check_output_path(in, dir.file("sub/up/in.wav")), Catch::Contains("same file"));
 
     CHECK_NOTHROW(av::check_output_path(in, dir.file("other.wav")));
     write_file(dir.file("existing.wav"), "x");
@@ -172,8 +169,7 @@ TEST_CASE("check_output_path refuses a folder without write permission", "[atomi
         SUCCEED("running as root: write permission is not enforced");
         return;
     }
-    CHECK_THROWS_WITH(av::check_output_path("", dir.file("ro/out.wav")),
-                      Catch::Contains("not writable"));
+    CHECK_THROWS_WITH(av::check_output_path("", dir.file("ro/out.wav")), Catch::Contains("not writable"));
 }
 
 TEST_CASE("AtomicFile::reserve leaves the size alone and commit gives back what was not written",

@@ -6,10 +6,10 @@
 #include <random>
 #include <utility>
 
+#include "core/warp.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/onset.hpp"
 #include "warp/planner.hpp"
-#include "core/warp.hpp"
 
 using namespace warp;
 
@@ -45,7 +45,8 @@ Track click_train(std::vector<std::size_t>& onsets) {
         const std::size_t at = static_cast<std::size_t>(std::lround((0.15 + 0.23 * k) * kRate));
         onsets.push_back(at);
         for (std::size_t i = 0; i < 530; ++i)
-            t.channels[0][at + i] += static_cast<float>((i == 0 ? 0.8 : 0.3 * g(rng)) * std::exp(-double(i) / 66.0));
+            t.channels[0][at + i] +=
+                static_cast<float>((i == 0 ? 0.8 : 0.3 * g(rng)) * std::exp(-double(i) / 66.0));
     }
     return t;
 }
@@ -217,7 +218,10 @@ TEST_CASE("a stereo image keeps its inter-channel delay through the adaptive war
             double c = 0.0;
             for (std::size_t i = 100; i + 100 < s.out.frames(); ++i)
                 c += double(s.out.channels[0][i]) * s.out.channels[1][i + lag];
-            if (c > best) { best = c; best_lag = lag; }
+            if (c > best) {
+                best = c;
+                best_lag = lag;
+            }
         }
         REQUIRE(best_lag == 13);
     }
@@ -232,7 +236,8 @@ double off_sine_share(const std::vector<float>& y, double f, std::size_t from, s
     for (std::size_t s = from; s + 2048 <= to; s += 2048) {
         double sc = 0.0, cc = 0.0, ss = 0.0, e = 0.0;
         for (std::size_t i = 0; i < 2048; ++i) {
-            const double c = std::cos(2 * kPi * f * double(s + i)), sn = std::sin(2 * kPi * f * double(s + i));
+            const double c = std::cos(2 * kPi * f * double(s + i)),
+                         sn = std::sin(2 * kPi * f * double(s + i));
             cc += y[s + i] * c;
             ss += y[s + i] * sn;
             e += double(y[s + i]) * y[s + i];
@@ -252,7 +257,8 @@ TEST_CASE("jumps land between samples: a tone whose period is not whole stretche
     const std::size_t n = 66150;
     const double f = 2000.0 / kRate;
     Track in = make_track(1, n, kRate);
-    for (std::size_t i = 0; i < n; ++i) in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * f * i));
+    for (std::size_t i = 0; i < n; ++i)
+        in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * f * i));
     for (double r : {0.75, 1.5}) {
         INFO("r = " << r);
         const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
@@ -279,11 +285,12 @@ TEST_CASE("jumps land between samples: a tone whose period is not whole stretche
 TEST_CASE("a clean high tone gets windows of a few periods under 3 ms", "[audio]") {
     const std::size_t n = 44100;
     Track in = make_track(1, n, kRate);
-    for (std::size_t i = 0; i < n; ++i) in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * 3600.0 * i / kRate));
+    for (std::size_t i = 0; i < n; ++i)
+        in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * 3600.0 * i / kRate));
     const Analysis a = analyse_audio(in);
     std::vector<std::size_t> lengths;
     for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j) lengths.push_back(a.partition.length(j));
     std::sort(lengths.begin(), lengths.end());
     REQUIRE(lengths[lengths.size() / 2] < 132);  // 3 ms
-    REQUIRE(lengths.front() >= 44);               // 1 ms
+    REQUIRE(lengths.front() >= 44);              // 1 ms
 }

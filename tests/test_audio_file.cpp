@@ -1,10 +1,10 @@
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
 #include <random>
-#include <algorithm>
 #include <string>
 
 #include <sndfile.h>
@@ -14,11 +14,11 @@
 #include "av/audio_file.hpp"
 #include "av/audio_stream.hpp"
 #include "av/error.hpp"
+#include "core/warp.hpp"
 #include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
-#include "warp/plan.hpp"
 #include "warp/partition.hpp"
-#include "core/warp.hpp"
+#include "warp/plan.hpp"
 
 using tfwarp_test::TempDir;
 
@@ -82,10 +82,10 @@ TEST_CASE("the identity warp returns a 16-bit WAV bit-exact", "[audio_file]") {
 TEST_CASE("24-bit PCM in WAV, AIFF and FLAC round-trips bit for bit", "[audio_file]") {
     TempDir dir;
     const auto samples = random_pcm24(3000, 1, 11);
-    for (const auto& [name, format] : std::vector<std::pair<std::string, int>>{
-             {"a.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24},
-             {"a.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_24},
-             {"a.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_24}}) {
+    for (const auto& [name, format] :
+         std::vector<std::pair<std::string, int>>{{"a.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24},
+                                                  {"a.aiff", SF_FORMAT_AIFF | SF_FORMAT_PCM_24},
+                                                  {"a.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_24}}) {
         INFO(name);
         const std::string in = dir.file("in-" + name);
         tfwarp_test::write_raw(in, format, 48000, 1, samples);
@@ -119,8 +119,7 @@ TEST_CASE("WAV, FLAC, OGG and AIFF keep rate, channels and sample format", "[aud
         INFO(c.name);
         const std::string in = dir.file("in-" + c.name);
         std::vector<float> x(4000 * c.channels);
-        for (std::size_t i = 0; i < x.size(); ++i)
-            x[i] = 0.5f * static_cast<float>(std::sin(0.01 * i));
+        for (std::size_t i = 0; i < x.size(); ++i) x[i] = 0.5f * static_cast<float>(std::sin(0.01 * i));
         tfwarp_test::write_raw_float(in, c.format, c.rate, c.channels, x);
 
         const av::AudioFile a = av::read_audio_file(in);
@@ -158,8 +157,7 @@ TEST_CASE("WAV, FLAC, OGG and AIFF keep rate, channels and sample format", "[aud
     }
 }
 
-TEST_CASE("the output container follows the extension, keeping what the sample type can",
-          "[audio_file]") {
+TEST_CASE("the output container follows the extension, keeping what the sample type can", "[audio_file]") {
     const av::AudioFormat s16{SF_FORMAT_WAV | SF_FORMAT_PCM_16};
     const av::AudioFormat s24{SF_FORMAT_WAV | SF_FORMAT_PCM_24};
     const av::AudioFormat f32{SF_FORMAT_WAV | SF_FORMAT_FLOAT};
@@ -221,8 +219,11 @@ TEST_CASE("every channel layout and depth rounds and clamps each sample as nearb
                 t.channels.front()[7] = -1.0f;
             }
             for (const int bits : {16, 24, 32}) {
-                const int type = bits == 16 ? SF_FORMAT_PCM_16 : bits == 24 ? SF_FORMAT_PCM_24 : SF_FORMAT_PCM_32;
-                const std::string out = dir.file("q" + std::to_string(channels) + std::to_string(bits) + ".wav");
+                const int type = bits == 16   ? SF_FORMAT_PCM_16
+                                 : bits == 24 ? SF_FORMAT_PCM_24
+                                              : SF_FORMAT_PCM_32;
+                const std::string out =
+                    dir.file("q" + std::to_string(channels) + std::to_string(bits) + ".wav");
                 const av::AudioWriteResult w = av::write_audio_file(out, t, {SF_FORMAT_WAV | type});
                 const double scale = std::ldexp(1.0, bits - 1);
                 std::size_t clipped = 0, wrong = 0;
@@ -230,13 +231,15 @@ TEST_CASE("every channel layout and depth rounds and clamps each sample as nearb
                 REQUIRE(back.samples.size() == t.frames() * static_cast<std::size_t>(channels));
                 for (std::size_t f = 0; f < t.frames(); ++f)
                     for (int c = 0; c < channels; ++c) {
-                        double r = std::nearbyint(static_cast<double>(t.channels[static_cast<std::size_t>(c)][f]) * scale);
+                        double r = std::nearbyint(
+                            static_cast<double>(t.channels[static_cast<std::size_t>(c)][f]) * scale);
                         if (!(r >= -scale && r <= scale - 1.0)) {
                             ++clipped;
                             r = std::isnan(r) ? 0.0 : std::clamp(r, -scale, scale - 1.0);
                         }
                         const long long expect = static_cast<long long>(r) * (1LL << (32 - bits));
-                        wrong += back.samples[f * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)] != expect;
+                        wrong += back.samples[f * static_cast<std::size_t>(channels) +
+                                              static_cast<std::size_t>(c)] != expect;
                     }
                 CAPTURE(channels, loud, bits);
                 CHECK(wrong == 0);
@@ -251,7 +254,8 @@ TEST_CASE("a writer told to expect more frames than it gets writes the same file
           "[audio_file]") {
     TempDir dir;
     warp::Track t = warp::make_track(2, 300000, 44100);  // 2.4 MB of 32-bit samples
-    for (std::size_t i = 0; i < t.frames(); ++i) t.channels[i % 2][i] = 0.5f * std::sin(0.01f * static_cast<float>(i));
+    for (std::size_t i = 0; i < t.frames(); ++i)
+        t.channels[i % 2][i] = 0.5f * std::sin(0.01f * static_cast<float>(i));
     const av::AudioFormat f32{SF_FORMAT_WAV | SF_FORMAT_PCM_32};
     const std::string plain = dir.file("plain.wav"), hinted = dir.file("hinted.wav");
     av::write_audio_file(plain, t, f32);
@@ -271,8 +275,7 @@ TEST_CASE("a writer told to expect more frames than it gets writes the same file
     CHECK(st.st_blocks * 512 <= st.st_size + 65536);
 }
 
-TEST_CASE("+1.0 into 16 bits is counted as clipped only because 32768 does not fit",
-          "[audio_file]") {
+TEST_CASE("+1.0 into 16 bits is counted as clipped only because 32768 does not fit", "[audio_file]") {
     TempDir dir;
     warp::Track t = warp::make_track(1, 2, 8000);
     t.channels[0] = {32767.0f / 32768.0f, -1.0f};
@@ -328,8 +331,7 @@ TEST_CASE("a failed write leaves neither the output nor a temporary file", "[aud
     CHECK_FALSE(exists(dir.file("bad.wav")));
 }
 
-TEST_CASE("read_audio_memory gives the same track as reading the file, and the same errors",
-          "[audio_file]") {
+TEST_CASE("read_audio_memory gives the same track as reading the file, and the same errors", "[audio_file]") {
     TempDir dir;
     const std::string path = dir.file("in.wav");
     tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_24, 22050, 2, random_pcm24(5000, 2, 7));

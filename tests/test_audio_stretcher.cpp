@@ -2,8 +2,8 @@
 // result, lengths are exact, and memory stays bounded by a section and a half.
 #include <catch2/catch.hpp>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
@@ -110,7 +110,8 @@ TEST_CASE("short inputs make one section and still hit the length", "[stretcher]
     }
 }
 
-TEST_CASE("sections warped on worker threads give exactly the samples of one thread", "[stretcher][threads]") {
+TEST_CASE("sections warped on worker threads give exactly the samples of one thread",
+          "[stretcher][threads]") {
     // 45 s at 8 kHz: 8 sections, so several are in flight at once on every thread count.
     const Track in = test_signal(45.0, 8000, 11);
     const TimeMap map = TimeMap::from_points({{7.0, 5.0}, {19.0, 30.0}, {33.0, 37.0}}, in.seconds(), 52.0);
@@ -198,7 +199,8 @@ TEST_CASE("threads keep the fixed-window grid and the exact length", "[stretcher
     }
 }
 
-TEST_CASE("a stretcher with threads can be dropped halfway without waiting for its input to end", "[stretcher][threads]") {
+TEST_CASE("a stretcher with threads can be dropped halfway without waiting for its input to end",
+          "[stretcher][threads]") {
     const Track in = test_signal(40.0, 8000, 13);
     SectionParams sections;
     sections.threads = 2;
@@ -222,7 +224,8 @@ struct ChoppySource final : AudioSource {
     ChoppySource(const Track& t, unsigned seed) : track(t), rng(seed) {}
     std::size_t read(float* const* planar, std::size_t frames) override {
         if (pos >= fail_after) throw std::runtime_error("read failed");
-        const std::size_t n = std::min({frames, track.frames() - pos, std::uniform_int_distribution<std::size_t>(1, 9000)(rng)});
+        const std::size_t n = std::min(
+            {frames, track.frames() - pos, std::uniform_int_distribution<std::size_t>(1, 9000)(rng)});
         for (std::size_t c = 0; c < track.channel_count(); ++c)
             std::copy_n(track.channels[c].data() + pos, n, planar[c]);
         pos += n;
@@ -254,7 +257,8 @@ TEST_CASE("run reads and writes section by section and gives exactly the samples
         const Track in = test_signal(seconds, 8000, 17);
         const TimeMap map = TimeMap::from_points({{1.0, 2.0}, {seconds, seconds * 1.4}}, in.seconds());
         std::vector<OutputClock> clocks{OutputClock::from_factor(0.8), OutputClock::from_factor(1.25)};
-        clocks.push_back(OutputClock::from_map(map, in.rate, in.frames(), static_cast<std::size_t>(seconds * 1.4 * 8000)));
+        clocks.push_back(
+            OutputClock::from_map(map, in.rate, in.frames(), static_cast<std::size_t>(seconds * 1.4 * 8000)));
         for (std::size_t k = 0; k < clocks.size(); ++k) {
             StretchStats one_stats;
             const Track one = stretch_audio(in, clocks[k], {}, {}, &one_stats);

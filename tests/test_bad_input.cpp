@@ -21,8 +21,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "sndfile_fixture.hpp"
 #include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
 
 using tfwarp_test::quote;
@@ -45,7 +45,9 @@ std::string lower(std::string s) {
     return s;
 }
 
-std::size_t line_count(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+std::size_t line_count(const std::string& s) {
+    return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 // Every regular file in the folder (hidden ones too) with its bytes, and every other entry
 // by name: what must not change when a command fails.
@@ -75,8 +77,8 @@ std::string walk_bvh(int frames) {
     for (int f = 0; f < frames; ++f) {
         const double t = f / 30.0, p = 2 * pi * t;
         std::snprintf(row, sizeof row, "%.5f %.5f 0 %.5f %.5f 0 %.5f %.5f %.5f\n", t * 10,
-                      90 + 2 * std::sin(2 * p), 5 * std::sin(p), 3 * std::cos(p),
-                      30 * std::sin(p), 10 * std::cos(p), 2 * std::sin(2 * p));
+                      90 + 2 * std::sin(2 * p), 5 * std::sin(p), 3 * std::cos(p), 30 * std::sin(p),
+                      10 * std::cos(p), 2 * std::sin(2 * p));
         s += row;
     }
     return s;
@@ -125,8 +127,8 @@ public:
         spit(dir.file("huge_frames.bvh"), replace_once(bvh, "Frames: 120", "Frames: 999999999999"));
         spit(dir.file("negative_frame_time.bvh"),
              replace_once(bvh, "Frame Time: 0.0333333", "Frame Time: -0.0333333"));
-        spit(dir.file("no_frames.bvh"), bvh.substr(0, bvh.find("Frames:")) +
-                                            "Frames: 0\nFrame Time: 0.0333333\n");
+        spit(dir.file("no_frames.bvh"),
+             bvh.substr(0, bvh.find("Frames:")) + "Frames: 0\nFrame Time: 0.0333333\n");
         spit(dir.file("empty.csv"), "");
         spit(dir.file("text_curves.csv"), "time,a\n0,1\n0.1,x\n");
 
@@ -144,8 +146,8 @@ public:
 };
 
 struct BadCase {
-    std::vector<std::string> args;   // "@name" is the file `name` in the folder
-    std::vector<std::string> names;  // must all appear in the message ("@name" as above)
+    std::vector<std::string> args;     // "@name" is the file `name` in the folder
+    std::vector<std::string> names;    // must all appear in the message ("@name" as above)
     std::vector<std::string> problem;  // one of these must appear (case-insensitive)
 };
 
@@ -220,7 +222,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>> kBadMaps = {
 // stays short under the sanitizers.
 std::vector<BadCase> audio_cases(const std::vector<std::string>& commands) {
     std::vector<BadCase> cases;
-    auto wants = [&](const std::string& c) { return std::find(commands.begin(), commands.end(), c) != commands.end(); };
+    auto wants = [&](const std::string& c) {
+        return std::find(commands.begin(), commands.end(), c) != commands.end();
+    };
     for (const auto& [file, problem] : kBadAudio) {
         const std::string f = "@" + file;
         if (wants("stretch")) cases.push_back({{"stretch", f, "@out.wav", "--factor", "2"}, {f}, problem});
@@ -237,7 +241,9 @@ std::vector<BadCase> audio_cases(const std::vector<std::string>& commands) {
 
 std::vector<BadCase> motion_cases(const std::vector<std::string>& commands) {
     std::vector<BadCase> cases;
-    auto wants = [&](const std::string& c) { return std::find(commands.begin(), commands.end(), c) != commands.end(); };
+    auto wants = [&](const std::string& c) {
+        return std::find(commands.begin(), commands.end(), c) != commands.end();
+    };
     for (const auto& [file, problem] : kBadMotion) {
         const std::string f = "@" + file;
         const bool csv = file.size() > 4 && file.substr(file.size() - 4) == ".csv";
@@ -286,7 +292,8 @@ TEST_CASE("a BVH whose Frames: header claims 999999999999 rows is read by its ro
     // Design §6: real files' Frames: may disagree with the rows; the rows are counted and a
     // warning printed. What must never happen is an allocation sized by the claim.
     Inputs in;
-    const Run r = tfwarp({"stretch", in.dir.file("huge_frames.bvh"), in.dir.file("out.bvh"), "--factor", "2"});
+    const Run r =
+        tfwarp({"stretch", in.dir.file("huge_frames.bvh"), in.dir.file("out.bvh"), "--factor", "2"});
     INFO(r.err);
     CHECK(r.status == 0);
     CHECK(r.err.find("tfwarp: warning: " + in.dir.file("huge_frames.bvh")) == 0);
@@ -304,8 +311,8 @@ TEST_CASE("bad time maps and marker files fail cleanly", "[bad_input]") {
         cases.push_back({{"stretch", "@walk.bvh", "@out.bvh", "--timemap", f}, {f}, problem});
         cases.push_back({{"align", "@in.wav", "@in.wav", "@out.wav", "--map-in", f}, {f}, problem});
         if (file.find(".csv") != std::string::npos)
-            cases.push_back({{"sync", "@in.wav", "@out.wav", "--to", "@in.wav", "--markers", f}, {f},
-                             problem});
+            cases.push_back(
+                {{"sync", "@in.wav", "@out.wav", "--to", "@in.wav", "--markers", f}, {f}, problem});
     }
     check_all(in.dir, cases);
 }
@@ -316,15 +323,16 @@ TEST_CASE("impossible factors, lengths and durations fail cleanly", "[bad_input]
     for (const std::string input : {"@in.wav", "@walk.bvh"}) {
         const std::string out = input == "@in.wav" ? "@out.wav" : "@out.bvh";
         for (const std::string f : {"0", "-1", "nan", "1e9", "inf", "-inf"})
-            cases.push_back({{"stretch", input, out, "--factor", f}, {"--factor"}, {"must be", "out of range"}});
+            cases.push_back(
+                {{"stretch", input, out, "--factor", f}, {"--factor"}, {"must be", "out of range"}});
         for (const std::string d : {"0", "-1", "nan"})
             cases.push_back({{"stretch", input, out, "--duration", d}, {"--duration"}, {"must be"}});
         cases.push_back({{"stretch", input, out, "--length", "0"}, {"--length"}, {"must be"}});
         cases.push_back({{"stretch", input, out, "--length", "1"}, {}, {"range"}});
     }
     // A reference of zero duration is a target duration of 0.
-    cases.push_back({{"sync", "@walk.bvh", "@out.bvh", "--to", "@no_frames.bvh"}, {"@no_frames.bvh"},
-                     {"no frames"}});
+    cases.push_back(
+        {{"sync", "@walk.bvh", "@out.bvh", "--to", "@no_frames.bvh"}, {"@no_frames.bvh"}, {"no frames"}});
     cases.push_back({{"loop", "@walk.bvh", "@out.bvh", "--cycles", "0"}, {"--cycles"}, {}});
     cases.push_back({{"loop", "@walk.bvh", "@out.bvh", "--cycles", "-1"}, {"--cycles"}, {}});
     cases.push_back({{"align", "@in.wav", "@in.wav", "@out.wav", "--max-rate", "0"}, {"--max-rate"}, {}});
@@ -338,23 +346,26 @@ TEST_CASE("an output path equal to an input, also through a symlink, fails clean
     REQUIRE(symlink(in.dir.file("in.wav").c_str(), in.dir.file("link.wav").c_str()) == 0);
     REQUIRE(symlink(in.dir.file("walk.bvh").c_str(), in.dir.file("link.bvh").c_str()) == 0);
     const std::vector<std::string> same = {"same file"};
-    check_all(in.dir, {
-        {{"stretch", "@in.wav", "@in.wav", "--factor", "2"}, {"@in.wav"}, same},
-        {{"stretch", "@in.wav", "@link.wav", "--factor", "2"}, {"@link.wav"}, same},
-        {{"stretch", "@link.wav", "@in.wav", "--factor", "2"}, {"@in.wav"}, same},
-        {{"stretch", "@walk.bvh", "@walk.bvh", "--factor", "2"}, {"@walk.bvh"}, same},
-        {{"stretch", "@walk.bvh", "@link.bvh", "--factor", "2"}, {"@link.bvh"}, same},
-        {{"stretch", "@in.wav", "@out.wav", "--factor", "2", "--report", "@in.wav"}, {"@in.wav"}, same},
-        {{"loop", "@walk.bvh", "@walk.bvh"}, {"@walk.bvh"}, same},
-        {{"loop", "@walk.bvh", "@link.bvh"}, {"@link.bvh"}, same},
-        {{"sync", "@in.wav", "@in.wav", "--to", "@in.wav"}, {"@in.wav"}, same},
-        {{"sync", "@in.wav", "@link.wav", "--to", "@in.wav"}, {"@link.wav"}, same},
-        {{"sync", "@walk.bvh", "@link.bvh", "--to", "@in.wav"}, {"@link.bvh"}, same},
-        {{"align", "@in.wav", "@in.wav", "@link.wav"}, {"@link.wav"}, same},
-        {{"align", "@in.wav", "@in.wav", "@out.wav", "--map-out", "@in.wav"}, {"@in.wav"}, same},
-        {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@walk.bvh", "@link.bvh"},
-         {"@link.bvh"}, same},
-    });
+    check_all(
+        in.dir,
+        {
+            {{"stretch", "@in.wav", "@in.wav", "--factor", "2"}, {"@in.wav"}, same},
+            {{"stretch", "@in.wav", "@link.wav", "--factor", "2"}, {"@link.wav"}, same},
+            {{"stretch", "@link.wav", "@in.wav", "--factor", "2"}, {"@in.wav"}, same},
+            {{"stretch", "@walk.bvh", "@walk.bvh", "--factor", "2"}, {"@walk.bvh"}, same},
+            {{"stretch", "@walk.bvh", "@link.bvh", "--factor", "2"}, {"@link.bvh"}, same},
+            {{"stretch", "@in.wav", "@out.wav", "--factor", "2", "--report", "@in.wav"}, {"@in.wav"}, same},
+            {{"loop", "@walk.bvh", "@walk.bvh"}, {"@walk.bvh"}, same},
+            {{"loop", "@walk.bvh", "@link.bvh"}, {"@link.bvh"}, same},
+            {{"sync", "@in.wav", "@in.wav", "--to", "@in.wav"}, {"@in.wav"}, same},
+            {{"sync", "@in.wav", "@link.wav", "--to", "@in.wav"}, {"@link.wav"}, same},
+            {{"sync", "@walk.bvh", "@link.bvh", "--to", "@in.wav"}, {"@link.bvh"}, same},
+            {{"align", "@in.wav", "@in.wav", "@link.wav"}, {"@link.wav"}, same},
+            {{"align", "@in.wav", "@in.wav", "@out.wav", "--map-out", "@in.wav"}, {"@in.wav"}, same},
+            {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@walk.bvh", "@link.bvh"},
+             {"@link.bvh"},
+             same},
+        });
 }
 
 TEST_CASE("a missing, non-folder or read-only output folder fails cleanly", "[bad_input]") {
@@ -384,15 +395,18 @@ TEST_CASE("a missing, non-folder or read-only output folder fails cleanly", "[ba
         const std::string json = "@" + folder + "report.json";
         cases.push_back({{"stretch", "@in.wav", wav, "--factor", "2"}, {wav}, problem});
         cases.push_back({{"stretch", "@walk.bvh", bvh, "--factor", "2"}, {bvh}, problem});
-        cases.push_back({{"stretch", "@in.wav", "@out.wav", "--factor", "2", "--report", json}, {json}, problem});
+        cases.push_back(
+            {{"stretch", "@in.wav", "@out.wav", "--factor", "2", "--report", json}, {json}, problem});
         cases.push_back({{"loop", "@walk.bvh", bvh}, {bvh}, problem});
         cases.push_back({{"sync", "@in.wav", wav, "--to", "@in.wav"}, {wav}, problem});
-        cases.push_back({{"sync", "@in.wav", "@out.wav", "--to", "@in.wav", "--report", json}, {json}, problem});
+        cases.push_back(
+            {{"sync", "@in.wav", "@out.wav", "--to", "@in.wav", "--report", json}, {json}, problem});
         cases.push_back({{"align", "@in.wav", "@in.wav", wav}, {wav}, problem});
         cases.push_back({{"align", "@in.wav", "@in.wav", "@out.wav", "--map-out", json}, {json}, problem});
         cases.push_back({{"align", "@in.wav", "@in.wav", "@out.wav", "--report", json}, {json}, problem});
         cases.push_back({{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@walk.bvh", bvh},
-                         {bvh}, problem});
+                         {bvh},
+                         problem});
     }
     check_all(in.dir, cases);
     if (mounted) umount(ro.c_str());
@@ -402,28 +416,35 @@ TEST_CASE("a missing, non-folder or read-only output folder fails cleanly", "[ba
 TEST_CASE("a video without an audio stream fails cleanly where audio is needed", "[bad_input]") {
     Inputs in;
     const std::string mp4 = in.dir.file("video_only.mp4");
-    const std::string make = "ffmpeg -nostdin -v error -f lavfi -i testsrc=duration=1:size=64x64:rate=10 "
-                             "-c:v mpeg4 -an -y " + quote(mp4);
+    const std::string make =
+        "ffmpeg -nostdin -v error -f lavfi -i testsrc=duration=1:size=64x64:rate=10 "
+        "-c:v mpeg4 -an -y " +
+        quote(mp4);
     REQUIRE(std::system(make.c_str()) == 0);
     const std::vector<std::string> no_audio = {"no audio stream", "no duration for the audio stream"};
-    check_all(in.dir, {
-        {{"align", "@video_only.mp4", "@in.wav", "@out.wav"}, {"@video_only.mp4"}, no_audio},
-        {{"align", "@in.wav", "@video_only.mp4", "@out.wav"}, {"@video_only.mp4"}, no_audio},
-        {{"sync", "@video_only.mp4", "@out.wav", "--to", "@in.wav"}, {"@video_only.mp4"}, no_audio},
-        {{"sync", "@in.wav", "@out.wav", "--to", "@video_only.mp4", "--ref-stream", "audio"},
-         {"@video_only.mp4"}, no_audio},
-        {{"stretch", "@video_only.mp4", "@out.wav", "--factor", "2"}, {"@video_only.mp4"},
-         {"no audio stream", "not a readable audio file"}},
-        {{"info", "@video_only.mp4"}, {"@video_only.mp4"}, {"no audio stream", "not a readable audio file"}},
-    });
+    check_all(in.dir,
+              {
+                  {{"align", "@video_only.mp4", "@in.wav", "@out.wav"}, {"@video_only.mp4"}, no_audio},
+                  {{"align", "@in.wav", "@video_only.mp4", "@out.wav"}, {"@video_only.mp4"}, no_audio},
+                  {{"sync", "@video_only.mp4", "@out.wav", "--to", "@in.wav"}, {"@video_only.mp4"}, no_audio},
+                  {{"sync", "@in.wav", "@out.wav", "--to", "@video_only.mp4", "--ref-stream", "audio"},
+                   {"@video_only.mp4"},
+                   no_audio},
+                  {{"stretch", "@video_only.mp4", "@out.wav", "--factor", "2"},
+                   {"@video_only.mp4"},
+                   {"no audio stream", "not a readable audio file"}},
+                  {{"info", "@video_only.mp4"},
+                   {"@video_only.mp4"},
+                   {"no audio stream", "not a readable audio file"}},
+              });
 }
 
 TEST_CASE("the jobs file of batch fails cleanly when it is missing, a folder or empty", "[bad_input]") {
     Inputs in;
     check_all(in.dir, {
-        {{"batch", "@missing.csv"}, {"@missing.csv"}, {"no such file"}},
-        {{"batch", "@folder.wav"}, {"@folder.wav"}, {"directory"}},
-    });
+                          {{"batch", "@missing.csv"}, {"@missing.csv"}, {"no such file"}},
+                          {{"batch", "@folder.wav"}, {"@folder.wav"}, {"directory"}},
+                      });
 }
 
 TEST_CASE("preview and plot fail cleanly on bad inputs and outputs", "[bad_input]") {
@@ -440,10 +461,18 @@ TEST_CASE("preview and plot fail cleanly on bad inputs and outputs", "[bad_input
             cases.push_back({{"preview", "@out.mp4", "--motion", f}, {f}, problem});
         cases.push_back({{"plot", f, "--png", "@out.png"}, {f}, problem});
     }
-    cases.push_back({{"preview", "@no/such/out.mp4", "--motion", "@walk.bvh"}, {"@no/such/out.mp4"}, {"does not exist", "no such file"}});
-    cases.push_back({{"preview", "@in.wav/out.mp4", "--audio", "@in.wav"}, {"@in.wav/out.mp4"}, {"not a folder", "not a directory"}});
-    cases.push_back({{"plot", "@in.wav", "--png", "@no/such/out.png"}, {"@no/such/out.png"}, {"does not exist", "no such file"}});
-    cases.push_back({{"plot", "@walk.bvh", "--png", "@in.wav/out.png"}, {"@in.wav/out.png"}, {"not a folder", "not a directory"}});
+    cases.push_back({{"preview", "@no/such/out.mp4", "--motion", "@walk.bvh"},
+                     {"@no/such/out.mp4"},
+                     {"does not exist", "no such file"}});
+    cases.push_back({{"preview", "@in.wav/out.mp4", "--audio", "@in.wav"},
+                     {"@in.wav/out.mp4"},
+                     {"not a folder", "not a directory"}});
+    cases.push_back({{"plot", "@in.wav", "--png", "@no/such/out.png"},
+                     {"@no/such/out.png"},
+                     {"does not exist", "no such file"}});
+    cases.push_back({{"plot", "@walk.bvh", "--png", "@in.wav/out.png"},
+                     {"@in.wav/out.png"},
+                     {"not a folder", "not a directory"}});
     check_all(in.dir, cases);
 }
 
@@ -451,8 +480,8 @@ TEST_CASE("every subcommand of tfwarp --help has bad-input cases here", "[bad_in
     // A new subcommand must get its cases in this file: this lists what the binary offers.
     const Run help = tfwarp({"--help"});
     REQUIRE(help.status == 0);
-    const std::vector<std::string> covered = {"stretch", "cycle", "info", "loop", "sync",
-                                              "align", "batch", "preview", "plot"};
+    const std::vector<std::string> covered = {"stretch", "cycle", "info",    "loop", "sync",
+                                              "align",   "batch", "preview", "plot"};
     std::istringstream lines(help.out.substr(help.out.find("Subcommands:")));
     std::string line;
     std::getline(lines, line);
@@ -466,23 +495,31 @@ TEST_CASE("every subcommand of tfwarp --help has bad-input cases here", "[bad_in
 }
 
 // Known bugs, reported to the lead: they run and print, but do not fail the suite until fixed.
-TEST_CASE("broken references, empty motions, bad motions to retime and empty job files fail before any output", "[bad_input]") {
+TEST_CASE(
+    "broken references, empty motions, bad motions to retime and empty job files fail before any output",
+    "[bad_input]") {
     Inputs in;
-    check_all(in.dir, {
-        // A reference libsndfile refuses is not handed to FFmpeg to guess at (it once passed
-        // a truncated WAV with the wrong duration).
-        {{"sync", "@in.wav", "@out.wav", "--to", "@trunc.wav"}, {"@trunc.wav"}, {"truncated"}},
-        {{"sync", "@in.wav", "@out.wav", "--to", "@zero.wav"}, {"@zero.wav"}, {"no samples", "no duration"}},
-        // The motion error names the file.
-        {{"stretch", "@no_frames.bvh", "@out.bvh", "--factor", "2"}, {"@no_frames.bvh"}, {"no frames"}},
-        // align reads the motion to retime before it writes OUT.
-        {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@nan.bvh", "@out.bvh"},
-         {"@nan.bvh"}, {"not a finite number"}},
-        {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@missing.bvh", "@out.bvh"},
-         {"@missing.bvh"}, {"no such file"}},
-        // An empty jobs file is an error, not a successful run of nothing.
-        {{"batch", "@empty.csv"}, {"@empty.csv"}, {"empty", "no jobs"}},
-    });
+    check_all(
+        in.dir,
+        {
+            // A reference libsndfile refuses is not handed to FFmpeg to guess at (it once passed
+            // a truncated WAV with the wrong duration).
+            {{"sync", "@in.wav", "@out.wav", "--to", "@trunc.wav"}, {"@trunc.wav"}, {"truncated"}},
+            {{"sync", "@in.wav", "@out.wav", "--to", "@zero.wav"},
+             {"@zero.wav"},
+             {"no samples", "no duration"}},
+            // The motion error names the file.
+            {{"stretch", "@no_frames.bvh", "@out.bvh", "--factor", "2"}, {"@no_frames.bvh"}, {"no frames"}},
+            // align reads the motion to retime before it writes OUT.
+            {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@nan.bvh", "@out.bvh"},
+             {"@nan.bvh"},
+             {"not a finite number"}},
+            {{"align", "@in.wav", "@in.wav", "@out.wav", "--retime-motion", "@missing.bvh", "@out.bvh"},
+             {"@missing.bvh"},
+             {"no such file"}},
+            // An empty jobs file is an error, not a successful run of nothing.
+            {{"batch", "@empty.csv"}, {"@empty.csv"}, {"empty", "no jobs"}},
+        });
 }
 
 // ----- Disk full, simulated with a file-size limit in a child shell -----------------------------

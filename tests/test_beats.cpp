@@ -31,7 +31,8 @@ warp::Track click_track(double seconds, double period, double first, double rate
     for (double c = first; c < seconds - 0.02; c += period) {
         const auto s0 = static_cast<std::size_t>(std::lround(c * rate));
         for (std::size_t i = 0; i < static_cast<std::size_t>(0.01 * rate); ++i)
-            t.channels[0][s0 + i] += static_cast<float>(0.5 * std::exp(-300.0 * i / rate) * std::sin(2 * M_PI * 2000.0 * i / rate));
+            t.channels[0][s0 + i] += static_cast<float>(0.5 * std::exp(-300.0 * i / rate) *
+                                                        std::sin(2 * M_PI * 2000.0 * i / rate));
     }
     return t;
 }
@@ -52,22 +53,26 @@ warp::Track drum_track(double seconds, double bpm, double first, double rate = 2
         const double vib = 1 + 0.004 * std::sin(2 * M_PI * 5 * tt);
         const int bar = static_cast<int>(std::floor((tt - first) / (4 * beat))) & 3;
         const double bass_hz[4] = {55.0, 41.2, 49.0, 36.7};
-        x[i] = static_cast<float>(0.08 * (std::sin(2 * M_PI * 220 * vib * tt) + std::sin(2 * M_PI * 277.2 * vib * tt)) +
-                                  0.12 * std::sin(2 * M_PI * bass_hz[bar] * tt) + 0.02 * noise());
+        x[i] = static_cast<float>(
+            0.08 * (std::sin(2 * M_PI * 220 * vib * tt) + std::sin(2 * M_PI * 277.2 * vib * tt)) +
+            0.12 * std::sin(2 * M_PI * bass_hz[bar] * tt) + 0.02 * noise());
     }
     int n = 0;
     for (double c = first; c < seconds; c += beat, ++n) {
         const auto s0 = static_cast<std::size_t>(std::lround(c * rate));
         for (std::size_t i = 0; i < static_cast<std::size_t>(0.25 * rate) && s0 + i < x.size(); ++i) {
             const double k = static_cast<double>(i) / rate;
-            double v = 0.9 * std::sin(2 * M_PI * (45 * k + 1.8 * (1 - std::exp(-k / 0.03)))) * std::exp(-k / 0.08);
+            double v =
+                0.9 * std::sin(2 * M_PI * (45 * k + 1.8 * (1 - std::exp(-k / 0.03)))) * std::exp(-k / 0.08);
             if (n % 2 == 1)
-                v += (1.2 * noise() + 0.2 * std::sin(2 * M_PI * 190 * k)) * std::exp(-k / 0.04) * (k < 0.15 ? 1.0 : 0.0);
+                v += (1.2 * noise() + 0.2 * std::sin(2 * M_PI * 190 * k)) * std::exp(-k / 0.04) *
+                     (k < 0.15 ? 1.0 : 0.0);
             x[s0 + i] += static_cast<float>(v);
         }
         const auto h0 = static_cast<std::size_t>(std::lround((c + 0.5 * beat) * rate));
         for (std::size_t i = 0; i < static_cast<std::size_t>(0.05 * rate) && h0 + i < x.size(); ++i)
-            x[h0 + i] += static_cast<float>(0.25 * noise() * std::exp(-static_cast<double>(i) / rate / 0.012));
+            x[h0 + i] +=
+                static_cast<float>(0.25 * noise() * std::exp(-static_cast<double>(i) / rate / 0.012));
     }
     for (float& v : x) v *= 0.5f;
     return t;
@@ -75,8 +80,9 @@ warp::Track drum_track(double seconds, double bpm, double first, double rate = 2
 
 nlohmann::json sync_beats_report(const std::string& music, const TempDir& dir) {
     const std::string out = dir.file("out.bvh"), rep = dir.file("r.json");
-    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") + " " +
-                quote(out) + " --to " + quote(music) + " --beats --report " + quote(rep) + " >/dev/null") == 0);
+    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") +
+                " " + quote(out) + " --to " + quote(music) + " --beats --report " + quote(rep) +
+                " >/dev/null") == 0);
     std::ifstream f(rep);
     return nlohmann::json::parse(f);
 }
@@ -126,7 +132,8 @@ TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace wi
     CHECK(bm.steps == 1);
     CHECK(bm.beats == 1);
     CHECK(bm.anchors.size() >= 8);
-    for (const auto& a : bm.anchors) CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
+    for (const auto& a : bm.anchors)
+        CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
     CHECK(bm.map.output_seconds() == Approx(7.0));
     CHECK(bm.map.min_rate() >= 1.0 / p.max_pace - 1e-9);
     CHECK(bm.map.max_rate() <= p.max_pace + 1e-9);
@@ -143,14 +150,16 @@ TEST_CASE("the beat map refuses a tempo that would change the pace too much", "[
     CHECK(bm.map.output_seconds() == Approx(5.2));
 }
 
-TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fits its duration", "[beats][sync_cli]") {
+TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fits its duration",
+          "[beats][sync_cli]") {
     TempDir dir;
     const std::string clicks = dir.file("clicks.wav"), out = dir.file("out.bvh"), rep = dir.file("r.json");
     // 120 BPM from 0.2 s, 6 s: the walk steps every ~0.527 s over 5.73 s.
     REQUIRE(run("sox -n -r 44100 -c 1 " + quote(clicks) +
                 " synth 0.02 sine 2000 fade 0 0.02 0.018 pad 0.2 0.28 repeat 11") == 0);
-    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") + " " +
-                quote(out) + " --to " + quote(clicks) + " --beats --report " + quote(rep) + " >/dev/null") == 0);
+    REQUIRE(run(quote(TFWARP_BINARY) + " sync " + quote(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh") +
+                " " + quote(out) + " --to " + quote(clicks) + " --beats --report " + quote(rep) +
+                " >/dev/null") == 0);
     std::ifstream f(rep);
     const nlohmann::json j = nlohmann::json::parse(f);
     CHECK(j["placed"].get<bool>());
@@ -169,7 +178,8 @@ TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fi
     }
 }
 
-TEST_CASE("sync --beats by whole cycles puts the footfalls on a 100 BPM click track twice the walk's length", "[beats][sync_cli]") {
+TEST_CASE("sync --beats by whole cycles puts the footfalls on a 100 BPM click track twice the walk's length",
+          "[beats][sync_cli]") {
     TempDir dir;
     const std::string clicks = dir.file("clicks.wav");
     // 100 BPM from 0.1 s, 12 s: more than twice the 5.73 s walk, so cycles must be added.
@@ -190,7 +200,8 @@ TEST_CASE("sync --beats by whole cycles puts the footfalls on a 100 BPM click tr
     CHECK(after < 0.3 * fit);
 }
 
-TEST_CASE("sync --beats lowers the footfall-to-beat offset on a drum track with pad, bass and noise", "[beats][sync_cli]") {
+TEST_CASE("sync --beats lowers the footfall-to-beat offset on a drum track with pad, bass and noise",
+          "[beats][sync_cli]") {
     TempDir dir;
     const std::string music = dir.file("drums.wav");
     av::write_audio_file(music, drum_track(12.0, 100.0, 0.15));

@@ -32,26 +32,26 @@ std::string error_of(const std::string& text, std::vector<std::string>* warnings
 // A small valid file; the numbers on the left are its line numbers, which the malformed
 // cases below rely on.
 const char* const kSmall =
-    "HIERARCHY\n"                                                                    // 1
-    "ROOT Hips\n"                                                                    // 2
-    "{\n"                                                                            // 3
-    "\tOFFSET 0 0 0\n"                                                               // 4
-    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"     // 5
-    "\tJOINT Leg\n"                                                                  // 6
-    "\t{\n"                                                                          // 7
-    "\t\tOFFSET 0 -1 0\n"                                                            // 8
-    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                                 // 9
-    "\t\tEnd Site\n"                                                                 // 10
-    "\t\t{\n"                                                                        // 11
-    "\t\t\tOFFSET 0 -1 0\n"                                                          // 12
-    "\t\t}\n"                                                                        // 13
-    "\t}\n"                                                                          // 14
-    "}\n"                                                                            // 15
-    "MOTION\n"                                                                       // 16
-    "Frames: 2\n"                                                                    // 17
-    "Frame Time: 0.04\n"                                                             // 18
-    "1 2 3 10 20 30 1.5 2.5 3.5\n"                                                   // 19
-    "4 5 6 40 50 60 4.5 5.5 6.5\n";                                                  // 20
+    "HIERARCHY\n"                                                                 // 1
+    "ROOT Hips\n"                                                                 // 2
+    "{\n"                                                                         // 3
+    "\tOFFSET 0 0 0\n"                                                            // 4
+    "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"  // 5
+    "\tJOINT Leg\n"                                                               // 6
+    "\t{\n"                                                                       // 7
+    "\t\tOFFSET 0 -1 0\n"                                                         // 8
+    "\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"                              // 9
+    "\t\tEnd Site\n"                                                              // 10
+    "\t\t{\n"                                                                     // 11
+    "\t\t\tOFFSET 0 -1 0\n"                                                       // 12
+    "\t\t}\n"                                                                     // 13
+    "\t}\n"                                                                       // 14
+    "}\n"                                                                         // 15
+    "MOTION\n"                                                                    // 16
+    "Frames: 2\n"                                                                 // 17
+    "Frame Time: 0.04\n"                                                          // 18
+    "1 2 3 10 20 30 1.5 2.5 3.5\n"                                                // 19
+    "4 5 6 40 50 60 4.5 5.5 6.5\n";                                               // 20
 
 std::vector<std::string> lines_of(const std::string& s) {
     std::vector<std::string> out;
@@ -121,7 +121,8 @@ const RealFile kRealFiles[] = {
 
 }  // namespace
 
-TEST_CASE("every real BVH file loads with the joints, frames, orders and frame time of its MANIFEST", "[bvh]") {
+TEST_CASE("every real BVH file loads with the joints, frames, orders and frame time of its MANIFEST",
+          "[bvh]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     for (const RealFile& f : kRealFiles) {
@@ -296,7 +297,8 @@ TEST_CASE("BVH hierarchy model: channel indices, rotation order and position cha
     CHECK(b.find_joint("Arm") == -1);
 }
 
-TEST_CASE("BVH text as exporters write it: any line ends, tabs, number forms, names, End Site forms", "[bvh]") {
+TEST_CASE("BVH text as exporters write it: any line ends, tabs, number forms, names, End Site forms",
+          "[bvh]") {
     const av::Bvh ref = av::parse_bvh(kSmall, "small.bvh");
     const std::string lf = kSmall;
 
@@ -329,7 +331,8 @@ TEST_CASE("BVH text as exporters write it: any line ends, tabs, number forms, na
             if (c == ' ') c = '\t';
         // the JOINT name is the rest of its line and keeps nothing but the name
         require_same(ref, av::parse_bvh(tabs, "a.bvh"));
-        require_same(ref, av::parse_bvh(small_with_line(19, "  1 2 3\t10 20 30   1.5 2.5 3.5  \n\n"), "a.bvh"));
+        require_same(ref,
+                     av::parse_bvh(small_with_line(19, "  1 2 3\t10 20 30   1.5 2.5 3.5  \n\n"), "a.bvh"));
     }
     SECTION("numbers like .5, -.25, 1e-05, +3 and 1E+2") {
         const av::Bvh b = av::parse_bvh(small_with_line(19, ".5 -.25 1e-05 +3 1E+2 0 -0 00.0 7."), "a.bvh");
@@ -356,14 +359,16 @@ TEST_CASE("BVH text as exporters write it: any line ends, tabs, number forms, na
         require_same(b, av::parse_bvh(av::format_bvh(b), "b.bvh"));
     }
     SECTION("6-channel non-root joints, per-joint orders, a leaf without End Site") {
-        std::string s = small_with_line(9, "\t\tCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation");
+        std::string s =
+            small_with_line(9, "\t\tCHANNELS 6 Xposition Yposition Zposition Xrotation Yrotation Zrotation");
         std::string hier = s.substr(0, s.find("Frames:"));
         // no End Site: drop lines 10..13
         std::string no_end;
         const auto lines = lines_of(hier);
         for (std::size_t i = 0; i < lines.size(); ++i)
             if (i < 9 || i > 12) no_end += lines[i] + "\n";
-        const av::Bvh b = av::parse_bvh(no_end + "Frames: 1\nFrame Time: 0.1\n1 2 3 10 20 30 7 8 9 1.5 2.5 3.5", "a.bvh");
+        const av::Bvh b =
+            av::parse_bvh(no_end + "Frames: 1\nFrame Time: 0.1\n1 2 3 10 20 30 7 8 9 1.5 2.5 3.5", "a.bvh");
         CHECK(b.channel_count == 12);
         CHECK(b.rotation_order(0) == "ZXY");
         CHECK(b.rotation_order(1) == "XYZ");
@@ -391,8 +396,10 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
         CHECK_THAT(error_of(small_up_to_line(9)), Catch::Contains("walk.bvh:9:") && Catch::Contains("'Leg'"));
         CHECK_THAT(error_of(small_up_to_line(8, "\t\tCHANNELS 3 Zrot")), Catch::Contains("walk.bvh:9:"));
         CHECK_THAT(error_of(small_up_to_line(4, "\tCHANNELS 6 Xposition")), Catch::Contains("walk.bvh:5:"));
-        CHECK_THAT(error_of(small_up_to_line(15)), Catch::Contains("walk.bvh:15:") && Catch::Contains("MOTION"));
-        CHECK_THAT(error_of(small_up_to_line(16)), Catch::Contains("walk.bvh:16:") && Catch::Contains("Frames"));
+        CHECK_THAT(error_of(small_up_to_line(15)),
+                   Catch::Contains("walk.bvh:15:") && Catch::Contains("MOTION"));
+        CHECK_THAT(error_of(small_up_to_line(16)),
+                   Catch::Contains("walk.bvh:16:") && Catch::Contains("Frames"));
         CHECK_THAT(error_of(small_up_to_line(17, "Frame Time:")), Catch::Contains("walk.bvh:18:"));
     }
     SECTION("truncated mid-row") {
@@ -420,7 +427,8 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
         CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS 99999999999999999999999 Zrotation")),
                    Catch::Contains("walk.bvh:9:"));
         CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS -3 Zrotation")), Catch::Contains("walk.bvh:9:"));
-        CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS three Zrotation")), Catch::Contains("walk.bvh:9:"));
+        CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS three Zrotation")),
+                   Catch::Contains("walk.bvh:9:"));
         CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS 3 Zrotation Wrotation Yrotation")),
                    Catch::Contains("walk.bvh:9:") && Catch::Contains("Wrotation"));
         CHECK_THAT(error_of(small_with_line(9, "\t\tCHANNELS 3 Zrotation Zrotation Yrotation")),
@@ -436,11 +444,14 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
                    Catch::Contains("walk.bvh:20:") && Catch::Contains("'NaN'") && Catch::Contains("finite"));
         CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 inf")),
                    Catch::Contains("walk.bvh:19:") && Catch::Contains("'inf'"));
-        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 -infinity")), Catch::Contains("walk.bvh:19:"));
+        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 -infinity")),
+                   Catch::Contains("walk.bvh:19:"));
         CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 1e999")),
                    Catch::Contains("walk.bvh:19:") && Catch::Contains("out of range"));
-        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 1.#INF")), Catch::Contains("walk.bvh:19:"));
-        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 3,5")), Catch::Contains("walk.bvh:19:"));
+        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 1.#INF")),
+                   Catch::Contains("walk.bvh:19:"));
+        CHECK_THAT(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 3,5")),
+                   Catch::Contains("walk.bvh:19:"));
         CHECK_THAT(error_of(small_with_line(8, "\t\tOFFSET 0 nan 0")), Catch::Contains("walk.bvh:8:"));
         // subnormals are numbers, not errors
         CHECK(error_of(small_with_line(19, "1 2 3 10 20 30 1.5 2.5 4e-320")).empty());
@@ -459,7 +470,8 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
         CHECK(b.values.capacity() <= t.size());
         REQUIRE(warnings.size() == 1);
         CHECK_THAT(warnings[0], Catch::Contains("walk.bvh:17:") && Catch::Contains("999999999999"));
-        CHECK_THAT(error_of(small_with_line(17, "Frames: 99999999999999999999999999")), Catch::Contains("walk.bvh:17:"));
+        CHECK_THAT(error_of(small_with_line(17, "Frames: 99999999999999999999999999")),
+                   Catch::Contains("walk.bvh:17:"));
         CHECK_THAT(error_of(small_with_line(17, "Frames: -3")), Catch::Contains("walk.bvh:17:"));
         CHECK_THAT(error_of(small_with_line(17, "Frames: 2.5")), Catch::Contains("walk.bvh:17:"));
     }
@@ -475,7 +487,8 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
         // the row count is no error either without a warnings list
         CHECK(error_of(small_with_line(17, "Frames: 5")).empty());
         // but no rows at all leaves nothing to use
-        CHECK_THAT(error_of(small_up_to_line(18)), Catch::Contains("walk.bvh:18:") && Catch::Contains("no motion rows"));
+        CHECK_THAT(error_of(small_up_to_line(18)),
+                   Catch::Contains("walk.bvh:18:") && Catch::Contains("no motion rows"));
         CHECK(av::parse_bvh(small_up_to_line(16, "Frames: 0\nFrame Time: 0.04\n"), "walk.bvh").frames() == 0);
     }
     SECTION("negative, zero, NaN or missing Frame Time") {
@@ -490,10 +503,12 @@ TEST_CASE("malformed BVH gives av::Error naming the file and the right line", "[
     SECTION("empty, not BVH, or garbage") {
         CHECK_THAT(error_of(""), Catch::Contains("walk.bvh:1:") && Catch::Contains("empty"));
         CHECK_THAT(error_of("\n\n  \n"), Catch::Contains("walk.bvh:3:"));
-        CHECK_THAT(error_of("RIFF\x01\x02WAVEfmt "), Catch::Contains("walk.bvh:1:") && Catch::Contains("HIERARCHY"));
+        CHECK_THAT(error_of("RIFF\x01\x02WAVEfmt "),
+                   Catch::Contains("walk.bvh:1:") && Catch::Contains("HIERARCHY"));
         CHECK_THAT(error_of(std::string("HIERARCHY\nROOT \x00\x01\n{", 16)), Catch::Contains("walk.bvh:"));
         CHECK_THAT(error_of("HIERARCHY\nMOTION\nFrames: 0\nFrame Time: 1\n"), Catch::Contains("walk.bvh:2:"));
-        CHECK_THAT(error_of("HIERARCHY\nROOT\n{\n"), Catch::Contains("walk.bvh:2:") && Catch::Contains("name"));
+        CHECK_THAT(error_of("HIERARCHY\nROOT\n{\n"),
+                   Catch::Contains("walk.bvh:2:") && Catch::Contains("name"));
     }
     SECTION("absurdly deep nesting is an error, not a stack overflow") {
         std::string t = "HIERARCHY\nROOT r\n{\nCHANNELS 1 Xrotation\n";
@@ -515,16 +530,23 @@ TEST_CASE("BVH parser never fails other than with av::Error on truncated or muta
     }
     // random byte edits, deterministic
     std::mt19937 rng(12345);
-    const char alphabet[] = "{} \t\n\r0123456789.-+eE:JOINTRootEndSiteCHANNELSOFFSETXYZpositionrotationMOTIONFrames";
+    const char alphabet[] =
+        "{} \t\n\r0123456789.-+eE:JOINTRootEndSiteCHANNELSOFFSETXYZpositionrotationMOTIONFrames";
     for (int trial = 0; trial < 3000; ++trial) {
         std::string t = base;
         const int edits = 1 + static_cast<int>(rng() % 4);
         for (int e = 0; e < edits; ++e) {
             const std::size_t at = rng() % (t.size() + 1);
             switch (rng() % 3) {
-                case 0: if (at < t.size()) t.erase(at, 1 + rng() % 8); break;
-                case 1: t.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]); break;
-                default: if (at < t.size()) t[at] = static_cast<char>(rng() % 256); break;
+                case 0:
+                    if (at < t.size()) t.erase(at, 1 + rng() % 8);
+                    break;
+                case 1:
+                    t.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]);
+                    break;
+                default:
+                    if (at < t.size()) t[at] = static_cast<char>(rng() % 256);
+                    break;
             }
         }
         try {
@@ -541,18 +563,19 @@ TEST_CASE("read_bvh names the path when the file is missing or a directory", "[b
     media_fixtures::TempDir tmp;
     CHECK_THROWS_WITH(av::read_bvh(tmp.file("nope.bvh")), Catch::Contains("nope.bvh"));
     std::filesystem::create_directory(tmp.file("dir.bvh"));
-    CHECK_THROWS_WITH(av::read_bvh(tmp.file("dir.bvh")), Catch::Contains("dir.bvh") && Catch::Contains("directory"));
-    {
-        std::ofstream(tmp.file("empty.bvh"));
-    }
+    CHECK_THROWS_WITH(av::read_bvh(tmp.file("dir.bvh")),
+                      Catch::Contains("dir.bvh") && Catch::Contains("directory"));
+    { std::ofstream(tmp.file("empty.bvh")); }
     CHECK_THROWS_WITH(av::read_bvh(tmp.file("empty.bvh")), Catch::Contains("empty.bvh:1:"));
 }
 
-TEST_CASE("a long BVH read in two halves gives one pass's values, precision, errors and line numbers", "[bvh]") {
+TEST_CASE("a long BVH read in two halves gives one pass's values, precision, errors and line numbers",
+          "[bvh]") {
     // 2 MB of rows (the split needs at least 1 MB), CRLF line ends, decimals that differ by
     // half: the second half prints one more digit in channel 4.
-    std::string text = "HIERARCHY\r\nROOT Hips\r\n{\r\n\tOFFSET 0 0 0\r\n\tCHANNELS 6 Xposition Yposition Zposition "
-                       "Zrotation Xrotation Yrotation\r\n\tEnd Site\r\n\t{\r\n\t\tOFFSET 0 1 0\r\n\t}\r\n}\r\nMOTION\r\n";
+    std::string text =
+        "HIERARCHY\r\nROOT Hips\r\n{\r\n\tOFFSET 0 0 0\r\n\tCHANNELS 6 Xposition Yposition Zposition "
+        "Zrotation Xrotation Yrotation\r\n\tEnd Site\r\n\t{\r\n\t\tOFFSET 0 1 0\r\n\t}\r\n}\r\nMOTION\r\n";
     const std::size_t rows = 50000;
     text += "Frames: " + std::to_string(rows) + "\r\nFrame Time: 0.033333\r\n";
     const std::size_t first_row_line = 14;
@@ -562,8 +585,8 @@ TEST_CASE("a long BVH read in two halves gives one pass's values, precision, err
     for (std::size_t t = 0; t < rows; ++t) {
         row_start.push_back(text.size());
         char line[256];
-        std::snprintf(line, sizeof line, "%.2f %.3f %.4f %.4f %.*f 1e-0%d\r\n", u(rng), u(rng), u(rng), u(rng),
-                      t < rows / 2 ? 4 : 5, u(rng), 1 + static_cast<int>(t % 3));
+        std::snprintf(line, sizeof line, "%.2f %.3f %.4f %.4f %.*f 1e-0%d\r\n", u(rng), u(rng), u(rng),
+                      u(rng), t < rows / 2 ? 4 : 5, u(rng), 1 + static_cast<int>(t % 3));
         text += line;
     }
     REQUIRE(text.size() > (2u << 20));  // 2 MB
@@ -603,7 +626,8 @@ TEST_CASE("a long BVH read in two halves gives one pass's values, precision, err
     // A short last row is still "the last row", a short row in the middle "row N".
     std::string short_last = text.substr(0, row_start[rows - 1]) + "1 2 3\r\n";
     std::string short_middle = text;
-    short_middle.replace(row_start[rows / 2 + 3], row_start[rows / 2 + 4] - row_start[rows / 2 + 3], "1 2 3\r\n");
+    short_middle.replace(row_start[rows / 2 + 3], row_start[rows / 2 + 4] - row_start[rows / 2 + 3],
+                         "1 2 3\r\n");
     for (const std::string* s : {&short_last, &short_middle}) {
         std::string messages[2];
         for (unsigned threads : {1u, 2u}) {

@@ -20,8 +20,8 @@ TEST_CASE("Canvas reads back drawn pixels as straight RGBA, top row first", "[ca
     CHECK(px[3] == 255);  // starts opaque black
 
     c.clear(av::Rgba{0, 0, 0, 0});
-    c.fill_rect(0, 0, 8, 1, av::Rgba{1, 0, 0, 1});      // top row red
-    c.fill_rect(0, 3, 8, 1, av::Rgba{0, 0, 1, 0.5});    // bottom row half-transparent blue
+    c.fill_rect(0, 0, 8, 1, av::Rgba{1, 0, 0, 1});    // top row red
+    c.fill_rect(0, 3, 8, 1, av::Rgba{0, 0, 1, 0.5});  // bottom row half-transparent blue
     px = c.rgba();
     REQUIRE(c.rgba_stride() == 32);
     CHECK(px[0] == 255);
@@ -54,8 +54,7 @@ TEST_CASE("Canvas writes a PNG that decodes at its size", "[canvas]") {
     CHECK(be32(16) == 123);
     CHECK(be32(20) == 45);
 
-    auto probe = nlohmann::json::parse(capture(
-        "ffprobe -v error -show_streams -of json " + quote(png)));
+    auto probe = nlohmann::json::parse(capture("ffprobe -v error -show_streams -of json " + quote(png)));
     CHECK(probe["streams"][0]["codec_name"] == "png");
     CHECK(probe["streams"][0]["width"] == 123);
     CHECK(probe["streams"][0]["height"] == 45);

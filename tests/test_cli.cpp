@@ -8,14 +8,14 @@
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <sndfile.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
-#include "sndfile_fixture.hpp"
 #include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
 
 using tfwarp_test::quote;
@@ -48,8 +48,8 @@ void check_error_run(const Run& r, const std::string& expect_in_message = "") {
     if (!expect_in_message.empty()) CHECK(r.err.find(expect_in_message) != std::string::npos);
 }
 
-std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames,
-                     int channels = 1, int rate = 22050) {
+std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames, int channels = 1,
+                     int rate = 22050) {
     const std::string path = dir.file(name);
     tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, rate, channels,
                            tfwarp_test::harmonic_pcm16(frames, channels, rate, 150.0));
@@ -182,8 +182,8 @@ TEST_CASE("tfwarp stretch --report writes the lengths, windows and timing", "[cl
 TEST_CASE("tfwarp stretch --report on motion times each stage, within the total", "[cli]") {
     TempDir dir;
     const std::string out = dir.file("out.bvh"), report = dir.file("report.json");
-    const Run run = tfwarp({"stretch", std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh", out, "--factor", "2",
-                            "--report", report});
+    const Run run = tfwarp({"stretch", std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh", out, "--factor",
+                            "2", "--report", report});
     INFO(run.err);
     REQUIRE(run.status == 0);
     const auto j = nlohmann::json::parse(slurp(report));
@@ -282,8 +282,7 @@ TEST_CASE("tfwarp errors exit 2 with one line and leave no output or temporary f
         CHECK(tfwarp_test::read_raw(in).frames() == 22050);
     }
     SECTION("missing output folder, or a folder as output") {
-        check_clean(tfwarp({"stretch", in, dir.file("no/such/out.wav"), "--factor", "2"}),
-                    "does not exist");
+        check_clean(tfwarp({"stretch", in, dir.file("no/such/out.wav"), "--factor", "2"}), "does not exist");
         check_clean(tfwarp({"stretch", in, dir.path(), "--factor", "2"}), "is a directory");
     }
     SECTION("not exactly one length option") {
@@ -335,7 +334,8 @@ TEST_CASE("tfwarp interrupted by SIGTERM leaves no temporary file", "[cli]") {
     const std::string out = dir.file("out.wav");
     const std::string cmd = quote(TFWARP_BINARY) + " stretch " + quote(in) + " " + quote(out) +
                             " --factor 1.5 >/dev/null 2>&1 & pid=$!; sleep 0.3; kill -TERM $pid; "
-                            "wait $pid; echo $? >" + quote(dir.file("rc"));
+                            "wait $pid; echo $? >" +
+                            quote(dir.file("rc"));
     std::system(cmd.c_str());
     const std::string rc = slurp(dir.file("rc"));
     std::remove(dir.file("rc").c_str());

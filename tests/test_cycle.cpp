@@ -18,7 +18,8 @@ TEST_CASE("a fractional period is found to within a tenth of a frame", "[cycle]"
     for (double period : {20.5, 33.3, 47.0, 61.25}) {
         std::vector<float> x(400);
         for (std::size_t i = 0; i < x.size(); ++i)
-            x[i] = static_cast<float>(std::sin(2 * kPi * i / period) + 0.3 * std::sin(4 * kPi * i / period + 1.0));
+            x[i] = static_cast<float>(std::sin(2 * kPi * i / period) +
+                                      0.3 * std::sin(4 * kPi * i / period + 1.0));
         const Cycle c = detect_cycle(x.data(), x.size(), 30.0);
         INFO("period " << period);
         REQUIRE(c.found);
@@ -57,7 +58,8 @@ TEST_CASE("a group takes the largest cycle of its members", "[cycle]") {
     REQUIRE(g.frames == Approx(33.0).margin(0.3));
 }
 
-TEST_CASE("a long clip's cycle from excerpts: the period, the confidence, and a cadence that changes", "[cycle]") {
+TEST_CASE("a long clip's cycle from excerpts: the period, the confidence, and a cadence that changes",
+          "[cycle]") {
     // 60,000 frames at 30 fps (over half an hour) are analysed from four excerpts; 7,000 frames
     // are analysed whole. A walk-like curve: fundamental, a harmonic, jitter.
     std::mt19937 rng(9);
@@ -65,8 +67,8 @@ TEST_CASE("a long clip's cycle from excerpts: the period, the confidence, and a 
     const auto walk = [&](double period) {
         std::vector<float> x(60000);
         for (std::size_t i = 0; i < x.size(); ++i)
-            x[i] = static_cast<float>(std::sin(2 * kPi * i / period) + 0.3 * std::sin(4 * kPi * i / period + 1.0) +
-                                      jitter(rng));
+            x[i] = static_cast<float>(std::sin(2 * kPi * i / period) +
+                                      0.3 * std::sin(4 * kPi * i / period + 1.0) + jitter(rng));
         return x;
     };
     const std::vector<float> x = walk(32.4);

@@ -50,7 +50,10 @@ TEST_CASE("DCT-IV is its own inverse and preserves energy", "[dct4]") {
         dct.transform(y.data(), x.data());
         dct.transform(z.data(), y.data());
         double ex = 0, ey = 0;
-        for (std::size_t i = 0; i < L; ++i) { ex += x[i] * x[i]; ey += y[i] * y[i]; }
+        for (std::size_t i = 0; i < L; ++i) {
+            ex += x[i] * x[i];
+            ey += y[i] * y[i];
+        }
         INFO("L = " << L);
         REQUIRE(max_abs_diff(x, z) <= 1e-12);
         REQUIRE(std::abs(ex - ey) <= 1e-12 * ex);
@@ -72,7 +75,8 @@ TEST_CASE("FFT with a large prime factor (Bluestein) matches the plain DFT", "[d
                 sum += std::complex<long double>(in[j].real(), in[j].imag()) *
                        std::complex<long double>(std::cos(phase), std::sin(phase));
             }
-            err = std::max(err, static_cast<double>(std::abs(sum - std::complex<long double>(out[k].real(), out[k].imag()))));
+            err = std::max(err, static_cast<double>(
+                                    std::abs(sum - std::complex<long double>(out[k].real(), out[k].imag()))));
         }
         INFO("n = " << n);
         REQUIRE(err <= 1e-10 * std::sqrt(static_cast<double>(n)));
@@ -95,7 +99,8 @@ TEST_CASE("FFT of power-of-two sizes matches the plain DFT", "[dct4][fft]") {
                 sum += std::complex<long double>(in[j].real(), in[j].imag()) *
                        std::complex<long double>(std::cos(phase), std::sin(phase));
             }
-            err = std::max(err, static_cast<double>(std::abs(sum - std::complex<long double>(out[k].real(), out[k].imag()))));
+            err = std::max(err, static_cast<double>(
+                                    std::abs(sum - std::complex<long double>(out[k].real(), out[k].imag()))));
         }
         INFO("n = " << n);
         REQUIRE(err <= 1e-12 * std::sqrt(static_cast<double>(n)));

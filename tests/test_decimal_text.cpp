@@ -6,8 +6,8 @@
 
 #include <catch2/catch.hpp>
 
-#include <charconv>
 #include <cfloat>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -54,11 +54,39 @@ double double_of_bits(std::uint64_t b) {
 }
 
 std::vector<float> float_cases() {
-    std::vector<float> v = {0.0f, -0.0f, 1.0f, -1.0f, 0.1f, 0.2f, 0.3f, 1.5f, 2.5f, 100.0f, 1e5f, 1e-5f, 123456.0f,
-                            16777215.0f, 16777216.0f, 16777218.0f, 1e7f, 3e8f, 1e-13f, 9.99e-14f, 1.0001e-13f,
-                            std::numeric_limits<float>::denorm_min(), -std::numeric_limits<float>::denorm_min(),
-                            float_of_bits(0x007fffff), FLT_MIN, FLT_MAX, -FLT_MAX, 33.3333f, 359.999f, -179.5f,
-                            0.0083f, 95.0f, 1e-7f};
+    std::vector<float> v = {0.0f,
+                            -0.0f,
+                            1.0f,
+                            -1.0f,
+                            0.1f,
+                            0.2f,
+                            0.3f,
+                            1.5f,
+                            2.5f,
+                            100.0f,
+                            1e5f,
+                            1e-5f,
+                            123456.0f,
+                            16777215.0f,
+                            16777216.0f,
+                            16777218.0f,
+                            1e7f,
+                            3e8f,
+                            1e-13f,
+                            9.99e-14f,
+                            1.0001e-13f,
+                            std::numeric_limits<float>::denorm_min(),
+                            -std::numeric_limits<float>::denorm_min(),
+                            float_of_bits(0x007fffff),
+                            FLT_MIN,
+                            FLT_MAX,
+                            -FLT_MAX,
+                            33.3333f,
+                            359.999f,
+                            -179.5f,
+                            0.0083f,
+                            95.0f,
+                            1e-7f};
     for (int e = -45; e <= 38; ++e) {
         v.push_back(std::pow(10.0f, static_cast<float>(e)));
         v.push_back(std::ldexp(1.0f, e));
@@ -87,7 +115,8 @@ TEST_CASE("shortest float text is std::to_chars' text and reads back as the same
     for (const float f : float_cases()) {
         const std::string ours = our_text(f);
         const std::string theirs = std_text(f);
-        if (ours != theirs && ++mismatches < 10) FAIL_CHECK(std::hexfloat << f << ": " << ours << " vs " << theirs);
+        if (ours != theirs && ++mismatches < 10)
+            FAIL_CHECK(std::hexfloat << f << ": " << ours << " vs " << theirs);
         // Back as a float directly, and the way the BVH reader does it (double, then float).
         const float back = std::strtof(ours.c_str(), nullptr);
         const double back_double = std::strtod(ours.c_str(), nullptr);
@@ -96,8 +125,8 @@ TEST_CASE("shortest float text is std::to_chars' text and reads back as the same
         }
         // shortest_decimal_value is the double that text reads as.
         if (!same_bits(av::text::shortest_decimal_value(f), back_double) && ++mismatches < 10)
-            FAIL_CHECK(std::hexfloat << f << ": shortest_decimal_value " << av::text::shortest_decimal_value(f)
-                                     << " vs strtod " << back_double);
+            FAIL_CHECK(std::hexfloat << f << ": shortest_decimal_value "
+                                     << av::text::shortest_decimal_value(f) << " vs strtod " << back_double);
     }
     CHECK(mismatches == 0);
     CHECK(our_text(-0.0f) == "-0");
@@ -107,9 +136,25 @@ TEST_CASE("shortest float text is std::to_chars' text and reads back as the same
 }
 
 TEST_CASE("shortest double text is std::to_chars' text and reads back as the same double", "[decimal_text]") {
-    std::vector<double> v = {0.0, -0.0, 1.0, 0.1, 1e-7, 9.999999e-8, 1e15, 999999999999999.0, 123456789012345.6,
-                             0.30000000000000004, 1.0 / 3.0, 2.0 / 3.0, 4.35, 33.3333, -0.0083,
-                             std::numeric_limits<double>::denorm_min(), DBL_MIN, DBL_MAX, -DBL_MAX};
+    std::vector<double> v = {0.0,
+                             -0.0,
+                             1.0,
+                             0.1,
+                             1e-7,
+                             9.999999e-8,
+                             1e15,
+                             999999999999999.0,
+                             123456789012345.6,
+                             0.30000000000000004,
+                             1.0 / 3.0,
+                             2.0 / 3.0,
+                             4.35,
+                             33.3333,
+                             -0.0083,
+                             std::numeric_limits<double>::denorm_min(),
+                             DBL_MIN,
+                             DBL_MAX,
+                             -DBL_MAX};
     std::mt19937_64 rng(11);
     for (int i = 0; i < 200000; ++i) {
         const double d = double_of_bits(rng());
@@ -130,7 +175,8 @@ TEST_CASE("shortest double text is std::to_chars' text and reads back as the sam
     CHECK(mismatches == 0);
 }
 
-TEST_CASE("plain decimals read as std::from_chars reads them, and other forms are left to it", "[decimal_text]") {
+TEST_CASE("plain decimals read as std::from_chars reads them, and other forms are left to it",
+          "[decimal_text]") {
     const auto fast = [](const std::string& s, double& v) {
         const char* end = av::text::parse_plain_decimal(s.data(), s.data() + s.size(), v);
         return end ? static_cast<long>(end - s.data()) : -1L;
@@ -191,8 +237,9 @@ std::string fixed_text(float v, int decimals) {
 
 }  // namespace
 
-TEST_CASE("fixed decimals are printf's rounded digits without trailing zeros, and read back within half a unit",
-          "[decimal_text]") {
+TEST_CASE(
+    "fixed decimals are printf's rounded digits without trailing zeros, and read back within half a unit",
+    "[decimal_text]") {
     CHECK(fixed_text(12.5f, 3) == "12.5");
     CHECK(fixed_text(-0.25f, 5) == "-0.25");
     CHECK(fixed_text(3.0f, 4) == "3");
@@ -201,7 +248,7 @@ TEST_CASE("fixed decimals are printf's rounded digits without trailing zeros, an
     CHECK(fixed_text(0.00006f, 4) == "0.0001");
     CHECK(fixed_text(-0.48968297f, 5) == "-0.48968");
     CHECK(fixed_text(9.99999f, 3) == "10");
-    CHECK(fixed_text(0.125f, 2) == "0.12");   // a tie: to even, as printf
+    CHECK(fixed_text(0.125f, 2) == "0.12");  // a tie: to even, as printf
     CHECK(fixed_text(0.375f, 2) == "0.38");
     CHECK(fixed_text(2.5f, 1) == "2.5");
     CHECK(fixed_text(1e10f, 3) == our_text(1e10f));  // beyond 2^32: the shortest text
@@ -235,14 +282,18 @@ TEST_CASE("fixed decimals give printf's digits on both sides of eight digits in 
             for (int k = 0; k < 5; ++k, v = std::nextafter(v, INFINITY))
                 for (const float s : {v, -v})
                     if (fixed_text(s, d) != printf_fixed_trimmed(s, d) && ++mismatches < 10)
-                        FAIL_CHECK(s << " with " << d << ": " << fixed_text(s, d) << " vs " << printf_fixed_trimmed(s, d));
+                        FAIL_CHECK(s << " with " << d << ": " << fixed_text(s, d) << " vs "
+                                     << printf_fixed_trimmed(s, d));
         }
     }
     CHECK(mismatches == 0);
 }
 
-TEST_CASE("a number's printed decimals count its exponent, and the plain reader counts them as well", "[decimal_text]") {
-    const auto decimals = [](const std::string& s) { return av::text::printed_decimals(s.data(), s.data() + s.size()); };
+TEST_CASE("a number's printed decimals count its exponent, and the plain reader counts them as well",
+          "[decimal_text]") {
+    const auto decimals = [](const std::string& s) {
+        return av::text::printed_decimals(s.data(), s.data() + s.size());
+    };
     CHECK(decimals("1.25") == 2);
     CHECK(decimals("7") == 0);
     CHECK(decimals("-7.") == 0);

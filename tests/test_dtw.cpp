@@ -147,7 +147,8 @@ TEST_CASE("Features of one signal at two rates agree frame for frame", "[dtw][fe
     CHECK(a.hop_seconds == Approx(0.01).epsilon(0.01));
 }
 
-TEST_CASE("Features computed block by block are exactly the whole track's, for any block sizes", "[dtw][features]") {
+TEST_CASE("Features computed block by block are exactly the whole track's, for any block sizes",
+          "[dtw][features]") {
     std::mt19937 rng(7);
     std::normal_distribution<float> noise(0.0f, 0.05f);
     for (const std::size_t channels : {std::size_t{1}, std::size_t{2}}) {
@@ -156,7 +157,9 @@ TEST_CASE("Features computed block by block are exactly the whole track's, for a
             warp::Track t = warp::make_track(channels, n, 16000.0);
             for (std::size_t c = 0; c < channels; ++c)
                 for (std::size_t i = 0; i < n; ++i)
-                    t.channels[c][i] = static_cast<float>(0.3 * std::sin(0.05 * static_cast<double>(i * (c + 1)))) + noise(rng);
+                    t.channels[c][i] =
+                        static_cast<float>(0.3 * std::sin(0.05 * static_cast<double>(i * (c + 1)))) +
+                        noise(rng);
             for (const warp::FeatureKind kind : {warp::FeatureKind::LogMel, warp::FeatureKind::Mfcc}) {
                 INFO("channels " << channels << ", frames " << n << ", kind " << static_cast<int>(kind));
                 warp::FeatureParams params;

@@ -13,8 +13,8 @@
 #include <kissfft/kiss_fftr.h>
 #include <kissfft/kissfft.hh>
 
-#include "core/fft_lanes.hpp"
 #include "audio/onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
 
 using warp::FloatLanes;
 
@@ -43,9 +43,10 @@ TEST_CASE("kissfft on float lanes gives each lane's kiss_fftr spectrum", "[fft_l
             float largest = 0.0f, worst = 0.0f;
             for (std::size_t k = 0; k <= n / 2; ++k) {
                 // Bin n/2 (real) sits in bin 0's imaginary part.
-                const std::complex<float> lane = k == 0       ? std::complex<float>(out[0].real().v[f], 0.0f)
-                                                 : k == n / 2 ? std::complex<float>(out[0].imag().v[f], 0.0f)
-                                                              : std::complex<float>(out[k].real().v[f], out[k].imag().v[f]);
+                const std::complex<float> lane =
+                    k == 0       ? std::complex<float>(out[0].real().v[f], 0.0f)
+                    : k == n / 2 ? std::complex<float>(out[0].imag().v[f], 0.0f)
+                                 : std::complex<float>(out[k].real().v[f], out[k].imag().v[f]);
                 const std::complex<float> want(ref[k].r, ref[k].i);
                 largest = std::max(largest, std::abs(want));
                 worst = std::max(worst, std::abs(lane - want));
@@ -67,12 +68,15 @@ TEST_CASE("the onset band powers on eight AVX2 lanes equal the four-lane ones bi
             std::mt19937 rng(static_cast<unsigned>(F + frames));
             std::normal_distribution<double> g(0.0, 0.1);
             std::vector<double> x(n), window(F);
-            for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.013 * static_cast<double>(i) * (1.0 + i / 5000.0)) + g(rng);
-            for (std::size_t i = 0; i < F; ++i) window[i] = 0.5 - 0.5 * std::cos(2 * 3.14159265358979323846 * (i + 0.5) / F);
+            for (std::size_t i = 0; i < n; ++i)
+                x[i] = std::sin(0.013 * static_cast<double>(i) * (1.0 + i / 5000.0)) + g(rng);
+            for (std::size_t i = 0; i < F; ++i)
+                window[i] = 0.5 - 0.5 * std::cos(2 * 3.14159265358979323846 * (i + 0.5) / F);
             std::vector<float> four(frames * bands, -1.0f), eight(frames * bands, -1.0f);
-            warp::band_powers_in_lanes<FloatLanes>(four.data(), x.data(), window.data(), frames, F, H, bands, 8,
-                                                   kissfft<FloatLanes>(F / 2, false));
-            if (!warp::onset_band_powers_avx2(eight.data(), x.data(), window.data(), frames, F, H, bands, 8)) {
+            warp::band_powers_in_lanes<FloatLanes>(four.data(), x.data(), window.data(), frames, F, H, bands,
+                                                   8, kissfft<FloatLanes>(F / 2, false));
+            if (!warp::onset_band_powers_avx2(eight.data(), x.data(), window.data(), frames, F, H, bands,
+                                              8)) {
                 WARN("no AVX2 in this build or on this processor: only the four-lane path runs here");
                 return;
             }

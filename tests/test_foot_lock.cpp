@@ -61,12 +61,14 @@ SkeletonChannels test_skeleton() {
 
 }  // namespace
 
-TEST_CASE("two-bone IK puts the ankle exactly on a reachable target and keeps both bone lengths", "[foot_lock]") {
+TEST_CASE("two-bone IK puts the ankle exactly on a reachable target and keeps both bone lengths",
+          "[foot_lock]") {
     const Vec3 hip(1.0, 90.0, 2.0), knee(3.0, 48.0, 9.0), ankle(2.0, 9.0, 1.0);
     const double thigh = (knee - hip).norm(), shin = (ankle - knee).norm();
     const Vec3 bend = (hip - knee).cross(ankle - knee).normalized();
     // Reachable: between folded (|thigh - shin|, 2.8) and straight (thigh + shin, 82.4) from the hip.
-    for (const Vec3& target : {Vec3(10.0, 15.0, -6.0), Vec3(-4.0, 30.0, 15.0), Vec3(2.5, 9.5, 1.5), Vec3(30.0, 70.0, 0.0)}) {
+    for (const Vec3& target :
+         {Vec3(10.0, 15.0, -6.0), Vec3(-4.0, 30.0, 15.0), Vec3(2.5, 9.5, 1.5), Vec3(30.0, 70.0, 0.0)}) {
         INFO("target " << target.transpose());
         const TwoBoneRotations r = solve_two_bone_ik(hip, knee, ankle, target, bend);
         CHECK(r.reached);
@@ -90,13 +92,15 @@ TEST_CASE("two-bone IK points a stretched leg at a target out of reach and says 
     CHECK((s.ankle - hip).norm() == Approx((knee - hip).norm() + (ankle - knee).norm()).epsilon(1e-6));
 }
 
-TEST_CASE("the legs are hip, knee and ankle around the two longest bones of each foot's chain", "[foot_lock]") {
+TEST_CASE("the legs are hip, knee and ankle around the two longest bones of each foot's chain",
+          "[foot_lock]") {
     const SkeletonChannels s = test_skeleton();
     std::vector<double> row(s.column_count, 0.0);
     // Feet as detect_footfalls names them: the toe leaves.
     std::vector<int> feet;
     for (std::size_t j = 0; j < s.joints.size(); ++j)
-        if (s.joints[j].name == "LeftToe" || s.joints[j].name == "RightToe") feet.push_back(static_cast<int>(j));
+        if (s.joints[j].name == "LeftToe" || s.joints[j].name == "RightToe")
+            feet.push_back(static_cast<int>(j));
     const std::vector<LegChain> legs = find_leg_chains(s, feet, row.data());
     REQUIRE(legs.size() == 2);
     for (std::size_t k = 0; k < 2; ++k) {
@@ -123,7 +127,8 @@ TEST_CASE("a walk with no contact sliding more than the input's is left byte for
     CHECK(out.channels == input.raw.channels);
 }
 
-TEST_CASE("foot contacts measured with only the legs' channels left are those of the whole input", "[foot_lock]") {
+TEST_CASE("foot contacts measured with only the legs' channels left are those of the whole input",
+          "[foot_lock]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const av::MotionStream input = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
@@ -196,11 +201,13 @@ TEST_CASE("tfwarp stretch x2 of the walk-and-turn clip keeps its planted feet pl
     tfwarp_test::TempDir tmp;
     const std::string locked = tmp.file("lock.bvh"), free = tmp.file("free.bvh");
     const tfwarp_test::Run a = tfwarp_test::run_tfwarp({"stretch", in, locked, "--factor", "2"});
-    const tfwarp_test::Run b = tfwarp_test::run_tfwarp({"stretch", in, free, "--factor", "2", "--feet", "free"});
+    const tfwarp_test::Run b =
+        tfwarp_test::run_tfwarp({"stretch", in, free, "--factor", "2", "--feet", "free"});
     INFO(a.err << b.err);
     REQUIRE(a.status == 0);
     REQUIRE(b.status == 0);
-    const av::MotionStream input = av::read_motion(in), out = av::read_motion(locked), loose = av::read_motion(free);
+    const av::MotionStream input = av::read_motion(in), out = av::read_motion(locked),
+                           loose = av::read_motion(free);
     REQUIRE(out.raw.frames() == 138);
     const double slide_in = motion_metrics::foot_slide(input.skeleton, input.raw);
     const double slide_free = motion_metrics::foot_slide(loose.skeleton, loose.raw);

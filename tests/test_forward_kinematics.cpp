@@ -28,9 +28,11 @@ TEST_CASE("forward kinematics: offsets, root position channels and a 90 degree a
 
 TEST_CASE("forward kinematics: a chain matches the product of per-joint matrices in channel order", "[fk]") {
     const std::string text =
-        "HIERARCHY\nROOT R\n{\n OFFSET 1 2 3\n CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation Zrotation\n"
+        "HIERARCHY\nROOT R\n{\n OFFSET 1 2 3\n CHANNELS 6 Xposition Yposition Zposition Yrotation Xrotation "
+        "Zrotation\n"
         " JOINT A\n {\n  OFFSET 0 3 1\n  CHANNELS 3 Xrotation Zrotation Yrotation\n"
-        "  JOINT B\n  {\n   OFFSET 2 0 0\n   CHANNELS 2 Zrotation Xrotation\n   End Site\n   {\n    OFFSET 0 1 0\n   }\n  }\n }\n}\n"
+        "  JOINT B\n  {\n   OFFSET 2 0 0\n   CHANNELS 2 Zrotation Xrotation\n   End Site\n   {\n    OFFSET 0 "
+        "1 0\n   }\n  }\n }\n}\n"
         "MOTION\nFrames: 1\nFrame Time: 0.01\n0.5 1.5 -2 30 -20 10 15 25 -35 40 -50\n";
     const av::Bvh b = av::parse_bvh(text, "chain.bvh");
     std::vector<warp::JointPose> pose;

@@ -18,8 +18,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "sndfile_fixture.hpp"
 #include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
 
 using tfwarp_test::slurp;

@@ -113,7 +113,8 @@ TEST_CASE("folding one window from the signal equals that window of the whole fo
     for (std::size_t j = 0; j < p.window_count(); ++j) {
         std::vector<double> one(p.length(j));
         lct_fold_window(one.data(), x.data(), p.begin(j), p.length(j), p.radii[j], p.radii[j + 1], bells);
-        for (std::size_t i = 0; i < one.size(); ++i) REQUIRE(one[i] == Approx(whole[p.begin(j) + i]).margin(1e-14));
+        for (std::size_t i = 0; i < one.size(); ++i)
+            REQUIRE(one[i] == Approx(whole[p.begin(j) + i]).margin(1e-14));
     }
 }
 

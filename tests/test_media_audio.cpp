@@ -45,10 +45,9 @@ std::size_t peak_index(const std::vector<float>& x) {
 std::string sines(int channels, int rate, double seconds) {
     std::string expr;
     for (int c = 0; c < channels; ++c)
-        expr += (c ? "|" : "") + std::string("0.5*sin(2*PI*") + std::to_string(440 + 220 * c) +
-                "*t)";
-    return "-f lavfi -i " + quote("aevalsrc=" + expr + ":s=" + std::to_string(rate) +
-                                  ":d=" + std::to_string(seconds));
+        expr += (c ? "|" : "") + std::string("0.5*sin(2*PI*") + std::to_string(440 + 220 * c) + "*t)";
+    return "-f lavfi -i " +
+           quote("aevalsrc=" + expr + ":s=" + std::to_string(rate) + ":d=" + std::to_string(seconds));
 }
 
 void make(const std::string& inputs, const std::string& codec_args, const std::string& out) {
@@ -106,8 +105,7 @@ TEST_CASE("decode_audio reads every container type at its rate, channels and exa
             for (int ch = 0; ch < c.channels; ++ch) {
                 INFO("channel " << ch);
                 double want = 440.0 + 220.0 * ch;
-                CHECK(zero_crossing_hz(a.track.channels[ch], a.track.rate) ==
-                      Approx(want).epsilon(0.005));
+                CHECK(zero_crossing_hz(a.track.channels[ch], a.track.rate) == Approx(want).epsilon(0.005));
             }
             CHECK_FALSE(a.codec.empty());
             CHECK_FALSE(a.container.empty());
@@ -140,8 +138,8 @@ TEST_CASE("decode_audio drops encoder priming so a click keeps its time", "[medi
 TEST_CASE("decode_audio picks the default audio stream or the one asked for", "[media_audio]") {
     TempDir dir;
     std::string path = dir.file("two_audio.mp4");
-    make("-f lavfi -i testsrc=size=64x48:rate=25:duration=2 " + sines(1, 44100, 1.5) +
-             " -f lavfi -i " + quote("sine=frequency=880:sample_rate=22050:duration=1"),
+    make("-f lavfi -i testsrc=size=64x48:rate=25:duration=2 " + sines(1, 44100, 1.5) + " -f lavfi -i " +
+             quote("sine=frequency=880:sample_rate=22050:duration=1"),
          "-map 0:v -map 1:a -map 2:a -c:v libx264 -pix_fmt yuv420p -c:a aac", path);
 
     av::DecodedAudio first = av::decode_audio(path);
@@ -159,14 +157,12 @@ TEST_CASE("decode_audio picks the default audio stream or the one asked for", "[
                          Catch::Message(path + ": no stream 7 (the file has 3)"));
 
     std::string video_only = dir.file("video_only.mp4");
-    make("-f lavfi -i testsrc=size=64x48:rate=25:duration=1", "-c:v libx264 -pix_fmt yuv420p",
-         video_only);
+    make("-f lavfi -i testsrc=size=64x48:rate=25:duration=1", "-c:v libx264 -pix_fmt yuv420p", video_only);
     CHECK_THROWS_MATCHES(av::decode_audio(video_only), av::Error,
                          Catch::Message(video_only + ": no audio stream"));
 }
 
-TEST_CASE("probe_media reports stream and container durations, the longest wins",
-          "[media_audio]") {
+TEST_CASE("probe_media reports stream and container durations, the longest wins", "[media_audio]") {
     TempDir dir;
     for (const char* name : {"av.mp4", "av.mkv", "av.mov"}) {
         DYNAMIC_SECTION(name) {
@@ -195,14 +191,13 @@ TEST_CASE("probe_media reports stream and container durations, the longest wins"
     }
 }
 
-TEST_CASE("decode_audio rejects corrupt, truncated and missing files with an av::Error",
-          "[media_audio]") {
+TEST_CASE("decode_audio rejects corrupt, truncated and missing files with an av::Error", "[media_audio]") {
     TempDir dir;
     auto truncate_half = [](const std::string& from, const std::string& to) {
         std::ifstream in(from, std::ios::binary);
         std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        std::ofstream(to, std::ios::binary).write(bytes.data(),
-                                                  static_cast<std::streamsize>(bytes.size() / 2));
+        std::ofstream(to, std::ios::binary)
+            .write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
     };
     std::string mp4 = dir.file("whole.mp4");
     make(sines(2, 44100, 3.0), "-c:a aac", mp4);

@@ -20,8 +20,8 @@ namespace {
 std::string write_corrupt_mp4(const TempDir& dir) {
     const std::string path = dir.file("corrupt.mp4");
     std::ofstream f(path, std::ios::binary);
-    const char ftyp[] = {0, 0, 0, 0x18, 'f', 't', 'y', 'p', 'i', 's', 'o', 'm', 0, 0, 2, 0,
-                         'i', 's', 'o', 'm', 'i', 's', 'o', '2'};
+    const char ftyp[] = {0, 0, 0, 0x18, 'f', 't', 'y', 'p', 'i', 's', 'o', 'm',
+                         0, 0, 2, 0,    'i', 's', 'o', 'm', 'i', 's', 'o', '2'};
     f.write(ftyp, sizeof ftyp);
     const char mdat[] = {0, 0, 0x10, 0, 'm', 'd', 'a', 't'};
     f.write(mdat, sizeof mdat);
@@ -83,9 +83,10 @@ TEST_CASE("tfwarp reports a corrupt MP4 as one error line from the plugin", "[me
     TempDir dir;
     const std::string path = write_corrupt_mp4(dir);
     for (const char* cmd : {"info", "stretch"}) {
-        const tfwarp_test::Run r = std::string(cmd) == "info"
-                                       ? tfwarp_test::run_tfwarp({"info", path})
-                                       : tfwarp_test::run_tfwarp({"stretch", path, dir.file("out.wav"), "--factor", "2"});
+        const tfwarp_test::Run r =
+            std::string(cmd) == "info"
+                ? tfwarp_test::run_tfwarp({"info", path})
+                : tfwarp_test::run_tfwarp({"stretch", path, dir.file("out.wav"), "--factor", "2"});
         INFO(cmd << " stderr: " << r.err);
         CHECK(r.status == 2);
         CHECK(r.err.rfind("tfwarp: error: " + path, 0) == 0);

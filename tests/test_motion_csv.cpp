@@ -51,7 +51,8 @@ TEST_CASE("CSV track without a time column takes the caller's rate, or says it n
     CHECK_THROWS_AS(av::parse_motion_csv(text, "a.csv", std::nan("")), av::Error);
 }
 
-TEST_CASE("CSV text as tools write it: semicolons, tabs, quotes, BOM, CRLF, comments, blank lines", "[motion_csv]") {
+TEST_CASE("CSV text as tools write it: semicolons, tabs, quotes, BOM, CRLF, comments, blank lines",
+          "[motion_csv]") {
     const av::CurveTable ref = av::parse_motion_csv(kTrack, "mouth.csv");
     const auto same = [&](const std::string& text) {
         const av::CurveTable t = av::parse_motion_csv(text, "x.csv");
@@ -60,8 +61,11 @@ TEST_CASE("CSV text as tools write it: semicolons, tabs, quotes, BOM, CRLF, comm
         CHECK(t.rate == ref.rate);
     };
     same("\xEF\xBB\xBFtime;mouth_open;viseme AA\r\n0;0.1;0\r\n0.04;0.25;0.5\r\n0.08;0.5;1\r\n0.12;0.2;0.75");
-    same("# exported by a face tracker\n\nTime\tmouth_open\tviseme AA\n0\t0.1\t0\n\n0.04\t0.25\t.5\r0.08\t0.5\t1\n0.12\t0.2\t0.75\n");
-    same("\"time\", \"mouth_open\" ,\"viseme AA\"\n0, 0.1 ,0\n0.04,\"0.25\",0.5\n0.08,0.5,1\n0.12,0.2,0.75\n");
+    same(
+        "# exported by a face tracker\n\nTime\tmouth_open\tviseme "
+        "AA\n0\t0.1\t0\n\n0.04\t0.25\t.5\r0.08\t0.5\t1\n0.12\t0.2\t0.75\n");
+    same(
+        "\"time\", \"mouth_open\" ,\"viseme AA\"\n0, 0.1 ,0\n0.04,\"0.25\",0.5\n0.08,0.5,1\n0.12,0.2,0.75\n");
     // times printed with few decimals jitter around the true step
     const av::CurveTable j = av::parse_motion_csv("time,a\n0,1\n0.033,2\n0.067,3\n0.1,4\n", "j.csv");
     CHECK(j.rate == Approx(30.0));
@@ -118,26 +122,37 @@ TEST_CASE("malformed CSV tracks give av::Error naming the file and the right lin
     CHECK_THAT(csv_error_of("time,a\n"), Catch::Contains("no data rows"));
     CHECK_THAT(csv_error_of("time,a\n0,1\n"), Catch::Contains("mouth.csv:2:") && Catch::Contains("rate"));
     CHECK(csv_error_of("time,a\n0,1\n", 30).empty());
-    CHECK_THAT(csv_error_of("time\n0\n0.1\n"), Catch::Contains("mouth.csv:1:") && Catch::Contains("no curve"));
-    CHECK_THAT(csv_error_of("time,a,a\n0,1,2\n"), Catch::Contains("mouth.csv:1:") && Catch::Contains("duplicate"));
-    CHECK_THAT(csv_error_of("time,,b\n0,1,2\n"), Catch::Contains("mouth.csv:1:") && Catch::Contains("no name"));
+    CHECK_THAT(csv_error_of("time\n0\n0.1\n"),
+               Catch::Contains("mouth.csv:1:") && Catch::Contains("no curve"));
+    CHECK_THAT(csv_error_of("time,a,a\n0,1,2\n"),
+               Catch::Contains("mouth.csv:1:") && Catch::Contains("duplicate"));
+    CHECK_THAT(csv_error_of("time,,b\n0,1,2\n"),
+               Catch::Contains("mouth.csv:1:") && Catch::Contains("no name"));
     CHECK_THAT(csv_error_of("time,T IME,time\n"), Catch::Contains("mouth.csv:1:"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2,3\n"), Catch::Contains("mouth.csv:3:") && Catch::Contains("3 fields"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2,3\n"),
+               Catch::Contains("mouth.csv:3:") && Catch::Contains("3 fields"));
     CHECK_THAT(csv_error_of("time,a\n0,1\n0.1\n"), Catch::Contains("mouth.csv:3:"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,\n"), Catch::Contains("mouth.csv:3:") && Catch::Contains("empty value"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,NaN\n"), Catch::Contains("mouth.csv:3:") && Catch::Contains("finite"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,\n"),
+               Catch::Contains("mouth.csv:3:") && Catch::Contains("empty value"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,NaN\n"),
+               Catch::Contains("mouth.csv:3:") && Catch::Contains("finite"));
     CHECK_THAT(csv_error_of("time,a\n0,inf\n0.1,1\n"), Catch::Contains("mouth.csv:2:"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,abc\n"), Catch::Contains("mouth.csv:3:") && Catch::Contains("'abc'"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2\n0.1,3\n"), Catch::Contains("mouth.csv:4:") && Catch::Contains("increase"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,abc\n"),
+               Catch::Contains("mouth.csv:3:") && Catch::Contains("'abc'"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2\n0.1,3\n"),
+               Catch::Contains("mouth.csv:4:") && Catch::Contains("increase"));
     CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2\n0.05,3\n"), Catch::Contains("mouth.csv:4:"));
-    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2\n0.4,3\n0.5,4\n"), Catch::Contains("mouth.csv:4:") && Catch::Contains("uneven"));
+    CHECK_THAT(csv_error_of("time,a\n0,1\n0.1,2\n0.4,3\n0.5,4\n"),
+               Catch::Contains("mouth.csv:4:") && Catch::Contains("uneven"));
     CHECK_THAT(csv_error_of("time,\"a\n0,1\n"), Catch::Contains("mouth.csv:1:") && Catch::Contains("quote"));
     CHECK_THAT(csv_error_of("time,\"a\"x\n0,1\n"), Catch::Contains("mouth.csv:1:"));
-    CHECK_THAT(csv_error_of("# only a comment\n\n\ntime,a\n0,1\n0.1,2\nx,3\n"), Catch::Contains("mouth.csv:7:"));
+    CHECK_THAT(csv_error_of("# only a comment\n\n\ntime,a\n0,1\n0.1,2\nx,3\n"),
+               Catch::Contains("mouth.csv:7:"));
     CHECK_THAT(csv_error_of("time,a\r\n0,1\r\n0.1,2\r\n0.2,oops\r\n"), Catch::Contains("mouth.csv:4:"));
 }
 
-TEST_CASE("the time column and the caller's rate disagreeing is a warning; the time column wins", "[motion_csv]") {
+TEST_CASE("the time column and the caller's rate disagreeing is a warning; the time column wins",
+          "[motion_csv]") {
     std::vector<std::string> warnings;
     const av::CurveTable t = av::parse_motion_csv(kTrack, "mouth.csv", 30, &warnings);
     CHECK(t.rate == Approx(25.0));
@@ -156,8 +171,10 @@ TEST_CASE("CSV parser never fails other than with av::Error on mutated text", "[
         std::string t = base;
         for (int e = 0, n = 1 + static_cast<int>(rng() % 4); e < n; ++e) {
             const std::size_t at = rng() % (t.size() + 1);
-            if (rng() % 2 && at < t.size()) t.erase(at, 1 + rng() % 5);
-            else t.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]);
+            if (rng() % 2 && at < t.size())
+                t.erase(at, 1 + rng() % 5);
+            else
+                t.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]);
         }
         try {
             const av::CurveTable c = av::parse_motion_csv(t, "fuzz.csv", rng() % 2 ? 30.0 : 0.0);

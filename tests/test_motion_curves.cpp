@@ -11,8 +11,9 @@
 using namespace warp;
 
 namespace {
-const char* kFiles[] = {"bandai1_walk_normal_001.bvh", "bandai1_kick_normal_001.bvh", "bvhpython_test_freebvh.bvh",
-                        "fairmotion_cmu_01_01.bvh",    "games105_walk_forward.bvh",  "fairmotion_sinusoidal.bvh"};
+const char* kFiles[] = {"bandai1_walk_normal_001.bvh", "bandai1_kick_normal_001.bvh",
+                        "bvhpython_test_freebvh.bvh",  "fairmotion_cmu_01_01.bvh",
+                        "games105_walk_forward.bvh",   "fairmotion_sinusoidal.bvh"};
 }
 
 TEST_CASE("curves and back give every real file's rotations and root path again", "[motion_curves]") {
@@ -28,16 +29,19 @@ TEST_CASE("curves and back give every real file's rotations and root path again"
         const auto qb = motion_metrics::joint_quats(m.skeleton, back);
         double worst = 0;
         for (std::size_t j = 0; j < qa.size(); ++j)
-            for (std::size_t t = 0; t < qa[j].size(); ++t) worst = std::max(worst, quat_angle_between(qa[j][t], qb[j][t]));
+            for (std::size_t t = 0; t < qa[j].size(); ++t)
+                worst = std::max(worst, quat_angle_between(qa[j][t], qb[j][t]));
         CHECK(worst < 1e-3);  // float curves: well under a tenth of a degree
         double path = 0;
         for (const auto& j : m.skeleton.joints)
             for (long col : j.position_columns)
                 if (col >= 0)
                     for (std::size_t t = 0; t < back.frames(); ++t)
-                        path = std::max(path, static_cast<double>(std::abs(back.channels[col][t] - m.raw.channels[col][t])));
+                        path = std::max(path, static_cast<double>(
+                                                  std::abs(back.channels[col][t] - m.raw.channels[col][t])));
         CHECK(path < 1e-2 * (1.0 + motion_metrics::travel_per_frame(m.skeleton, m.raw) * 10));
-        CHECK(motion_metrics::euler_wraps(m.skeleton, back) <= motion_metrics::euler_wraps(m.skeleton, m.raw));
+        CHECK(motion_metrics::euler_wraps(m.skeleton, back) <=
+              motion_metrics::euler_wraps(m.skeleton, m.raw));
     }
 }
 
@@ -81,8 +85,8 @@ TEST_CASE("in place removes the root's travel but keeps the joint rotations", "[
 TEST_CASE("joint groups come from real names: four limbs and a spine", "[motion_curves][groups]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    for (const char* name : {"bandai1_walk_normal_001.bvh", "bvhpython_test_freebvh.bvh", "fairmotion_cmu_01_01.bvh",
-                             "games105_walk_forward.bvh"}) {
+    for (const char* name : {"bandai1_walk_normal_001.bvh", "bvhpython_test_freebvh.bvh",
+                             "fairmotion_cmu_01_01.bvh", "games105_walk_forward.bvh"}) {
         INFO(name);
         const av::MotionStream m = av::read_motion(dir + "/" + name);
         const JointGrouping g = automatic_joint_groups(m.skeleton);
@@ -101,18 +105,21 @@ TEST_CASE("joint groups come from real names: four limbs and a spine", "[motion_
 TEST_CASE("without telling names the hierarchy's shape finds the same limbs", "[motion_curves][groups]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    for (const char* name : {"bandai1_walk_normal_001.bvh", "fairmotion_cmu_01_01.bvh", "games105_walk_forward.bvh"}) {
+    for (const char* name :
+         {"bandai1_walk_normal_001.bvh", "fairmotion_cmu_01_01.bvh", "games105_walk_forward.bvh"}) {
         INFO(name);
         const av::MotionStream m = av::read_motion(dir + "/" + name);
         const JointGrouping by_name = automatic_joint_groups(m.skeleton);
         SkeletonChannels anonymous = m.skeleton;
-        for (std::size_t j = 0; j < anonymous.joints.size(); ++j) anonymous.joints[j].name = "j" + std::to_string(j);
+        for (std::size_t j = 0; j < anonymous.joints.size(); ++j)
+            anonymous.joints[j].name = "j" + std::to_string(j);
         const JointGrouping by_shape = automatic_joint_groups(anonymous);
         REQUIRE(by_shape.source == GroupSource::Topology);
         // Each limb found by shape is one named limb (left and right may swap names).
         for (const JointGroup& g : by_shape.groups) {
             if (g.name == "spine") continue;
-            const std::string other = g.name.rfind("left", 0) == 0 ? "right" + g.name.substr(4) : "left" + g.name.substr(5);
+            const std::string other =
+                g.name.rfind("left", 0) == 0 ? "right" + g.name.substr(4) : "left" + g.name.substr(5);
             bool matched = false;
             for (const JointGroup& n : by_name.groups)
                 if ((n.name == g.name || n.name == other) &&
@@ -122,7 +129,8 @@ TEST_CASE("without telling names the hierarchy's shape finds the same limbs", "[
         }
     }
     SkeletonChannels chain;
-    for (int j = 0; j < 4; ++j) chain.joints.push_back({"c" + std::to_string(j), j - 1, {0, 1, 0}, "", {-1, -1, -1}, {-1, -1, -1}});
+    for (int j = 0; j < 4; ++j)
+        chain.joints.push_back({"c" + std::to_string(j), j - 1, {0, 1, 0}, "", {-1, -1, -1}, {-1, -1, -1}});
     REQUIRE(automatic_joint_groups(chain).source == GroupSource::WholeBody);
 }
 

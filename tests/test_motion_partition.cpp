@@ -65,7 +65,8 @@ TEST_CASE("phase-matched windows follow a cadence that drifts from 31 to 35 fram
     for (std::size_t j = 1; j + 1 < J; ++j) CHECK(pm.seam_mismatch[j] < 0.15);
 }
 
-TEST_CASE("a clip of about two cycles keeps one whole interior cycle between its edge windows", "[motion_partition]") {
+TEST_CASE("a clip of about two cycles keeps one whole interior cycle between its edge windows",
+          "[motion_partition]") {
     const Track t = gait(69, [](double) { return 34.3; });
     PhaseMatchParams params;
     params.radius = 17;
@@ -80,8 +81,10 @@ TEST_CASE("a clip of about two cycles keeps one whole interior cycle between its
     CHECK(pm.seam_mismatch[1] < 0.1);
 }
 
-TEST_CASE("a standing start is left to the first edge window, not bought with bounds off the phase", "[motion_partition]") {
-    const Track t = gait(200, [](double) { return 32.0; }, 20);
+TEST_CASE("a standing start is left to the first edge window, not bought with bounds off the phase",
+          "[motion_partition]") {
+    const Track t = gait(
+        200, [](double) { return 32.0; }, 20);
     const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 32.0);
     const Partition& p = pm.partition;
     REQUIRE(check_partition(p, 200).empty());
@@ -103,7 +106,8 @@ TEST_CASE("a clip too short for an interior window is one window", "[motion_part
 // A clip of one cycle and a few frames (a lab clip of one gait cycle) cannot hold a cycle and
 // full folds on both sides; continued at both ends by its own cycle (for the folds only), it
 // keeps one whole-cycle window whose bounds lie in the clip and whose folds have the full radius.
-TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window with full folds", "[motion_partition]") {
+TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window with full folds",
+          "[motion_partition]") {
     const Track clip = gait(100, [](double) { return 96.5; });
     const std::size_t e = 48;
     const Track continued = continue_by_cycle(clip, 96, e);
@@ -124,7 +128,8 @@ TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window
     CHECK(p.radii[1] == e);
     CHECK(p.radii[2] == e);
     // Without the continuation the same clip only gets folds of a few frames.
-    const PhaseMatchedPartition bare = phase_matched_partition(distance_of(clip), 96.5, PhaseMatchParams{e, 0.06, 0});
+    const PhaseMatchedPartition bare =
+        phase_matched_partition(distance_of(clip), 96.5, PhaseMatchParams{e, 0.06, 0});
     CHECK(bare.partition.radii[1] < 8);
 }
 
@@ -151,7 +156,9 @@ TEST_CASE("pose distances shared out over threads are the values of one thread",
     for (std::size_t k = 0; k < a.size(); k += 97) CHECK(m[k] == one.mismatch(a[k], b[k], 12));
 }
 
-TEST_CASE("a pose join cost's run of landings is its one-by-one costs, edges and a continued clip's limits too", "[motion_partition]") {
+TEST_CASE(
+    "a pose join cost's run of landings is its one-by-one costs, edges and a continued clip's limits too",
+    "[motion_partition]") {
     const Track t = gait(3000, [](double) { return 33.0; });
     const PoseJoinCost join(distance_of(t), 12, 40, 2900);
     for (std::size_t from : {std::size_t{5}, std::size_t{700}, std::size_t{2950}}) {
@@ -167,7 +174,8 @@ TEST_CASE("a pose join cost's run of landings is its one-by-one costs, edges and
     }
 }
 
-TEST_CASE("a plan whose landing costs are asked on threads is the plan of one thread", "[motion_partition][planner]") {
+TEST_CASE("a plan whose landing costs are asked on threads is the plan of one thread",
+          "[motion_partition][planner]") {
     const Track t = gait(20000, [](double f) { return 33.0 + 1.5 * std::sin(f / 900.0); });
     const PhaseMatchedPartition pm = phase_matched_partition(distance_of(t), 33.0);
     const std::vector<double> cost(pm.partition.window_count(), 0.0);
@@ -180,9 +188,11 @@ TEST_CASE("a plan whose landing costs are asked on threads is the plan of one th
         INFO("r = " << r);
         const std::size_t m = static_cast<std::size_t>(std::llround(r * t.frames())) + 5;
         params.threads = 1;
-        const Plan one = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
+        const Plan one =
+            plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
         params.threads = 2;
-        const Plan two = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
+        const Plan two =
+            plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, params);
         REQUIRE(one.windows.size() == two.windows.size());
         CHECK(one.output_frames() == m);
         for (std::size_t k = 0; k < one.windows.size(); ++k) {
@@ -193,7 +203,8 @@ TEST_CASE("a plan whose landing costs are asked on threads is the plan of one th
         // The join costs did choose: without them some jump lands elsewhere.
         PlannerParams blind = params;
         blind.join_cost = nullptr;
-        const Plan unjoined = plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, blind);
+        const Plan unjoined =
+            plan_warp(pm.partition, cost, TimeMap::from_factor(r, t.seconds()), t.rate, m, blind);
         bool differs = unjoined.windows.size() != one.windows.size();
         for (std::size_t k = 0; !differs && k < one.windows.size(); ++k)
             differs = unjoined.windows[k].in_begin != one.windows[k].in_begin;

@@ -19,12 +19,14 @@
 namespace {
 
 bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
-    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
+    return a.size() == b.size() &&
+           (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0);
 }
 
 }  // namespace
 
-TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, for every real file", "[motion_stream]") {
+TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, for every real file",
+          "[motion_stream]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     std::size_t files = 0;
@@ -49,7 +51,8 @@ TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, f
     CHECK(files >= 8);
 }
 
-TEST_CASE("a BVH motion written block by block is format_motion's text and reads back as the same floats", "[motion_stream]") {
+TEST_CASE("a BVH motion written block by block is format_motion's text and reads back as the same floats",
+          "[motion_stream]") {
     const tfwarp_test::TempDir tmp;
     const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
     // Without the input's precision: every value as the shortest text of its float.
@@ -76,7 +79,8 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
     const av::MotionStream back = av::read_motion(tmp.file("out.bvh"));
     REQUIRE(back.raw.channel_count() == raw.channel_count());
     REQUIRE(back.raw.frames() == raw.frames());
-    for (std::size_t c = 0; c < raw.channel_count(); ++c) CHECK(same_floats(back.raw.channels[c], raw.channels[c]));
+    for (std::size_t c = 0; c < raw.channel_count(); ++c)
+        CHECK(same_floats(back.raw.channels[c], raw.channels[c]));
     // The hierarchy is the input's.
     const av::Bvh in = av::read_bvh(path), out = av::read_bvh(tmp.file("out.bvh"));
     CHECK(out.joints.size() == in.joints.size());
@@ -84,8 +88,10 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
     CHECK(av::format_bvh_header(out, 3) == av::format_bvh_header(in, 3));
 }
 
-TEST_CASE("a BVH motion is written at its input's precision plus one decimal, and read back within half its last digit",
-          "[motion_stream]") {
+TEST_CASE(
+    "a BVH motion is written at its input's precision plus one decimal, and read back within half its last "
+    "digit",
+    "[motion_stream]") {
     const tfwarp_test::TempDir tmp;
     const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
     const av::MotionStream m = av::read_motion(path);
@@ -98,7 +104,8 @@ TEST_CASE("a BVH motion is written at its input's precision plus one decimal, an
     std::mt19937 rng(5);
     std::uniform_real_distribution<float> u(-400.0f, 400.0f);
     for (std::size_t c = 0; c < raw.channel_count(); ++c)
-        for (std::size_t t = 0; t < raw.frames(); ++t) raw.channels[c][t] = t % 9 == 0 ? u(rng) * 1e-6f : u(rng);
+        for (std::size_t t = 0; t < raw.frames(); ++t)
+            raw.channels[c][t] = t % 9 == 0 ? u(rng) * 1e-6f : u(rng);
     const std::string text = av::format_motion(m, raw);
     av::write_motion(tmp.file("out.bvh"), m, raw, 2);
     CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
@@ -133,11 +140,13 @@ TEST_CASE("every real BVH file written back unchanged reads as the same floats",
         REQUIRE(back.raw.frames() == m.raw.frames());
         bool same = true;
         for (std::size_t c = 0; c < m.raw.channel_count(); ++c)
-            for (std::size_t t = 0; t < m.raw.frames(); ++t) same = same && back.raw.channels[c][t] == m.raw.channels[c][t];
+            for (std::size_t t = 0; t < m.raw.frames(); ++t)
+                same = same && back.raw.channels[c][t] == m.raw.channels[c][t];
         CHECK(same);
         // Not printed finer than needed: at most the input's precision plus the margin.
         for (std::size_t c = 0; c < m.raw.channel_count(); ++c)
-            if (m.decimals[c] + av::kExtraDecimals <= 8) CHECK(back.decimals[c] <= m.decimals[c] + av::kExtraDecimals);
+            if (m.decimals[c] + av::kExtraDecimals <= 8)
+                CHECK(back.decimals[c] <= m.decimals[c] + av::kExtraDecimals);
         ++files;
     }
     CHECK(files >= 8);
@@ -178,7 +187,8 @@ TEST_CASE("a motion that cannot be written leaves no file and names the frame", 
         av::write_motion(tmp.file("out.bvh"), m, raw);
         FAIL("no error for a NaN");
     } catch (const av::Error& e) {
-        CHECK(std::string(e.what()).find("frame " + std::to_string(raw.frames() - 1) + " channel 2") != std::string::npos);
+        CHECK(std::string(e.what()).find("frame " + std::to_string(raw.frames() - 1) + " channel 2") !=
+              std::string::npos);
     }
     CHECK(tmp.entries().empty());
 }

@@ -14,7 +14,8 @@ using namespace warp;
 
 namespace {
 
-const char* kWalks[] = {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh", "bandai2_walk_normal_001.bvh"};
+const char* kWalks[] = {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh",
+                        "bandai2_walk_normal_001.bvh"};
 
 struct Prepared {
     av::MotionStream stream;
@@ -31,7 +32,8 @@ Prepared prepare(const std::string& path, RootMode root = RootMode::Travel) {
     cp.root = root;
     p.curves = motion_to_curves(p.stream.skeleton, p.stream.raw, cp);
     for (const JointGroup& g : automatic_joint_groups(p.stream.skeleton).groups)
-        p.groups.push_back({g.name, curves_of_joints(p.curves.layout, g.joints), g.name.find("leg") != std::string::npos});
+        p.groups.push_back(
+            {g.name, curves_of_joints(p.curves.layout, g.joints), g.name.find("leg") != std::string::npos});
     for (const Curve& c : p.curves.layout.curves) p.params.rate_curves.push_back(is_rate_curve(c.kind));
     p.analysis = analyse_motion(p.curves.track, p.groups, p.params);
     return p;
@@ -69,7 +71,8 @@ TEST_CASE("walks have a cycle of 33 +- 1 frames; kicks and playground jumps have
     }
 }
 
-TEST_CASE("a lab clip of one gait cycle (games105, 100 frames) has its cycle found where the pose comes back", "[motion_stretch]") {
+TEST_CASE("a lab clip of one gait cycle (games105, 100 frames) has its cycle found where the pose comes back",
+          "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const Prepared p = prepare(dir + "/games105_walk_forward.bvh");
@@ -100,7 +103,8 @@ std::vector<StretchCase> stretch_cases(const std::string& dir) {
     return cases;
 }
 
-TEST_CASE("stretched walks have seams within the input's own 99th percentile and no wraps", "[motion_stretch]") {
+TEST_CASE("stretched walks have seams within the input's own 99th percentile and no wraps",
+          "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     for (const StretchCase& sc : stretch_cases(dir)) {
@@ -122,7 +126,8 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             const std::size_t frames = static_cast<std::size_t>(std::lround(factor * in_curves.frames()));
             const TimeMap map = TimeMap::from_factor(factor, in_curves.seconds());
             const MotionWarp w = warp_motion(in_curves, p.analysis, map, frames, p.params);
-            const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
+            const Track raw =
+                written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
             REQUIRE(raw.frames() == frames);
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
 
@@ -133,11 +138,13 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             for (std::size_t k = 0; k < plan.windows.size(); ++k) {
                 if (k > 0 && plan.is_jump(k)) {
                     ++seams;
-                    const double span = static_cast<double>(plan.windows[k - 1].in_begin + plan.windows[k - 1].length) -
-                                        static_cast<double>(plan.windows[k].in_begin);
+                    const double span =
+                        static_cast<double>(plan.windows[k - 1].in_begin + plan.windows[k - 1].length) -
+                        static_cast<double>(plan.windows[k].in_begin);
                     const double cycles = span / p.analysis.cycle_frames;
                     CHECK(std::abs(cycles) >= 0.5);
-                    CHECK(std::abs(span - std::round(cycles) * p.analysis.cycle_frames) <= 0.15 * p.analysis.cycle_frames);
+                    CHECK(std::abs(span - std::round(cycles) * p.analysis.cycle_frames) <=
+                          0.15 * p.analysis.cycle_frames);
                     for (std::size_t t = at - 1; t <= at; ++t) {
                         CHECK(out.pose_step[t] <= step99);
                         CHECK(out.velocity_jump[t - 1] <= jump99);
@@ -155,8 +162,10 @@ TEST_CASE("stretched walks have seams within the input's own 99th percentile and
             // the fold blends it with the faster straight walk around it (path per cycle 7 %
             // over that cycle's own, 8 % under the clip's median; reported in bench/RESULTS.md).
             if (sc.straight) {
-                CHECK(motion_metrics::path_per_cycle(p.stream.skeleton, raw, cycle) == Approx(path_in).epsilon(0.05));
-                CHECK(motion_metrics::travel_per_cycle(p.stream.skeleton, raw, cycle) == Approx(travel_in).epsilon(0.05));
+                CHECK(motion_metrics::path_per_cycle(p.stream.skeleton, raw, cycle) ==
+                      Approx(path_in).epsilon(0.05));
+                CHECK(motion_metrics::travel_per_cycle(p.stream.skeleton, raw, cycle) ==
+                      Approx(travel_in).epsilon(0.05));
             }
         }
     }
@@ -176,8 +185,10 @@ TEST_CASE("a loop of whole cycles flows from its last frame into its first", "[m
             const double step99 = motion_metrics::percentile(in_stats.pose_step, 0.99);
             const double jump99 = motion_metrics::percentile(in_stats.velocity_jump, 0.99);
             const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2, p.params);
-            REQUIRE(loop.curves.frames() == Approx(2 * p.analysis.cycle_frames).margin(1.0 + 0.06 * p.analysis.cycle_frames));
-            const Track raw = written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
+            REQUIRE(loop.curves.frames() ==
+                    Approx(2 * p.analysis.cycle_frames).margin(1.0 + 0.06 * p.analysis.cycle_frames));
+            const Track raw =
+                written_and_read(p, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
             CHECK(motion_metrics::euler_wraps(p.stream.skeleton, raw) == 0);
             // Played on repeat: the step from the last frame to the first is an ordinary step.
             const auto cyc = motion_metrics::frame_stats(p.stream.skeleton, raw, true);
@@ -220,10 +231,12 @@ TEST_CASE("groups planned apart drift out of phase; one shared plan keeps the la
     const MotionWarp apart = warp_motion(p.curves.track, p.analysis, map, frames, independent);
     REQUIRE(shared.plans.size() == 1);
     REQUIRE(apart.plans.size() == 1 + p.groups.size());
-    for (std::size_t k = 0; k < shared.curves.channel_count(); ++k) REQUIRE(shared.curves.channels[k].size() == frames);
+    for (std::size_t k = 0; k < shared.curves.channel_count(); ++k)
+        REQUIRE(shared.curves.channels[k].size() == frames);
 }
 
-TEST_CASE("a walk warped releasing its curves gives the same curves and keeps only the marked ones", "[motion_stretch]") {
+TEST_CASE("a walk warped releasing its curves gives the same curves and keeps only the marked ones",
+          "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const Prepared p = prepare(dir + "/bandai1_walk_normal_001.bvh");
@@ -247,7 +260,8 @@ TEST_CASE("a walk stretched by resampling keeps its travel but slows its cadence
     const std::size_t frames = 2 * p.curves.track.frames();
     std::vector<bool> rate;
     for (const Curve& c : p.curves.layout.curves) rate.push_back(is_rate_curve(c.kind));
-    const Track r = resample_motion(p.curves.track, TimeMap::from_factor(2.0, p.curves.track.seconds()), frames, rate);
+    const Track r =
+        resample_motion(p.curves.track, TimeMap::from_factor(2.0, p.curves.track.seconds()), frames, rate);
     const Track raw = curves_to_motion(p.stream.skeleton, p.curves.layout, r);
     const double per_frame_in = motion_metrics::travel_per_frame(p.stream.skeleton, p.stream.raw);
     CHECK(motion_metrics::travel_per_frame(p.stream.skeleton, raw) == Approx(per_frame_in / 2).epsilon(0.05));
@@ -271,19 +285,22 @@ TEST_CASE("stretched and looped walks keep planted feet planted", "[motion_stret
                                                      part.end(part.window_count() - 2));
         REQUIRE(in > 0.0);
         for (double factor : {2.0, 3.5}) {
-            const std::size_t frames = static_cast<std::size_t>(std::lround(factor * p.curves.track.frames()));
-            const MotionWarp w = warp_motion(p.curves.track, p.analysis, TimeMap::from_factor(factor, p.curves.track.seconds()),
-                                             frames, p.params);
-            const double out =
-                motion_metrics::foot_slide(p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
+            const std::size_t frames =
+                static_cast<std::size_t>(std::lround(factor * p.curves.track.frames()));
+            const MotionWarp w =
+                warp_motion(p.curves.track, p.analysis,
+                            TimeMap::from_factor(factor, p.curves.track.seconds()), frames, p.params);
+            const double out = motion_metrics::foot_slide(
+                p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, w.curves));
             INFO(path << " x" << factor << ": foot slide " << out << " vs input " << in);
             CHECK(out <= 1.03 * in);
         }
         const MotionLoop loop = loop_motion(p.curves.track, p.analysis, 2, p.params);
-        const double section = motion_metrics::foot_slide(p.stream.skeleton, p.stream.raw, loop.begin,
-                                                          loop.begin + loop.curves.frames() * loop.distinct / loop.cycles);
-        const double out =
-            motion_metrics::foot_slide(p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
+        const double section =
+            motion_metrics::foot_slide(p.stream.skeleton, p.stream.raw, loop.begin,
+                                       loop.begin + loop.curves.frames() * loop.distinct / loop.cycles);
+        const double out = motion_metrics::foot_slide(
+            p.stream.skeleton, curves_to_motion(p.stream.skeleton, p.curves.layout, loop.curves));
         INFO(path << " loop: foot slide " << out << " vs its input section " << section);
         // The Bandai loops slide 3.5-4.6 % more than their section (the wrap's fold spans a
         // contact; bench/RESULTS.md: 1.03-1.05), games105's one cycle 1 % less.
@@ -291,7 +308,8 @@ TEST_CASE("stretched and looped walks keep planted feet planted", "[motion_stret
     }
 }
 
-TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle and say so", "[motion_stretch]") {
+TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle and say so",
+          "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const std::string in = dir + "/games105_walk_forward.bvh";
@@ -311,7 +329,10 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
 
-TEST_CASE("tfwarp loop says when its cycles turn, so that its heading snaps back at the wrap, and in place does not", "[motion_stretch]") {
+TEST_CASE(
+    "tfwarp loop says when its cycles turn, so that its heading snaps back at the wrap, and in place does "
+    "not",
+    "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     tfwarp_test::TempDir tmp;
@@ -320,7 +341,8 @@ TEST_CASE("tfwarp loop says when its cycles turn, so that its heading snaps back
     REQUIRE(travel.status == 0);
     CHECK(travel.err.find("note: the loop turns") != std::string::npos);
     CHECK(travel.err.find("heading snaps back at the wrap") != std::string::npos);
-    const tfwarp_test::Run inplace = tfwarp_test::run_tfwarp({"loop", turning, tmp.file("i.bvh"), "--root", "inplace"});
+    const tfwarp_test::Run inplace =
+        tfwarp_test::run_tfwarp({"loop", turning, tmp.file("i.bvh"), "--root", "inplace"});
     REQUIRE(inplace.status == 0);
     CHECK(inplace.err.find("turns") == std::string::npos);
     const tfwarp_test::Run straight =
@@ -329,7 +351,10 @@ TEST_CASE("tfwarp loop says when its cycles turn, so that its heading snaps back
     CHECK(straight.err.find("turns") == std::string::npos);
 }
 
-TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn and that it took it out, and resample does not", "[motion_stretch]") {
+TEST_CASE(
+    "tfwarp stretch says when the repeated cycles repeat a turn and that it took it out, and resample does "
+    "not",
+    "[motion_stretch]") {
     // bvhpython's walk turns 180 degrees and every whole cycle in it turns (bench/RESULTS.md,
     // motion): the cycles added by the stretch turn too; the tool takes that turn back out
     // (warp/turn_budget.hpp) and says so.
@@ -337,9 +362,11 @@ TEST_CASE("tfwarp stretch says when the repeated cycles repeat a turn and that i
     if (dir.empty()) return;
     const std::string in = dir + "/bvhpython_test_freebvh.bvh";
     tfwarp_test::TempDir tmp;
-    const tfwarp_test::Run lct = tfwarp_test::run_tfwarp({"stretch", in, tmp.file("x2.bvh"), "--factor", "2"});
+    const tfwarp_test::Run lct =
+        tfwarp_test::run_tfwarp({"stretch", in, tmp.file("x2.bvh"), "--factor", "2"});
     REQUIRE(lct.status == 0);
-    CHECK(lct.err.find("where the input turns 180); their turn was taken out, so the output turns 180 degrees") !=
+    CHECK(lct.err.find(
+              "where the input turns 180); their turn was taken out, so the output turns 180 degrees") !=
           std::string::npos);
     const tfwarp_test::Run resampled =
         tfwarp_test::run_tfwarp({"stretch", in, tmp.file("r2.bvh"), "--factor", "2", "--method", "resample"});

@@ -22,8 +22,7 @@ namespace {
 
 nlohmann::json ffprobe(const std::string& path) {
     return nlohmann::json::parse(
-        capture("ffprobe -v error -count_frames -show_streams -show_format -of json " +
-                quote(path)));
+        capture("ffprobe -v error -count_frames -show_streams -show_format -of json " + quote(path)));
 }
 
 const nlohmann::json* stream_of(const nlohmann::json& probe, const std::string& type) {
@@ -109,8 +108,7 @@ void write_clip(const av::Mp4WriterParams& params, int frames, double audio_seco
 
 }  // namespace
 
-TEST_CASE("Mp4Writer writes H.264 and AAC that end together with every frame decodable",
-          "[mp4_writer]") {
+TEST_CASE("Mp4Writer writes H.264 and AAC that end together with every frame decodable", "[mp4_writer]") {
     av::quiet_ffmpeg_log();
     struct Case {
         const char* name;
@@ -168,8 +166,7 @@ TEST_CASE("Mp4Writer writes H.264 and AAC that end together with every frame dec
     }
 }
 
-TEST_CASE("Mp4Writer falls back to the mpeg4 encoder and rounds odd sizes down to even",
-          "[mp4_writer]") {
+TEST_CASE("Mp4Writer falls back to the mpeg4 encoder and rounds odd sizes down to even", "[mp4_writer]") {
     av::quiet_ffmpeg_log();
     TempDir dir;
     for (const char* codec : {"mpeg4", "libx264"}) {
@@ -219,8 +216,7 @@ TEST_CASE("Mp4Writer without audio writes a single video stream", "[mp4_writer]"
     CHECK(std::stoi(probe["streams"][0]["nb_read_frames"].get<std::string>()) == 10);
 }
 
-TEST_CASE("Mp4Writer leaves no file when not finished and rejects bad parameters",
-          "[mp4_writer]") {
+TEST_CASE("Mp4Writer leaves no file when not finished and rejects bad parameters", "[mp4_writer]") {
     av::quiet_ffmpeg_log();
     TempDir dir;
     const std::string out = dir.file("never.mp4");
@@ -257,8 +253,7 @@ TEST_CASE("Mp4Writer leaves no file when not finished and rejects bad parameters
     CHECK_THROWS_WITH(empty.finish(), out + ": no video frames to write");
 }
 
-TEST_CASE("Mp4Writer keeps a flash in frame k and a click at k / fps at the same time",
-          "[mp4_writer]") {
+TEST_CASE("Mp4Writer keeps a flash in frame k and a click at k / fps at the same time", "[mp4_writer]") {
     av::quiet_ffmpeg_log();
     TempDir dir;
     for (av::Rational fps : {av::Rational{25, 1}, av::Rational{30000, 1001}}) {

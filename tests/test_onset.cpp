@@ -22,7 +22,8 @@ std::vector<double> clicks_over_tone(std::size_t n, const std::vector<std::size_
     std::normal_distribution<double> g(0.0, 0.01);
     for (std::size_t i = 0; i < n; ++i) x[i] = 0.2 * std::sin(2 * kPi * 330.0 * i / kRate) + g(rng);
     for (std::size_t c : at)
-        for (std::size_t i = 0; i < 300 && c + i < n; ++i) x[c + i] += 0.8 * std::exp(-double(i) / 40.0) * g(rng) * 60.0;
+        for (std::size_t i = 0; i < 300 && c + i < n; ++i)
+            x[c + i] += 0.8 * std::exp(-double(i) / 40.0) * g(rng) * 60.0;
     return x;
 }
 

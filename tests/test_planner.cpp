@@ -66,7 +66,8 @@ TEST_CASE("the plan hits many arbitrary target lengths exactly", "[planner]") {
 
 TEST_CASE("the same length gives the identity plan", "[planner]") {
     const Partition p = make_uniform_partition(10000, 100, 25);
-    const Plan plan = plan_warp(p, std::vector<double>(p.window_count(), 0.0), TimeMap::from_factor(1.0, 1.0), 10000, 10000);
+    const Plan plan = plan_warp(p, std::vector<double>(p.window_count(), 0.0), TimeMap::from_factor(1.0, 1.0),
+                                10000, 10000);
     REQUIRE(plan.jump_count() == 0);
     REQUIRE(plan.output_frames() == 10000);
 }
@@ -97,7 +98,8 @@ TEST_CASE("protected windows are copied exactly once and land where the map send
                 if (cost[j] < 1.0 || s.in_begin != p.begin(j)) continue;
                 ++seen[j];
                 // within 10 ms of where the map sends the window's start (half its length extra)
-                REQUIRE(std::abs(static_cast<double>(out) - r * p.begin(j)) <= 441.0 * 0.5 * std::abs(r - 1) + 441);
+                REQUIRE(std::abs(static_cast<double>(out) - r * p.begin(j)) <=
+                        441.0 * 0.5 * std::abs(r - 1) + 441);
             }
             out += s.length;
         }
@@ -120,7 +122,8 @@ TEST_CASE("a time-varying map is followed", "[planner]") {
     REQUIRE(worst <= 441.0 * 1.5);
 }
 
-TEST_CASE("with a join cost, the exact length is reached with every join within a sample of a period", "[planner][!mayfail]") {
+TEST_CASE("with a join cost, the exact length is reached with every join within a sample of a period",
+          "[planner][!mayfail]") {
     // A signal of period 200 frames: a jump is seamless when its distance is a multiple of 200.
     // Fails today at r = 1.5, traced: the 51 jumps before the protected window must land it
     // exactly on its target, 133 frames short after error diffusion. Every window is one period,
@@ -150,15 +153,17 @@ TEST_CASE("with a join cost, the exact length is reached with every join within 
     params.join_cost = std::make_shared<PeriodJoin>(static_cast<long>(period));
     for (double r : {0.75, 1.3, 1.5, 2.0}) {
         INFO("r = " << r);
-        const std::size_t m = static_cast<std::size_t>(std::llround(r * n)) + 37;  // not a whole number of periods
+        const std::size_t m =
+            static_cast<std::size_t>(std::llround(r * n)) + 37;  // not a whole number of periods
         const Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, 1.0), 44100, m, params);
         REQUIRE(plan.output_frames() == m);
         REQUIRE(check_plan(plan).empty());
         for (std::size_t k = 1; k < plan.windows.size(); ++k) {
             if (!plan.is_jump(k)) continue;
             const auto& a = plan.windows[k - 1];
-            const long d = (static_cast<long>(a.in_begin + a.length) - static_cast<long>(plan.windows[k].in_begin)) %
-                           static_cast<long>(period);
+            const long d =
+                (static_cast<long>(a.in_begin + a.length) - static_cast<long>(plan.windows[k].in_begin)) %
+                static_cast<long>(period);
             INFO("jump " << k << " of " << plan.windows.size() << " at input " << plan.windows[k].in_begin);
             REQUIRE(std::min<long>(std::abs(d), static_cast<long>(period) - std::abs(d)) <= 1);
         }

@@ -56,7 +56,8 @@ TEST_CASE("preview: H.264 + AAC MP4, one video frame per motion frame, A/V ends 
     av::write_audio_file(wav, preview_fixtures::click_track(2.5, 40.0 / 30));
     std::string err;
     REQUIRE(tfwarp("preview " + quote(mp4) + " --motion " + quote(bvh) + " --audio " + quote(wav) +
-                       " --size 480x270 --quiet", &err) == 0);
+                       " --size 480x270 --quiet",
+                   &err) == 0);
     CHECK(err.empty());  // --quiet, and stderr is not a terminal anyway
     const auto p = probe(mp4);
     const auto& v = stream(p, "video");
@@ -74,7 +75,8 @@ TEST_CASE("preview: H.264 + AAC MP4, one video frame per motion frame, A/V ends 
     CHECK(std::abs(num(a, "duration") - num(v, "duration")) <= 0.025);
 }
 
-TEST_CASE("preview: a motion event and an audio click at the same time land in the same video frame", "[preview]") {
+TEST_CASE("preview: a motion event and an audio click at the same time land in the same video frame",
+          "[preview]") {
     TempDir dir;
     const std::string bvh = dir.file("event.bvh"), wav = dir.file("click.wav"), mp4 = dir.file("sync.mp4");
     const int fps = 30, event = 37;
@@ -102,7 +104,10 @@ TEST_CASE("preview: a motion event and an audio click at the same time land in t
     CHECK(static_cast<int>(std::floor(t_peak * fps)) == event);
 }
 
-TEST_CASE("preview: every frame of a 120 Hz motion is a video frame; audio longer than the motion extends the video", "[preview]") {
+TEST_CASE(
+    "preview: every frame of a 120 Hz motion is a video frame; audio longer than the motion extends the "
+    "video",
+    "[preview]") {
     TempDir dir;
     const std::string bvh = dir.file("m.bvh"), wav = dir.file("a.wav"), mp4 = dir.file("m.mp4");
     preview_fixtures::write_text(bvh, preview_fixtures::event_bvh(241, 120, 100));
@@ -122,7 +127,8 @@ TEST_CASE("preview: every frame of a 120 Hz motion is a video frame; audio longe
 
 TEST_CASE("preview: side by side, audio only, the mpeg4 fallback and odd sizes", "[preview]") {
     TempDir dir;
-    const std::string a = dir.file("a.bvh"), b = dir.file("b.bvh"), wav = dir.file("a.wav"), mp4 = dir.file("x.mp4");
+    const std::string a = dir.file("a.bvh"), b = dir.file("b.bvh"), wav = dir.file("a.wav"),
+                      mp4 = dir.file("x.mp4");
     preview_fixtures::write_text(a, preview_fixtures::event_bvh(30, 30, 10, 1.0));
     preview_fixtures::write_text(b, preview_fixtures::event_bvh(45, 30, 20, 1.0));
     av::write_audio_file(wav, preview_fixtures::click_track(1.2, 0.5));
@@ -145,9 +151,10 @@ TEST_CASE("preview: side by side, audio only, the mpeg4 fallback and odd sizes",
 TEST_CASE("preview: takes the audio of an MP4 and picks a stream with --stream", "[preview]") {
     TempDir dir;
     const std::string src = dir.file("src.mp4"), out = dir.file("out.mp4");
-    REQUIRE(media_fixtures::run("ffmpeg -v error -f lavfi -i testsrc=size=160x120:rate=25 -f lavfi -i "
-                                "sine=f=440:sample_rate=48000 -t 1.5 -c:v libx264 -pix_fmt yuv420p -c:a aac " +
-                                quote(src)) == 0);
+    REQUIRE(
+        media_fixtures::run("ffmpeg -v error -f lavfi -i testsrc=size=160x120:rate=25 -f lavfi -i "
+                            "sine=f=440:sample_rate=48000 -t 1.5 -c:v libx264 -pix_fmt yuv420p -c:a aac " +
+                            quote(src)) == 0);
     REQUIRE(tfwarp("preview " + quote(out) + " --audio " + quote(src) + " --stream 1 --fps 25 --quiet") == 0);
     const auto p = probe(out);
     CHECK(stream(p, "video")["nb_read_frames"] == "38");  // ceil(1.5 s x 25)

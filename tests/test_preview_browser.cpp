@@ -54,7 +54,9 @@ nlohmann::json load_in_chromium(const TempDir& dir) {
     preview_fixtures::write_text(dir.file("page.html"), kPage);
     const std::string dom = capture(
         "timeout 120 chromium --headless --no-sandbox --disable-gpu --disable-background-networking "
-        "--disable-component-update --disable-sync --no-first-run --allow-file-access-from-files --user-data-dir=" + quote(dir.file("profile")) +
+        "--disable-component-update --disable-sync --no-first-run --allow-file-access-from-files "
+        "--user-data-dir=" +
+        quote(dir.file("profile")) +
         " --autoplay-policy=no-user-gesture-required --virtual-time-budget=5000 --dump-dom " +
         quote("file://" + dir.file("page.html")) + " 2>/dev/null");
     const auto a = dom.find("RESULT "), b = dom.find(" END", a);
@@ -65,7 +67,8 @@ nlohmann::json load_in_chromium(const TempDir& dir) {
 
 }  // namespace
 
-TEST_CASE("preview in Chromium: the H.264 MP4 loads with its duration and shows a picture", "[preview][browser]") {
+TEST_CASE("preview in Chromium: the H.264 MP4 loads with its duration and shows a picture",
+          "[preview][browser]") {
     if (!have_chromium()) return;
     TempDir dir;
     const std::string bvh = dir.file("m.bvh"), wav = dir.file("a.wav");
@@ -96,7 +99,8 @@ TEST_CASE("preview in Chromium: the mpeg4 fallback loads its audio but no pictur
     preview_fixtures::write_text(bvh, preview_fixtures::event_bvh(60, 30, 20, 1.0));
     av::write_audio_file(wav, preview_fixtures::click_track(2.0, 0.5));
     REQUIRE(preview_fixtures::tfwarp("preview " + quote(dir.file("preview.mp4")) + " --motion " + quote(bvh) +
-                                     " --audio " + quote(wav) + " --size 480x270 --codec mpeg4 --quiet") == 0);
+                                     " --audio " + quote(wav) + " --size 480x270 --codec mpeg4 --quiet") ==
+            0);
     const nlohmann::json r = load_in_chromium(dir);
     INFO(r.dump());
     CHECK(r["mp4v"] == "");

@@ -15,7 +15,8 @@ const char* kOrders[] = {"XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"};
 Eigen::Matrix3d matrix_of(const std::array<double, 3>& e, const std::string& order) {
     Eigen::Matrix3d m = Eigen::Matrix3d::Identity();
     for (int k = 0; k < 3; ++k)
-        m = m * Eigen::AngleAxisd(e[k] * 3.14159265358979323846 / 180.0, Vec3::Unit(order[k] - 'X')).toRotationMatrix();
+        m = m * Eigen::AngleAxisd(e[k] * 3.14159265358979323846 / 180.0, Vec3::Unit(order[k] - 'X'))
+                    .toRotationMatrix();
     return m;
 }
 }  // namespace
@@ -40,7 +41,8 @@ TEST_CASE("gimbal lock gives the same rotation and keeps the first angle", "[rot
         for (double middle : {90.0, -90.0}) {
             const std::array<double, 3> e{30.0, middle, -50.0};
             const Quat q = euler_degrees_to_quat(e, order);
-            const std::array<double, 3> back = quat_to_euler_degrees_continuous(q, order, {30.0, middle, 0.0});
+            const std::array<double, 3> back =
+                quat_to_euler_degrees_continuous(q, order, {30.0, middle, 0.0});
             INFO(order << " middle " << middle);
             REQUIRE(matrix_of(back, order).isApprox(q.toRotationMatrix(), 1e-6));
             REQUIRE(back[0] == Approx(30.0).margin(1e-6));
@@ -100,7 +102,8 @@ TEST_CASE("the polynomial sin, cos and atan2 are within 5e-16 of long double lib
         double y = u(rng), z = u(rng);
         if (i % 3 == 0) y *= 1e-9;
         if (i % 5 == 0) z *= 1e-9;
-        worst_atan2 = std::max(worst_atan2, static_cast<double>(std::fabs(kernel::atan2_kernel(y, z) - atan2l(y, z))));
+        worst_atan2 =
+            std::max(worst_atan2, static_cast<double>(std::fabs(kernel::atan2_kernel(y, z) - atan2l(y, z))));
     }
     CHECK(worst_sin < 5e-16);
     CHECK(worst_cos < 5e-16);
@@ -121,7 +124,8 @@ TEST_CASE("the polynomial sin, cos and atan2 are within 5e-16 of long double lib
     }
 }
 
-TEST_CASE("the curve forms of the conversions give exactly the per-frame results, continuity included", "[rotation]") {
+TEST_CASE("the curve forms of the conversions give exactly the per-frame results, continuity included",
+          "[rotation]") {
     std::mt19937 rng(9);
     std::uniform_real_distribution<float> angle(-400.0f, 400.0f), step(-25.0f, 25.0f), small(-0.6f, 0.6f);
     for (const char* order : kOrders) {
@@ -141,7 +145,8 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         euler_degrees_to_quats(q.data(), {e[0].data(), e[1].data(), e[2].data()}, n, order);
         bool same = true;
         for (std::size_t t = 0; t < n; ++t)
-            same = same && q[t].coeffs() == euler_degrees_to_quat({e[0][t], e[1][t], e[2][t]}, order).coeffs();
+            same =
+                same && q[t].coeffs() == euler_degrees_to_quat({e[0][t], e[1][t], e[2][t]}, order).coeffs();
         CHECK(same);
 
         // Signs made continuous (frame by frame against the frame before as signed) and the mean,
@@ -152,11 +157,13 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         make_quat_signs_continuous(rule);
         std::vector<Quat> fused(n);
         Quat mean;
-        euler_degrees_to_continuous_quats(fused.data(), &mean, {e[0].data(), e[1].data(), e[2].data()}, n, order);
+        euler_degrees_to_continuous_quats(fused.data(), &mean, {e[0].data(), e[1].data(), e[2].data()}, n,
+                                          order);
         same = true;
         int flips = 0;
         for (std::size_t t = 0; t < n; ++t) {
-            same = same && fused[t].coeffs() == signed_q[t].coeffs() && rule[t].coeffs() == signed_q[t].coeffs();
+            same =
+                same && fused[t].coeffs() == signed_q[t].coeffs() && rule[t].coeffs() == signed_q[t].coeffs();
             flips += signed_q[t].coeffs() != q[t].coeffs();
         }
         CHECK(same);
@@ -166,8 +173,8 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         std::array<std::vector<float>, 3> back;
         for (auto& c : back) c.resize(n);
         const std::array<double, 3> start{10.0, -20.0, 30.0};
-        const std::array<double, 3> last =
-            quats_to_euler_degrees_continuous({back[0].data(), back[1].data(), back[2].data()}, q.data(), n, order, start);
+        const std::array<double, 3> last = quats_to_euler_degrees_continuous(
+            {back[0].data(), back[1].data(), back[2].data()}, q.data(), n, order, start);
         std::array<double, 3> previous = start;
         same = true;
         for (std::size_t t = 0; t < n; ++t) {
@@ -184,7 +191,8 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         same = true;
         for (std::size_t t = 0; t < n; ++t) {
             same = same && v[t] == quat_to_rotation_vector(q[t]);
-            for (int k = 0; k < 3; ++k) vf[k][t] = t % 50 == 0 ? 0.0f : static_cast<float>(v[t][k] * small(rng));
+            for (int k = 0; k < 3; ++k)
+                vf[k][t] = t % 50 == 0 ? 0.0f : static_cast<float>(v[t][k] * small(rng));
         }
         CHECK(same);
         vf[1][7] = 4e5f;  // beyond the kernels' range
@@ -192,7 +200,8 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         rotation_vectors_to_quats(r.data(), {vf[0].data(), vf[1].data(), vf[2].data()}, n);
         same = true;
         for (std::size_t t = 0; t < n; ++t)
-            same = same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
+            same =
+                same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
         CHECK(same);
     }
 }
@@ -235,8 +244,8 @@ TEST_CASE("the fused curve forms give exactly the step-by-step conversions, wrap
             for (auto& c : steps) c.resize(n);
             const std::array<double, 3> start{10.0, -20.0, 730.0};
             const std::array<double, 3> last = rotation_vectors_to_euler_degrees_continuous(
-                {fused[0].data(), fused[1].data(), fused[2].data()}, {v[0].data(), v[1].data(), v[2].data()}, n, left,
-                with_turn ? turn.data() : nullptr, order, start);
+                {fused[0].data(), fused[1].data(), fused[2].data()}, {v[0].data(), v[1].data(), v[2].data()},
+                n, left, with_turn ? turn.data() : nullptr, order, start);
             std::vector<Quat> q(n);
             for (std::size_t t = 0; t < n; ++t) {
                 q[t] = left * rotation_vector_to_quat(Vec3(v[0][t], v[1][t], v[2][t]));
@@ -252,8 +261,8 @@ TEST_CASE("the fused curve forms give exactly the step-by-step conversions, wrap
                 const std::array<double, 3> e = quat_to_euler_degrees_continuous(q[t], order, previous);
                 for (int k = 0; k < 3; ++k) {
                     same = same && fused[k][t] == static_cast<float>(e[k]) && steps[k][t] == fused[k][t];
-                    if (std::abs(e[k] - previous[k]) < 60.0 && std::floor((e[k] + 180.0) / 360.0) !=
-                                                                 std::floor((previous[k] + 180.0) / 360.0))
+                    if (std::abs(e[k] - previous[k]) < 60.0 &&
+                        std::floor((e[k] + 180.0) / 360.0) != std::floor((previous[k] + 180.0) / 360.0))
                         ++wraps;
                 }
                 previous = e;
@@ -270,8 +279,8 @@ TEST_CASE("the fused curve forms give exactly the step-by-step conversions, wrap
         std::array<std::vector<float>, 3> r;
         for (auto& c : r) c.resize(n);
         const Vec3 start(0.1, 0.2, -0.3);
-        const Vec3 last = quats_to_rotation_vectors_continuous({r[0].data(), r[1].data(), r[2].data()}, q.data(), n,
-                                                               left, start);
+        const Vec3 last = quats_to_rotation_vectors_continuous({r[0].data(), r[1].data(), r[2].data()},
+                                                               q.data(), n, left, start);
         Vec3 previous = start;
         bool same = true;
         int flips = 0;

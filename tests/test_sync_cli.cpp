@@ -29,8 +29,10 @@ nlohmann::json read_json(const std::string& path) {
 // The guide: two espeak-ng sentences with a pause, 22.05 kHz.
 std::string make_guide(const TempDir& dir) {
     const std::string a = dir.file("a.wav"), b = dir.file("b.wav"), g = dir.file("guide.wav");
-    REQUIRE(run("espeak-ng -v en-us -s 160 -w " + quote(a) + " 'Seven sailors painted the yellow boat' 2>/dev/null") == 0);
-    REQUIRE(run("espeak-ng -v en-us -s 160 -w " + quote(b) + " 'and then they rested by the water' 2>/dev/null") == 0);
+    REQUIRE(run("espeak-ng -v en-us -s 160 -w " + quote(a) +
+                " 'Seven sailors painted the yellow boat' 2>/dev/null") == 0);
+    REQUIRE(run("espeak-ng -v en-us -s 160 -w " + quote(b) +
+                " 'and then they rested by the water' 2>/dev/null") == 0);
     REQUIRE(run("sox " + quote(a) + " " + quote(b) + " -r 22050 " + quote(g) + " pad 0 0.3") == 0);
     return g;
 }
@@ -60,13 +62,13 @@ TEST_CASE("align brings a dub warped by a known map back onto the guide (median 
     const double dub_half = half * 1.2, dub_end = dub_half + (gi.seconds - half) * 0.9;
     const std::string tm = dir.file("map.txt"), dub = dir.file("dub.wav"), noisy = dir.file("noisy.wav");
     std::ofstream(tm) << std::llround(half * gi.rate) << " " << std::llround(dub_half * gi.rate) << "\n";
-    REQUIRE(run("rubberband -q -3 -M " + quote(tm) + " -D " + std::to_string(dub_end) + " " + quote(guide) + " " +
-                quote(dub) + " 2>/dev/null") == 0);
+    REQUIRE(run("rubberband -q -3 -M " + quote(tm) + " -D " + std::to_string(dub_end) + " " + quote(guide) +
+                " " + quote(dub) + " 2>/dev/null") == 0);
     // Another microphone: high-passed, quieter, with a little noise.
     const std::string hp = dir.file("hp.wav"), noise = dir.file("noise.wav");
     REQUIRE(run("sox " + quote(dub) + " " + quote(hp) + " highpass 300 vol 0.8") == 0);
-    REQUIRE(run("sox -n -r " + std::to_string(static_cast<int>(gi.rate)) + " " + quote(noise) +
-                " synth " + std::to_string(dub_end) + " pinknoise vol 0.01") == 0);
+    REQUIRE(run("sox -n -r " + std::to_string(static_cast<int>(gi.rate)) + " " + quote(noise) + " synth " +
+                std::to_string(dub_end) + " pinknoise vol 0.01") == 0);
     REQUIRE(run("sox -m " + quote(hp) + " " + quote(noise) + " " + quote(noisy)) == 0);
     const std::string out = dir.file("out.wav"), map = dir.file("dub_map.csv"), rep = dir.file("r.json");
     REQUIRE(run(kTfwarp + " align " + quote(guide) + " " + quote(noisy) + " " + quote(out) + " --map-out " +
@@ -120,7 +122,8 @@ TEST_CASE("sync fits audio to a WAV's duration to the sample", "[sync_cli]") {
     CHECK(r["factor"].get<double>() == Approx(2.7183 / 2.0).epsilon(1e-4));
 }
 
-TEST_CASE("sync fits audio to an MP4's duration within half a sample, and to its video stream", "[sync_cli]") {
+TEST_CASE("sync fits audio to an MP4's duration within half a sample, and to its video stream",
+          "[sync_cli]") {
     TempDir dir;
     const std::string in = dir.file("in.wav"), mp4 = dir.file("ref.mp4"), out = dir.file("out.wav"),
                       rep = dir.file("r.json");
@@ -128,8 +131,8 @@ TEST_CASE("sync fits audio to an MP4's duration within half a sample, and to its
     REQUIRE(run("ffmpeg -v error -y -f lavfi -i testsrc=size=64x48:rate=25:duration=2.4 -f lavfi -i "
                 "sine=frequency=440:sample_rate=48000:duration=2.0 -c:v libx264 -pix_fmt yuv420p -c:a aac " +
                 quote(mp4)) == 0);
-    REQUIRE(run(kTfwarp + " sync " + quote(in) + " " + quote(out) + " --to " + quote(mp4) + " --ref-stream video --report " +
-                quote(rep) + " >/dev/null") == 0);
+    REQUIRE(run(kTfwarp + " sync " + quote(in) + " " + quote(out) + " --to " + quote(mp4) +
+                " --ref-stream video --report " + quote(rep) + " >/dev/null") == 0);
     const auto r = read_json(rep);
     CHECK(r["reference_seconds"].get<double>() == Approx(2.4).margin(1e-6));
     CHECK(std::abs(r["duration_error_samples"].get<double>()) < 0.5);
@@ -149,25 +152,28 @@ TEST_CASE("sync markers land events and bad markers name the line with nothing w
     std::filesystem::remove(out);
     std::ofstream(mk) << "in_s,ref_s\n2.0,2.5\n1.0,3.0\n";
     int status = 0;
-    const std::string msg = capture_all(kTfwarp + " sync " + quote(in) + " " + quote(out) + " --to " + quote(ref) +
-                                            " --markers " + quote(mk),
-                                        status);
+    const std::string msg = capture_all(
+        kTfwarp + " sync " + quote(in) + " " + quote(out) + " --to " + quote(ref) + " --markers " + quote(mk),
+        status);
     CHECK(status == 2);
     CHECK_THAT(msg, Catch::Contains("markers.csv:3:") && Catch::Contains("out of order"));
     CHECK(!exists(out));
 }
 
-TEST_CASE("align says an unrelated dub does not match and writes nothing; --force writes with a warning", "[sync_cli]") {
+TEST_CASE("align says an unrelated dub does not match and writes nothing; --force writes with a warning",
+          "[sync_cli]") {
     TempDir dir;
     const std::string guide = make_guide(dir), other = dir.file("other.wav"), out = dir.file("out.wav");
     REQUIRE(run("espeak-ng -v en-gb -s 150 -w " + quote(other) +
                 " 'Nobody knew where the old map had been hidden for years' 2>/dev/null") == 0);
     int status = 0;
-    std::string msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(other) + " " + quote(out), status);
+    std::string msg =
+        capture_all(kTfwarp + " align " + quote(guide) + " " + quote(other) + " " + quote(out), status);
     CHECK(status == 2);
     CHECK_THAT(msg, Catch::Contains("does not match") && Catch::Contains("confidence"));
     CHECK(!exists(out));
-    msg = capture_all(kTfwarp + " align --force " + quote(guide) + " " + quote(other) + " " + quote(out), status);
+    msg = capture_all(kTfwarp + " align --force " + quote(guide) + " " + quote(other) + " " + quote(out),
+                      status);
     CHECK(status == 0);
     CHECK_THAT(msg, Catch::Contains("warning") && Catch::Contains("does not match"));
     CHECK(exists(out));
@@ -181,18 +187,21 @@ TEST_CASE("align and sync refuse empty and silent files with exit 2 and no outpu
     REQUIRE(run("sox -n -r 22050 " + quote(silent) + " trim 0 3.0") == 0);
     int status = 0;
     for (const std::string& bad : {empty, silent}) {
-        std::string msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(bad) + " " + quote(out), status);
+        std::string msg =
+            capture_all(kTfwarp + " align " + quote(guide) + " " + quote(bad) + " " + quote(out), status);
         CHECK(status == 2);
         CHECK_THAT(msg, Catch::StartsWith("tfwarp: error:"));
         CHECK(!exists(out));
         msg = capture_all(kTfwarp + " align " + quote(bad) + " " + quote(guide) + " " + quote(out), status);
         CHECK(status == 2);
         CHECK(!exists(out));
-        msg = capture_all(kTfwarp + " sync " + quote(bad) + " " + quote(out) + " --to " + quote(guide), status);
+        msg =
+            capture_all(kTfwarp + " sync " + quote(bad) + " " + quote(out) + " --to " + quote(guide), status);
         CHECK(status == 2);
         CHECK(!exists(out));
     }
-    std::string msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out), status);
+    std::string msg =
+        capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out), status);
     CHECK_THAT(msg, Catch::Contains("silent"));
 }
 
@@ -202,29 +211,35 @@ TEST_CASE("sync, align --map-in and stretch apply the same stretch the same way,
     // of several sections, the reference made x1.1 as long, the map 0 -> 0, T -> 1.1 T.
     TempDir dir;
     const std::string in = dir.file("in.wav"), ref = dir.file("ref.wav"), map = dir.file("map.csv");
-    REQUIRE(run("sox -n -r 48000 -c 2 -b 16 " + quote(in) + " synth 14 pluck 220 pluck 330 tremolo 3 60 vol 0.5") == 0);
+    REQUIRE(run("sox -n -r 48000 -c 2 -b 16 " + quote(in) +
+                " synth 14 pluck 220 pluck 330 tremolo 3 60 vol 0.5") == 0);
     REQUIRE(run("sox -n -r 8000 -c 1 " + quote(ref) + " synth 15.4 sine 100 vol 0.1") == 0);
     std::ofstream(map) << "0,0\n14,15.4\n";
     const std::string stretched = dir.file("stretched.wav"), synced = dir.file("synced.wav"),
                       aligned = dir.file("aligned.wav");
-    REQUIRE(run(kTfwarp + " stretch " + quote(in) + " " + quote(stretched) + " --factor 1.1 >/dev/null") == 0);
-    REQUIRE(run(kTfwarp + " sync " + quote(in) + " " + quote(synced) + " --to " + quote(ref) + " --threads 2 >/dev/null") == 0);
-    REQUIRE(run(kTfwarp + " align " + quote(ref) + " " + quote(in) + " " + quote(aligned) + " --map-in " + quote(map) +
-                " --threads 1 >/dev/null") == 0);
-    const av::AudioFile a = av::read_audio_file(stretched), b = av::read_audio_file(synced), c = av::read_audio_file(aligned);
+    REQUIRE(run(kTfwarp + " stretch " + quote(in) + " " + quote(stretched) + " --factor 1.1 >/dev/null") ==
+            0);
+    REQUIRE(run(kTfwarp + " sync " + quote(in) + " " + quote(synced) + " --to " + quote(ref) +
+                " --threads 2 >/dev/null") == 0);
+    REQUIRE(run(kTfwarp + " align " + quote(ref) + " " + quote(in) + " " + quote(aligned) + " --map-in " +
+                quote(map) + " --threads 1 >/dev/null") == 0);
+    const av::AudioFile a = av::read_audio_file(stretched), b = av::read_audio_file(synced),
+                        c = av::read_audio_file(aligned);
     REQUIRE(a.track.frames() == 739200);  // 15.4 s at 48 kHz
     CHECK(b.track.channels == a.track.channels);
     CHECK(c.track.channels == a.track.channels);
 }
 
-TEST_CASE("sync and align refuse standard input, and align --map-in a silent dub, with exit 2", "[sync_cli]") {
+TEST_CASE("sync and align refuse standard input, and align --map-in a silent dub, with exit 2",
+          "[sync_cli]") {
     TempDir dir;
     const std::string guide = make_guide(dir), silent = dir.file("silent.wav"), out = dir.file("out.wav"),
                       map = dir.file("map.csv");
     REQUIRE(run("sox -n -r 22050 " + quote(silent) + " trim 0 3.0") == 0);
     std::ofstream(map) << "0,0\n3,3.3\n";
     int status = 0;
-    std::string msg = capture_all(kTfwarp + " sync - " + quote(out) + " --to " + quote(guide) + " < " + quote(guide), status);
+    std::string msg = capture_all(
+        kTfwarp + " sync - " + quote(out) + " --to " + quote(guide) + " < " + quote(guide), status);
     CHECK(status == 2);
     CHECK_THAT(msg, Catch::Contains("standard input"));
     msg = capture_all(kTfwarp + " align " + quote(guide) + " - " + quote(out) + " < " + quote(guide), status);
@@ -232,7 +247,9 @@ TEST_CASE("sync and align refuse standard input, and align --map-in a silent dub
     CHECK_THAT(msg, Catch::Contains("standard input"));
     // The dub is warped before its silence is known: the warped samples must not stay behind.
     const auto before = dir.entries();
-    msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out) + " --map-in " + quote(map), status);
+    msg = capture_all(kTfwarp + " align " + quote(guide) + " " + quote(silent) + " " + quote(out) +
+                          " --map-in " + quote(map),
+                      status);
     CHECK(status == 2);
     CHECK_THAT(msg, Catch::Contains("silent"));
     CHECK(dir.entries() == before);
@@ -240,7 +257,8 @@ TEST_CASE("sync and align refuse standard input, and align --map-in a silent dub
 
 #include "shared_data.hpp"
 
-TEST_CASE("sync fits a BVH walk to an audio file's duration to the nearest frame, both methods", "[sync_cli]") {
+TEST_CASE("sync fits a BVH walk to an audio file's duration to the nearest frame, both methods",
+          "[sync_cli]") {
     const std::string motion = shared_media_dir();
     if (motion.empty()) return;
     TempDir dir;
@@ -249,7 +267,8 @@ TEST_CASE("sync fits a BVH walk to an audio file's duration to the nearest frame
     for (const std::string method : {"lct", "resample"}) {
         const std::string out = dir.file("out_" + method + ".bvh"), rep = dir.file(method + ".json");
         REQUIRE(run(kTfwarp + " sync " + quote(motion + "/bandai1_walk_normal_001.bvh") + " " + quote(out) +
-                    " --to " + quote(ref) + " --method " + method + " --report " + quote(rep) + " >/dev/null") == 0);
+                    " --to " + quote(ref) + " --method " + method + " --report " + quote(rep) +
+                    " >/dev/null") == 0);
         const auto r = read_json(rep);
         CHECK(r["output_frames"].get<int>() == 240);  // 8 s at 30 fps
         CHECK(std::abs(r["duration_error_frames"].get<double>()) < 0.5);

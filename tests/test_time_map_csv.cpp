@@ -22,13 +22,11 @@ std::string write(const TempDir& dir, const std::string& name, const std::string
 
 }  // namespace
 
-TEST_CASE("time map CSV accepts a header, comments, blank lines and any line ending",
-          "[time_map_csv]") {
+TEST_CASE("time map CSV accepts a header, comments, blank lines and any line ending", "[time_map_csv]") {
     TempDir dir;
     for (const std::string eol : {"\n", "\r\n", "\r"}) {
-        const std::string text = "# made by hand" + eol + "input_s,output_s" + eol + eol +
-                                 "0,0" + eol + "  1.5 , 2.25  # the middle" + eol + eol +
-                                 "3;4.5" + eol + "3.5\t5e0";
+        const std::string text = "# made by hand" + eol + "input_s,output_s" + eol + eol + "0,0" + eol +
+                                 "  1.5 , 2.25  # the middle" + eol + eol + "3;4.5" + eol + "3.5\t5e0";
         const auto points = av::read_time_points_csv(write(dir, "map.csv", "\xEF\xBB\xBF" + text));
         REQUIRE(points.size() == 4);
         CHECK(points[1].input_seconds == 1.5);
@@ -66,8 +64,7 @@ TEST_CASE("time map CSV names file and line of a value that is not a number", "[
     CHECK_THROWS_WITH(av::read_time_points_csv(half), Catch::StartsWith(half + ":2: "));
 }
 
-TEST_CASE("time map files without pairs, or missing, are errors naming the file",
-          "[time_map_csv]") {
+TEST_CASE("time map files without pairs, or missing, are errors naming the file", "[time_map_csv]") {
     TempDir dir;
     const std::string empty = write(dir, "empty.csv", "");
     CHECK_THROWS_WITH(av::read_time_points_csv(empty), Catch::StartsWith(empty + ": "));
@@ -91,8 +88,8 @@ TEST_CASE("read_time_map reports a non-monotone map with the file's name", "[tim
 
 TEST_CASE("time maps written as CSV and JSON read back exactly", "[time_map_csv]") {
     TempDir dir;
-    const warp::TimeMap map = warp::TimeMap::from_points(
-        {{0.1, 0.3}, {1.0 / 3.0, 0.7}, {2.0, 2.0 + 1e-9}}, 2.5, 4.0);
+    const warp::TimeMap map =
+        warp::TimeMap::from_points({{0.1, 0.3}, {1.0 / 3.0, 0.7}, {2.0, 2.0 + 1e-9}}, 2.5, 4.0);
     for (const std::string name : {"map.csv", "map.json"}) {
         const std::string path = dir.file(name);
         av::write_time_map(path, map);
@@ -124,8 +121,7 @@ TEST_CASE("time map JSON errors name the file, and the line of a syntax error", 
     CHECK(points[1].output_seconds == 3.0);
 }
 
-TEST_CASE("the in-memory parsers read what the file readers read and name the given name",
-          "[time_map_csv]") {
+TEST_CASE("the in-memory parsers read what the file readers read and name the given name", "[time_map_csv]") {
     const auto csv = av::parse_time_points_csv("input_s,output_s\r\n0,0\r\n1.5,2.25\r\n", "m.csv");
     REQUIRE(csv.size() == 2);
     CHECK(csv[1].input_seconds == 1.5);

@@ -43,7 +43,8 @@ struct TurningWalk {
             rate[f] = (1.3 - 0.6 * x) * (1.0 + 0.5 * std::sin(2 * ph));
             if (f + 1 < n) mean += rate[f];
         }
-        for (std::size_t f = 0; f < n; ++f) curves.channels[3][f] = static_cast<float>(rate[f] * turn_radians / mean);
+        for (std::size_t f = 0; f < n; ++f)
+            curves.channels[3][f] = static_cast<float>(rate[f] * turn_radians / mean);
         layout.curves = {{CurveKind::Plain, 0, 0, 0},
                          {CurveKind::Plain, 0, 0, 1},
                          {CurveKind::Plain, 0, 0, 2},
@@ -70,7 +71,8 @@ double total_turn(const MotionCurveLayout& layout, const Track& t) { return tota
 
 }  // namespace
 
-TEST_CASE("a walk whose every window turns, stretched, turns as much as the input with clean seams", "[turn_budget]") {
+TEST_CASE("a walk whose every window turns, stretched, turns as much as the input with clean seams",
+          "[turn_budget]") {
     const TurningWalk walk(4, kPi);  // 180 degrees over 4 cycles: every window turns 45
     const std::vector<ChannelGroup> groups{{"legs", {0, 1, 2}, true}};
     MotionPlanParams params;
@@ -83,7 +85,8 @@ TEST_CASE("a walk whose every window turns, stretched, turns as much as the inpu
     for (double factor : {2.0, 3.5, 0.6}) {
         INFO("x" << factor);
         const std::size_t frames = static_cast<std::size_t>(std::lround(factor * walk.curves.frames()));
-        MotionWarp w = warp_motion(walk.curves, a, TimeMap::from_factor(factor, walk.curves.seconds()), frames, params);
+        MotionWarp w =
+            warp_motion(walk.curves, a, TimeMap::from_factor(factor, walk.curves.seconds()), frames, params);
         const double planned = total_turn(walk.layout, w.curves);
         const std::vector<double> planned_jumps = velocity_jumps(w.curves);
         // The plan repeats (or drops) turning windows: without the budget the turn changes.
@@ -107,12 +110,14 @@ TEST_CASE("a walk whose every window turns, stretched, turns as much as the inpu
 TEST_CASE("a stretch that turns as much as its input is left exactly as planned", "[turn_budget]") {
     TurningWalk walk(12, 0.0);  // straight
     for (std::size_t f = 0; f < walk.curves.frames(); ++f)
-        walk.curves.channels[3][f] = static_cast<float>(0.01 * std::sin(2 * kPi * static_cast<double>(f) / 16.0));
+        walk.curves.channels[3][f] =
+            static_cast<float>(0.01 * std::sin(2 * kPi * static_cast<double>(f) / 16.0));
     const std::vector<ChannelGroup> groups{{"legs", {0, 1, 2}, true}};
     MotionPlanParams params;
     params.rate_curves = rate_curve_flags(walk.layout);
     const MotionAnalysis a = analyse_motion(walk.curves, groups, params);
-    MotionWarp w = warp_motion(walk.curves, a, TimeMap::from_factor(2.0, walk.curves.seconds()), 2 * walk.curves.frames(), params);
+    MotionWarp w = warp_motion(walk.curves, a, TimeMap::from_factor(2.0, walk.curves.seconds()),
+                               2 * walk.curves.frames(), params);
     const Track planned = w.curves;
     const TurnBudget b = keep_input_turn(w.curves, walk.layout, walk.curves, w.plans.front(), a.window);
     CHECK_FALSE(b.applied);
@@ -120,7 +125,8 @@ TEST_CASE("a stretch that turns as much as its input is left exactly as planned"
     CHECK(w.curves.channels == planned.channels);
 }
 
-TEST_CASE("plan_sources names each output frame's input frame and whether it was shown before", "[turn_budget]") {
+TEST_CASE("plan_sources names each output frame's input frame and whether it was shown before",
+          "[turn_budget]") {
     Plan p;
     p.input_frames = 10;
     p.windows = {{0, 4, 0.0}, {4, 3, 0.0}, {4, 3, 0.0}, {7, 3, 0.0}};
@@ -132,7 +138,8 @@ TEST_CASE("plan_sources names each output frame's input frame and whether it was
     CHECK(repeated == std::vector<char>{0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 0, 0, 0});
 }
 
-TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks back the input's way", "[turn_budget]") {
+TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks back the input's way",
+          "[turn_budget]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const std::string in = dir + "/bvhpython_test_freebvh.bvh";
@@ -146,7 +153,8 @@ TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks 
     for (const char* factor : {"2", "3.5"}) {
         INFO("x" << factor);
         const std::string out = tmp.file(std::string("x") + factor + ".bvh"), report = out + ".json";
-        const tfwarp_test::Run r = tfwarp_test::run_tfwarp({"stretch", in, out, "--factor", factor, "--report", report});
+        const tfwarp_test::Run r =
+            tfwarp_test::run_tfwarp({"stretch", in, out, "--factor", factor, "--report", report});
         INFO(r.err);
         REQUIRE(r.status == 0);
         nlohmann::json j;

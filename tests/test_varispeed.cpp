@@ -18,14 +18,17 @@ Track reference(const Track& in, const TimeMap& map, std::size_t frames) {
     const long n = static_cast<long>(in.frames());
     for (std::size_t c = 0; c < in.channel_count(); ++c) {
         const std::vector<float>& v = in.channels[c];
-        auto at = [&](long k) { return static_cast<double>(v[static_cast<std::size_t>(std::clamp(k, 0L, n - 1))]); };
+        auto at = [&](long k) {
+            return static_cast<double>(v[static_cast<std::size_t>(std::clamp(k, 0L, n - 1))]);
+        };
         for (std::size_t k = 0; k < frames; ++k) {
             const double x = map.input_of_output(static_cast<double>(k) / in.rate) * in.rate;
             const long i = static_cast<long>(std::floor(x));
             const double t = x - static_cast<double>(i);
             const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
             out.channels[c][k] = static_cast<float>(
-                p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0))));
+                p1 +
+                0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0))));
         }
     }
     return out;
@@ -38,8 +41,10 @@ struct ChoppySource final : AudioSource {
     std::size_t pos = 0, stop;
     ChoppySource(const Track& t, unsigned seed, std::size_t stop_at) : track(t), rng(seed), stop(stop_at) {}
     std::size_t read(float* const* planar, std::size_t frames) override {
-        const std::size_t n = std::min({frames, stop - pos, std::uniform_int_distribution<std::size_t>(1, 5000)(rng)});
-        for (std::size_t c = 0; c < track.channel_count(); ++c) std::copy_n(track.channels[c].data() + pos, n, planar[c]);
+        const std::size_t n =
+            std::min({frames, stop - pos, std::uniform_int_distribution<std::size_t>(1, 5000)(rng)});
+        for (std::size_t c = 0; c < track.channel_count(); ++c)
+            std::copy_n(track.channels[c].data() + pos, n, planar[c]);
         pos += n;
         return n;
     }
@@ -50,7 +55,8 @@ struct CollectSink final : AudioSink {
     void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
         channels.resize(block.size());
         for (std::size_t c = 0; c < block.size(); ++c)
-            channels[c].insert(channels[c].end(), block[c].begin(), block[c].begin() + static_cast<long>(frames));
+            channels[c].insert(channels[c].end(), block[c].begin(),
+                               block[c].begin() + static_cast<long>(frames));
         block[0].clear();  // a sink may take the block: the next one must still be whole
     }
 };
@@ -75,7 +81,8 @@ TEST_CASE("varispeed in blocks is exactly the whole-input interpolation, for any
     for (const TimeMap* map : {&slower, &faster, &wobbly}) {
         const auto frames = static_cast<std::size_t>(std::llround(map->output_seconds() * in.rate));
         const Track want = reference(in, *map, frames);
-        for (const std::size_t block : {std::size_t{1}, std::size_t{97}, std::size_t{4096}, std::size_t{1} << 20}) {
+        for (const std::size_t block :
+             {std::size_t{1}, std::size_t{97}, std::size_t{4096}, std::size_t{1} << 20}) {
             INFO("output " << frames << " frames, blocks of " << block);
             ChoppySource source(in, static_cast<unsigned>(block), in.frames());
             CollectSink sink;
@@ -104,7 +111,8 @@ TEST_CASE("varispeed moves the pitch with the speed, as a tape does", "[varispee
     // 440 Hz played 1.25 times as long comes out at 352 Hz: count the zero crossings.
     Track in = make_track(1, 48000, 48000.0);
     for (std::size_t i = 0; i < in.frames(); ++i)
-        in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * M_PI * 440.0 * static_cast<double>(i) / 48000.0));
+        in.channels[0][i] =
+            static_cast<float>(0.5 * std::sin(2 * M_PI * 440.0 * static_cast<double>(i) / 48000.0));
     const Track out = varispeed_track(in, TimeMap::from_durations(1.0, 1.25), 60000);
     std::size_t crossings = 0;
     for (std::size_t i = 1; i < out.frames(); ++i)

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <random>
 
+#include "core/warp.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/cycle.hpp"
 #include "warp/planner.hpp"
-#include "core/warp.hpp"
 
 using namespace warp;
 
@@ -25,7 +25,8 @@ Track sine_track(std::size_t n, double period, double rate = 1000.0) {
 Track fig14_track(std::size_t n) {
     Track t = make_track(1, n, 1000.0);
     for (std::size_t i = 0; i < n; ++i)
-        t.channels[0][i] = static_cast<float>(std::sin(2 * kPi * i / 115.0) + 0.5 * std::sin(2 * kPi * i / 23.0));
+        t.channels[0][i] =
+            static_cast<float>(std::sin(2 * kPi * i / 115.0) + 0.5 * std::sin(2 * kPi * i / 23.0));
     return t;
 }
 
@@ -63,7 +64,8 @@ TEST_CASE("the identity plan returns the input bit for bit", "[warp]") {
     REQUIRE(out.channels == in.channels);
 }
 
-TEST_CASE("a plan carried out releasing the input gives the same output and empties only unkept channels", "[warp]") {
+TEST_CASE("a plan carried out releasing the input gives the same output and empties only unkept channels",
+          "[warp]") {
     Track in = noise_track(20000, 8000, 3);
     in.channels.push_back(in.channels[0]);
     in.channels.push_back(in.channels[1]);
@@ -73,7 +75,8 @@ TEST_CASE("a plan carried out releasing the input gives the same output and empt
     const Track expected = apply_plan(in, plan, BellShape::Smooth, 2);
     for (unsigned threads : {1u, 2u}) {
         Track consumed = in;
-        const Track out = apply_plan_releasing_input(consumed, plan, BellShape::Smooth, threads, {false, true});
+        const Track out =
+            apply_plan_releasing_input(consumed, plan, BellShape::Smooth, threads, {false, true});
         REQUIRE(out.channels == expected.channels);
         REQUIRE(consumed.channel_count() == 4);
         CHECK(consumed.channels[0].empty());
@@ -98,7 +101,8 @@ TEST_CASE("the fast path and the coefficient path agree on random plans", "[warp
         REQUIRE(slow.frames() == m);
         double err = 0;
         for (std::size_t c = 0; c < 2; ++c)
-            for (std::size_t i = 0; i < m; ++i) err = std::max(err, double(std::abs(fast.channels[c][i] - slow.channels[c][i])));
+            for (std::size_t i = 0; i < m; ++i)
+                err = std::max(err, double(std::abs(fast.channels[c][i] - slow.channels[c][i])));
         INFO("r = " << r);
         REQUIRE(err <= 1e-5);
     }
@@ -111,7 +115,8 @@ TEST_CASE("a sine whose period equals the window stretched x2 has no seam (paper
     REQUIRE(largest_step(out.channels[0]) <= 1.05 * largest_step(in.channels[0]));
 }
 
-TEST_CASE("the paper's Fig. 14 signal has a cycle of 115 and stretches seamlessly with WS = 115", "[warp][cycle]") {
+TEST_CASE("the paper's Fig. 14 signal has a cycle of 115 and stretches seamlessly with WS = 115",
+          "[warp][cycle]") {
     const Track in = fig14_track(115 * 20);
     CycleParams params;
     params.min_seconds = 0.010;
@@ -149,7 +154,10 @@ TEST_CASE("stereo channels share one plan and stay sample-aligned", "[warp]") {
         double s = 0;
         for (std::size_t i = 100; i + 100 < out.frames(); ++i)
             s += out.channels[0][i] * out.channels[1][i + lag];
-        if (s > best) { best = s; best_lag = lag; }
+        if (s > best) {
+            best = s;
+            best_lag = lag;
+        }
     }
     REQUIRE(best_lag == 13);
 }
@@ -195,7 +203,8 @@ TEST_CASE("the fast path and the coefficient path agree on plans with sub-sample
         REQUIRE(fast.frames() == m);
         double err = 0;
         for (std::size_t c = 0; c < 2; ++c)
-            for (std::size_t i = 0; i < m; ++i) err = std::max(err, double(std::abs(fast.channels[c][i] - slow.channels[c][i])));
+            for (std::size_t i = 0; i < m; ++i)
+                err = std::max(err, double(std::abs(fast.channels[c][i] - slow.channels[c][i])));
         INFO("r = " << r);
         REQUIRE(err <= 1e-4);
     }

@@ -17,10 +17,10 @@
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "sync_commands.hpp"
-#include "worker_threads.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
@@ -53,7 +53,8 @@ std::vector<warp::TimeRange> parse_protect(const std::vector<std::string>& specs
 
 void check_request(const AlignRequest& r) {
     if (!(r.max_shift > 0) || !std::isfinite(r.max_shift))
-        throw av::Error("--max-shift " + format_number(r.max_shift) + " must be a positive number of seconds");
+        throw av::Error("--max-shift " + format_number(r.max_shift) +
+                        " must be a positive number of seconds");
     if (!(r.max_rate > 1.0 && r.max_rate <= 4.0))
         throw av::Error("--max-rate " + format_number(r.max_rate) + " must be greater than 1 and at most 4");
     if (!r.map_in.empty() && !r.protect.empty())
@@ -126,7 +127,8 @@ int run_align(const AlignRequest& r) {
         nlohmann::json segs = nlohmann::json::array();
         for (const warp::AlignmentSegment& s : al.segments) {
             const bool speech = s.speech_fraction >= kMinSpeechFraction;
-            const bool poor = speech && (s.confidence < kSegmentMinConfidence || s.residual_ms > kSegmentMaxResidualMs);
+            const bool poor =
+                speech && (s.confidence < kSegmentMinConfidence || s.residual_ms > kSegmentMaxResidualMs);
             segs.push_back({{"dub_begin", s.dub_begin},
                             {"dub_end", s.dub_end},
                             {"guide_begin", s.guide_begin},
@@ -138,10 +140,11 @@ int run_align(const AlignRequest& r) {
                             {"poor", poor}});
             if (poor) {
                 char buf[256];
-                std::snprintf(buf, sizeof buf, "dub %.2f-%.2f s: %s (confidence %.2f, residual %.0f ms)",
-                              s.dub_begin, s.dub_end,
-                              s.confidence < kSegmentMinConfidence ? "weak match" : "the map could not follow the path",
-                              s.confidence, s.residual_ms);
+                std::snprintf(
+                    buf, sizeof buf, "dub %.2f-%.2f s: %s (confidence %.2f, residual %.0f ms)", s.dub_begin,
+                    s.dub_end,
+                    s.confidence < kSegmentMinConfidence ? "weak match" : "the map could not follow the path",
+                    s.confidence, s.residual_ms);
                 warnings.push_back(buf);
             }
         }
@@ -165,13 +168,17 @@ int run_align(const AlignRequest& r) {
         report["written"] = false;
         if (!r.report.empty()) av::write_text_file(r.report, report.dump(2) + "\n");
         char buf[256];
-        std::snprintf(buf, sizeof buf, "%s does not match %s: confidence %.2f (below %.2f); nothing written "
-                      "(--force writes it anyway)", r.dub.c_str(), r.guide.c_str(), confidence, r.min_confidence);
+        std::snprintf(buf, sizeof buf,
+                      "%s does not match %s: confidence %.2f (below %.2f); nothing written "
+                      "(--force writes it anyway)",
+                      r.dub.c_str(), r.guide.c_str(), confidence, r.min_confidence);
         throw av::Error(buf);
     }
     if (!matched) {
         char buf[128];
-        std::snprintf(buf, sizeof buf, "the dub does not match the guide (confidence %.2f); written because of --force", confidence);
+        std::snprintf(buf, sizeof buf,
+                      "the dub does not match the guide (confidence %.2f); written because of --force",
+                      confidence);
         warnings.push_back(buf);
     }
 
@@ -183,7 +190,8 @@ int run_align(const AlignRequest& r) {
     params.threads = threads_or_default(r.threads);
     if (!r.map_in.empty()) params.before_commit = [&](float peak) { refuse_silence(r.dub, "dub", peak); };
     const AudioFileWarpResult done = warp_audio_file(
-        dub, r.output, warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames), output_frames, params);
+        dub, r.output, warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames),
+        output_frames, params);
     const double t_warp = clock.lap_ms() - done.write_ms;
     const warp::StretchStats& stats = done.stats;
     const av::AudioWriteResult& written = done.written;
@@ -212,15 +220,16 @@ int run_align(const AlignRequest& r) {
     report["jumps"] = stats.jumps;
     report["sections"] = stats.sections;
     report["timing_ms"] = {{"read", t_read}, {"features", t_features}, {"dtw", t_dtw},
-                           {"warp", t_warp}, {"write", t_write}, {"total", clock.total_ms()}};
+                           {"warp", t_warp}, {"write", t_write},       {"total", clock.total_ms()}};
     if (!r.report.empty()) av::write_text_file(r.report, report.dump(2) + "\n");
 
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
-    std::printf("%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
-                "confidence %.2f, %zu poor segment%s; %.0f ms\n",
-                r.dub.c_str(), r.output.c_str(), r.guide.c_str(), dub_seconds, out_seconds, guide_seconds,
-                map.min_rate(), map.max_rate(), confidence, warnings.size() - (matched ? 0 : 1),
-                warnings.size() - (matched ? 0 : 1) == 1 ? "" : "s", clock.total_ms());
+    std::printf(
+        "%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
+        "confidence %.2f, %zu poor segment%s; %.0f ms\n",
+        r.dub.c_str(), r.output.c_str(), r.guide.c_str(), dub_seconds, out_seconds, guide_seconds,
+        map.min_rate(), map.max_rate(), confidence, warnings.size() - (matched ? 0 : 1),
+        warnings.size() - (matched ? 0 : 1) == 1 ? "" : "s", clock.total_ms());
     if (!r.retime_motion.empty())
         std::printf("%s -> %s: retimed to follow the dub, %zu -> %zu frames at %s fps\n",
                     r.retime_motion[0].c_str(), r.retime_motion[1].c_str(), retimed.input_frames,
@@ -235,11 +244,16 @@ RunCommand add_align_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("align", "Warp DUB so that its timing follows GUIDE (dubbing, lip-sync)");
     cmd->add_option("GUIDE", req->guide, "guide take: audio, or a video whose audio is used")->required();
     cmd->add_option("DUB", req->dub, "the take to warp: audio, or the audio of a video")->required();
-    cmd->add_option("OUT", req->output, "warped dub (audio; the container follows the extension)")->required();
-    cmd->add_option("--max-shift", req->max_shift, "how far (s) the timing may wander from a uniform fit")->capture_default_str()
+    cmd->add_option("OUT", req->output, "warped dub (audio; the container follows the extension)")
+        ->required();
+    cmd->add_option("--max-shift", req->max_shift, "how far (s) the timing may wander from a uniform fit")
+        ->capture_default_str()
         ->type_name("S");
-    cmd->add_option("--max-rate", req->max_rate, "largest local stretch or squeeze, > 1, <= 4")->capture_default_str()->type_name("R");
-    cmd->add_option("--map-out", req->map_out, "write the map dub time -> guide time (CSV, or JSON by extension)")
+    cmd->add_option("--max-rate", req->max_rate, "largest local stretch or squeeze, > 1, <= 4")
+        ->capture_default_str()
+        ->type_name("R");
+    cmd->add_option("--map-out", req->map_out,
+                    "write the map dub time -> guide time (CSV, or JSON by extension)")
         ->type_name("F.csv|F.json");
     cmd->add_option("--map-in", req->map_in, "apply this saved map instead of aligning")->type_name("F");
     cmd->add_option("--protect", req->protect, "keep this region of the dub (seconds) at rate 1; repeatable")
@@ -250,7 +264,8 @@ RunCommand add_align_command(CLI::App& app) {
         ->type_name("IN OUT");
     cmd->add_option("--report", req->report, "write the alignment, its quality and timings as JSON")
         ->type_name("F.json");
-    cmd->add_option("--min-confidence", req->min_confidence, "below this the dub is taken as unrelated")->capture_default_str();
+    cmd->add_option("--min-confidence", req->min_confidence, "below this the dub is taken as unrelated")
+        ->capture_default_str();
     cmd->add_flag("--force", req->force, "write the output even when the dub does not match the guide");
     add_threads_option(cmd, req->threads);
     return [req]() { return run_align(*req); };

@@ -120,8 +120,9 @@ namespace {
 // `in` (a fresh pass) through `process(source, sink)` into `output` in the input's sample format:
 // the writer, the peak check before the rename, and the counts every audio file command reports.
 template <class Process>
-AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& output, std::size_t expected_frames,
-                                       const AudioFileWarpParams& params, Process process) {
+AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& output,
+                                       std::size_t expected_frames, const AudioFileWarpParams& params,
+                                       Process process) {
     const av::AudioInfo& info = in.info();
     if (output != "-") av::audio_format_for_path(output, info.format);  // an unwritable format fails first
     av::AudioWriter writer(output, info.format, info.channels, info.rate);
@@ -150,8 +151,9 @@ AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& ou
 
 }  // namespace
 
-AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output, const warp::OutputClock& clock,
-                                    std::size_t expected_frames, const AudioFileWarpParams& params) {
+AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output,
+                                    const warp::OutputClock& clock, std::size_t expected_frames,
+                                    const AudioFileWarpParams& params) {
     const av::AudioInfo& info = in.info();
     warp::SectionParams sections;
     sections.threads = std::max(1u, params.threads);
@@ -160,25 +162,26 @@ AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& outpu
     // arena of their own per thread would fault in and keep a second copy of a section's buffers.
     if (sections.threads > 1) mallopt(M_ARENA_MAX, 1);
 #endif
-    return process_audio_file(in, output, expected_frames, params,
-                              [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
-                                  warp::AudioStretcher stretcher(info.channels, info.rate, clock, params.analysis,
-                                                                 sections);
-                                  stretcher.run(source, sink);
-                                  result.input_frames = static_cast<std::size_t>(stretcher.input_frames());
-                                  result.stats = stretcher.stats();
-                              });
+    return process_audio_file(
+        in, output, expected_frames, params,
+        [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
+            warp::AudioStretcher stretcher(info.channels, info.rate, clock, params.analysis, sections);
+            stretcher.run(source, sink);
+            result.input_frames = static_cast<std::size_t>(stretcher.input_frames());
+            result.stats = stretcher.stats();
+        });
 }
 
-AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output, const warp::TimeMap& map,
-                                         std::size_t output_frames, const AudioFileWarpParams& params) {
+AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output,
+                                         const warp::TimeMap& map, std::size_t output_frames,
+                                         const AudioFileWarpParams& params) {
     const av::AudioInfo& info = in.info();
-    return process_audio_file(in, output, output_frames, params,
-                              [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
-                                  warp::varispeed(source, info.channels, info.frames, info.rate, map, output_frames,
-                                                  sink);
-                                  result.input_frames = info.frames;
-                              });
+    return process_audio_file(
+        in, output, output_frames, params,
+        [&](warp::AudioSource& source, warp::AudioSink& sink, AudioFileWarpResult& result) {
+            warp::varispeed(source, info.channels, info.frames, info.rate, map, output_frames, sink);
+            result.input_frames = info.frames;
+        });
 }
 
 }  // namespace tfwarp

@@ -68,13 +68,15 @@ struct AudioFileWarpResult {
 // `in` (a fresh pass) warped by `clock` into `output` ("-": standard output), in the input's
 // sample format. `expected_frames` (0: unknown) reserves the output's disk space and is checked
 // against what the warp produced.
-AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output, const warp::OutputClock& clock,
-                                    std::size_t expected_frames, const AudioFileWarpParams& params = {});
+AudioFileWarpResult warp_audio_file(AudioFileInput& in, const std::string& output,
+                                    const warp::OutputClock& clock, std::size_t expected_frames,
+                                    const AudioFileWarpParams& params = {});
 
 // `in` (a fresh pass) played at the speed of `map` (input -> output seconds), the pitch following
 // (warp::varispeed), into exactly `output_frames` frames of `output`; params.analysis and
 // params.threads do not apply.
-AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output, const warp::TimeMap& map,
-                                         std::size_t output_frames, const AudioFileWarpParams& params = {});
+AudioFileWarpResult varispeed_audio_file(AudioFileInput& in, const std::string& output,
+                                         const warp::TimeMap& map, std::size_t output_frames,
+                                         const AudioFileWarpParams& params = {});
 
 }  // namespace tfwarp

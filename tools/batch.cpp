@@ -65,7 +65,8 @@ int run_batch(const BatchRequest& req) {
     for (std::size_t i = 0; i < jobs.size(); ++i)
         if (i % shard_count == shard_index) mine.push_back(std::move(jobs[i]));
     for (const av::JobLine& job : mine)
-        if (job.args.front() == "batch") throw av::Error(req.jobs + ":" + std::to_string(job.line) + ": a job may not be a batch");
+        if (job.args.front() == "batch")
+            throw av::Error(req.jobs + ":" + std::to_string(job.line) + ": a job may not be a batch");
 
     unsigned threads = req.threads ? req.threads : usable_cores();
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
@@ -91,8 +92,8 @@ int run_batch(const BatchRequest& req) {
             const std::size_t finished = ++done;
             if (!req.quiet || !out.ok) {
                 std::lock_guard<std::mutex> lock(print_mutex);
-                std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished, mine.size(),
-                             mine[i].line, out.ok ? "ok" : "FAILED", out.seconds,
+                std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished,
+                             mine.size(), mine[i].line, out.ok ? "ok" : "FAILED", out.seconds,
                              out.ok ? "" : ": ", out.message.c_str());
             }
         }
@@ -119,8 +120,10 @@ RunCommand add_batch_command(CLI::App& app) {
     auto req = std::make_shared<BatchRequest>();
     CLI::App* cmd = app.add_subcommand("batch", "Run many tfwarp jobs from a CSV file on all cores");
     cmd->add_option("JOBS", req->jobs, "CSV: command,input,output,options per line")->required();
-    cmd->add_option("-j,--jobs", req->threads, "Threads (default: every core this process may use)")->check(CLI::Range(1u, 1024u));
-    cmd->add_option("--shard", req->shard, "Run only job K of every N (K/N, 0-based), for cluster array jobs");
+    cmd->add_option("-j,--jobs", req->threads, "Threads (default: every core this process may use)")
+        ->check(CLI::Range(1u, 1024u));
+    cmd->add_option("--shard", req->shard,
+                    "Run only job K of every N (K/N, 0-based), for cluster array jobs");
     cmd->add_flag("-q,--quiet", req->quiet, "Report only failed jobs while running");
     return [req]() { return run_batch(*req); };
 }

@@ -17,34 +17,34 @@ using RunCommand = std::function<int()>;
 
 struct StretchRequest {
     std::string input, output;
-    std::optional<double> factor;         // output duration = factor x input duration
-    std::optional<double> duration;       // output seconds (alone, or with timemap)
-    std::optional<long long> length;      // output frames
-    std::optional<std::string> timemap;   // CSV/JSON time map file
-    long long window = 0;                 // > 0: fixed window of this many frames
-    std::string report;                   // JSON report path, empty = none
-    int stream = -1;                      // audio: container stream (--stream N), -1 = best
+    std::optional<double> factor;        // output duration = factor x input duration
+    std::optional<double> duration;      // output seconds (alone, or with timemap)
+    std::optional<long long> length;     // output frames
+    std::optional<std::string> timemap;  // CSV/JSON time map file
+    long long window = 0;                // > 0: fixed window of this many frames
+    std::string report;                  // JSON report path, empty = none
+    int stream = -1;                     // audio: container stream (--stream N), -1 = best
     // Motion only (motion_commands.cpp):
-    std::string root = "travel";          // travel | inplace
-    std::string groups;                   // joint groups JSON, empty = automatic
-    std::string method = "lct";           // lct | resample
-    std::string feet = "lock";            // lock | free (planted feet held after the warp)
-    bool quiet = false;                   // no summary line (a step inside another command)
-    unsigned threads = 0;                 // --threads; 0 = threads_or_default
+    std::string root = "travel";  // travel | inplace
+    std::string groups;           // joint groups JSON, empty = automatic
+    std::string method = "lct";   // lct | resample
+    std::string feet = "lock";    // lock | free (planted feet held after the warp)
+    bool quiet = false;           // no summary line (a step inside another command)
+    unsigned threads = 0;         // --threads; 0 = threads_or_default
 };
 
 struct CycleRequest {
     std::string input;
     bool json = false;
     std::optional<double> min_seconds, max_seconds;  // search range; defaults per stream kind
-    int stream = -1;                      // audio: container stream (--stream N), -1 = best
-    unsigned threads = 0;                 // --threads; 0 = threads_or_default
+    int stream = -1;                                 // audio: container stream (--stream N), -1 = best
+    unsigned threads = 0;                            // --threads; 0 = threads_or_default
 };
 
 struct InfoRequest {
     std::string input;
     bool json = false;
-    int stream = -1;                      // audio: container stream (--stream N), -1 = best
+    int stream = -1;  // audio: container stream (--stream N), -1 = best
 };
 
 RunCommand add_stretch_command(CLI::App& app);

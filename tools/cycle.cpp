@@ -11,8 +11,8 @@
 #include "motion_commands.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
-#include "worker_threads.hpp"
 #include "warp/cycle.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
@@ -24,8 +24,8 @@ int run_cycle_audio(const CycleRequest& r) {
     warp::CycleParams params;
     params.min_seconds = r.min_seconds.value_or(kAudioMinSeconds);
     params.max_seconds = r.max_seconds.value_or(kAudioMaxSeconds);
-    if (!(std::isfinite(params.min_seconds) && std::isfinite(params.max_seconds) &&
-          params.min_seconds > 0 && params.min_seconds < params.max_seconds))
+    if (!(std::isfinite(params.min_seconds) && std::isfinite(params.max_seconds) && params.min_seconds > 0 &&
+          params.min_seconds < params.max_seconds))
         throw av::Error("the search range --min-seconds " + format_number(params.min_seconds) +
                         " .. --max-seconds " + format_number(params.max_seconds) +
                         " must be positive and increasing");
@@ -53,9 +53,9 @@ int run_cycle_audio(const CycleRequest& r) {
         std::printf("%s: cycle %.2f samples (%.3f ms, %.1f Hz), confidence %.2f\n", r.input.c_str(),
                     cycle.frames, cycle.seconds * 1000.0, 1.0 / cycle.seconds, cycle.confidence);
     } else {
-        std::printf("%s: no clear cycle between %s and %s s (best confidence %.2f)\n",
-                    r.input.c_str(), format_number(params.min_seconds).c_str(),
-                    format_number(params.max_seconds).c_str(), cycle.confidence);
+        std::printf("%s: no clear cycle between %s and %s s (best confidence %.2f)\n", r.input.c_str(),
+                    format_number(params.min_seconds).c_str(), format_number(params.max_seconds).c_str(),
+                    cycle.confidence);
     }
     return 0;
 }
@@ -68,7 +68,8 @@ RunCommand add_cycle_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("cycle", "Detect the fundamental cycle (period) of IN");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON: found, cycle_samples, cycle_seconds, confidence");
-    cmd->add_option("--stream", req->stream, "audio: stream N of the input container (as ffprobe numbers them)")
+    cmd->add_option("--stream", req->stream,
+                    "audio: stream N of the input container (as ffprobe numbers them)")
         ->type_name("N");
     auto* min_opt = cmd->add_option("--min-seconds", *lo, "shortest cycle searched (audio: 0.002)");
     auto* max_opt = cmd->add_option("--max-seconds", *hi, "longest cycle searched (audio: 0.05)");

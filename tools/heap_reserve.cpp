@@ -19,7 +19,8 @@ void reserve_heap_with_huge_pages(std::size_t bytes) {
     constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
     constexpr std::size_t kMaxTrim = std::size_t{1} << 30;  // M_TRIM_THRESHOLD is an int
     bytes = std::min(bytes, kMaxTrim);
-    if (bytes > (std::size_t{256} << 20)) mallopt(M_TRIM_THRESHOLD, static_cast<int>(bytes + (std::size_t{64} << 20)));
+    if (bytes > (std::size_t{256} << 20))
+        mallopt(M_TRIM_THRESHOLD, static_cast<int>(bytes + (std::size_t{64} << 20)));
     std::vector<void*> blocks;
     for (std::size_t got = 0; got < bytes; got += kBlock) {
         void* b = std::malloc(std::min(kBlock, bytes - got));
@@ -58,7 +59,8 @@ void prepare_heap_for_motion(std::uintmax_t file_bytes) {
     // The float channels of a BVH take about half its text; the input's channels and curves
     // and an output twice as long (channels and curves) are about 3 times the text.
     const std::uintmax_t want = 3 * file_bytes + (std::uintmax_t{64} << 20);
-    reserve_heap_with_huge_pages(static_cast<std::size_t>(std::min<std::uintmax_t>(want, std::uintmax_t{1} << 30)));
+    reserve_heap_with_huge_pages(
+        static_cast<std::size_t>(std::min<std::uintmax_t>(want, std::uintmax_t{1} << 30)));
 }
 
 }  // namespace tfwarp

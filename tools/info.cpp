@@ -40,7 +40,8 @@ RunCommand add_info_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("info", "Print duration, rate, channels and format of IN");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON");
-    cmd->add_option("--stream", req->stream, "audio: stream N of the input container (as ffprobe numbers them)")
+    cmd->add_option("--stream", req->stream,
+                    "audio: stream N of the input container (as ffprobe numbers them)")
         ->type_name("N");
     return [req]() {
         if (is_motion_path(req->input)) return run_info_motion(*req);

@@ -15,7 +15,9 @@ RunCommand add_loop_command(CLI::App& app) {
     cmd->add_option("--cycles", req->cycles, "whole cycles in the loop (default 2)")->type_name("K");
     cmd->add_option("--root", req->root, "root travel per cycle kept (travel) or removed (inplace)")
         ->check(CLI::IsMember({"travel", "inplace"}));
-    cmd->add_option("--feet", req->feet, "planted feet kept planted (lock, default: a contact sliding over twice the input's is held by leg IK) or left as warped (free)")
+    cmd->add_option("--feet", req->feet,
+                    "planted feet kept planted (lock, default: a contact sliding over twice the input's is "
+                    "held by leg IK) or left as warped (free)")
         ->check(CLI::IsMember({"lock", "free"}));
     cmd->add_option("--window", req->window, "cycle length in frames (default: detected)")->type_name("N");
     cmd->add_option("--groups", req->groups, "joint groups {\"name\": [joints]}")->type_name("FILE.json");

@@ -41,9 +41,10 @@ int main(int argc, char** argv) {
 #endif
     av::install_interrupt_cleanup();
 
-    CLI::App app{"Time x frequency warping of audio and motion: change durations exactly, "
-                 "keep pitch and texture.",
-                 "tfwarp"};
+    CLI::App app{
+        "Time x frequency warping of audio and motion: change durations exactly, "
+        "keep pitch and texture.",
+        "tfwarp"};
     app.set_version_flag("--version", std::string("tfwarp ") + TFWARP_VERSION);
     app.require_subcommand(1);
 

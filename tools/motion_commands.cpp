@@ -17,13 +17,13 @@
 #include "heap_reserve.hpp"
 #include "stopwatch.hpp"
 #include "stretch_target.hpp"
-#include "worker_threads.hpp"
 #include "warp/error.hpp"
 #include "warp/foot_lock.hpp"
 #include "warp/heading.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_plan.hpp"
 #include "warp/turn_budget.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
@@ -71,7 +71,8 @@ LoadedMotion load_motion(const std::string& path, const std::string& root, const
     }
     if (!groups_file.empty()) {
         try {
-            m.grouping = warp::explicit_joint_groups(m.stream.skeleton, av::read_joint_groups_json(groups_file));
+            m.grouping =
+                warp::explicit_joint_groups(m.stream.skeleton, av::read_joint_groups_json(groups_file));
         } catch (const warp::Error& e) {
             throw av::Error(groups_file + ": " + e.what());
         }
@@ -134,7 +135,8 @@ std::string window_note(const warp::MotionAnalysis& a, const std::string& fixed_
 int run_stretch_motion(const StretchRequest& r) {
     check_stretch_options(r);
     av::check_output_path(r.input, r.output);
-    if (r.method != "lct" && r.method != "resample") throw av::Error("--method " + r.method + ": expected lct or resample");
+    if (r.method != "lct" && r.method != "resample")
+        throw av::Error("--method " + r.method + ": expected lct or resample");
     Stopwatch clock;
     LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     clock.lap_ms();
@@ -153,7 +155,8 @@ int run_stretch_motion(const StretchRequest& r) {
     // the motion now; writing needs only the layout).
     const warp::FootContactLegs legs = contact_legs(r.feet, r.method == "lct", m);
     for (std::size_t c = 0; c < m.stream.raw.channels.size(); ++c)
-        if (!(c < legs.channels.size() && legs.channels[c])) std::vector<float>().swap(m.stream.raw.channels[c]);
+        if (!(c < legs.channels.size() && legs.channels[c]))
+            std::vector<float>().swap(m.stream.raw.channels[c]);
     std::future<warp::FootContactReference> feet_job =
         std::async(params.threads > 1 ? std::launch::async : std::launch::deferred,
                    [&] { return foot_reference(legs, m); });
@@ -172,7 +175,8 @@ int run_stretch_motion(const StretchRequest& r) {
         // The input's curves are released as the output is made, which reuses their memory; only
         // its turning rate is read again (the turn kept, the report).
         std::vector<bool> keep(m.curves.layout.curves.size());
-        for (std::size_t c = 0; c < keep.size(); ++c) keep[c] = m.curves.layout.curves[c].kind == warp::CurveKind::RootTurn;
+        for (std::size_t c = 0; c < keep.size(); ++c)
+            keep[c] = m.curves.layout.curves[c].kind == warp::CurveKind::RootTurn;
         warp::MotionWarp w = warp::warp_motion_releasing_input(m.curves.track, keep, analysis, target.map,
                                                                target.output_frames, params);
         out_curves = std::move(w.curves);  // not a copy: 150 MB for a long clip
@@ -191,8 +195,9 @@ int run_stretch_motion(const StretchRequest& r) {
     warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, std::move(out_curves));
     const double t_euler = clock.lap_ms();
     const double root_shift = warp::plant_stance_feet(raw, m.stream.skeleton, m.curves.layout, turn);
-    const warp::FootLockReport held = warp::lock_feet(raw, m.stream.skeleton, feet, m.curves.layout.params.root,
-                                                      m.curves.layout.travel_joint, false, source);
+    const warp::FootLockReport held =
+        warp::lock_feet(raw, m.stream.skeleton, feet, m.curves.layout.params.root,
+                        m.curves.layout.travel_joint, false, source);
     const double t_feet = clock.lap_ms();
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
     const double t_write = clock.lap_ms();
@@ -201,13 +206,14 @@ int run_stretch_motion(const StretchRequest& r) {
     const double turn_in = warp::total_turn_degrees(m.curves.layout, curves);
     // Said when the copies could not carry the difference (or the turn was kept out of them).
     if (!r.quiet && turn.applied)
-        std::fprintf(stderr,
-                     "tfwarp: note: the repeated cycles turn too (%.0f degrees where the input turns %.0f); their "
-                     "turn was taken out, so the output turns %.0f degrees\n",
-                     turn.planned_degrees, turn_in, turn_out);
+        std::fprintf(
+            stderr,
+            "tfwarp: note: the repeated cycles turn too (%.0f degrees where the input turns %.0f); their "
+            "turn was taken out, so the output turns %.0f degrees\n",
+            turn.planned_degrees, turn_in, turn_out);
     else if (!r.quiet && std::abs(turn_out - turn_in) > 45.0)
-        std::fprintf(stderr, "tfwarp: note: the output turns %.0f degrees where the input turns %.0f\n", turn_out,
-                     turn_in);
+        std::fprintf(stderr, "tfwarp: note: the output turns %.0f degrees where the input turns %.0f\n",
+                     turn_out, turn_in);
     if (!r.report.empty()) {
         nlohmann::json report;
         report["input"] = r.input;
@@ -237,18 +243,20 @@ int run_stretch_motion(const StretchRequest& r) {
         report["foot_contacts_held"] = held.held;
         report["foot_frames_changed"] = held.frames_changed;
         // Stages in order; "total" also holds the checks before the read.
-        report["timing_ms"] = {{"read", m.read_ms},   {"curves", m.curves_ms}, {"analyse", t_analyse},
-                               {"warp", t_warp},      {"euler", t_euler},      {"feet", t_feet},
-                               {"write", t_write},    {"total", clock.total_ms()}};
+        report["timing_ms"] = {{"read", m.read_ms}, {"curves", m.curves_ms},    {"analyse", t_analyse},
+                               {"warp", t_warp},    {"euler", t_euler},         {"feet", t_feet},
+                               {"write", t_write},  {"total", clock.total_ms()}};
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
     if (!r.quiet) {
         std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
-                    r.output.c_str(), input_frames, raw.frames(), format_number(curves.rate).c_str(), input_seconds,
-                    raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "", 
-                    r.method == "resample" ? "" : (std::to_string(analysis.partition.window_count()) + " windows in, " +
-                                                    std::to_string(output_windows) + " out, " + std::to_string(jumps) +
-                                                    " jumps").c_str());
+                    r.output.c_str(), input_frames, raw.frames(), format_number(curves.rate).c_str(),
+                    input_seconds, raw.seconds(), note.c_str(), r.method == "resample" ? "resampled" : "",
+                    r.method == "resample"
+                        ? ""
+                        : (std::to_string(analysis.partition.window_count()) + " windows in, " +
+                           std::to_string(output_windows) + " out, " + std::to_string(jumps) + " jumps")
+                              .c_str());
     }
     return 0;
 }
@@ -267,7 +275,8 @@ int run_cycle_motion(const CycleRequest& r) {
         out["input"] = r.input;
         out["rate"] = rate;
         out["frames"] = m.curves.track.frames();
-        out["groups_from"] = m.stream.skeleton.joints.empty() ? "curves" : warp::group_source_name(m.grouping.source);
+        out["groups_from"] =
+            m.stream.skeleton.joints.empty() ? "curves" : warp::group_source_name(m.grouping.source);
         out["found"] = a.cycle_found;
         out["cycle_frames"] = a.cycle_found ? a.cycle_frames : 0.0;
         out["cycle_seconds"] = a.cycle_found ? a.cycle_frames / rate : 0.0;
@@ -286,17 +295,20 @@ int run_cycle_motion(const CycleRequest& r) {
     }
     for (const warp::GroupCycle& g : a.groups) {
         if (g.cycle.found)
-            std::printf("%-10s cycle %6.2f frames (%.3f s), confidence %.2f\n", g.group.name.c_str(), g.cycle.frames,
-                        g.cycle.seconds, g.cycle.confidence);
+            std::printf("%-10s cycle %6.2f frames (%.3f s), confidence %.2f\n", g.group.name.c_str(),
+                        g.cycle.frames, g.cycle.seconds, g.cycle.confidence);
         else
-            std::printf("%-10s no clear cycle (best confidence %.2f)\n", g.group.name.c_str(), g.cycle.confidence);
+            std::printf("%-10s no clear cycle (best confidence %.2f)\n", g.group.name.c_str(),
+                        g.cycle.confidence);
     }
     if (a.cycle_found)
-        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", r.input.c_str(), a.cycle_frames,
-                    a.cycle_frames / rate, format_number(rate).c_str(), a.groups[a.driving_group].group.name.c_str());
+        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", r.input.c_str(),
+                    a.cycle_frames, a.cycle_frames / rate, format_number(rate).c_str(),
+                    a.groups[a.driving_group].group.name.c_str());
     else
         std::printf("%s: no clear cycle between %s and %s s\n", r.input.c_str(),
-                    format_number(params.cycle.min_seconds).c_str(), format_number(params.cycle.max_seconds).c_str());
+                    format_number(params.cycle.min_seconds).c_str(),
+                    format_number(params.cycle.max_seconds).c_str());
     return 0;
 }
 
@@ -319,46 +331,53 @@ int run_info_motion(const InfoRequest& r) {
     } else {
         std::printf("%s: motion (%s), %.3f s, %zu frames at %s fps, %zu channels%s\n", r.input.c_str(),
                     bvh ? "BVH" : "CSV", s.raw.seconds(), s.raw.frames(), format_number(s.raw.rate).c_str(),
-                    s.raw.channel_count(), bvh ? (", " + std::to_string(s.bvh.joints.size()) + " joints").c_str() : "");
+                    s.raw.channel_count(),
+                    bvh ? (", " + std::to_string(s.bvh.joints.size()) + " joints").c_str() : "");
     }
     return 0;
 }
 
 int run_loop_motion(const LoopRequest& r) {
-    if (r.cycles < 1 || r.cycles > 1000) throw av::Error("--cycles " + std::to_string(r.cycles) + " must be 1 .. 1000");
+    if (r.cycles < 1 || r.cycles > 1000)
+        throw av::Error("--cycles " + std::to_string(r.cycles) + " must be 1 .. 1000");
     av::check_output_path(r.input, r.output);
     const LoadedMotion m = load_motion(r.input, r.root, r.groups, threads_or_default(r.threads));
     const warp::Track& curves = m.curves.track;
     const warp::MotionPlanParams params = plan_params(r.window, m.curves);
     const warp::MotionAnalysis analysis = warp::analyse_motion(curves, m.groups, params);
     if (!analysis.cycle_found && r.window == 0)
-        throw av::Error(r.input + ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
-                                  "loop windows of N frames anyway");
-    const warp::MotionLoop loop = warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
+        throw av::Error(r.input +
+                        ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
+                        "loop windows of N frames anyway");
+    const warp::MotionLoop loop =
+        warp::loop_motion(curves, analysis, static_cast<std::size_t>(r.cycles), params);
     warp::Track raw = warp::curves_to_motion(m.stream.skeleton, m.curves.layout, loop.curves);
-    warp::lock_feet(raw, m.stream.skeleton, foot_reference(contact_legs(r.feet, true, m), m), m.curves.layout.params.root,
-                    m.curves.layout.travel_joint, true,
-                    warp::loop_sources(loop.begin, loop.distinct, loop.cycles, raw.frames(), curves.frames()));
+    warp::lock_feet(
+        raw, m.stream.skeleton, foot_reference(contact_legs(r.feet, true, m), m), m.curves.layout.params.root,
+        m.curves.layout.travel_joint, true,
+        warp::loop_sources(loop.begin, loop.distinct, loop.cycles, raw.frames(), curves.frames()));
     av::write_motion(r.output, m.stream, raw, m.curves.layout.params.threads);
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
     // The loop's length follows the measured cycle (126.4 frames for 4 of 31.6 round to 127),
     // so say the frames a cycle it really has, not the window's whole-frame length.
-    std::printf("%s -> %s: %lld cycle%s%s from frame %zu, %zu frames (%.2f a cycle) at %s fps (%.3f s), %s%s\n",
-                r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s",
-                loop.distinct < loop.cycles ? " (the input's best cycle, repeated: it holds fewer)" : "", loop.begin, raw.frames(),
-                static_cast<double>(raw.frames()) / static_cast<double>(r.cycles), format_number(raw.rate).c_str(),
-                raw.seconds(),
-                window_note(analysis, "--window", r.window > 0).c_str(), root_note.c_str());
+    std::printf(
+        "%s -> %s: %lld cycle%s%s from frame %zu, %zu frames (%.2f a cycle) at %s fps (%.3f s), %s%s\n",
+        r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s",
+        loop.distinct < loop.cycles ? " (the input's best cycle, repeated: it holds fewer)" : "", loop.begin,
+        raw.frames(), static_cast<double>(raw.frames()) / static_cast<double>(r.cycles),
+        format_number(raw.rate).c_str(), raw.seconds(),
+        window_note(analysis, "--window", r.window > 0).c_str(), root_note.c_str());
     // Travel keeps the cycles' turn as it keeps their travel: a loop of a walk round a corner,
     // played on repeat frame by frame, snaps its heading back at the wrap as it does its
     // position. Said, since only its position is expected to.
     const double turn = warp::total_turn_degrees(m.curves.layout, loop.curves);
     if (std::abs(turn) > 45.0)
-        std::fprintf(stderr,
-                     "tfwarp: note: the loop turns %.0f degrees (its cycles turn, as the input does there): "
-                     "played on repeat its heading snaps back at the wrap unless the player carries the root's "
-                     "motion on; --root inplace makes a loop that does not turn\n",
-                     turn);
+        std::fprintf(
+            stderr,
+            "tfwarp: note: the loop turns %.0f degrees (its cycles turn, as the input does there): "
+            "played on repeat its heading snaps back at the wrap unless the player carries the root's "
+            "motion on; --root inplace makes a loop that does not turn\n",
+            turn);
     return 0;
 }
 

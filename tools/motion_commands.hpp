@@ -10,12 +10,12 @@ namespace tfwarp {
 
 struct LoopRequest {
     std::string input, output;
-    long long cycles = 2;        // whole cycles in the loop
-    std::string root = "travel"; // travel | inplace
-    long long window = 0;        // > 0: cycle length in frames (needed when none is found)
-    std::string groups;          // joint groups JSON, empty = automatic
-    std::string feet = "lock";   // lock | free (planted feet held at the wrap and joins)
-    unsigned threads = 0;        // --threads; 0 = threads_or_default
+    long long cycles = 2;         // whole cycles in the loop
+    std::string root = "travel";  // travel | inplace
+    long long window = 0;         // > 0: cycle length in frames (needed when none is found)
+    std::string groups;           // joint groups JSON, empty = automatic
+    std::string feet = "lock";    // lock | free (planted feet held at the wrap and joins)
+    unsigned threads = 0;         // --threads; 0 = threads_or_default
 };
 
 int run_stretch_motion(const StretchRequest& request);

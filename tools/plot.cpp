@@ -10,11 +10,11 @@
 #include <memory>
 #include <numeric>
 
-#include "av/audio_input.hpp"
 #include "av/atomic_file.hpp"
+#include "av/audio_input.hpp"
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
 #include "av/media_plugin.hpp"
+#include "av/motion_stream.hpp"
 #include "commands.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
@@ -37,15 +37,16 @@ struct PlotRequest {
 };
 
 const av::Rgba kBefore{0.15, 0.4, 0.75, 1}, kAfter{0.1, 0.55, 0.3, 1};
-const av::Rgba kPalette[] = {{0.15, 0.4, 0.75, 1}, {0.85, 0.45, 0.1, 1}, {0.2, 0.6, 0.3, 1}, {0.6, 0.3, 0.7, 1}};
+const av::Rgba kPalette[] = {
+    {0.15, 0.4, 0.75, 1}, {0.85, 0.45, 0.1, 1}, {0.2, 0.6, 0.3, 1}, {0.6, 0.3, 0.7, 1}};
 constexpr double kDegrees = 180.0 / 3.14159265358979323846;
 
 // One stream, reduced to what is plotted.
 struct Loaded {
     bool motion = false;
     double rate = 0;
-    std::vector<float> mono;              // audio: the mix
-    av::MotionStream stream;              // motion
+    std::vector<float> mono;  // audio: the mix
+    av::MotionStream stream;  // motion
     warp::MotionCurves curves;
     std::vector<warp::ChannelGroup> groups;
 };
@@ -127,7 +128,8 @@ Windows analyse(const Loaded& l, long long window) {
 
 std::vector<double> bound_seconds(const warp::Partition& p, double rate) {
     std::vector<double> s;
-    for (std::size_t k = 1; k + 1 < p.bounds.size(); ++k) s.push_back(static_cast<double>(p.bounds[k]) / rate);
+    for (std::size_t k = 1; k + 1 < p.bounds.size(); ++k)
+        s.push_back(static_cast<double>(p.bounds[k]) / rate);
     return s;
 }
 
@@ -145,7 +147,8 @@ std::vector<std::size_t> chosen_curves(const Loaded& l, const Windows& w) {
         const double s = *hi - *lo;
         return l.curves.layout.curves[c].kind == warp::CurveKind::RotationVector ? s * kDegrees : 0.01 * s;
     };
-    std::sort(candidates.begin(), candidates.end(), [&](std::size_t a, std::size_t b) { return spread(a) > spread(b); });
+    std::sort(candidates.begin(), candidates.end(),
+              [&](std::size_t a, std::size_t b) { return spread(a) > spread(b); });
     if (candidates.size() > 3) candidates.resize(3);
     return candidates;
 }
@@ -154,13 +157,19 @@ std::string curve_name(const Loaded& l, std::size_t c) {
     const warp::Curve& k = l.curves.layout.curves[c];
     std::string joint = k.joint >= 0 ? l.stream.skeleton.joints[static_cast<std::size_t>(k.joint)].name : "";
     switch (k.kind) {
-        case warp::CurveKind::RotationVector: return joint + " " + std::string(1, "xyz"[k.component]) + " (rot. vector)";
-        case warp::CurveKind::RootForward: return joint + " forward speed";
-        case warp::CurveKind::RootSideways: return joint + " sideways speed";
-        case warp::CurveKind::RootTurn: return joint + " turn rate";
-        default: return l.motion && !l.stream.csv.names.empty() && k.column >= 0 && static_cast<std::size_t>(k.column) < l.stream.csv.names.size()
-                            ? l.stream.csv.names[static_cast<std::size_t>(k.column)]
-                            : joint + " channel " + std::to_string(k.column);
+        case warp::CurveKind::RotationVector:
+            return joint + " " + std::string(1, "xyz"[k.component]) + " (rot. vector)";
+        case warp::CurveKind::RootForward:
+            return joint + " forward speed";
+        case warp::CurveKind::RootSideways:
+            return joint + " sideways speed";
+        case warp::CurveKind::RootTurn:
+            return joint + " turn rate";
+        default:
+            return l.motion && !l.stream.csv.names.empty() && k.column >= 0 &&
+                           static_cast<std::size_t>(k.column) < l.stream.csv.names.size()
+                       ? l.stream.csv.names[static_cast<std::size_t>(k.column)]
+                       : joint + " channel " + std::to_string(k.column);
     }
 }
 
@@ -210,7 +219,8 @@ void add_marks(av::LinePlot& p, std::vector<double> marks, std::vector<double> j
 }
 
 void clip_marks(std::vector<double>& marks, double from, double to) {
-    marks.erase(std::remove_if(marks.begin(), marks.end(), [&](double m) { return m < from || m > to; }), marks.end());
+    marks.erase(std::remove_if(marks.begin(), marks.end(), [&](double m) { return m < from || m > to; }),
+                marks.end());
 }
 
 int run_plot(const PlotRequest& r) {
@@ -227,7 +237,8 @@ int run_plot(const PlotRequest& r) {
     std::unique_ptr<Loaded> out;
     if (!r.warped.empty()) {
         out = std::make_unique<Loaded>(load(r.warped, r.stream));
-        if (out->motion != in.motion) throw av::Error(r.warped + ": WARPED must be the same kind of stream as IN");
+        if (out->motion != in.motion)
+            throw av::Error(r.warped + ": WARPED must be the same kind of stream as IN");
         if (in.motion && out->curves.track.channel_count() != in.curves.track.channel_count())
             throw av::Error(r.warped + ": WARPED has other channels than IN (" +
                             std::to_string(out->curves.track.channel_count()) + " curves, not " +
@@ -253,11 +264,15 @@ int run_plot(const PlotRequest& r) {
         picture.panels.push_back(std::move(p));
     };
     const int panels = out ? 2 : 1;
-    auto panel = [&](int i) { return av::PanelRect{0, static_cast<double>(H) * i / panels, static_cast<double>(W), static_cast<double>(H) / panels}; };
+    auto panel = [&](int i) {
+        return av::PanelRect{0, static_cast<double>(H) * i / panels, static_cast<double>(W),
+                             static_cast<double>(H) / panels};
+    };
     const double plot_px = W - 100.0;
 
     if (r.what == "curves") {
-        const std::vector<std::size_t> chosen = in.motion ? chosen_curves(in, win) : std::vector<std::size_t>{};
+        const std::vector<std::size_t> chosen =
+            in.motion ? chosen_curves(in, win) : std::vector<std::size_t>{};
         av::LinePlot p = curves_plot(in, chosen, "input: " + base_name(r.input));
         const double seconds = frames_of(in) / in.rate;
         p.x_from = std::max(0.0, r.from);
@@ -275,7 +290,9 @@ int run_plot(const PlotRequest& r) {
             const warp::TimeMap map = warp::TimeMap::from_durations(frames_of(in) / in.rate, n_out / in.rate);
             warp::Plan plan;
             if (in.motion) {
-                plan = warp::warp_motion(in.curves.track, win.motion, map, n_out, motion_params(r.window, in.curves.layout)).plans.at(0);
+                plan = warp::warp_motion(in.curves.track, win.motion, map, n_out,
+                                         motion_params(r.window, in.curves.layout))
+                           .plans.at(0);
             } else {
                 plan = warp::plan_warp(win.partition, win.cost, map, in.rate, n_out, win.planner);
             }
@@ -294,8 +311,8 @@ int run_plot(const PlotRequest& r) {
             clip_marks(bounds, q.x_from, q.x_to);
             clip_marks(jumps, q.x_from, q.x_to);
             add_marks(q, bounds, jumps, plot_px, plan.windows.size());
-            q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) + ", " +
-                      std::to_string(plan.jump_count()) + " jumps";
+            q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) +
+                      ", " + std::to_string(plan.jump_count()) + " jumps";
             q.strong_label = "jumps (window repeated or dropped)";
             draw_line_plot(panel(1), q);
         }
@@ -314,14 +331,16 @@ int run_plot(const PlotRequest& r) {
             if (l.motion) {
                 const warp::MotionPlanParams mp = motion_params(0, l.curves.layout);
                 lo = mp.cycle.min_seconds, hi = mp.cycle.max_seconds;
-                const auto& chans = w.motion.driving_group >= 0
-                                        ? w.motion.groups[static_cast<std::size_t>(w.motion.driving_group)].group.channels
-                                        : l.groups.front().channels;
+                const auto& chans =
+                    w.motion.driving_group >= 0
+                        ? w.motion.groups[static_cast<std::size_t>(w.motion.driving_group)].group.channels
+                        : l.groups.front().channels;
                 // Constant curves (all-zero autocorrelation) would only pull the mean down.
                 std::vector<double> sum(l.curves.track.frames(), 0.0);
                 std::size_t used = 0;
                 for (std::size_t c : chans) {
-                    const auto rho = warp::autocorrelation(l.curves.track.channels[c].data(), l.curves.track.frames());
+                    const auto rho =
+                        warp::autocorrelation(l.curves.track.channels[c].data(), l.curves.track.frames());
                     if (rho.empty() || rho[0] < 0.5) continue;
                     for (std::size_t k = 0; k < sum.size(); ++k) sum[k] += rho[k];
                     ++used;
@@ -330,9 +349,11 @@ int run_plot(const PlotRequest& r) {
                 s.values.assign(sum.begin(), sum.end());
                 cycle.found = w.motion.cycle_found;
                 cycle.seconds = w.motion.cycle_frames / l.rate;
-                s.name = "mean over " + (w.motion.driving_group >= 0
-                                             ? w.motion.groups[static_cast<std::size_t>(w.motion.driving_group)].group.name
-                                             : l.groups.front().name) + " curves";
+                s.name = "mean over " +
+                         (w.motion.driving_group >= 0
+                              ? w.motion.groups[static_cast<std::size_t>(w.motion.driving_group)].group.name
+                              : l.groups.front().name) +
+                         " curves";
             } else {
                 lo = 0.002, hi = 0.05;
                 const auto rho = warp::autocorrelation(l.mono.data(), l.mono.size());
@@ -353,7 +374,8 @@ int run_plot(const PlotRequest& r) {
                 p.strong_marks.push_back(cycle.seconds);
                 p.strong_label = "cycle " + format_number(std::round(cycle.seconds * 1e4) / 1e4) + " s";
                 p.note = "cycle " + format_number(std::round(cycle.seconds * 1e4) / 1e4) + " s (" +
-                         format_number(std::round(cycle.seconds * l.rate * 10) / 10) + " frames); shaded: search range";
+                         format_number(std::round(cycle.seconds * l.rate * 10) / 10) +
+                         " frames); shaded: search range";
             } else {
                 p.note = "no clear cycle in the shaded search range";
             }
@@ -381,8 +403,8 @@ int run_plot(const PlotRequest& r) {
             p.rate = l.rate;
             p.max_frequency = l.motion ? std::min(l.rate / 2, 10.0) : std::min(l.rate / 2, 8000.0);
             for (std::size_t j = 0; j < image.partition.window_count(); ++j)
-                p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate, image.partition.end(j) / l.rate,
-                                                 image.coefficients[j]});
+                p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate,
+                                                 image.partition.end(j) / l.rate, image.coefficients[j]});
             p.dynamic_range_db = l.motion ? 60 : 80;
             draw_tf_plot(panel(i), p);
         }
@@ -399,7 +421,8 @@ int run_plot(const PlotRequest& r) {
 
 RunCommand add_plot_command(CLI::App& app) {
     auto req = std::make_shared<PlotRequest>();
-    auto* cmd = app.add_subcommand("plot", "Draw IN (and WARPED) as a PNG: curves with windows, the cycle, or the LCT image");
+    auto* cmd = app.add_subcommand(
+        "plot", "Draw IN (and WARPED) as a PNG: curves with windows, the cycle, or the LCT image");
     cmd->add_option("IN", req->input, "input: audio (any container) or motion (BVH, CSV)")->required();
     cmd->add_option("WARPED", req->warped, "the warped stream, drawn below IN");
     cmd->add_option("--png", req->png, "output picture")->type_name("FILE.png")->required();
@@ -408,7 +431,8 @@ RunCommand add_plot_command(CLI::App& app) {
     cmd->add_option("--size", req->size, "picture size WxH (default 1200x700)")->type_name("WxH");
     cmd->add_option("--from", req->from, "curves: first second of IN shown")->type_name("S");
     cmd->add_option("--to", req->to, "curves: last second of IN shown")->type_name("S");
-    cmd->add_option("--window", req->window, "fixed window (frames) instead of the adaptive/cycle one")->type_name("N");
+    cmd->add_option("--window", req->window, "fixed window (frames) instead of the adaptive/cycle one")
+        ->type_name("N");
     cmd->add_option("--stream", req->stream, "audio: stream N of the container")->type_name("N");
     return [req]() { return run_plot(*req); };
 }

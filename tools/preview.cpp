@@ -7,12 +7,12 @@
 #include <memory>
 #include <optional>
 
-#include "av/path_extension.hpp"
+#include "av/atomic_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/bvh.hpp"
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/media_plugin.hpp"
+#include "av/path_extension.hpp"
 #include "commands.hpp"
 #include "stretch_target.hpp"
 
@@ -73,7 +73,8 @@ int run_preview(const PreviewRequest& r) {
     const std::string ext = av::lowercase_extension(r.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
-    if (!(r.fps >= 0 && r.fps <= 1000)) throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");
+    if (!(r.fps >= 0 && r.fps <= 1000))
+        throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");
     // A bad output path fails before the render, not after it.
     for (const std::string* in : {&r.motion, &r.audio, &r.original})
         if (!in->empty()) av::check_output_path(*in, r.output);
@@ -118,7 +119,8 @@ int run_preview(const PreviewRequest& r) {
 
 RunCommand add_preview_command(CLI::App& app) {
     auto req = std::make_shared<PreviewRequest>();
-    auto* cmd = app.add_subcommand("preview", "Render OUT.mp4: the motion's skeleton and/or the audio's waveform, in sync");
+    auto* cmd = app.add_subcommand(
+        "preview", "Render OUT.mp4: the motion's skeleton and/or the audio's waveform, in sync");
     cmd->add_option("OUT", req->output, "output video (.mp4: H.264 + AAC, plays in a browser)")->required();
     cmd->add_option("--motion", req->motion, "motion to draw (BVH)")->type_name("M.bvh");
     cmd->add_option("--audio", req->audio, "audio track: WAV/FLAC/OGG/AIFF or any container FFmpeg reads")
@@ -126,10 +128,12 @@ RunCommand add_preview_command(CLI::App& app) {
     cmd->add_option("--stream", req->stream, "audio: stream N of the --audio container")->type_name("N");
     cmd->add_option("--size", req->size, "video size WxH (default 960x540; odd sizes lose a row/column)")
         ->type_name("WxH");
-    cmd->add_option("--fps", req->fps, "frames per second (default: the motion's rate, or 30)")->type_name("F");
+    cmd->add_option("--fps", req->fps, "frames per second (default: the motion's rate, or 30)")
+        ->type_name("F");
     cmd->add_option("--side-by-side", req->original, "draw this original motion beside --motion")
         ->type_name("ORIG.bvh");
-    cmd->add_option("--codec", req->codec, "video encoder: libx264 (H.264) or mpeg4 (fallback; browsers do not play it)")
+    cmd->add_option("--codec", req->codec,
+                    "video encoder: libx264 (H.264) or mpeg4 (fallback; browsers do not play it)")
         ->check(CLI::IsMember({"libx264", "mpeg4"}));
     cmd->add_flag("--quiet", req->quiet, "no progress bar and no summary line");
     return [req]() { return run_preview(*req); };

@@ -13,8 +13,7 @@ public:
         return ms;
     }
     double total_ms() const {
-        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_)
-            .count();
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start_).count();
     }
 
 private:

@@ -50,7 +50,8 @@ int run_stretch_audio(const StretchRequest& r) {
                         format_number(kAudioMinRatio) + " .. " + format_number(kAudioMaxRatio));
     if (r.window > 0 && (r.window < 2 || (length_known && static_cast<std::size_t>(r.window) > info.frames)))
         throw av::Error("--window " + std::to_string(r.window) +
-                        " must be between 2 and the input's length (" + std::to_string(info.frames) + " frames)");
+                        " must be between 2 and the input's length (" + std::to_string(info.frames) +
+                        " frames)");
 
     AudioFileWarpParams params;
     params.analysis.fixed_window = static_cast<std::size_t>(r.window);
@@ -88,26 +89,26 @@ int run_stretch_audio(const StretchRequest& r) {
         report["output_windows"] = stats.output_windows;
         report["jumps"] = jumps;
         report["clipped_samples"] = written.clipped_samples;
-        report["timing_ms"] = {{"read", done.read_ms},   {"analyse", stats.analyse_ms}, {"plan", stats.plan_ms},
-                               {"warp", stats.warp_ms}, {"write", done.write_ms},  {"total", t_total}};
+        report["timing_ms"] = {{"read", done.read_ms},   {"analyse", stats.analyse_ms},
+                               {"plan", stats.plan_ms},  {"warp", stats.warp_ms},
+                               {"write", done.write_ms}, {"total", t_total}};
         av::write_text_file(r.report, report.dump(2) + "\n");
     }
 
-    const std::string clipped_note =
-        written.clipped_samples
-            ? ", " + std::to_string(written.clipped_samples) + " samples clipped"
-            : std::string();
+    const std::string clipped_note = written.clipped_samples
+                                         ? ", " + std::to_string(written.clipped_samples) + " samples clipped"
+                                         : std::string();
     // With the audio on standard output, the summary goes to standard error. (The plan's output
     // "windows" are runs of input between jumps, so the line counts the input's windows and the
     // jumps; the report has both counts.)
     std::fprintf(r.output == "-" ? stderr : stdout,
-        "%s -> %s: %.3f s -> %.3f s (x%s), %zu -> %zu frames at %s Hz, %zu channel%s, %s; "
-        "%zu windows, %zu jumps%s; %.0f ms\n",
-        r.input.c_str(), r.output.c_str(), in_seconds, out_seconds,
-        format_number(out_seconds / in_seconds).c_str(), in_frames, written_frames,
-        format_number(info.rate).c_str(), channels, channels == 1 ? "" : "s",
-        av::audio_format_name(written.format).c_str(), stats.input_windows, jumps,
-        clipped_note.c_str(), t_total);
+                 "%s -> %s: %.3f s -> %.3f s (x%s), %zu -> %zu frames at %s Hz, %zu channel%s, %s; "
+                 "%zu windows, %zu jumps%s; %.0f ms\n",
+                 r.input.c_str(), r.output.c_str(), in_seconds, out_seconds,
+                 format_number(out_seconds / in_seconds).c_str(), in_frames, written_frames,
+                 format_number(info.rate).c_str(), channels, channels == 1 ? "" : "s",
+                 av::audio_format_name(written.format).c_str(), stats.input_windows, jumps,
+                 clipped_note.c_str(), t_total);
     return 0;
 }
 
@@ -118,7 +119,10 @@ RunCommand add_stretch_command(CLI::App& app) {
     auto opt = std::make_shared<StretchRequest>();  // holds plain values; optionals set in run
     auto* cmd = app.add_subcommand(
         "stretch", "Change the duration of IN to an exact length, keeping its pitch and texture");
-    cmd->add_option("IN", req->input, "input (audio: WAV, FLAC, OGG, AIFF, '-' for a WAV on standard input, or the audio of any media file FFmpeg reads; motion: BVH, CSV)")->required();
+    cmd->add_option("IN", req->input,
+                    "input (audio: WAV, FLAC, OGG, AIFF, '-' for a WAV on standard input, or the audio of "
+                    "any media file FFmpeg reads; motion: BVH, CSV)")
+        ->required();
     cmd->add_option("OUT", req->output, "output; the container follows its extension")->required();
     auto* factor = cmd->add_option("--factor", opt->factor.emplace(),
                                    "output duration = R x input duration (audio: 0.25 .. 4)")
@@ -127,8 +131,8 @@ RunCommand add_stretch_command(CLI::App& app) {
                                      "output duration in seconds (with --timemap: where the "
                                      "map's end is placed)")
                          ->type_name("S");
-    auto* length = cmd->add_option("--length", opt->length.emplace(), "output length in samples")
-                       ->type_name("N");
+    auto* length =
+        cmd->add_option("--length", opt->length.emplace(), "output length in samples")->type_name("N");
     auto* timemap = cmd->add_option("--timemap", opt->timemap.emplace(),
                                     "time map file: CSV lines input_s,output_s or JSON "
                                     "{\"points\": [[in, out], ...]}")
@@ -137,15 +141,19 @@ RunCommand add_stretch_command(CLI::App& app) {
     cmd->add_option("--window", req->window,
                     "fixed window length in samples (the paper's WS); default: adaptive")
         ->type_name("N");
-    cmd->add_option("--stream", req->stream, "audio: which stream of a media container to read (as ffprobe numbers them)")
+    cmd->add_option("--stream", req->stream,
+                    "audio: which stream of a media container to read (as ffprobe numbers them)")
         ->type_name("N");
     cmd->add_option("--report", req->report, "write what was done as JSON")->type_name("FILE.json");
     cmd->add_option("--root", req->root, "motion: root travel (travel) or none (inplace)")
         ->check(CLI::IsMember({"travel", "inplace"}));
-    cmd->add_option("--groups", req->groups, "motion: joint groups {\"name\": [joints]}")->type_name("FILE.json");
+    cmd->add_option("--groups", req->groups, "motion: joint groups {\"name\": [joints]}")
+        ->type_name("FILE.json");
     cmd->add_option("--method", req->method, "motion: lct (whole cycles) or resample (plain time resampling)")
         ->check(CLI::IsMember({"lct", "resample"}));
-    cmd->add_option("--feet", req->feet, "motion: planted feet kept planted (lock, default: a contact sliding over twice the input's is held by leg IK) or left as warped (free)")
+    cmd->add_option("--feet", req->feet,
+                    "motion: planted feet kept planted (lock, default: a contact sliding over twice the "
+                    "input's is held by leg IK) or left as warped (free)")
         ->check(CLI::IsMember({"lock", "free"}));
 
     return [req, opt, factor, duration, length, timemap]() {

@@ -21,8 +21,8 @@ std::string range_text(double lo, double hi) { return format_number(lo) + " .. "
 }  // namespace
 
 void check_stretch_options(const StretchRequest& r) {
-    const int given = (r.factor ? 1 : 0) + (r.length ? 1 : 0) + (r.timemap ? 1 : 0) +
-                      (r.duration && !r.timemap ? 1 : 0);
+    const int given =
+        (r.factor ? 1 : 0) + (r.length ? 1 : 0) + (r.timemap ? 1 : 0) + (r.duration && !r.timemap ? 1 : 0);
     if (given != 1)
         throw av::Error(
             "give exactly one of --factor, --duration, --length, --timemap (--duration may "
@@ -37,9 +37,8 @@ void check_stretch_options(const StretchRequest& r) {
     if (r.window < 0) throw av::Error("--window " + std::to_string(r.window) + " must be >= 0");
 }
 
-StretchTarget resolve_stretch_target(const StretchRequest& r, std::size_t input_frames,
-                                     double rate, double min_ratio, double max_ratio,
-                                     const std::string& kind) {
+StretchTarget resolve_stretch_target(const StretchRequest& r, std::size_t input_frames, double rate,
+                                     double min_ratio, double max_ratio, const std::string& kind) {
     check_stretch_options(r);
     const double input_seconds = static_cast<double>(input_frames) / rate;
     const std::string supported =
@@ -48,15 +47,13 @@ StretchTarget resolve_stretch_target(const StretchRequest& r, std::size_t input_
     if (r.factor && !(*r.factor >= min_ratio && *r.factor <= max_ratio))
         throw av::Error("--factor " + format_number(*r.factor) + " is out of range: " + supported);
 
-    warp::TimeMap map = r.factor     ? warp::TimeMap::from_factor(*r.factor, input_seconds)
-                        : r.length   ? warp::TimeMap::from_durations(
-                                         input_seconds, static_cast<double>(*r.length) / rate)
-                        : r.timemap  ? av::read_time_map(*r.timemap, input_seconds,
-                                                         r.duration ? *r.duration : 0.0)
-                                     : warp::TimeMap::from_durations(input_seconds, *r.duration);
+    warp::TimeMap map =
+        r.factor    ? warp::TimeMap::from_factor(*r.factor, input_seconds)
+        : r.length  ? warp::TimeMap::from_durations(input_seconds, static_cast<double>(*r.length) / rate)
+        : r.timemap ? av::read_time_map(*r.timemap, input_seconds, r.duration ? *r.duration : 0.0)
+                    : warp::TimeMap::from_durations(input_seconds, *r.duration);
 
-    const double wanted = r.length ? static_cast<double>(*r.length)
-                                   : std::round(map.output_seconds() * rate);
+    const double wanted = r.length ? static_cast<double>(*r.length) : std::round(map.output_seconds() * rate);
     if (!(wanted >= 1.0) || !std::isfinite(wanted))
         throw av::Error("the requested output is shorter than one frame");
     const auto output_frames = static_cast<std::size_t>(wanted);
@@ -65,9 +62,9 @@ StretchTarget resolve_stretch_target(const StretchRequest& r, std::size_t input_
     const double ratio = static_cast<double>(output_frames) / static_cast<double>(input_frames);
     const double in = static_cast<double>(input_frames);
     if (!(wanted + 1.0 >= min_ratio * in && wanted - 1.0 <= max_ratio * in))
-        throw av::Error("the requested output (" + std::to_string(output_frames) +
-                        " frames) is " + format_number(ratio) + " times the input (" +
-                        std::to_string(input_frames) + " frames); " + supported);
+        throw av::Error("the requested output (" + std::to_string(output_frames) + " frames) is " +
+                        format_number(ratio) + " times the input (" + std::to_string(input_frames) +
+                        " frames); " + supported);
     if (r.timemap && !(map.min_rate() >= min_ratio && map.max_rate() <= max_ratio))
         throw av::Error(*r.timemap + ": local rates " + format_number(map.min_rate()) + " .. " +
                         format_number(map.max_rate()) + " are out of range: " + supported);

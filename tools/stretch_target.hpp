@@ -22,9 +22,8 @@ void check_stretch_options(const StretchRequest& request);
 // The map and output length for an input of `input_frames` at `rate`. Every ratio of output
 // to input (the factor, the overall ratio, and each local rate of a time map) must lie in
 // [min_ratio, max_ratio]; `kind` names the stream in the message ("audio", "motion").
-StretchTarget resolve_stretch_target(const StretchRequest& request, std::size_t input_frames,
-                                     double rate, double min_ratio, double max_ratio,
-                                     const std::string& kind);
+StretchTarget resolve_stretch_target(const StretchRequest& request, std::size_t input_frames, double rate,
+                                     double min_ratio, double max_ratio, const std::string& kind);
 
 // Short, exact-enough rendering of a number for messages (%g with up to 6 digits).
 std::string format_number(double value);

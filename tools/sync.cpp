@@ -9,8 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "av/atomic_file.hpp"
-#include "av/audio_input.hpp"
 #include "av/audio_file.hpp"
+#include "av/audio_input.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
 #include "av/media_plugin.hpp"
@@ -24,8 +24,8 @@
 #include "sync_audio_input.hpp"
 #include "sync_beats.hpp"
 #include "sync_commands.hpp"
-#include "worker_threads.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
@@ -34,10 +34,10 @@ constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
 
 struct Reference {
     double seconds = 0.0;
-    std::string kind;           // "audio", "motion", "media"
-    double rate = 0.0;          // samples or frames per second, 0 for a container duration
-    long long frames = -1;      // exact count where known
-    std::string which;          // how the duration was chosen
+    std::string kind;       // "audio", "motion", "media"
+    double rate = 0.0;      // samples or frames per second, 0 for a container duration
+    long long frames = -1;  // exact count where known
+    std::string which;      // how the duration was chosen
 };
 
 Reference probe_reference(const SyncRequest& r) {
@@ -93,10 +93,11 @@ Reference probe_reference(const SyncRequest& r) {
 std::string grid_note(double error_frames, const std::string& unit) {
     if (std::abs(error_frames) < 1e-6) return "exact (0 " + unit + ")";
     char buf[160];
-    std::snprintf(buf, sizeof buf, "%+.3f %s: the %s grid cannot hit the reference's duration exactly; "
-                  "the nearest whole %s is within half a %s", error_frames, unit.c_str(),
-                  unit == "samples" ? "sample" : "frame", unit == "samples" ? "sample" : "frame",
-                  unit == "samples" ? "sample" : "frame");
+    std::snprintf(buf, sizeof buf,
+                  "%+.3f %s: the %s grid cannot hit the reference's duration exactly; "
+                  "the nearest whole %s is within half a %s",
+                  error_frames, unit.c_str(), unit == "samples" ? "sample" : "frame",
+                  unit == "samples" ? "sample" : "frame", unit == "samples" ? "sample" : "frame");
     return buf;
 }
 
@@ -133,13 +134,16 @@ int run_sync(const SyncRequest& r) {
     if (!(factor >= kMinRatio && factor <= kMaxRatio))
         throw av::Error("fitting " + r.input + " (" + format_number(in_seconds) + " s) to " + r.reference +
                         " (" + format_number(ref.seconds) + " s) needs a factor " + format_number(factor) +
-                        ", outside the supported " + format_number(kMinRatio) + " .. " + format_number(kMaxRatio));
+                        ", outside the supported " + format_number(kMinRatio) + " .. " +
+                        format_number(kMaxRatio));
     warp::MarkerLimits limits{kMinRatio, kMaxRatio};
-    const warp::TimeMap map = r.markers ? av::read_marker_time_map(*r.markers, in_seconds, ref.seconds, limits)
-                                        : warp::TimeMap::from_durations(in_seconds, ref.seconds);
+    const warp::TimeMap map = r.markers
+                                  ? av::read_marker_time_map(*r.markers, in_seconds, ref.seconds, limits)
+                                  : warp::TimeMap::from_durations(in_seconds, ref.seconds);
     const double wanted = ref.seconds * in_rate;
     const auto out_frames = static_cast<std::size_t>(std::llround(wanted));
-    if (out_frames == 0) throw av::Error(r.reference + ": the reference is shorter than one frame of the input");
+    if (out_frames == 0)
+        throw av::Error(r.reference + ": the reference is shorter than one frame of the input");
 
     std::size_t produced = 0;
     std::size_t jumps = 0;
@@ -150,22 +154,25 @@ int run_sync(const SyncRequest& r) {
         params.before_commit = [&](float peak) { refuse_silence(r.input, "input", peak); };
         const AudioFileWarpResult done =
             r.method == "resample"
-                ? varispeed_audio_file(*audio, r.output, map, out_frames, params)  // the pitch follows the speed
-                : warp_audio_file(*audio, r.output, warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
+                ? varispeed_audio_file(*audio, r.output, map, out_frames,
+                                       params)  // the pitch follows the speed
+                : warp_audio_file(*audio, r.output,
+                                  warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
                                   out_frames, params);
         jumps = done.stats.jumps;
         produced = done.output_frames;
     } else if (r.method == "resample") {
         // Slower or faster, every frame of the motion kept in order.
-        const RetimeResult m = retime_motion_file(r.input, r.output,
-                                                  warp::TimeMap::from_points(
-                                                      [&] {
-                                                          std::vector<warp::TimePoint> inv;
-                                                          for (const auto& p : map.points())
-                                                              inv.push_back({p.output_seconds, p.input_seconds});
-                                                          return inv;
-                                                      }(),
-                                                      ref.seconds, in_seconds));
+        const RetimeResult m =
+            retime_motion_file(r.input, r.output,
+                               warp::TimeMap::from_points(
+                                   [&] {
+                                       std::vector<warp::TimePoint> inv;
+                                       for (const auto& p : map.points())
+                                           inv.push_back({p.output_seconds, p.input_seconds});
+                                       return inv;
+                                   }(),
+                                   ref.seconds, in_seconds));
         produced = m.output_frames;
     } else {
         // Whole cycles, through the motion front end's stretch.
@@ -223,11 +230,12 @@ int run_sync(const SyncRequest& r) {
         j["timing_ms"] = clock.total_ms();
         av::write_text_file(r.report, j.dump(2) + "\n");
     }
-    std::printf("%s -> %s: %.6f s -> %.6f s to fit %s (%.6f s, %s), factor %s, %zu -> %zu %s at %s/s; "
-                "duration error %s\n",
-                r.input.c_str(), r.output.c_str(), in_seconds, out_seconds, r.reference.c_str(), ref.seconds,
-                ref.which.c_str(), format_number(factor).c_str(), in_frames, produced, unit.c_str(),
-                format_number(in_rate).c_str(), note.c_str());
+    std::printf(
+        "%s -> %s: %.6f s -> %.6f s to fit %s (%.6f s, %s), factor %s, %zu -> %zu %s at %s/s; "
+        "duration error %s\n",
+        r.input.c_str(), r.output.c_str(), in_seconds, out_seconds, r.reference.c_str(), ref.seconds,
+        ref.which.c_str(), format_number(factor).c_str(), in_frames, produced, unit.c_str(),
+        format_number(in_rate).c_str(), note.c_str());
     return 0;
 }
 
@@ -236,20 +244,26 @@ int run_sync(const SyncRequest& r) {
 RunCommand add_sync_command(CLI::App& app) {
     auto req = std::make_shared<SyncRequest>();
     auto markers = std::make_shared<std::string>();
-    auto* cmd = app.add_subcommand("sync", "Stretch IN so that its duration equals REF's (to the sample or frame)");
+    auto* cmd =
+        app.add_subcommand("sync", "Stretch IN so that its duration equals REF's (to the sample or frame)");
     cmd->add_option("IN", req->input, "audio, or motion (.bvh, .csv)")->required();
     cmd->add_option("OUT", req->output, "output, the same kind as IN")->required();
     cmd->add_option("--to", req->reference, "REF: audio, motion, or any video/audio file FFmpeg reads")
         ->required()
         ->type_name("REF");
-    cmd->add_option("--ref-stream", req->ref_stream, "use REF's audio or video stream's duration (default: the longest)")
+    cmd->add_option("--ref-stream", req->ref_stream,
+                    "use REF's audio or video stream's duration (default: the longest)")
         ->type_name("audio|video");
-    auto* m = cmd->add_option("--markers", *markers, "CSV lines in_s,ref_s: IN's event at in_s lands at ref_s")
-                  ->type_name("FILE.csv");
-    cmd->add_option("--method", req->method, "lct (keep pitch / cadence) or resample (speed up or slow down)")->capture_default_str()
+    auto* m =
+        cmd->add_option("--markers", *markers, "CSV lines in_s,ref_s: IN's event at in_s lands at ref_s")
+            ->type_name("FILE.csv");
+    cmd->add_option("--method", req->method, "lct (keep pitch / cadence) or resample (speed up or slow down)")
+        ->capture_default_str()
         ->type_name("lct|resample");
-    cmd->add_option("--report", req->report, "write durations, factor and error as JSON")->type_name("FILE.json");
-    cmd->add_flag("--beats", req->beats, "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
+    cmd->add_option("--report", req->report, "write durations, factor and error as JSON")
+        ->type_name("FILE.json");
+    cmd->add_flag("--beats", req->beats,
+                  "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
     add_threads_option(cmd, req->threads);
     return [req, markers, m]() {
         SyncRequest r = *req;

@@ -6,7 +6,8 @@ namespace tfwarp {
 
 AudioFileInput open_sync_input(const std::string& path, const std::string& role) {
     if (path == "-")
-        throw av::Error("-: the " + role + " must be a file, not standard input (its length is needed first, "
+        throw av::Error("-: the " + role +
+                        " must be a file, not standard input (its length is needed first, "
                         "and it may be read twice)");
     AudioFileInput in(path);
     if (in.info().frames == 0) throw av::Error(path + ": the " + role + " has no samples");
@@ -17,11 +18,12 @@ void refuse_silence(const std::string& path, const std::string& role, float peak
     if (peak < kSilentPeak) throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
 }
 
-warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role, const warp::FeatureParams& params) {
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
+                                    const warp::FeatureParams& params) {
     const av::AudioInfo& info = in.info();
     warp::FeatureStream features(info.channels, info.frames, info.rate, params);
-    const float peak =
-        in.for_each_block([&](const float* const* planar, std::size_t frames) { features.push(planar, frames); });
+    const float peak = in.for_each_block(
+        [&](const float* const* planar, std::size_t frames) { features.push(planar, frames); });
     refuse_silence(in.path(), role, peak);
     return features.finish();
 }

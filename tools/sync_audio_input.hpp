@@ -23,6 +23,7 @@ void refuse_silence(const std::string& path, const std::string& role, float peak
 
 // The feature frames of the whole input, read in one pass block by block (its samples are
 // never all in memory); a silent input is refused.
-warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role, const warp::FeatureParams& params = {});
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
+                                    const warp::FeatureParams& params = {});
 
 }  // namespace tfwarp

@@ -43,7 +43,8 @@ int run_sync_beats(const SyncRequest& r) {
     if (is_motion_path(r.reference)) throw av::Error("--beats needs a soundtrack as REF, not motion");
     Stopwatch clock;
     const av::MotionStream in = av::read_motion(r.input);
-    if (in.skeleton.joints.empty()) throw av::Error(r.input + ": --beats needs a skeleton (BVH) to find footfalls");
+    if (in.skeleton.joints.empty())
+        throw av::Error(r.input + ": --beats needs a skeleton (BVH) to find footfalls");
     const double fps = in.raw.rate, in_seconds = in.raw.seconds();
     // The soundtrack read block by block into its onset frames (a long one is never whole).
     AudioFileInput music = open_sync_input(r.reference, "soundtrack");
@@ -51,8 +52,8 @@ int run_sync_beats(const SyncRequest& r) {
     const double ref_seconds = static_cast<double>(info.frames) / info.rate;
     const double factor = ref_seconds / in_seconds;
     if (!(factor >= 0.25 && factor <= 4.0))
-        throw av::Error("fitting " + r.input + " (" + format_number(in_seconds) + " s) to " + r.reference + " (" +
-                        format_number(ref_seconds) + " s) needs a factor " + format_number(factor) +
+        throw av::Error("fitting " + r.input + " (" + format_number(in_seconds) + " s) to " + r.reference +
+                        " (" + format_number(ref_seconds) + " s) needs a factor " + format_number(factor) +
                         ", outside the supported 0.25 .. 4");
 
     const warp::BeatParams beat_params;
@@ -65,12 +66,15 @@ int run_sync_beats(const SyncRequest& r) {
     // the same pinned map when its pace stays within range of the motion's own cadence (every
     // frame kept, no seam); otherwise the cadence is kept near 1, the footfalls anchored, and
     // the duration fitted afterwards by whole cycles.
-    warp::BeatMap bm = warp::plan_beat_map(falls.times, beats.times, in_seconds, ref_seconds, resample ? factor : 1.0);
+    warp::BeatMap bm =
+        warp::plan_beat_map(falls.times, beats.times, in_seconds, ref_seconds, resample ? factor : 1.0);
     const auto out_frames = static_cast<std::size_t>(std::llround(ref_seconds * fps));
-    if (out_frames < 2) throw av::Error(r.reference + ": the soundtrack is shorter than two frames of the motion");
+    if (out_frames < 2)
+        throw av::Error(r.reference + ": the soundtrack is shorter than two frames of the motion");
 
     std::vector<std::string> warnings;
-    if (beats.times.size() < 2) warnings.push_back(r.reference + ": no beats found; the duration is fitted only");
+    if (beats.times.size() < 2)
+        warnings.push_back(r.reference + ": no beats found; the duration is fitted only");
 
     // Whole cycles: the walk is first lengthened or shortened by whole cycles (the stretcher's
     // seams) to about the length at which its cadence meets the tempo, then its footfalls are
@@ -101,7 +105,8 @@ int run_sync_beats(const SyncRequest& r) {
                     if (t < seconds) predicted.push_back(t);
                 while (!predicted.empty() && predicted.back() + paced.step_seconds < seconds)
                     predicted.push_back(predicted.back() + paced.step_seconds);
-                const warp::BeatMap trial = warp::plan_beat_map(predicted, beats.times, seconds, ref_seconds, 1.0);
+                const warp::BeatMap trial =
+                    warp::plan_beat_map(predicted, beats.times, seconds, ref_seconds, 1.0);
                 if (!trial.placed) continue;
                 std::vector<double> mapped;
                 for (double t : predicted) mapped.push_back(trial.map.output_of_input(t));
@@ -116,12 +121,15 @@ int run_sync_beats(const SyncRequest& r) {
             // name AtomicFile's temporaries have), removed on every way out of this scope.
             const std::filesystem::path out_path(r.output);
             const std::string staged =
-                (out_path.parent_path() / ("." + out_path.filename().string() + ".tmp-beats-" +
-                                           std::to_string(::getpid()) + std::filesystem::path(r.input).extension().string()))
+                (out_path.parent_path() /
+                 ("." + out_path.filename().string() + ".tmp-beats-" + std::to_string(::getpid()) +
+                  std::filesystem::path(r.input).extension().string()))
                     .string();
             struct Remove {
                 std::string path;
-                ~Remove() { if (!path.empty()) std::filesystem::remove(path); }
+                ~Remove() {
+                    if (!path.empty()) std::filesystem::remove(path);
+                }
             } remove_staged{staged};
             int rc = 0;
             if (staged_frames != in_frames) {
@@ -134,7 +142,8 @@ int run_sync_beats(const SyncRequest& r) {
                 rc = run_stretch_motion(s);
                 if (rc != 0) return rc;
             } else {
-                std::filesystem::copy_file(r.input, staged, std::filesystem::copy_options::overwrite_existing);
+                std::filesystem::copy_file(r.input, staged,
+                                           std::filesystem::copy_options::overwrite_existing);
             }
             const av::MotionStream mid = av::read_motion(staged);
             const std::vector<double> mid_falls = footfalls_of(mid);
@@ -165,7 +174,8 @@ int run_sync_beats(const SyncRequest& r) {
 
     if (!cycles) {
         if (resample || bm.placed) {
-            const warp::TimeMap map = bm.placed ? bm.map : warp::TimeMap::from_durations(in_seconds, ref_seconds);
+            const warp::TimeMap map =
+                bm.placed ? bm.map : warp::TimeMap::from_durations(in_seconds, ref_seconds);
             retime_motion_file(r.input, r.output, map.inverse());
         } else {
             StretchRequest s;
@@ -225,15 +235,17 @@ int run_sync_beats(const SyncRequest& r) {
         av::write_text_file(r.report, j.dump(2) + "\n");
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
-    std::printf("%s -> %s: %.3f s -> %.3f s to fit %s (%.3f s, %.1f BPM); %zu footfalls, %s; mean footfall-to-beat "
-                "offset %.0f ms before (as is), %.0f ms after (a plain fit: %.0f ms); duration error %+.3f frames\n",
-                r.input.c_str(), r.output.c_str(), in_seconds, out.raw.seconds(), r.reference.c_str(), ref_seconds,
-                beats.bpm, falls.times.size(),
-                bm.placed ? (std::to_string(bm.anchors.size()) + " anchored, " + std::to_string(bm.steps) + " step" +
-                             (bm.steps > 1 ? "s" : "") + " per " + std::to_string(bm.beats) + " beat" +
-                             (bm.beats > 1 ? "s" : "") + ", pace x" + format_number(bm.pace)).c_str()
-                          : "not placed",
-                1000 * before, 1000 * after, 1000 * fit_only, error_frames);
+    std::printf(
+        "%s -> %s: %.3f s -> %.3f s to fit %s (%.3f s, %.1f BPM); %zu footfalls, %s; mean footfall-to-beat "
+        "offset %.0f ms before (as is), %.0f ms after (a plain fit: %.0f ms); duration error %+.3f frames\n",
+        r.input.c_str(), r.output.c_str(), in_seconds, out.raw.seconds(), r.reference.c_str(), ref_seconds,
+        beats.bpm, falls.times.size(),
+        bm.placed ? (std::to_string(bm.anchors.size()) + " anchored, " + std::to_string(bm.steps) + " step" +
+                     (bm.steps > 1 ? "s" : "") + " per " + std::to_string(bm.beats) + " beat" +
+                     (bm.beats > 1 ? "s" : "") + ", pace x" + format_number(bm.pace))
+                        .c_str()
+                  : "not placed",
+        1000 * before, 1000 * after, 1000 * fit_only, error_frames);
     return 0;
 }
 

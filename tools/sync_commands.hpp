@@ -12,12 +12,12 @@ namespace tfwarp {
 
 struct SyncRequest {
     std::string input, output, reference;
-    std::string ref_stream;               // "", "audio" or "video"
-    std::optional<std::string> markers;   // CSV in_s,ref_s
-    std::string method = "lct";           // "lct" or "resample"
-    std::string report;                   // JSON path, empty = none
+    std::string ref_stream;              // "", "audio" or "video"
+    std::optional<std::string> markers;  // CSV in_s,ref_s
+    std::string method = "lct";          // "lct" or "resample"
+    std::string report;                  // JSON path, empty = none
     bool beats = false;
-    unsigned threads = 0;                 // --threads for the stretch; 0 = threads_or_default
+    unsigned threads = 0;  // --threads for the stretch; 0 = threads_or_default
 };
 
 struct AlignRequest {
@@ -25,12 +25,12 @@ struct AlignRequest {
     double max_shift = 0.5;
     double max_rate = 2.0;
     std::string map_out, map_in;
-    std::vector<std::string> protect;     // "a-b" in dub seconds
+    std::vector<std::string> protect;        // "a-b" in dub seconds
     std::vector<std::string> retime_motion;  // empty or {IN, OUT}
     std::string report;
-    bool force = false;                   // write even when the dub does not match the guide
-    double min_confidence = 0.45;   // bench: unrelated speech ~0.3, noisy matching dubs ~0.8
-    unsigned threads = 0;           // --threads for the warp; 0 = threads_or_default
+    bool force = false;            // write even when the dub does not match the guide
+    double min_confidence = 0.45;  // bench: unrelated speech ~0.3, noisy matching dubs ~0.8
+    unsigned threads = 0;          // --threads for the warp; 0 = threads_or_default
 };
 
 RunCommand add_sync_command(CLI::App& app);

@@ -13,7 +13,7 @@ void check_output_path(const std::string& input, const std::string& output);
 class AtomicFile {
 public:
     explicit AtomicFile(const std::string& target);  // creates the temporary file; throws av::Error
-    ~AtomicFile();                                    // removes the temporary unless committed
+    ~AtomicFile();                                   // removes the temporary unless committed
     AtomicFile(const AtomicFile&) = delete;
     AtomicFile& operator=(const AtomicFile&) = delete;
 

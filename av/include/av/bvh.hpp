@@ -20,23 +20,25 @@ inline bool is_rotation(BvhChannel c) { return c >= BvhChannel::Xrotation; }
 inline int channel_axis(BvhChannel c) { return static_cast<int>(c) % 3; }
 
 struct BvhJoint {
-    std::string name;                 // ROOT/JOINT name: the rest of its line, trimmed
-    int parent = -1;                  // index into Bvh::joints, -1 for a root
-    std::array<double, 3> offset{};   // OFFSET; position channels, where present, replace it
-    std::vector<BvhChannel> channels; // in file order (1..6, each at most once)
+    std::string name;                  // ROOT/JOINT name: the rest of its line, trimmed
+    int parent = -1;                   // index into Bvh::joints, -1 for a root
+    std::array<double, 3> offset{};    // OFFSET; position channels, where present, replace it
+    std::vector<BvhChannel> channels;  // in file order (1..6, each at most once)
     bool has_end_site = false;
     std::array<double, 3> end_offset{};
-    std::string end_site_name;        // text after "End Site", usually empty
+    std::string end_site_name;  // text after "End Site", usually empty
 };
 
 struct Bvh {
-    std::vector<BvhJoint> joints;     // depth-first file order; a parent precedes its children
-    double frame_time = 0;            // seconds per frame, > 0
-    std::size_t channel_count = 0;    // sum of all joints' channel counts
-    std::vector<double> values;       // frames() x channel_count, row-major, all finite
+    std::vector<BvhJoint> joints;   // depth-first file order; a parent precedes its children
+    double frame_time = 0;          // seconds per frame, > 0
+    std::size_t channel_count = 0;  // sum of all joints' channel counts
+    std::vector<double> values;     // frames() x channel_count, row-major, all finite
 
     std::size_t frames() const { return channel_count ? values.size() / channel_count : 0; }
-    double value(std::size_t frame, std::size_t column) const { return values[frame * channel_count + column]; }
+    double value(std::size_t frame, std::size_t column) const {
+        return values[frame * channel_count + column];
+    }
     double& value(std::size_t frame, std::size_t column) { return values[frame * channel_count + column]; }
 
     // Column of joint `joint`'s first channel in a row.
@@ -70,9 +72,9 @@ Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view
 // (decimals[c]; "12.5" 1, "7" 0, "1e-05" 5): the precision the file was written with. With
 // threads > 1, the rows of a long file are read in two halves at once (split at a line end;
 // the same values, errors and line numbers).
-Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
-                      const std::string& name_for_errors, std::vector<std::string>* warnings = nullptr,
-                      unsigned threads = 1);
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals,
+                      std::string_view text, const std::string& name_for_errors,
+                      std::vector<std::string>* warnings = nullptr, unsigned threads = 1);
 // Reads and parses the file; errors name `path`.
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings = nullptr);
 

@@ -17,8 +17,8 @@
 namespace av {
 
 struct JobLine {
-    std::size_t line = 0;            // 1-based line in the file
-    std::vector<std::string> args;   // command, input, [output], options...
+    std::size_t line = 0;           // 1-based line in the file
+    std::vector<std::string> args;  // command, input, [output], options...
 };
 
 // Throws av::Error("NAME:LINE: problem") for a line without a command and input, or an

@@ -10,13 +10,13 @@
 namespace av {
 
 struct DecodedAudio {
-    warp::Track track;        // planar float, the stream's own rate and channel count
-    std::string codec;        // decoder name, e.g. "aac", "opus", "pcm_s16le"
-    std::string container;    // demuxer name, e.g. "mov,mp4,m4a,3gp,3g2,mj2", "matroska,webm"
+    warp::Track track;      // planar float, the stream's own rate and channel count
+    std::string codec;      // decoder name, e.g. "aac", "opus", "pcm_s16le"
+    std::string container;  // demuxer name, e.g. "mov,mp4,m4a,3gp,3g2,mj2", "matroska,webm"
     // Seconds the file states for this stream (0: not stated). MP3 and Ogg/Opus state the
     // encoded length, encoder delay and padding included; track.seconds() is the content's.
     double stream_duration = 0.0;
-    double start_time = 0.0;       // seconds at which the stream starts on the file's timeline
+    double start_time = 0.0;  // seconds at which the stream starts on the file's timeline
 };
 
 // Decodes one audio stream: `stream_index` -1 picks the file's best audio stream, N picks
@@ -28,18 +28,18 @@ DecodedAudio decode_audio(const std::string& path, int stream_index = -1);
 
 struct MediaStream {
     int index = 0;
-    std::string type;          // "audio", "video", "subtitle", "data", "attachment", "unknown"
-    std::string codec;         // codec name, e.g. "h264", "aac"
-    double start_time = 0.0;   // seconds
+    std::string type;         // "audio", "video", "subtitle", "data", "attachment", "unknown"
+    std::string codec;        // codec name, e.g. "h264", "aac"
+    double start_time = 0.0;  // seconds
     // Seconds as stated (0 when neither the stream nor its tags state it); for MP3 and
     // Ogg/Opus it includes encoder delay and padding (up to ~50 ms): where an audio file's
     // exact length matters, use decode_audio(...).track.seconds().
     double duration = 0.0;
-    int sample_rate = 0;       // audio only
-    int channels = 0;          // audio only
-    int width = 0, height = 0; // video only
-    double fps = 0.0;          // video only: average frame rate, 0 when unknown
-    bool is_default = false;   // the stream FFmpeg would pick for its type
+    int sample_rate = 0;        // audio only
+    int channels = 0;           // audio only
+    int width = 0, height = 0;  // video only
+    double fps = 0.0;           // video only: average frame rate, 0 when unknown
+    bool is_default = false;    // the stream FFmpeg would pick for its type
 };
 
 struct MediaInfo {

@@ -27,7 +27,8 @@ struct CurveTable {
 // av::Error("NAME:LINE: problem").
 CurveTable parse_motion_csv(std::string_view text, const std::string& name_for_errors, double rate = 0,
                             std::vector<std::string>* warnings = nullptr);
-CurveTable read_motion_csv(const std::string& path, double rate = 0, std::vector<std::string>* warnings = nullptr);
+CurveTable read_motion_csv(const std::string& path, double rate = 0,
+                           std::vector<std::string>* warnings = nullptr);
 
 // Comma-separated text, a `time` column first when `had_time_column`, values in shortest
 // round-trip form. Throws av::Error if the table is inconsistent.

@@ -46,7 +46,8 @@ MotionStream motion_from_bvh(Bvh bvh);
 // renamed). Throws av::Error.
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw);
 // The same, BVH text formatted on up to `threads` threads (same bytes for any count).
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw, unsigned threads);
+void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw,
+                  unsigned threads);
 // The same as text, for tests and reports.
 std::string format_motion(const MotionStream& like, const warp::Track& raw);
 

@@ -16,7 +16,7 @@ struct Rational {
 
 struct Mp4WriterParams {
     std::string path;
-    int width = 960;                      // odd sizes lose their last column / row (yuv420p)
+    int width = 960;  // odd sizes lose their last column / row (yuv420p)
     int height = 540;
     Rational fps{30, 1};
     int audio_rate = 48000;
@@ -24,8 +24,8 @@ struct Mp4WriterParams {
     std::string video_codec = "libx264";  // or "mpeg4"
     int crf = 20;                         // libx264 quality (lower is better), when video_bitrate is 0
     std::string x264_preset = "veryfast";
-    int64_t video_bitrate = 0;            // bits/s; 0: crf for libx264, ~0.2 bit/pixel for mpeg4
-    int64_t audio_bitrate = 0;            // bits/s; 0: 64 kb/s per channel
+    int64_t video_bitrate = 0;  // bits/s; 0: crf for libx264, ~0.2 bit/pixel for mpeg4
+    int64_t audio_bitrate = 0;  // bits/s; 0: 64 kb/s per channel
 };
 
 class Mp4Writer {

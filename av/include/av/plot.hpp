@@ -13,9 +13,9 @@ namespace av {
 
 struct PlotSeries {
     std::vector<float> values;
-    double x0 = 0.0;        // x of values[0]
-    double dx = 1.0;        // x step between values (seconds per sample, or per lag)
-    std::string name;       // legend; "" for none
+    double x0 = 0.0;   // x of values[0]
+    double dx = 1.0;   // x step between values (seconds per sample, or per lag)
+    std::string name;  // legend; "" for none
     Rgba colour{0.2, 0.45, 0.8, 1};
 };
 
@@ -24,13 +24,13 @@ struct LinePlot {
     std::string x_label = "time (s)";
     std::string y_label;
     std::vector<PlotSeries> series;
-    bool envelope = false;           // audio: min/max per pixel column instead of a line
-    double x_from = 0, x_to = 0;     // shown range; x_to <= x_from: the data's range
-    std::vector<double> marks;       // x of window boundaries (thin dashed)
-    std::vector<double> strong_marks;// x of jumps or the chosen cycle (thick, accent)
-    std::string strong_label;        // legend for strong_marks
+    bool envelope = false;                // audio: min/max per pixel column instead of a line
+    double x_from = 0, x_to = 0;          // shown range; x_to <= x_from: the data's range
+    std::vector<double> marks;            // x of window boundaries (thin dashed)
+    std::vector<double> strong_marks;     // x of jumps or the chosen cycle (thick, accent)
+    std::string strong_label;             // legend for strong_marks
     double shade_from = 0, shade_to = 0;  // a shaded x range (e.g. the cycle search range)
-    std::string note;                // one line under the title (e.g. "312 windows")
+    std::string note;                     // one line under the title (e.g. "312 windows")
 };
 
 // Axes with ticks and labels, the series, the marks and a legend, inside `area`.
@@ -38,14 +38,14 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& plot)
 
 // One column of a time x frequency image: the magnitudes of a window's coefficients.
 struct TfColumn {
-    double t0 = 0, t1 = 0;           // seconds covered
-    std::vector<double> magnitude;   // coefficient m at frequency (m + 1/2) / (2 L) x rate
+    double t0 = 0, t1 = 0;          // seconds covered
+    std::vector<double> magnitude;  // coefficient m at frequency (m + 1/2) / (2 L) x rate
 };
 
 struct TfPlot {
     std::string title;
-    double rate = 1;                 // samples per second (frequency axis up to rate / 2)
-    double max_frequency = 0;        // 0: rate / 2
+    double rate = 1;           // samples per second (frequency axis up to rate / 2)
+    double max_frequency = 0;  // 0: rate / 2
     std::string frequency_unit = "Hz";
     std::vector<TfColumn> columns;
     double dynamic_range_db = 80;

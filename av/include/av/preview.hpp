@@ -28,7 +28,7 @@ struct PreviewInput {
 struct PreviewParams {
     std::string path;
     int width = 960, height = 540;
-    Rational fps{0, 1};               // num 0: the motion's frame rate, or 30 without motion
+    Rational fps{0, 1};  // num 0: the motion's frame rate, or 30 without motion
     std::string video_codec = "libx264";
     // Called after each frame with (frames done, frames in all).
     std::function<void(int64_t, int64_t)> progress;

@@ -55,10 +55,10 @@ public:
 private:
     std::size_t frames_ = 0, points_ = 0;
     double frame_time_ = 0;
-    std::vector<warp::Vec3> positions_;           // frames_ x points_
-    std::vector<std::pair<int, int>> bones_;      // point index pairs
-    std::vector<int> side_;                       // per point: -1 right, 0 centre, +1 left
-    std::vector<warp::Vec3> smoothed_root_;       // per frame: root ground position, smoothed
+    std::vector<warp::Vec3> positions_;       // frames_ x points_
+    std::vector<std::pair<int, int>> bones_;  // point index pairs
+    std::vector<int> side_;                   // per point: -1 right, 0 centre, +1 left
+    std::vector<warp::Vec3> smoothed_root_;   // per frame: root ground position, smoothed
 };
 
 }  // namespace av

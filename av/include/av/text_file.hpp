@@ -25,7 +25,9 @@ public:
     // About `bytes` will be written in all: their disk space is reserved now (AtomicFile::reserve).
     void reserve(unsigned long long bytes);
     void write(std::string_view text);
-    void write(const char* first, const char* last) { write(std::string_view(first, static_cast<std::size_t>(last - first))); }
+    void write(const char* first, const char* last) {
+        write(std::string_view(first, static_cast<std::size_t>(last - first)));
+    }
     void commit();  // flushes, closes and renames onto `path`
 
 private:

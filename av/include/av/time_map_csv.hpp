@@ -38,8 +38,7 @@ std::vector<warp::TimePoint> read_time_points(const std::string& path);
 
 // The points of `path` as a TimeMap over an input of `input_seconds` (see
 // warp::TimeMap::from_points for output_seconds); engine errors are reported with the path.
-warp::TimeMap read_time_map(const std::string& path, double input_seconds,
-                            double output_seconds = 0.0);
+warp::TimeMap read_time_map(const std::string& path, double input_seconds, double output_seconds = 0.0);
 
 // The same text the writers put in a file.
 std::string time_map_to_csv(const warp::TimeMap& map);

@@ -1,14 +1,14 @@
-#include "av/path_extension.hpp"
 #include "av/audio_file.hpp"
+#include "av/path_extension.hpp"
 
 #include <limits>
 #include <vector>
 
 #include <sndfile.h>
 
+#include "audio/sndfile_handle.hpp"
 #include "av/audio_stream.hpp"
 #include "av/error.hpp"
-#include "audio/sndfile_handle.hpp"
 
 namespace av {
 namespace {
@@ -32,8 +32,7 @@ int container_for_extension(const std::string& ext) {
 
 bool same_kind(int container, int wanted) {
     if (wanted == SF_FORMAT_WAV)
-        return container == SF_FORMAT_WAV || container == SF_FORMAT_WAVEX ||
-               container == SF_FORMAT_RF64;
+        return container == SF_FORMAT_WAV || container == SF_FORMAT_WAVEX || container == SF_FORMAT_RF64;
     return container == wanted;
 }
 
@@ -62,38 +61,53 @@ int fallback_sample_type(int container, int source_type) {
 
 std::string container_name(int container) {
     switch (container) {
-        case SF_FORMAT_WAV: return "WAV";
-        case SF_FORMAT_WAVEX: return "WAVEX";
-        case SF_FORMAT_RF64: return "RF64";
-        case SF_FORMAT_AIFF: return "AIFF";
-        case SF_FORMAT_FLAC: return "FLAC";
-        case SF_FORMAT_OGG: return "OGG";
-        default: break;
+        case SF_FORMAT_WAV:
+            return "WAV";
+        case SF_FORMAT_WAVEX:
+            return "WAVEX";
+        case SF_FORMAT_RF64:
+            return "RF64";
+        case SF_FORMAT_AIFF:
+            return "AIFF";
+        case SF_FORMAT_FLAC:
+            return "FLAC";
+        case SF_FORMAT_OGG:
+            return "OGG";
+        default:
+            break;
     }
     SF_FORMAT_INFO info{};
     info.format = container;
-    if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &info, sizeof info) == 0 && info.name)
-        return info.name;
+    if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &info, sizeof info) == 0 && info.name) return info.name;
     return "unknown container";
 }
 
 std::string sample_type_name(int sample_type) {
     switch (sample_type) {
-        case SF_FORMAT_PCM_S8: return "8-bit PCM";
-        case SF_FORMAT_PCM_U8: return "8-bit unsigned PCM";
-        case SF_FORMAT_PCM_16: return "16-bit PCM";
-        case SF_FORMAT_PCM_24: return "24-bit PCM";
-        case SF_FORMAT_PCM_32: return "32-bit PCM";
-        case SF_FORMAT_FLOAT: return "32-bit float";
-        case SF_FORMAT_DOUBLE: return "64-bit float";
-        case SF_FORMAT_VORBIS: return "Vorbis";
-        case SF_FORMAT_OPUS: return "Opus";
-        default: break;
+        case SF_FORMAT_PCM_S8:
+            return "8-bit PCM";
+        case SF_FORMAT_PCM_U8:
+            return "8-bit unsigned PCM";
+        case SF_FORMAT_PCM_16:
+            return "16-bit PCM";
+        case SF_FORMAT_PCM_24:
+            return "24-bit PCM";
+        case SF_FORMAT_PCM_32:
+            return "32-bit PCM";
+        case SF_FORMAT_FLOAT:
+            return "32-bit float";
+        case SF_FORMAT_DOUBLE:
+            return "64-bit float";
+        case SF_FORMAT_VORBIS:
+            return "Vorbis";
+        case SF_FORMAT_OPUS:
+            return "Opus";
+        default:
+            break;
     }
     SF_FORMAT_INFO info{};
     info.format = sample_type;
-    if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &info, sizeof info) == 0 && info.name)
-        return info.name;
+    if (sf_command(nullptr, SFC_GET_FORMAT_INFO, &info, sizeof info) == 0 && info.name) return info.name;
     return "unknown encoding";
 }
 
@@ -121,8 +135,7 @@ AudioFile read_all(AudioReader& reader) {
     // reserve only what a plausible file needs, and let longer ones grow.
     if (info.frames > 0 && info.frames <= (std::size_t{1} << 26) / info.channels)
         for (auto& c : out.track.channels) c.reserve(info.frames);
-    while (reader.read(out.track.channels, std::numeric_limits<std::size_t>::max()) > 0) {
-    }
+    while (reader.read(out.track.channels, std::numeric_limits<std::size_t>::max()) > 0) {}
     return out;
 }
 
@@ -134,8 +147,7 @@ AudioFormat audio_format_for_path(const std::string& path, const AudioFormat& so
     const int source_type = sample_type_of(source.sndfile_format);
 
     // A name the container does not match would mislead every later reader of the file.
-    if (wanted == 0)
-        throw Error(path + ": unknown audio file extension (use .wav, .flac, .ogg or .aiff)");
+    if (wanted == 0) throw Error(path + ": unknown audio file extension (use .wav, .flac, .ogg or .aiff)");
     int container;
     if (source_container != 0 && same_kind(source_container, wanted)) {
         container = source_container;

@@ -1,5 +1,5 @@
-#include "av/path_extension.hpp"
 #include "av/audio_input.hpp"
+#include "av/path_extension.hpp"
 
 #include <cctype>
 
@@ -11,9 +11,8 @@ namespace {
 
 // Extensions libsndfile claims: its error (empty, truncated) is then the true one.
 bool sndfile_extension(const std::string& ext) {
-    return ext == "wav" || ext == "wave" || ext == "flac" || ext == "aif" || ext == "aiff" ||
-           ext == "aifc" || ext == "au" || ext == "snd" || ext == "caf" || ext == "w64" ||
-           ext == "rf64";
+    return ext == "wav" || ext == "wave" || ext == "flac" || ext == "aif" || ext == "aiff" || ext == "aifc" ||
+           ext == "au" || ext == "snd" || ext == "caf" || ext == "w64" || ext == "rf64";
 }
 
 // Ogg holds Vorbis (libsndfile) or Opus (FFmpeg only in Debian 12's libsndfile 1.2): try
@@ -21,7 +20,7 @@ bool sndfile_extension(const std::string& ext) {
 bool ogg_extension(const std::string& ext) { return ext == "ogg" || ext == "oga"; }
 
 bool media_container_extension(const std::string& ext) {
-    static const char* const kNames[] = {"mp4", "m4a", "m4v", "mov", "mkv", "mka", "webm", "mp3",
+    static const char* const kNames[] = {"mp4", "m4a",  "m4v", "mov", "mkv", "mka", "webm", "mp3",
                                          "aac", "opus", "avi", "wma", "ac3", "3gp", "ts"};
     for (const char* n : kNames)
         if (ext == n) return true;
@@ -64,8 +63,7 @@ AudioInput read_audio_any(const std::string& path, int stream) {
             if (ogg_extension(ext)) {
                 try {
                     return from_ffmpeg(path, stream);
-                } catch (const Error&) {
-                }
+                } catch (const Error&) {}
                 throw;  // neither reads it: libsndfile's message names the Ogg problem
             }
         }
@@ -104,8 +102,10 @@ AudioInfo info_of(const AudioInput& in) {
 void check_audio_output_extension(const std::string& path) {
     const std::string ext = lowercase_extension(path);
     if (media_container_extension(ext))
-        throw Error(path + ": write audio as .wav/.flac/.ogg/.aif (audio is written with "
-                           "libsndfile; ." + ext + " is read, not written)");
+        throw Error(path +
+                    ": write audio as .wav/.flac/.ogg/.aif (audio is written with "
+                    "libsndfile; ." +
+                    ext + " is read, not written)");
     try {
         audio_format_for_path(path);
     } catch (const Error&) {

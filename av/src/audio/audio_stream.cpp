@@ -11,9 +11,9 @@
 #include <sndfile.h>
 #include <unistd.h>
 
+#include "audio/sndfile_handle.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "audio/sndfile_handle.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace av {
@@ -24,10 +24,14 @@ constexpr std::size_t kBlockFrames = 16384;
 
 int bits_of(int type) {
     switch (type) {
-        case SF_FORMAT_PCM_16: return 16;
-        case SF_FORMAT_PCM_24: return 24;
-        case SF_FORMAT_PCM_32: return 32;
-        default: return 8;
+        case SF_FORMAT_PCM_16:
+            return 16;
+        case SF_FORMAT_PCM_24:
+            return 24;
+        case SF_FORMAT_PCM_32:
+            return 32;
+        default:
+            return 8;
     }
 }
 
@@ -65,15 +69,17 @@ template <typename T>
 // out[f * stride] = in[f] quantised for f < n (Stride 0: given at run time); returns how many
 // samples were clamped or NaN.
 template <std::size_t Stride, typename T>
-[[gnu::always_inline]] inline std::size_t quantise_channel(T* out, std::size_t stride, const float* in, std::size_t n,
-                                                           double scale, double lo, double hi, int shift) {
+[[gnu::always_inline]] inline std::size_t quantise_channel(T* out, std::size_t stride, const float* in,
+                                                           std::size_t n, double scale, double lo, double hi,
+                                                           int shift) {
     const std::size_t step = Stride ? Stride : stride;
     if (all_within(in, n, 0.99f)) {
         for (std::size_t f = 0; f < n; ++f) out[f * step] = quantise_unclamped<T>(in[f], scale, shift);
         return 0;
     }
     std::size_t clipped = 0;
-    for (std::size_t f = 0; f < n; ++f) out[f * step] = quantise_clamped<T>(in[f], scale, lo, hi, shift, clipped);
+    for (std::size_t f = 0; f < n; ++f)
+        out[f * step] = quantise_clamped<T>(in[f], scale, lo, hi, shift, clipped);
     return clipped;
 }
 
@@ -82,8 +88,10 @@ template <std::size_t Stride, typename T>
 // Stereo goes frame by frame, both channels in one loop, so the stores are contiguous (channel
 // by channel they were single-lane stores two ints apart, 1.4x slower).
 template <typename T>
-[[gnu::always_inline]] inline std::size_t quantise_interleaved(T* out, const float* const* in, std::size_t channels, std::size_t n,
-                                 double scale, double lo, double hi, int shift) {
+[[gnu::always_inline]] inline std::size_t quantise_interleaved(T* out, const float* const* in,
+                                                               std::size_t channels, std::size_t n,
+                                                               double scale, double lo, double hi,
+                                                               int shift) {
     std::size_t clipped = 0;
     if (channels == 2) {
         const float *a = in[0], *b = in[1];
@@ -101,19 +109,21 @@ template <typename T>
         return clipped;
     }
     if (channels == 1) return quantise_channel<1>(out, 1, in[0], n, scale, lo, hi, shift);
-    for (std::size_t c = 0; c < channels; ++c) clipped += quantise_channel<0>(out + c, channels, in[c], n, scale, lo, hi, shift);
+    for (std::size_t c = 0; c < channels; ++c)
+        clipped += quantise_channel<0>(out + c, channels, in[c], n, scale, lo, hi, shift);
     return clipped;
 }
 
 // The writer's conversions compiled for plain x86-64 and for AVX2 (warp/vector_clones.hpp; the
 // helpers above are inlined into each).
 
-WARP_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels, std::size_t n) {
+WARP_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels,
+                                              std::size_t n) {
     return quantise_interleaved(out, in, channels, n, 32768.0, -32768.0, 32767.0, 0);
 }
 
-WARP_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels, std::size_t n,
-                                            int bits) {
+WARP_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels,
+                                              std::size_t n, int bits) {
     const double scale = std::ldexp(1.0, bits - 1);
     return quantise_interleaved(out, in, channels, n, scale, -scale, scale - 1.0, 32 - bits);
 }
@@ -121,7 +131,8 @@ WARP_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, 
 // out[f] = in[f * stride] / 2^31 (integer PCM arrives in an int32's top bits). Rounding the
 // int to float and then scaling by a power of two equals rounding the exact quotient.
 template <std::size_t Stride>
-[[gnu::always_inline]] inline void int_to_float_channel(float* out, const int* in, std::size_t stride, std::size_t n) {
+[[gnu::always_inline]] inline void int_to_float_channel(float* out, const int* in, std::size_t stride,
+                                                        std::size_t n) {
     constexpr float kIntScale = 1.0f / 2147483648.0f;
     const std::size_t step = Stride ? Stride : stride;
     for (std::size_t f = 0; f < n; ++f) out[f] = static_cast<float>(in[f * step]) * kIntScale;
@@ -134,11 +145,15 @@ void float_channel(float* out, const float* in, std::size_t stride, std::size_t 
 }
 
 // Integer PCM to planar floats, compiled like the writer's conversions.
-WARP_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels, std::size_t n) {
+WARP_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels,
+                                            std::size_t n) {
     for (std::size_t c = 0; c < channels; ++c) {
-        if (channels == 1) int_to_float_channel<1>(out[c], in + c, 1, n);
-        else if (channels == 2) int_to_float_channel<2>(out[c], in + c, 2, n);
-        else int_to_float_channel<0>(out[c], in + c, channels, n);
+        if (channels == 1)
+            int_to_float_channel<1>(out[c], in + c, 1, n);
+        else if (channels == 2)
+            int_to_float_channel<2>(out[c], in + c, 2, n);
+        else
+            int_to_float_channel<0>(out[c], in + c, channels, n);
     }
 }
 
@@ -155,10 +170,17 @@ sf_count_t memory_seek(sf_count_t offset, int whence, void* user) {
     auto* m = static_cast<MemoryFile*>(user);
     sf_count_t base = 0;
     switch (whence) {
-        case SEEK_SET: base = 0; break;
-        case SEEK_CUR: base = m->pos; break;
-        case SEEK_END: base = m->size; break;
-        default: return -1;
+        case SEEK_SET:
+            base = 0;
+            break;
+        case SEEK_CUR:
+            base = m->pos;
+            break;
+        case SEEK_END:
+            base = m->size;
+            break;
+        default:
+            return -1;
     }
     // Guard the sum: a header field can ask for any offset.
     if ((offset > 0 && base > std::numeric_limits<sf_count_t>::max() - offset) || base + offset < 0)
@@ -196,7 +218,8 @@ struct AudioReader::Impl {
     std::vector<float> fbuf;
 
     void describe(bool known_length) {
-        if (sf.channels < 1 || sf.samplerate <= 0) throw Error(path + ": audio header has no channels or no sample rate");
+        if (sf.channels < 1 || sf.samplerate <= 0)
+            throw Error(path + ": audio header has no channels or no sample rate");
         integer = is_integer_pcm(sf.format & SF_FORMAT_SUBMASK);
         info.rate = sf.samplerate;
         info.channels = static_cast<std::size_t>(sf.channels);
@@ -215,11 +238,14 @@ AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>
     m.path = path;
     if (path == "-") {
         m.file.reset(sf_open_fd(STDIN_FILENO, SFM_READ, &m.sf, 0));
-        if (!m.file) throw Error("standard input: not a readable audio stream (" + std::string(sf_strerror(nullptr)) + ")");
+        if (!m.file)
+            throw Error("standard input: not a readable audio stream (" + std::string(sf_strerror(nullptr)) +
+                        ")");
     } else {
         check_readable_file(path);
         m.file.reset(sf_open(path.c_str(), SFM_READ, &m.sf));
-        if (!m.file) throw Error(path + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
+        if (!m.file)
+            throw Error(path + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     }
     m.describe(path != "-");
 }
@@ -239,7 +265,8 @@ AudioReader::AudioReader(const void* data, std::size_t size, const std::string& 
     // libsndfile keeps its own copy of the callbacks; the user pointer is m.memory, which lives
     // as long as the handle.
     m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
-    if (!m.file) throw Error(name + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
+    if (!m.file)
+        throw Error(name + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     m.describe(true);
 }
 
@@ -288,16 +315,20 @@ std::size_t AudioReader::read(float* const* planar, std::size_t max_frames) {
     } else {
         for (std::size_t c = 0; c < channels; ++c) {
             const float* in = m.fbuf.data() + c;
-            if (channels == 1) float_channel<1>(planar[c], in, 1, n);
-            else if (channels == 2) float_channel<2>(planar[c], in, 2, n);
-            else float_channel<0>(planar[c], in, channels, n);
+            if (channels == 1)
+                float_channel<1>(planar[c], in, 1, n);
+            else if (channels == 2)
+                float_channel<2>(planar[c], in, 2, n);
+            else
+                float_channel<0>(planar[c], in, channels, n);
         }
     }
     m.total += n;
     if (n == 0) {
         m.ended = true;
         const int err = sf_error(m.file.get());
-        if (err != SF_ERR_NO_ERROR) throw Error(m.path + ": cannot decode audio (" + sf_error_number(err) + ")");
+        if (err != SF_ERR_NO_ERROR)
+            throw Error(m.path + ": cannot decode audio (" + sf_error_number(err) + ")");
         if (m.total == 0) throw Error(m.path + ": contains no audio samples");
         if (m.claimed > 0 && static_cast<sf_count_t>(m.total) < m.claimed)
             throw Error(m.path + ": truncated: the header promises " + std::to_string(m.claimed) +
@@ -321,17 +352,20 @@ struct AudioWriter::Impl {
     std::vector<const float*> sources;
 };
 
-AudioWriter::AudioWriter(const std::string& path, const AudioFormat& format, std::size_t channels, double rate)
+AudioWriter::AudioWriter(const std::string& path, const AudioFormat& format, std::size_t channels,
+                         double rate)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.path = path;
     m.channels = channels;
     const bool to_stdout = path == "-";
-    m.result.format = to_stdout ? audio_format_for_path("stdout.wav", format) : audio_format_for_path(path, format);
+    m.result.format =
+        to_stdout ? audio_format_for_path("stdout.wav", format) : audio_format_for_path(path, format);
     if (channels == 0) throw Error(path + ": nothing to write (no channels)");
     const double rounded = std::round(rate);
     if (!(rate > 0) || std::abs(rate - rounded) > 1e-6 || rounded > 1e7)
-        throw Error(path + ": sample rate " + std::to_string(rate) + " is not a whole positive number of hertz");
+        throw Error(path + ": sample rate " + std::to_string(rate) +
+                    " is not a whole positive number of hertz");
     SF_INFO info{};
     info.samplerate = static_cast<int>(rounded);
     info.channels = static_cast<int>(channels);
@@ -356,7 +390,8 @@ void AudioWriter::reserve(std::size_t frames) {
     // FLAC holds PCM subtypes too, compressed: its size is not known in advance.
     if (!m.temp || (m.result.format.sndfile_format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC) return;
     // Fixed-size samples only: integer PCM (bits_of), float and double.
-    const std::size_t bytes_per_sample = is_integer_pcm(m.type)        ? static_cast<std::size_t>(bits_of(m.type) / 8)
+    const std::size_t bytes_per_sample = is_integer_pcm(m.type)
+                                             ? static_cast<std::size_t>(bits_of(m.type) / 8)
                                          : m.type == SF_FORMAT_FLOAT  ? 4
                                          : m.type == SF_FORMAT_DOUBLE ? 8
                                                                       : 0;
@@ -366,7 +401,8 @@ void AudioWriter::reserve(std::size_t frames) {
     m.temp->reserve(static_cast<unsigned long long>(frames * m.channels * bytes_per_sample));
 }
 
-void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size_t begin, std::size_t frames) {
+void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size_t begin,
+                        std::size_t frames) {
     Impl& m = *impl_;
     const std::size_t channels = m.channels;
     if (planar.size() != channels) throw Error(m.path + ": wrong channel count");
@@ -395,19 +431,24 @@ void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size
             for (std::size_t f = 0; f < n; ++f)
                 for (std::size_t c = 0; c < channels; ++c) {
                     float x = src[c][f];
-                    if (clamp && !(std::abs(x) <= 1.0f)) { ++clipped; x = std::isnan(x) ? 0.0f : std::clamp(x, -1.0f, 1.0f); }
+                    if (clamp && !(std::abs(x) <= 1.0f)) {
+                        ++clipped;
+                        x = std::isnan(x) ? 0.0f : std::clamp(x, -1.0f, 1.0f);
+                    }
                     m.fbuf[f * channels + c] = x;
                 }
             wrote = sf_writef_float(m.file.get(), m.fbuf.data(), static_cast<sf_count_t>(n));
         }
-        if (wrote != static_cast<sf_count_t>(n)) throw Error(m.path + ": write failed (" + std::string(sf_strerror(m.file.get())) + ")");
+        if (wrote != static_cast<sf_count_t>(n))
+            throw Error(m.path + ": write failed (" + std::string(sf_strerror(m.file.get())) + ")");
     }
 }
 
 AudioWriteResult AudioWriter::finish() {
     Impl& m = *impl_;
     const int err = sf_close(m.file.release());
-    if (err != 0) throw Error(m.path + ": could not finish writing (" + std::string(sf_error_number(err)) + ")");
+    if (err != 0)
+        throw Error(m.path + ": could not finish writing (" + std::string(sf_error_number(err)) + ")");
     if (m.temp) m.temp->commit();
     return m.result;
 }

@@ -19,9 +19,8 @@ Canvas::Canvas(int width, int height) : width_(width), height_(height) {
     // cairo never returns null: failures come back as objects in an error state.
     surface_.reset(cairo_image_surface_create(CAIRO_FORMAT_ARGB32, width, height));
     if (cairo_surface_status(surface_.get()) != CAIRO_STATUS_SUCCESS)
-        throw Error("canvas: cannot make a " + std::to_string(width) + "x" +
-                    std::to_string(height) + " surface: " +
-                    cairo_status_to_string(cairo_surface_status(surface_.get())));
+        throw Error("canvas: cannot make a " + std::to_string(width) + "x" + std::to_string(height) +
+                    " surface: " + cairo_status_to_string(cairo_surface_status(surface_.get())));
     cr_.reset(cairo_create(surface_.get()));
     if (cairo_status(cr_.get()) != CAIRO_STATUS_SUCCESS)
         throw Error(std::string("canvas: cannot draw: ") + cairo_status_to_string(cairo_status(cr_.get())));
@@ -77,8 +76,7 @@ void Canvas::save_png(const std::string& path) {
     AtomicFile out(path);
     cairo_surface_flush(surface_.get());
     cairo_status_t st = cairo_surface_write_to_png(surface_.get(), out.temp_path().c_str());
-    if (st != CAIRO_STATUS_SUCCESS)
-        throw Error(path + ": cannot write PNG: " + cairo_status_to_string(st));
+    if (st != CAIRO_STATUS_SUCCESS) throw Error(path + ": cannot write PNG: " + cairo_status_to_string(st));
     out.commit();
 }
 

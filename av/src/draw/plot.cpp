@@ -25,8 +25,8 @@ double text_width(cairo_t* cr, const std::string& s, double size) {
 }
 
 // align 0 left, 0.5 centre, 1 right of x; baseline at y.
-void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgba& c,
-          double align = 0, bool bold = false) {
+void text(cairo_t* cr, double x, double y, const std::string& s, double size, const Rgba& c, double align = 0,
+          bool bold = false) {
     cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL,
                            bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
     const double w = text_width(cr, s, size);
@@ -113,8 +113,8 @@ Axes draw_axes(cairo_t* cr, const PanelRect& area, double x0, double x1, double 
 // Inferno-like: black, purple, orange, pale yellow.
 Rgba heat(double v) {
     v = std::clamp(v, 0.0, 1.0);
-    static const double k[5][3] = {{0.0, 0.0, 0.02}, {0.34, 0.06, 0.43}, {0.73, 0.21, 0.33},
-                                   {0.98, 0.55, 0.04}, {0.99, 1.0, 0.64}};
+    static const double k[5][3] = {
+        {0.0, 0.0, 0.02}, {0.34, 0.06, 0.43}, {0.73, 0.21, 0.33}, {0.98, 0.55, 0.04}, {0.99, 1.0, 0.64}};
     const double s = v * 4;
     const int i = std::min(3, static_cast<int>(s));
     const double f = s - i;
@@ -187,7 +187,8 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
             for (int c = 0; c < static_cast<int>(a.width); ++c) {
                 const double xa = x0 + c * per_px, xb = xa + per_px;
                 const long ia = std::max(0L, static_cast<long>(std::floor((xa - s.x0) / s.dx)));
-                const long ib = std::min(static_cast<long>(s.values.size()), static_cast<long>(std::ceil((xb - s.x0) / s.dx)));
+                const long ib = std::min(static_cast<long>(s.values.size()),
+                                         static_cast<long>(std::ceil((xb - s.x0) / s.dx)));
                 if (ia >= ib) continue;
                 float lo = s.values[static_cast<std::size_t>(ia)], hi = lo;
                 for (long i = ia; i < ib; ++i) {
@@ -205,8 +206,10 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
             for (std::size_t i = 0; i < s.values.size(); ++i) {
                 const double x = s.x0 + s.dx * static_cast<double>(i);
                 if (x < x0 - s.dx || x > x1 + s.dx) continue;
-                if (!started) cairo_move_to(cr, a.px(x), a.py(s.values[i]));
-                else cairo_line_to(cr, a.px(x), a.py(s.values[i]));
+                if (!started)
+                    cairo_move_to(cr, a.px(x), a.py(s.values[i]));
+                else
+                    cairo_line_to(cr, a.px(x), a.py(s.values[i]));
                 started = true;
             }
             cairo_stroke(cr);
@@ -256,8 +259,8 @@ void draw_tf_plot(Canvas& canvas, const PanelRect& area, const TfPlot& p) {
     const double fs = font_size(area);
     PanelRect inner = area;
     inner.width -= fs * 5.5;  // colour bar
-    const Axes a = draw_axes(cr, inner, 0, t1, 0, fmax, p.title, "", "time (s)",
-                             "frequency (" + p.frequency_unit + ")");
+    const Axes a =
+        draw_axes(cr, inner, 0, t1, 0, fmax, p.title, "", "time (s)", "frequency (" + p.frequency_unit + ")");
 
     double peak = 0;
     for (const auto& c : p.columns)
@@ -281,7 +284,8 @@ void draw_tf_plot(Canvas& canvas, const PanelRect& area, const TfPlot& p) {
                 const double f = (H - y - 0.5) / H * fmax;  // frequency of this row
                 const std::size_t L = c.magnitude.size();
                 const double m = f / (p.rate / 2) * L - 0.5;
-                const std::size_t mi = static_cast<std::size_t>(std::clamp(std::lround(m), 0L, static_cast<long>(L) - 1));
+                const std::size_t mi =
+                    static_cast<std::size_t>(std::clamp(std::lround(m), 0L, static_cast<long>(L) - 1));
                 const double db = 20 * std::log10(std::abs(c.magnitude[mi]) / ref + 1e-12);
                 v = 1.0 + db / p.dynamic_range_db;
             }

@@ -163,8 +163,10 @@ Rational rational_frame_rate(double fps) {
 }
 
 PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
-    if (!in.motion && !in.audio) throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
-    if (in.original && !in.motion) throw Error(p.path + ": a side by side needs the motion beside the original");
+    if (!in.motion && !in.audio)
+        throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
+    if (in.original && !in.motion)
+        throw Error(p.path + ": a side by side needs the motion beside the original");
     if (p.width < 160 || p.height < 120 || p.width > 7680 || p.height > 4320)
         throw Error(p.path + ": size " + std::to_string(p.width) + "x" + std::to_string(p.height) +
                     " is outside 160x120 .. 7680x4320");
@@ -176,11 +178,10 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     if (in.original) original = std::make_unique<SkeletonView>(*in.original);
 
     Rational fps = p.fps;
-    if (fps.num <= 0 || fps.den <= 0) fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
+    if (fps.num <= 0 || fps.den <= 0)
+        fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
     const double rate = static_cast<double>(fps.num) / fps.den;
-    auto frames_for = [&](double seconds) {
-        return static_cast<int64_t>(std::ceil(seconds * rate - 1e-6));
-    };
+    auto frames_for = [&](double seconds) { return static_cast<int64_t>(std::ceil(seconds * rate - 1e-6)); };
     int64_t frames = 0;
     if (motion) frames = std::max(frames, frames_for(motion->frames() * motion->frame_time()));
     if (original) frames = std::max(frames, frames_for(original->frames() * original->frame_time()));
@@ -238,10 +239,12 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     if (motion) frame_motion = motion->framing();
     if (original) {
         frame_original = original->framing();
-        frame_motion.body_size = frame_original.body_size = std::max(frame_motion.body_size, frame_original.body_size);
+        frame_motion.body_size = frame_original.body_size =
+            std::max(frame_motion.body_size, frame_original.body_size);
         frame_motion.view_azimuth = frame_original.view_azimuth;
     }
-    const Envelope env = in.audio ? envelope(audio, static_cast<int>(L.wave.width), total / L.wave.width) : Envelope{};
+    const Envelope env =
+        in.audio ? envelope(audio, static_cast<int>(L.wave.width), total / L.wave.width) : Envelope{};
 
     const std::size_t audio_frames = audio.frames();
     std::size_t audio_done = 0;
@@ -272,7 +275,8 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
             const auto until = std::min<std::size_t>(
                 audio_frames, static_cast<std::size_t>(std::llround((k + 1) * audio.rate / rate)));
             if (until > audio_done) {
-                for (std::size_t c = 0; c < planar.size(); ++c) planar[c] = audio.channels[c].data() + audio_done;
+                for (std::size_t c = 0; c < planar.size(); ++c)
+                    planar[c] = audio.channels[c].data() + audio_done;
                 writer.write_audio(planar.data(), static_cast<int>(until - audio_done));
                 audio_done = until;
             }

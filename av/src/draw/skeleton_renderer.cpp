@@ -33,10 +33,10 @@ double median(std::vector<double> v) {
 
 struct Camera {
     Vec3 target;
-    Vec3 right, depth;     // horizontal unit vectors: screen right, away from the viewer
-    double elevation = 0;  // radians the camera looks down
-    double scale = 1;      // pixels per file unit
-    double cx = 0, cy = 0; // pixel where the target appears
+    Vec3 right, depth;      // horizontal unit vectors: screen right, away from the viewer
+    double elevation = 0;   // radians the camera looks down
+    double scale = 1;       // pixels per file unit
+    double cx = 0, cy = 0;  // pixel where the target appears
 
     // Pixel x, y and depth (larger: further away).
     Vec3 project(const Vec3& p) const {
@@ -222,8 +222,8 @@ void SkeletonView::draw(Canvas& canvas, const PanelRect& panel, std::size_t fram
         return screen[bx.first][2] + screen[bx.second][2] > screen[by.first][2] + screen[by.second][2];
     });
     auto colour = [&](int side) {
-        if (side > 0) return Rgba{1.0, 0.62, 0.25, 1.0};   // left: orange
-        if (side < 0) return Rgba{0.35, 0.7, 1.0, 1.0};    // right: blue
+        if (side > 0) return Rgba{1.0, 0.62, 0.25, 1.0};  // left: orange
+        if (side < 0) return Rgba{0.35, 0.7, 1.0, 1.0};   // right: blue
         return bone;
     };
     cairo_set_line_width(cr, width);

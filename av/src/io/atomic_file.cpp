@@ -158,8 +158,7 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
     const int fd = mkstemp(&pattern[0]);
     if (fd < 0) {
         const int err = errno;
-        throw Error(target + ": cannot create a temporary file in " + folder + ": " +
-                    errno_text(err));
+        throw Error(target + ": cannot create a temporary file in " + folder + ": " + errno_text(err));
     }
     register_temp(pattern);
     temp_ = pattern;

@@ -15,7 +15,8 @@ MappedTextFile::MappedTextFile(const std::string& path) {
     if (fd >= 0 && ::fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0) {
         // MAP_POPULATE: the page tables are filled in this one call, not by a fault per 64 KB
         // while the rows are parsed on two threads.
-        void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+        void* p = ::mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE,
+                         fd, 0);
         if (p != MAP_FAILED) {
             map_ = p;
             map_size_ = static_cast<std::size_t>(st.st_size);

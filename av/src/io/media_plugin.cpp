@@ -47,7 +47,8 @@ struct LoadedPlugin {
             LibraryHandle handle(dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL));
             if (!handle) {
                 const char* why = dlerror();
-                throw Error(path + ": cannot load the media plugin (FFmpeg/cairo): " + (why ? why : "dlopen failed"));
+                throw Error(
+                    path + ": cannot load the media plugin (FFmpeg/cairo): " + (why ? why : "dlopen failed"));
             }
             using Entry = const MediaPlugin* (*)();
             const auto entry = reinterpret_cast<Entry>(dlsym(handle.get(), kMediaPluginEntry));
@@ -60,8 +61,10 @@ struct LoadedPlugin {
             static_cast<void>(handle.release());  // kept for the process's life (see above)
             return;
         }
-        throw Error(std::string(kMediaPluginFile) + ": the media plugin (FFmpeg/cairo, needed for "
-                    "MP4/MKV/MP3 input, preview and plot) was not found; looked for " + tried);
+        throw Error(std::string(kMediaPluginFile) +
+                    ": the media plugin (FFmpeg/cairo, needed for "
+                    "MP4/MKV/MP3 input, preview and plot) was not found; looked for " +
+                    tried);
     }
 };
 

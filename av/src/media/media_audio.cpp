@@ -45,8 +45,7 @@ double stream_seconds(const AVStream* st) {
 }
 
 double container_seconds(const AVFormatContext* fmt) {
-    return fmt->duration == AV_NOPTS_VALUE ? 0.0
-                                           : static_cast<double>(fmt->duration) / AV_TIME_BASE;
+    return fmt->duration == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(fmt->duration) / AV_TIME_BASE;
 }
 
 const char* type_name(AVMediaType t) {
@@ -84,9 +83,8 @@ private:
         in_format_ = f->format;
         in_rate_ = f->sample_rate > 0 ? f->sample_rate : rate_;
         SwrContext* raw = nullptr;
-        ff::check(swr_alloc_set_opts2(&raw, out_layout_.get(), AV_SAMPLE_FMT_FLTP, rate_,
-                                      in_layout_.get(), static_cast<AVSampleFormat>(in_format_),
-                                      in_rate_, 0, nullptr),
+        ff::check(swr_alloc_set_opts2(&raw, out_layout_.get(), AV_SAMPLE_FMT_FLTP, rate_, in_layout_.get(),
+                                      static_cast<AVSampleFormat>(in_format_), in_rate_, 0, nullptr),
                   path_, "cannot set up sample conversion");
         swr_.reset(raw);
         ff::check(swr_init(raw), path_, "cannot set up sample conversion");
@@ -145,8 +143,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
 
     const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
     if (!codec)
-        throw Error(path + ": no decoder for audio codec '" +
-                    avcodec_get_name(st->codecpar->codec_id) + "'");
+        throw Error(path + ": no decoder for audio codec '" + avcodec_get_name(st->codecpar->codec_id) + "'");
     ff::CodecContext dec(avcodec_alloc_context3(codec));
     if (!dec) throw Error(path + ": out of memory allocating a decoder");
     ff::check(avcodec_parameters_to_context(dec.get(), st->codecpar), path, "bad audio parameters");
@@ -188,8 +185,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
             if (pkt->flags & AV_PKT_FLAG_CORRUPT) {
                 double at = ff::seconds(pkt->pts, st->time_base, 0.0);
                 av_packet_unref(pkt.get());
-                throw Error(path + ": corrupt or truncated audio data at " +
-                            std::to_string(at) + " s");
+                throw Error(path + ": corrupt or truncated audio data at " + std::to_string(at) + " s");
             }
             r = avcodec_send_packet(dec.get(), pkt.get());
             av_packet_unref(pkt.get());
@@ -222,8 +218,8 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
         // A truncated file decodes short without any error from FFmpeg; half a file is not
         // a usable input, but a codec's last partial frame is.
         if (missing > 0.1 && missing > 0.01 * stated)
-            throw Error(path + ": truncated: decoded " + std::to_string(track.seconds()) +
-                        " s of the " + std::to_string(stated) + " s the file states");
+            throw Error(path + ": truncated: decoded " + std::to_string(track.seconds()) + " s of the " +
+                        std::to_string(stated) + " s the file states");
         keep_front(track, want);  // end padding of the last codec frame
         // FFmpeg's Ogg demuxer discards 128 samples too many at the end of a Vorbis stream
         // (`ffmpeg -i` decodes the same); a few ms of silence restore the stated length.
@@ -260,8 +256,7 @@ MediaInfo probe_media(const std::string& path) {
         } else if (par->codec_type == AVMEDIA_TYPE_VIDEO) {
             s.width = par->width;
             s.height = par->height;
-            if (st->avg_frame_rate.num > 0 && st->avg_frame_rate.den > 0)
-                s.fps = av_q2d(st->avg_frame_rate);
+            if (st->avg_frame_rate.num > 0 && st->avg_frame_rate.den > 0) s.fps = av_q2d(st->avg_frame_rate);
             s.is_default = s.index == best_video;
             if (s.is_default) info.video_duration = s.duration;
         }

@@ -42,8 +42,7 @@ struct Mp4Writer::Impl {
     void open_video() {
         const AVCodec* codec = avcodec_find_encoder_by_name(p.video_codec.c_str());
         if (!codec || codec->type != AVMEDIA_TYPE_VIDEO)
-            throw Error(path() + ": video encoder '" + p.video_codec +
-                        "' is not available (try mpeg4)");
+            throw Error(path() + ": video encoder '" + p.video_codec + "' is not available (try mpeg4)");
         venc.reset(avcodec_alloc_context3(codec));
         if (!venc) throw Error(path() + ": out of memory allocating the video encoder");
         venc->width = width;
@@ -62,8 +61,8 @@ struct Mp4Writer::Impl {
         } else if (std::string(codec->name) == "libx264") {
             av_opt_set_int(venc->priv_data, "crf", p.crf, 0);
         } else {
-            venc->bit_rate = std::max<int64_t>(
-                400000, static_cast<int64_t>(0.2 * width * height * p.fps.num / p.fps.den));
+            venc->bit_rate =
+                std::max<int64_t>(400000, static_cast<int64_t>(0.2 * width * height * p.fps.num / p.fps.den));
         }
         if (std::string(codec->name) == "libx264")
             av_opt_set(venc->priv_data, "preset", p.x264_preset.c_str(), 0);
@@ -85,9 +84,8 @@ struct Mp4Writer::Impl {
         vframe->height = height;
         ff::check(av_frame_get_buffer(vframe.get(), 0), path(), "cannot allocate a video frame");
 
-        sws.reset(sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height,
-                                 AV_PIX_FMT_YUV420P, SWS_BICUBIC | SWS_ACCURATE_RND, nullptr,
-                                 nullptr, nullptr));
+        sws.reset(sws_getContext(width, height, AV_PIX_FMT_RGBA, width, height, AV_PIX_FMT_YUV420P,
+                                 SWS_BICUBIC | SWS_ACCURATE_RND, nullptr, nullptr, nullptr));
         if (!sws) throw Error(path() + ": cannot set up RGBA to yuv420p conversion");
         // Full-range RGB in, limited-range BT.709 out, matching the tags set above.
         const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
@@ -107,8 +105,7 @@ struct Mp4Writer::Impl {
         if (fmt->oformat->flags & AVFMT_GLOBALHEADER) aenc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
         ff::check(avcodec_open2(aenc.get(), codec, nullptr), path(),
                   "cannot open the AAC encoder at " + std::to_string(p.audio_rate) + " Hz");
-        audio_frame_size = (codec->capabilities & AV_CODEC_CAP_VARIABLE_FRAME_SIZE) ||
-                                   aenc->frame_size <= 0
+        audio_frame_size = (codec->capabilities & AV_CODEC_CAP_VARIABLE_FRAME_SIZE) || aenc->frame_size <= 0
                                ? 1024
                                : aenc->frame_size;
 
@@ -148,21 +145,19 @@ struct Mp4Writer::Impl {
 
     // The audio sample at which the video written so far ends.
     int64_t video_end_sample() const {
-        return av_rescale(video_frames, static_cast<int64_t>(p.audio_rate) * p.fps.den,
-                          p.fps.num);
+        return av_rescale(video_frames, static_cast<int64_t>(p.audio_rate) * p.fps.den, p.fps.num);
     }
 
     // Encodes queued audio up to `limit` samples in all; only whole AAC frames unless `last`.
     void encode_audio_until(int64_t limit, bool last) {
         for (;;) {
             int64_t room = limit - audio_sent;
-            int n = static_cast<int>(std::min<int64_t>(
-                {room, audio_frame_size, av_audio_fifo_size(fifo.get())}));
+            int n =
+                static_cast<int>(std::min<int64_t>({room, audio_frame_size, av_audio_fifo_size(fifo.get())}));
             if (n <= 0 || (n < audio_frame_size && !last)) return;
             ff::check(av_frame_make_writable(aframe.get()), path(), "cannot reuse an audio frame");
             aframe->nb_samples = n;
-            if (av_audio_fifo_read(fifo.get(), reinterpret_cast<void**>(aframe->extended_data),
-                                   n) != n)
+            if (av_audio_fifo_read(fifo.get(), reinterpret_cast<void**>(aframe->extended_data), n) != n)
                 throw Error(path() + ": audio queue read failed");
             aframe->pts = audio_sent;
             audio_sent += n;
@@ -186,8 +181,7 @@ Mp4Writer::Mp4Writer(const Mp4WriterParams& params) : impl_(std::make_unique<Imp
     Impl& m = *impl_;
     m.p = params;
     const std::string& path = params.path;
-    if (params.fps.num <= 0 || params.fps.den <= 0)
-        throw Error(path + ": frame rate must be positive");
+    if (params.fps.num <= 0 || params.fps.den <= 0) throw Error(path + ": frame rate must be positive");
     m.width = params.width & ~1;
     m.height = params.height & ~1;
     if (m.width < 2 || m.height < 2)
@@ -202,8 +196,8 @@ Mp4Writer::Mp4Writer(const Mp4WriterParams& params) : impl_(std::make_unique<Imp
     m.temp = std::make_unique<AtomicFile>(path);
     AVFormatContext* raw = nullptr;
     // The temporary's name does not end in .mp4, so the muxer is named, not guessed.
-    ff::check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.temp->temp_path().c_str()),
-              path, "cannot set up the MP4 muxer");
+    ff::check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.temp->temp_path().c_str()), path,
+              "cannot set up the MP4 muxer");
     m.fmt.reset(raw);
     m.pkt = ff::make_packet(path);
     m.open_video();

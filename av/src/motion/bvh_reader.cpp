@@ -139,8 +139,8 @@ private:
         double v = 0;
         const text::NumberStatus st = text::parse_double(t, v);
         if (st != text::NumberStatus::ok)
-            fail(tok_line_, std::string("expected ") + what + ", found " + quote(t) + " (" +
-                                text::describe(st) + ")");
+            fail(tok_line_,
+                 std::string("expected ") + what + ", found " + quote(t) + " (" + text::describe(st) + ")");
         return v;
     }
 
@@ -173,8 +173,7 @@ private:
         while (!open.empty()) {
             BvhJoint& j = b.joints[open.back()];
             const std::string_view t = token();
-            if (t.empty())
-                fail(eof_line(), "file ended inside joint " + quote(j.name) + " (missing '}')");
+            if (t.empty()) fail(eof_line(), "file ended inside joint " + quote(j.name) + " (missing '}')");
             if (text::iequals(t, "OFFSET")) {
                 if (offset_seen.back()) fail(tok_line_, "second OFFSET in joint " + quote(j.name));
                 offset_seen.back() = 1;
@@ -245,7 +244,8 @@ private:
         expect_open_brace(brace, "End Site of joint " + quote(j.name));
         for (bool offset_seen = false;;) {
             const std::string_view t = token();
-            if (t.empty()) fail(eof_line(), "file ended inside End Site of joint " + quote(j.name) + " (missing '}')");
+            if (t.empty())
+                fail(eof_line(), "file ended inside End Site of joint " + quote(j.name) + " (missing '}')");
             if (t == "}") break;
             if (text::iequals(t, "OFFSET") && !offset_seen) {
                 offset_seen = true;
@@ -300,7 +300,8 @@ private:
         double ft = 0;
         const text::NumberStatus st = text::parse_double(t, ft);
         if (st != text::NumberStatus::ok)
-            fail(time_line, "expected the frame time in seconds, found " + quote(t) + " (" + text::describe(st) + ")");
+            fail(time_line,
+                 "expected the frame time in seconds, found " + quote(t) + " (" + text::describe(st) + ")");
         if (!(ft > 0)) fail(time_line, "frame time must be positive, found " + quote(t));
         b.frame_time = ft;
         if (!text::trim(rest_of_line()).empty()) fail(time_line, "unexpected text after the frame time");
@@ -339,7 +340,8 @@ private:
         // The header is a hint only up to what the text can hold: a value takes at least two
         // bytes (digit and separator).
         const std::uint64_t text_bound = static_cast<std::uint64_t>(s_.size() - pos_) / 2 + 1;
-        const auto hint = static_cast<std::size_t>(header_frames > text_bound / cc ? text_bound : header_frames * cc);
+        const auto hint =
+            static_cast<std::size_t>(header_frames > text_bound / cc ? text_bound : header_frames * cc);
         if (!columns_) {
             DoubleRows sink{b.values};
             sink.reserve(hint, cc);
@@ -360,9 +362,10 @@ private:
         std::vector<std::vector<float>> second_columns(cc);
         std::vector<int> second_decimals(cc, 0);
         FloatColumns second_sink{second_columns, second_decimals};
-        second_sink.reserve(static_cast<std::size_t>(static_cast<double>(hint) * static_cast<double>(s_.size() - split) /
-                                                     static_cast<double>(s_.size() - pos_)),
-                            cc);
+        second_sink.reserve(
+            static_cast<std::size_t>(static_cast<double>(hint) * static_cast<double>(s_.size() - split) /
+                                     static_cast<double>(s_.size() - pos_)),
+            cc);
         BvhParser second(s_, name_, nullptr);
         second.pos_ = split;
         std::size_t second_rows = 0;
@@ -371,8 +374,7 @@ private:
             try {
                 second_rows = second.read_rows_into(second_sink, cc, s_.size(), 0);
                 second_ok = true;
-            } catch (...) {
-            }
+            } catch (...) {}
         });
         std::size_t rows = 0;
         try {
@@ -491,12 +493,18 @@ private:
 
 const char* bvh_channel_name(BvhChannel c) {
     switch (c) {
-        case BvhChannel::Xposition: return "Xposition";
-        case BvhChannel::Yposition: return "Yposition";
-        case BvhChannel::Zposition: return "Zposition";
-        case BvhChannel::Xrotation: return "Xrotation";
-        case BvhChannel::Yrotation: return "Yrotation";
-        case BvhChannel::Zrotation: return "Zrotation";
+        case BvhChannel::Xposition:
+            return "Xposition";
+        case BvhChannel::Yposition:
+            return "Yposition";
+        case BvhChannel::Zposition:
+            return "Zposition";
+        case BvhChannel::Xrotation:
+            return "Xrotation";
+        case BvhChannel::Yrotation:
+            return "Yrotation";
+        case BvhChannel::Zrotation:
+            return "Zrotation";
     }
     return "?";
 }
@@ -521,7 +529,8 @@ std::array<long, 3> Bvh::position_channels(std::size_t joint) const {
     const std::size_t first = first_channel(joint);
     const auto& ch = joints.at(joint).channels;
     for (std::size_t k = 0; k < ch.size(); ++k)
-        if (is_position(ch[k])) out[static_cast<std::size_t>(channel_axis(ch[k]))] = static_cast<long>(first + k);
+        if (is_position(ch[k]))
+            out[static_cast<std::size_t>(channel_axis(ch[k]))] = static_cast<long>(first + k);
     return out;
 }
 
@@ -530,7 +539,8 @@ std::array<long, 3> Bvh::rotation_channels(std::size_t joint) const {
     const std::size_t first = first_channel(joint);
     const auto& ch = joints.at(joint).channels;
     for (std::size_t k = 0; k < ch.size(); ++k)
-        if (is_rotation(ch[k])) out[static_cast<std::size_t>(channel_axis(ch[k]))] = static_cast<long>(first + k);
+        if (is_rotation(ch[k]))
+            out[static_cast<std::size_t>(channel_axis(ch[k]))] = static_cast<long>(first + k);
     return out;
 }
 
@@ -549,8 +559,9 @@ Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::string_view
     return BvhParser(text, name_for_errors, warnings).parse(&columns);
 }
 
-Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals, std::string_view text,
-                      const std::string& name_for_errors, std::vector<std::string>* warnings, unsigned threads) {
+Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>& decimals,
+                      std::string_view text, const std::string& name_for_errors,
+                      std::vector<std::string>* warnings, unsigned threads) {
     return BvhParser(text, name_for_errors, warnings).parse(&columns, &decimals, threads);
 }
 

@@ -25,21 +25,25 @@ void check_structure(const Bvh& b) {
             return n != std::string(text::trim(n)) || n.find_first_of("{}") != std::string::npos;
         };
         if (j.name.empty() || bad_name(j.name))
-            throw Error("BVH: joint " + std::to_string(i) + " has a name that cannot be written: " + text::quote(j.name));
+            throw Error("BVH: joint " + std::to_string(i) +
+                        " has a name that cannot be written: " + text::quote(j.name));
         if (bad_name(j.end_site_name))
-            throw Error("BVH: End Site of joint " + text::quote(j.name) + " has a name that cannot be written");
+            throw Error("BVH: End Site of joint " + text::quote(j.name) +
+                        " has a name that cannot be written");
         // Depth-first order: a parent comes before its children and is still "open" on the
         // path from the previous joint, which parent < i alone does not guarantee.
         if (j.parent >= static_cast<int>(i) || (i == 0 && j.parent != -1) || j.parent < -1)
-            throw Error("BVH: joint " + text::quote(j.name) + " has parent index " + std::to_string(j.parent) +
-                        " (joints must be in depth-first order)");
+            throw Error("BVH: joint " + text::quote(j.name) + " has parent index " +
+                        std::to_string(j.parent) + " (joints must be in depth-first order)");
         if (j.channels.empty() || j.channels.size() > 6)
             throw Error("BVH: joint " + text::quote(j.name) + " has " + std::to_string(j.channels.size()) +
                         " channels (1 to 6 can be written)");
         for (double v : j.offset)
-            if (!std::isfinite(v)) throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite OFFSET");
+            if (!std::isfinite(v))
+                throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite OFFSET");
         for (double v : j.end_offset)
-            if (!std::isfinite(v)) throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite End Site OFFSET");
+            if (!std::isfinite(v))
+                throw Error("BVH: joint " + text::quote(j.name) + " has a non-finite End Site OFFSET");
         cc += j.channels.size();
     }
     // Parents must lie on the current depth-first path.
@@ -148,7 +152,8 @@ std::string format_bvh_header(const Bvh& b, std::size_t frames) {
 std::string format_bvh(const Bvh& b, BvhFormat format) {
     check_writable(b);
     if (format.decimals < -1 || format.decimals > 17)
-        throw Error("BVH: decimals must be -1 (shortest exact) or 0 to 17, not " + std::to_string(format.decimals));
+        throw Error("BVH: decimals must be -1 (shortest exact) or 0 to 17, not " +
+                    std::to_string(format.decimals));
     const std::size_t cc = b.channel_count;
     // Rows dominate; about 10 bytes per value is typical of shortest round-trip text.
     std::string out = header_text(b, b.frames(), b.values.size() * 10);

@@ -1,7 +1,7 @@
 // CSV parameter-track reader: one record per line, so every problem has a line number.
 #include "av/error.hpp"
-#include "av/text_file.hpp"
 #include "av/motion_csv.hpp"
+#include "av/text_file.hpp"
 #include "text/text_scan.hpp"
 
 #include <algorithm>
@@ -41,7 +41,8 @@ public:
                 if (f.empty()) fail(line_, "empty value in column " + quote(header[c]));
                 const text::NumberStatus st = text::parse_double(f, v);
                 if (st != text::NumberStatus::ok)
-                    fail(line_, "column " + quote(header[c]) + " value " + quote(f) + " is " + text::describe(st));
+                    fail(line_,
+                         "column " + quote(header[c]) + " value " + quote(f) + " is " + text::describe(st));
                 data_.push_back(v);
             }
             row_lines_.push_back(line_);
@@ -128,7 +129,8 @@ private:
         std::unordered_set<std::string> seen;
         for (std::size_t c = 0; c < header.size(); ++c) {
             if (header[c].empty()) fail(header_line, "column " + std::to_string(c + 1) + " has no name");
-            if (!seen.insert(header[c]).second) fail(header_line, "duplicate column name " + quote(header[c]));
+            if (!seen.insert(header[c]).second)
+                fail(header_line, "duplicate column name " + quote(header[c]));
             if (text::iequals(header[c], "time")) {
                 if (time_col >= 0) fail(header_line, "more than one time column");
                 time_col = static_cast<long>(c);
@@ -155,10 +157,13 @@ private:
             t.rate = caller_rate;
             return t;
         }
-        const auto time_at = [&](std::size_t r) { return data_[r * ncol + static_cast<std::size_t>(time_col)]; };
+        const auto time_at = [&](std::size_t r) {
+            return data_[r * ncol + static_cast<std::size_t>(time_col)];
+        };
         t.start_time = time_at(0);
         if (rows == 1) {
-            if (caller_rate <= 0) fail(row_lines_[0], "one row: the time column cannot give a rate; give the frame rate");
+            if (caller_rate <= 0)
+                fail(row_lines_[0], "one row: the time column cannot give a rate; give the frame rate");
             t.rate = caller_rate;
             return t;
         }
@@ -176,8 +181,9 @@ private:
         const double median = sorted[sorted.size() / 2];
         for (std::size_t r = 1; r < rows; ++r)
             if (std::fabs(steps[r - 1] - median) > 0.25 * median)
-                fail(row_lines_[r], "uneven time step " + std::to_string(steps[r - 1]) + " s (the track's step is " +
-                                        std::to_string(median) + " s); resample the track to a constant rate");
+                fail(row_lines_[r], "uneven time step " + std::to_string(steps[r - 1]) +
+                                        " s (the track's step is " + std::to_string(median) +
+                                        " s); resample the track to a constant rate");
         // All steps agree: the mean over the whole span is the most accurate rate.
         const double step = (time_at(rows - 1) - time_at(0)) / static_cast<double>(rows - 1);
         t.rate = 1.0 / step;

@@ -1,7 +1,7 @@
 // CSV parameter-track writer: what the reader reads back to the same table.
 #include "av/error.hpp"
-#include "av/text_file.hpp"
 #include "av/motion_csv.hpp"
+#include "av/text_file.hpp"
 #include "text/text_scan.hpp"
 
 #include <cmath>
@@ -33,17 +33,20 @@ void append_name(std::string& out, const std::string& n, bool first) {
 std::string format_motion_csv(const CurveTable& t) {
     if (t.names.empty()) throw Error("CSV: no curves to write");
     if (t.columns.size() != t.names.size())
-        throw Error("CSV: " + std::to_string(t.names.size()) + " names but " + std::to_string(t.columns.size()) +
-                    " columns");
+        throw Error("CSV: " + std::to_string(t.names.size()) + " names but " +
+                    std::to_string(t.columns.size()) + " columns");
     const std::size_t rows = t.frames();
     for (std::size_t c = 0; c < t.columns.size(); ++c) {
         if (t.names[c].empty() || text::iequals(t.names[c], "time"))
-            throw Error("CSV: curve " + std::to_string(c + 1) + " cannot be named " + text::quote(t.names[c]));
+            throw Error("CSV: curve " + std::to_string(c + 1) + " cannot be named " +
+                        text::quote(t.names[c]));
         if (t.columns[c].size() != rows)
-            throw Error("CSV: column " + text::quote(t.names[c]) + " has " + std::to_string(t.columns[c].size()) +
-                        " values, the first has " + std::to_string(rows));
+            throw Error("CSV: column " + text::quote(t.names[c]) + " has " +
+                        std::to_string(t.columns[c].size()) + " values, the first has " +
+                        std::to_string(rows));
         for (double v : t.columns[c])
-            if (!std::isfinite(v)) throw Error("CSV: column " + text::quote(t.names[c]) + " has a non-finite value");
+            if (!std::isfinite(v))
+                throw Error("CSV: column " + text::quote(t.names[c]) + " has a non-finite value");
     }
     if (t.had_time_column && !(t.rate > 0 && std::isfinite(t.rate) && std::isfinite(t.start_time)))
         throw Error("CSV: a time column needs a positive rate and a finite start time");

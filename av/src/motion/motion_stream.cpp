@@ -1,5 +1,5 @@
-#include "av/path_extension.hpp"
 #include "av/motion_stream.hpp"
+#include "av/path_extension.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -55,7 +55,9 @@ char* format_bvh_rows(char* out, std::vector<float>& rows, const std::vector<con
 }
 
 // Rows per block: about 64 KB of values, so the block's text stays in cache on its way out.
-std::size_t rows_per_block(std::size_t channels) { return std::max<std::size_t>(1, 16384 / std::max<std::size_t>(1, channels)); }
+std::size_t rows_per_block(std::size_t channels) {
+    return std::max<std::size_t>(1, 16384 / std::max<std::size_t>(1, channels));
+}
 
 // Digits after the point per channel for text::write_row: like.decimals plus the margin, or
 // -1 (shortest text) where that is more than write_fixed writes or nothing is known.
@@ -100,7 +102,8 @@ MotionStream motion_from_bvh(Bvh bvh) {
     const std::size_t frames = bvh.frames();
     m.raw = warp::make_track(bvh.channel_count, frames, 1.0 / bvh.frame_time);
     for (std::size_t t = 0; t < frames; ++t)
-        for (std::size_t c = 0; c < bvh.channel_count; ++c) m.raw.channels[c][t] = static_cast<float>(bvh.value(t, c));
+        for (std::size_t c = 0; c < bvh.channel_count; ++c)
+            m.raw.channels[c][t] = static_cast<float>(bvh.value(t, c));
     m.skeleton = skeleton_channels(bvh);
     bvh.values.clear();
     bvh.values.shrink_to_fit();
@@ -136,7 +139,8 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
         CurveTable t = parse_motion_csv(read_text_file(path), path, csv_rate, warnings);
         m.raw = warp::make_track(t.columns.size(), t.frames(), t.rate);
         for (std::size_t c = 0; c < t.columns.size(); ++c)
-            for (std::size_t i = 0; i < t.frames(); ++i) m.raw.channels[c][i] = static_cast<float>(t.columns[c][i]);
+            for (std::size_t i = 0; i < t.frames(); ++i)
+                m.raw.channels[c][i] = static_cast<float>(t.columns[c][i]);
         m.skeleton.column_count = t.columns.size();
         t.columns.clear();
         m.csv = std::move(t);
@@ -156,7 +160,8 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
         std::vector<char> buffer(block * columns.size() * (text::kMaxShortestChars + 1));
         std::vector<float> rows;
         for (std::size_t t = 0; t < frames; t += block) {
-            char* end = format_bvh_rows(buffer.data(), rows, columns, decimals, t, std::min(frames, t + block));
+            char* end =
+                format_bvh_rows(buffer.data(), rows, columns, decimals, t, std::min(frames, t + block));
             out.append(buffer.data(), end);
         }
         return out;
@@ -167,7 +172,8 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
                     std::to_string(t.names.size()) + " curves");
     t.columns.assign(raw.channel_count(), std::vector<double>(frames));
     for (std::size_t c = 0; c < raw.channel_count(); ++c)
-        for (std::size_t i = 0; i < frames; ++i) t.columns[c][i] = text::shortest_decimal_value(raw.channels[c][i]);
+        for (std::size_t i = 0; i < frames; ++i)
+            t.columns[c][i] = text::shortest_decimal_value(raw.channels[c][i]);
     return format_motion_csv(t);
 }
 
@@ -175,7 +181,8 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     write_motion(path, like, raw, 1);
 }
 
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw, unsigned threads) {
+void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw,
+                  unsigned threads) {
     if (like.format != MotionFormat::Bvh) {
         write_text_file(path, format_motion(like, raw));
         return;
@@ -196,9 +203,9 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     // (a reservation past the end is given back at the commit).
     const auto reserve_like = [&](std::size_t first_chars, std::size_t first_frames) {
         if (first_frames < frames && first_frames > 0)
-            out.reserve(header.size() + static_cast<unsigned long long>(
-                                            static_cast<double>(first_chars) / static_cast<double>(first_frames) *
-                                            static_cast<double>(frames)));
+            out.reserve(header.size() + static_cast<unsigned long long>(static_cast<double>(first_chars) /
+                                                                        static_cast<double>(first_frames) *
+                                                                        static_cast<double>(frames)));
     };
     if (workers == 1) {
         std::vector<char> buffer(block_chars);
@@ -272,7 +279,8 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
                 changed.wait(lock, [&] { return stop || s.ready; });
                 if (stop) break;
             }
-            if (i == 0) reserve_like(static_cast<std::size_t>(s.end - s.text.data()), std::min(frames, run_frames));
+            if (i == 0)
+                reserve_like(static_cast<std::size_t>(s.end - s.text.data()), std::min(frames, run_frames));
             out.write(s.text.data(), s.end);
             {
                 std::lock_guard<std::mutex> lock(mutex);
@@ -295,7 +303,8 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     out.commit();
 }
 
-std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(const std::string& path) {
+std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(
+    const std::string& path) {
     nlohmann::ordered_json j;
     try {
         j = nlohmann::ordered_json::parse(read_text_file(path));
@@ -306,10 +315,12 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_
     if (!j.is_object()) throw Error(path + ": expected an object of groups {\"name\": [\"joint\", ...]}");
     std::vector<std::pair<std::string, std::vector<std::string>>> out;
     for (auto it = j.begin(); it != j.end(); ++it) {
-        if (!it.value().is_array()) throw Error(path + ": group '" + it.key() + "' must be a list of joint names");
+        if (!it.value().is_array())
+            throw Error(path + ": group '" + it.key() + "' must be a list of joint names");
         std::vector<std::string> names;
         for (const auto& v : it.value()) {
-            if (!v.is_string()) throw Error(path + ": group '" + it.key() + "' holds something that is not a joint name");
+            if (!v.is_string())
+                throw Error(path + ": group '" + it.key() + "' holds something that is not a joint name");
             names.push_back(v.get<std::string>());
         }
         out.emplace_back(it.key(), std::move(names));

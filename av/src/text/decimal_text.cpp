@@ -392,8 +392,7 @@ inline char* write_fixed_inline(char* out, float v, int decimals) {
     }
     // The fraction as 8 digits (scaled up from `decimals`), then cut after its last non-zero
     // digit; no point when it has none.
-    const std::uint64_t frac_digits =
-        eight_digit_bytes(frac_part * kPow10U32[kMaxFixedDecimals - decimals]);
+    const std::uint64_t frac_digits = eight_digit_bytes(frac_part * kPow10U32[kMaxFixedDecimals - decimals]);
     *out = '.';
     store8(out + 1, frac_digits | kAsciiZeros);
     const int significant = frac_digits ? (71 - __builtin_clzll(frac_digits)) / 8 : 0;
@@ -481,7 +480,8 @@ inline std::uint64_t leading_digits_value(std::uint64_t values, int n) {
     std::uint64_t v = (values << (8 * (7 - n))) << 8;
     v = v * 10 + (v >> 8);  // byte 2k: the 2-digit number of digits 2k, 2k + 1
     v = ((v & 0x000000FF000000FFull) * (100 + (1000000ull << 32)) +
-         ((v >> 16) & 0x000000FF000000FFull) * (1 + (10000ull << 32))) >> 32;
+         ((v >> 16) & 0x000000FF000000FFull) * (1 + (10000ull << 32))) >>
+        32;
     return v;
 }
 

@@ -14,9 +14,13 @@ bool split_csv_line(std::string_view line, std::vector<std::string>& fields) {
     for (std::size_t i = 0; i < line.size(); ++i) {
         const char c = line[i];
         if (quoted) {
-            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') { fields.back() += '"'; ++i; }
-            else if (c == '"') quoted = false;
-            else fields.back() += c;
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+                fields.back() += '"';
+                ++i;
+            } else if (c == '"')
+                quoted = false;
+            else
+                fields.back() += c;
         } else if (c == '"' && fields.back().find_first_not_of(" \t") == std::string::npos) {
             // A quote opens a quoted field only at its start; inside an unquoted field (the
             // options) quotes are kept for the word splitter.
@@ -43,7 +47,11 @@ bool split_words(const std::string& text, std::vector<std::string>& words) {
     std::string word;
     bool quoted = false, have = false;
     for (char c : text) {
-        if (c == '"') { quoted = !quoted; have = true; continue; }
+        if (c == '"') {
+            quoted = !quoted;
+            have = true;
+            continue;
+        }
         if (!quoted && (c == ' ' || c == '\t')) {
             if (have) words.push_back(word);
             word.clear();

@@ -85,8 +85,7 @@ inline NumberStatus parse_double(std::string_view token, double& value) {
     const char* first = token.data();
     const char* last = token.data() + token.size();
     // from_chars refuses a leading '+', which some exporters write.
-    if (first != last && *first == '+' && last - first > 1 && first[1] != '-' && first[1] != '+')
-        ++first;
+    if (first != last && *first == '+' && last - first > 1 && first[1] != '-' && first[1] != '+') ++first;
     if (first == last) return NumberStatus::not_a_number;
     const auto r = std::from_chars(first, last, value, std::chars_format::general);
     if (r.ec == std::errc::result_out_of_range) {
@@ -107,10 +106,14 @@ inline NumberStatus parse_double(std::string_view token, double& value) {
 
 inline const char* describe(NumberStatus s) {
     switch (s) {
-        case NumberStatus::ok: return "a number";
-        case NumberStatus::not_a_number: return "not a number";
-        case NumberStatus::out_of_range: return "out of range for a double";
-        case NumberStatus::not_finite: return "not a finite number";
+        case NumberStatus::ok:
+            return "a number";
+        case NumberStatus::not_a_number:
+            return "not a number";
+        case NumberStatus::out_of_range:
+            return "out of range for a double";
+        case NumberStatus::not_finite:
+            return "not a finite number";
     }
     return "not a number";
 }

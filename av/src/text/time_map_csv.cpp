@@ -81,7 +81,8 @@ std::vector<warp::TimePoint> parse_time_points_csv(std::string_view text, const 
         ++line_no;
         // LF, CRLF and CR-only line ends all end one line.
         pos = end;
-        if (pos < text.size()) pos += (text[pos] == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') ? 2 : 1;
+        if (pos < text.size())
+            pos += (text[pos] == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') ? 2 : 1;
 
         const auto hash = line.find('#');
         if (hash != std::string_view::npos) line = line.substr(0, hash);
@@ -97,8 +98,7 @@ std::vector<warp::TimePoint> parse_time_points_csv(std::string_view text, const 
                 continue;
             }
             throw Error(path + ":" + std::to_string(line_no) +
-                        ": expected two numbers 'input_s,output_s', got '" + std::string(line) +
-                        "'");
+                        ": expected two numbers 'input_s,output_s', got '" + std::string(line) + "'");
         }
         header_allowed = false;
         points.push_back({in, out});
@@ -145,8 +145,7 @@ std::vector<warp::TimePoint> read_time_points_json(const std::string& path) {
 }
 
 std::vector<warp::TimePoint> read_time_points(const std::string& path) {
-    return lowercase_extension(path) == "json" ? read_time_points_json(path)
-                                               : read_time_points_csv(path);
+    return lowercase_extension(path) == "json" ? read_time_points_json(path) : read_time_points_csv(path);
 }
 
 warp::TimeMap read_time_map(const std::string& path, double input_seconds, double output_seconds) {

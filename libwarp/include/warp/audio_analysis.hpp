@@ -19,40 +19,42 @@
 namespace warp {
 
 struct AudioAnalysisParams {
-    double min_seconds = 0.001;          // shortest window (lag searched from here; short lags keep chirps) ...
-    double max_seconds = 0.015;          // ... to here (covers pitches down to ~70 Hz)
-    double clean_lag_seconds = 0.003;    // lags under this only where the match is near perfect ...
-    double clean_lag_similarity = 0.9;   // ... (a clean chirp: shorter repeats step its frequency less)
-    double short_lag_seconds = 0.004;    // lags under this only where the match is clean ...
-    double short_lag_similarity = 0.8;   // ... (at least this similar): chirps, not drum decays
-    double match_seconds = 0.006;        // half-width of the stretch compared at a boundary
-    double periodic_similarity = 0.6;    // below this normalised correlation: noise-like
-    double noise_min_seconds = 0.012;    // noise-like windows: lengths drawn in this range (short:
-    double noise_max_seconds = 0.025;    // one repeat or drop moves the output off the map by at most
-                                         // a window; 20-45 ms strayed 18 ms from it in a dub's room noise)
+    double min_seconds = 0.001;        // shortest window (lag searched from here; short lags keep chirps) ...
+    double max_seconds = 0.015;        // ... to here (covers pitches down to ~70 Hz)
+    double clean_lag_seconds = 0.003;  // lags under this only where the match is near perfect ...
+    double clean_lag_similarity = 0.9;    // ... (a clean chirp: shorter repeats step its frequency less)
+    double short_lag_seconds = 0.004;     // lags under this only where the match is clean ...
+    double short_lag_similarity = 0.8;    // ... (at least this similar): chirps, not drum decays
+    double match_seconds = 0.006;         // half-width of the stretch compared at a boundary
+    double periodic_similarity = 0.6;     // below this normalised correlation: noise-like
+    double noise_min_seconds = 0.012;     // noise-like windows: lengths drawn in this range (short:
+    double noise_max_seconds = 0.025;     // one repeat or drop moves the output off the map by at most
+                                          // a window; 20-45 ms strayed 18 ms from it in a dub's room noise)
     double noise_repeat_seconds = 0.055;  // repeated noise replays at least this much (no buzz)
-    double jump_radius_seconds = 0.008;  // crossfade radius at each jump (longer keeps tones)
-    double onset_guard_seconds = 0.012;  // protected beyond the crossfade on either side
-    double recovery_seconds = 0.015;     // back on the map this soon after a protected stretch
-    double choice_seconds = 0.0025;      // a jump may move this far in time to a better join (more wobbles vibrato)
+    double jump_radius_seconds = 0.008;   // crossfade radius at each jump (longer keeps tones)
+    double onset_guard_seconds = 0.012;   // protected beyond the crossfade on either side
+    double recovery_seconds = 0.015;      // back on the map this soon after a protected stretch
+    double choice_seconds =
+        0.0025;  // a jump may move this far in time to a better join (more wobbles vibrato)
     double choice_wide_seconds = 0.008;  // ... or this far for a repeat where no window in that reach
     double choice_cheap_cost = 0.002;    // costs at most this (a chirp; a tone's windows all do)
-    double shift_seconds = 0.000272;     // landing: a jump's lag may move this far to its best fit
-                                         // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit;
-                                         // 24 was needed without it; 24 and 16 measure the same now at twice the plan time)
-    bool subsample_joins = true;         // jumps land between samples (PlannerParams::subsample_joins)
+    double shift_seconds =
+        0.000272;  // landing: a jump's lag may move this far to its best fit
+                   // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit;
+                   // 24 was needed without it; 24 and 16 measure the same now at twice the plan time)
+    bool subsample_joins = true;  // jumps land between samples (PlannerParams::subsample_joins)
     OnsetParams onset;
-    std::size_t fixed_window = 0;        // > 0: the paper's fixed windows of this many samples
-    double radius_fraction = 0.5;        // fixed windows: radius = window * fraction / 2
+    std::size_t fixed_window = 0;  // > 0: the paper's fixed windows of this many samples
+    double radius_fraction = 0.5;  // fixed windows: radius = window * fraction / 2
     // Kept for callers of the first version; the adaptive search ignores it.
     double nominal_seconds = 0.020;
 };
 
 struct Analysis {
     Partition partition;
-    std::vector<double> cost;  // one per window: 0 = repeat freely, >= 1 = never (onsets, edges)
+    std::vector<double> cost;         // one per window: 0 = repeat freely, >= 1 = never (onsets, edges)
     std::vector<std::size_t> onsets;  // detected onset samples (adaptive mode)
-    PlannerParams planner;     // how plan_warp should join this stream's windows
+    PlannerParams planner;            // how plan_warp should join this stream's windows
 };
 
 Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params = {});

@@ -60,13 +60,13 @@ struct StretchStats {
     std::size_t output_windows = 0;
     std::size_t jumps = 0;
     double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;  // time spent in each phase
-    std::size_t peak_buffered_frames = 0;  // most input frames held at once (memory bound)
+    std::size_t peak_buffered_frames = 0;                   // most input frames held at once (memory bound)
 };
 
 class AudioStretcher {
 public:
-    AudioStretcher(std::size_t channels, double rate, OutputClock clock,
-                   AudioAnalysisParams analysis = {}, SectionParams sections = {});
+    AudioStretcher(std::size_t channels, double rate, OutputClock clock, AudioAnalysisParams analysis = {},
+                   SectionParams sections = {});
     ~AudioStretcher();
     AudioStretcher(const AudioStretcher&) = delete;
     AudioStretcher& operator=(const AudioStretcher&) = delete;
@@ -103,8 +103,8 @@ private:
     void warp_section(std::size_t frames);
     // A section of these input channels, cut at consumed_ (which moves past it).
     std::unique_ptr<Section> cut_section(std::vector<std::vector<float>> channels);
-    void count(const Section& done);  // adds a finished section's stats
-    void collect(Section& done);      // queues a finished section's output, adds its stats
+    void count(const Section& done);    // adds a finished section's stats
+    void collect(Section& done);        // queues a finished section's output, adds its stats
     void collect_ready(bool wait_all);  // collects finished sections in order
 
     std::size_t channels_;
@@ -115,10 +115,10 @@ private:
     // The input not yet warped, in chunks of one section each (the last one filling): a
     // section is handed to its warp as it was pushed, without a copy.
     std::deque<std::vector<std::vector<float>>> chunks_;
-    std::size_t buffered_ = 0;   // frames in chunks_
+    std::size_t buffered_ = 0;                           // frames in chunks_
     std::deque<std::vector<std::vector<float>>> ready_;  // finished sections' output, in order
-    long long consumed_ = 0;     // input frames already warped
-    long long produced_ = 0;     // output frames produced so far
+    long long consumed_ = 0;                             // input frames already warped
+    long long produced_ = 0;                             // output frames produced so far
     bool finished_ = false;
     StretchStats stats_;
     unsigned threads_ = 1;

@@ -17,18 +17,18 @@
 namespace warp {
 
 struct BeatMapParams {
-    double max_pace = 1.25;     // largest change of pace, either way
+    double max_pace = 1.25;          // largest change of pace, either way
     std::size_t max_lead_steps = 4;  // the first anchor is one of the first footfalls
 };
 
 struct BeatMap {
     bool placed = false;
-    std::string why;              // when not placed: what the tempo did not allow
-    int steps = 1, beats = 1;     // footfalls per anchor, beats per anchor
-    double step_seconds = 0.0;    // median footfall spacing of the input
-    double beat_seconds = 0.0;    // median beat spacing
-    double pace = 1.0;            // nominal rate: beats x beat / (steps x step)
-    std::vector<TimePoint> anchors;  // footfall (input s) -> beat (output s)
+    std::string why;                                  // when not placed: what the tempo did not allow
+    int steps = 1, beats = 1;                         // footfalls per anchor, beats per anchor
+    double step_seconds = 0.0;                        // median footfall spacing of the input
+    double beat_seconds = 0.0;                        // median beat spacing
+    double pace = 1.0;                                // nominal rate: beats x beat / (steps x step)
+    std::vector<TimePoint> anchors;                   // footfall (input s) -> beat (output s)
     TimeMap map = TimeMap::from_durations(1.0, 1.0);  // input s -> output s
 };
 

@@ -13,18 +13,18 @@
 namespace warp {
 
 struct BeatParams {
-    double hop_seconds = 0.005;    // onset envelope rate
+    double hop_seconds = 0.005;  // onset envelope rate
     double min_bpm = 50.0, max_bpm = 220.0;
-    double prior_bpm = 120.0;      // centre of the tempo prior (Ellis: 120)
-    double prior_octaves = 1.0;    // its width, in octaves
-    double tightness = 100.0;      // Ellis's alpha: how strictly beats keep the period
+    double prior_bpm = 120.0;    // centre of the tempo prior (Ellis: 120)
+    double prior_octaves = 1.0;  // its width, in octaves
+    double tightness = 100.0;    // Ellis's alpha: how strictly beats keep the period
 };
 
 struct Beats {
-    double period_seconds = 0.0;   // 0 when no tempo was found
+    double period_seconds = 0.0;  // 0 when no tempo was found
     double bpm = 0.0;
-    std::vector<double> times;     // seconds, increasing
-    double tempo_strength = 0.0;   // normalised autocorrelation at the period, 0 .. 1
+    std::vector<double> times;    // seconds, increasing
+    double tempo_strength = 0.0;  // normalised autocorrelation at the period, 0 .. 1
 };
 
 // The log-mel frames the onset envelope is made of (every hop_seconds, 32 ms windows, not

@@ -11,14 +11,14 @@
 namespace warp {
 
 struct CycleParams {
-    double min_seconds = 0.25;     // plausible range (motion: about 0.25 - 2.5 s)
+    double min_seconds = 0.25;  // plausible range (motion: about 0.25 - 2.5 s)
     double max_seconds = 2.5;
-    double min_confidence = 0.4;   // below this: "no clear cycle"
+    double min_confidence = 0.4;  // below this: "no clear cycle"
 };
 
 struct Cycle {
     bool found = false;
-    double frames = 0.0;      // sub-sample lag of the cycle
+    double frames = 0.0;  // sub-sample lag of the cycle
     double seconds = 0.0;
     double confidence = 0.0;  // normalised autocorrelation at the lag, in [-1, 1]
     bool closing = false;     // found by detect_closing_cycle (the clip holds less than two cycles)
@@ -42,8 +42,8 @@ Cycle detect_group_cycle(const Track& track, const std::vector<std::size_t>& cha
 // (v the frame-to-frame velocity; the autocorrelation's normalisation, on pose and velocity
 // alike), at lags whose compared frames move at least a quarter as fast as the clip on average
 // (a clip starting and ending at rest is not a cycle). The cycle is the best local maximum,
-// refined by parabolic interpolation; found when its confidence reaches min_confidence. Empty lag range (a clip holding two of the longest
-// cycles searched): not found.
+// refined by parabolic interpolation; found when its confidence reaches min_confidence. Empty lag range (a
+// clip holding two of the longest cycles searched): not found.
 Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& channels,
                            const std::vector<double>& scale, const CycleParams& params = {});
 

@@ -24,43 +24,42 @@ struct TimeRange {
 };
 
 struct DtwParams {
-    double max_shift_seconds = 0.5;   // band half-width around the straight line
-    double max_rate = 2.0;            // local rate limit (> 1)
-    double smooth_seconds = 0.15;     // moving-average width applied to the path
-    std::vector<TimeRange> protect;   // dub seconds kept at rate 1
-    double segment_seconds = 1.0;     // length of the quality segments (dub time)
-    double speech_db = 35.0;          // frames quieter than (loudest - speech_db) are not speech
+    double max_shift_seconds = 0.5;  // band half-width around the straight line
+    double max_rate = 2.0;           // local rate limit (> 1)
+    double smooth_seconds = 0.15;    // moving-average width applied to the path
+    std::vector<TimeRange> protect;  // dub seconds kept at rate 1
+    double segment_seconds = 1.0;    // length of the quality segments (dub time)
+    double speech_db = 35.0;         // frames quieter than (loudest - speech_db) are not speech
 };
 
 struct AlignmentSegment {
     double dub_begin = 0.0, dub_end = 0.0;      // seconds
     double guide_begin = 0.0, guide_end = 0.0;  // where the map puts them
-    double speech_fraction = 0.0;   // share of frames with speech in dub or guide
+    double speech_fraction = 0.0;               // share of frames with speech in dub or guide
     // 0 .. 1: how much better the matched guide frames fit than the typical frame in the
     // band (1 - path distance / median band distance, divided by what a clean match gets);
     // NaN-free: segments without speech get the value of the whole alignment and
     // speech_fraction 0.
     double confidence = 0.0;
-    double offset_ms = 0.0;         // mean guide time - dub time over the segment
-    double residual_ms = 0.0;       // largest |raw DTW path - smoothed map| in the segment
+    double offset_ms = 0.0;    // mean guide time - dub time over the segment
+    double residual_ms = 0.0;  // largest |raw DTW path - smoothed map| in the segment
 };
 
 struct Alignment {
     TimeMap map = TimeMap::from_durations(1.0, 1.0);  // dub seconds -> guide seconds
-    double confidence = 0.0;                           // over all speech frames
+    double confidence = 0.0;                          // over all speech frames
     std::vector<AlignmentSegment> segments;
-    std::vector<TimePoint> raw_path;                   // DTW path, dub s -> guide s, per step
+    std::vector<TimePoint> raw_path;  // DTW path, dub s -> guide s, per step
 };
 
 // Throws warp::Error when the inputs are empty, the parameters are out of range, the overall
 // ratio of durations is beyond max_rate, or no path fits the band and protected regions
 // (the message says which).
-Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub,
-                         double guide_seconds, double dub_seconds, const DtwParams& params = {});
+Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, double guide_seconds,
+                         double dub_seconds, const DtwParams& params = {});
 
 // The frames of a path-derived map thinned to the points needed to follow it within
 // `tolerance_seconds` (straight runs become one segment). Keeps the first and last points.
-std::vector<TimePoint> thin_time_points(const std::vector<TimePoint>& points,
-                                        double tolerance_seconds);
+std::vector<TimePoint> thin_time_points(const std::vector<TimePoint>& points, double tolerance_seconds);
 
 }  // namespace warp

@@ -18,21 +18,21 @@ enum class FeatureKind { LogMel, Mfcc };
 
 struct FeatureParams {
     FeatureKind kind = FeatureKind::LogMel;  // measured: smaller worst-case error than MFCC
-    double hop_seconds = 0.010;     // nominal hop
-    double window_seconds = 0.025;  // Hann window, centred on the frame time
+    double hop_seconds = 0.010;              // nominal hop
+    double window_seconds = 0.025;           // Hann window, centred on the frame time
     std::size_t mel_bands = 40;
     double min_hz = 60.0;
-    double max_hz = 7000.0;          // clamped to 0.45 x rate (16 kHz files keep all bands)
-    std::size_t mfcc_count = 13;     // MFCC: coefficients 1 .. mfcc_count-1 (c0, loudness, dropped)
-    bool normalise = true;           // subtract each dimension's mean and divide by its deviation
-                                     // over the file: removes a fixed EQ / channel difference
+    double max_hz = 7000.0;       // clamped to 0.45 x rate (16 kHz files keep all bands)
+    std::size_t mfcc_count = 13;  // MFCC: coefficients 1 .. mfcc_count-1 (c0, loudness, dropped)
+    bool normalise = true;        // subtract each dimension's mean and divide by its deviation
+                                  // over the file: removes a fixed EQ / channel difference
 };
 
 struct FeatureFrames {
-    double hop_seconds = 0.0;         // exact spacing of frame centres
+    double hop_seconds = 0.0;  // exact spacing of frame centres
     std::size_t dims = 0;
-    std::vector<float> values;        // frames() x dims, row-major
-    std::vector<float> energy_db;     // per frame: mean mel-band power in dB (before normalising)
+    std::vector<float> values;     // frames() x dims, row-major
+    std::vector<float> energy_db;  // per frame: mean mel-band power in dB (before normalising)
 
     std::size_t frames() const { return dims ? values.size() / dims : 0; }
     const float* frame(std::size_t k) const { return values.data() + k * dims; }

@@ -59,11 +59,11 @@ struct FootLockParams {
 struct FootContactReference {
     int up_axis = 1;
     std::vector<LegChain> legs;
-    std::vector<double> low, high, swing;       // per leg
-    std::vector<double> length;                 // per leg: thigh + shin, file units
-    std::vector<Vec3> hinge;                    // per leg: the knee's flexing axis in the hip joint's frame
-    std::vector<std::vector<float>> slide_at;   // per leg and input frame; < 0: not in contact
-    double slide = 0.0;                         // file units per frame
+    std::vector<double> low, high, swing;      // per leg
+    std::vector<double> length;                // per leg: thigh + shin, file units
+    std::vector<Vec3> hinge;                   // per leg: the knee's flexing axis in the hip joint's frame
+    std::vector<std::vector<float>> slide_at;  // per leg and input frame; < 0: not in contact
+    double slide = 0.0;                        // file units per frame
     std::size_t contacts = 0;
 };
 
@@ -77,13 +77,14 @@ FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, con
 // measurement then reads only the channels marked in `channels` (the chains from the root to
 // the ankles, and channel 0, which gives the track its length), so the others may be released.
 struct FootContactLegs {
-    std::vector<LegChain> legs;    // empty: no legs, nothing to measure
-    std::vector<double> first_row; // frame 0 of every channel
-    std::vector<bool> channels;    // per input channel: read by the measurement
+    std::vector<LegChain> legs;     // empty: no legs, nothing to measure
+    std::vector<double> first_row;  // frame 0 of every channel
+    std::vector<bool> channels;     // per input channel: read by the measurement
 };
 FootContactLegs find_contact_legs(const SkeletonChannels& skeleton, const Track& input, int up_axis);
 FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input,
-                                           const FootContactLegs& legs, int up_axis, const FootLockParams& params = {});
+                                           const FootContactLegs& legs, int up_axis,
+                                           const FootLockParams& params = {});
 
 struct FootLockReport {
     std::size_t contacts = 0;        // contacts found in the output (over both legs)
@@ -104,7 +105,7 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
 
 // The input frame each of a loop's `frames` frames shows: `cycles` cycles from input frame
 // `begin`, or (distinct = 1) the one cycle there repeated.
-std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, std::size_t cycles, std::size_t frames,
-                                      std::size_t input_frames);
+std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, std::size_t cycles,
+                                      std::size_t frames, std::size_t input_frames);
 
 }  // namespace warp

@@ -14,9 +14,9 @@
 namespace warp {
 
 struct Footfalls {
-    std::vector<int> feet;        // joints used (0, 1 or 2 of them)
-    std::vector<double> times;    // seconds, increasing, both feet merged
-    std::vector<int> foot;        // which entry of `feet` came down at times[k]
+    std::vector<int> feet;      // joints used (0, 1 or 2 of them)
+    std::vector<double> times;  // seconds, increasing, both feet merged
+    std::vector<int> foot;      // which entry of `feet` came down at times[k]
 };
 
 // raw: one channel per column (skeleton.column_count), at raw.rate frames per second.

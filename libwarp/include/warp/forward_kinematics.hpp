@@ -14,8 +14,8 @@
 namespace warp {
 
 struct JointPose {
-    Vec3 position = Vec3::Zero();          // world position of the joint (file units)
-    Quat orientation = Quat::Identity();   // world orientation of the joint's frame
+    Vec3 position = Vec3::Zero();         // world position of the joint (file units)
+    Quat orientation = Quat::Identity();  // world orientation of the joint's frame
 };
 
 // row: skeleton.column_count raw values of one frame. out: one pose per joint (resized).

@@ -14,7 +14,7 @@
 namespace warp {
 
 struct JointGroup {
-    std::string name;                 // "left_leg", "right_leg", "left_arm", "right_arm", "spine", or a user's name
+    std::string name;  // "left_leg", "right_leg", "left_arm", "right_arm", "spine", or a user's name
     std::vector<std::size_t> joints;  // indices into SkeletonChannels::joints
 };
 
@@ -36,8 +36,9 @@ JointNameClass classify_joint_name(const std::string& name);
 
 // Groups named by the user, as (group name, joint names). Joints nobody names go to a group
 // "rest". Throws warp::Error naming an unknown joint or a joint named twice.
-JointGrouping explicit_joint_groups(const SkeletonChannels& skeleton,
-                                    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups);
+JointGrouping explicit_joint_groups(
+    const SkeletonChannels& skeleton,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups);
 
 const char* group_source_name(GroupSource s);
 

@@ -28,8 +28,8 @@ void lct_unfold(T* out, const T* in, const Partition& p, BellCache& bells);
 // which must lie inside the signal. The warp uses it to give a window bells that match
 // whichever window it is joined to in the output.
 template <class T>
-void lct_fold_window(T* out, const T* signal, std::size_t begin, std::size_t length,
-                     std::size_t radius_left, std::size_t radius_right, BellCache& bells);
+void lct_fold_window(T* out, const T* signal, std::size_t begin, std::size_t length, std::size_t radius_left,
+                     std::size_t radius_right, BellCache& bells);
 
 // The windows x frequencies image of one channel: coefficients[j] holds the DCT-IV of window j
 // (length(j) values, coefficient m at frequency (m + 1/2) / (2 length(j)) cycles per sample).

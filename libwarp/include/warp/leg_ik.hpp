@@ -25,12 +25,13 @@ struct LegChain {
 // are measured on the pose `row` (raw channel values of one frame), so a skeleton whose joints
 // carry position channels (Bandai) is measured as it moves. A chain that is too short, or whose
 // hip, knee or ankle lacks a full set of three rotation channels, gives no leg.
-std::vector<LegChain> find_leg_chains(const SkeletonChannels& skeleton, const std::vector<int>& feet, const double* row);
+std::vector<LegChain> find_leg_chains(const SkeletonChannels& skeleton, const std::vector<int>& feet,
+                                      const double* row);
 
 struct TwoBoneRotations {
     Quat knee = Quat::Identity();  // world rotation of the shin about the knee, applied first
     Quat hip = Quat::Identity();   // then of the whole leg about the hip
-    bool reached = true;           // false: the target was out of reach (the leg points at it, stretched or folded)
+    bool reached = true;  // false: the target was out of reach (the leg points at it, stretched or folded)
 };
 
 // World positions of hip, knee and ankle and the ankle's target. bend_axis: the knee's hinge

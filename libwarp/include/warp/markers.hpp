@@ -23,7 +23,7 @@ struct MarkerLimits {
 // a time that is not finite or negative, outside its stream, out of order with the previous
 // marker, or so close to its neighbour (or to a stream's start or end) that the rate between
 // them leaves [min_rate, max_rate]. A marker at (0, 0) or at (both ends) is accepted.
-TimeMap time_map_from_markers(const std::vector<Marker>& markers, double in_seconds,
-                              double ref_seconds, const MarkerLimits& limits = {});
+TimeMap time_map_from_markers(const std::vector<Marker>& markers, double in_seconds, double ref_seconds,
+                              const MarkerLimits& limits = {});
 
 }  // namespace warp

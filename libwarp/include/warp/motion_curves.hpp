@@ -20,9 +20,9 @@ namespace warp {
 
 struct JointChannels {
     std::string name;
-    int parent = -1;                               // index into SkeletonChannels::joints
-    std::array<double, 3> offset{};                // rest offset from the parent (for topology)
-    std::string rotation_order;                    // axes in channel order, e.g. "ZXY"; may be ""
+    int parent = -1;                                   // index into SkeletonChannels::joints
+    std::array<double, 3> offset{};                    // rest offset from the parent (for topology)
+    std::string rotation_order;                        // axes in channel order, e.g. "ZXY"; may be ""
     std::array<long, 3> rotation_columns{-1, -1, -1};  // column of the X, Y, Z rotation, -1: none
     std::array<long, 3> position_columns{-1, -1, -1};  // column of the X, Y, Z position, -1: none
 };
@@ -56,21 +56,21 @@ enum class CurveKind {
 
 struct Curve {
     CurveKind kind = CurveKind::Plain;
-    int joint = -1;      // the joint the curve belongs to (-1: none, e.g. CSV)
-    int component = 0;   // 0..2 for RotationVector
-    long column = -1;    // raw column for Plain
+    int joint = -1;     // the joint the curve belongs to (-1: none, e.g. CSV)
+    int component = 0;  // 0..2 for RotationVector
+    long column = -1;   // raw column for Plain
 };
 
 // What curves_to_motion needs besides the (warped) curves: what each curve means and where
 // the reconstruction starts.
 struct MotionCurveLayout {
-    std::vector<Curve> curves;                 // one per curve channel
-    std::vector<Quat> reference;               // per joint: orientation rotation vectors are relative to
-    std::vector<char> uses_heading;            // per joint: 1 for the travel joint (tilt relative to heading)
-    int travel_joint = -1;                     // the joint whose positions travel, -1: none
-    std::array<double, 3> start_position{};    // travel joint position at frame 0
-    double start_heading = 0.0;                // radians about the up axis at frame 0
-    std::vector<double> first_row;             // raw values of frame 0 (Euler continuity hints)
+    std::vector<Curve> curves;               // one per curve channel
+    std::vector<Quat> reference;             // per joint: orientation rotation vectors are relative to
+    std::vector<char> uses_heading;          // per joint: 1 for the travel joint (tilt relative to heading)
+    int travel_joint = -1;                   // the joint whose positions travel, -1: none
+    std::array<double, 3> start_position{};  // travel joint position at frame 0
+    double start_heading = 0.0;              // radians about the up axis at frame 0
+    std::vector<double> first_row;           // raw values of frame 0 (Euler continuity hints)
     MotionCurveParams params;
 };
 
@@ -94,7 +94,8 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
 Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& layout, Track&& curves);
 
 // Channels of `layout` whose curves belong to one of `joints`.
-std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const std::vector<std::size_t>& joints);
+std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout,
+                                          const std::vector<std::size_t>& joints);
 
 // True for the curves that are per-frame rates (root speeds and turning): resampling in time
 // must scale them by the local rate.

@@ -41,10 +41,10 @@ enum class GroupPhase {
 
 struct MotionPlanParams {
     CycleParams cycle{0.25, 2.5, 0.5};
-    std::size_t fixed_window = 0;     // > 0: this window (frames) instead of the cycle
-    double radius_fraction = 0.5;     // fold radius = this x window
-    double search_fraction = 0.06;    // window lengths within this share of the cycle (>= 1 frame) of it
-    double protect_ratio = 3.0;       // a window this many times less alike than the median is never repeated
+    std::size_t fixed_window = 0;   // > 0: this window (frames) instead of the cycle
+    double radius_fraction = 0.5;   // fold radius = this x window
+    double search_fraction = 0.06;  // window lengths within this share of the cycle (>= 1 frame) of it
+    double protect_ratio = 3.0;     // a window this many times less alike than the median is never repeated
     GroupPhase phase = GroupPhase::Shared;
     PlannerParams planner{};
     // Per curve: true for per-frame rates (warp::is_rate_curve: root speeds, turning). Only a
@@ -65,13 +65,13 @@ struct GroupCycle {
 
 struct MotionAnalysis {
     std::vector<GroupCycle> groups;
-    int driving_group = -1;     // whose cycle set the window; -1 when none was found
+    int driving_group = -1;  // whose cycle set the window; -1 when none was found
     bool cycle_found = false;
-    std::size_t window = 0;     // frames per window
-    double cycle_frames = 0.0;  // the driving cycle to sub-frame precision (window when none)
-    Partition partition;        // phase-matched bounds (warp/motion_partition.hpp)
+    std::size_t window = 0;             // frames per window
+    double cycle_frames = 0.0;          // the driving cycle to sub-frame precision (window when none)
+    Partition partition;                // phase-matched bounds (warp/motion_partition.hpp)
     std::vector<double> seam_mismatch;  // per window: pose mismatch between its bounds (inf: edge)
-    std::vector<double> cost;   // per window
+    std::vector<double> cost;           // per window
     // A clip too short to hold one cycle and its folds on both sides (a lab clip of one gait
     // cycle: 100 frames of a 96.5-frame cycle) is continued at each end by `continued` frames of
     // its own cycle (continue_by_cycle, period continued_period), which only the folds read: the
@@ -112,22 +112,21 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
 
 struct MotionWarp {
     Track curves;
-    std::vector<Plan> plans;         // one (Shared) or one per group (Independent; a continued clip: one)
+    std::vector<Plan> plans;  // one (Shared) or one per group (Independent; a continued clip: one)
     std::vector<Partition> partitions;
 };
 
 // The curves warped to exactly output_frames following `map`.
-MotionWarp warp_motion(const Track& curves,
-                       const MotionAnalysis& analysis, const TimeMap& map, std::size_t output_frames,
-                       const MotionPlanParams& params = {});
+MotionWarp warp_motion(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
+                       std::size_t output_frames, const MotionPlanParams& params = {});
 // The same, releasing the channels of `curves` that `keep` does not mark as their output is made
 // (apply_plan_releasing_input): they are left empty, and the output reuses their memory (100k
 // frames x 60 joints: 73 MB fewer fresh pages). curves keeps its channel count; frames() then
 // reads channel 0, so the caller notes the input's length first. A continued clip or groups
 // planned apart (which read the curves again) release nothing.
-MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep, const MotionAnalysis& analysis,
-                                       const TimeMap& map, std::size_t output_frames,
-                                       const MotionPlanParams& params = {});
+MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep,
+                                       const MotionAnalysis& analysis, const TimeMap& map,
+                                       std::size_t output_frames, const MotionPlanParams& params = {});
 
 // Plain time resampling (the reparametrisation the paper compares against): output frame u
 // samples the input at map.input_of_output, linearly interpolated; channels flagged as rates
@@ -136,13 +135,14 @@ Track resample_motion(const Track& curves, const TimeMap& map, std::size_t outpu
                       const std::vector<bool>& is_rate);
 
 struct MotionLoop {
-    Track curves;             // cycles x window frames; its last frame flows into its first
-    std::size_t begin = 0;    // input frame where the looped cycles start
-    std::size_t distinct = 0; // input cycles in the loop: `cycles`, or 1 (repeated) when the clip holds fewer
-    std::size_t window = 0;   // frames per cycle
+    Track curves;           // cycles x window frames; its last frame flows into its first
+    std::size_t begin = 0;  // input frame where the looped cycles start
+    std::size_t distinct =
+        0;                   // input cycles in the loop: `cycles`, or 1 (repeated) when the clip holds fewer
+    std::size_t window = 0;  // frames per cycle
     std::size_t cycles = 0;
-    double seam_mismatch = 0; // RMS (spread-scaled) difference across the wrap before folding
-    Plan plan;                // the plan that was unfolded (cycles + 2 windows)
+    double seam_mismatch = 0;  // RMS (spread-scaled) difference across the wrap before folding
+    Plan plan;                 // the plan that was unfolded (cycles + 2 windows)
 };
 
 // K whole cycles taken where the wrap (end of the last cycle joined to the start of the first)

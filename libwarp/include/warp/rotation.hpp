@@ -70,10 +70,10 @@ void quats_to_rotation_vectors(Vec3* vectors, const Quat* quats, std::size_t n);
 // e[t] = quat_to_euler_degrees_continuous(quats[t], order, e[t - 1]) with e[-1] = previous;
 // angles[k][t] = e[t][k] as float. Returns e[n - 1] (previous when n is 0), the double the next
 // frame's continuity starts from.
-std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
-                                                        std::size_t n, const std::string& order,
+std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles,
+                                                        const Quat* quats, std::size_t n,
+                                                        const std::string& order,
                                                         const std::array<double, 3>& previous);
-
 
 // Fused curve forms for one joint's whole curve, no array of quaternions in between (the same
 // results as the steps they replace, bit for bit; tests/test_rotation.cpp checks it). Products
@@ -83,9 +83,9 @@ std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*,
 // turn[t] * (left * rotation_vector_to_quat(v[t])), turn[t] left out when turn is null.
 // angles[k] may be v[k] itself: each block of frames is read whole before its angles are written.
 std::array<double, 3> rotation_vectors_to_euler_degrees_continuous(const std::array<float*, 3>& angles,
-                                                                   const std::array<const float*, 3>& v, std::size_t n,
-                                                                   const Quat& left, const Quat* turn,
-                                                                   const std::string& order,
+                                                                   const std::array<const float*, 3>& v,
+                                                                   std::size_t n, const Quat& left,
+                                                                   const Quat* turn, const std::string& order,
                                                                    const std::array<double, 3>& previous);
 // quats as euler_degrees_to_quats gives them, then made continuous by make_quat_signs_continuous,
 // in one pass; *mean = mean_quat of them (when mean is not null).
@@ -93,7 +93,7 @@ void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean, const std::array
                                        std::size_t n, const std::string& order);
 // vectors[k][t] = r[t][k] as float, r[t] = rotation_vector_continuous(quat_to_rotation_vector(left *
 // quats[t]), r[t - 1]) with r[-1] = previous. Returns r[n - 1] (previous when n is 0).
-Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors, const Quat* quats, std::size_t n,
-                                          const Quat& left, const Vec3& previous);
+Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors, const Quat* quats,
+                                          std::size_t n, const Quat& left, const Vec3& previous);
 
 }  // namespace warp

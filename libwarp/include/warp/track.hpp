@@ -8,8 +8,8 @@
 namespace warp {
 
 struct Track {
-    double rate = 0.0;                          // samples (or frames) per second
-    std::vector<std::vector<float>> channels;   // channels[c][frame]; all the same length
+    double rate = 0.0;                         // samples (or frames) per second
+    std::vector<std::vector<float>> channels;  // channels[c][frame]; all the same length
 
     std::size_t channel_count() const { return channels.size(); }
     std::size_t frames() const { return channels.empty() ? 0 : channels.front().size(); }

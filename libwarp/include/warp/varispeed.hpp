@@ -15,8 +15,9 @@ namespace warp {
 // Reads `channels` channels of about `input_frames` frames from `in` (the input's end is where
 // the source ends, if that is sooner) and writes exactly `output_frames` frames to `out`, in
 // blocks of `block_frames`. `map` goes from input to output seconds and must be increasing.
-void varispeed(AudioSource& in, std::size_t channels, std::size_t input_frames, double rate, const TimeMap& map,
-               std::size_t output_frames, AudioSink& out, std::size_t block_frames = 65536);
+void varispeed(AudioSource& in, std::size_t channels, std::size_t input_frames, double rate,
+               const TimeMap& map, std::size_t output_frames, AudioSink& out,
+               std::size_t block_frames = 65536);
 
 // The same for a whole track in memory.
 Track varispeed_track(const Track& in, const TimeMap& map, std::size_t output_frames);

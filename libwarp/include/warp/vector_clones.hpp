@@ -5,7 +5,8 @@
 // (FMA would round a multiply-add once and change them; it is not enabled). Not under
 // ThreadSanitizer: the ifunc resolvers run while the loader relocates, before its runtime is
 // up, and crash there.
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && !defined(__SANITIZE_THREAD__)
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && \
+    !defined(__SANITIZE_THREAD__)
 #define WARP_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define WARP_VECTOR_CLONES

@@ -173,13 +173,17 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     if (n == 0) return result;
     if (params.fixed_window > 0) {
         const std::size_t w = params.fixed_window;
-        result.partition = make_uniform_partition(n, w, static_cast<std::size_t>(w * params.radius_fraction / 2.0));
+        result.partition =
+            make_uniform_partition(n, w, static_cast<std::size_t>(w * params.radius_fraction / 2.0));
         result.cost.assign(result.partition.window_count(), 0.0);
         return result;
     }
     const double rate = track.rate;
-    const auto frames_of = [&](double s) { return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s * rate))); };
-    const std::size_t lo = frames_of(params.min_seconds), hi = std::max(lo + 1, frames_of(params.max_seconds));
+    const auto frames_of = [&](double s) {
+        return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s * rate)));
+    };
+    const std::size_t lo = frames_of(params.min_seconds),
+                      hi = std::max(lo + 1, frames_of(params.max_seconds));
     const std::size_t h = frames_of(params.match_seconds);
     const std::size_t short_lo = frames_of(params.short_lag_seconds);
     const std::size_t clean_lo = frames_of(params.clean_lag_seconds);
@@ -197,35 +201,43 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     constexpr std::size_t D = 4;
     Scratch<float> dec(n / D);
     for (std::size_t i = 0; i < dec.size(); ++i)
-        dec[i] = static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
+        dec[i] =
+            static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
     const PrefixEnergy dec_sq(dec);
     const Similarity coarse(dec, dec_sq);
     // Lags from main_lo up are searched everywhere; shorter ones (down to lo) only where the
     // signal is clean (see clean_lag_seconds).
     const std::size_t main_lo = std::max(lo, clean_lo);
-    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, main_lo / D), hid = hi / D;
+    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, main_lo / D),
+                      hid = hi / D;
     const std::size_t lod_short = std::max<std::size_t>(2, lo / D);
 
     // The lag in [main_lo, hi] at which the signal around a best repeats: the shortest lag whose
     // similarity is close to the best one (the period, not one of its multiples).
     std::vector<double> scores, sims;
     // The lag in [from, to] most similar at the full rate (the first of equals), and its similarity.
-    auto best_full_lag = [&](std::size_t a, std::size_t from, std::size_t to) -> std::pair<std::size_t, double> {
+    auto best_full_lag = [&](std::size_t a, std::size_t from,
+                             std::size_t to) -> std::pair<std::size_t, double> {
         std::size_t best = 0;
         double best_s = -2.0;
         if (from > to) return {best, best_s};
         sims.resize(to - from + 1);
         full.ncc_range(sims.data(), a, a + from, sims.size(), h);
         for (std::size_t L = from; L <= to; ++L)
-            if (sims[L - from] > best_s) { best_s = sims[L - from]; best = L; }
+            if (sims[L - from] > best_s) {
+                best_s = sims[L - from];
+                best = L;
+            }
         return {best, best_s};
     };
     auto search = [&](std::size_t a, std::size_t predicted) -> std::pair<std::size_t, double> {
         if (predicted) {
             const std::size_t floor = predicted >= main_lo ? main_lo : lo;
-            const auto [best, best_s] = best_full_lag(
-                a, std::max(floor, predicted - std::min(predicted, std::size_t{3})), std::min(hi, predicted + 3));
-            if (best_s >= (best < main_lo ? std::max(0.97, params.clean_lag_similarity) : 0.97)) return {best, best_s};
+            const auto [best, best_s] =
+                best_full_lag(a, std::max(floor, predicted - std::min(predicted, std::size_t{3})),
+                              std::min(hi, predicted + 3));
+            if (best_s >= (best < main_lo ? std::max(0.97, params.clean_lag_similarity) : 0.97))
+                return {best, best_s};
         }
         const std::size_t ad = a / D;
         if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
@@ -238,8 +250,12 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         auto refine_first_peak = [&](std::size_t from) -> std::pair<std::size_t, double> {
             std::size_t pick = 0;
             for (std::size_t L = from; L <= hid; ++L) {
-                const bool peak = (L == from || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
-                if (peak && scores[L] >= top - 0.04) { pick = L; break; }
+                const bool peak =
+                    (L == from || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
+                if (peak && scores[L] >= top - 0.04) {
+                    pick = L;
+                    break;
+                }
             }
             const std::size_t c = pick * D;
             return best_full_lag(a, std::max(main_lo, c > D + 2 ? c - D - 2 : 0), std::min(hi, c + D + 2));
@@ -254,9 +270,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         if (found.second >= params.clean_lag_similarity && lod_short < lod) {
             coarse.ncc_range(&scores[lod_short - 1], ad, ad + lod_short - 1, lod - lod_short + 1, hd);
             for (std::size_t L = lod_short; L < lod; ++L) {
-                if (!(scores[L] >= scores[L - 1] && scores[L] >= scores[L + 1] &&
-                      scores[L] >= 0.5))
-                    continue;
+                if (!(scores[L] >= scores[L - 1] && scores[L] >= scores[L + 1] && scores[L] >= 0.5)) continue;
                 const auto [best, best_s] =
                     best_full_lag(a, std::max(lo, L * D - D - 2), std::min(main_lo - 1, L * D + D + 2));
                 if (best_s >= params.clean_lag_similarity) return {best, best_s};
@@ -292,7 +306,8 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         if (a + hi + h > n) break;
         auto [lag, s] = search(a, predicted);
         if (lag == 0) {
-            lag = noise_lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(noise_hi - noise_lo));
+            lag =
+                noise_lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(noise_hi - noise_lo));
             if (a + lag + h > n) break;
             s = full.ncc(a, a + lag, h);
             predicted = 0;

@@ -2,19 +2,19 @@
 
 #include <algorithm>
 #include <atomic>
-#include <system_error>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 #include <utility>
 
+#include "core/warp.hpp"
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
-#include "core/warp.hpp"
 
 namespace warp {
 
@@ -66,7 +66,7 @@ struct AudioStretcher::Section {
     Track input;
     std::optional<TimeMap> map;  // the section's share of the clock, in its own seconds
     std::size_t out_frames = 0;
-    long long s1 = 0, o1 = 0;    // where the section ends in the input and in the output
+    long long s1 = 0, o1 = 0;  // where the section ends in the input and in the output
     Track warped;
     std::size_t input_windows = 0, output_windows = 0, jumps = 0;
     double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;
@@ -146,14 +146,18 @@ struct AudioStretcher::Workers {
 
 AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
                                AudioAnalysisParams analysis, SectionParams sections)
-    : channels_(channels), rate_(rate), clock_(std::move(clock)), analysis_(analysis),
+    : channels_(channels),
+      rate_(rate),
+      clock_(std::move(clock)),
+      analysis_(analysis),
       threads_(std::max(1u, sections.threads)) {
     if (channels == 0) throw Error("the input has no channels");
     if (!(rate > 0)) throw Error("the rate must be positive");
     std::size_t s = static_cast<std::size_t>(std::max(1.0, std::round(sections.section_seconds * rate)));
     // Fixed windows keep their grid across sections.
     if (analysis_.fixed_window > 0)
-        s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) * analysis_.fixed_window;
+        s = std::max<std::size_t>(1, (s + analysis_.fixed_window / 2) / analysis_.fixed_window) *
+            analysis_.fixed_window;
     section_frames_ = s;
 }
 
@@ -187,7 +191,8 @@ void AudioStretcher::finish() {
     collect_ready(true);
 }
 
-std::unique_ptr<AudioStretcher::Section> AudioStretcher::cut_section(std::vector<std::vector<float>> channels) {
+std::unique_ptr<AudioStretcher::Section> AudioStretcher::cut_section(
+    std::vector<std::vector<float>> channels) {
     const std::size_t frames = channels.empty() ? 0 : channels[0].size();
     const long long s0 = consumed_, s1 = consumed_ + static_cast<long long>(frames);
     const long long o0 = clock_.output_frame(s0), o1 = clock_.output_frame(s1);

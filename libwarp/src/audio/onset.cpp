@@ -12,8 +12,8 @@
 
 #include <kissfft/kissfft.hh>
 
-#include "core/fft_lanes.hpp"
 #include "audio/onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace warp {
@@ -47,7 +47,8 @@ private:
 
 }  // namespace
 
-WARP_VECTOR_CLONES void onset_window_frame(float* frame, const double* window, const double* x, std::size_t n) {
+WARP_VECTOR_CLONES void onset_window_frame(float* frame, const double* window, const double* x,
+                                           std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
 }
 
@@ -80,7 +81,8 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
             float* p = power.data() + t * bands;
             for (std::size_t b = 0, k = 0; b < bands; ++b) {
                 float sum = 0.0f;
-                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k) sum += z[k].r * z[k].r + z[k].i * z[k].i;
+                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k)
+                    sum += z[k].r * z[k].r + z[k].i * z[k].i;
                 p[b] = sum;
             }
         }
@@ -110,14 +112,16 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         flux[t] = s / static_cast<double>(bands);
     }
 
-    const std::size_t half = std::max<std::size_t>(2, static_cast<std::size_t>(params.median_seconds * rate / H));
+    const std::size_t half =
+        std::max<std::size_t>(2, static_cast<std::size_t>(params.median_seconds * rate / H));
     const std::size_t gap = static_cast<std::size_t>(params.min_gap_seconds * rate);
     std::vector<double> scratch;
     for (std::size_t t = 1; t + 1 < frames; ++t) {
         if (flux[t] < flux[t - 1] || flux[t] < flux[t + 1]) continue;
         const std::size_t lo = t > half ? t - half : 0, hi = std::min(frames, t + half + 1);
         scratch.assign(flux.begin() + static_cast<long>(lo), flux.begin() + static_cast<long>(hi));
-        std::nth_element(scratch.begin(), scratch.begin() + static_cast<long>(scratch.size() / 2), scratch.end());
+        std::nth_element(scratch.begin(), scratch.begin() + static_cast<long>(scratch.size() / 2),
+                         scratch.end());
         if (flux[t] < scratch[scratch.size() / 2] + params.threshold_db) continue;
         // The new energy entered frame t and was absent from frame t-1: look for the largest
         // rise of a short energy window between the two frames' right halves.
@@ -133,7 +137,10 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
                 after += x[seg_lo + i] * x[seg_lo + i];
             }
             for (std::size_t i = seg_lo; i < seg_hi; ++i) {
-                if (after - before > best_rise) { best_rise = after - before; best = i; }
+                if (after - before > best_rise) {
+                    best_rise = after - before;
+                    best = i;
+                }
                 before += x[i] * x[i] - x[i - w] * x[i - w];
                 after += x[i + w] * x[i + w] - x[i] * x[i];
             }

@@ -15,6 +15,7 @@ void onset_window_frame(float* frame, const double* window, const double* x, std
 // on eight lanes compiled for AVX2; false (nothing written) where this build or this processor
 // has no AVX2. frame_length even.
 bool onset_band_powers_avx2(float* power, const double* x, const double* window, std::size_t frames,
-                            std::size_t frame_length, std::size_t hop, std::size_t bands, std::size_t band_width);
+                            std::size_t frame_length, std::size_t hop, std::size_t bands,
+                            std::size_t band_width);
 
 }  // namespace warp

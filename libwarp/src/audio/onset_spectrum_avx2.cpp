@@ -33,8 +33,8 @@
 #include <complex>
 #include <kissfft/kissfft.hh>
 
-#include "core/fft_lanes.hpp"
 #include "audio/onset_spectrum_lanes.hpp"
+#include "core/fft_lanes.hpp"
 
 namespace warp {
 namespace {
@@ -56,14 +56,16 @@ void band_powers_avx2(float* power, const double* x, const double* window, std::
 namespace warp {
 
 bool onset_band_powers_avx2(float* power, const double* x, const double* window, std::size_t frames,
-                            std::size_t frame_length, std::size_t hop, std::size_t bands, std::size_t band_width) {
+                            std::size_t frame_length, std::size_t hop, std::size_t bands,
+                            std::size_t band_width) {
 #ifdef WARP_ONSET_AVX2
     static const bool available = __builtin_cpu_supports("avx2");
     if (!available) return false;
     band_powers_avx2(power, x, window, frames, frame_length, hop, bands, band_width);
     return true;
 #else
-    (void)power, (void)x, (void)window, (void)frames, (void)frame_length, (void)hop, (void)bands, (void)band_width;
+    (void)power, (void)x, (void)window, (void)frames, (void)frame_length, (void)hop, (void)bands,
+        (void)band_width;
     return false;
 #endif
 }

@@ -26,7 +26,11 @@ void interleave_rows(Lanes* lanes, const float* rows, std::size_t n) {
     constexpr int W = Lanes::kWidth;
     static_assert(W % 4 == 0, "rows go in four at a time");
     typedef float V __attribute__((vector_size(16)));
-    const auto load = [](const float* p) { V v; std::memcpy(&v, p, sizeof v); return v; };
+    const auto load = [](const float* p) {
+        V v;
+        std::memcpy(&v, p, sizeof v);
+        return v;
+    };
 #if defined(__clang__)
 #define WARP_SHUFFLE(a, b, i, j, k, l) __builtin_shufflevector(a, b, i, j, k, l)
 #else
@@ -42,7 +46,8 @@ void interleave_rows(Lanes* lanes, const float* rows, std::size_t n) {
             const V cd_lo = WARP_SHUFFLE(c, d, 0, 4, 1, 5), cd_hi = WARP_SHUFFLE(c, d, 2, 6, 3, 7);
             const V col[4] = {WARP_SHUFFLE(ab_lo, cd_lo, 0, 1, 4, 5), WARP_SHUFFLE(ab_lo, cd_lo, 2, 3, 6, 7),
                               WARP_SHUFFLE(ab_hi, cd_hi, 0, 1, 4, 5), WARP_SHUFFLE(ab_hi, cd_hi, 2, 3, 6, 7)};
-            for (int j = 0; j < 4; ++j) std::memcpy(reinterpret_cast<char*>(&lanes[i + j].v) + 16 * g, &col[j], 16);
+            for (int j = 0; j < 4; ++j)
+                std::memcpy(reinterpret_cast<char*>(&lanes[i + j].v) + 16 * g, &col[j], 16);
         }
     }
 #undef WARP_SHUFFLE
@@ -54,8 +59,8 @@ void interleave_rows(Lanes* lanes, const float* rows, std::size_t n) {
 // frame_length / 2, made by the caller: it is the one class a build compiles differently).
 template <class Lanes, class Fft>
 void band_powers_in_lanes(float* power, const double* x, const double* window, std::size_t frames,
-                          std::size_t frame_length, std::size_t hop, std::size_t bands, std::size_t band_width,
-                          const Fft& fft) {
+                          std::size_t frame_length, std::size_t hop, std::size_t bands,
+                          std::size_t band_width, const Fft& fft) {
     constexpr std::size_t L = Lanes::kWidth;
     const std::size_t F = frame_length, half = F / 2, bins = half + 1;
     std::vector<Lanes> batch(F);
@@ -68,7 +73,8 @@ void band_powers_in_lanes(float* power, const double* x, const double* window, s
     std::vector<Lanes> bin_powers(bins);
     for (std::size_t t0 = 0; t0 < frames; t0 += L) {
         const std::size_t count = std::min(L, frames - t0);
-        for (std::size_t f = 0; f < count; ++f) onset_window_frame(&rows[f * F], window, x + (t0 + f) * hop, F);
+        for (std::size_t f = 0; f < count; ++f)
+            onset_window_frame(&rows[f * F], window, x + (t0 + f) * hop, F);
         std::fill(rows.begin() + static_cast<long>(count * F), rows.end(), 0.0f);
         interleave_rows(batch.data(), rows.data(), F);
         fft.transform_real(batch.data(), z.data());

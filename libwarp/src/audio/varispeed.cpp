@@ -8,8 +8,8 @@
 
 namespace warp {
 
-void varispeed(AudioSource& in, std::size_t channels, std::size_t input_frames, double rate, const TimeMap& map,
-               std::size_t output_frames, AudioSink& out, std::size_t block_frames) {
+void varispeed(AudioSource& in, std::size_t channels, std::size_t input_frames, double rate,
+               const TimeMap& map, std::size_t output_frames, AudioSink& out, std::size_t block_frames) {
     if (channels == 0 || !(rate > 0)) throw Error("varispeed needs channels and a positive rate");
     block_frames = std::max<std::size_t>(block_frames, 1);
     // The input frames [held_begin, held_begin + held[c].size()) are in memory; n is the
@@ -67,7 +67,8 @@ void varispeed(AudioSource& in, std::size_t channels, std::size_t input_frames, 
                 const double t = x - static_cast<double>(i);
                 const double p0 = at(i - 1), p1 = at(i), p2 = at(i + 1), p3 = at(i + 2);
                 o[k] = static_cast<float>(
-                    p1 + 0.5 * t * (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0))));
+                    p1 + 0.5 * t *
+                             (p2 - p0 + t * (2 * p0 - 5 * p1 + 4 * p2 - p3 + t * (3 * (p1 - p2) + p3 - p0))));
             }
         }
         out.write(block, count);

@@ -61,7 +61,9 @@ struct LagEstimate {
 
 // The excerpt length for `lags` lags: the FFT size is a power of two at least 17 x lags (and at
 // least 2048), and the excerpt fills it but for the lags that keep the correlation linear.
-std::size_t excerpt_length(std::size_t lags) { return std::max<std::size_t>(2048, next_power_of_two(17 * lags)) - lags; }
+std::size_t excerpt_length(std::size_t lags) {
+    return std::max<std::size_t>(2048, next_power_of_two(17 * lags)) - lags;
+}
 
 LagEstimate excerpt_estimate(const float* x, std::size_t n, std::size_t lags) {
     const std::size_t length = excerpt_length(lags);
@@ -75,15 +77,20 @@ LagEstimate excerpt_estimate(const float* x, std::size_t n, std::size_t lags) {
         // |X_k(f)|^2 + |X_{k+1}(f)|^2 = (|A(f)|^2 + |A(-f)|^2) / 2.
         std::fill(a.begin(), a.end(), std::complex<double>(0.0, 0.0));
         for (std::size_t part = 0; part < 2; ++part) {
-            const double centre = (2.0 * static_cast<double>(k + part) + 1.0) / (2.0 * kExcerpts) * static_cast<double>(n);
-            const std::size_t start = std::min(n - length, static_cast<std::size_t>(std::max(0.0, centre - 0.5 * static_cast<double>(length))));
+            const double centre =
+                (2.0 * static_cast<double>(k + part) + 1.0) / (2.0 * kExcerpts) * static_cast<double>(n);
+            const std::size_t start =
+                std::min(n - length,
+                         static_cast<std::size_t>(std::max(0.0, centre - 0.5 * static_cast<double>(length))));
             double mean = 0.0;
             for (std::size_t i = 0; i < length; ++i) mean += x[start + i];
             mean /= static_cast<double>(length);
             for (std::size_t i = 0; i < length; ++i) {
                 const double v = w[i] * (x[start + i] - mean);
-                if (part == 0) a[i].real(v);
-                else a[i].imag(v);
+                if (part == 0)
+                    a[i].real(v);
+                else
+                    a[i].imag(v);
             }
         }
         fft.forward(b.data(), a.data());
@@ -125,9 +132,11 @@ std::vector<double> autocorrelation(const float* x, std::size_t n) {
 Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams& params) {
     Cycle result;
     if (n < 4 || !(rate > 0)) return result;
-    const std::size_t lo = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(params.min_seconds * rate)));
+    const std::size_t lo =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(params.min_seconds * rate)));
     // At least two cycles must fit for a lag to be measured.
-    const std::size_t hi = std::min<std::size_t>(n / 2, static_cast<std::size_t>(std::ceil(params.max_seconds * rate)));
+    const std::size_t hi =
+        std::min<std::size_t>(n / 2, static_cast<std::size_t>(std::ceil(params.max_seconds * rate)));
     const std::size_t lags = hi + 2;  // the search reads rho up to hi + 1
     std::vector<double> rho, taper;
     if (n <= kExcerpts * excerpt_length(lags)) {
@@ -178,9 +187,11 @@ Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& c
     const std::size_t n = track.frames();
     const double rate = track.rate;
     if (n < 8 || !(rate > 0) || channels.empty()) return result;
-    const std::size_t lo = std::max<std::size_t>(n / 2 + 1, static_cast<std::size_t>(std::ceil(params.min_seconds * rate)));
+    const std::size_t lo =
+        std::max<std::size_t>(n / 2 + 1, static_cast<std::size_t>(std::ceil(params.min_seconds * rate)));
     // Three frames of overlap at least: two velocities to compare, and a neighbour on each side.
-    const std::size_t hi = std::min<std::size_t>(n - 3, static_cast<std::size_t>(std::floor(params.max_seconds * rate)));
+    const std::size_t hi =
+        std::min<std::size_t>(n - 3, static_cast<std::size_t>(std::floor(params.max_seconds * rate)));
     if (lo + 1 > hi) return result;
     std::vector<std::vector<double>> x;
     double var_x = 0.0, var_v = 0.0;
@@ -236,8 +247,8 @@ Cycle detect_closing_cycle(const Track& track, const std::vector<std::size_t>& c
     std::size_t best = 0;
     // A maximum between two measured neighbours (not at the edge of the still frames).
     for (std::size_t P = lo; P <= hi; ++P)
-        if (std::isfinite(conf[P - 1]) && std::isfinite(conf[P + 1]) && conf[P] > conf[P - 1] && conf[P] >= conf[P + 1] &&
-            (best == 0 || conf[P] > conf[best]))
+        if (std::isfinite(conf[P - 1]) && std::isfinite(conf[P + 1]) && conf[P] > conf[P - 1] &&
+            conf[P] >= conf[P + 1] && (best == 0 || conf[P] > conf[best]))
             best = P;
     if (best == 0) return result;
     double lag = static_cast<double>(best);

@@ -14,7 +14,10 @@ using cpx = std::complex<double>;
 std::size_t largest_prime_factor(std::size_t n) {
     std::size_t largest = 1;
     for (std::size_t p = 2; p * p <= n; ++p)
-        while (n % p == 0) { largest = p; n /= p; }
+        while (n % p == 0) {
+            largest = p;
+            n /= p;
+        }
     return n > 1 ? n : largest;
 }
 
@@ -33,11 +36,11 @@ constexpr std::size_t kMaxDirectPrime = 31;
 struct Fft::Impl {
     std::size_t n = 0;
     bool bluestein = false;
-    kissfft<double> direct;             // size n (direct) or m (Bluestein)
-    kissfft<double> inverse;            // size m, Bluestein only
+    kissfft<double> direct;   // size n (direct) or m (Bluestein)
+    kissfft<double> inverse;  // size m, Bluestein only
     std::size_t m = 0;
-    std::vector<cpx> chirp;             // e^{-i pi k^2 / n}, size n
-    std::vector<cpx> kernel_spectrum;   // FFT of the conjugate chirp, size m
+    std::vector<cpx> chirp;            // e^{-i pi k^2 / n}, size n
+    std::vector<cpx> kernel_spectrum;  // FFT of the conjugate chirp, size m
     mutable std::vector<cpx> work, work2;
 
     explicit Impl(std::size_t size)
@@ -89,8 +92,7 @@ void Fft::forward(cpx* out, const cpx* in) const { impl_->forward(out, in); }
 // Y[q] = e^{-i pi (q + 1/4) / L} FFT_{L/2}(c[p] e^{-i pi p / L})[q] gives
 // X[2q] = Re Y[q] and X[L-1-2q] = -Im Y[q].
 // Odd L: X[m] = Re(e^{-i pi (2m+1) / (4L)} FFT_{2L}(x[n] e^{-i pi n / (2L)})[m]).
-Dct4::Dct4(std::size_t length)
-    : length_(length), fft_(length % 2 == 0 ? length / 2 : 2 * length) {
+Dct4::Dct4(std::size_t length) : length_(length), fft_(length % 2 == 0 ? length / 2 : 2 * length) {
     const double L = static_cast<double>(length);
     const std::size_t n = fft_.size();
     pre_.resize(n);
@@ -134,8 +136,7 @@ void dct4_direct(double* out, const double* in, std::size_t length) {
     std::vector<long double> result(length);
     for (std::size_t m = 0; m < length; ++m) {
         long double sum = 0;
-        for (std::size_t n = 0; n < length; ++n)
-            sum += in[n] * std::cos(pi / L * (n + 0.5L) * (m + 0.5L));
+        for (std::size_t n = 0; n < length; ++n) sum += in[n] * std::cos(pi / L * (n + 0.5L) * (m + 0.5L));
         result[m] = sum * std::sqrt(2.0L / L);
     }
     for (std::size_t m = 0; m < length; ++m) out[m] = static_cast<double>(result[m]);

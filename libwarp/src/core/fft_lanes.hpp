@@ -50,10 +50,22 @@ struct FloatLanesOf {
     }
     // Only for kissfft.hh's std::acos(scalar(-1)) (pi): every lane holds the same value there.
     operator float() const { return v[0]; }
-    FloatLanesOf& operator+=(FloatLanesOf o) { v += o.v; return *this; }
-    FloatLanesOf& operator-=(FloatLanesOf o) { v -= o.v; return *this; }
-    FloatLanesOf& operator*=(FloatLanesOf o) { v *= o.v; return *this; }
-    FloatLanesOf& operator/=(FloatLanesOf o) { v /= o.v; return *this; }
+    FloatLanesOf& operator+=(FloatLanesOf o) {
+        v += o.v;
+        return *this;
+    }
+    FloatLanesOf& operator-=(FloatLanesOf o) {
+        v -= o.v;
+        return *this;
+    }
+    FloatLanesOf& operator*=(FloatLanesOf o) {
+        v *= o.v;
+        return *this;
+    }
+    FloatLanesOf& operator/=(FloatLanesOf o) {
+        v /= o.v;
+        return *this;
+    }
 };
 
 using FloatLanes = FloatLanesOf<4>;
@@ -68,15 +80,25 @@ WARP_LANES inline WARP_L operator-(WARP_L a) { return -a.v; }
 
 // With a plain number on either side (exact matches, so never the float conversion).
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline WARP_L operator*(A a, WARP_L b) { return WARP_L(a) * b; }
+inline WARP_L operator*(A a, WARP_L b) {
+    return WARP_L(a) * b;
+}
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline WARP_L operator*(WARP_L a, A b) { return a * WARP_L(b); }
+inline WARP_L operator*(WARP_L a, A b) {
+    return a * WARP_L(b);
+}
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline WARP_L operator/(WARP_L a, A b) { return a / WARP_L(b); }
+inline WARP_L operator/(WARP_L a, A b) {
+    return a / WARP_L(b);
+}
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline WARP_L operator+(WARP_L a, A b) { return a + WARP_L(b); }
+inline WARP_L operator+(WARP_L a, A b) {
+    return a + WARP_L(b);
+}
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
-inline WARP_L operator-(WARP_L a, A b) { return a - WARP_L(b); }
+inline WARP_L operator-(WARP_L a, A b) {
+    return a - WARP_L(b);
+}
 // std::polar's debug assertion (rho >= 0).
 template <int W, class T, class A, class = std::enable_if_t<std::is_arithmetic_v<A>>>
 inline bool operator>=(WARP_L a, A b) {
@@ -92,9 +114,15 @@ inline WARP_L map_lanes(WARP_L a, F f) {
     for (int i = 0; i < W; ++i) r.v[i] = f(a.v[i]);
     return r;
 }
-WARP_LANES inline WARP_L cos(WARP_L a) { return map_lanes(a, [](float x) { return std::cos(x); }); }
-WARP_LANES inline WARP_L sin(WARP_L a) { return map_lanes(a, [](float x) { return std::sin(x); }); }
-WARP_LANES inline WARP_L exp(WARP_L a) { return map_lanes(a, [](float x) { return std::exp(x); }); }
+WARP_LANES inline WARP_L cos(WARP_L a) {
+    return map_lanes(a, [](float x) { return std::cos(x); });
+}
+WARP_LANES inline WARP_L sin(WARP_L a) {
+    return map_lanes(a, [](float x) { return std::sin(x); });
+}
+WARP_LANES inline WARP_L exp(WARP_L a) {
+    return map_lanes(a, [](float x) { return std::exp(x); });
+}
 #undef WARP_L
 #undef WARP_LANES
 

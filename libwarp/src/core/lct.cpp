@@ -49,8 +49,8 @@ void lct_unfold(T* out, const T* in, const Partition& p, BellCache& bells) {
 }
 
 template <class T>
-void lct_fold_window(T* out, const T* signal, std::size_t begin, std::size_t length,
-                     std::size_t radius_left, std::size_t radius_right, BellCache& bells) {
+void lct_fold_window(T* out, const T* signal, std::size_t begin, std::size_t length, std::size_t radius_left,
+                     std::size_t radius_right, BellCache& bells) {
     std::copy(signal + begin, signal + begin + length, out);
     const T* a = signal + begin;           // a[k] = f[begin + k]
     const T* b = signal + begin + length;  // b[k] = f[end + k]
@@ -58,13 +58,15 @@ void lct_fold_window(T* out, const T* signal, std::size_t begin, std::size_t len
         // The right-hand half of a fold at `begin`: f+[a+k] = r(u) f[a+k] + r(-u) f[a-1-k].
         const BellTable& bell = bells.table(radius_left);
         for (std::size_t k = 0; k < radius_left; ++k)
-            out[k] = static_cast<T>(bell.rise[k] * a[k] + bell.fall[k] * a[-1 - static_cast<std::ptrdiff_t>(k)]);
+            out[k] =
+                static_cast<T>(bell.rise[k] * a[k] + bell.fall[k] * a[-1 - static_cast<std::ptrdiff_t>(k)]);
     }
     if (radius_right > 0) {
         // The left-hand half of a fold at `end`: f-[e-1-k] = r(u) f[e-1-k] - r(-u) f[e+k].
         const BellTable& bell = bells.table(radius_right);
         for (std::size_t k = 0; k < radius_right; ++k)
-            out[length - 1 - k] = static_cast<T>(bell.rise[k] * b[-1 - static_cast<std::ptrdiff_t>(k)] - bell.fall[k] * b[k]);
+            out[length - 1 - k] =
+                static_cast<T>(bell.rise[k] * b[-1 - static_cast<std::ptrdiff_t>(k)] - bell.fall[k] * b[k]);
     }
 }
 
@@ -98,9 +100,9 @@ template void lct_fold<float>(float*, const float*, const Partition&, BellCache&
 template void lct_fold<double>(double*, const double*, const Partition&, BellCache&);
 template void lct_unfold<float>(float*, const float*, const Partition&, BellCache&);
 template void lct_unfold<double>(double*, const double*, const Partition&, BellCache&);
-template void lct_fold_window<float>(float*, const float*, std::size_t, std::size_t, std::size_t,
-                                     std::size_t, BellCache&);
-template void lct_fold_window<double>(double*, const double*, std::size_t, std::size_t,
-                                      std::size_t, std::size_t, BellCache&);
+template void lct_fold_window<float>(float*, const float*, std::size_t, std::size_t, std::size_t, std::size_t,
+                                     BellCache&);
+template void lct_fold_window<double>(double*, const double*, std::size_t, std::size_t, std::size_t,
+                                      std::size_t, BellCache&);
 
 }  // namespace warp

@@ -12,8 +12,7 @@ std::string check_partition(const Partition& p, std::size_t n) {
         return "the partition must cover [0, " + std::to_string(n) + ")";
     if (p.radii.front() != 0 || p.radii.back() != 0) return "the outer radii must be 0";
     for (std::size_t j = 0; j + 1 < p.bounds.size(); ++j) {
-        if (p.bounds[j + 1] <= p.bounds[j])
-            return "window " + std::to_string(j) + " is empty or reversed";
+        if (p.bounds[j + 1] <= p.bounds[j]) return "window " + std::to_string(j) + " is empty or reversed";
         if (p.radii[j] + p.radii[j + 1] > p.length(j))
             return "the overlap radii of window " + std::to_string(j) + " exceed its length";
     }

@@ -17,8 +17,8 @@ namespace {
 // and sit centred on where the map sends them; the free windows between two protected runs
 // share the difference in proportion to their stretchability and to the map's local rate.
 std::vector<double> target_positions(const Partition& p, const std::vector<double>& cost,
-                                     const std::vector<bool>& is_protected,
-                                     const std::vector<double>& mapped, std::size_t recovery) {
+                                     const std::vector<bool>& is_protected, const std::vector<double>& mapped,
+                                     std::size_t recovery) {
     const std::size_t J = p.window_count();
     std::vector<double> target(J + 1, 0.0);
     target[0] = 0.0;
@@ -27,7 +27,10 @@ std::vector<double> target_positions(const Partition& p, const std::vector<doubl
     // Pin every protected run [s, e): its centre goes where the map sends it.
     std::vector<std::pair<std::size_t, std::size_t>> runs;
     for (std::size_t j = 0; j < J;) {
-        if (!is_protected[j]) { ++j; continue; }
+        if (!is_protected[j]) {
+            ++j;
+            continue;
+        }
         std::size_t e = j;
         while (e < J && is_protected[e]) ++e;
         runs.push_back({j, e});
@@ -38,8 +41,8 @@ std::vector<double> target_positions(const Partition& p, const std::vector<doubl
     for (auto [s, e] : runs) {
         const double length = static_cast<double>(p.bounds[e] - p.bounds[s]);
         double start = 0.5 * (mapped[s] + mapped[e]) - 0.5 * length;
-        if (s == 0) start = 0.0;                           // the first window starts the output
-        if (e == J) start = mapped[J] - length;            // the last one ends it
+        if (s == 0) start = 0.0;                 // the first window starts the output
+        if (e == J) start = mapped[J] - length;  // the last one ends it
         for (std::size_t j = s; j <= e; ++j) {
             target[j] = start + static_cast<double>(p.bounds[j] - p.bounds[s]);
             pinned[j] = true;
@@ -97,13 +100,17 @@ void merge_contiguous(Plan& plan) {
 
 // Of radius r, r/2 and r/4, the one whose join from `from` to `to` costs least per sqrt(radius)
 // (a join that drifts apart, as in a chirp, gets a short fold; a steady one the longest).
-std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, std::size_t to, std::size_t r) {
+std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, std::size_t to,
+                                  std::size_t r) {
     if (r < 16) return r;
     double best = INFINITY;
     std::size_t pick = r;
     for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
         const double c = join.cost(from, to, q) / std::sqrt(static_cast<double>(q));
-        if (c < best) { best = c; pick = q; }
+        if (c < best) {
+            best = c;
+            pick = q;
+        }
     }
     return pick;
 }
@@ -120,10 +127,12 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, b
         const Segment& a = plan.windows[k - 1];
         const Segment& b = plan.windows[k];
         const std::size_t a_end = a.in_begin + a.length;
-        std::size_t r = jump_radius > 0 ? jump_radius
-                                        : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
+        std::size_t r = jump_radius > 0
+                            ? jump_radius
+                            : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
         r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
-        if (jump_radius > 0 && params.join_cost && choose) r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r);
+        if (jump_radius > 0 && params.join_cost && choose)
+            r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r);
         plan.radii[k] = r;
     }
 }
@@ -164,14 +173,28 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
         };
         const long lo_d = -static_cast<long>(s.in_begin) + 1;
         const long hi_d = static_cast<long>(plan.input_frames - s.in_begin) - 2;
-        struct Valley { long d; double cm, c0, cp; bool ok; };
+        struct Valley {
+            long d;
+            double cm, c0, cp;
+            bool ok;
+        };
         auto descend = [&](long start, long limit) {
             Valley v{std::clamp(start, lo_d, hi_d), 0, 0, 0, false};
             v.c0 = at(v.d, lag_h);
             v.cm = at(v.d - 1, lag_h);
             v.cp = at(v.d + 1, lag_h);
-            while (v.cm < v.c0 && v.d > std::max(lo_d, start - limit)) { --v.d; v.cp = v.c0; v.c0 = v.cm; v.cm = at(v.d - 1, lag_h); }
-            while (v.cp < v.c0 && v.d < std::min(hi_d, start + limit)) { ++v.d; v.cm = v.c0; v.c0 = v.cp; v.cp = at(v.d + 1, lag_h); }
+            while (v.cm < v.c0 && v.d > std::max(lo_d, start - limit)) {
+                --v.d;
+                v.cp = v.c0;
+                v.c0 = v.cm;
+                v.cm = at(v.d - 1, lag_h);
+            }
+            while (v.cp < v.c0 && v.d < std::min(hi_d, start + limit)) {
+                ++v.d;
+                v.cm = v.c0;
+                v.c0 = v.cp;
+                v.cp = at(v.d + 1, lag_h);
+            }
             v.ok = v.c0 <= v.cm && v.c0 <= v.cp;
             return v;
         };
@@ -190,7 +213,8 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
             plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
             continue;
         }
-        const double lag = std::clamp(static_cast<double>(d) + 0.5 * (cm - cp) / curvature + prev.offset, -bound, bound);
+        const double lag =
+            std::clamp(static_cast<double>(d) + 0.5 * (cm - cp) / curvature + prev.offset, -bound, bound);
         // The fold: of rmax down to rmax/16, the radius whose join there costs least per
         // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join).
         std::size_t q_pick = rmax;
@@ -200,7 +224,10 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
             const double qc = qm + qp - 2.0 * q0;
             const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
             const double score = value / std::sqrt(static_cast<double>(q));
-            if (score < best_score) { best_score = score; q_pick = q; }
+            if (score < best_score) {
+                best_score = score;
+                q_pick = q;
+            }
             if (rmax < 16) break;
         }
         plan.radii[k] = q_pick;
@@ -240,14 +267,16 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
         // and ends where it did, so it must start at or after frame 0 and keep 2 frames, and
         // end inside the input. A run of landings [first_to, last_to].
         const long in_begin = static_cast<long>(s.in_begin), length = static_cast<long>(s.length);
-        const long first_to = std::max(0L, in_begin - W), last_to = std::min(in_begin + W, in_begin + length - 2);
+        const long first_to = std::max(0L, in_begin - W),
+                   last_to = std::min(in_begin + W, in_begin + length - 2);
         double* c = landing_costs.data() + i * C;
         std::fill(c, c + C, INFINITY);
         if (last_to < first_to || s.in_begin + s.length > plan.input_frames) return;
         double lane[2 * 127 + 1];
-        params.join_cost->costs(from, static_cast<std::size_t>(first_to), static_cast<std::size_t>(last_to - first_to + 1),
-                                params.jump_radius, lane);
-        for (long to = first_to; to <= last_to; ++to) c[static_cast<std::size_t>(in_begin - to + W)] = lane[to - first_to];
+        params.join_cost->costs(from, static_cast<std::size_t>(first_to),
+                                static_cast<std::size_t>(last_to - first_to + 1), params.jump_radius, lane);
+        for (long to = first_to; to <= last_to; ++to)
+            c[static_cast<std::size_t>(in_begin - to + W)] = lane[to - first_to];
     });
     for (std::size_t i = 0; i < K; ++i) {
         const double* c = landing_costs.data() + i * C;
@@ -261,7 +290,8 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
                 const double v = base + c[static_cast<std::size_t>(d + W)];
                 if (v < next[static_cast<std::size_t>(t - lo)]) {
                     next[static_cast<std::size_t>(t - lo)] = v;
-                    choice[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(t - lo)] = static_cast<signed char>(d);
+                    choice[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(t - lo)] =
+                        static_cast<signed char>(d);
                 }
             }
         }
@@ -285,8 +315,8 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
 // (up to `share` of their window); periodic ones share the rest evenly, as few frames each as
 // possible, so every join stays close to a whole number of periods.
 template <class CostOf>
-void land_on_target(Plan& plan, std::size_t span_begin, long delta, const PlannerParams& params, CostOf cost_of,
-                    double& out) {
+void land_on_target(Plan& plan, std::size_t span_begin, long delta, const PlannerParams& params,
+                    CostOf cost_of, double& out) {
     std::vector<std::size_t> noisy, periodic;
     for (std::size_t k = plan.windows.size(); k-- > std::max<std::size_t>(1, span_begin);) {
         if (!plan.is_jump(k)) continue;
@@ -295,7 +325,8 @@ void land_on_target(Plan& plan, std::size_t span_begin, long delta, const Planne
     // Moves window k's start by up to `want` (sign of delta) within its share; returns the move.
     auto move = [&](std::size_t k, long want) {
         Segment& s = plan.windows[k];
-        const long limit = std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(s.length)));
+        const long limit =
+            std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(s.length)));
         long d = std::clamp(want, -limit, limit);
         if (d > 0) d = std::min<long>(d, static_cast<long>(s.in_begin));
         if (d < 0) d = -std::min<long>(-d, static_cast<long>(s.length) - 2);
@@ -344,11 +375,13 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
     std::vector<bool> is_protected(J);
     for (std::size_t j = 0; j < J; ++j)
         is_protected[j] = j == 0 || j + 1 == J || !(window_cost[j] < params.protect_cost);
-    const std::vector<double> target = target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
+    const std::vector<double> target =
+        target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
 
     auto window_of = [&](std::size_t frame) {
         return static_cast<std::size_t>(std::upper_bound(input.bounds.begin(), input.bounds.end(), frame) -
-                                        input.bounds.begin()) - 1;
+                                        input.bounds.begin()) -
+               1;
     };
     auto cost_of = [&](std::size_t frame) { return window_cost[window_of(frame)]; };
 
@@ -394,7 +427,10 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
                 const double L = static_cast<double>(input.length(i));
                 const double e = target[i + 1] - (at + L);  // > 0: behind the target after one copy
                 const bool useful = std::abs(e) > std::max(0.5 * L - reach_now, 0.25 * L);
-                if (useful && !(repeats_only && e < 0.0) && window_cost[i] < pick_cost) { pick = i; pick_cost = window_cost[i]; }
+                if (useful && !(repeats_only && e < 0.0) && window_cost[i] < pick_cost) {
+                    pick = i;
+                    pick_cost = window_cost[i];
+                }
                 if (std::abs(e) > 0.5 * L + reach_now) break;  // must have jumped by here
                 at += L;
             }
@@ -411,7 +447,11 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             std::size_t wide_pick = J;
             double wide_cost = INFINITY;
             const std::size_t wide_i = scan(wide, wide_pick, wide_cost, true);
-            if (wide_pick != J && wide_cost < pick_cost) { pick = wide_pick; pick_cost = wide_cost; i = wide_i; }
+            if (wide_pick != J && wide_cost < pick_cost) {
+                pick = wide_pick;
+                pick_cost = wide_cost;
+                i = wide_i;
+            }
         }
         if (pick == J) {  // no jump due before the next protected window (or the end)
             for (std::size_t k = j; k < i; ++k) copy(k, 1);
@@ -424,14 +464,16 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         // Replaying a stretch costs more than doubling one window where the map asks for less
         // than twice the length (a few windows doubled here and there, or a local catch-up
         // after a protected run); from 2 on, doubles come back to back and buzz.
-        const bool many = c >= 2 && mapped[pick + 1] - mapped[pick] >= 2.0 * static_cast<double>(input.length(pick));
+        const bool many =
+            c >= 2 && mapped[pick + 1] - mapped[pick] >= 2.0 * static_cast<double>(input.length(pick));
         if (many && params.noise_repeat_frames > 0 && window_cost[pick] >= params.free_shift_cost) {
             // Noise-like: repeating one short window back to back would buzz at its length;
             // replay the stretch of at least noise_repeat_frames that ends with it instead.
             copy(pick, 1);
             std::size_t g = pick;
             std::size_t group = input.length(pick);
-            while (group < params.noise_repeat_frames && g > 1 && !is_protected[g - 1]) group += input.length(--g);
+            while (group < params.noise_repeat_frames && g > 1 && !is_protected[g - 1])
+                group += input.length(--g);
             if (group >= params.noise_repeat_frames) {
                 while (target[pick + 1] - out > 0.5 * static_cast<double>(group))
                     for (std::size_t k = g; k <= pick; ++k) copy(k, 1);
@@ -467,14 +509,23 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             for (std::size_t k : jumps) {
                 const Segment& s = plan.windows[k];
                 const Segment& prev = plan.windows[k - 1];
-                const long limit = std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(input.length(window_of(s.in_begin)))));
-                const long moved = static_cast<long>(input.begin(window_of(s.in_begin + s.length - 1))) - static_cast<long>(s.in_begin);
-                if (std::abs(moved + step) > limit || (step > 0 && s.in_begin == 0) || (step < 0 && s.length <= 2)) continue;
-                const long distance = static_cast<long>(prev.in_begin + prev.length) - static_cast<long>(s.in_begin);
+                const long limit =
+                    std::max(1L, static_cast<long>(params.max_residual_share *
+                                                   static_cast<double>(input.length(window_of(s.in_begin)))));
+                const long moved = static_cast<long>(input.begin(window_of(s.in_begin + s.length - 1))) -
+                                   static_cast<long>(s.in_begin);
+                if (std::abs(moved + step) > limit || (step > 0 && s.in_begin == 0) ||
+                    (step < 0 && s.length <= 2))
+                    continue;
+                const long distance =
+                    static_cast<long>(prev.in_begin + prev.length) - static_cast<long>(s.in_begin);
                 // The smallest resulting error first: the correction spreads over the jumps
                 // instead of piling onto one.
                 const double after = phase_error(distance + step);
-                if (after < best_change) { best_change = after; best = k; }
+                if (after < best_change) {
+                    best_change = after;
+                    best = k;
+                }
             }
             if (best == plan.windows.size()) break;
             Segment& s = plan.windows[best];
@@ -482,8 +533,9 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             s.length = static_cast<std::size_t>(static_cast<long>(s.length) + step);
             residual -= step;
         }
-        const long per_jump = jumps.empty() ? 0 : (std::abs(residual) + static_cast<long>(jumps.size()) - 1) /
-                                                      static_cast<long>(jumps.size());
+        const long per_jump = jumps.empty() ? 0
+                                            : (std::abs(residual) + static_cast<long>(jumps.size()) - 1) /
+                                                  static_cast<long>(jumps.size());
         for (std::size_t k : jumps) {
             if (residual == 0) break;
             Segment& s = plan.windows[k];
@@ -505,7 +557,10 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         double best_cost = INFINITY;
         for (std::size_t k = 1; k < plan.windows.size(); ++k) {
             const double c = window_cost[window_of(plan.windows[k].in_begin)];
-            if (c < best_cost) { best_cost = c; best_k = k; }
+            if (c < best_cost) {
+                best_cost = c;
+                best_k = k;
+            }
         }
         // Split output window best_k-1 (or the only window) at a point x in the input.
         std::size_t k = plan.windows.size() == 1 ? 0 : best_k - 1;

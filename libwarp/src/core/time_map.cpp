@@ -17,8 +17,8 @@ template <class Key, class Value>
 double interpolate(const std::vector<TimePoint>& pts, double x, Key key, Value value) {
     if (x <= key(pts.front())) return value(pts.front());
     if (x >= key(pts.back())) return value(pts.back());
-    auto it = std::upper_bound(pts.begin(), pts.end(), x,
-                               [&](double v, const TimePoint& p) { return v < key(p); });
+    auto it =
+        std::upper_bound(pts.begin(), pts.end(), x, [&](double v, const TimePoint& p) { return v < key(p); });
     const TimePoint& b = *it;
     const TimePoint& a = *(it - 1);
     const double t = (x - key(a)) / (key(b) - key(a));
@@ -41,8 +41,7 @@ TimeMap TimeMap::from_durations(double input_seconds, double output_seconds) {
     return TimeMap({{0.0, 0.0}, {input_seconds, output_seconds}});
 }
 
-TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds,
-                             double output_seconds) {
+TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds, double output_seconds) {
     if (!finite_positive(input_seconds)) throw Error("the input is empty");
     if (points.empty()) throw Error("the time map is empty");
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -64,8 +63,8 @@ TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds
     }
     const TimePoint last = points.back();
     if (last.input_seconds < input_seconds) {
-        const double end = output_seconds > 0 ? output_seconds
-                                              : last.output_seconds + (input_seconds - last.input_seconds);
+        const double end =
+            output_seconds > 0 ? output_seconds : last.output_seconds + (input_seconds - last.input_seconds);
         if (!(end > last.output_seconds))
             throw Error("the output duration ends before the time map's last pair");
         points.push_back({input_seconds, end});

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "core/dct4.hpp"
+#include "core/parallel_for.hpp"
 #include "warp/lct.hpp"
 #include "warp/vector_clones.hpp"
-#include "core/parallel_for.hpp"
 
 namespace warp {
 
@@ -129,8 +129,8 @@ void read_shifted(std::vector<T>& y, std::vector<float>& padded, const float* x,
 template <class T>
 class WindowSource {
 public:
-    void set(const float* x, std::size_t n, const Segment& s, std::size_t radius_left, std::size_t radius_right,
-             const FractionalTaps& taps) {
+    void set(const float* x, std::size_t n, const Segment& s, std::size_t radius_left,
+             std::size_t radius_right, const FractionalTaps& taps) {
         if (s.offset == 0.0) {
             begin_ = nullptr;
             direct_ = x + s.in_begin;
@@ -179,7 +179,8 @@ PlanTables plan_tables(const Plan& plan, BellCache& bells) {
 // Output channel yc (empty) from input channel x (n frames), built by appending its windows (no
 // zero fill first: every output sample is written once by a copy, the joins then rewrite a few
 // around each jump).
-void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const Plan& plan, const PlanTables& t) {
+void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const Plan& plan,
+                  const PlanTables& t) {
     yc.reserve(plan.output_frames());
     if (!t.any_offset) {
         for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
@@ -188,7 +189,8 @@ void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const P
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
             if (t.join_bell[k]) {
                 const Segment& prev = plan.windows[k - 1];
-                join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin, *t.join_bell[k]);
+                join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin,
+                             *t.join_bell[k]);
             }
             pos += plan.windows[k].length;
         }
@@ -262,7 +264,8 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
     Dct4Cache dcts;
     Partition out_partition;
     out_partition.bounds.push_back(0);
-    for (const Segment& s : plan.windows) out_partition.bounds.push_back(out_partition.bounds.back() + s.length);
+    for (const Segment& s : plan.windows)
+        out_partition.bounds.push_back(out_partition.bounds.back() + s.length);
     out_partition.radii = plan.radii;
 
     std::vector<double> x(input.frames()), folded, coefficients, image(plan.output_frames()), shifted;
@@ -277,16 +280,19 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
             // Each selected window gets the bells of the output bounds it sits between, so
             // neighbours in the output always share a fold.
             if (s.offset == 0.0) {
-                lct_fold_window(folded.data(), x.data(), s.in_begin, s.length, plan.radii[k], plan.radii[k + 1], bells);
+                lct_fold_window(folded.data(), x.data(), s.in_begin, s.length, plan.radii[k],
+                                plan.radii[k + 1], bells);
             } else {
                 // The window's shifted copy with its fold radii, folded where it starts.
-                read_shifted(shifted, padded, input.channels[c].data(), input.frames(),
-                             static_cast<std::ptrdiff_t>(s.in_begin) - static_cast<std::ptrdiff_t>(plan.radii[k]),
-                             plan.radii[k] + s.length + plan.radii[k + 1], fractional_taps(s.offset));
-                lct_fold_window(folded.data(), shifted.data(), plan.radii[k], s.length, plan.radii[k], plan.radii[k + 1], bells);
+                read_shifted(
+                    shifted, padded, input.channels[c].data(), input.frames(),
+                    static_cast<std::ptrdiff_t>(s.in_begin) - static_cast<std::ptrdiff_t>(plan.radii[k]),
+                    plan.radii[k] + s.length + plan.radii[k + 1], fractional_taps(s.offset));
+                lct_fold_window(folded.data(), shifted.data(), plan.radii[k], s.length, plan.radii[k],
+                                plan.radii[k + 1], bells);
             }
             const Dct4& dct = dcts.plan(s.length);
-            dct.transform(coefficients.data(), folded.data());   // the window's coefficients
+            dct.transform(coefficients.data(), folded.data());       // the window's coefficients
             dct.transform(image.data() + pos, coefficients.data());  // and back (self-inverse)
             pos += s.length;
         }

@@ -28,7 +28,6 @@ Track apply_plan_releasing_input(Track& input, const Plan& plan, BellShape shape
 // The reference path: the LCT image of the selected windows (fold, DCT-IV), then the inverse
 // (DCT-IV, unfold). Agrees with apply_plan to rounding; used by tests and wherever the image
 // itself is needed.
-Track apply_plan_via_coefficients(const Track& input, const Plan& plan,
-                                  BellShape shape = BellShape::Smooth);
+Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShape shape = BellShape::Smooth);
 
 }  // namespace warp

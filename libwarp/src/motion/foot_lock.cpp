@@ -39,11 +39,13 @@ struct ChainColumns {
     std::vector<long> columns;
 };
 
-ChainColumns chain_columns(const SkeletonChannels& skeleton, const std::vector<LegChain>& legs, int travel_joint) {
+ChainColumns chain_columns(const SkeletonChannels& skeleton, const std::vector<LegChain>& legs,
+                           int travel_joint) {
     ChainColumns out;
     out.needed.assign(skeleton.joints.size(), 0);
     auto need = [&](long j) {
-        for (; j >= 0 && !out.needed[static_cast<std::size_t>(j)]; j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
+        for (; j >= 0 && !out.needed[static_cast<std::size_t>(j)];
+             j = skeleton.joints[static_cast<std::size_t>(j)].parent) {
             out.needed[static_cast<std::size_t>(j)] = 1;
             for (const auto* cols : {&skeleton.joints[static_cast<std::size_t>(j)].position_columns,
                                      &skeleton.joints[static_cast<std::size_t>(j)].rotation_columns})
@@ -71,10 +73,12 @@ LegPaths leg_paths(const SkeletonChannels& skeleton, const Track& raw, const std
     std::vector<JointPose> poses;
     std::vector<double> row(skeleton.column_count, 0.0);
     for (std::size_t f = 0; f < n; ++f) {
-        for (long c : columns) row[static_cast<std::size_t>(c)] = raw.channels[static_cast<std::size_t>(c)][f];
+        for (long c : columns)
+            row[static_cast<std::size_t>(c)] = raw.channels[static_cast<std::size_t>(c)][f];
         forward_kinematics(poses, skeleton, row.data(), needed);
         for (std::size_t k = 0; k < legs.size(); ++k) {
-            const JointPose &hip = poses[legs[k].hip], &knee = poses[legs[k].knee], &ankle = poses[legs[k].ankle];
+            const JointPose &hip = poses[legs[k].hip], &knee = poses[legs[k].knee],
+                            &ankle = poses[legs[k].ankle];
             out.ankle[k][f] = ankle.position;
             const Vec3 up = hip.position - knee.position, down = ankle.position - knee.position;
             const Vec3 bend = up.cross(down);
@@ -83,7 +87,8 @@ LegPaths leg_paths(const SkeletonChannels& skeleton, const Track& raw, const std
                 out.hinge[k] += hip.orientation.conjugate() * bend.normalized();
         }
         for (std::size_t r = 0; r < root_frames.size(); ++r)
-            if (root_frames[r] == f && travel_joint >= 0) out.root[r] = poses[static_cast<std::size_t>(travel_joint)];
+            if (root_frames[r] == f && travel_joint >= 0)
+                out.root[r] = poses[static_cast<std::size_t>(travel_joint)];
     }
     return out;
 }
@@ -151,7 +156,8 @@ std::vector<Vec3> smoothed(const std::vector<Vec3>& move, std::vector<double>& w
     std::vector<double> kernel(width);
     double sum = 0.0;
     for (std::size_t i = 0; i < width; ++i) {
-        kernel[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
+        kernel[i] =
+            0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
         sum += kernel[i];
     }
     const long half = static_cast<long>(width / 2);
@@ -212,17 +218,20 @@ FootContactLegs find_contact_legs(const SkeletonChannels& skeleton, const Track&
     out.legs = find_leg_chains(skeleton, footfalls.feet, out.first_row.data());
     if (out.legs.empty()) return out;
     out.channels[0] = true;  // the track's length
-    for (long c : chain_columns(skeleton, out.legs, -1).columns) out.channels[static_cast<std::size_t>(c)] = true;
+    for (long c : chain_columns(skeleton, out.legs, -1).columns)
+        out.channels[static_cast<std::size_t>(c)] = true;
     return out;
 }
 
 FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input, int up_axis,
                                            const FootLockParams& params) {
-    return measure_foot_contacts(skeleton, input, find_contact_legs(skeleton, input, up_axis), up_axis, params);
+    return measure_foot_contacts(skeleton, input, find_contact_legs(skeleton, input, up_axis), up_axis,
+                                 params);
 }
 
 FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, const Track& input,
-                                           const FootContactLegs& found, int up_axis, const FootLockParams& params) {
+                                           const FootContactLegs& found, int up_axis,
+                                           const FootLockParams& params) {
     FootContactReference ref;
     ref.up_axis = up_axis;
     const std::size_t n = input.frames();
@@ -270,12 +279,13 @@ FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, con
     return ref;
 }
 
-std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, std::size_t cycles, std::size_t frames,
-                                      std::size_t input_frames) {
+std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, std::size_t cycles,
+                                      std::size_t frames, std::size_t input_frames) {
     std::vector<std::size_t> source(frames, 0);
     if (input_frames == 0) return source;
     // One cycle repeated: the loop's frames run through it `cycles` times.
-    const std::size_t period = distinct < cycles && cycles > 0 ? std::max<std::size_t>(1, frames / cycles) : frames;
+    const std::size_t period =
+        distinct < cycles && cycles > 0 ? std::max<std::size_t>(1, frames / cycles) : frames;
     for (std::size_t u = 0; u < frames; ++u) source[u] = std::min(begin + u % period, input_frames - 1);
     return source;
 }
@@ -313,10 +323,12 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
     GroundMove wrap;
     if (cyclic && travel_joint >= 0) {
         const JointPose &first = paths.root[0], &before = paths.root[1], &last = paths.root[2];
-        const double turn_step = wrapped(heading_of(last.orientation, up) - heading_of(before.orientation, up));
+        const double turn_step =
+            wrapped(heading_of(last.orientation, up) - heading_of(before.orientation, up));
         const Quat step_turn(Eigen::AngleAxisd(turn_step, Vec3::Unit(up)));
         const Vec3 next = horizontal(last.position + step_turn * (last.position - before.position), up);
-        const double turn = wrapped(heading_of(last.orientation, up) + turn_step - heading_of(first.orientation, up));
+        const double turn =
+            wrapped(heading_of(last.orientation, up) + turn_step - heading_of(first.orientation, up));
         wrap.turn = Quat(Eigen::AngleAxisd(turn, Vec3::Unit(up)));
         wrap.from = horizontal(first.position, up);
         wrap.to = next;
@@ -354,7 +366,8 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
         std::vector<char> planted(n, 0);
         for (std::size_t i = 0; i < n; ++i) {
             const std::size_t f = (start + i) % n;
-            planted[i] = f < source.size() && source[f] < input_slide.size() && input_slide[source[f]] >= 0.0f;
+            planted[i] =
+                f < source.size() && source[f] < input_slide.size() && input_slide[source[f]] >= 0.0f;
         }
         for (const Contact& c : find_contacts(p, up, limit[k], fast, ground_step, planted)) {
             ++report.contacts;
@@ -363,7 +376,8 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
             double natural = 0.0;
             for (std::size_t i = c.begin; i < c.end; ++i) {
                 const std::size_t f = (start + i) % n;
-                const float s = f < source.size() && source[f] < input_slide.size() ? input_slide[source[f]] : -1.0f;
+                const float s =
+                    f < source.size() && source[f] < input_slide.size() ? input_slide[source[f]] : -1.0f;
                 natural += s >= 0.0f ? s : reference.slide;
             }
             natural /= static_cast<double>(c.end - c.begin);
@@ -377,7 +391,8 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
             const double keep = std::clamp(natural / c.slide, 0.0, 1.0);
             Vec3 mean = Vec3::Zero();
             auto on_ground = [&](std::size_t i) -> Vec3 {
-                return horizontal(p[i], up) - (static_cast<double>(i) - static_cast<double>(c.begin)) * ground_step;
+                return horizontal(p[i], up) -
+                       (static_cast<double>(i) - static_cast<double>(c.begin)) * ground_step;
             };
             for (std::size_t i = c.begin; i < c.end; ++i) mean += on_ground(i);
             mean /= static_cast<double>(c.end - c.begin);
@@ -389,7 +404,7 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
                               held_hi = std::min(n, c.end + ease / 2);
             const std::size_t lo = held_lo >= ease ? held_lo - ease : 0, hi = std::min(n, held_hi + ease);
             for (std::size_t i = lo; i < hi; ++i) {
-                const double off = i < held_lo ? static_cast<double>(held_lo - i)
+                const double off = i < held_lo    ? static_cast<double>(held_lo - i)
                                    : i >= held_hi ? static_cast<double>(i + 1 - held_hi)
                                                   : 0.0;
                 const double wi = 0.5 + 0.5 * std::cos(kPi * off / static_cast<double>(ease + 1));
@@ -433,7 +448,8 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
                 within_reach(target[k][f], hip.position, knee.position, ankle.position), hinge);
             if (!r.reached) ++report.unreached;
             const int parent = skeleton.joints[leg.hip].parent;
-            const Quat parent_world = parent >= 0 ? poses[static_cast<std::size_t>(parent)].orientation : Quat::Identity();
+            const Quat parent_world =
+                parent >= 0 ? poses[static_cast<std::size_t>(parent)].orientation : Quat::Identity();
             const Quat hip_world = r.hip * hip.orientation, knee_world = r.hip * r.knee * knee.orientation;
             const std::pair<std::size_t, Quat> local[3] = {
                 {leg.hip, parent_world.conjugate() * hip_world},
@@ -450,7 +466,8 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
                 }
                 const std::array<double, 3> e =
                     quat_to_euler_degrees_continuous(q.normalized(), joint.rotation_order, before);
-                for (int i = 0; i < 3; ++i) raw.channels[static_cast<std::size_t>(column[i])][f] = static_cast<float>(e[i]);
+                for (int i = 0; i < 3; ++i)
+                    raw.channels[static_cast<std::size_t>(column[i])][f] = static_cast<float>(e[i]);
             }
         }
         ++report.frames_changed;

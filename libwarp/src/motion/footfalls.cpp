@@ -21,7 +21,8 @@ double percentile(std::vector<double> v, double p) {
 Footfalls detect_footfalls(const SkeletonChannels& skeleton, const Track& raw, int up_axis) {
     Footfalls out;
     const std::size_t joints = skeleton.joints.size(), frames = raw.frames();
-    if (joints == 0 || frames < 4 || raw.channel_count() != skeleton.column_count || !(raw.rate > 0)) return out;
+    if (joints == 0 || frames < 4 || raw.channel_count() != skeleton.column_count || !(raw.rate > 0))
+        return out;
     std::vector<char> has_child(joints, 0);
     for (const JointChannels& j : skeleton.joints)
         if (j.parent >= 0) has_child[static_cast<std::size_t>(j.parent)] = 1;
@@ -37,8 +38,9 @@ Footfalls detect_footfalls(const SkeletonChannels& skeleton, const Track& raw, i
     std::vector<std::pair<double, int>> leaves;
     for (std::size_t j = 0; j < joints; ++j)
         if (!has_child[j] && skeleton.joints[j].parent >= 0)
-            leaves.push_back({std::accumulate(height[j].begin(), height[j].end(), 0.0) / static_cast<double>(frames),
-                              static_cast<int>(j)});
+            leaves.push_back(
+                {std::accumulate(height[j].begin(), height[j].end(), 0.0) / static_cast<double>(frames),
+                 static_cast<int>(j)});
     std::sort(leaves.begin(), leaves.end());
     for (std::size_t k = 0; k < leaves.size() && k < 2; ++k) out.feet.push_back(leaves[k].second);
 

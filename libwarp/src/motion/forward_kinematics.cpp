@@ -6,7 +6,8 @@ namespace warp {
 
 namespace {
 
-void pose_joint(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row, std::size_t j) {
+void pose_joint(std::vector<JointPose>& out, const SkeletonChannels& skeleton, const double* row,
+                std::size_t j) {
     constexpr double kRadiansPerDegree = 3.14159265358979323846 / 180.0;
     const JointChannels& joint = skeleton.joints[j];
     Vec3 local(joint.offset[0], joint.offset[1], joint.offset[2]);

@@ -29,7 +29,8 @@ std::vector<std::vector<std::size_t>> children_of(const SkeletonChannels& s) {
     return ch;
 }
 
-void collect_subtree(std::vector<std::size_t>& out, const std::vector<std::vector<std::size_t>>& ch, std::size_t j) {
+void collect_subtree(std::vector<std::size_t>& out, const std::vector<std::vector<std::size_t>>& ch,
+                     std::size_t j) {
     out.push_back(j);
     for (std::size_t c : ch[j]) collect_subtree(out, ch, c);
 }
@@ -49,7 +50,8 @@ JointGrouping make_grouping(const std::vector<std::string>& group_of_joint, Grou
 
 bool four_limbs(const std::vector<std::string>& group_of_joint) {
     for (const char* name : {"left_leg", "right_leg", "left_arm", "right_arm"})
-        if (std::find(group_of_joint.begin(), group_of_joint.end(), name) == group_of_joint.end()) return false;
+        if (std::find(group_of_joint.begin(), group_of_joint.end(), name) == group_of_joint.end())
+            return false;
     return true;
 }
 
@@ -160,17 +162,22 @@ JointNameClass classify_joint_name(const std::string& name) {
         const std::string s(suffix);
         return low.size() > s.size() && low.compare(low.size() - s.size(), s.size(), s) == 0;
     };
-    if (low.rfind("left", 0) == 0 || ends_with("_l") || ends_with(".l") || ends_with(" l") || ends_with("left"))
+    if (low.rfind("left", 0) == 0 || ends_with("_l") || ends_with(".l") || ends_with(" l") ||
+        ends_with("left"))
         c.side = "left";
-    else if (low.rfind("right", 0) == 0 || ends_with("_r") || ends_with(".r") || ends_with(" r") || ends_with("right"))
+    else if (low.rfind("right", 0) == 0 || ends_with("_r") || ends_with(".r") || ends_with(" r") ||
+             ends_with("right"))
         c.side = "right";
-    else if (base.size() >= 2 && (base[0] == 'l' || base[0] == 'L') && std::isupper(static_cast<unsigned char>(base[1])))
-        c.side = "left";   // lHip, LHipJoint
-    else if (base.size() >= 2 && (base[0] == 'r' || base[0] == 'R') && std::isupper(static_cast<unsigned char>(base[1])))
+    else if (base.size() >= 2 && (base[0] == 'l' || base[0] == 'L') &&
+             std::isupper(static_cast<unsigned char>(base[1])))
+        c.side = "left";  // lHip, LHipJoint
+    else if (base.size() >= 2 && (base[0] == 'r' || base[0] == 'R') &&
+             std::isupper(static_cast<unsigned char>(base[1])))
         c.side = "right";
     if (contains_any(low, {"leg", "hip", "thigh", "knee", "shin", "calf", "ankle", "foot", "toe"}))
         c.limb = "leg";
-    else if (contains_any(low, {"arm", "shoulder", "clavicle", "collar", "elbow", "wrist", "hand", "finger", "thumb"}))
+    else if (contains_any(
+                 low, {"arm", "shoulder", "clavicle", "collar", "elbow", "wrist", "hand", "finger", "thumb"}))
         c.limb = "arm";
     return c;
 }
@@ -188,8 +195,9 @@ JointGrouping automatic_joint_groups(const SkeletonChannels& skeleton) {
     return whole;
 }
 
-JointGrouping explicit_joint_groups(const SkeletonChannels& skeleton,
-                                    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups) {
+JointGrouping explicit_joint_groups(
+    const SkeletonChannels& skeleton,
+    const std::vector<std::pair<std::string, std::vector<std::string>>>& groups) {
     JointGrouping g;
     g.source = GroupSource::Explicit;
     std::vector<char> taken(skeleton.joints.size(), 0);
@@ -215,10 +223,14 @@ JointGrouping explicit_joint_groups(const SkeletonChannels& skeleton,
 
 const char* group_source_name(GroupSource s) {
     switch (s) {
-    case GroupSource::Names: return "names";
-    case GroupSource::Topology: return "topology";
-    case GroupSource::WholeBody: return "whole body";
-    case GroupSource::Explicit: return "explicit";
+        case GroupSource::Names:
+            return "names";
+        case GroupSource::Topology:
+            return "topology";
+        case GroupSource::WholeBody:
+            return "whole body";
+        case GroupSource::Explicit:
+            return "explicit";
     }
     return "";
 }

@@ -18,7 +18,8 @@ bool full_rotation(const JointChannels& j) {
 
 }  // namespace
 
-std::vector<LegChain> find_leg_chains(const SkeletonChannels& skeleton, const std::vector<int>& feet, const double* row) {
+std::vector<LegChain> find_leg_chains(const SkeletonChannels& skeleton, const std::vector<int>& feet,
+                                      const double* row) {
     std::vector<LegChain> legs;
     const std::size_t n = skeleton.joints.size();
     std::vector<int> children(n, 0);
@@ -32,7 +33,8 @@ std::vector<LegChain> find_leg_chains(const SkeletonChannels& skeleton, const st
         std::vector<std::size_t> chain{static_cast<std::size_t>(foot)};
         for (;;) {
             const int p = skeleton.joints[chain.back()].parent;
-            if (p < 0 || children[static_cast<std::size_t>(p)] > 1 || skeleton.joints[static_cast<std::size_t>(p)].parent < 0)
+            if (p < 0 || children[static_cast<std::size_t>(p)] > 1 ||
+                skeleton.joints[static_cast<std::size_t>(p)].parent < 0)
                 break;
             chain.push_back(static_cast<std::size_t>(p));
         }
@@ -83,8 +85,10 @@ TwoBoneRotations solve_two_bone_ik(const Vec3& hip, const Vec3& knee, const Vec3
     // (rotating the shin about up x down = thigh-side x shin-side opens the knee).
     const Vec3 up = -thigh, down = shin;
     Vec3 axis = up.cross(down);
-    if (axis.norm() < 1e-9 * l1 * l2) axis = bend_axis;
-    else if (axis.dot(bend_axis) < 0.0) axis = -axis;  // hyperextended: the hinge keeps its side
+    if (axis.norm() < 1e-9 * l1 * l2)
+        axis = bend_axis;
+    else if (axis.dot(bend_axis) < 0.0)
+        axis = -axis;  // hyperextended: the hinge keeps its side
     axis.normalize();
     const double now = std::atan2(up.cross(down).dot(axis), up.dot(down));
     const double cos_wanted = std::clamp((l1 * l1 + l2 * l2 - d * d) / (2.0 * l1 * l2), -1.0, 1.0);

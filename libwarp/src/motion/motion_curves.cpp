@@ -13,8 +13,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 bool has_three_rotations(const JointChannels& j) {
-    return j.rotation_order.size() == 3 && is_euler_order(j.rotation_order) &&
-           j.rotation_columns[0] >= 0 && j.rotation_columns[1] >= 0 && j.rotation_columns[2] >= 0;
+    return j.rotation_order.size() == 3 && is_euler_order(j.rotation_order) && j.rotation_columns[0] >= 0 &&
+           j.rotation_columns[1] >= 0 && j.rotation_columns[2] >= 0;
 }
 
 bool has_three_positions(const JointChannels& j) {
@@ -27,12 +27,12 @@ std::array<double, 3> euler_of_row(const JointChannels& j, const std::vector<dou
     return e;
 }
 
-Quat up_rotation(int up_axis, double radians) { return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(up_axis))); }
+Quat up_rotation(int up_axis, double radians) {
+    return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(up_axis)));
+}
 
 // The angle of q's twist about the up axis (swing-twist decomposition).
-double heading_of(const Quat& q, int up_axis) {
-    return 2.0 * std::atan2(q.vec()[up_axis], q.w());
-}
+double heading_of(const Quat& q, int up_axis) { return 2.0 * std::atan2(q.vec()[up_axis], q.w()); }
 
 double unwrap_near(double angle, double previous) {
     return angle + 2.0 * kPi * std::round((previous - angle) / (2.0 * kPi));
@@ -113,7 +113,8 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         std::vector<Quat>& q = orientations[w];
         q.resize(n);
         std::array<const float*, 3> angles;
-        for (int k = 0; k < 3; ++k) angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
+        for (int k = 0; k < 3; ++k)
+            angles[k] = raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']].data();
         std::vector<double> heading;
         if (!travel) {
             euler_degrees_to_continuous_quats(q.data(), &L.reference[j], angles, n, jc.rotation_order);
@@ -135,8 +136,8 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
         const Quat inverse_reference = L.reference[j].conjugate();
         std::array<std::vector<float>, 3>& rv = rotations[j].rv;
         for (auto& c : rv) c.resize(n);
-        quats_to_rotation_vectors_continuous({rv[0].data(), rv[1].data(), rv[2].data()}, q.data(), n, inverse_reference,
-                                             Vec3::Zero());
+        quats_to_rotation_vectors_continuous({rv[0].data(), rv[1].data(), rv[2].data()}, q.data(), n,
+                                             inverse_reference, Vec3::Zero());
         rotations[j].heading = std::move(heading);
     });
 
@@ -153,7 +154,8 @@ MotionCurves motion_to_curves(const SkeletonChannels& skeleton, const Track& raw
             }
             if (travel) {
                 std::vector<float> turn(n, 0.0f);
-                for (std::size_t t = 0; t + 1 < n; ++t) turn[t] = static_cast<float>(heading[t + 1] - heading[t]);
+                for (std::size_t t = 0; t + 1 < n; ++t)
+                    turn[t] = static_cast<float>(heading[t + 1] - heading[t]);
                 if (n > 1) turn[n - 1] = turn[n - 2];
                 L.curves.push_back({CurveKind::RootTurn, static_cast<int>(j), 0, -1});
                 channels.push_back(std::move(turn));
@@ -218,8 +220,7 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
 // fill saved). Only the columns no curve holds (the travel joint's ground plane, columns
 // without curves) are new.
 Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& L, Track&& curves) {
-    if (curves.channel_count() != L.curves.size())
-        throw Error("the curves do not match their layout");
+    if (curves.channel_count() != L.curves.size()) throw Error("the curves do not match their layout");
     const std::size_t n = curves.frames();
     const std::size_t columns = L.first_row.size();
     Track raw;
@@ -236,14 +237,22 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
     for (std::size_t c = 0; c < L.curves.size(); ++c) {
         const Curve& cv = L.curves[c];
         switch (cv.kind) {
-        case CurveKind::Plain:
-            raw.channels[cv.column] = std::move(curves.channels[c]);
-            written[cv.column] = 1;
-            break;
-        case CurveKind::RotationVector: rv_channel[cv.joint][cv.component] = static_cast<long>(c); break;
-        case CurveKind::RootTurn: turn = static_cast<long>(c); break;
-        case CurveKind::RootForward: forward = static_cast<long>(c); break;
-        case CurveKind::RootSideways: sideways = static_cast<long>(c); break;
+            case CurveKind::Plain:
+                raw.channels[cv.column] = std::move(curves.channels[c]);
+                written[cv.column] = 1;
+                break;
+            case CurveKind::RotationVector:
+                rv_channel[cv.joint][cv.component] = static_cast<long>(c);
+                break;
+            case CurveKind::RootTurn:
+                turn = static_cast<long>(c);
+                break;
+            case CurveKind::RootForward:
+                forward = static_cast<long>(c);
+                break;
+            case CurveKind::RootSideways:
+                sideways = static_cast<long>(c);
+                break;
         }
     }
     for (std::size_t j = 0; j < J; ++j)
@@ -275,8 +284,8 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         for (int k = 0; k < 3; ++k) angles[k] = curves.channels[rv_channel[j][k]].data();
         const std::array<const float*, 3> rv = {angles[0], angles[1], angles[2]};
         if (!L.uses_heading[j]) {
-            rotation_vectors_to_euler_degrees_continuous(angles, rv, n, L.reference[j], nullptr, jc.rotation_order,
-                                                         previous);
+            rotation_vectors_to_euler_degrees_continuous(angles, rv, n, L.reference[j], nullptr,
+                                                         jc.rotation_order, previous);
         } else {
             Quat turn[kBlock];
             for (std::size_t first = 0; first < n; first += kBlock) {
@@ -289,7 +298,8 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
             }
         }
         for (int k = 0; k < 3; ++k)
-            raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']] = std::move(curves.channels[rv_channel[j][k]]);
+            raw.channels[jc.rotation_columns[jc.rotation_order[k] - 'X']] =
+                std::move(curves.channels[rv_channel[j][k]]);
     });
 
     if (L.travel_joint >= 0 && forward >= 0 && sideways >= 0 && n > 0) {
@@ -312,13 +322,15 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
         }
         for (int a = 0; a < 3; ++a) {
             if (a == up) continue;
-            for (std::size_t t = 0; t < n; ++t) raw.channels[jc.position_columns[a]][t] = static_cast<float>(p[t][a]);
+            for (std::size_t t = 0; t < n; ++t)
+                raw.channels[jc.position_columns[a]][t] = static_cast<float>(p[t][a]);
         }
     }
     return raw;
 }
 
-std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout, const std::vector<std::size_t>& joints) {
+std::vector<std::size_t> curves_of_joints(const MotionCurveLayout& layout,
+                                          const std::vector<std::size_t>& joints) {
     std::vector<std::size_t> out;
     for (std::size_t c = 0; c < layout.curves.size(); ++c) {
         const int j = layout.curves[c].joint;

@@ -26,7 +26,8 @@ namespace {
 // [0, count) in `parts` runs of about equal length, at least `least` items each: the runs'
 // bounds (parts + 1 of them, fewer runs when count is small).
 std::vector<std::size_t> runs(std::size_t count, unsigned parts, std::size_t least) {
-    const std::size_t k = std::max<std::size_t>(1, std::min<std::size_t>(parts, count / std::max<std::size_t>(1, least)));
+    const std::size_t k =
+        std::max<std::size_t>(1, std::min<std::size_t>(parts, count / std::max<std::size_t>(1, least)));
     std::vector<std::size_t> bounds(k + 1);
     for (std::size_t i = 0; i <= k; ++i) bounds[i] = count * i / k;
     return bounds;
@@ -90,13 +91,14 @@ void PoseDistance::mismatch_at_landings(double* out, std::size_t a, std::size_t 
     }
 }
 
-std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
-                                             std::size_t radius) const {
+std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a,
+                                             const std::vector<std::size_t>& b, std::size_t radius) const {
     // Each pair's sum is its own (in lanes or not), so runs of pairs on threads give the same values.
     const std::vector<std::size_t> bounds = runs(a.size(), threads_, 256);
     std::vector<std::vector<double>> parts(bounds.size() - 1);
-    parallel_for(parts.size(), threads_,
-                 [&](std::size_t i, std::size_t) { parts[i] = mismatches_in(a, b, bounds[i], bounds[i + 1], radius); });
+    parallel_for(parts.size(), threads_, [&](std::size_t i, std::size_t) {
+        parts[i] = mismatches_in(a, b, bounds[i], bounds[i + 1], radius);
+    });
     std::vector<double> out;
     out.reserve(a.size());
     for (const std::vector<double>& part : parts) out.insert(out.end(), part.begin(), part.end());
@@ -104,8 +106,9 @@ std::vector<double> PoseDistance::mismatches(const std::vector<std::size_t>& a, 
 }
 
 // mismatches for the pairs [first, last).
-std::vector<double> PoseDistance::mismatches_in(const std::vector<std::size_t>& a, const std::vector<std::size_t>& b,
-                                                std::size_t first, std::size_t last, std::size_t radius) const {
+std::vector<double> PoseDistance::mismatches_in(const std::vector<std::size_t>& a,
+                                                const std::vector<std::size_t>& b, std::size_t first,
+                                                std::size_t last, std::size_t radius) const {
     std::vector<double> out(last - first);
     const long r = static_cast<long>(radius);
     std::size_t k = 0;
@@ -115,7 +118,8 @@ std::vector<double> PoseDistance::mismatches_in(const std::vector<std::size_t>& 
     const std::size_t count = last - first;
     while (k < count) {
         bool lanes = !x_.empty() && radius > 0 && count - k >= kLanes;
-        for (std::size_t l = 0; lanes && l < kLanes; ++l) lanes = inside(pa_all[k + l]) && inside(pb_all[k + l]);
+        for (std::size_t l = 0; lanes && l < kLanes; ++l)
+            lanes = inside(pa_all[k + l]) && inside(pb_all[k + l]);
         if (!lanes) {
             out[k] = mismatch(pa_all[k], pb_all[k], radius);
             ++k;
@@ -162,7 +166,8 @@ double PoseJoinCost::cost(std::size_t from, std::size_t to, std::size_t) const {
     return known_[to - start];
 }
 
-void PoseJoinCost::costs(std::size_t from, std::size_t to_first, std::size_t count, std::size_t, double* out) const {
+void PoseJoinCost::costs(std::size_t from, std::size_t to_first, std::size_t count, std::size_t,
+                         double* out) const {
     // Landings before first_ (or a jump from beyond last_) cost infinity, as in cost(); the rest
     // are mismatch(from, to, radius_), which mismatch_at_landings gives for any landing (in lanes
     // where the whole span exists, one by one elsewhere), as cost() does.
@@ -187,7 +192,8 @@ std::vector<double> PoseDistance::squared_mismatch_at_lag(std::size_t lag, std::
     return std::move(squared_mismatch_at_lags(lag, 1, radius).front());
 }
 
-std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::size_t lag_first, std::size_t count,
+std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::size_t lag_first,
+                                                                        std::size_t count,
                                                                         std::size_t radius) const {
     const std::size_t n = frames_;
     std::vector<std::vector<double>> out(count);
@@ -240,7 +246,8 @@ std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::siz
         const std::size_t lag = lag_first + k;
         const double norm = 1.0 / (2.0 * static_cast<double>(radius) * static_cast<double>(x_.size()));
         const double* pk = prefix[k].data();
-        for (std::size_t a = radius; a + lag + radius <= n; ++a) out[k][a] = (pk[a + radius] - pk[a - radius]) * norm;
+        for (std::size_t a = radius; a + lag + radius <= n; ++a)
+            out[k][a] = (pk[a + radius] - pk[a - radius]) * norm;
     }
     return out;
 }
@@ -253,7 +260,8 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     const long nominal = std::lround(c);
     const long spread = std::max(1L, std::lround(params.search_fraction * c));
     const std::size_t lmin = static_cast<std::size_t>(std::max(4L, nominal - spread));
-    const std::size_t lmax = static_cast<std::size_t>(std::max<long>(static_cast<long>(lmin), nominal + spread));
+    const std::size_t lmax =
+        static_cast<std::size_t>(std::max<long>(static_cast<long>(lmin), nominal + spread));
     std::size_t r = std::max<std::size_t>(2, params.radius);
     // Bounds lie in [first, n - first]: every fold has its frames, and none is in a continuation.
     const std::size_t margin = params.continued > 0 ? params.continued + 1 : 0;
@@ -284,7 +292,8 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
         out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
         return out;
     }
-    std::nth_element(best_seam.begin(), best_seam.begin() + static_cast<long>(best_seam.size() / 2), best_seam.end());
+    std::nth_element(best_seam.begin(), best_seam.begin() + static_cast<long>(best_seam.size() / 2),
+                     best_seam.end());
     const double threshold_sq = 4.0 * best_seam[best_seam.size() / 2];
 
     // value[b]: the best chain of bounds ending at b (at least one window); bounds lie in

@@ -4,9 +4,9 @@
 // looks like its start, over the span the fold mixes, i.e. when its length is one cycle there.
 // Bounds at multiples of a 33.2-frame cycle make every fifth window 34 frames, 0.8 frame off;
 // a walk's cadence also wanders. So every bound is placed where the pose is most like itself
-// one window later, with window lengths searched around the nominal cycle. The first bound need not be frame 0: the edge windows (never
-// repeated) take whatever is left at both ends, so a clip of two cycles still has a whole
-// interior cycle to repeat.
+// one window later, with window lengths searched around the nominal cycle. The first bound need not be frame
+// 0: the edge windows (never repeated) take whatever is left at both ends, so a clip of two cycles still has
+// a whole interior cycle to repeat.
 #include <algorithm>
 #include <cstddef>
 #include <limits>
@@ -26,8 +26,8 @@ public:
     // scale: one per channel of `curves` (only `channels` are read); > 0. threads: the copy and
     // the whole-clip queries (mismatches, squared_mismatch_at_lags) share their frames or pairs
     // out over up to this many threads; each value is summed as on one, so the same values.
-    PoseDistance(const Track& curves, const std::vector<std::size_t>& channels, const std::vector<double>& scale,
-                 unsigned threads = 1);
+    PoseDistance(const Track& curves, const std::vector<std::size_t>& channels,
+                 const std::vector<double>& scale, unsigned threads = 1);
 
     std::size_t frames() const { return frames_; }
     // RMS (over channels and i in [-radius, radius)) of the difference between frame b + i and
@@ -101,8 +101,8 @@ private:
 };
 
 struct PhaseMatchParams {
-    std::size_t radius = 16;         // compared span each side of a bound = the fold radius
-    double search_fraction = 0.06;   // window lengths within this share of the cycle (>= 1 frame) of it
+    std::size_t radius = 16;        // compared span each side of a bound = the fold radius
+    double search_fraction = 0.06;  // window lengths within this share of the cycle (>= 1 frame) of it
     // Frames at each end of the curves that are not the clip but its continuation by one cycle
     // (warp/motion_plan.hpp: a clip too short for a cycle and its folds), there for the folds
     // to read: no bound lies in them, each edge window keeps at least one frame of the clip.
@@ -119,9 +119,9 @@ struct PhaseMatchedPartition {
 // Interior windows of lengths round(cycle) +- the search between two edge windows of at least
 // `radius` frames each, their bounds chosen by dynamic programming: the chain maximises the
 // sum over its windows of (threshold^2 - seam^2), threshold twice the clip's typical best seam,
-// so clean cycles are all kept and a start-up or stop at the ends goes to the edge windows. The radius shrinks (to no less than 2) when the clip
-// cannot otherwise hold one interior window; with none at all, one window [0, n).
-// Interior radii are min(radius, half of each neighbour); the first and last interior bounds
+// so clean cycles are all kept and a start-up or stop at the ends goes to the edge windows. The radius
+// shrinks (to no less than 2) when the clip cannot otherwise hold one interior window; with none at all, one
+// window [0, n). Interior radii are min(radius, half of each neighbour); the first and last interior bounds
 // may fold over the whole edge window.
 PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, double cycle_frames,
                                               const PhaseMatchParams& params = {});

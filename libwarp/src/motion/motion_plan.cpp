@@ -4,9 +4,9 @@
 #include <cmath>
 #include <memory>
 
-#include "warp/error.hpp"
-#include "motion/motion_partition.hpp"
 #include "core/warp.hpp"
+#include "motion/motion_partition.hpp"
+#include "warp/error.hpp"
 
 #include "core/parallel_for.hpp"
 #include "core/squared_sum_lanes.hpp"
@@ -59,14 +59,17 @@ std::vector<double> pose_scales(const std::vector<double>& spread) {
         if (s > 1e-7) moving_spread.push_back(s);
     std::sort(moving_spread.begin(), moving_spread.end());
     const double floor =
-        moving_spread.empty() ? 1.0 : moving_spread[static_cast<std::size_t>(0.9 * static_cast<double>(moving_spread.size() - 1))];
+        moving_spread.empty()
+            ? 1.0
+            : moving_spread[static_cast<std::size_t>(0.9 * static_cast<double>(moving_spread.size() - 1))];
     std::vector<double> scale(spread.size());
     for (std::size_t c = 0; c < spread.size(); ++c) scale[c] = std::max(spread[c], floor);
     return scale;
 }
 
 std::size_t window_radius(std::size_t window, double fraction) {
-    return std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(fraction * static_cast<double>(window))));
+    return std::max<std::size_t>(
+        1, static_cast<std::size_t>(std::lround(fraction * static_cast<double>(window))));
 }
 
 double median(std::vector<double> v) {
@@ -95,8 +98,10 @@ Cycle group_cycle(const Track& curves, const std::vector<std::size_t>& channels,
     Cycle best_unfound;
     for (std::size_t k = 0; k < channels.size(); ++k) {
         const Cycle& m = cycles[k];
-        if (m.found) members.push_back(m);
-        else if (m.confidence > best_unfound.confidence) best_unfound = m;
+        if (m.found)
+            members.push_back(m);
+        else if (m.confidence > best_unfound.confidence)
+            best_unfound = m;
     }
     if (members.empty()) {
         const Cycle closing = detect_closing_cycle(curves, channels, scale, params);
@@ -140,27 +145,28 @@ PhaseMatchParams phase_match_params(std::size_t window, const MotionPlanParams& 
 // output gets back on the map about one cycle after an edge, and every free window is a cycle
 // (none is noise-like, to be cut anywhere).
 PlannerParams motion_planner_params(const Track& curves, const std::vector<std::size_t>& channels,
-                                    const std::vector<double>& spread, const Partition& p, std::size_t window, const MotionPlanParams& params,
-                                    std::size_t continued = 0) {
+                                    const std::vector<double>& spread, const Partition& p, std::size_t window,
+                                    const MotionPlanParams& params, std::size_t continued = 0) {
     PlannerParams planner = params.planner;
     if (planner.join_cost) return planner;
     std::size_t radius = 0;
     for (std::size_t r : p.radii) radius = std::max(radius, r);
-    planner.join_cost = std::make_shared<PoseJoinCost>(pose_distance(curves, channels, spread, params.threads),
-                                                       std::max<std::size_t>(1, radius),
-                                                       continued, curves.frames() - continued);
+    planner.join_cost = std::make_shared<PoseJoinCost>(
+        pose_distance(curves, channels, spread, params.threads), std::max<std::size_t>(1, radius), continued,
+        curves.frames() - continued);
     planner.jump_radius = 0;
     planner.threads = params.threads;  // PoseJoinCost::costs needs no lock
     planner.recovery_frames = window;
     planner.free_shift_cost = planner.protect_cost;
-    planner.shift_frames =
-        static_cast<std::size_t>(std::max(2L, std::lround(params.search_fraction * static_cast<double>(window)) + 1));
+    planner.shift_frames = static_cast<std::size_t>(
+        std::max(2L, std::lround(params.search_fraction * static_cast<double>(window)) + 1));
     return planner;
 }
 
 std::vector<std::size_t> all_channels(const Track& curves, const std::vector<GroupCycle>& groups) {
     std::vector<std::size_t> all;
-    for (const GroupCycle& g : groups) all.insert(all.end(), g.group.channels.begin(), g.group.channels.end());
+    for (const GroupCycle& g : groups)
+        all.insert(all.end(), g.group.channels.begin(), g.group.channels.end());
     if (all.empty())
         for (std::size_t c = 0; c < curves.channel_count(); ++c) all.push_back(c);
     return all;
@@ -186,7 +192,8 @@ Plan clip_plan(Plan plan, std::size_t continued, std::size_t n, std::size_t outp
     plan.windows.front().length -= continued;
     plan.windows.back().length -= continued;
     std::size_t at = 0, k = 0;
-    while (k < plan.windows.size() && at + plan.windows[k].length < output_frames) at += plan.windows[k++].length;
+    while (k < plan.windows.size() && at + plan.windows[k].length < output_frames)
+        at += plan.windows[k++].length;
     if (k < plan.windows.size()) {
         plan.windows[k].length = output_frames - at;
         plan.windows.resize(k + 1);
@@ -199,16 +206,18 @@ Plan clip_plan(Plan plan, std::size_t continued, std::size_t n, std::size_t outp
 Track middle_frames(const Track& t, std::size_t skip, std::size_t frames) {
     Track out = make_track(t.channel_count(), frames, t.rate);
     for (std::size_t c = 0; c < t.channel_count(); ++c)
-        std::copy(t.channels[c].begin() + static_cast<long>(skip), t.channels[c].begin() + static_cast<long>(skip + frames),
-                  out.channels[c].begin());
+        std::copy(t.channels[c].begin() + static_cast<long>(skip),
+                  t.channels[c].begin() + static_cast<long>(skip + frames), out.channels[c].begin());
     return out;
 }
 
 }  // namespace
 
-Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t frames, const std::vector<bool>& is_rate) {
+Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t frames,
+                        const std::vector<bool>& is_rate) {
     const std::size_t n = curves.frames();
-    if (period >= n || frames > period) throw Error("internal error: a continuation needs frames <= period < clip");
+    if (period >= n || frames > period)
+        throw Error("internal error: a continuation needs frames <= period < clip");
     Track out = make_track(curves.channel_count(), n + 2 * frames, curves.rate);
     for (std::size_t c = 0; c < curves.channel_count(); ++c) {
         const std::vector<float>& x = curves.channels[c];
@@ -230,7 +239,8 @@ namespace {
 // Every curve's own cycle is measured on `threads` threads (each curve alone, so the same
 // cycles for any count); the groups then choose among theirs in order.
 std::vector<GroupCycle> group_cycles(const Track& curves, const std::vector<ChannelGroup>& groups,
-                                     const CycleParams& params, const std::vector<double>& spread, unsigned threads) {
+                                     const CycleParams& params, const std::vector<double>& spread,
+                                     unsigned threads) {
     // Constant curves have no cycle and would only add noise to the group's choice.
     std::vector<std::vector<std::size_t>> members;
     std::vector<std::size_t> all, first;
@@ -279,8 +289,9 @@ double window_side_mismatch(const Track& curves, std::size_t b, std::size_t L, l
 // the clip go eight at a time, sides of one length together (the lanes step through their
 // frames in step), the batches on up to `threads` threads; the rest one by one. The same values
 // as one by one.
-std::vector<double> window_mismatches(const Track& curves, const Partition& p, const std::vector<std::size_t>& used,
-                                      const std::vector<double>& scale, unsigned threads) {
+std::vector<double> window_mismatches(const Track& curves, const Partition& p,
+                                      const std::vector<std::size_t>& used, const std::vector<double>& scale,
+                                      unsigned threads) {
     const std::size_t J = p.window_count();
     const std::size_t n = curves.frames();
     std::vector<double> mismatch(J, INFINITY);
@@ -298,7 +309,8 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
                 mismatch[j] = std::min(mismatch[j], window_side_mismatch(curves, b, L, side, used, scale));
         }
     }
-    std::stable_sort(whole.begin(), whole.end(), [](const Side& x, const Side& y) { return x.length < y.length; });
+    std::stable_sort(whole.begin(), whole.end(),
+                     [](const Side& x, const Side& y) { return x.length < y.length; });
     std::vector<const float*> x(used.size());
     for (std::size_t k = 0; k < used.size(); ++k) x[k] = curves.channels[used[k]].data();
     // The batches first (up to eight sides of one length), then each batch's sides measured on
@@ -306,7 +318,8 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
     std::vector<std::size_t> batch_first;
     for (std::size_t first = 0; first < whole.size();) {
         std::size_t last = first;
-        while (last < whole.size() && last - first < kLanes && whole[last].length == whole[first].length) ++last;
+        while (last < whole.size() && last - first < kLanes && whole[last].length == whole[first].length)
+            ++last;
         batch_first.push_back(first);
         first = last;
     }
@@ -344,8 +357,9 @@ std::vector<double> window_mismatches(const Track& curves, const Partition& p, c
     return mismatch;
 }
 
-std::vector<double> window_costs(const Track& curves, const Partition& p, const std::vector<std::size_t>& channels,
-                                 double protect_ratio, const std::vector<double>& spread, unsigned threads = 1) {
+std::vector<double> window_costs(const Track& curves, const Partition& p,
+                                 const std::vector<std::size_t>& channels, double protect_ratio,
+                                 const std::vector<double>& spread, unsigned threads = 1) {
     const std::size_t J = p.window_count();
     const std::vector<double> mismatch =
         window_mismatches(curves, p, moving(channels, spread), pose_scales(spread), threads);
@@ -433,10 +447,10 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         continued_spread = spreads(continued);
         pmp.continued = pmp.radius;
     }
-    PhaseMatchedPartition pm =
-        phase_matched_partition(pmp.continued > 0 ? pose_distance(continued, all, continued_spread, params.threads)
-                                                  : pose_distance(curves, all, spread, params.threads),
-                                c, pmp);
+    PhaseMatchedPartition pm = phase_matched_partition(
+        pmp.continued > 0 ? pose_distance(continued, all, continued_spread, params.threads)
+                          : pose_distance(curves, all, spread, params.threads),
+        c, pmp);
     if (pmp.continued > 0 && pm.partition.window_count() < 3) {  // no whole cycle even so
         pmp.continued = 0;
         pm = phase_matched_partition(pose_distance(curves, all, spread, params.threads), c, pmp);
@@ -450,7 +464,8 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         a.continued_period = period;
         a.continued_partition = pm.partition;
         std::vector<std::size_t> bounds{0};
-        for (std::size_t j = 1; j + 1 < pm.partition.bounds.size(); ++j) bounds.push_back(pm.partition.bounds[j] - a.continued);
+        for (std::size_t j = 1; j + 1 < pm.partition.bounds.size(); ++j)
+            bounds.push_back(pm.partition.bounds[j] - a.continued);
         bounds.push_back(n);
         Partition& p = a.partition;
         p = make_partition_from_bounds(bounds, 0);
@@ -471,7 +486,9 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
     for (std::size_t j = 0; j < a.cost.size(); ++j) {
         const double ratio = pm.seam_mismatch[j] / typical;
         const double seam_cost =
-            std::isfinite(ratio) ? std::clamp((ratio - 1.0) / std::max(1e-6, params.protect_ratio - 1.0), 0.0, 1.0) : 1.0;
+            std::isfinite(ratio)
+                ? std::clamp((ratio - 1.0) / std::max(1e-6, params.protect_ratio - 1.0), 0.0, 1.0)
+                : 1.0;
         a.cost[j] = std::max(a.cost[j], seam_cost);
     }
     return a;
@@ -489,9 +506,9 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
         // The plan of the continued clip; its edge windows hold the continuation, cut off again.
         const std::size_t e = analysis.continued;
         const Track continued = continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves);
-        const PlannerParams planner =
-            motion_planner_params(continued, all_channels(curves, analysis.groups), spreads_of(continued, analysis),
-                                  analysis.continued_partition, analysis.window, params, e);
+        const PlannerParams planner = motion_planner_params(
+            continued, all_channels(curves, analysis.groups), spreads_of(continued, analysis),
+            analysis.continued_partition, analysis.window, params, e);
         // One whole cycle between two short edges: the output is the edges and whole copies of
         // the cycle, at least output_frames of them, cut at output_frames (it ends in the last
         // copy). Landing the exact length instead would move every jump off the cycle by a share
@@ -500,11 +517,14 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
         std::size_t planned = output_frames;
         if (cp.window_count() == 3) {
             const std::size_t cycle = cp.length(1), edges = curves.frames() - cycle;
-            const std::size_t copies = output_frames > edges ? (output_frames - edges + cycle - 1) / cycle : 1;
+            const std::size_t copies =
+                output_frames > edges ? (output_frames - edges + cycle - 1) / cycle : 1;
             planned = edges + std::max<std::size_t>(1, copies) * cycle;
         }
-        const Plan plan = plan_warp(cp, analysis.cost, continued_map(map, curves.rate, e), curves.rate, planned + 2 * e, planner);
-        w.curves = middle_frames(apply_plan(continued, plan, BellShape::Smooth, params.threads), e, output_frames);
+        const Plan plan = plan_warp(cp, analysis.cost, continued_map(map, curves.rate, e), curves.rate,
+                                    planned + 2 * e, planner);
+        w.curves =
+            middle_frames(apply_plan(continued, plan, BellShape::Smooth, params.threads), e, output_frames);
         w.plans.push_back(clip_plan(plan, e, curves.frames(), output_frames));
         w.partitions.push_back(analysis.partition);
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
@@ -514,12 +534,14 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
     // joints) is gone before the output is made, which then reuses its memory instead of
     // fresh pages the kernel must zero.
     const Plan shared = [&] {
-        const PlannerParams planner = motion_planner_params(curves, all_channels(curves, analysis.groups), spread,
-                                                            analysis.partition, analysis.window, params);
+        const PlannerParams planner =
+            motion_planner_params(curves, all_channels(curves, analysis.groups), spread, analysis.partition,
+                                  analysis.window, params);
         return plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     }();
-    w.curves = release ? apply_plan_releasing_input(*release, shared, BellShape::Smooth, params.threads, *keep)
-                       : apply_plan(curves, shared, BellShape::Smooth, params.threads);
+    w.curves = release
+                   ? apply_plan_releasing_input(*release, shared, BellShape::Smooth, params.threads, *keep)
+                   : apply_plan(curves, shared, BellShape::Smooth, params.threads);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);
     if (params.phase == GroupPhase::Shared) return w;
@@ -528,15 +550,19 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
     for (const GroupCycle& gc : analysis.groups) {
         if (gc.group.channels.empty()) continue;
         const double cycle = gc.cycle.found ? gc.cycle.frames : analysis.cycle_frames;
-        const std::size_t window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cycle)), 4, curves.frames());
+        const std::size_t window =
+            std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(cycle)), 4, curves.frames());
         const Partition p = phase_matched_partition(pose_distance(curves, gc.group.channels, spread),
                                                     std::max(4.0, cycle), phase_match_params(window, params))
                                 .partition;
-        const std::vector<double> cost = window_costs(curves, p, gc.group.channels, params.protect_ratio, spread);
-        const Plan plan = plan_warp(p, cost, map, curves.rate, output_frames,
-                                    motion_planner_params(curves, gc.group.channels, spread, p, window, params));
+        const std::vector<double> cost =
+            window_costs(curves, p, gc.group.channels, params.protect_ratio, spread);
+        const Plan plan =
+            plan_warp(p, cost, map, curves.rate, output_frames,
+                      motion_planner_params(curves, gc.group.channels, spread, p, window, params));
         const Track part = apply_plan(select_channels(curves, gc.group.channels), plan);
-        for (std::size_t k = 0; k < gc.group.channels.size(); ++k) w.curves.channels[gc.group.channels[k]] = part.channels[k];
+        for (std::size_t k = 0; k < gc.group.channels.size(); ++k)
+            w.curves.channels[gc.group.channels[k]] = part.channels[k];
         w.plans.push_back(plan);
         w.partitions.push_back(p);
     }
@@ -550,10 +576,12 @@ MotionWarp warp_motion(const Track& curves, const MotionAnalysis& analysis, cons
     return warp_motion_releasing(curves, analysis, map, output_frames, params, nullptr, nullptr);
 }
 
-MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep, const MotionAnalysis& analysis,
-                                       const TimeMap& map, std::size_t output_frames, const MotionPlanParams& params) {
+MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep,
+                                       const MotionAnalysis& analysis, const TimeMap& map,
+                                       std::size_t output_frames, const MotionPlanParams& params) {
     const bool releases = analysis.continued == 0 && params.phase == GroupPhase::Shared;
-    return warp_motion_releasing(curves, analysis, map, output_frames, params, releases ? &curves : nullptr, &keep);
+    return warp_motion_releasing(curves, analysis, map, output_frames, params, releases ? &curves : nullptr,
+                                 &keep);
 }
 
 Track resample_motion(const Track& curves, const TimeMap& map, std::size_t output_frames,
@@ -569,7 +597,8 @@ Track resample_motion(const Track& curves, const TimeMap& map, std::size_t outpu
     };
     for (std::size_t u = 0; u < output_frames; ++u) {
         const double x = input_frame(static_cast<double>(u));
-        const double slope = input_frame(static_cast<double>(u) + 0.5) - input_frame(static_cast<double>(u) - 0.5);
+        const double slope =
+            input_frame(static_cast<double>(u) + 0.5) - input_frame(static_cast<double>(u) - 0.5);
         const auto i = static_cast<std::size_t>(std::floor(x));
         const std::size_t i1 = std::min(i + 1, n - 1);
         const double f = x - static_cast<double>(i);
@@ -588,7 +617,8 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     if (cycles == 0) throw Error("a loop needs at least one cycle");
     // A continued clip: the loop's frames are the clip's, its folds may read the continuation.
     const std::size_t e = analysis.continued;
-    const Track continued = e > 0 ? continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves) : Track{};
+    const Track continued =
+        e > 0 ? continue_by_cycle(curves, analysis.continued_period, e, params.rate_curves) : Track{};
     const Track& source = e > 0 ? continued : curves;
     const std::size_t m = source.frames();
     std::vector<std::size_t> all(curves.channel_count());
@@ -623,7 +653,8 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
             while (last < centre + reach && usable(last + 1, next_radius) && next_radius == radius) ++last;
             std::vector<std::vector<double>> run = distance.squared_mismatch_at_lags(
                 static_cast<std::size_t>(total), static_cast<std::size_t>(last - total + 1), radius);
-            for (long k = total; k <= last; ++k) at_length[static_cast<std::size_t>(k - (centre - reach))] = std::move(run[k - total]);
+            for (long k = total; k <= last; ++k)
+                at_length[static_cast<std::size_t>(k - (centre - reach))] = std::move(run[k - total]);
             total = last + 1;
         }
         for (long total = centre - reach; total <= centre + reach; ++total) {
@@ -635,7 +666,8 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
             for (std::size_t s = std::max(radius, e); s + T + radius <= m && s + T <= e + n; ++s) {
                 const double mm = std::sqrt(sq[s]);
                 // Ties (perfect periodicity) go to the length nearest the exact cycle count.
-                const bool nearer = std::abs(static_cast<double>(T) - exact) < std::abs(static_cast<double>(best_total) - exact);
+                const bool nearer = std::abs(static_cast<double>(T) - exact) <
+                                    std::abs(static_cast<double>(best_total) - exact);
                 if (mm < best.seam_mismatch - 1e-9 || (mm < best.seam_mismatch + 1e-9 && nearer)) {
                     best.seam_mismatch = mm;
                     best.begin = s;
@@ -678,7 +710,8 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     plan.radii.front() = plan.radii.back() = 0;
     const std::string problem = check_plan(plan);
     if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
-    best.curves = middle_frames(apply_plan(source, plan, BellShape::Smooth, params.threads), loop.back().length, loop_frames);
+    best.curves = middle_frames(apply_plan(source, plan, BellShape::Smooth, params.threads),
+                                loop.back().length, loop_frames);
     best.begin -= e;
     best.window = loop_frames / cycles;
     best.cycles = cycles;

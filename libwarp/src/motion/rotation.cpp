@@ -23,9 +23,7 @@ constexpr std::size_t kBlock = 256;
 
 int axis_of(char c) { return c - 'X'; }
 
-Quat axis_rotation(int axis, double radians) {
-    return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(axis)));
-}
+Quat axis_rotation(int axis, double radians) { return Quat(Eigen::AngleAxisd(radians, Vec3::Unit(axis))); }
 
 // std::round for the turn counts below (|x| far under 2^52): a libm call per angle without
 // SSE4.1, and this runs six times per joint and output frame.
@@ -78,7 +76,9 @@ TFWARP_KERNEL void euler_to_quat_renamed(double& w, double& qi, double& qj, doub
     qk = z2 * inverse_norm;
 }
 
-bool beyond_kernel(double degrees) { return !(std::fabs(0.5 * (degrees / kDegrees)) <= kernel::kSinCosKernelBound); }
+bool beyond_kernel(double degrees) {
+    return !(std::fabs(0.5 * (degrees / kDegrees)) <= kernel::kSinCosKernelBound);
+}
 
 // euler_to_quat_renamed, with libm's sin and cos where the kernel's reduction is not exact.
 Quat euler_to_quat_checked(double a0, double a1, double a2, const Axes& o) {
@@ -193,7 +193,8 @@ TFWARP_KERNEL void exp_map(double& qw, double& qx, double& qy, double& qz, doubl
 }
 
 // exp_map for |v| >= 1e-12, the same arithmetic.
-TFWARP_KERNEL void exp_map_not_tiny(double& qw, double& qx, double& qy, double& qz, double x, double y, double z) {
+TFWARP_KERNEL void exp_map_not_tiny(double& qw, double& qx, double& qy, double& qz, double x, double y,
+                                    double z) {
     const double angle = std::sqrt(x * x + y * y + z * z);
     double s, c;
     kernel::sin_cos_kernel(0.5 * angle, s, c);
@@ -225,8 +226,8 @@ Quat exp_map_checked(double x, double y, double z) {
 // through euler_continuous itself and the branch and turns are found again from its result.
 struct EulerContinuity {
     const std::string& order;
-    std::array<double, 3> e;  // the previous frame's triple
-    int branch = -1;          // 0: (a, b, c), 1: (a + 180, 180 - b, c + 180); -1: none known
+    std::array<double, 3> e;            // the previous frame's triple
+    int branch = -1;                    // 0: (a, b, c), 1: (a + 180, 180 - b, c + 180); -1: none known
     double turns[3] = {0.0, 0.0, 0.0};  // 360 x the whole turns added to each angle
 
     EulerContinuity(const std::string& o, const std::array<double, 3>& previous) : order(o), e(previous) {}
@@ -254,8 +255,8 @@ struct QuatBlock {
 
 // Euler angles of the block's m quaternions into angles[k][0 .. m), continuous from
 // continuity.e on: exactly euler_continuous(euler_principal(...)) frame after frame.
-TFWARP_KERNEL void euler_block(EulerContinuity& continuity, const std::array<float*, 3>& angles, const QuatBlock& q,
-                               std::size_t m, const Axes& o) {
+TFWARP_KERNEL void euler_block(EulerContinuity& continuity, const std::array<float*, 3>& angles,
+                               const QuatBlock& q, std::size_t m, const Axes& o) {
     const double* xyz[3] = {q.x, q.y, q.z};
     const double *qi = xyz[o.i], *qj = xyz[o.j], *qk = xyz[o.k];
     // Both branches' candidates (degrees) and cos b of every frame first: no dependence between
@@ -383,8 +384,8 @@ namespace {
 
 // The Euler angles of a block as quaternions, in w and v[0..2] (x, y, z): exactly what
 // euler_degrees_to_quat gives frame by frame.
-TFWARP_KERNEL void euler_block_to_quats(QuatBlock& q, const float* a0, const float* a1, const float* a2, std::size_t m,
-                                        const Axes& o) {
+TFWARP_KERNEL void euler_block_to_quats(QuatBlock& q, const float* a0, const float* a1, const float* a2,
+                                        std::size_t m, const Axes& o) {
     double* v[3] = {q.x, q.y, q.z};
     double *qi = v[o.i], *qj = v[o.j], *qk = v[o.k];
     int beyond = 0;
@@ -405,8 +406,8 @@ TFWARP_KERNEL void euler_block_to_quats(QuatBlock& q, const float* a0, const flo
 
 }  // namespace
 
-TFWARP_CURVE_FORM void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles, std::size_t n,
-                            const std::string& order) {
+TFWARP_CURVE_FORM void euler_degrees_to_quats(Quat* quats, const std::array<const float*, 3>& angles,
+                                              std::size_t n, const std::string& order) {
     const Axes o = axes_of(order);
     QuatBlock q;
     for (std::size_t first = 0; first < n; first += kBlock) {
@@ -417,8 +418,8 @@ TFWARP_CURVE_FORM void euler_degrees_to_quats(Quat* quats, const std::array<cons
 }
 
 TFWARP_CURVE_FORM void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean,
-                                                         const std::array<const float*, 3>& angles, std::size_t n,
-                                                         const std::string& order) {
+                                                         const std::array<const float*, 3>& angles,
+                                                         std::size_t n, const std::string& order) {
     if (n == 0) {
         if (mean) *mean = Quat::Identity();
         return;
@@ -473,7 +474,8 @@ TFWARP_CURVE_FORM void euler_degrees_to_continuous_quats(Quat* quats, Quat* mean
     if (mean) *mean = mean_of_sum(Eigen::Vector4d(sw, sx, sy, sz), Quat(fw, fx, fy, fz));
 }
 
-TFWARP_CURVE_FORM void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v, std::size_t n) {
+TFWARP_CURVE_FORM void rotation_vectors_to_quats(Quat* quats, const std::array<const float*, 3>& v,
+                                                 std::size_t n) {
     const float *v0 = v[0], *v1 = v[1], *v2 = v[2];
     double w[kBlock], x[kBlock], y[kBlock], z[kBlock];
     for (std::size_t first = 0; first < n; first += kBlock) {
@@ -510,9 +512,9 @@ TFWARP_CURVE_FORM void quats_to_rotation_vectors(Vec3* vectors, const Quat* quat
     }
 }
 
-TFWARP_CURVE_FORM std::array<double, 3> quats_to_euler_degrees_continuous(const std::array<float*, 3>& angles, const Quat* quats,
-                                                        std::size_t n, const std::string& order,
-                                                        const std::array<double, 3>& previous) {
+TFWARP_CURVE_FORM std::array<double, 3> quats_to_euler_degrees_continuous(
+    const std::array<float*, 3>& angles, const Quat* quats, std::size_t n, const std::string& order,
+    const std::array<double, 3>& previous) {
     const Axes o = axes_of(order);
     EulerContinuity continuity(order, previous);
     QuatBlock q;
@@ -531,8 +533,8 @@ TFWARP_CURVE_FORM std::array<double, 3> quats_to_euler_degrees_continuous(const 
 }
 
 TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_continuous(
-    const std::array<float*, 3>& angles, const std::array<const float*, 3>& v, std::size_t n, const Quat& left,
-    const Quat* turn, const std::string& order, const std::array<double, 3>& previous) {
+    const std::array<float*, 3>& angles, const std::array<const float*, 3>& v, std::size_t n,
+    const Quat& left, const Quat* turn, const std::string& order, const std::array<double, 3>& previous) {
     const Axes o = axes_of(order);
     EulerContinuity continuity(order, previous);
     QuatBlock e, q;
@@ -554,7 +556,8 @@ TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_contin
         if (maybe_tiny)
             for (std::size_t t = 0; t < m; ++t) exp_map(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
         else
-            for (std::size_t t = 0; t < m; ++t) exp_map_not_tiny(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
+            for (std::size_t t = 0; t < m; ++t)
+                exp_map_not_tiny(e.w[t], e.x[t], e.y[t], e.z[t], v0[t], v1[t], v2[t]);
         for (std::size_t t = 0; beyond && t < m; ++t)
             if (!(std::fabs(v0[t]) + std::fabs(v1[t]) + std::fabs(v2[t]) <= kernel::kSinCosKernelBound)) {
                 const Quat r = exp_map_checked(v0[t], v1[t], v2[t]);
@@ -584,8 +587,9 @@ TFWARP_CURVE_FORM std::array<double, 3> rotation_vectors_to_euler_degrees_contin
     return continuity.e;
 }
 
-TFWARP_CURVE_FORM Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors, const Quat* quats,
-                                                           std::size_t n, const Quat& left, const Vec3& previous) {
+TFWARP_CURVE_FORM Vec3 quats_to_rotation_vectors_continuous(const std::array<float*, 3>& vectors,
+                                                            const Quat* quats, std::size_t n,
+                                                            const Quat& left, const Vec3& previous) {
     QuatBlock q;
     double r[3][kBlock];
     const double* l = left.coeffs().data();

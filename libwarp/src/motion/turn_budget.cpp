@@ -46,7 +46,8 @@ std::vector<double> smooth_marks(const std::vector<double>& marks, std::size_t w
     std::vector<double> kernel(width);
     double sum = 0.0;
     for (std::size_t i = 0; i < width; ++i) {
-        kernel[i] = 0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
+        kernel[i] =
+            0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
         sum += kernel[i];
     }
     for (double& k : kernel) k /= sum;
@@ -56,7 +57,8 @@ std::vector<double> smooth_marks(const std::vector<double>& marks, std::size_t w
         double s = 0.0;
         for (std::size_t i = 0; i < width; ++i) {
             // Beyond the ends the marks continue as the end frame's.
-            const long u = std::clamp(static_cast<long>(t) + static_cast<long>(i) - half, 0L, static_cast<long>(n) - 1);
+            const long u =
+                std::clamp(static_cast<long>(t) + static_cast<long>(i) - half, 0L, static_cast<long>(n) - 1);
             s += kernel[i] * marks[static_cast<std::size_t>(u)];
         }
         out[t] = s;
@@ -115,7 +117,8 @@ TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Tr
         if (k > 0) {
             const Segment& p = plan.windows[k - 1];
             if (s.in_begin > p.in_begin + p.length) {
-                const std::size_t a = at >= window / 2 ? at - window / 2 : 0, e = std::min(n, at + window / 2);
+                const std::size_t a = at >= window / 2 ? at - window / 2 : 0,
+                                  e = std::min(n, at + window / 2);
                 for (std::size_t u = a; u < e; ++u) marks[u] = 1.0;
             }
         }
@@ -166,7 +169,8 @@ double plant_stance_feet(Track& raw, const SkeletonChannels& skeleton, const Mot
     std::vector<std::size_t> held(feet);
     for (std::size_t k = 0; k < feet; ++k) {
         const JointChannels& leaf = skeleton.joints[static_cast<std::size_t>(footfalls.feet[k])];
-        held[k] = leaf.parent >= 0 ? static_cast<std::size_t>(leaf.parent) : static_cast<std::size_t>(footfalls.feet[k]);
+        held[k] = leaf.parent >= 0 ? static_cast<std::size_t>(leaf.parent)
+                                   : static_cast<std::size_t>(footfalls.feet[k]);
     }
     std::vector<std::vector<Vec3>> foot(feet, std::vector<Vec3>(n));
     std::vector<Vec3> root(n);
@@ -177,7 +181,8 @@ double plant_stance_feet(Track& raw, const SkeletonChannels& skeleton, const Mot
         for (std::size_t c = 0; c < row.size(); ++c) row[c] = raw.channels[c][f];
         forward_kinematics(poses, skeleton, row.data());
         root[f] = poses[travel].position;
-        frame_of_travel[f] = tj.parent >= 0 ? poses[static_cast<std::size_t>(tj.parent)].orientation : Quat::Identity();
+        frame_of_travel[f] =
+            tj.parent >= 0 ? poses[static_cast<std::size_t>(tj.parent)].orientation : Quat::Identity();
         for (std::size_t k = 0; k < feet; ++k) foot[k][f] = poses[held[k]].position;
     }
     // Contact: whole up to a fifth of the foot's height range (5th to 95th percentile) above

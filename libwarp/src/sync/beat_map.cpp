@@ -57,9 +57,10 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
     }
     if (!in_range(out.pace)) {
         char buf[256];
-        std::snprintf(buf, sizeof buf, "steps every %.3f s against beats every %.3f s would change the pace by "
-                      "%.2fx, beyond the allowed %.2fx", out.step_seconds, out.beat_seconds,
-                      out.pace / base_rate, params.max_pace);
+        std::snprintf(buf, sizeof buf,
+                      "steps every %.3f s against beats every %.3f s would change the pace by "
+                      "%.2fx, beyond the allowed %.2fx",
+                      out.step_seconds, out.beat_seconds, out.pace / base_rate, params.max_pace);
         out.why = buf;
         return out;
     }
@@ -83,17 +84,17 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
             if (output_seconds > 0) {
                 // The tail to the pinned end must keep within the range too.
                 auto tail_rate = [&] {
-                    return (output_seconds - chain.back().output_seconds) / (input_seconds - chain.back().input_seconds);
+                    return (output_seconds - chain.back().output_seconds) /
+                           (input_seconds - chain.back().input_seconds);
                 };
                 while (chain.size() > 1 && !in_range(tail_rate())) chain.pop_back();
                 if (!in_range(tail_rate())) continue;
                 e = output_seconds;
             } else {
                 const std::size_t k = chain.size();
-                const double last_rate =
-                    k > 1 ? (chain[k - 1].output_seconds - chain[k - 2].output_seconds) /
-                                (chain[k - 1].input_seconds - chain[k - 2].input_seconds)
-                          : out.pace;
+                const double last_rate = k > 1 ? (chain[k - 1].output_seconds - chain[k - 2].output_seconds) /
+                                                     (chain[k - 1].input_seconds - chain[k - 2].input_seconds)
+                                               : out.pace;
                 e = chain.back().output_seconds + last_rate * (input_seconds - chain.back().input_seconds);
             }
             double dev = 0.0;
@@ -103,8 +104,10 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
                                                       (p.input_seconds - prev.input_seconds) / out.pace)));
                 prev = p;
             }
-            dev = std::max(dev, std::abs(std::log((e - prev.output_seconds) / (input_seconds - prev.input_seconds) / out.pace)));
-            const bool better = chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev);
+            dev = std::max(dev, std::abs(std::log((e - prev.output_seconds) /
+                                                  (input_seconds - prev.input_seconds) / out.pace)));
+            const bool better =
+                chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev);
             if (better) {
                 anchors = chain;
                 best_dev = dev;
@@ -112,9 +115,10 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
             }
         }
     if (anchors.empty()) {
-        out.why = output_seconds > 0 ? "no placement of the footfalls on the beats meets the soundtrack's start and "
-                                       "end within the pace range"
-                                     : "no beat near the first footfalls fits the pace range from the start";
+        out.why = output_seconds > 0
+                      ? "no placement of the footfalls on the beats meets the soundtrack's start and "
+                        "end within the pace range"
+                      : "no beat near the first footfalls fits the pace range from the start";
         return out;
     }
     out.anchors = anchors;
@@ -127,7 +131,8 @@ double mean_offset_to_beats(const std::vector<double>& times, const std::vector<
                             bool subdivide) {
     std::vector<double> grid = beat_times;
     if (subdivide)
-        for (std::size_t k = 1; k < beat_times.size(); ++k) grid.push_back(0.5 * (beat_times[k - 1] + beat_times[k]));
+        for (std::size_t k = 1; k < beat_times.size(); ++k)
+            grid.push_back(0.5 * (beat_times[k - 1] + beat_times[k]));
     std::sort(grid.begin(), grid.end());
     if (grid.size() < 2) return std::numeric_limits<double>::quiet_NaN();
     const double half = 0.5 * median_spacing(grid);

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include "warp/features.hpp"
 #include "core/parabola.hpp"
+#include "warp/features.hpp"
 
 namespace warp {
 
@@ -62,7 +62,8 @@ Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
     // with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats
     // (snare on 2 and 4) then still gives its beat, not half the tempo, because the double of
     // the beat is the bar's own strong lag.
-    const auto lo = std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
+    const auto lo =
+        std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
     const auto hi = std::min(n / 2, static_cast<std::size_t>(std::ceil(60.0 / params.min_bpm / hop)));
     if (hi <= lo + 1) return beats;
     double r0 = 0.0;
@@ -102,7 +103,8 @@ Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
     // score(p) - alpha log^2((t - p) / P).
     std::vector<double> score(n);
     std::vector<long> from(n, -1);
-    const auto pmin = static_cast<long>(std::floor(period / 2)), pmax = static_cast<long>(std::ceil(2 * period));
+    const auto pmin = static_cast<long>(std::floor(period / 2)),
+               pmax = static_cast<long>(std::ceil(2 * period));
     std::vector<double> penalty(static_cast<std::size_t>(pmax + 1), 0.0);
     for (long d = std::max(1L, pmin); d <= pmax; ++d) {
         const double l = std::log(static_cast<double>(d) / period);
@@ -122,8 +124,10 @@ Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
         from[t] = arg >= 0 && bestp > 0 ? arg : -1;
     }
     // The path ends at the best score within the last period.
-    const std::size_t tail = n > static_cast<std::size_t>(period) + 1 ? n - static_cast<std::size_t>(period) - 1 : 0;
-    long t = static_cast<long>(std::max_element(score.begin() + static_cast<long>(tail), score.end()) - score.begin());
+    const std::size_t tail =
+        n > static_cast<std::size_t>(period) + 1 ? n - static_cast<std::size_t>(period) - 1 : 0;
+    long t = static_cast<long>(std::max_element(score.begin() + static_cast<long>(tail), score.end()) -
+                               score.begin());
     std::vector<double> times;
     while (t >= 0) {
         // Sub-frame: the peak of the envelope at the beat, parabolically.

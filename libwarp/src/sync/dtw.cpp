@@ -53,7 +53,8 @@ Band make_band(std::size_t m, std::size_t n, double half_width) {
     for (std::size_t i = 0; i < m; ++i) {
         const double c = static_cast<double>(i) * slope;
         band.lo[i] = static_cast<std::size_t>(std::max(0.0, std::floor(c - half_width)));
-        band.hi[i] = static_cast<std::size_t>(std::min(static_cast<double>(n - 1), std::ceil(c + half_width)));
+        band.hi[i] =
+            static_cast<std::size_t>(std::min(static_cast<double>(n - 1), std::ceil(c + half_width)));
         band.base[i] = band.cells;
         band.cells += band.hi[i] - band.lo[i] + 1;
     }
@@ -78,8 +79,8 @@ std::string seconds_text(double s) {
 // Moving average of g over [s, e] with the curve continued by odd reflection about both end
 // points: the ends stay where they are and every increment stays within the bounds the
 // original increments had.
-void smooth_span(std::vector<double>& out, const std::vector<double>& g, std::size_t s,
-                 std::size_t e, std::size_t half) {
+void smooth_span(std::vector<double>& out, const std::vector<double>& g, std::size_t s, std::size_t e,
+                 std::size_t half) {
     half = std::min(half, e - s);
     if (half == 0) {
         for (std::size_t i = s; i <= e; ++i) out[i] = g[i];
@@ -134,8 +135,9 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     for (std::size_t r = 0; r < params.protect.size(); ++r) {
         const TimeRange& p = params.protect[r];
         if (!(p.begin_seconds >= 0 && p.end_seconds > p.begin_seconds && p.end_seconds <= dub_seconds + 1e-9))
-            throw Error("protected region " + seconds_text(p.begin_seconds) + "-" + seconds_text(p.end_seconds) +
-                        " must lie inside the dub (0-" + seconds_text(dub_seconds) + " s) and end after it begins");
+            throw Error("protected region " + seconds_text(p.begin_seconds) + "-" +
+                        seconds_text(p.end_seconds) + " must lie inside the dub (0-" +
+                        seconds_text(dub_seconds) + " s) and end after it begins");
         const auto a = static_cast<std::size_t>(std::ceil(p.begin_seconds / hop_d - 1e-9));
         const auto b = std::min(m - 1, static_cast<std::size_t>(std::floor(p.end_seconds / hop_d + 1e-9)));
         for (std::size_t i = a; i <= b; ++i) locked[i] = 1;
@@ -158,7 +160,9 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     auto cost_at = [&](std::size_t i, std::size_t j) -> double& {
         return cost_rows[(i % kRows) * widest + (j - band.lo[i])];
     };
-    auto dist_at = [&](std::size_t i, std::size_t j) { return dist_rows[(i % kRows) * widest + (j - band.lo[i])]; };
+    auto dist_at = [&](std::size_t i, std::size_t j) {
+        return dist_rows[(i % kRows) * widest + (j - band.lo[i])];
+    };
     auto make_row = [&](std::size_t i) {
         float* d = dist_rows.data() + (i % kRows) * widest;
         for (std::size_t j = band.lo[i]; j <= band.hi[i]; ++j)
@@ -196,8 +200,10 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
                 for (int t = 1; t <= K && inside; ++t) {
                     const std::size_t ci = pi + static_cast<std::size_t>((st.dub * t + K / 2) / K);
                     const std::size_t cj = pj + static_cast<std::size_t>((st.guide * t + K / 2) / K);
-                    if (!band.contains(ci, cj)) inside = false;
-                    else c += w * dist_at(ci, cj);
+                    if (!band.contains(ci, cj))
+                        inside = false;
+                    else
+                        c += w * dist_at(ci, cj);
                 }
                 if (inside && c < best) {
                     best = c;
@@ -228,8 +234,8 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         const auto [i0, j0] = path[p - 1];
         const auto [i1, j1] = path[p];
         for (std::size_t i = i0; i <= i1; ++i)
-            g[i] = static_cast<double>(j0) + static_cast<double>(j1 - j0) * static_cast<double>(i - i0) /
-                                                 static_cast<double>(i1 - i0);
+            g[i] = static_cast<double>(j0) +
+                   static_cast<double>(j1 - j0) * static_cast<double>(i - i0) / static_cast<double>(i1 - i0);
     }
 
     // In a pause on both sides the frames carry no timing (noise against silence matches
@@ -246,7 +252,8 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         const float quiet_d = floor_db(dub.energy_db), quiet_g = floor_db(guide.energy_db);
         std::vector<std::uint8_t> pause(m, 0);
         for (std::size_t i = 0; i < m; ++i) {
-            const auto j = static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
+            const auto j =
+                static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
             pause[i] = dub.energy_db[i] < quiet_d && guide.energy_db[j] < quiet_g && !locked[i];
         }
         const auto min_run = static_cast<std::size_t>(std::lround(0.06 / hop_d));
@@ -282,8 +289,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     Alignment out;
     std::vector<TimePoint> points(m);
-    for (std::size_t i = 0; i < m; ++i)
-        points[i] = {static_cast<double>(i) * hop_d, f[i] * hop_g};
+    for (std::size_t i = 0; i < m; ++i) points[i] = {static_cast<double>(i) * hop_d, f[i] * hop_g};
     points.back() = {dub_seconds, guide_seconds};
     out.map = TimeMap::from_points(thin_time_points(points, 2e-4), dub_seconds, guide_seconds);
     out.raw_path.reserve(path.size());
@@ -298,14 +304,14 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     std::vector<double> contrast(m, 0.0);
     std::vector<std::uint8_t> speech(m, 0);
     for (std::size_t i = 0; i < m; ++i) {
-        const auto j = static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), static_cast<long>(band.lo[i]),
-                                                                  static_cast<long>(band.hi[i])));
+        const auto j = static_cast<std::size_t>(std::clamp<long>(
+            std::lround(g[i]), static_cast<long>(band.lo[i]), static_cast<long>(band.hi[i])));
         const float matched = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
         contrast[i] = typical[i] > 0 ? 1.0 - matched / typical[i] : 0.0;
-        speech[i] = (dub.energy_db[i] > loud_d - params.speech_db ||
-                     guide.energy_db[j] > loud_g - params.speech_db)
-                        ? 1
-                        : 0;
+        speech[i] =
+            (dub.energy_db[i] > loud_d - params.speech_db || guide.energy_db[j] > loud_g - params.speech_db)
+                ? 1
+                : 0;
     }
     auto to_confidence = [](double c) { return std::clamp(c / kCleanContrast, 0.0, 1.0); };
     double sum = 0.0;
@@ -318,7 +324,8 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     out.confidence = count ? to_confidence(sum / static_cast<double>(count)) : 0.0;
 
     const double seg = params.segment_seconds > 0 ? params.segment_seconds : 1.0;
-    const auto segments = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dub_seconds / seg - 1e-9)));
+    const auto segments =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dub_seconds / seg - 1e-9)));
     for (std::size_t k = 0; k < segments; ++k) {
         AlignmentSegment sg;
         sg.dub_begin = static_cast<double>(k) * seg;
@@ -358,7 +365,8 @@ std::vector<TimePoint> thin_time_points(const std::vector<TimePoint>& points, do
         const TimePoint a = points[anchor], b = points[next];
         bool straight = true;
         for (std::size_t k = anchor + 1; k < next && straight; ++k) {
-            const double t = (points[k].input_seconds - a.input_seconds) / (b.input_seconds - a.input_seconds);
+            const double t =
+                (points[k].input_seconds - a.input_seconds) / (b.input_seconds - a.input_seconds);
             const double on_line = a.output_seconds + t * (b.output_seconds - a.output_seconds);
             straight = std::abs(on_line - points[k].output_seconds) <= tolerance;
         }

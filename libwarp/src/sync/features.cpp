@@ -19,8 +19,8 @@ struct MelBand {
 };
 
 // Triangular filters equally spaced on the mel scale, in Hz: the same bands at any rate.
-std::vector<MelBand> make_mel_bands(std::size_t bands, double lo_hz, double hi_hz,
-                                    std::size_t nfft, double rate) {
+std::vector<MelBand> make_mel_bands(std::size_t bands, double lo_hz, double hi_hz, std::size_t nfft,
+                                    double rate) {
     std::vector<double> edges(bands + 2);
     const double lo = hz_to_mel(lo_hz), hi = hz_to_mel(hi_hz);
     for (std::size_t b = 0; b < edges.size(); ++b)
@@ -40,7 +40,8 @@ std::vector<MelBand> make_mel_bands(std::size_t bands, double lo_hz, double hi_h
             out[b].weights.push_back(static_cast<float>(std::max(0.0, w)));
         }
         // A band narrower than one bin at a low rate still needs a weight.
-        if (out[b].weights.empty() || *std::max_element(out[b].weights.begin(), out[b].weights.end()) <= 0.0f) {
+        if (out[b].weights.empty() ||
+            *std::max_element(out[b].weights.begin(), out[b].weights.end()) <= 0.0f) {
             out[b].first_bin = std::min(nfft / 2, static_cast<std::size_t>(std::lround(centre / bin_hz)));
             out[b].weights.assign(1, 1.0f);
         }
@@ -69,7 +70,7 @@ struct FeatureStream::Impl {
     std::vector<float> held;
     std::size_t held_begin = 0;
     std::size_t pushed = 0;
-    float previous = 0.0f;      // the last mono sample before pre-emphasis
+    float previous = 0.0f;       // the last mono sample before pre-emphasis
     std::size_t next_frame = 0;  // frames are computed in pairs from here
 
     long frame_start(std::size_t k) const {
@@ -85,7 +86,8 @@ struct FeatureStream::Impl {
         for (std::size_t b = 0; b < bands; ++b) {
             double e = 0.0;
             const MelBand& band = mel[b];
-            const std::size_t len = std::min(band.weights.size(), nfft / 2 + 1 - std::min(nfft / 2 + 1, band.first_bin));
+            const std::size_t len =
+                std::min(band.weights.size(), nfft / 2 + 1 - std::min(nfft / 2 + 1, band.first_bin));
             const double* pw = power.data() + band.first_bin;
             for (std::size_t w = 0; w < len; ++w) e += band.weights[w] * pw[w];
             band_power[k * bands + b] = e;
@@ -119,14 +121,17 @@ struct FeatureStream::Impl {
             if (pair) bands_of(k + 1, power_b);
             next_frame += 2;
         }
-        const long keep_from = next_frame < count ? std::max(0L, frame_start(next_frame)) : static_cast<long>(pushed);
-        const auto drop = std::min(held.size(), static_cast<std::size_t>(std::max(0L, keep_from - static_cast<long>(held_begin))));
+        const long keep_from =
+            next_frame < count ? std::max(0L, frame_start(next_frame)) : static_cast<long>(pushed);
+        const auto drop = std::min(
+            held.size(), static_cast<std::size_t>(std::max(0L, keep_from - static_cast<long>(held_begin))));
         held.erase(held.begin(), held.begin() + static_cast<long>(drop));
         held_begin += drop;
     }
 };
 
-FeatureStream::FeatureStream(std::size_t channels, std::size_t frames, double rate, const FeatureParams& params)
+FeatureStream::FeatureStream(std::size_t channels, std::size_t frames, double rate,
+                             const FeatureParams& params)
     : impl_(std::make_unique<Impl>()) {
     Impl& m = *impl_;
     m.params = params;
@@ -136,14 +141,16 @@ FeatureStream::FeatureStream(std::size_t channels, std::size_t frames, double ra
     m.empty = frames == 0 || channels == 0 || !(rate > 0) || !(params.hop_seconds > 0);
     if (m.empty) return;
     const double seconds = static_cast<double>(frames) / rate;
-    m.count = std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(seconds / params.hop_seconds)) + 1);
+    m.count =
+        std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(seconds / params.hop_seconds)) + 1);
     m.out.hop_seconds = seconds / static_cast<double>(m.count - 1);
 
     m.window = std::max<std::size_t>(8, static_cast<std::size_t>(std::lround(params.window_seconds * rate)));
     while (m.nfft < m.window) m.nfft *= 2;
     m.hann.resize(m.window);
     for (std::size_t i = 0; i < m.window; ++i)
-        m.hann[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * M_PI * (static_cast<double>(i) + 0.5) / static_cast<double>(m.window)));
+        m.hann[i] = static_cast<float>(0.5 - 0.5 * std::cos(2.0 * M_PI * (static_cast<double>(i) + 0.5) /
+                                                            static_cast<double>(m.window)));
 
     const double hi_hz = std::min(params.max_hz, 0.45 * rate);
     const double lo_hz = std::min(params.min_hz, 0.5 * hi_hz);
@@ -196,8 +203,9 @@ FeatureFrames FeatureStream::finish() {
         dct.resize((m.ceps - 1) * bands);
         for (std::size_t c = 1; c < m.ceps; ++c)
             for (std::size_t b = 0; b < bands; ++b)
-                dct[(c - 1) * bands + b] = static_cast<float>(
-                    std::cos(M_PI * static_cast<double>(c) * (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
+                dct[(c - 1) * bands + b] =
+                    static_cast<float>(std::cos(M_PI * static_cast<double>(c) *
+                                                (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
     }
 
     // Floor 80 dB under the loudest band: silence and faint noise become one flat level
@@ -211,7 +219,8 @@ FeatureFrames FeatureStream::finish() {
             mean_power += e;
             logmel[b] = static_cast<float>(std::log(e + floor));
         }
-        out.energy_db[k] = static_cast<float>(10.0 * std::log10(mean_power / static_cast<double>(bands) + 1e-30));
+        out.energy_db[k] =
+            static_cast<float>(10.0 * std::log10(mean_power / static_cast<double>(bands) + 1e-30));
         float* row = out.values.data() + k * out.dims;
         if (m.mfcc) {
             for (std::size_t c = 0; c < out.dims; ++c) {

@@ -25,8 +25,8 @@ constexpr double kSame = 1e-9;
 
 }  // namespace
 
-TimeMap time_map_from_markers(const std::vector<Marker>& markers, double in_seconds,
-                              double ref_seconds, const MarkerLimits& limits) {
+TimeMap time_map_from_markers(const std::vector<Marker>& markers, double in_seconds, double ref_seconds,
+                              const MarkerLimits& limits) {
     if (!(in_seconds > 0) || !std::isfinite(in_seconds)) throw Error("the input is empty");
     if (!(ref_seconds > 0) || !std::isfinite(ref_seconds)) throw Error("the reference is empty");
     const std::string rate_range = num(limits.min_rate) + " .. " + num(limits.max_rate);
@@ -69,8 +69,8 @@ TimeMap time_map_from_markers(const std::vector<Marker>& markers, double in_seco
         const Knot& prev = knots.back();
         if (m.in_seconds <= prev.in || m.ref_seconds <= prev.ref)
             throw Error(w + ": (" + num(m.in_seconds) + ", " + num(m.ref_seconds) +
-                        ") is out of order: it must come after " + prev.name + " (" + num(prev.in) +
-                        ", " + num(prev.ref) + ") in both times");
+                        ") is out of order: it must come after " + prev.name + " (" + num(prev.in) + ", " +
+                        num(prev.ref) + ") in both times");
         knots.push_back({m.in_seconds, m.ref_seconds, w});
     }
     knots.push_back({in_seconds, ref_seconds, "the end"});

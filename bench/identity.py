@@ -118,6 +118,7 @@ def run(binary, outdir):
         p = subprocess.run(argv, capture_output=True, text=True)
         (o / "stdout").write_text(p.stdout)
         (o / "exit").write_text(f"{p.returncode}\n{p.stderr}")
+    (outdir / "_root").write_text(str(ROOT))
     print(f"{len(cases(inputs))} cases in {outdir}")
 
 
@@ -133,6 +134,9 @@ def normalised(path, top):
     data = path.read_bytes()
     if path.suffix in (".json", ".csv") or path.name in ("stdout", "exit"):
         data = data.replace(str(top.resolve()).encode(), b"@OUT")
+        root = top / "_root"
+        if root.exists():  # the checkout the run was made in
+            data = data.replace(root.read_text().encode(), b"@ROOT")
         data = re.sub(rb"; [0-9.]+ m?s(?=\n|$)", b"", data)  # the summary line's run time
     if path.suffix == ".wav":
         return wav_without_peak(data)
@@ -159,8 +163,8 @@ def strip_timing(doc):
 
 def compare(a, b):
     a, b = Path(a), Path(b)
-    files_a = {p.relative_to(a) for p in a.rglob("*") if p.is_file() and "_inputs" not in p.parts}
-    files_b = {p.relative_to(b) for p in b.rglob("*") if p.is_file() and "_inputs" not in p.parts}
+    files_a = {p.relative_to(a) for p in a.rglob("*") if p.is_file() and "_inputs" not in p.parts and p.name != "_root"}
+    files_b = {p.relative_to(b) for p in b.rglob("*") if p.is_file() and "_inputs" not in p.parts and p.name != "_root"}
     bad = sorted(files_a ^ files_b)
     for rel in bad:
         print(f"only in one: {rel}")

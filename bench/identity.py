@@ -136,7 +136,7 @@ def normalised(path, top):
         data = data.replace(str(top.resolve()).encode(), b"@OUT")
         root = top / "_root"
         if root.exists():  # the checkout the run was made in
-            data = data.replace(root.read_text().encode(), b"@ROOT")
+            data = data.replace(root.read_text().strip().encode(), b"@ROOT")
         data = re.sub(rb"; [0-9.]+ m?s(?=\n|$)", b"", data)  # the summary line's run time
     if path.suffix == ".wav":
         return wav_without_peak(data)

@@ -12,6 +12,7 @@ option(TFWARP_SANITIZE "Build with -fsanitize=address,undefined" OFF)
 option(TFWARP_TSAN "Build with -fsanitize=thread (not with TFWARP_SANITIZE)" OFF)
 option(TFWARP_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(TFWARP_TESTS "Build the test suite" ON)
+option(TFWARP_WERROR "Treat compiler warnings as errors (CI builds)" OFF)
 
 # Several build trees of one checkout share compiled objects through ccache when it is there.
 find_program(CCACHE_PROGRAM ccache)
@@ -21,6 +22,9 @@ if(CCACHE_PROGRAM)
 endif()
 
 add_compile_options(-Wall -Wextra)
+if(TFWARP_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(TFWARP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

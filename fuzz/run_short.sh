@@ -13,7 +13,7 @@ build=${FUZZ_BUILD_DIR:-$root/build-fuzz}
 jobs=${FUZZ_JOBS:-2}
 
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DTFWARP_FUZZ=ON -DTFWARP_TESTS=OFF \
-    -DTFWARP_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DTFWARP_SANITIZE=ON -DTFWARP_WERROR="${TFWARP_WERROR:-OFF}" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_C_FLAGS=-fsanitize=fuzzer-no-link -DCMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link >/dev/null
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then

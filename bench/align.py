@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Dub-to-guide alignment benchmark (issue 5, design §7, §9).
+"""Dub-to-guide alignment benchmark (design §7, §9).
 
 1. Known warp: real speech (the ALSA test voices joined, plus espeak-ng sentences) is warped by a
    smoothly varying time map with a peer tool (rubberband --timemap, so tfwarp is not graded
@@ -226,7 +226,7 @@ def known_warp_case(tfwarp, tmp, seconds, seed):
     # first version kept those, and they were its worst windows.
     keep = np.array([round(v, 3) in cal and abs(cal[round(v, 3)]) <= 0.045 for v in g_times], dtype=bool)
     raw_err = np.abs(g_lags) * 1000
-    # Engine: OUT against the dub moved by tfwarp's map (issue 3: within 10 ms of map(t)).
+    # Engine: OUT against the dub moved by tfwarp's map (within 10 ms of map(t)).
     e_times, e_lags, _ = windowed_lags(ref_env, out_env, gate=ref_env, ref_for_lag=moved_tf)
     eng = np.abs(e_lags) * 1000
     # Map error: where tfwarp's map sends each dub instant vs where the known map came from.

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""`sync walk.bvh out.bvh --to music.wav --beats` (issue 5): mean footfall-to-beat offset before
+"""`sync walk.bvh out.bvh --to music.wav --beats`: mean footfall-to-beat offset before
 and after, on media/walk.bvh (30 fps, a step every ~0.53 s) against beat tracks made here:
 
 - click: a 2 kHz click on every beat (sox-like), nothing else;

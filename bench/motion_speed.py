@@ -8,7 +8,7 @@ Writes section 'speed_motion' of bench/RESULTS.md.
   /usr/bin/python3 bench/motion_speed.py [--tfwarp build/tfwarp] [--frames 100000] [--repeats 5]
 
 CPU = user + sys of the child (wait4), wall = spawn to exit, medians over the repeats; peak
-RSS from /usr/bin/time %M. Target (issue 7): the stretch under 1 s, and parsing/writing BVH at
+RSS from /usr/bin/time %M. Target: the stretch under 1 s, and parsing/writing BVH at
 least as fast as the strtod loop reads it.
 """
 import argparse

@@ -16,7 +16,7 @@ is inflated by other work whenever the load average exceeds nproc. Peak RSS: /us
 the repeats; the repeats are interleaved (run k of every tool before run k+1 of any) so that a
 change of load hits all tools alike. 'x real time' = input duration / median time. 'peer /
 tfwarp' = the peer's median divided by tfwarp's (> 1: tfwarp faster). Growth = median CPU of the
-10-minute file / median CPU of the 60 s file at the same r (issue 7: <= 11 for tfwarp).
+10-minute file / median CPU of the 60 s file at the same r (target: <= 11 for tfwarp).
 """
 import argparse
 import os
@@ -243,7 +243,7 @@ def main():
         body.append("tfwarp's fixed cost, `tfwarp --help` (loading the executable and its shared "
                     "libraries; FFmpeg and cairo are loaded only by the commands that need them): CPU %.3f s, wall %.3f s, peak RSS "
                     "%.1f MiB (median of %d).\n" % (cpu, wall, rss / 1024.0, len(startup)))
-    # Targets of issue 7 on the 60 s file.
+    # The speed targets on the 60 s file.
     lines = []
     for ci, (label, seconds, ratio) in enumerate(CASES):
         if seconds != 60.0 or (ci, "tfwarp") not in results:
@@ -269,7 +269,7 @@ def main():
                              % (float(np.median(paired)), min(paired), max(paired), len(paired)))
                 lines.append(line)
     if lines:
-        body.append("Targets (issue 7, 60 s file, CPU):\n\n" + "\n".join(lines) + "\n")
+        body.append("Targets (60 s file, CPU):\n\n" + "\n".join(lines) + "\n")
     if notes:
         body.append("Notes:\n\n" + "\n".join("- " + s for s in notes) + "\n")
     text = "\n".join(body)

@@ -14,7 +14,7 @@ minute made once and written 60 times with a different gain and polarity each mi
 analysis sees no exact repeats at the joins. Peak RSS: /usr/bin/time's %M (the tool alone, not
 this script); CPU = user + sys of the child from wait4 (microseconds). Checks: the output has
 exactly round(factor * N) frames, and the stdout run writes the same samples as the file run.
-Target (issue 7): peak RSS < 64 MB.
+Target: peak RSS < 64 MB.
 """
 import argparse
 import hashlib

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Makes the sync/alignment inputs in media/ (design §7, issue 5):
+# Makes the sync/alignment inputs in media/ (design §7):
 #   guide.wav          the guide take (espeak-ng, American voice, 160 words/min)
 #   dub_take.wav       the same words by another voice at another pace (British, female variant, 125 wpm)
 #   guide_mouth.csv    a mouth-open track made for the guide: its smoothed loudness envelope, 0..1, 30 fps

@@ -20,7 +20,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 MEDIA = ROOT / "media"
-SHARED = ROOT.parent / "shared" / "media" / "motion"
+SHARED = (ROOT.parent / "shared" / "media" / "motion").resolve()  # one path through links
 
 
 def sox(*args):

@@ -144,11 +144,77 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, b
 // the rest kept as its offset. Its fold radius is chosen here too (assign_radii left the
 // longest that fits), on the phase-aligned costs. A window `eligible` rejects (protected or
 // noise-like), or with no clear minimum, stays where it is and reads whole samples.
+// The join cost of window k-1's end `from` against window k's start moved by d frames (the
+// lags d in [lo_d, hi_d] keep the compared stretch inside the input), and the walk downhill
+// to the nearest minimum.
+struct LagProbe {
+    struct Valley {
+        long d;
+        double cm, c0, cp;  // the costs at d - 1, d, d + 1
+        bool ok;            // a minimum (c0 no higher than either neighbour)
+    };
+
+    const JoinCostModel& join;
+    std::size_t from, to;
+    long lo_d, hi_d;
+    std::size_t lag_h;  // the radius the lags are compared over
+
+    double at(long d, std::size_t h) const {
+        return join.cost(from, static_cast<std::size_t>(static_cast<long>(to) + d), h);
+    }
+
+    Valley descend(long start, long limit) const {
+        Valley v{std::clamp(start, lo_d, hi_d), 0, 0, 0, false};
+        v.c0 = at(v.d, lag_h);
+        v.cm = at(v.d - 1, lag_h);
+        v.cp = at(v.d + 1, lag_h);
+        while (v.cm < v.c0 && v.d > std::max(lo_d, start - limit)) {
+            --v.d;
+            v.cp = v.c0;
+            v.c0 = v.cm;
+            v.cm = at(v.d - 1, lag_h);
+        }
+        while (v.cp < v.c0 && v.d < std::min(hi_d, start + limit)) {
+            ++v.d;
+            v.cm = v.c0;
+            v.c0 = v.cp;
+            v.cp = at(v.d + 1, lag_h);
+        }
+        v.ok = v.c0 <= v.cm && v.c0 <= v.cp;
+        return v;
+    }
+
+    // The fold: of rmax down to rmax/16, the radius whose join at lag d costs least per
+    // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join).
+    std::size_t fold_radius(long d, std::size_t rmax) const {
+        std::size_t q_pick = rmax;
+        double best_score = INFINITY;
+        for (std::size_t q = rmax; q >= rmax / 16 && q >= 8; q /= 2) {
+            const double qm = at(d - 1, q), q0 = at(d, q), qp = at(d + 1, q);
+            const double qc = qm + qp - 2.0 * q0;
+            const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
+            const double score = value / std::sqrt(static_cast<double>(q));
+            if (score < best_score) {
+                best_score = score;
+                q_pick = q;
+            }
+            if (rmax < 16) break;
+        }
+        return q_pick;
+    }
+};
+
+// Sub-sample landing (PlannerParams::subsample_joins), jump by jump in output order: the lag at
+// which window k best continues window k-1 (itself read at its own offset) is the minimum of the
+// parabola through the join cost at the best whole lag and its two neighbours; window k reads
+// from there, its start moved by the whole part (its length, hence the output's, unchanged) and
+// the rest kept as its offset. Its fold radius is chosen here too (assign_radii left the
+// longest that fits), on the phase-aligned costs. A window `eligible` rejects (protected or
+// noise-like), or with no clear minimum, stays where it is and reads whole samples.
 template <class Eligible>
 void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible) {
     const JoinCostModel& join = *params.join_cost;
     const long reach = static_cast<long>(params.subsample_reach);
-    const std::size_t lag_h = params.jump_radius;
     long drift = 0;  // how far window k-1 was moved from the planner's place
     for (std::size_t k = 1; k < plan.windows.size(); ++k) {
         Segment& s = plan.windows[k];
@@ -168,73 +234,32 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
         // periods drifts steadily): downhill from there. Where the drift has grown past `reach`,
         // the minimum nearest the planner's own place is taken if one is within reach (so the
         // drift, a timing error, comes back by a whole period).
-        auto at = [&](long d, std::size_t h) {
-            return join.cost(from, static_cast<std::size_t>(static_cast<long>(s.in_begin) + d), h);
-        };
-        const long lo_d = -static_cast<long>(s.in_begin) + 1;
-        const long hi_d = static_cast<long>(plan.input_frames - s.in_begin) - 2;
-        struct Valley {
-            long d;
-            double cm, c0, cp;
-            bool ok;
-        };
-        auto descend = [&](long start, long limit) {
-            Valley v{std::clamp(start, lo_d, hi_d), 0, 0, 0, false};
-            v.c0 = at(v.d, lag_h);
-            v.cm = at(v.d - 1, lag_h);
-            v.cp = at(v.d + 1, lag_h);
-            while (v.cm < v.c0 && v.d > std::max(lo_d, start - limit)) {
-                --v.d;
-                v.cp = v.c0;
-                v.c0 = v.cm;
-                v.cm = at(v.d - 1, lag_h);
-            }
-            while (v.cp < v.c0 && v.d < std::min(hi_d, start + limit)) {
-                ++v.d;
-                v.cm = v.c0;
-                v.c0 = v.cp;
-                v.cp = at(v.d + 1, lag_h);
-            }
-            v.ok = v.c0 <= v.cm && v.c0 <= v.cp;
-            return v;
-        };
+        const LagProbe probe{join,
+                             from,
+                             s.in_begin,
+                             -static_cast<long>(s.in_begin) + 1,
+                             static_cast<long>(plan.input_frames - s.in_begin) - 2,
+                             params.jump_radius};
         // The last window (the input's end, where the next section goes on) is never moved, so
         // the drift must come back to zero before it: a quarter frame per jump at most.
         const double bound = 0.25 * static_cast<double>(plan.windows.size() - 1 - k);
-        Valley v = descend(carried, reach);
+        LagProbe::Valley v = probe.descend(carried, reach);
         if (v.ok && static_cast<double>(std::abs(v.d)) > std::min(static_cast<double>(reach), bound)) {
-            const Valley back = descend(0, reach);
+            const LagProbe::Valley back = probe.descend(0, reach);
             if (back.ok && std::abs(back.d) < std::abs(v.d)) v = back;
         }
-        long d = v.d;
-        double cm = v.cm, c0 = v.c0, cp = v.cp;
-        const double curvature = cm + cp - 2.0 * c0;
-        if (!(curvature > 0.0) || c0 > cm || c0 > cp) {  // no clear minimum: whole samples
+        const double curvature = v.cm + v.cp - 2.0 * v.c0;
+        if (!(curvature > 0.0) || v.c0 > v.cm || v.c0 > v.cp) {  // no clear minimum: whole samples
             plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
             continue;
         }
-        const double lag =
-            std::clamp(static_cast<double>(d) + 0.5 * (cm - cp) / curvature + prev.offset, -bound, bound);
-        // The fold: of rmax down to rmax/16, the radius whose join there costs least per
-        // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join).
-        std::size_t q_pick = rmax;
-        double best_score = INFINITY;
-        for (std::size_t q = rmax; q >= rmax / 16 && q >= 8; q /= 2) {
-            const double qm = at(d - 1, q), q0 = at(d, q), qp = at(d + 1, q);
-            const double qc = qm + qp - 2.0 * q0;
-            const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
-            const double score = value / std::sqrt(static_cast<double>(q));
-            if (score < best_score) {
-                best_score = score;
-                q_pick = q;
-            }
-            if (rmax < 16) break;
-        }
-        plan.radii[k] = q_pick;
+        const double lag = std::clamp(
+            static_cast<double>(v.d) + 0.5 * (v.cm - v.cp) / curvature + prev.offset, -bound, bound);
+        plan.radii[k] = probe.fold_radius(v.d, rmax);
         const long whole = std::lround(lag);
         const long begin = static_cast<long>(s.in_begin) + whole;
         // The folds either side must still read inside the input.
-        if (begin < static_cast<long>(q_pick) ||
+        if (begin < static_cast<long>(plan.radii[k]) ||
             static_cast<std::size_t>(begin) + s.length + plan.radii[k + 1] > plan.input_frames)
             continue;
         drift = whole;
@@ -354,209 +379,242 @@ void land_on_target(Plan& plan, std::size_t span_begin, long delta, const Planne
     }
 }
 
-}  // namespace
+std::size_t window_of(const Partition& p, std::size_t frame) {
+    return static_cast<std::size_t>(std::upper_bound(p.bounds.begin(), p.bounds.end(), frame) -
+                                    p.bounds.begin()) -
+           1;
+}
 
-Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
-               double rate, std::size_t output_frames, const PlannerParams& params) {
+// Where the map sends every input bound, scaled so the last bound lands on output_frames.
+std::vector<double> mapped_bounds(const Partition& input, const TimeMap& map, double rate,
+                                  std::size_t output_frames) {
     const std::size_t J = input.window_count();
-    const std::size_t N = input.frames();
-    if (J == 0 || N == 0) throw Error("the input is empty");
-    if (output_frames == 0) throw Error("the requested output is empty");
-    if (window_cost.size() != J) throw Error("one cost per window is needed");
-    if (!(rate > 0)) throw Error("the rate must be positive");
-
-    // Where the map sends every input bound, scaled so the last bound lands on output_frames.
     const double scale = static_cast<double>(output_frames) / (map.output_seconds() * rate);
     std::vector<double> mapped(J + 1);
     for (std::size_t j = 0; j <= J; ++j)
         mapped[j] = map.output_of_input(static_cast<double>(input.bounds[j]) / rate) * rate * scale;
     mapped[J] = static_cast<double>(output_frames);
+    return mapped;
+}
 
-    std::vector<bool> is_protected(J);
-    for (std::size_t j = 0; j < J; ++j)
-        is_protected[j] = j == 0 || j + 1 == J || !(window_cost[j] < params.protect_cost);
-    const std::vector<double> target =
-        target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
+// What plan_warp's error diffusion reads: the input, its costs, and where the output should be.
+struct DiffusionInput {
+    const Partition& input;
+    const std::vector<double>& window_cost;
+    const std::vector<bool>& is_protected;
+    const std::vector<double>& mapped;  // where the map sends every input bound
+    const std::vector<double>& target;  // where the output should have reached there
+    const PlannerParams& params;
+};
 
-    auto window_of = [&](std::size_t frame) {
-        return static_cast<std::size_t>(std::upper_bound(input.bounds.begin(), input.bounds.end(), frame) -
-                                        input.bounds.begin()) -
-               1;
-    };
-    auto cost_of = [&](std::size_t frame) { return window_cost[window_of(frame)]; };
+// Error diffusion: each free window is copied as often as brings the output closest to
+// its target end; protected windows exactly once. With a choice reach, a jump that is due
+// goes to the cheapest free window within that much timing error.
+class ErrorDiffusion {
+public:
+    explicit ErrorDiffusion(const DiffusionInput& in) : in_(in), J_(in.input.window_count()) {
+        plan_.input_frames = in.input.frames();
+    }
 
-    // Error diffusion: each free window is copied as often as brings the output closest to
-    // its target end; protected windows exactly once. With a choice reach, a jump that is due
-    // goes to the cheapest free window within that much timing error.
-    Plan plan;
-    plan.input_frames = N;
-    double out = 0.0;
-    auto copy = [&](std::size_t j, long copies) {
-        for (long c = 0; c < copies; ++c) {
-            plan.windows.push_back({input.begin(j), input.length(j)});
-            out += static_cast<double>(input.length(j));
-        }
-    };
-    auto copies_at = [&](std::size_t j, double at) {
-        return std::max(0L, std::lround((target[j + 1] - at) / static_cast<double>(input.length(j))));
-    };
-    const double reach = static_cast<double>(params.choice_frames);
-    std::size_t span_begin = 0;  // output windows before this one are fixed (up to a protected run)
-    for (std::size_t j = 0; j < J;) {
-        if (is_protected[j]) {
-            if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1])
-                land_on_target(plan, span_begin, std::lround(target[j] - out), params, cost_of, out);
-            copy(j, 1);
-            span_begin = plan.windows.size();
-            ++j;
-            continue;
-        }
-        if (reach <= 0.0) {
-            copy(j, copies_at(j, out));
-            ++j;
-            continue;
-        }
-        // Scan ahead while copying once keeps the output within reach of its target; every
-        // window where a jump would help is a candidate, the cheapest wins.
-        auto scan = [&](double reach_now, std::size_t& pick, double& pick_cost, bool repeats_only) {
-            double at = out;
-            pick = J;
-            pick_cost = INFINITY;
-            std::size_t i = j;
-            for (; i < J && !is_protected[i]; ++i) {
-                const double L = static_cast<double>(input.length(i));
-                const double e = target[i + 1] - (at + L);  // > 0: behind the target after one copy
-                const bool useful = std::abs(e) > std::max(0.5 * L - reach_now, 0.25 * L);
-                if (useful && !(repeats_only && e < 0.0) && window_cost[i] < pick_cost) {
-                    pick = i;
-                    pick_cost = window_cost[i];
-                }
-                if (std::abs(e) > 0.5 * L + reach_now) break;  // must have jumped by here
-                at += L;
+    Plan run() {
+        const std::vector<bool>& is_protected = in_.is_protected;
+        const PlannerParams& params = in_.params;
+        auto cost_of = [this](std::size_t frame) { return in_.window_cost[window_of(in_.input, frame)]; };
+        const double reach = static_cast<double>(params.choice_frames);
+        std::size_t span_begin = 0;  // output windows before this one are fixed (up to a protected run)
+        for (std::size_t j = 0; j < J_;) {
+            if (is_protected[j]) {
+                if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1])
+                    land_on_target(plan_, span_begin, std::lround(in_.target[j] - out_), params, cost_of,
+                                   out_);
+                copy(j, 1);
+                span_begin = plan_.windows.size();
+                ++j;
+            } else if (reach <= 0.0) {
+                copy(j, copies_at(j, out_));
+                ++j;
+            } else {
+                j = copy_to_next_jump(j, reach);
             }
-            return i;
-        };
-        std::size_t pick = J;
+        }
+        return std::move(plan_);
+    }
+
+private:
+    void copy(std::size_t j, long copies) {
+        for (long c = 0; c < copies; ++c) {
+            plan_.windows.push_back({in_.input.begin(j), in_.input.length(j)});
+            out_ += static_cast<double>(in_.input.length(j));
+        }
+    }
+
+    long copies_at(std::size_t j, double at) const {
+        return std::max(0L, std::lround((in_.target[j + 1] - at) / static_cast<double>(in_.input.length(j))));
+    }
+
+    // Scan ahead from j while copying once keeps the output within reach of its target; every
+    // window where a jump would help is a candidate, the cheapest wins (pick = J: none).
+    // Returns where the scan stopped.
+    std::size_t scan(std::size_t j, double reach_now, std::size_t& pick, double& pick_cost,
+                     bool repeats_only) const {
+        double at = out_;
+        pick = J_;
+        pick_cost = INFINITY;
+        std::size_t i = j;
+        for (; i < J_ && !in_.is_protected[i]; ++i) {
+            const double L = static_cast<double>(in_.input.length(i));
+            const double e = in_.target[i + 1] - (at + L);  // > 0: behind the target after one copy
+            const bool useful = std::abs(e) > std::max(0.5 * L - reach_now, 0.25 * L);
+            if (useful && !(repeats_only && e < 0.0) && in_.window_cost[i] < pick_cost) {
+                pick = i;
+                pick_cost = in_.window_cost[i];
+            }
+            if (std::abs(e) > 0.5 * L + reach_now) break;  // must have jumped by here
+            at += L;
+        }
+        return i;
+    }
+
+    // Copies the free windows from j up to the jump that is due and makes the jump; returns
+    // the window after it (or where the scan stopped when no jump is due).
+    std::size_t copy_to_next_jump(std::size_t j, double reach) {
+        const PlannerParams& params = in_.params;
+        std::size_t pick = J_;
         double pick_cost = INFINITY;
-        std::size_t i = scan(reach, pick, pick_cost, false);
+        std::size_t i = scan(j, reach, pick, pick_cost, false);
         const double wide = static_cast<double>(params.choice_wide_frames);
-        if (wide > reach && pick != J && pick_cost > params.choice_cheap_cost) {
+        if (wide > reach && pick != J_ && pick_cost > params.choice_cheap_cost) {
             // No clean repeat close by (a chirp: the window's whole-sample length fits its
             // period only here and there): look further for one. Repeats only: drops moved
-            // that far measured worse (chirp 0.73 -> 0.85 dB at r = 0.75).
-            std::size_t wide_pick = J;
+            // that far measured worse on a chirp.
+            std::size_t wide_pick = J_;
             double wide_cost = INFINITY;
-            const std::size_t wide_i = scan(wide, wide_pick, wide_cost, true);
-            if (wide_pick != J && wide_cost < pick_cost) {
+            const std::size_t wide_i = scan(j, wide, wide_pick, wide_cost, true);
+            if (wide_pick != J_ && wide_cost < pick_cost) {
                 pick = wide_pick;
                 pick_cost = wide_cost;
                 i = wide_i;
             }
         }
-        if (pick == J) {  // no jump due before the next protected window (or the end)
+        if (pick == J_) {  // no jump due before the next protected window (or the end)
             for (std::size_t k = j; k < i; ++k) copy(k, 1);
-            j = i;
-            continue;
+            return i;
         }
         for (std::size_t k = j; k < pick; ++k) copy(k, 1);
-        long c = copies_at(pick, out);
-        if (c == 1) c = target[pick + 1] - out > static_cast<double>(input.length(pick)) ? 2 : 0;
+        jump_at(pick);
+        return pick + 1;
+    }
+
+    void jump_at(std::size_t pick) {
+        const PlannerParams& params = in_.params;
+        const Partition& input = in_.input;
+        long c = copies_at(pick, out_);
+        if (c == 1) c = in_.target[pick + 1] - out_ > static_cast<double>(input.length(pick)) ? 2 : 0;
         // Replaying a stretch costs more than doubling one window where the map asks for less
         // than twice the length (a few windows doubled here and there, or a local catch-up
         // after a protected run); from 2 on, doubles come back to back and buzz.
-        const bool many =
-            c >= 2 && mapped[pick + 1] - mapped[pick] >= 2.0 * static_cast<double>(input.length(pick));
-        if (many && params.noise_repeat_frames > 0 && window_cost[pick] >= params.free_shift_cost) {
-            // Noise-like: repeating one short window back to back would buzz at its length;
-            // replay the stretch of at least noise_repeat_frames that ends with it instead.
-            copy(pick, 1);
-            std::size_t g = pick;
-            std::size_t group = input.length(pick);
-            while (group < params.noise_repeat_frames && g > 1 && !is_protected[g - 1])
-                group += input.length(--g);
-            if (group >= params.noise_repeat_frames) {
-                while (target[pick + 1] - out > 0.5 * static_cast<double>(group))
-                    for (std::size_t k = g; k <= pick; ++k) copy(k, 1);
-            }  // else too close to a protected window: wait until a long enough stretch is behind
-        } else {
+        const bool many = c >= 2 && in_.mapped[pick + 1] - in_.mapped[pick] >=
+                                        2.0 * static_cast<double>(input.length(pick));
+        if (!(many && params.noise_repeat_frames > 0 && in_.window_cost[pick] >= params.free_shift_cost)) {
             copy(pick, c);
+            return;
         }
-        j = pick + 1;
+        // Noise-like: repeating one short window back to back would buzz at its length;
+        // replay the stretch of at least noise_repeat_frames that ends with it instead.
+        copy(pick, 1);
+        std::size_t g = pick;
+        std::size_t group = input.length(pick);
+        while (group < params.noise_repeat_frames && g > 1 && !in_.is_protected[g - 1])
+            group += input.length(--g);
+        if (group >= params.noise_repeat_frames) {
+            while (in_.target[pick + 1] - out_ > 0.5 * static_cast<double>(group))
+                for (std::size_t k = g; k <= pick; ++k) copy(k, 1);
+        }  // else too close to a protected window: wait until a long enough stretch is behind
     }
 
-    if (params.jump_radius > 0) merge_contiguous(plan);
+    const DiffusionInput& in_;
+    std::size_t J_;
+    Plan plan_;
+    double out_ = 0.0;  // output frames planned so far
+};
 
-    // Exact length: move the starts of the cheapest jumps, a little each.
-    long residual = static_cast<long>(output_frames) - static_cast<long>(plan.output_frames());
-    if (residual != 0) {
-        std::vector<std::size_t> jumps;
-        for (std::size_t k = 1; k < plan.windows.size(); ++k)
-            if (plan.is_jump(k)) jumps.push_back(k);
-        std::stable_sort(jumps.begin(), jumps.end(), [&](std::size_t a, std::size_t b) {
-            return window_cost[window_of(plan.windows[a].in_begin)] <
-                   window_cost[window_of(plan.windows[b].in_begin)];
-        });
-        // Off a whole number of periods, in frames, for a jump of `distance`.
-        const double P = params.period_frames;
-        auto phase_error = [P](long distance) {
-            const double d = static_cast<double>(distance);
-            return std::abs(d - std::round(d / P) * P);
-        };
-        while (P > 0.0 && residual != 0 && !jumps.empty()) {
-            const long step = residual > 0 ? 1 : -1;
-            std::size_t best = plan.windows.size();
-            double best_change = INFINITY;
-            for (std::size_t k : jumps) {
-                const Segment& s = plan.windows[k];
-                const Segment& prev = plan.windows[k - 1];
-                const long limit =
-                    std::max(1L, static_cast<long>(params.max_residual_share *
-                                                   static_cast<double>(input.length(window_of(s.in_begin)))));
-                const long moved = static_cast<long>(input.begin(window_of(s.in_begin + s.length - 1))) -
-                                   static_cast<long>(s.in_begin);
-                if (std::abs(moved + step) > limit || (step > 0 && s.in_begin == 0) ||
-                    (step < 0 && s.length <= 2))
-                    continue;
-                const long distance =
-                    static_cast<long>(prev.in_begin + prev.length) - static_cast<long>(s.in_begin);
-                // The smallest resulting error first: the correction spreads over the jumps
-                // instead of piling onto one.
-                const double after = phase_error(distance + step);
-                if (after < best_change) {
-                    best_change = after;
-                    best = k;
-                }
-            }
-            if (best == plan.windows.size()) break;
-            Segment& s = plan.windows[best];
-            s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - step);
-            s.length = static_cast<std::size_t>(static_cast<long>(s.length) + step);
-            residual -= step;
-        }
-        const long per_jump = jumps.empty() ? 0
-                                            : (std::abs(residual) + static_cast<long>(jumps.size()) - 1) /
-                                                  static_cast<long>(jumps.size());
+// With a known period, lengthens or shortens the cheapest jumps one frame at a time, each time
+// the jump whose distance then stays closest to a whole number of periods; returns what is
+// left of the residual.
+long shift_by_periods(Plan& plan, const std::vector<std::size_t>& jumps, long residual,
+                      const Partition& input, const PlannerParams& params) {
+    // Off a whole number of periods, in frames, for a jump of `distance`.
+    const double P = params.period_frames;
+    auto phase_error = [P](long distance) {
+        const double d = static_cast<double>(distance);
+        return std::abs(d - std::round(d / P) * P);
+    };
+    while (P > 0.0 && residual != 0 && !jumps.empty()) {
+        const long step = residual > 0 ? 1 : -1;
+        std::size_t best = plan.windows.size();
+        double best_change = INFINITY;
         for (std::size_t k : jumps) {
-            if (residual == 0) break;
-            Segment& s = plan.windows[k];
-            const long limit = static_cast<long>(params.max_residual_share * static_cast<double>(s.length));
-            long delta = std::clamp(residual, -std::min(per_jump, limit), std::min(per_jump, limit));
-            // Lengthen by starting earlier (never before the input or before the previous
-            // window's start), shorten by starting later (keeping a window to fold).
-            if (delta > 0) delta = std::min<long>(delta, static_cast<long>(s.in_begin));
-            if (delta < 0) delta = -std::min<long>(-delta, static_cast<long>(s.length) - 2);
-            s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - delta);
-            s.length = static_cast<std::size_t>(static_cast<long>(s.length) + delta);
-            residual -= delta;
+            const Segment& s = plan.windows[k];
+            const Segment& prev = plan.windows[k - 1];
+            const long limit = std::max(
+                1L, static_cast<long>(params.max_residual_share *
+                                      static_cast<double>(input.length(window_of(input, s.in_begin)))));
+            const long moved = static_cast<long>(input.begin(window_of(input, s.in_begin + s.length - 1))) -
+                               static_cast<long>(s.in_begin);
+            if (std::abs(moved + step) > limit || (step > 0 && s.in_begin == 0) ||
+                (step < 0 && s.length <= 2))
+                continue;
+            const long distance =
+                static_cast<long>(prev.in_begin + prev.length) - static_cast<long>(s.in_begin);
+            // The smallest resulting error first: the correction spreads over the jumps
+            // instead of piling onto one.
+            const double after = phase_error(distance + step);
+            if (after < best_change) {
+                best_change = after;
+                best = k;
+            }
         }
+        if (best == plan.windows.size()) break;
+        Segment& s = plan.windows[best];
+        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - step);
+        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + step);
+        residual -= step;
     }
-    // Still off (few or no jumps): add one jump at the cheapest interior bound, or in the
-    // middle of a one-window input, repeating or skipping exactly what is left.
+    return residual;
+}
+
+// Spreads the residual evenly over the jumps (cheapest first), each by at most its share;
+// returns what is left.
+long spread_over_jumps(Plan& plan, const std::vector<std::size_t>& jumps, long residual,
+                       const PlannerParams& params) {
+    const long per_jump = jumps.empty() ? 0
+                                        : (std::abs(residual) + static_cast<long>(jumps.size()) - 1) /
+                                              static_cast<long>(jumps.size());
+    for (std::size_t k : jumps) {
+        if (residual == 0) break;
+        Segment& s = plan.windows[k];
+        const long limit = static_cast<long>(params.max_residual_share * static_cast<double>(s.length));
+        long delta = std::clamp(residual, -std::min(per_jump, limit), std::min(per_jump, limit));
+        // Lengthen by starting earlier (never before the input or before the previous
+        // window's start), shorten by starting later (keeping a window to fold).
+        if (delta > 0) delta = std::min<long>(delta, static_cast<long>(s.in_begin));
+        if (delta < 0) delta = -std::min<long>(-delta, static_cast<long>(s.length) - 2);
+        s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - delta);
+        s.length = static_cast<std::size_t>(static_cast<long>(s.length) + delta);
+        residual -= delta;
+    }
+    return residual;
+}
+
+// Still off (few or no jumps): add one jump at the cheapest interior bound, or in the
+// middle of a one-window input, repeating or skipping exactly what is left.
+void split_for_residual(Plan& plan, long residual, const Partition& input,
+                        const std::vector<double>& window_cost) {
     while (residual != 0) {
         std::size_t best_k = plan.windows.size() / 2;
         double best_cost = INFINITY;
         for (std::size_t k = 1; k < plan.windows.size(); ++k) {
-            const double c = window_cost[window_of(plan.windows[k].in_begin)];
+            const double c = window_cost[window_of(input, plan.windows[k].in_begin)];
             if (c < best_cost) {
                 best_cost = c;
                 best_k = k;
@@ -589,6 +647,49 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
             residual += static_cast<long>(d);
         }
     }
+}
+
+// Exact length: move the starts of the cheapest jumps, a little each; where that is not
+// enough, add a jump.
+void correct_length(Plan& plan, std::size_t output_frames, const Partition& input,
+                    const std::vector<double>& window_cost, const PlannerParams& params) {
+    long residual = static_cast<long>(output_frames) - static_cast<long>(plan.output_frames());
+    if (residual != 0) {
+        std::vector<std::size_t> jumps;
+        for (std::size_t k = 1; k < plan.windows.size(); ++k)
+            if (plan.is_jump(k)) jumps.push_back(k);
+        std::stable_sort(jumps.begin(), jumps.end(), [&](std::size_t a, std::size_t b) {
+            return window_cost[window_of(input, plan.windows[a].in_begin)] <
+                   window_cost[window_of(input, plan.windows[b].in_begin)];
+        });
+        residual = shift_by_periods(plan, jumps, residual, input, params);
+        residual = spread_over_jumps(plan, jumps, residual, params);
+    }
+    split_for_residual(plan, residual, input, window_cost);
+}
+
+}  // namespace
+
+Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
+               double rate, std::size_t output_frames, const PlannerParams& params) {
+    const std::size_t J = input.window_count();
+    const std::size_t N = input.frames();
+    if (J == 0 || N == 0) throw Error("the input is empty");
+    if (output_frames == 0) throw Error("the requested output is empty");
+    if (window_cost.size() != J) throw Error("one cost per window is needed");
+    if (!(rate > 0)) throw Error("the rate must be positive");
+
+    const std::vector<double> mapped = mapped_bounds(input, map, rate, output_frames);
+    std::vector<bool> is_protected(J);
+    for (std::size_t j = 0; j < J; ++j)
+        is_protected[j] = j == 0 || j + 1 == J || !(window_cost[j] < params.protect_cost);
+    const std::vector<double> target =
+        target_positions(input, window_cost, is_protected, mapped, params.recovery_frames);
+
+    const DiffusionInput diffusion{input, window_cost, is_protected, mapped, target, params};
+    Plan plan = ErrorDiffusion(diffusion).run();
+    if (params.jump_radius > 0) merge_contiguous(plan);
+    correct_length(plan, output_frames, input, window_cost, params);
     if (params.jump_radius > 0) merge_contiguous(plan);
     const bool subsample = params.subsample_joins && params.join_cost && params.jump_radius > 0;
     assign_radii(plan, input, params, !subsample);
@@ -598,7 +699,8 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         // subsample_reach frames, an onset by a millisecond or so).
         align_subsample(plan, params, [&](std::size_t k) {
             const Segment& s = plan.windows[k];
-            return window_cost[window_of(s.in_begin)] < params.free_shift_cost && s.in_begin + s.length < N;
+            return window_cost[window_of(input, s.in_begin)] < params.free_shift_cost &&
+                   s.in_begin + s.length < N;
         });
     }
     return plan;

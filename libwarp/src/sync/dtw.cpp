@@ -110,13 +110,10 @@ double median_of(std::vector<float>& v) {
     return *mid;
 }
 
-}  // namespace
-
-Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, double guide_seconds,
-                         double dub_seconds, const DtwParams& params) {
-    const std::size_t n = guide.frames(), m = dub.frames();
-    if (n < 2 || !(guide_seconds > 0)) throw Error("the guide is empty");
-    if (m < 2 || !(dub_seconds > 0)) throw Error("the dub is empty");
+void check_inputs(const FeatureFrames& guide, const FeatureFrames& dub, double guide_seconds,
+                  double dub_seconds, const DtwParams& params) {
+    if (guide.frames() < 2 || !(guide_seconds > 0)) throw Error("the guide is empty");
+    if (dub.frames() < 2 || !(dub_seconds > 0)) throw Error("the dub is empty");
     if (guide.dims != dub.dims) throw Error("the guide's and the dub's features differ in size");
     if (!(params.max_rate > 1.0) || !std::isfinite(params.max_rate))
         throw Error("the rate limit must be a number > 1");
@@ -127,13 +124,13 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         throw Error("the guide (" + seconds_text(guide_seconds) + " s) and the dub (" +
                     seconds_text(dub_seconds) + " s) differ in length by more than the rate limit " +
                     seconds_text(params.max_rate) + " allows");
-    const double hop_g = guide_seconds / static_cast<double>(n - 1);
-    const double hop_d = dub_seconds / static_cast<double>(m - 1);
+}
 
-    // Protected dub frames, checked for sense first.
+// 1 for every dub frame inside a protected region (the regions checked for sense first).
+std::vector<std::uint8_t> locked_frames(const std::vector<TimeRange>& protect, std::size_t m,
+                                        double dub_seconds, double hop_d) {
     std::vector<std::uint8_t> locked(m, 0);
-    for (std::size_t r = 0; r < params.protect.size(); ++r) {
-        const TimeRange& p = params.protect[r];
+    for (const TimeRange& p : protect) {
         if (!(p.begin_seconds >= 0 && p.end_seconds > p.begin_seconds && p.end_seconds <= dub_seconds + 1e-9))
             throw Error("protected region " + seconds_text(p.begin_seconds) + "-" +
                         seconds_text(p.end_seconds) + " must lie inside the dub (0-" +
@@ -142,86 +139,125 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         const auto b = std::min(m - 1, static_cast<std::size_t>(std::floor(p.end_seconds / hop_d + 1e-9)));
         for (std::size_t i = a; i <= b; ++i) locked[i] = 1;
     }
+    return locked;
+}
 
-    const bool any_locked = std::find(locked.begin(), locked.end(), 1) != locked.end();
-    const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
-    const std::vector<Step> steps = make_steps(params.max_rate);
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    // The frame distances and accumulated costs of the rows a step can reach back to
-    // (kMaxStep + 1 rows, reused in turn): the back-track needs only each cell's choice, and
-    // the quality measure only each row's median distance, kept as the row is made. An hour of
-    // dub held 12 bytes a cell in these, most of the alignment's memory.
-    constexpr std::size_t kRows = static_cast<std::size_t>(kMaxStep) + 1;
-    std::size_t widest = 0;
-    for (std::size_t i = 0; i < m; ++i) widest = std::max(widest, band.hi[i] - band.lo[i] + 1);
-    std::vector<double> cost_rows(kRows * widest, kInf);
-    std::vector<float> dist_rows(kRows * widest, 0.0f), row;
-    std::vector<double> typical(m, 0.0);  // each row's median distance
-    auto cost_at = [&](std::size_t i, std::size_t j) -> double& {
-        return cost_rows[(i % kRows) * widest + (j - band.lo[i])];
-    };
-    auto dist_at = [&](std::size_t i, std::size_t j) {
-        return dist_rows[(i % kRows) * widest + (j - band.lo[i])];
-    };
-    auto make_row = [&](std::size_t i) {
-        float* d = dist_rows.data() + (i % kRows) * widest;
-        for (std::size_t j = band.lo[i]; j <= band.hi[i]; ++j)
-            d[j - band.lo[i]] = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
-        row.assign(d, d + (band.hi[i] - band.lo[i] + 1));
-        typical[i] = median_of(row);
-    };
-    std::vector<std::uint8_t> choice(band.cells, 0);
-    make_row(0);
-    cost_at(0, 0) = 2.0 * dist_at(0, 0);
-    for (std::size_t i = 1; i < m; ++i) {
-        make_row(i);
-        std::fill_n(cost_rows.begin() + static_cast<long>((i % kRows) * widest), widest, kInf);
-        for (std::size_t j = std::max<std::size_t>(band.lo[i], 1); j <= band.hi[i]; ++j) {
-            double best = kInf;
-            std::uint8_t best_step = 0;
-            for (std::size_t s = 0; s < steps.size(); ++s) {
-                const Step st = steps[s];
-                if (static_cast<std::size_t>(st.dub) > i || static_cast<std::size_t>(st.guide) > j) continue;
-                const std::size_t pi = i - st.dub, pj = j - st.guide;
-                if (!band.contains(pi, pj)) continue;
-                const double from = cost_at(pi, pj);
-                if (from == kInf) continue;
-                if (any_locked && (st.dub != 1 || st.guide != 1)) {
-                    bool touches_lock = false;
-                    for (std::size_t k = pi; k <= i; ++k) touches_lock = touches_lock || locked[k];
-                    if (touches_lock) continue;
-                }
-                // Symmetric weighting: a step costs its cells' distances times (a + b) / K,
-                // so every complete path carries the same total weight m + n.
-                const int K = std::max(st.dub, st.guide);
-                const double w = static_cast<double>(st.dub + st.guide) / K;
-                double c = from;
-                bool inside = true;
-                for (int t = 1; t <= K && inside; ++t) {
-                    const std::size_t ci = pi + static_cast<std::size_t>((st.dub * t + K / 2) / K);
-                    const std::size_t cj = pj + static_cast<std::size_t>((st.guide * t + K / 2) / K);
-                    if (!band.contains(ci, cj))
-                        inside = false;
-                    else
-                        c += w * dist_at(ci, cj);
-                }
-                if (inside && c < best) {
-                    best = c;
-                    best_step = static_cast<std::uint8_t>(s);
-                }
-            }
-            cost_at(i, j) = best;
-            choice[band.at(i, j)] = best_step;
-        }
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// The accumulated-cost recursion over the band. The frame distances and accumulated costs
+// are kept only for the rows a step can reach back to (kMaxStep + 1 rows, reused in turn):
+// the back-track needs only each cell's choice, and the quality measure only each row's
+// median distance, kept as the row is made. An hour of dub held 12 bytes a cell in these,
+// most of the alignment's memory.
+class BandedDtw {
+public:
+    BandedDtw(const FeatureFrames& guide, const FeatureFrames& dub, const std::vector<std::uint8_t>& locked,
+              const Band& band, const std::vector<Step>& steps)
+        : guide_(guide),
+          dub_(dub),
+          locked_(locked),
+          band_(band),
+          steps_(steps),
+          m_(dub.frames()),
+          n_(guide.frames()) {
+        any_locked_ = std::find(locked.begin(), locked.end(), 1) != locked.end();
+        for (std::size_t i = 0; i < m_; ++i) widest_ = std::max(widest_, band.hi[i] - band.lo[i] + 1);
+        cost_rows_.assign(kRows * widest_, kInf);
+        dist_rows_.assign(kRows * widest_, 0.0f);
+        typical.assign(m_, 0.0);
+        choice.assign(band.cells, 0);
     }
-    if (cost_at(m - 1, n - 1) == kInf)
-        throw Error(params.protect.empty()
-                        ? "no alignment fits within the maximum shift and rate limit"
-                        : "no alignment keeps the protected regions at rate 1 within the maximum "
-                          "shift and rate limit (widen --max-shift or shorten the regions)");
 
-    // Back-track, then the guide position of every dub frame by linear interpolation along
-    // each (straight) step.
+    // Fills every row; returns the cost of the path's end cell (kInf: no path).
+    double run() {
+        make_row(0);
+        cost_at(0, 0) = 2.0 * dist_at(0, 0);
+        for (std::size_t i = 1; i < m_; ++i) {
+            make_row(i);
+            std::fill_n(cost_rows_.begin() + static_cast<long>((i % kRows) * widest_), widest_, kInf);
+            for (std::size_t j = std::max<std::size_t>(band_.lo[i], 1); j <= band_.hi[i]; ++j)
+                fill_cell(i, j);
+        }
+        return cost_at(m_ - 1, n_ - 1);
+    }
+
+    std::vector<double> typical;       // each row's median distance
+    std::vector<std::uint8_t> choice;  // per band cell: the step that reached it
+
+private:
+    static constexpr std::size_t kRows = static_cast<std::size_t>(kMaxStep) + 1;
+
+    double& cost_at(std::size_t i, std::size_t j) {
+        return cost_rows_[(i % kRows) * widest_ + (j - band_.lo[i])];
+    }
+    float dist_at(std::size_t i, std::size_t j) const {
+        return dist_rows_[(i % kRows) * widest_ + (j - band_.lo[i])];
+    }
+
+    void make_row(std::size_t i) {
+        float* d = dist_rows_.data() + (i % kRows) * widest_;
+        for (std::size_t j = band_.lo[i]; j <= band_.hi[i]; ++j)
+            d[j - band_.lo[i]] = frame_distance(dub_.frame(i), guide_.frame(j), dub_.dims);
+        row_.assign(d, d + (band_.hi[i] - band_.lo[i] + 1));
+        typical[i] = median_of(row_);
+    }
+
+    void fill_cell(std::size_t i, std::size_t j) {
+        double best = kInf;
+        std::uint8_t best_step = 0;
+        for (std::size_t s = 0; s < steps_.size(); ++s) {
+            const Step st = steps_[s];
+            if (static_cast<std::size_t>(st.dub) > i || static_cast<std::size_t>(st.guide) > j) continue;
+            const std::size_t pi = i - st.dub, pj = j - st.guide;
+            if (!band_.contains(pi, pj)) continue;
+            const double from = cost_at(pi, pj);
+            if (from == kInf) continue;
+            if (any_locked_ && (st.dub != 1 || st.guide != 1) && touches_lock(pi, i)) continue;
+            // Symmetric weighting: a step costs its cells' distances times (a + b) / K,
+            // so every complete path carries the same total weight m + n.
+            const int K = std::max(st.dub, st.guide);
+            const double w = static_cast<double>(st.dub + st.guide) / K;
+            double c = from;
+            bool inside = true;
+            for (int t = 1; t <= K && inside; ++t) {
+                const std::size_t ci = pi + static_cast<std::size_t>((st.dub * t + K / 2) / K);
+                const std::size_t cj = pj + static_cast<std::size_t>((st.guide * t + K / 2) / K);
+                if (!band_.contains(ci, cj))
+                    inside = false;
+                else
+                    c += w * dist_at(ci, cj);
+            }
+            if (inside && c < best) {
+                best = c;
+                best_step = static_cast<std::uint8_t>(s);
+            }
+        }
+        cost_at(i, j) = best;
+        choice[band_.at(i, j)] = best_step;
+    }
+
+    bool touches_lock(std::size_t first, std::size_t last) const {
+        for (std::size_t k = first; k <= last; ++k)
+            if (locked_[k]) return true;
+        return false;
+    }
+
+    const FeatureFrames& guide_;
+    const FeatureFrames& dub_;
+    const std::vector<std::uint8_t>& locked_;
+    const Band& band_;
+    const std::vector<Step>& steps_;
+    std::size_t m_, n_;
+    bool any_locked_ = false;
+    std::size_t widest_ = 0;
+    std::vector<double> cost_rows_;
+    std::vector<float> dist_rows_, row_;
+};
+
+// The path from the end cell back to (0, 0), in forward order.
+std::vector<std::pair<std::size_t, std::size_t>> back_track(const Band& band, const std::vector<Step>& steps,
+                                                            const std::vector<std::uint8_t>& choice,
+                                                            std::size_t m, std::size_t n) {
     std::vector<std::pair<std::size_t, std::size_t>> path{{m - 1, n - 1}};
     while (path.back().first > 0) {
         const auto [i, j] = path.back();
@@ -229,6 +265,12 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         path.push_back({i - st.dub, j - st.guide});
     }
     std::reverse(path.begin(), path.end());
+    return path;
+}
+
+// The guide position of every dub frame by linear interpolation along each (straight) step.
+std::vector<double> guide_positions(const std::vector<std::pair<std::size_t, std::size_t>>& path,
+                                    std::size_t m) {
     std::vector<double> g(m, 0.0);
     for (std::size_t p = 1; p < path.size(); ++p) {
         const auto [i0, j0] = path[p - 1];
@@ -237,44 +279,50 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
             g[i] = static_cast<double>(j0) +
                    static_cast<double>(j1 - j0) * static_cast<double>(i - i0) / static_cast<double>(i1 - i0);
     }
+    return g;
+}
 
-    // In a pause on both sides the frames carry no timing (noise against silence matches
-    // anything equally well), so the path there is replaced by the straight line between
-    // the pause's ends, where speech pins it. A chord of a rate-bounded curve is rate-bounded.
-    {
-        auto floor_db = [&params](const std::vector<float>& e) {
-            std::vector<float> v = e;
-            auto at = v.begin() + static_cast<long>(v.size() / 10);
-            std::nth_element(v.begin(), at, v.end());
-            const float loud = *std::max_element(e.begin(), e.end());
-            return std::min(*at + 6.0f, loud - static_cast<float>(params.speech_db) + 15.0f);
-        };
-        const float quiet_d = floor_db(dub.energy_db), quiet_g = floor_db(guide.energy_db);
-        std::vector<std::uint8_t> pause(m, 0);
-        for (std::size_t i = 0; i < m; ++i) {
-            const auto j =
-                static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
-            pause[i] = dub.energy_db[i] < quiet_d && guide.energy_db[j] < quiet_g && !locked[i];
-        }
-        const auto min_run = static_cast<std::size_t>(std::lround(0.06 / hop_d));
-        for (std::size_t i = 0; i < m;) {
-            if (!pause[i]) {
-                ++i;
-                continue;
-            }
-            std::size_t e = i;
-            while (e < m && pause[e]) ++e;
-            const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(e, m - 1);
-            if (e - i >= min_run && b > a)
-                for (std::size_t k = a + 1; k < b; ++k)
-                    g[k] = g[a] + (g[b] - g[a]) * static_cast<double>(k - a) / static_cast<double>(b - a);
-            i = e;
-        }
+// In a pause on both sides the frames carry no timing (noise against silence matches
+// anything equally well), so the path there is replaced by the straight line between
+// the pause's ends, where speech pins it. A chord of a rate-bounded curve is rate-bounded.
+void straighten_pauses(std::vector<double>& g, const FeatureFrames& guide, const FeatureFrames& dub,
+                       const std::vector<std::uint8_t>& locked, double speech_db, double hop_d) {
+    const std::size_t m = dub.frames(), n = guide.frames();
+    auto floor_db = [speech_db](const std::vector<float>& e) {
+        std::vector<float> v = e;
+        auto at = v.begin() + static_cast<long>(v.size() / 10);
+        std::nth_element(v.begin(), at, v.end());
+        const float loud = *std::max_element(e.begin(), e.end());
+        return std::min(*at + 6.0f, loud - static_cast<float>(speech_db) + 15.0f);
+    };
+    const float quiet_d = floor_db(dub.energy_db), quiet_g = floor_db(guide.energy_db);
+    std::vector<std::uint8_t> pause(m, 0);
+    for (std::size_t i = 0; i < m; ++i) {
+        const auto j =
+            static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
+        pause[i] = dub.energy_db[i] < quiet_d && guide.energy_db[j] < quiet_g && !locked[i];
     }
+    const auto min_run = static_cast<std::size_t>(std::lround(0.06 / hop_d));
+    for (std::size_t i = 0; i < m;) {
+        if (!pause[i]) {
+            ++i;
+            continue;
+        }
+        std::size_t e = i;
+        while (e < m && pause[e]) ++e;
+        const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(e, m - 1);
+        if (e - i >= min_run && b > a)
+            for (std::size_t k = a + 1; k < b; ++k)
+                g[k] = g[a] + (g[b] - g[a]) * static_cast<double>(k - a) / static_cast<double>(b - a);
+        i = e;
+    }
+}
 
-    // Smooth each free span between anchors (the ends and the protected regions' edges).
+// g smoothed over each free span between anchors (the ends and the protected regions' edges).
+std::vector<double> smooth_free_spans(const std::vector<double>& g, const std::vector<std::uint8_t>& locked,
+                                      std::size_t half) {
+    const std::size_t m = g.size();
     std::vector<double> f = g;
-    const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
     std::size_t s = 0;
     while (s < m - 1) {
         if (locked[s] && locked[s + 1]) {
@@ -286,46 +334,64 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         smooth_span(f, g, s, e, half);
         s = e;
     }
+    return f;
+}
 
-    Alignment out;
-    std::vector<TimePoint> points(m);
-    for (std::size_t i = 0; i < m; ++i) points[i] = {static_cast<double>(i) * hop_d, f[i] * hop_g};
-    points.back() = {dub_seconds, guide_seconds};
-    out.map = TimeMap::from_points(thin_time_points(points, 2e-4), dub_seconds, guide_seconds);
-    out.raw_path.reserve(path.size());
-    for (const auto& [i, j] : path)
-        out.raw_path.push_back({static_cast<double>(i) * hop_d, static_cast<double>(j) * hop_g});
+double to_confidence(double contrast) { return std::clamp(contrast / kCleanContrast, 0.0, 1.0); }
 
-    // Quality: contrast of the matched guide frame against the band's typical frame, over
-    // frames where either side has sound.
+// Quality: contrast of the matched guide frame against the band's typical frame, over
+// frames where either side has sound.
+struct MatchQuality {
+    std::vector<double> contrast;      // per dub frame
+    std::vector<std::uint8_t> speech;  // per dub frame: either side has sound
+    double confidence = 0.0;           // over all speech frames
+};
+
+MatchQuality match_quality(const FeatureFrames& guide, const FeatureFrames& dub, const Band& band,
+                           const std::vector<double>& typical, const std::vector<double>& g,
+                           double speech_db) {
+    const std::size_t m = dub.frames();
     float loud_d = -1e30f, loud_g = -1e30f;
     for (float e : dub.energy_db) loud_d = std::max(loud_d, e);
     for (float e : guide.energy_db) loud_g = std::max(loud_g, e);
-    std::vector<double> contrast(m, 0.0);
-    std::vector<std::uint8_t> speech(m, 0);
+    MatchQuality q;
+    q.contrast.assign(m, 0.0);
+    q.speech.assign(m, 0);
     for (std::size_t i = 0; i < m; ++i) {
         const auto j = static_cast<std::size_t>(std::clamp<long>(
             std::lround(g[i]), static_cast<long>(band.lo[i]), static_cast<long>(band.hi[i])));
         const float matched = frame_distance(dub.frame(i), guide.frame(j), dub.dims);
-        contrast[i] = typical[i] > 0 ? 1.0 - matched / typical[i] : 0.0;
-        speech[i] =
-            (dub.energy_db[i] > loud_d - params.speech_db || guide.energy_db[j] > loud_g - params.speech_db)
-                ? 1
-                : 0;
+        q.contrast[i] = typical[i] > 0 ? 1.0 - matched / typical[i] : 0.0;
+        q.speech[i] =
+            (dub.energy_db[i] > loud_d - speech_db || guide.energy_db[j] > loud_g - speech_db) ? 1 : 0;
     }
-    auto to_confidence = [](double c) { return std::clamp(c / kCleanContrast, 0.0, 1.0); };
     double sum = 0.0;
     std::size_t count = 0;
     for (std::size_t i = 0; i < m; ++i)
-        if (speech[i]) {
-            sum += contrast[i];
+        if (q.speech[i]) {
+            sum += q.contrast[i];
             ++count;
         }
-    out.confidence = count ? to_confidence(sum / static_cast<double>(count)) : 0.0;
+    q.confidence = count ? to_confidence(sum / static_cast<double>(count)) : 0.0;
+    return q;
+}
 
-    const double seg = params.segment_seconds > 0 ? params.segment_seconds : 1.0;
+// The alignment's positions, frame by frame: raw (g) and smoothed (f) guide frames per dub frame.
+struct AlignedFrames {
+    const std::vector<double>& g;
+    const std::vector<double>& f;
+    double hop_g, hop_d;
+};
+
+std::vector<AlignmentSegment> quality_segments(const Alignment& out, const AlignedFrames& frames,
+                                               const MatchQuality& q, double dub_seconds,
+                                               double segment_seconds) {
+    const std::size_t m = frames.g.size();
+    const double hop_g = frames.hop_g, hop_d = frames.hop_d;
+    const double seg = segment_seconds > 0 ? segment_seconds : 1.0;
     const auto segments =
         std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(dub_seconds / seg - 1e-9)));
+    std::vector<AlignmentSegment> result;
     for (std::size_t k = 0; k < segments; ++k) {
         AlignmentSegment sg;
         sg.dub_begin = static_cast<double>(k) * seg;
@@ -338,10 +404,10 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         std::size_t sp = 0, all = 0;
         for (std::size_t i = a; i <= b; ++i) {
             ++all;
-            osum += f[i] * hop_g - static_cast<double>(i) * hop_d;
-            resid = std::max(resid, std::abs(g[i] - f[i]) * hop_g);
-            if (speech[i]) {
-                csum += contrast[i];
+            osum += frames.f[i] * hop_g - static_cast<double>(i) * hop_d;
+            resid = std::max(resid, std::abs(frames.g[i] - frames.f[i]) * hop_g);
+            if (q.speech[i]) {
+                csum += q.contrast[i];
                 ++sp;
             }
         }
@@ -349,8 +415,49 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
         sg.confidence = sp ? to_confidence(csum / static_cast<double>(sp)) : out.confidence;
         sg.offset_ms = all ? 1000.0 * osum / static_cast<double>(all) : 0.0;
         sg.residual_ms = 1000.0 * resid;
-        out.segments.push_back(sg);
+        result.push_back(sg);
     }
+    return result;
+}
+
+}  // namespace
+
+Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, double guide_seconds,
+                         double dub_seconds, const DtwParams& params) {
+    check_inputs(guide, dub, guide_seconds, dub_seconds, params);
+    const std::size_t n = guide.frames(), m = dub.frames();
+    const double hop_g = guide_seconds / static_cast<double>(n - 1);
+    const double hop_d = dub_seconds / static_cast<double>(m - 1);
+    const std::vector<std::uint8_t> locked = locked_frames(params.protect, m, dub_seconds, hop_d);
+
+    const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
+    const std::vector<Step> steps = make_steps(params.max_rate);
+    BandedDtw dtw(guide, dub, locked, band, steps);
+    if (dtw.run() == kInf)
+        throw Error(params.protect.empty()
+                        ? "no alignment fits within the maximum shift and rate limit"
+                        : "no alignment keeps the protected regions at rate 1 within the maximum "
+                          "shift and rate limit (widen --max-shift or shorten the regions)");
+
+    const std::vector<std::pair<std::size_t, std::size_t>> path = back_track(band, steps, dtw.choice, m, n);
+    std::vector<double> g = guide_positions(path, m);
+    straighten_pauses(g, guide, dub, locked, params.speech_db, hop_d);
+    const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
+    const std::vector<double> f = smooth_free_spans(g, locked, half);
+
+    Alignment out;
+    std::vector<TimePoint> points(m);
+    for (std::size_t i = 0; i < m; ++i) points[i] = {static_cast<double>(i) * hop_d, f[i] * hop_g};
+    points.back() = {dub_seconds, guide_seconds};
+    out.map = TimeMap::from_points(thin_time_points(points, 2e-4), dub_seconds, guide_seconds);
+    out.raw_path.reserve(path.size());
+    for (const auto& [i, j] : path)
+        out.raw_path.push_back({static_cast<double>(i) * hop_d, static_cast<double>(j) * hop_g});
+
+    const MatchQuality quality = match_quality(guide, dub, band, dtw.typical, g, params.speech_db);
+    out.confidence = quality.confidence;
+    out.segments = quality_segments(out, AlignedFrames{g, f, hop_g, hop_d}, quality, dub_seconds,
+                                    params.segment_seconds);
     return out;
 }
 

@@ -17,33 +17,9 @@ double median_spacing(const std::vector<double>& t) {
     return d[d.size() / 2];
 }
 
-}  // namespace
-
-BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
-                      double input_seconds, double output_seconds, double base_rate,
-                      const BeatMapParams& params) {
-    BeatMap out;
-    const double fit_end = output_seconds > 0 ? output_seconds : base_rate * input_seconds;
-    out.map = TimeMap::from_durations(input_seconds, fit_end);
-    std::vector<double> steps_in;
-    for (double t : footfalls)
-        if (t > 0 && t < input_seconds) steps_in.push_back(t);
-    std::vector<double> beats;
-    for (double t : beat_times)
-        if (t > 0 && t < fit_end) beats.push_back(t);
-    if (steps_in.size() < 2) {
-        out.why = "the motion has fewer than two footfalls";
-        return out;
-    }
-    if (beats.size() < 2) {
-        out.why = "the soundtrack has fewer than two beats";
-        return out;
-    }
-    out.step_seconds = median_spacing(steps_in);
-    out.beat_seconds = median_spacing(beats);
-    const double lo = base_rate / params.max_pace, hi = base_rate * params.max_pace;
-    auto in_range = [&](double r) { return r >= lo * (1 - 1e-9) && r <= hi * (1 + 1e-9); };
-
+// Of one step per beat, two steps per beat and one step per two beats, the pairing whose pace
+// strays least from base_rate.
+void choose_pairing(BeatMap& out, double base_rate) {
     double best = std::numeric_limits<double>::infinity();
     for (const auto& [s, b] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{1, 2}}) {
         const double pace = b * out.beat_seconds / (s * out.step_seconds);
@@ -55,7 +31,129 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
             out.pace = pace;
         }
     }
-    if (!in_range(out.pace)) {
+}
+
+// The footfalls (inside the input) and the beats (inside the output) a chain may anchor, the
+// pairing and the pace range; tries every start.
+class ChainSearch {
+public:
+    ChainSearch(const BeatMap& pairing, const std::vector<double>& steps_in, const std::vector<double>& beats,
+                double input_seconds, double output_seconds, double lo, double hi)
+        : pairing_(pairing),
+          steps_in_(steps_in),
+          beats_(beats),
+          input_seconds_(input_seconds),
+          output_seconds_(output_seconds),
+          lo_(lo),
+          hi_(hi) {}
+
+    bool in_range(double r) const { return r >= lo_ * (1 - 1e-9) && r <= hi_ * (1 + 1e-9); }
+
+    // Every start (one of the first max_lead_steps footfalls on any beat the head's pace
+    // allows) is tried; the chain that anchors the most footfalls wins, then the one whose pace
+    // strays least.
+    void run(std::size_t max_lead_steps) {
+        for (std::size_t i0 = 0; i0 < std::min(max_lead_steps, steps_in_.size()); ++i0)
+            for (std::size_t j0 = 0; j0 < beats_.size(); ++j0)
+                if (in_range(beats_[j0] / steps_in_[i0])) try_start(i0, j0);
+    }
+
+    std::vector<TimePoint> anchors;  // the best chain (empty: none fits)
+    double end = 0.0;                // where it sends the input's end
+
+private:
+    void try_start(std::size_t i0, std::size_t j0) {
+        std::vector<TimePoint> chain{{steps_in_[i0], beats_[j0]}};
+        for (std::size_t i = i0 + pairing_.steps, j = j0 + pairing_.beats;
+             i < steps_in_.size() && j < beats_.size(); i += pairing_.steps, j += pairing_.beats) {
+            const TimePoint& p = chain.back();
+            if (!in_range((beats_[j] - p.output_seconds) / (steps_in_[i] - p.input_seconds))) break;
+            chain.push_back({steps_in_[i], beats_[j]});
+        }
+        double e = 0.0;
+        if (!chain_end(chain, e)) return;
+        const double dev = pace_deviation(chain, e);
+        const bool better =
+            chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev_);
+        if (better) {
+            anchors = chain;
+            best_dev_ = dev;
+            end = e;
+        }
+    }
+
+    // Where the chain sends the input's end (e); false when it cannot meet the pinned end.
+    bool chain_end(std::vector<TimePoint>& chain, double& e) const {
+        if (output_seconds_ > 0) {
+            // The tail to the pinned end must keep within the range too.
+            auto tail_rate = [&] {
+                return (output_seconds_ - chain.back().output_seconds) /
+                       (input_seconds_ - chain.back().input_seconds);
+            };
+            while (chain.size() > 1 && !in_range(tail_rate())) chain.pop_back();
+            if (!in_range(tail_rate())) return false;
+            e = output_seconds_;
+            return true;
+        }
+        const std::size_t k = chain.size();
+        const double last_rate = k > 1 ? (chain[k - 1].output_seconds - chain[k - 2].output_seconds) /
+                                             (chain[k - 1].input_seconds - chain[k - 2].input_seconds)
+                                       : pairing_.pace;
+        e = chain.back().output_seconds + last_rate * (input_seconds_ - chain.back().input_seconds);
+        return true;
+    }
+
+    // The largest |log| of a piece's rate over the pace, the tail to (input end, e) included.
+    double pace_deviation(const std::vector<TimePoint>& chain, double e) const {
+        double dev = 0.0;
+        TimePoint prev{0.0, 0.0};
+        for (const TimePoint& p : chain) {
+            dev = std::max(dev, std::abs(std::log((p.output_seconds - prev.output_seconds) /
+                                                  (p.input_seconds - prev.input_seconds) / pairing_.pace)));
+            prev = p;
+        }
+        return std::max(dev, std::abs(std::log((e - prev.output_seconds) /
+                                               (input_seconds_ - prev.input_seconds) / pairing_.pace)));
+    }
+
+    const BeatMap& pairing_;
+    const std::vector<double>& steps_in_;
+    const std::vector<double>& beats_;
+    double input_seconds_, output_seconds_, lo_, hi_;
+    double best_dev_ = std::numeric_limits<double>::infinity();
+};
+
+std::vector<double> inside(const std::vector<double>& times, double end) {
+    std::vector<double> kept;
+    for (double t : times)
+        if (t > 0 && t < end) kept.push_back(t);
+    return kept;
+}
+
+}  // namespace
+
+BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
+                      double input_seconds, double output_seconds, double base_rate,
+                      const BeatMapParams& params) {
+    BeatMap out;
+    const double fit_end = output_seconds > 0 ? output_seconds : base_rate * input_seconds;
+    out.map = TimeMap::from_durations(input_seconds, fit_end);
+    const std::vector<double> steps_in = inside(footfalls, input_seconds);
+    const std::vector<double> beats = inside(beat_times, fit_end);
+    if (steps_in.size() < 2) {
+        out.why = "the motion has fewer than two footfalls";
+        return out;
+    }
+    if (beats.size() < 2) {
+        out.why = "the soundtrack has fewer than two beats";
+        return out;
+    }
+    out.step_seconds = median_spacing(steps_in);
+    out.beat_seconds = median_spacing(beats);
+    choose_pairing(out, base_rate);
+    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, base_rate / params.max_pace,
+                       base_rate * params.max_pace);
+    if (!search.in_range(out.pace)) {
         char buf[256];
         std::snprintf(buf, sizeof buf,
                       "steps every %.3f s against beats every %.3f s would change the pace by "
@@ -64,65 +162,16 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
         out.why = buf;
         return out;
     }
-
-    // Every start (one of the first footfalls on any beat the head's pace allows) is tried; the
-    // chain that anchors the most footfalls wins, then the one whose pace strays least.
-    std::vector<TimePoint> anchors;
-    double end = 0.0;
-    double best_dev = std::numeric_limits<double>::infinity();
-    for (std::size_t i0 = 0; i0 < std::min(params.max_lead_steps, steps_in.size()); ++i0)
-        for (std::size_t j0 = 0; j0 < beats.size(); ++j0) {
-            if (!in_range(beats[j0] / steps_in[i0])) continue;
-            std::vector<TimePoint> chain{{steps_in[i0], beats[j0]}};
-            for (std::size_t i = i0 + out.steps, j = j0 + out.beats; i < steps_in.size() && j < beats.size();
-                 i += out.steps, j += out.beats) {
-                const TimePoint& p = chain.back();
-                if (!in_range((beats[j] - p.output_seconds) / (steps_in[i] - p.input_seconds))) break;
-                chain.push_back({steps_in[i], beats[j]});
-            }
-            double e = 0.0;
-            if (output_seconds > 0) {
-                // The tail to the pinned end must keep within the range too.
-                auto tail_rate = [&] {
-                    return (output_seconds - chain.back().output_seconds) /
-                           (input_seconds - chain.back().input_seconds);
-                };
-                while (chain.size() > 1 && !in_range(tail_rate())) chain.pop_back();
-                if (!in_range(tail_rate())) continue;
-                e = output_seconds;
-            } else {
-                const std::size_t k = chain.size();
-                const double last_rate = k > 1 ? (chain[k - 1].output_seconds - chain[k - 2].output_seconds) /
-                                                     (chain[k - 1].input_seconds - chain[k - 2].input_seconds)
-                                               : out.pace;
-                e = chain.back().output_seconds + last_rate * (input_seconds - chain.back().input_seconds);
-            }
-            double dev = 0.0;
-            TimePoint prev{0.0, 0.0};
-            for (const TimePoint& p : chain) {
-                dev = std::max(dev, std::abs(std::log((p.output_seconds - prev.output_seconds) /
-                                                      (p.input_seconds - prev.input_seconds) / out.pace)));
-                prev = p;
-            }
-            dev = std::max(dev, std::abs(std::log((e - prev.output_seconds) /
-                                                  (input_seconds - prev.input_seconds) / out.pace)));
-            const bool better =
-                chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev);
-            if (better) {
-                anchors = chain;
-                best_dev = dev;
-                end = e;
-            }
-        }
-    if (anchors.empty()) {
+    search.run(params.max_lead_steps);
+    if (search.anchors.empty()) {
         out.why = output_seconds > 0
                       ? "no placement of the footfalls on the beats meets the soundtrack's start and "
                         "end within the pace range"
                       : "no beat near the first footfalls fits the pace range from the start";
         return out;
     }
-    out.anchors = anchors;
-    out.map = TimeMap::from_points(anchors, input_seconds, end);
+    out.anchors = search.anchors;
+    out.map = TimeMap::from_points(search.anchors, input_seconds, search.end);
     out.placed = true;
     return out;
 }

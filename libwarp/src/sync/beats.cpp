@@ -51,32 +51,38 @@ Beats track_beats(const Track& audio, const BeatParams& params) {
     return track_beats(compute_features(audio, onset_feature_params(params.hop_seconds)), params);
 }
 
-Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
-    Beats beats;
-    const std::vector<double> o = onset_strength(frames);
-    const std::size_t n = o.size();
-    if (n < 4) return beats;
-    const double hop = frames.hop_seconds;  // the soundtrack's duration / (n - 1)
+namespace {
 
-    // Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored together
-    // with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats
-    // (snare on 2 and 4) then still gives its beat, not half the tempo, because the double of
-    // the beat is the bar's own strong lag.
-    const auto lo =
-        std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
-    const auto hi = std::min(n / 2, static_cast<std::size_t>(std::ceil(60.0 / params.min_bpm / hop)));
-    if (hi <= lo + 1) return beats;
-    double r0 = 0.0;
-    for (double v : o) r0 += v * v;
-    r0 /= static_cast<double>(n);
-    if (!(r0 > 0)) return beats;
-    const std::size_t top = std::min(n - 1, 2 * hi + 2);
+// Unbiased autocorrelation of o over [lo - 1, top], normalised by the lag-0 value r0.
+std::vector<double> autocorrelation(const std::vector<double>& o, std::size_t lo, std::size_t hi,
+                                    std::size_t top, double r0) {
+    const std::size_t n = o.size();
     std::vector<double> r(std::max(hi + 2, top + 1), 0.0);
     for (std::size_t lag = lo - 1; lag <= top; ++lag) {
         double s = 0.0;
         for (std::size_t k = 0; k + lag < n; ++k) s += o[k] * o[k + lag];
         r[lag] = s / static_cast<double>(n - lag) / r0;
     }
+    return r;
+}
+
+// Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored together
+// with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats
+// (snare on 2 and 4) then still gives its beat, not half the tempo, because the double of
+// the beat is the bar's own strong lag. Sets beats' tempo fields and returns the period in
+// frames, or 0 where no tempo stands out.
+double estimate_period(Beats& beats, const std::vector<double>& o, double hop, const BeatParams& params) {
+    const std::size_t n = o.size();
+    const auto lo =
+        std::max<std::size_t>(2, static_cast<std::size_t>(std::floor(60.0 / params.max_bpm / hop)));
+    const auto hi = std::min(n / 2, static_cast<std::size_t>(std::ceil(60.0 / params.min_bpm / hop)));
+    if (hi <= lo + 1) return 0.0;
+    double r0 = 0.0;
+    for (double v : o) r0 += v * v;
+    r0 /= static_cast<double>(n);
+    if (!(r0 > 0)) return 0.0;
+    const std::size_t top = std::min(n - 1, 2 * hi + 2);
+    const std::vector<double> r = autocorrelation(o, lo, hi, top, r0);
     const double prior_lag = 60.0 / params.prior_bpm / hop;
     std::size_t best = 0;
     double best_score = -std::numeric_limits<double>::infinity();
@@ -91,46 +97,62 @@ Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
             best = lag;
         }
     }
-    if (best == 0 || !(r[best] > 0.1)) return beats;
+    if (best == 0 || !(r[best] > 0.1)) return 0.0;
     double period = static_cast<double>(best);
     const double den = r[best - 1] - 2 * r[best] + r[best + 1];
     if (den < 0) period += std::clamp(0.5 * (r[best - 1] - r[best + 1]) / den, -0.5, 0.5);
     beats.tempo_strength = std::clamp(r[best], 0.0, 1.0);
     beats.period_seconds = period * hop;
     beats.bpm = 60.0 / beats.period_seconds;
+    return period;
+}
 
-    // Dynamic programming: score(t) = o(t) + max over p in [t - 2P, t - P/2] of
-    // score(p) - alpha log^2((t - p) / P).
-    std::vector<double> score(n);
-    std::vector<long> from(n, -1);
+// Dynamic programming: score(t) = o(t) + max over p in [t - 2P, t - P/2] of
+// score(p) - alpha log^2((t - p) / P); from[t] is the p chosen (-1: none).
+struct BeatPath {
+    std::vector<double> score;
+    std::vector<long> from;
+};
+
+BeatPath beat_path(const std::vector<double>& o, double period, double tightness) {
+    const std::size_t n = o.size();
+    BeatPath path{std::vector<double>(n), std::vector<long>(n, -1)};
     const auto pmin = static_cast<long>(std::floor(period / 2)),
                pmax = static_cast<long>(std::ceil(2 * period));
     std::vector<double> penalty(static_cast<std::size_t>(pmax + 1), 0.0);
     for (long d = std::max(1L, pmin); d <= pmax; ++d) {
         const double l = std::log(static_cast<double>(d) / period);
-        penalty[static_cast<std::size_t>(d)] = params.tightness * l * l;
+        penalty[static_cast<std::size_t>(d)] = tightness * l * l;
     }
     for (std::size_t t = 0; t < n; ++t) {
         double bestp = -std::numeric_limits<double>::infinity();
         long arg = -1;
         for (long d = std::max(1L, pmin); d <= pmax && d <= static_cast<long>(t); ++d) {
-            const double v = score[t - static_cast<std::size_t>(d)] - penalty[static_cast<std::size_t>(d)];
+            const double v =
+                path.score[t - static_cast<std::size_t>(d)] - penalty[static_cast<std::size_t>(d)];
             if (v > bestp) {
                 bestp = v;
                 arg = static_cast<long>(t) - d;
             }
         }
-        score[t] = o[t] + (arg >= 0 ? std::max(0.0, bestp) : 0.0);
-        from[t] = arg >= 0 && bestp > 0 ? arg : -1;
+        path.score[t] = o[t] + (arg >= 0 ? std::max(0.0, bestp) : 0.0);
+        path.from[t] = arg >= 0 && bestp > 0 ? arg : -1;
     }
-    // The path ends at the best score within the last period.
+    return path;
+}
+
+// The beat times in seconds: the path back from the best score within the last period, each
+// beat at the envelope's parabolic peak.
+std::vector<double> beat_times(const std::vector<double>& o, const BeatPath& path, double period,
+                               double hop) {
+    const std::size_t n = o.size();
     const std::size_t tail =
         n > static_cast<std::size_t>(period) + 1 ? n - static_cast<std::size_t>(period) - 1 : 0;
-    long t = static_cast<long>(std::max_element(score.begin() + static_cast<long>(tail), score.end()) -
-                               score.begin());
+    long t =
+        static_cast<long>(std::max_element(path.score.begin() + static_cast<long>(tail), path.score.end()) -
+                          path.score.begin());
     std::vector<double> times;
     while (t >= 0) {
-        // Sub-frame: the peak of the envelope at the beat, parabolically.
         double x = static_cast<double>(t);
         const auto u = static_cast<std::size_t>(t);
         if (u > 0 && u + 1 < n) {
@@ -138,10 +160,22 @@ Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
             if (b >= a && b >= c && a - 2 * b + c < 0) x += parabola_vertex_offset(a, b, c);
         }
         times.push_back(x * hop);
-        t = from[static_cast<std::size_t>(t)];
+        t = path.from[static_cast<std::size_t>(t)];
     }
     std::reverse(times.begin(), times.end());
-    beats.times = std::move(times);
+    return times;
+}
+
+}  // namespace
+
+Beats track_beats(const FeatureFrames& frames, const BeatParams& params) {
+    Beats beats;
+    const std::vector<double> o = onset_strength(frames);
+    if (o.size() < 4) return beats;
+    const double hop = frames.hop_seconds;  // the soundtrack's duration / (n - 1)
+    const double period = estimate_period(beats, o, hop, params);
+    if (period == 0.0) return beats;
+    beats.times = beat_times(o, beat_path(o, period, params.tightness), period, hop);
     return beats;
 }
 

@@ -122,13 +122,11 @@ void keep_front(warp::Track& t, std::size_t n) {
         if (ch.size() > n) ch.resize(n);
 }
 
-}  // namespace
-
-DecodedAudio decode_audio(const std::string& path, int stream_index) {
-    ff::InputFormat fmt = open_input(path);
+// The audio stream to decode (the best one for stream_index < 0); every other is discarded.
+int pick_audio_stream(AVFormatContext* fmt, const std::string& path, int stream_index) {
     int idx = stream_index;
     if (stream_index < 0) {
-        idx = av_find_best_stream(fmt.get(), AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0);
+        idx = av_find_best_stream(fmt, AVMEDIA_TYPE_AUDIO, -1, -1, nullptr, 0);
         if (idx < 0) throw Error(path + ": no audio stream");
     } else if (static_cast<unsigned>(stream_index) >= fmt->nb_streams) {
         throw Error(path + ": no stream " + std::to_string(stream_index) + " (the file has " +
@@ -139,11 +137,10 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
     }
     for (unsigned i = 0; i < fmt->nb_streams; ++i)
         if (static_cast<int>(i) != idx) fmt->streams[i]->discard = AVDISCARD_ALL;
-    AVStream* st = fmt->streams[idx];
+    return idx;
+}
 
-    const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
-    if (!codec)
-        throw Error(path + ": no decoder for audio codec '" + avcodec_get_name(st->codecpar->codec_id) + "'");
+ff::CodecContext open_decoder(const AVCodec* codec, const AVStream* st, const std::string& path, int idx) {
     ff::CodecContext dec(avcodec_alloc_context3(codec));
     if (!dec) throw Error(path + ": out of memory allocating a decoder");
     ff::check(avcodec_parameters_to_context(dec.get(), st->codecpar), path, "bad audio parameters");
@@ -154,21 +151,21 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
     if (dec->sample_rate <= 0 || dec->ch_layout.nb_channels <= 0)
         throw Error(path + ": audio stream " + std::to_string(idx) +
                     " states no sample rate or channel count");
+    return dec;
+}
 
-    DecodedAudio result;
-    result.codec = codec->name;
-    result.container = fmt->iformat->name;
-    result.start_time = ff::seconds(st->start_time, st->time_base, 0.0);
-    const int rate = dec->sample_rate;
-    Converter conv(path, dec->ch_layout, rate, result.track);
-
+// Reads every packet of stream idx through the decoder into the converter; returns the first
+// decoded frame's pts (AV_NOPTS_VALUE if it had none). Throws if the stream has no data.
+int64_t decode_all(AVFormatContext* fmt, AVCodecContext* dec, Converter& conv, const std::string& path,
+                   int idx) {
+    const AVStream* st = fmt->streams[idx];
     ff::Packet pkt = ff::make_packet(path);
     ff::Frame frame = ff::make_frame(path);
     int64_t first_pts = AV_NOPTS_VALUE;
     bool any_frame = false;
     auto receive_all = [&] {
         for (;;) {
-            int r = avcodec_receive_frame(dec.get(), frame.get());
+            int r = avcodec_receive_frame(dec, frame.get());
             if (r == AVERROR(EAGAIN) || r == AVERROR_EOF) return;
             ff::check(r, path, "corrupt audio data");
             if (!any_frame) first_pts = frame->pts;
@@ -178,7 +175,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
         }
     };
     for (;;) {
-        int r = av_read_frame(fmt.get(), pkt.get());
+        int r = av_read_frame(fmt, pkt.get());
         if (r == AVERROR_EOF) break;
         ff::check(r, path, "read error");
         if (pkt->stream_index == idx) {
@@ -187,7 +184,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
                 av_packet_unref(pkt.get());
                 throw Error(path + ": corrupt or truncated audio data at " + std::to_string(at) + " s");
             }
-            r = avcodec_send_packet(dec.get(), pkt.get());
+            r = avcodec_send_packet(dec, pkt.get());
             av_packet_unref(pkt.get());
             ff::check(r, path, "corrupt audio data");
             receive_all();
@@ -195,11 +192,17 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
             av_packet_unref(pkt.get());
         }
     }
-    ff::check(avcodec_send_packet(dec.get(), nullptr), path, "cannot flush the decoder");
+    ff::check(avcodec_send_packet(dec, nullptr), path, "cannot flush the decoder");
     receive_all();
     conv.drain();
     if (!any_frame) throw Error(path + ": audio stream " + std::to_string(idx) + " has no data");
+    return first_pts;
+}
 
+// Cuts the decoded track to what the file states: priming before the start time, padding
+// after the stated duration; sets the result's stream duration.
+void trim_to_stated(DecodedAudio& result, const AVFormatContext* fmt, const AVStream* st, int64_t first_pts,
+                    int rate, const std::string& path) {
     warp::Track& track = result.track;
     // Priming the demuxer did not flag for skipping shows as samples before the start time.
     int64_t start_ts = st->start_time == AV_NOPTS_VALUE ? 0 : st->start_time;
@@ -209,10 +212,10 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
     }
 
     double stated = stream_seconds(st);
-    if (stated <= 0.0 && container_seconds(fmt.get()) > 0.0)
-        stated = container_seconds(fmt.get()) - std::max(0.0, result.start_time);
+    if (stated <= 0.0 && container_seconds(fmt) > 0.0)
+        stated = container_seconds(fmt) - std::max(0.0, result.start_time);
     result.stream_duration = stated > 0.0 ? stated : 0.0;
-    if (stated > 0.0 && durations_are_stated(fmt.get())) {
+    if (stated > 0.0 && durations_are_stated(fmt)) {
         auto want = static_cast<std::size_t>(std::llround(stated * rate));
         double missing = stated - track.seconds();
         // A truncated file decodes short without any error from FFmpeg; half a file is not
@@ -227,6 +230,28 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
             track.frames() < want && missing < 0.01)
             for (auto& ch : track.channels) ch.resize(want, 0.0f);
     }
+}
+
+}  // namespace
+
+DecodedAudio decode_audio(const std::string& path, int stream_index) {
+    ff::InputFormat fmt = open_input(path);
+    const int idx = pick_audio_stream(fmt.get(), path, stream_index);
+    AVStream* st = fmt->streams[idx];
+
+    const AVCodec* codec = avcodec_find_decoder(st->codecpar->codec_id);
+    if (!codec)
+        throw Error(path + ": no decoder for audio codec '" + avcodec_get_name(st->codecpar->codec_id) + "'");
+    ff::CodecContext dec = open_decoder(codec, st, path, idx);
+
+    DecodedAudio result;
+    result.codec = codec->name;
+    result.container = fmt->iformat->name;
+    result.start_time = ff::seconds(st->start_time, st->time_base, 0.0);
+    const int rate = dec->sample_rate;
+    Converter conv(path, dec->ch_layout, rate, result.track);
+    const int64_t first_pts = decode_all(fmt.get(), dec.get(), conv, path, idx);
+    trim_to_stated(result, fmt.get(), st, first_pts, rate, path);
     return result;
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -165,6 +166,235 @@ struct JoinCost final : JoinCostModel {
     }
 };
 
+std::size_t frames_of(double seconds, double rate) {
+    return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(seconds * rate)));
+}
+
+// The analysis' lengths in frames at the full rate, and in the 4x decimated copy (suffix d).
+struct SearchFrames {
+    static constexpr std::size_t D = 4;  // decimation of the coarse copy
+    std::size_t lo, hi;                  // lags searched
+    std::size_t h;                       // match half-width
+    std::size_t short_lo, clean_lo;      // see short_lag_seconds, clean_lag_seconds
+    std::size_t noise_lo, noise_hi;      // noise-like window lengths
+    std::size_t radius;                  // jump radius
+    // Lags from main_lo up are searched everywhere; shorter ones (down to lo) only where the
+    // signal is clean (see clean_lag_seconds).
+    std::size_t main_lo;
+    std::size_t hd, lod, hid, lod_short;
+
+    SearchFrames(const AudioAnalysisParams& params, double rate) {
+        lo = frames_of(params.min_seconds, rate);
+        hi = std::max(lo + 1, frames_of(params.max_seconds, rate));
+        h = frames_of(params.match_seconds, rate);
+        short_lo = frames_of(params.short_lag_seconds, rate);
+        clean_lo = frames_of(params.clean_lag_seconds, rate);
+        noise_lo = frames_of(params.noise_min_seconds, rate);
+        noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds, rate));
+        radius = frames_of(params.jump_radius_seconds, rate);
+        main_lo = std::max(lo, clean_lo);
+        hd = std::max<std::size_t>(2, h / D);
+        lod = std::max<std::size_t>(1, main_lo / D);
+        hid = hi / D;
+        lod_short = std::max<std::size_t>(2, lo / D);
+    }
+};
+
+// The mono mix decimated 4x (each value the mean of four), where the period is found cheaply.
+Scratch<float> decimated(const Scratch<double>& mono, std::size_t n) {
+    constexpr std::size_t D = SearchFrames::D;
+    Scratch<float> dec(n / D);
+    for (std::size_t i = 0; i < dec.size(); ++i)
+        dec[i] =
+            static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
+    return dec;
+}
+
+// The lag in [main_lo, hi] at which the signal around a frame best repeats: the shortest lag
+// whose similarity is close to the best one (the period, not one of its multiples). Found on the
+// decimated copy, refined at the full rate.
+class PeriodSearch {
+public:
+    using Found = std::pair<std::size_t, double>;  // lag (0: none), similarity
+
+    PeriodSearch(const Similarity& full, const Similarity& coarse, const SearchFrames& f,
+                 const AudioAnalysisParams& params)
+        : full_(full), coarse_(coarse), f_(f), params_(params) {}
+
+    // `predicted`: the previous window's lag (0: none), tried first.
+    Found search(std::size_t a, std::size_t predicted) {
+        if (predicted) {
+            const std::size_t floor = predicted >= f_.main_lo ? f_.main_lo : f_.lo;
+            const auto [best, best_s] =
+                best_full_lag(a, std::max(floor, predicted - std::min(predicted, std::size_t{3})),
+                              std::min(f_.hi, predicted + 3));
+            if (best_s >= (best < f_.main_lo ? std::max(0.97, params_.clean_lag_similarity) : 0.97))
+                return {best, best_s};
+        }
+        const std::size_t ad = a / SearchFrames::D;
+        if (ad < f_.hd || ad + f_.hid + f_.hd > coarse_.size()) return {0, 0.0};
+        scores_.assign(f_.hid + 2, -2.0);
+        top_ = -2.0;
+        if (f_.lod <= f_.hid)
+            coarse_.ncc_range(&scores_[f_.lod], ad, ad + f_.lod, f_.hid - f_.lod + 1, f_.hd);
+        for (std::size_t L = f_.lod; L <= f_.hid; ++L) top_ = std::max(top_, scores_[L]);
+        if (top_ < params_.periodic_similarity) return {0, top_};
+        auto found = refine_first_peak(a, f_.lod);
+        // A very short lag is a period only of something clean (a high tone, a chirp); in a
+        // drum's decay it is a fraction of a low period that happens to correlate.
+        if (found.first < f_.short_lo && found.second < params_.short_lag_similarity &&
+            f_.short_lo / SearchFrames::D < f_.hid)
+            found = refine_first_peak(a, std::max(f_.lod, f_.short_lo / SearchFrames::D));
+        if (found.second >= params_.clean_lag_similarity && f_.lod_short < f_.lod) {
+            if (const std::optional<Found> clean = clean_short_lag(a, ad)) return *clean;
+        }
+        return found;
+    }
+
+private:
+    // The lag in [from, to] most similar at the full rate (the first of equals), and its similarity.
+    Found best_full_lag(std::size_t a, std::size_t from, std::size_t to) {
+        std::size_t best = 0;
+        double best_s = -2.0;
+        if (from > to) return {best, best_s};
+        sims_.resize(to - from + 1);
+        full_.ncc_range(sims_.data(), a, a + from, sims_.size(), f_.h);
+        for (std::size_t L = from; L <= to; ++L)
+            if (sims_[L - from] > best_s) {
+                best_s = sims_[L - from];
+                best = L;
+            }
+        return {best, best_s};
+    }
+
+    // The first coarse peak from `from` within reach of the best, refined at the full rate.
+    Found refine_first_peak(std::size_t a, std::size_t from) {
+        std::size_t pick = 0;
+        for (std::size_t L = from; L <= f_.hid; ++L) {
+            const bool peak =
+                (L == from || scores_[L] >= scores_[L - 1]) && (L == f_.hid || scores_[L] >= scores_[L + 1]);
+            if (peak && scores_[L] >= top_ - 0.04) {
+                pick = L;
+                break;
+            }
+        }
+        constexpr std::size_t D = SearchFrames::D;
+        const std::size_t c = pick * D;
+        return best_full_lag(a, std::max(f_.main_lo, c > D + 2 ? c - D - 2 : 0), std::min(f_.hi, c + D + 2));
+    }
+
+    // Where it repeats near perfectly (a clean chirp), a few periods under main_lo: shorter
+    // repeats step a chirp's frequency back less (the step is proportional to the length).
+    // None when the first short peak is not clean enough.
+    std::optional<Found> clean_short_lag(std::size_t a, std::size_t ad) {
+        constexpr std::size_t D = SearchFrames::D;
+        coarse_.ncc_range(&scores_[f_.lod_short - 1], ad, ad + f_.lod_short - 1, f_.lod - f_.lod_short + 1,
+                          f_.hd);
+        for (std::size_t L = f_.lod_short; L < f_.lod; ++L) {
+            if (!(scores_[L] >= scores_[L - 1] && scores_[L] >= scores_[L + 1] && scores_[L] >= 0.5))
+                continue;
+            const auto [best, best_s] =
+                best_full_lag(a, std::max(f_.lo, L * D - D - 2), std::min(f_.main_lo - 1, L * D + D + 2));
+            if (best_s >= params_.clean_lag_similarity) return Found{best, best_s};
+            break;
+        }
+        return std::nullopt;
+    }
+
+    const Similarity& full_;
+    const Similarity& coarse_;
+    const SearchFrames& f_;
+    const AudioAnalysisParams& params_;
+    std::vector<double> scores_, sims_;  // coarse similarity per decimated lag; full-rate per lag
+    double top_ = -2.0;                  // the best coarse similarity of the current search
+};
+
+// Onsets first: each gets a protected stretch centred on it, which becomes one window, so
+// the planner (which pins protected windows centred on where the map sends them) lands
+// the onset itself on the map. Overlapping stretches are merged.
+std::vector<std::pair<std::size_t, std::size_t>> onset_zones(const std::vector<std::size_t>& onsets,
+                                                             std::size_t guard, std::size_t n) {
+    std::vector<std::pair<std::size_t, std::size_t>> zones;
+    for (std::size_t onset : onsets) {
+        const std::size_t from = onset > guard ? onset - guard : 0, to = std::min(n, onset + guard);
+        if (!zones.empty() && from <= zones.back().second)
+            zones.back().second = to;
+        else
+            zones.push_back({from, to});
+    }
+    return zones;
+}
+
+// The window bounds, found left to right, and the similarity of each window's start with its
+// end (-1 = protected).
+struct WindowBounds {
+    std::vector<std::size_t> bounds{0};
+    std::vector<double> similarity;
+};
+
+WindowBounds place_bounds(PeriodSearch& periods, const Similarity& full,
+                          const std::vector<std::pair<std::size_t, std::size_t>>& zones,
+                          const SearchFrames& f, std::size_t n) {
+    WindowBounds w;
+    Lcg rng;
+    std::size_t a = std::min(n, std::max(f.noise_lo, f.h));
+    std::size_t predicted = 0, zone = 0;
+    while (zone < zones.size() && zones[zone].second <= a) ++zone;
+    if (zone < zones.size() && zones[zone].first < a) a = zones[zone++].second;
+    while (a < n) {
+        w.bounds.push_back(a);
+        if (a + f.hi + f.h > n) break;
+        auto [lag, s] = periods.search(a, predicted);
+        if (lag == 0) {
+            lag = f.noise_lo +
+                  static_cast<std::size_t>(rng.uniform() * static_cast<double>(f.noise_hi - f.noise_lo));
+            if (a + lag + f.h > n) break;
+            s = full.ncc(a, a + lag, f.h);
+            predicted = 0;
+        } else {
+            predicted = lag;
+        }
+        if (zone < zones.size() && a + lag > zones[zone].first) {
+            // Stop at the protected stretch, make it one window, and go on after it.
+            if (zones[zone].first > a) {
+                w.similarity.push_back(0.0);
+                w.bounds.push_back(zones[zone].first);
+            }
+            w.similarity.push_back(-1.0);
+            a = zones[zone++].second;
+            predicted = 0;
+            continue;
+        }
+        w.similarity.push_back(s);
+        a += lag;
+    }
+    if (w.bounds.back() != n) w.bounds.push_back(n);
+    return w;
+}
+
+// A window may be repeated or dropped at the price of how unlike its end is to its start.
+std::vector<double> window_costs(std::size_t windows, const std::vector<double>& similarity) {
+    std::vector<double> cost(windows, 0.9);
+    for (std::size_t j = 1; j < windows && j - 1 < similarity.size(); ++j)
+        cost[j] = similarity[j - 1] < -0.5 ? 1.0 : std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
+    return cost;
+}
+
+PlannerParams audio_planner_params(const AudioAnalysisParams& params, double rate, std::size_t radius,
+                                   std::shared_ptr<const JoinCostModel> join) {
+    PlannerParams planner;
+    planner.jump_radius = radius;
+    planner.recovery_frames = frames_of(params.recovery_seconds, rate);
+    planner.choice_frames = frames_of(params.choice_seconds, rate);
+    planner.choice_wide_frames = frames_of(params.choice_wide_seconds, rate);
+    planner.choice_cheap_cost = params.choice_cheap_cost;
+    planner.shift_frames = frames_of(params.shift_seconds, rate);
+    planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds, rate);
+    planner.join_cost = std::move(join);
+    planner.subsample_joins = params.subsample_joins;
+    return planner;
+}
+
 }  // namespace
 
 Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
@@ -179,17 +409,7 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
         return result;
     }
     const double rate = track.rate;
-    const auto frames_of = [&](double s) {
-        return std::max<std::size_t>(2, static_cast<std::size_t>(std::lround(s * rate)));
-    };
-    const std::size_t lo = frames_of(params.min_seconds),
-                      hi = std::max(lo + 1, frames_of(params.max_seconds));
-    const std::size_t h = frames_of(params.match_seconds);
-    const std::size_t short_lo = frames_of(params.short_lag_seconds);
-    const std::size_t clean_lo = frames_of(params.clean_lag_seconds);
-    const std::size_t noise_lo = frames_of(params.noise_min_seconds);
-    const std::size_t noise_hi = std::max(noise_lo, frames_of(params.noise_max_seconds));
-    const std::size_t radius = frames_of(params.jump_radius_seconds);
+    const SearchFrames f(params, rate);
 
     Scratch<double> mono;
     Scratch<float> mono_float;
@@ -197,155 +417,17 @@ Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
     // The planner's join cost and the partition search read the same float copy and prefix sums.
     auto join = std::make_shared<JoinCost>(std::move(mono_float));
     const Similarity full(join->x, join->sq);
-    // A 4x decimated copy finds the period cheaply; the full rate refines it.
-    constexpr std::size_t D = 4;
-    Scratch<float> dec(n / D);
-    for (std::size_t i = 0; i < dec.size(); ++i)
-        dec[i] =
-            static_cast<float>(0.25 * (mono[D * i] + mono[D * i + 1] + mono[D * i + 2] + mono[D * i + 3]));
+    const Scratch<float> dec = decimated(mono, n);
     const PrefixEnergy dec_sq(dec);
     const Similarity coarse(dec, dec_sq);
-    // Lags from main_lo up are searched everywhere; shorter ones (down to lo) only where the
-    // signal is clean (see clean_lag_seconds).
-    const std::size_t main_lo = std::max(lo, clean_lo);
-    const std::size_t hd = std::max<std::size_t>(2, h / D), lod = std::max<std::size_t>(1, main_lo / D),
-                      hid = hi / D;
-    const std::size_t lod_short = std::max<std::size_t>(2, lo / D);
+    PeriodSearch periods(full, coarse, f, params);
 
-    // The lag in [main_lo, hi] at which the signal around a best repeats: the shortest lag whose
-    // similarity is close to the best one (the period, not one of its multiples).
-    std::vector<double> scores, sims;
-    // The lag in [from, to] most similar at the full rate (the first of equals), and its similarity.
-    auto best_full_lag = [&](std::size_t a, std::size_t from,
-                             std::size_t to) -> std::pair<std::size_t, double> {
-        std::size_t best = 0;
-        double best_s = -2.0;
-        if (from > to) return {best, best_s};
-        sims.resize(to - from + 1);
-        full.ncc_range(sims.data(), a, a + from, sims.size(), h);
-        for (std::size_t L = from; L <= to; ++L)
-            if (sims[L - from] > best_s) {
-                best_s = sims[L - from];
-                best = L;
-            }
-        return {best, best_s};
-    };
-    auto search = [&](std::size_t a, std::size_t predicted) -> std::pair<std::size_t, double> {
-        if (predicted) {
-            const std::size_t floor = predicted >= main_lo ? main_lo : lo;
-            const auto [best, best_s] =
-                best_full_lag(a, std::max(floor, predicted - std::min(predicted, std::size_t{3})),
-                              std::min(hi, predicted + 3));
-            if (best_s >= (best < main_lo ? std::max(0.97, params.clean_lag_similarity) : 0.97))
-                return {best, best_s};
-        }
-        const std::size_t ad = a / D;
-        if (ad < hd || ad + hid + hd > dec.size()) return {0, 0.0};
-        scores.assign(hid + 2, -2.0);
-        double top = -2.0;
-        if (lod <= hid) coarse.ncc_range(&scores[lod], ad, ad + lod, hid - lod + 1, hd);
-        for (std::size_t L = lod; L <= hid; ++L) top = std::max(top, scores[L]);
-        if (top < params.periodic_similarity) return {0, top};
-        // The first peak from `from` within reach of the best, refined at the full rate.
-        auto refine_first_peak = [&](std::size_t from) -> std::pair<std::size_t, double> {
-            std::size_t pick = 0;
-            for (std::size_t L = from; L <= hid; ++L) {
-                const bool peak =
-                    (L == from || scores[L] >= scores[L - 1]) && (L == hid || scores[L] >= scores[L + 1]);
-                if (peak && scores[L] >= top - 0.04) {
-                    pick = L;
-                    break;
-                }
-            }
-            const std::size_t c = pick * D;
-            return best_full_lag(a, std::max(main_lo, c > D + 2 ? c - D - 2 : 0), std::min(hi, c + D + 2));
-        };
-        auto found = refine_first_peak(lod);
-        // A very short lag is a period only of something clean (a high tone, a chirp); in a
-        // drum's decay it is a fraction of a low period that happens to correlate.
-        if (found.first < short_lo && found.second < params.short_lag_similarity && short_lo / D < hid)
-            found = refine_first_peak(std::max(lod, short_lo / D));
-        // Where it repeats near perfectly (a clean chirp), a few periods under main_lo: shorter
-        // repeats step a chirp's frequency back less (the step is proportional to the length).
-        if (found.second >= params.clean_lag_similarity && lod_short < lod) {
-            coarse.ncc_range(&scores[lod_short - 1], ad, ad + lod_short - 1, lod - lod_short + 1, hd);
-            for (std::size_t L = lod_short; L < lod; ++L) {
-                if (!(scores[L] >= scores[L - 1] && scores[L] >= scores[L + 1] && scores[L] >= 0.5)) continue;
-                const auto [best, best_s] =
-                    best_full_lag(a, std::max(lo, L * D - D - 2), std::min(main_lo - 1, L * D + D + 2));
-                if (best_s >= params.clean_lag_similarity) return {best, best_s};
-                break;
-            }
-        }
-        return found;
-    };
-
-    // Onsets first: each gets a protected stretch centred on it, which becomes one window, so
-    // the planner (which pins protected windows centred on where the map sends them) lands
-    // the onset itself on the map.
     result.onsets = detect_onsets(mono.data(), n, rate, params.onset);
-    const std::size_t guard = radius + frames_of(params.onset_guard_seconds);
-    std::vector<std::pair<std::size_t, std::size_t>> zones;
-    for (std::size_t onset : result.onsets) {
-        const std::size_t from = onset > guard ? onset - guard : 0, to = std::min(n, onset + guard);
-        if (!zones.empty() && from <= zones.back().second)
-            zones.back().second = to;
-        else
-            zones.push_back({from, to});
-    }
-
-    std::vector<std::size_t> bounds{0};
-    std::vector<double> similarity;  // of each window's start with its end; -1 = protected
-    Lcg rng;
-    std::size_t a = std::min(n, std::max(noise_lo, h));
-    std::size_t predicted = 0, zone = 0;
-    while (zone < zones.size() && zones[zone].second <= a) ++zone;
-    if (zone < zones.size() && zones[zone].first < a) a = zones[zone++].second;
-    while (a < n) {
-        bounds.push_back(a);
-        if (a + hi + h > n) break;
-        auto [lag, s] = search(a, predicted);
-        if (lag == 0) {
-            lag =
-                noise_lo + static_cast<std::size_t>(rng.uniform() * static_cast<double>(noise_hi - noise_lo));
-            if (a + lag + h > n) break;
-            s = full.ncc(a, a + lag, h);
-            predicted = 0;
-        } else {
-            predicted = lag;
-        }
-        if (zone < zones.size() && a + lag > zones[zone].first) {
-            // Stop at the protected stretch, make it one window, and go on after it.
-            if (zones[zone].first > a) {
-                similarity.push_back(0.0);
-                bounds.push_back(zones[zone].first);
-            }
-            similarity.push_back(-1.0);
-            a = zones[zone++].second;
-            predicted = 0;
-            continue;
-        }
-        similarity.push_back(s);
-        a += lag;
-    }
-    if (bounds.back() != n) bounds.push_back(n);
-    result.partition = make_partition_from_bounds(std::move(bounds), h);
-    const Partition& p = result.partition;
-    const std::size_t J = p.window_count();
-
-    // A window may be repeated or dropped at the price of how unlike its end is to its start.
-    result.cost.assign(J, 0.9);
-    for (std::size_t j = 1; j < J && j - 1 < similarity.size(); ++j)
-        result.cost[j] = similarity[j - 1] < -0.5 ? 1.0 : std::clamp(1.0 - similarity[j - 1], 0.0, 0.9);
-    result.planner.jump_radius = radius;
-    result.planner.recovery_frames = frames_of(params.recovery_seconds);
-    result.planner.choice_frames = frames_of(params.choice_seconds);
-    result.planner.choice_wide_frames = frames_of(params.choice_wide_seconds);
-    result.planner.choice_cheap_cost = params.choice_cheap_cost;
-    result.planner.shift_frames = frames_of(params.shift_seconds);
-    result.planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds);
-    result.planner.join_cost = std::move(join);
-    result.planner.subsample_joins = params.subsample_joins;
+    const std::size_t guard = f.radius + frames_of(params.onset_guard_seconds, rate);
+    WindowBounds w = place_bounds(periods, full, onset_zones(result.onsets, guard, n), f, n);
+    result.partition = make_partition_from_bounds(std::move(w.bounds), f.h);
+    result.cost = window_costs(result.partition.window_count(), w.similarity);
+    result.planner = audio_planner_params(params, rate, f.radius, std::move(join));
     return result;
 }
 

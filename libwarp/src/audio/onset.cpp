@@ -52,54 +52,69 @@ WARP_VECTOR_CLONES void onset_window_frame(float* frame, const double* window, c
     for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
 }
 
-std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
-                                       const OnsetParams& params) {
-    std::vector<std::size_t> onsets;
-    const std::size_t F = params.frame, H = params.hop;
-    if (n < F + H || F < 8 || H == 0) return onsets;
-    const std::size_t frames = 1 + (n - F) / H, bins = F / 2 + 1;
+namespace {
 
+// Bins are summed into bands of kBand before the logarithm: the flux of a broadband onset
+// is the same, and 8x fewer logarithms keep the detector cheap.
+constexpr std::size_t kBand = 8;
+
+// The STFT's frame and hop and how many frames and bands it has.
+struct OnsetFrames {
+    std::size_t F, H;  // frame, hop (samples)
+    std::size_t frames, bins, bands;
+};
+
+// power[t * bands + b]: the power of band b of frame t (Hann-windowed).
+std::vector<float> band_powers(const double* x, const OnsetFrames& g) {
+    const std::size_t F = g.F, H = g.H, frames = g.frames, bins = g.bins, bands = g.bands;
     std::vector<double> window(F);
     for (std::size_t i = 0; i < F; ++i) window[i] = 0.5 - 0.5 * std::cos(2 * kPi * (i + 0.5) / F);
-    // Bins are summed into bands of kBand before the logarithm: the flux of a broadband onset
-    // is the same, and 8x fewer logarithms keep the detector cheap.
-    constexpr std::size_t kBand = 8;
-    const std::size_t bands = (bins + kBand - 1) / kBand;
     std::vector<float> power(frames * bands, 0.0f);
     if (F % 2 == 0) {
         // Eight frames at a time on AVX2 where there is AVX2, else four (the same bits).
         if (!onset_band_powers_avx2(power.data(), x, window.data(), frames, F, H, bands, kBand))
             band_powers_in_lanes<FloatLanes>(power.data(), x, window.data(), frames, F, H, bands, kBand,
                                              kissfft<FloatLanes>(F / 2, false));
-    } else {
-        // An odd frame: KissFFT's complex transform, frame by frame.
-        OddFrameSpectrum fft(F);
-        std::vector<float> frame(F);
-        for (std::size_t t = 0; t < frames; ++t) {
-            onset_window_frame(frame.data(), window.data(), x + t * H, F);
-            const kiss_fft_cpx* z = fft.transform(frame.data());
-            float* p = power.data() + t * bands;
-            for (std::size_t b = 0, k = 0; b < bands; ++b) {
-                float sum = 0.0f;
-                for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k)
-                    sum += z[k].r * z[k].r + z[k].i * z[k].i;
-                p[b] = sum;
-            }
+        return power;
+    }
+    // An odd frame: KissFFT's complex transform, frame by frame.
+    OddFrameSpectrum fft(F);
+    std::vector<float> frame(F);
+    for (std::size_t t = 0; t < frames; ++t) {
+        onset_window_frame(frame.data(), window.data(), x + t * H, F);
+        const kiss_fft_cpx* z = fft.transform(frame.data());
+        float* p = power.data() + t * bands;
+        for (std::size_t b = 0, k = 0; b < bands; ++b) {
+            float sum = 0.0f;
+            for (const std::size_t end = std::min(bins, k + kBand); k < end; ++k)
+                sum += z[k].r * z[k].r + z[k].i * z[k].i;
+            p[b] = sum;
         }
     }
-    double loudest = 0.0;
-    for (std::size_t t = 0; t < frames; ++t) {
-        double s = 0.0;
-        for (std::size_t k = 0; k < bands; ++k) s += power[t * bands + k];
-        loudest = std::max(loudest, s / static_cast<double>(bands));
-    }
-    if (loudest <= 0.0) return onsets;
-    const float floor = static_cast<float>(loudest * std::pow(10.0, -params.floor_db / 10.0));
-    for (float& p : power) p = 10.0f * std::log10(std::max(p, floor));
+    return power;
+}
 
-    std::vector<double> flux(frames, 0.0);
+// The powers in dB, floored floor_db below the loudest frame's mean band; false (power left
+// as it was) when the signal is silent.
+bool to_floored_db(std::vector<float>& power, const OnsetFrames& g, double floor_db) {
+    double loudest = 0.0;
+    for (std::size_t t = 0; t < g.frames; ++t) {
+        double s = 0.0;
+        for (std::size_t k = 0; k < g.bands; ++k) s += power[t * g.bands + k];
+        loudest = std::max(loudest, s / static_cast<double>(g.bands));
+    }
+    if (loudest <= 0.0) return false;
+    const float floor = static_cast<float>(loudest * std::pow(10.0, -floor_db / 10.0));
+    for (float& p : power) p = 10.0f * std::log10(std::max(p, floor));
+    return true;
+}
+
+// flux[t]: the mean rise in dB of every band from frame t-1 to frame t (flux[0] = 0).
+std::vector<double> spectral_flux(const std::vector<float>& power, const OnsetFrames& g) {
+    const std::size_t bands = g.bands;
+    std::vector<double> flux(g.frames, 0.0);
     std::vector<float> rise(bands);
-    for (std::size_t t = 1; t < frames; ++t) {
+    for (std::size_t t = 1; t < g.frames; ++t) {
         // The rises (falls count 0) as a select, not a branch: which bands rise is random.
         const float* now = &power[t * bands];
         const float* before = &power[(t - 1) * bands];
@@ -111,6 +126,45 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         for (std::size_t k = 0; k < bands; ++k) s += rise[k];
         flux[t] = s / static_cast<double>(bands);
     }
+    return flux;
+}
+
+// The new energy entered frame t and was absent from frame t-1: the sample of the largest
+// rise of a short energy window between the two frames' right halves.
+std::size_t sharpest_rise(const double* x, std::size_t n, std::size_t t, const OnsetFrames& g) {
+    const std::size_t seg_lo = (t - 1) * g.H + g.F / 4, seg_hi = std::min(n, t * g.H + g.F);
+    const std::size_t w = 32;
+    if (seg_lo < w || seg_hi + w > n) return t * g.H + g.F / 2;
+    std::size_t best = seg_lo;
+    double best_rise = -1.0, before = 0.0, after = 0.0;
+    for (std::size_t i = 0; i < w; ++i) {
+        before += x[seg_lo - w + i] * x[seg_lo - w + i];
+        after += x[seg_lo + i] * x[seg_lo + i];
+    }
+    for (std::size_t i = seg_lo; i < seg_hi; ++i) {
+        if (after - before > best_rise) {
+            best_rise = after - before;
+            best = i;
+        }
+        before += x[i] * x[i] - x[i - w] * x[i - w];
+        after += x[i + w] * x[i + w] - x[i] * x[i];
+    }
+    return best;
+}
+
+}  // namespace
+
+std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double rate,
+                                       const OnsetParams& params) {
+    std::vector<std::size_t> onsets;
+    const std::size_t F = params.frame, H = params.hop;
+    if (n < F + H || F < 8 || H == 0) return onsets;
+    const std::size_t frames = 1 + (n - F) / H, bins = F / 2 + 1;
+    const OnsetFrames g{F, H, frames, bins, (bins + kBand - 1) / kBand};
+
+    std::vector<float> power = band_powers(x, g);
+    if (!to_floored_db(power, g, params.floor_db)) return onsets;
+    const std::vector<double> flux = spectral_flux(power, g);
 
     const std::size_t half =
         std::max<std::size_t>(2, static_cast<std::size_t>(params.median_seconds * rate / H));
@@ -123,28 +177,7 @@ std::vector<std::size_t> detect_onsets(const double* x, std::size_t n, double ra
         std::nth_element(scratch.begin(), scratch.begin() + static_cast<long>(scratch.size() / 2),
                          scratch.end());
         if (flux[t] < scratch[scratch.size() / 2] + params.threshold_db) continue;
-        // The new energy entered frame t and was absent from frame t-1: look for the largest
-        // rise of a short energy window between the two frames' right halves.
-        const std::size_t seg_lo = (t - 1) * H + F / 4, seg_hi = std::min(n, t * H + F);
-        const std::size_t w = 32;
-        std::size_t best = seg_lo;
-        double best_rise = -1.0, before = 0.0, after = 0.0;
-        if (seg_lo < w || seg_hi + w > n) {
-            best = t * H + F / 2;
-        } else {
-            for (std::size_t i = 0; i < w; ++i) {
-                before += x[seg_lo - w + i] * x[seg_lo - w + i];
-                after += x[seg_lo + i] * x[seg_lo + i];
-            }
-            for (std::size_t i = seg_lo; i < seg_hi; ++i) {
-                if (after - before > best_rise) {
-                    best_rise = after - before;
-                    best = i;
-                }
-                before += x[i] * x[i] - x[i - w] * x[i - w];
-                after += x[i + w] * x[i + w] - x[i] * x[i];
-            }
-        }
+        const std::size_t best = sharpest_rise(x, n, t, g);
         if (!onsets.empty() && best < onsets.back() + gap) continue;
         onsets.push_back(std::min(best, n - 1));
     }

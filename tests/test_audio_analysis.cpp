@@ -6,9 +6,9 @@
 #include <random>
 #include <utility>
 
+#include "audio/onset.hpp"
 #include "core/warp.hpp"
 #include "warp/audio_analysis.hpp"
-#include "warp/onset.hpp"
 #include "warp/planner.hpp"
 
 using namespace warp;

@@ -7,7 +7,7 @@
 #include <random>
 #include <vector>
 
-#include "warp/onset.hpp"
+#include "audio/onset.hpp"
 
 using namespace warp;
 

@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "warp/onset.hpp"
+#include "warp/onset_params.hpp"
 #include "warp/partition.hpp"
 #include "warp/planner.hpp"
 #include "warp/track.hpp"
@@ -29,7 +29,7 @@ struct AudioAnalysisParams {
     double periodic_similarity = 0.6;     // below this normalised correlation: noise-like
     double noise_min_seconds = 0.012;     // noise-like windows: lengths drawn in this range (short:
     double noise_max_seconds = 0.025;     // one repeat or drop moves the output off the map by at most
-                                          // a window; 20-45 ms strayed 18 ms from it in a dub's room noise)
+                                          // a window, so long noise windows stray far from the map)
     double noise_repeat_seconds = 0.055;  // repeated noise replays at least this much (no buzz)
     double jump_radius_seconds = 0.008;   // crossfade radius at each jump (longer keeps tones)
     double onset_guard_seconds = 0.012;   // protected beyond the crossfade on either side
@@ -38,10 +38,9 @@ struct AudioAnalysisParams {
         0.0025;  // a jump may move this far in time to a better join (more wobbles vibrato)
     double choice_wide_seconds = 0.008;  // ... or this far for a repeat where no window in that reach
     double choice_cheap_cost = 0.002;    // costs at most this (a chirp; a tone's windows all do)
-    double shift_seconds =
-        0.000272;  // landing: a jump's lag may move this far to its best fit
-                   // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit;
-                   // 24 was needed without it; 24 and 16 measure the same now at twice the plan time)
+    double shift_seconds = 0.000272;     // landing: a jump's lag may move this far to its best fit
+                                      // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit, so
+                                      // a longer reach only costs plan time)
     bool subsample_joins = true;  // jumps land between samples (PlannerParams::subsample_joins)
     OnsetParams onset;
     std::size_t fixed_window = 0;  // > 0: the paper's fixed windows of this many samples

@@ -1,5 +1,5 @@
 #pragma once
-// A time map that puts a motion's footfalls on a soundtrack's beats (issue 5, `sync --beats`).
+// A time map that puts a motion's footfalls on a soundtrack's beats (`sync --beats`).
 //
 // Every `steps` footfalls are anchored to every `beats` beats, (steps, beats) one of (1, 1),
 // (2, 1) or (1, 2), whichever asks the smallest change of pace; between anchors the map is

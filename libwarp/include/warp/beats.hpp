@@ -1,5 +1,5 @@
 #pragma once
-// Beats of a soundtrack (issue 5, `sync --beats`), after Ellis, "Beat tracking by dynamic
+// Beats of a soundtrack (`sync --beats`), after Ellis, "Beat tracking by dynamic
 // programming" (J. New Music Research 36(1), 2007): an onset-strength envelope (positive
 // log-mel flux), the tempo as the strongest autocorrelation lag weighted by a log-Gaussian
 // tempo prior, then the beat times as the path through the envelope that best trades onset

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "audio/onset.hpp"
 #include "warp/vector_clones.hpp"
 
 namespace warp {

@@ -1,4 +1,4 @@
-#include "warp/onset.hpp"
+#include "audio/onset.hpp"
 
 #include <algorithm>
 #include <cmath>

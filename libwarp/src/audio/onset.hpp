@@ -6,16 +6,9 @@
 #include <cstddef>
 #include <vector>
 
-namespace warp {
+#include "warp/onset_params.hpp"
 
-struct OnsetParams {
-    std::size_t frame = 512;        // STFT frame (samples), Hann window
-    std::size_t hop = 256;          // samples between frames
-    double floor_db = 70.0;         // bins are floored this far below the loudest frame's mean bin
-    double threshold_db = 6.0;      // flux above the local median that makes an onset
-    double median_seconds = 0.06;   // half-width of the running median
-    double min_gap_seconds = 0.03;  // two onsets closer than this are one
-};
+namespace warp {
 
 // Sample positions of onsets in x[0 .. n), increasing. Each is refined from its STFT frame to
 // the sample where the short-time energy rises most.

@@ -46,6 +46,9 @@ find_package(Eigen3 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+# Decimal text of the motion formats: fmt writes it, fast_float (header-only) reads it.
+find_package(fmt REQUIRED)
+find_path(FAST_FLOAT_INCLUDE fast_float/fast_float.h REQUIRED)
 
 add_subdirectory(libwarp)
 add_subdirectory(av)

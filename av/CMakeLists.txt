@@ -10,7 +10,7 @@ set(AV_MOTION_SOURCES
   src/motion/bvh_reader.cpp src/motion/bvh_writer.cpp src/motion/motion_csv_reader.cpp
   src/motion/motion_csv_writer.cpp src/motion/motion_stream.cpp)
 set(AV_TEXT_SOURCES
-  src/text/decimal_text.cpp src/text/jobs_csv.cpp src/text/markers_csv.cpp src/text/text_file.cpp
+  src/text/jobs_csv.cpp src/text/markers_csv.cpp src/text/number_text.cpp src/text/text_file.cpp
   src/text/time_map_csv.cpp)
 set(AV_IO_SOURCES src/io/atomic_file.cpp src/io/mapped_file.cpp src/io/media_plugin.cpp)
 set(AV_MEDIA_SOURCES src/media/media_audio.cpp src/media/mp4_writer.cpp)
@@ -21,9 +21,9 @@ add_library(av STATIC ${AV_AUDIO_SOURCES} ${AV_MOTION_SOURCES} ${AV_TEXT_SOURCES
 set_target_properties(av PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_compile_options(av PRIVATE -fno-semantic-interposition)
 target_include_directories(av PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+                              PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${FAST_FLOAT_INCLUDE})
 target_link_libraries(av PUBLIC libwarp nlohmann_json::nlohmann_json
-                         PRIVATE PkgConfig::SNDFILE Threads::Threads ${CMAKE_DL_LIBS})
+                         PRIVATE PkgConfig::SNDFILE fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
 # The loader looks next to the running executable first, then here (tests, fuzz targets).
 set_source_files_properties(src/io/media_plugin.cpp PROPERTIES
                             COMPILE_DEFINITIONS "TFWARP_MEDIA_PLUGIN_DIR=\"${CMAKE_BINARY_DIR}\"")

@@ -5,7 +5,7 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
-#include "text/decimal_text.hpp"
+#include "text/number_text.hpp"
 #include "text/text_scan.hpp"
 
 #include <algorithm>
@@ -420,23 +420,16 @@ private:
                 if (p == end || *p == '\n' || *p == '\r') break;
                 double v;
                 int decimals = 0;
-                // Plain decimals (what exporters write) by the fast reader, anything else by
-                // from_chars, then the careful path that also names errors; all give the same
-                // nearest double.
-                const char* q = text::parse_plain_decimal(p, end, v, decimals);
-                if (q && (q == end || text::is_space(*q))) {
+                // Numbers as from_chars reads them; anything else (a leading '+') by the careful
+                // path that also names errors.
+                const char* q = text::parse_number(p, end, v, decimals);
+                if (q && (q == end || text::is_space(*q)) && std::isfinite(v)) {
                     if (n < cc) sink.add(n, v, decimals);
                     p = q;
                 } else {
-                    const auto r = std::from_chars(p, end, v);
-                    if (r.ec == std::errc() && (r.ptr == end || text::is_space(*r.ptr)) && std::isfinite(v)) {
-                        if (n < cc) sink.add(n, v, text::printed_decimals(p, r.ptr));
-                        p = r.ptr;
-                    } else {
-                        const char* start = p;
-                        p = slow_value(v, p, end, row, n);
-                        if (n < cc) sink.add(n, v, text::printed_decimals(start, p));
-                    }
+                    const char* start = p;
+                    p = slow_value(v, p, end, row, n);
+                    if (n < cc) sink.add(n, v, text::printed_decimals(start, p));
                 }
                 ++n;
             }
@@ -464,7 +457,7 @@ private:
         return true;
     }
 
-    // A value the fast paths refused: a leading '+', a subnormal, or a real error to report.
+    // A value parse_number refused: a leading '+', or a real error to report.
     const char* slow_value(double& v, const char* p, const char* end, std::size_t row, std::size_t n) {
         const char* q = p;
         while (q < end && !text::is_space(*q)) ++q;

@@ -3,7 +3,7 @@
 #include "av/bvh.hpp"
 #include "av/error.hpp"
 #include "av/text_file.hpp"
-#include "text/decimal_text.hpp"
+#include "text/number_text.hpp"
 #include "text/text_scan.hpp"
 
 #include <algorithm>

@@ -14,7 +14,7 @@
 #include "av/error.hpp"
 #include "av/mapped_file.hpp"
 #include "av/text_file.hpp"
-#include "text/decimal_text.hpp"
+#include "text/number_text.hpp"
 
 namespace av {
 

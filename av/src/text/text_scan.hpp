@@ -10,6 +10,8 @@
 #include <string_view>
 #include <system_error>
 
+#include <fast_float/fast_float.h>
+
 namespace av {
 namespace text {
 
@@ -84,24 +86,15 @@ enum class NumberStatus { ok, not_a_number, out_of_range, not_finite };
 inline NumberStatus parse_double(std::string_view token, double& value) {
     const char* first = token.data();
     const char* last = token.data() + token.size();
-    // from_chars refuses a leading '+', which some exporters write.
+    // fast_float (like from_chars) refuses a leading '+', which some exporters write.
     if (first != last && *first == '+' && last - first > 1 && first[1] != '-' && first[1] != '+') ++first;
     if (first == last) return NumberStatus::not_a_number;
-    const auto r = std::from_chars(first, last, value, std::chars_format::general);
-    if (r.ec == std::errc::result_out_of_range) {
-        // from_chars also reports this for subnormals; those are harmless and become 0 or tiny.
-        const std::string copy(first, last);
-        char* end = nullptr;
-        const double v = std::strtod(copy.c_str(), &end);
-        if (end == copy.c_str() + copy.size() && std::isfinite(v)) {
-            value = v;
-            return NumberStatus::ok;
-        }
-        return NumberStatus::out_of_range;
-    }
+    const auto r = fast_float::from_chars(first, last, value);
     if (r.ec != std::errc() || r.ptr != last) return NumberStatus::not_a_number;
-    if (!std::isfinite(value)) return NumberStatus::not_finite;
-    return NumberStatus::ok;
+    if (std::isfinite(value)) return NumberStatus::ok;  // subnormals and underflow to 0 included
+    // Infinity from digits is a number too large for a double; "inf" and "nan" are written so.
+    const char c = *first == '-' ? (last - first > 1 ? first[1] : '-') : *first;
+    return (c >= '0' && c <= '9') || c == '.' ? NumberStatus::out_of_range : NumberStatus::not_finite;
 }
 
 inline const char* describe(NumberStatus s) {

@@ -1,8 +1,8 @@
-// Fast decimal text (av/src/text/decimal_text.hpp) against the standard library it stands in for:
-// the same characters as std::to_chars, text that reads back exactly, and the same doubles as
-// std::from_chars, on random values and on the edges (zeros, subnormals, extremes, ties, the
-// limits of the fast paths).
-#include "text/decimal_text.hpp"
+// Decimal text (av/src/text/number_text.hpp, fmt and fast_float) against the standard library
+// layout the files have always had: the same characters as std::to_chars, text that reads back
+// exactly, and the same doubles as std::from_chars, on random values and on the edges (zeros,
+// subnormals, extremes, ties, where the two layouts differ).
+#include "text/number_text.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -110,7 +110,7 @@ std::vector<float> float_cases() {
 
 }  // namespace
 
-TEST_CASE("shortest float text is std::to_chars' text and reads back as the same float", "[decimal_text]") {
+TEST_CASE("shortest float text is std::to_chars' text and reads back as the same float", "[number_text]") {
     std::size_t mismatches = 0;
     for (const float f : float_cases()) {
         const std::string ours = our_text(f);
@@ -135,7 +135,7 @@ TEST_CASE("shortest float text is std::to_chars' text and reads back as the same
     CHECK(av::text::shortest_decimal_value(0.1f) == 0.1);
 }
 
-TEST_CASE("shortest double text is std::to_chars' text and reads back as the same double", "[decimal_text]") {
+TEST_CASE("shortest double text is std::to_chars' text and reads back as the same double", "[number_text]") {
     std::vector<double> v = {0.0,
                              -0.0,
                              1.0,
@@ -175,26 +175,35 @@ TEST_CASE("shortest double text is std::to_chars' text and reads back as the sam
     CHECK(mismatches == 0);
 }
 
-TEST_CASE("plain decimals read as std::from_chars reads them, and other forms are left to it",
-          "[decimal_text]") {
-    const auto fast = [](const std::string& s, double& v) {
-        const char* end = av::text::parse_plain_decimal(s.data(), s.data() + s.size(), v);
+TEST_CASE("numbers read as std::from_chars reads them, with the decimals they print", "[number_text]") {
+    const auto ours = [](const std::string& s, double& v) {
+        int decimals = 0;
+        const char* end = av::text::parse_number(s.data(), s.data() + s.size(), v, decimals);
         return end ? static_cast<long>(end - s.data()) : -1L;
     };
     double v = 0;
-    CHECK(fast("12.5", v) == 4);
+    CHECK(ours("12.5", v) == 4);
     CHECK(v == 12.5);
-    CHECK(fast(".0083 1", v) == 5);
+    CHECK(ours(".0083 1", v) == 5);
     CHECK(v == 0.0083);
-    CHECK(fast("-0", v) == 2);
+    CHECK(ours("-0", v) == 2);
     CHECK((v == 0.0 && std::signbit(v)));
-    CHECK(fast("7.", v) == 2);
+    CHECK(ours("7.", v) == 2);
     CHECK(v == 7.0);
-    CHECK(fast("-12.25\t", v) == 6);
+    CHECK(ours("-12.25\t", v) == 6);
     CHECK(v == -12.25);
-    for (const char* other : {"1e-05", "2E3", "+1", "-", ".", "", "abc", "nan", "inf", "12345678901234567890",
-                              "0.00000000000000000000001", "9007199254740993"})
-        CHECK(fast(other, v) == -1);
+    CHECK(ours("1e-05", v) == 5);
+    CHECK(v == 1e-05);
+    // What from_chars refuses, the callers handle ('+') or report.
+    for (const char* refused : {"+1", "-", ".", "", "abc", "e5"}) CHECK(ours(refused, v) == -1);
+    for (const std::string s : {"2E3", "nan", "inf", "12345678901234567890", "0.00000000000000000000001",
+                                "9007199254740993", "5e-320", "1.5e+2 x"}) {
+        double theirs = 0;
+        const auto r = std::from_chars(s.data(), s.data() + s.size(), theirs);
+        const long n = ours(s, v);
+        CHECK(n == static_cast<long>(r.ptr - s.data()));
+        if (!std::isnan(theirs) && r.ec == std::errc()) CHECK(same_bits(v, theirs));
+    }
 
     std::mt19937_64 rng(3);
     std::size_t mismatches = 0;
@@ -205,12 +214,13 @@ TEST_CASE("plain decimals read as std::from_chars reads them, and other forms ar
         for (int k = 0; k < whole; ++k) s += static_cast<char>('0' + rng() % 10);
         if (decimals || rng() % 2) s += '.';
         for (int k = 0; k < decimals; ++k) s += static_cast<char>('0' + rng() % 10);
-        double ours = 0, theirs = 0;
-        const long n = fast(s, ours);
+        if (rng() % 4 == 0) s += "e-" + std::to_string(rng() % 30);
+        double mine = 0, theirs = 0;
+        const long n = ours(s, mine);
         const auto r = std::from_chars(s.data(), s.data() + s.size(), theirs);
-        if (n < 0) continue;  // not the fast form (no digits): the caller's from_chars decides
-        if ((r.ec != std::errc() || r.ptr != s.data() + n || !same_bits(ours, theirs)) && ++mismatches < 10)
-            FAIL_CHECK(s << ": " << ours << " vs " << theirs);
+        const long their_n = r.ec == std::errc() ? static_cast<long>(r.ptr - s.data()) : -1L;
+        if ((n != their_n || (n >= 0 && !same_bits(mine, theirs))) && ++mismatches < 10)
+            FAIL_CHECK(s << ": " << mine << " vs " << theirs);
     }
     CHECK(mismatches == 0);
 }
@@ -239,7 +249,7 @@ std::string fixed_text(float v, int decimals) {
 
 TEST_CASE(
     "fixed decimals are printf's rounded digits without trailing zeros, and read back within half a unit",
-    "[decimal_text]") {
+    "[number_text]") {
     CHECK(fixed_text(12.5f, 3) == "12.5");
     CHECK(fixed_text(-0.25f, 5) == "-0.25");
     CHECK(fixed_text(3.0f, 4) == "3");
@@ -271,9 +281,9 @@ TEST_CASE(
 }
 
 TEST_CASE("fixed decimals give printf's digits on both sides of eight digits in all (one conversion or two)",
-          "[decimal_text]") {
-    // write_fixed converts whole part and fraction as one number when together they have at
-    // most 8 digits: the floats around that limit, and around the ties just below it.
+          "[number_text]") {
+    // Where whole part and fraction together reach 8 digits: the floats around that limit, and
+    // around the ties just below it.
     std::size_t mismatches = 0;
     for (int d = 1; d < av::text::kMaxFixedDecimals; ++d) {
         const double limit = std::pow(10.0, av::text::kMaxFixedDecimals - d);
@@ -289,8 +299,8 @@ TEST_CASE("fixed decimals give printf's digits on both sides of eight digits in 
     CHECK(mismatches == 0);
 }
 
-TEST_CASE("a number's printed decimals count its exponent, and the plain reader counts them as well",
-          "[decimal_text]") {
+TEST_CASE("a number's printed decimals count its exponent, and the reader counts them as well",
+          "[number_text]") {
     const auto decimals = [](const std::string& s) {
         return av::text::printed_decimals(s.data(), s.data() + s.size());
     };
@@ -302,10 +312,10 @@ TEST_CASE("a number's printed decimals count its exponent, and the plain reader 
     CHECK(decimals("2.5E-3") == 4);
     CHECK(decimals("+.0083") == 4);
     CHECK(decimals("1.25e+1") == 1);
-    for (const std::string s : {"12.5", ".0083", "-0", "7.", "-12.250", "3.14159265"}) {
+    for (const std::string s : {"12.5", ".0083", "-0", "7.", "-12.250", "3.14159265", "1e-05", "2.5E-3"}) {
         double v = 0;
         int d = -1;
-        REQUIRE(av::text::parse_plain_decimal(s.data(), s.data() + s.size(), v, d) != nullptr);
+        REQUIRE(av::text::parse_number(s.data(), s.data() + s.size(), v, d) != nullptr);
         CHECK(d == decimals(s));
     }
 }

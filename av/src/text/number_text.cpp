@@ -1,0 +1,181 @@
+// fmt's shortest text ("{}") has the digits std::to_chars has but its own layout: fixed
+// notation from 1e-4 up to 1e16 whatever the length, and a whole number's digits padded with
+// zeros. Here fmt's text is taken as it is where the two layouts agree (almost every motion
+// value) and laid out again where they do not.
+#include "text/number_text.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include <fast_float/fast_float.h>
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
+namespace av {
+namespace text {
+
+namespace {
+
+// Characters of a number with n significant digits, the first of them at 10^first, in each
+// notation (no sign).
+int fixed_chars(int n, int first) {
+    if (first >= n - 1) return first + 1;
+    return first >= 0 ? n + 1 : n + 1 - first;
+}
+int exponent_chars(int n, int first) {
+    const int magnitude = first < 0 ? -first : first;
+    return n + (n > 1 ? 1 : 0) + 2 + (magnitude >= 100 ? 3 : 2);
+}
+
+// The n digits at `digits` as d.ddde±XX at `out`; returns the end.
+char* write_exponent_form(char* out, const char* digits, int n, int first) {
+    char mantissa[24] = {};  // `digits` may lie where the text goes
+    std::copy(digits, digits + n, mantissa);
+    *out++ = mantissa[0];
+    if (n > 1) {
+        *out++ = '.';
+        out = std::copy(mantissa + 1, mantissa + n, out);
+    }
+    *out++ = 'e';
+    *out++ = first < 0 ? '-' : '+';
+    return fmt::format_to(out, FMT_COMPILE("{:02}"), first < 0 ? -first : first);
+}
+
+// A whole number in fixed notation: every digit of the value, as printf("%.0f") writes it.
+template <class T>
+char* write_whole(char* out, T v) {
+    return fmt::format_to(out, FMT_COMPILE("{:.0f}"), v);
+}
+
+// fmt's exponent text at out .. end (digits at `digits`, 'e' at `e`) as std::to_chars lays
+// it out: the same unless fixed notation is shorter, which makes it a whole number.
+template <class T>
+char* relayout_exponent_text(char* out, char* end, const char* digits, const char* e, T v) {
+    const int n = static_cast<int>(e - digits) - (e - digits > 1 ? 1 : 0);
+    int magnitude = 0;
+    for (const char* p = e + 2; p != end; ++p) magnitude = magnitude * 10 + (*p - '0');
+    const int first = e[1] == '-' ? -magnitude : magnitude;
+    return fixed_chars(n, first) <= exponent_chars(n, first) ? write_whole(out, v) : end;
+}
+
+// fmt's fixed text of a number below one ("0.000123") as std::to_chars lays it out.
+char* relayout_fraction_text(char* end, char* digits) {
+    const char* d = digits + 2;
+    while (*d == '0') ++d;
+    const int n = static_cast<int>(end - d), first = -static_cast<int>(d - digits - 1);
+    if (fixed_chars(n, first) <= exponent_chars(n, first)) return end;
+    return write_exponent_form(digits, d, n, first);
+}
+
+// fmt's fixed text of a whole number ("1200", "123456790") as std::to_chars lays it out.
+template <class T>
+char* relayout_whole_text(char* out, char* end, char* digits, T v) {
+    const char* last = end;
+    while (last[-1] == '0') --last;
+    if (last == end) return end;  // no zeros padded in: the digits are the value
+    const int n = static_cast<int>(last - digits), first = static_cast<int>(end - digits) - 1;
+    if (fixed_chars(n, first) > exponent_chars(n, first))
+        return write_exponent_form(digits, digits, n, first);
+    // Beyond 2^digits the padded digits may not be the value's own.
+    constexpr T kExact = static_cast<T>(std::uint64_t{1} << std::numeric_limits<T>::digits);
+    return std::fabs(v) >= kExact ? write_whole(out, v) : end;
+}
+
+template <class T>
+char* write_shortest_text(char* out, T v) {
+    char* const end = fmt::format_to(out, FMT_COMPILE("{}"), v);
+    char* const digits = out + (*out == '-' ? 1 : 0);
+    const char* const e = std::find(digits, end, 'e');
+    if (e != end) return relayout_exponent_text(out, end, digits, e, v);
+    const char* const point = std::find(digits, end, '.');
+    if (point == end) return relayout_whole_text(out, end, digits, v);
+    return digits[0] == '0' ? relayout_fraction_text(end, digits) : end;
+}
+
+}  // namespace
+
+char* write_shortest(char* out, float v) { return write_shortest_text(out, v); }
+char* write_shortest(char* out, double v) { return write_shortest_text(out, v); }
+
+char* write_fixed(char* out, float v, int decimals) {
+    const double a = std::fabs(static_cast<double>(v));
+    if (!(a < 4294967296.0)) return write_shortest(out, v);
+    // fmt's own fixed notation ("{:.5f}") costs ten times this. The product is exact (24 bits of
+    // the float times 10^decimals, at most 19 bits besides its power of two), so rounding it
+    // to an integer rounds the value as printf does: adding and taking away 2^52 rounds to
+    // nearest, ties to even, below 2^52; above it every double is a whole number.
+    static constexpr double kPow10[kMaxFixedDecimals + 1] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
+    constexpr double k2To52 = 4503599627370496.0;
+    const double scaled = a * kPow10[decimals];
+    auto units = static_cast<std::uint64_t>(scaled < k2To52 ? (scaled + k2To52) - k2To52 : scaled);
+    // No sign on a value that rounds to zero: "0", never "-0".
+    if (units == 0) {
+        *out = '0';
+        return out + 1;
+    }
+    if (std::signbit(v)) *out++ = '-';
+    const fmt::format_int digits(units);
+    const char* const d = digits.data();
+    const int n = static_cast<int>(digits.size());
+    if (n > decimals) {
+        out = std::copy(d, d + n - decimals, out);
+        *out++ = '.';
+        out = std::copy(d + n - decimals, d + n, out);
+    } else {
+        *out++ = '0';
+        *out++ = '.';
+        out = std::copy(d, d + n, std::fill_n(out, decimals - n, '0'));
+    }
+    while (out[-1] == '0') --out;
+    return out[-1] == '.' ? out - 1 : out;
+}
+
+char* write_row(char* out, const float* values, const signed char* decimals, std::size_t n, char last) {
+    if (n == 0) return out;
+    for (std::size_t i = 0; i < n; ++i) {
+        const float v = values[i];
+        if (!std::isfinite(v)) return nullptr;
+        out = decimals[i] > 0 ? write_fixed(out, v, decimals[i]) : write_shortest(out, v);
+        *out++ = ' ';
+    }
+    out[-1] = last;
+    return out;
+}
+
+double shortest_decimal_value(float v) {
+    char buf[kMaxShortestChars];
+    const char* end = write_shortest(buf, v);
+    double out = 0.0;
+    fast_float::from_chars(buf, end, out);
+    return out;
+}
+
+const char* parse_number(const char* first, const char* last, double& value, int& decimals) {
+    const auto r = fast_float::from_chars(first, last, value);
+    if (r.ec != std::errc()) return nullptr;
+    decimals = printed_decimals(first, r.ptr);
+    return r.ptr;
+}
+
+int printed_decimals(const char* p, const char* last) {
+    int after_point = 0;
+    while (p != last && *p != '.' && *p != 'e' && *p != 'E') ++p;
+    if (p != last && *p == '.')
+        for (++p; p != last && static_cast<unsigned>(*p - '0') < 10; ++p) ++after_point;
+    long exponent = 0;
+    if (p != last && (*p == 'e' || *p == 'E')) {
+        ++p;
+        const bool negative = p != last && *p == '-';
+        if (p != last && (*p == '-' || *p == '+')) ++p;
+        for (; p != last && static_cast<unsigned>(*p - '0') < 10 && exponent < 100000; ++p)
+            exponent = exponent * 10 + (*p - '0');
+        if (negative) exponent = -exponent;
+    }
+    const long d = after_point - exponent;
+    return d < 0 ? 0 : (d > 1000 ? 1000 : static_cast<int>(d));
+}
+
+}  // namespace text
+}  // namespace av

@@ -6,7 +6,8 @@
 # is private to the engine.
 set(WARP_CORE_SOURCES
   src/core/bell.cpp src/core/cycle.cpp src/core/dct4.cpp src/core/lct.cpp src/core/partition.cpp
-  src/core/plan.cpp src/core/planner.cpp src/core/time_map.cpp src/core/track.cpp src/core/warp.cpp)
+  src/core/plan.cpp src/core/planner.cpp src/core/thread_pool.cpp src/core/time_map.cpp src/core/track.cpp
+  src/core/warp.cpp)
 set(WARP_AUDIO_SOURCES
   src/audio/audio_analysis.cpp src/audio/audio_source.cpp src/audio/audio_stretcher.cpp
   src/audio/onset.cpp src/audio/onset_spectrum_avx2.cpp src/audio/varispeed.cpp)
@@ -27,7 +28,7 @@ target_compile_options(libwarp PRIVATE -fno-semantic-interposition)
 target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
-target_link_libraries(libwarp PUBLIC Eigen3::Eigen PRIVATE PkgConfig::KISSFFT)
+target_link_libraries(libwarp PUBLIC Eigen3::Eigen Threads::Threads PRIVATE PkgConfig::KISSFFT)
 # KissFFT's butterflies multiply std::complex values; without this GCC follows every product
 # with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
 set_source_files_properties(src/core/dct4.cpp PROPERTIES

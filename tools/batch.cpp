@@ -10,12 +10,12 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
-#include <thread>
 
 #include "av/error.hpp"
 #include "av/jobs_csv.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
+#include "warp/thread_pool.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -72,35 +72,31 @@ int run_batch(const BatchRequest& req) {
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
 
     std::vector<JobOutcome> outcomes(mine.size());
-    std::atomic<std::size_t> next{0}, done{0};
+    std::atomic<std::size_t> done{0};
     std::mutex print_mutex;
-    auto worker = [&]() {
-        for (std::size_t i = next++; i < mine.size(); i = next++) {
-            const auto start = std::chrono::steady_clock::now();
-            JobOutcome& out = outcomes[i];
-            try {
-                // One thread per job: the jobs already share the cores.
-                const int status = run_command_line(mine[i].args, 1);
-                out.ok = status == 0;
-                if (!out.ok) out.message = "exit status " + std::to_string(status);
-            } catch (const std::exception& e) {
-                out.message = e.what();
-            } catch (...) {
-                out.message = "unknown failure";
-            }
-            out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            const std::size_t finished = ++done;
-            if (!req.quiet || !out.ok) {
-                std::lock_guard<std::mutex> lock(print_mutex);
-                std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished,
-                             mine.size(), mine[i].line, out.ok ? "ok" : "FAILED", out.seconds,
-                             out.ok ? "" : ": ", out.message.c_str());
-            }
+    // Each thread takes the next job; a job's failure is its outcome, never an exception.
+    warp::parallel_for(mine.size(), threads, [&](std::size_t i, std::size_t) {
+        const auto start = std::chrono::steady_clock::now();
+        JobOutcome& out = outcomes[i];
+        try {
+            // One thread per job: the jobs already share the cores.
+            const int status = run_command_line(mine[i].args, 1);
+            out.ok = status == 0;
+            if (!out.ok) out.message = "exit status " + std::to_string(status);
+        } catch (const std::exception& e) {
+            out.message = e.what();
+        } catch (...) {
+            out.message = "unknown failure";
         }
-    };
-    std::vector<std::thread> pool;
-    for (unsigned t = 0; t < threads; ++t) pool.emplace_back(worker);
-    for (std::thread& t : pool) t.join();
+        out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        const std::size_t finished = ++done;
+        if (!req.quiet || !out.ok) {
+            std::lock_guard<std::mutex> lock(print_mutex);
+            std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished, mine.size(),
+                         mine[i].line, out.ok ? "ok" : "FAILED", out.seconds, out.ok ? "" : ": ",
+                         out.message.c_str());
+        }
+    });
 
     std::size_t failed = 0;
     for (std::size_t i = 0; i < mine.size(); ++i) {

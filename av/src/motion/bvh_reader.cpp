@@ -7,12 +7,13 @@
 #include "av/text_file.hpp"
 #include "text/number_text.hpp"
 #include "text/text_scan.hpp"
+#include "warp/thread_pool.hpp"
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
-#include <thread>
+#include <future>
 #include <unordered_set>
 
 namespace av {
@@ -370,20 +371,19 @@ private:
         second.pos_ = split;
         std::size_t second_rows = 0;
         bool second_ok = false;
-        std::thread worker([&] {
-            try {
-                second_rows = second.read_rows_into(second_sink, cc, s_.size(), 0);
-                second_ok = true;
-            } catch (...) {}
-        });
         std::size_t rows = 0;
-        try {
+        {
+            // Joined at the end of the block, also when this thread's half fails.
+            warp::ThreadPool helper(1);
+            std::future<void> second_done = helper.submit([&](unsigned) {
+                try {
+                    second_rows = second.read_rows_into(second_sink, cc, s_.size(), 0);
+                    second_ok = true;
+                } catch (...) {}
+            });
             rows = read_rows_into(sink, cc, split, 0);
-        } catch (...) {
-            worker.join();
-            throw;
+            second_done.wait();
         }
-        worker.join();
         if (!second_ok) return rows + read_rows_into(sink, cc, s_.size(), rows);
         for (std::size_t c = 0; c < cc; ++c) {
             (*columns_)[c].insert((*columns_)[c].end(), second_columns[c].begin(), second_columns[c].end());

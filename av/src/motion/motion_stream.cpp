@@ -2,12 +2,9 @@
 #include "av/path_extension.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <condition_variable>
-#include <exception>
-#include <mutex>
-#include <thread>
+#include <deque>
+#include <future>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +12,7 @@
 #include "av/mapped_file.hpp"
 #include "av/text_file.hpp"
 #include "text/number_text.hpp"
+#include "warp/thread_pool.hpp"
 
 namespace av {
 
@@ -181,6 +179,89 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     write_motion(path, like, raw, 1);
 }
 
+namespace {
+
+// What write_motion needs to format rows and write them to a file in blocks.
+struct RowWriter {
+    TextFileWriter& out;
+    std::size_t header_chars;
+    std::size_t frames;
+    std::vector<const float*> columns;
+    std::vector<signed char> decimals;
+    std::size_t block;  // rows per block
+
+    std::size_t block_chars() const { return block * columns.size() * (text::kMaxShortestChars + 1); }
+
+    // Rows [first, last) into `text` (room for block_chars() a block), in blocks; returns the
+    // end of the text.
+    char* format(char* text, std::vector<float>& rows, std::size_t first, std::size_t last) const {
+        char* p = text;
+        for (std::size_t t = first; t < last; t += block)
+            p = format_bvh_rows(p, rows, columns, decimals, t, std::min(last, t + block));
+        return p;
+    }
+
+    // The disk space of the whole text, reserved once the first rows show what a row takes
+    // (a reservation past the end is given back at the commit).
+    void reserve_like(std::size_t first_chars, std::size_t first_frames) const {
+        if (first_frames < frames && first_frames > 0)
+            out.reserve(header_chars + static_cast<unsigned long long>(static_cast<double>(first_chars) /
+                                                                       static_cast<double>(first_frames) *
+                                                                       static_cast<double>(frames)));
+    }
+};
+
+void write_rows_on_one_thread(const RowWriter& w) {
+    std::vector<char> buffer(w.block_chars());
+    std::vector<float> rows;
+    for (std::size_t t = 0; t < w.frames; t += w.block) {
+        const std::size_t last = std::min(w.frames, t + w.block);
+        const char* end = w.format(buffer.data(), rows, t, last);
+        if (t == 0) w.reserve_like(static_cast<std::size_t>(end - buffer.data()), last);
+        w.out.write(buffer.data(), end);
+    }
+}
+
+// `threads` workers format runs of blocks, run i into slot i % (2 threads) once run
+// i - 2 threads has left it, while this thread writes the runs in order: the text is the same
+// for any thread count and the kernel's copy of the text overlaps the formatting.
+void write_rows_on_threads(const RowWriter& w, unsigned threads) {
+    constexpr std::size_t kBlocksPerRun = 4;
+    const std::size_t run_frames = w.block * kBlocksPerRun;
+    const std::size_t run_count = (w.frames + run_frames - 1) / run_frames;
+    struct Slot {
+        std::vector<char> text;
+        std::vector<float> rows;
+        char* end = nullptr;
+    };
+    std::vector<Slot> slots(2 * std::size_t{threads});
+    std::deque<std::future<void>> formatting;  // runs written + 0, 1, ... in order
+    // Declared after the slots: on an error its workers finish before the slots go.
+    warp::ThreadPool pool(threads);
+    std::size_t written = 0;
+    const auto write_next = [&] {
+        formatting.front().get();  // rethrows a formatting error
+        formatting.pop_front();
+        const Slot& s = slots[written % slots.size()];
+        if (written == 0)
+            w.reserve_like(static_cast<std::size_t>(s.end - s.text.data()), std::min(w.frames, run_frames));
+        w.out.write(s.text.data(), s.end);
+        ++written;
+    };
+    for (std::size_t i = 0; i < run_count; ++i) {
+        if (formatting.size() == slots.size()) write_next();
+        Slot& s = slots[i % slots.size()];
+        formatting.push_back(pool.submit([&w, &s, i, run_frames, kBlocksPerRun](unsigned) {
+            if (s.text.empty()) s.text.resize(w.block_chars() * kBlocksPerRun);
+            const std::size_t first = i * run_frames;
+            s.end = w.format(s.text.data(), s.rows, first, std::min(w.frames, first + run_frames));
+        }));
+    }
+    while (!formatting.empty()) write_next();
+}
+
+}  // namespace
+
 void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw,
                   unsigned threads) {
     if (like.format != MotionFormat::Bvh) {
@@ -195,111 +276,16 @@ void write_motion(const std::string& path, const MotionStream& like, const warp:
     TextFileWriter out(path);
     out.write(header);
     const std::vector<const float*> columns = column_pointers(raw);
-    const std::vector<signed char> decimals = written_decimals(like, columns.size());
-    const std::size_t block = rows_per_block(columns.size());
-    const std::size_t block_chars = block * columns.size() * (text::kMaxShortestChars + 1);
-    const std::size_t workers = std::max(1u, threads);
-    // The disk space of the whole text, reserved once the first rows show what a row takes
-    // (a reservation past the end is given back at the commit).
-    const auto reserve_like = [&](std::size_t first_chars, std::size_t first_frames) {
-        if (first_frames < frames && first_frames > 0)
-            out.reserve(header.size() + static_cast<unsigned long long>(static_cast<double>(first_chars) /
-                                                                        static_cast<double>(first_frames) *
-                                                                        static_cast<double>(frames)));
-    };
-    if (workers == 1) {
-        std::vector<char> buffer(block_chars);
-        std::vector<float> rows;
-        for (std::size_t t = 0; t < frames; t += block) {
-            const std::size_t last = std::min(frames, t + block);
-            const char* end = format_bvh_rows(buffer.data(), rows, columns, decimals, t, last);
-            if (t == 0) reserve_like(static_cast<std::size_t>(end - buffer.data()), last);
-            out.write(buffer.data(), end);
-        }
-        out.commit();
-        return;
-    }
-    // Several threads: `workers` threads format runs of blocks (each taking the next run, run i
-    // into slot i % (2 workers) once run i - 2 workers has left it) while this thread writes the
-    // runs in order, so the text is the same for any thread count and the kernel's copy of the
-    // text overlaps the formatting.
-    constexpr std::size_t kBlocksPerRun = 4;
-    const std::size_t run_frames = block * kBlocksPerRun;
-    const std::size_t run_count = (frames + run_frames - 1) / run_frames;
-    struct Slot {
-        std::vector<char> text;
-        std::vector<float> rows;
-        char* end = nullptr;
-        bool ready = false;       // formatted and not yet written
-        std::size_t allowed = 0;  // the run that may be formatted into it next
-    };
-    std::vector<Slot> slots(2 * workers);
-    for (std::size_t k = 0; k < slots.size(); ++k) slots[k].allowed = k;
-    std::atomic<std::size_t> next_run{0};
-    std::mutex mutex;
-    std::condition_variable changed;
-    bool stop = false;
-    std::exception_ptr error;
-    auto format_runs = [&]() {
-        for (std::size_t i = next_run++; i < run_count; i = next_run++) {
-            Slot& s = slots[i % slots.size()];
-            {
-                std::unique_lock<std::mutex> lock(mutex);
-                changed.wait(lock, [&] { return stop || (!s.ready && s.allowed == i); });
-                if (stop) return;
-            }
-            try {
-                if (s.text.empty()) s.text.resize(block_chars * kBlocksPerRun);
-                char* p = s.text.data();
-                const std::size_t first = i * run_frames, last = std::min(frames, first + run_frames);
-                for (std::size_t t = first; t < last; t += block)
-                    p = format_bvh_rows(p, s.rows, columns, decimals, t, std::min(last, t + block));
-                s.end = p;
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(mutex);
-                if (!error) error = std::current_exception();
-                stop = true;
-                changed.notify_all();
-                return;
-            }
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                s.ready = true;
-            }
-            changed.notify_all();
-        }
-    };
-    std::vector<std::thread> pool;
-    for (std::size_t w = 0; w < workers; ++w) pool.emplace_back(format_runs);
-    try {
-        for (std::size_t i = 0; i < run_count; ++i) {
-            Slot& s = slots[i % slots.size()];
-            {
-                std::unique_lock<std::mutex> lock(mutex);
-                changed.wait(lock, [&] { return stop || s.ready; });
-                if (stop) break;
-            }
-            if (i == 0)
-                reserve_like(static_cast<std::size_t>(s.end - s.text.data()), std::min(frames, run_frames));
-            out.write(s.text.data(), s.end);
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                s.ready = false;
-                s.allowed = i + slots.size();
-            }
-            changed.notify_all();
-        }
-    } catch (...) {
-        {
-            std::lock_guard<std::mutex> lock(mutex);
-            stop = true;
-        }
-        changed.notify_all();
-        for (std::thread& t : pool) t.join();
-        throw;
-    }
-    for (std::thread& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    const RowWriter w{out,
+                      header.size(),
+                      frames,
+                      columns,
+                      written_decimals(like, columns.size()),
+                      rows_per_block(columns.size())};
+    if (threads <= 1)
+        write_rows_on_one_thread(w);
+    else
+        write_rows_on_threads(w, threads);
     out.commit();
 }
 

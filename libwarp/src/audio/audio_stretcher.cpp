@@ -6,15 +6,15 @@
 #include <cmath>
 #include <condition_variable>
 #include <exception>
+#include <future>
 #include <mutex>
 #include <optional>
-#include <system_error>
-#include <thread>
 #include <utility>
 
 #include "core/warp.hpp"
 #include "warp/error.hpp"
 #include "warp/planner.hpp"
+#include "warp/thread_pool.hpp"
 
 namespace warp {
 
@@ -71,7 +71,14 @@ struct AudioStretcher::Section {
     std::size_t input_windows = 0, output_windows = 0, jumps = 0;
     double analyse_ms = 0.0, plan_ms = 0.0, warp_ms = 0.0;
     std::exception_ptr error;
-    bool done = false;  // guarded by Workers::mutex when there are workers
+    std::future<void> finished;  // valid while a worker warps the section
+
+    bool done() const {
+        return !finished.valid() || finished.wait_for(std::chrono::seconds(0)) == std::future_status::ready;
+    }
+    void wait() const {
+        if (finished.valid()) finished.wait();
+    }
 
     // bells: the calling thread's tables, kept across its sections.
     void run(const AudioAnalysisParams& params, BellCache& bells) {
@@ -101,47 +108,13 @@ struct AudioStretcher::Section {
     }
 };
 
-// Worker threads taking the sections handed to them; the caller's thread warps the others.
+// Worker threads taking the sections handed to them, each with its own fold tables; the
+// caller's thread warps the others. The pool goes first, so no worker outlives its tables.
 struct AudioStretcher::Workers {
-    std::mutex mutex;
-    std::condition_variable work, finished;
-    std::deque<Section*> queue;
-    std::size_t idle = 0;  // workers waiting for a section
-    bool stop = false;
-    std::vector<std::thread> threads;
+    std::vector<BellCache> bells;
+    ThreadPool pool;
 
-    Workers(unsigned count, const AudioAnalysisParams& params) {
-        for (unsigned i = 0; i < count; ++i) threads.emplace_back([this, &params] { loop(params); });
-    }
-    ~Workers() {
-        {
-            std::lock_guard<std::mutex> lock(mutex);
-            stop = true;
-        }
-        work.notify_all();
-        for (std::thread& t : threads) t.join();
-    }
-    void loop(const AudioAnalysisParams& params) {
-        BellCache bells;
-        for (;;) {
-            Section* s = nullptr;
-            {
-                std::unique_lock<std::mutex> lock(mutex);
-                ++idle;
-                work.wait(lock, [this] { return stop || !queue.empty(); });
-                --idle;
-                if (stop) return;
-                s = queue.front();
-                queue.pop_front();
-            }
-            s->run(params, bells);
-            {
-                std::lock_guard<std::mutex> lock(mutex);
-                s->done = true;
-            }
-            finished.notify_all();
-        }
-    }
+    explicit Workers(unsigned count) : bells(count), pool(count) {}
 };
 
 AudioStretcher::AudioStretcher(std::size_t channels, double rate, OutputClock clock,
@@ -225,7 +198,7 @@ void AudioStretcher::warp_section(std::size_t frames) {
     }
     buffered_ -= frames;
     std::unique_ptr<Section> section = cut_section(std::move(channels));
-    if (threads_ > 1 && !workers_) workers_ = std::make_unique<Workers>(threads_ - 1, analysis_);
+    if (threads_ > 1 && !workers_) workers_ = std::make_unique<Workers>(threads_ - 1);
     if (!workers_) {
         section->run(analysis_, bells_);
         collect(*section);
@@ -234,32 +207,17 @@ void AudioStretcher::warp_section(std::size_t frames) {
     // Bounded: at most `threads` sections between their cut and their hand-over, so at most
     // that many sections' buffers are alive at once.
     while (in_flight_.size() >= threads_) {
-        {
-            std::unique_lock<std::mutex> lock(workers_->mutex);
-            workers_->finished.wait(lock, [this] { return in_flight_.front()->done; });
-        }
+        in_flight_.front()->wait();
         collect_ready(false);
     }
     // To a worker that waits for one; with every worker busy, the caller warps it itself.
     Section* mine = section.get();
-    bool handed = false;
-    {
-        std::lock_guard<std::mutex> lock(workers_->mutex);
-        if (workers_->idle > workers_->queue.size()) {
-            workers_->queue.push_back(mine);
-            handed = true;
-        }
-        in_flight_.push_back(std::move(section));
-    }
-    if (handed) {
-        workers_->work.notify_one();
-        return;
-    }
+    in_flight_.push_back(std::move(section));
+    Workers& workers = *workers_;
+    const AudioAnalysisParams& params = analysis_;
+    const auto warp_there = [mine, &workers, &params](unsigned w) { mine->run(params, workers.bells[w]); };
+    if (workers.pool.submit_if_idle(warp_there, mine->finished)) return;
     mine->run(analysis_, bells_);
-    {
-        std::lock_guard<std::mutex> lock(workers_->mutex);
-        mine->done = true;
-    }
     collect_ready(false);
 }
 
@@ -284,13 +242,10 @@ void AudioStretcher::count(const Section& s) {
 
 void AudioStretcher::collect_ready(bool wait_all) {
     while (!in_flight_.empty()) {
-        {
-            std::unique_lock<std::mutex> lock(workers_->mutex);
-            if (wait_all)
-                workers_->finished.wait(lock, [this] { return in_flight_.front()->done; });
-            else if (!in_flight_.front()->done)
-                return;
-        }
+        if (wait_all)
+            in_flight_.front()->wait();
+        else if (!in_flight_.front()->done())
+            return;
         std::unique_ptr<Section> s = std::move(in_flight_.front());
         in_flight_.pop_front();
         collect(*s);
@@ -319,103 +274,145 @@ std::size_t AudioStretcher::pull(std::vector<std::vector<float>>& out) {
     return n;
 }
 
-void AudioStretcher::run(AudioSource& source, AudioSink& sink) {
-    if (finished_ || consumed_ != 0 || buffered_ != 0) throw Error("run on a stretcher already in use");
-    finished_ = true;
-    const std::size_t S = section_frames_, half = section_frames_ / 2;
-    // The reads: one thread at a time, in section order. A section is cut off once a section
-    // and a half is read behind its start, as push does: the half read past it (`ahead`) starts
-    // the next section, read straight into that section's buffers.
-    std::mutex read_mutex;
-    std::vector<std::vector<float>> ahead(channels_);
-    bool input_ended = false;
-    std::size_t next_read = 0;
+namespace {
+
+// AudioStretcher::run's reads: one thread at a time (under `mutex`), in section order. A
+// section is cut off once a section and a half is read behind its start, as push does: the
+// half read past it (`ahead_`) starts the next section, read straight into its buffers.
+class SectionReads {
+public:
+    SectionReads(AudioSource& source, std::size_t channels, std::size_t section_frames)
+        : source_(source), channels_(channels), frames_(section_frames), ahead_(channels) {}
+
+    std::mutex mutex;
+
+    // The next section's input into `in` and its number into `index`, the frames now held
+    // (its own and the half read past it) into `held`; false when the input has ended.
+    bool next(std::vector<std::vector<float>>& in, std::size_t& index, std::size_t& held) {
+        if (input_ended_ && ahead_[0].empty()) return false;
+        index = next_++;
+        in.assign(channels_, {});
+        in.swap(ahead_);
+        for (auto& ch : in) ch.reserve(frames_);
+        fill(in, frames_);
+        if (!input_ended_) {
+            const std::size_t half = frames_ / 2;
+            for (auto& ch : ahead_) ch.reserve(frames_);
+            fill(ahead_, half);
+            if (ahead_[0].size() < half) {  // the input ends within half a section: the last one
+                for (std::size_t c = 0; c < channels_; ++c) {
+                    in[c].insert(in[c].end(), ahead_[c].begin(), ahead_[c].end());
+                    ahead_[c].clear();
+                }
+            }
+        }
+        held = in[0].size() + ahead_[0].size();
+        return true;
+    }
+
+private:
     // Reads into `into` until it holds `want` frames or the input ends.
-    const auto fill = [&](std::vector<std::vector<float>>& into, std::size_t want) {
+    void fill(std::vector<std::vector<float>>& into, std::size_t want) {
         std::size_t held = into[0].size();
         std::vector<float*> at(channels_);
-        while (!input_ended && held < want) {
+        while (!input_ended_ && held < want) {
             for (std::size_t c = 0; c < channels_; ++c) {
                 into[c].resize(want);
                 at[c] = into[c].data() + held;
             }
-            const std::size_t n = source.read(at.data(), want - held);
-            if (n == 0) input_ended = true;
+            const std::size_t n = source_.read(at.data(), want - held);
+            if (n == 0) input_ended_ = true;
             held += n;
         }
         for (auto& ch : into) ch.resize(held);
-    };
-    // The writes: in section order, by the thread that warped the section.
-    std::mutex write_mutex;
-    std::condition_variable write_turn;
-    std::size_t next_write = 0;
-    std::exception_ptr error;  // the first one, under write_mutex
-    std::atomic<bool> failed{false};
-    const auto fail = [&](std::exception_ptr e) {
-        {
-            std::lock_guard<std::mutex> lock(write_mutex);
-            if (!error) error = e;
-            failed = true;
-        }
-        write_turn.notify_all();
-    };
+    }
 
+    AudioSource& source_;
+    std::size_t channels_, frames_;
+    std::vector<std::vector<float>> ahead_;
+    bool input_ended_ = false;
+    std::size_t next_ = 0;
+};
+
+// AudioStretcher::run's writes: in section order, by the thread that warped the section. The
+// first error stops every thread and is kept for the caller.
+class OrderedWrites {
+public:
+    bool failed() const { return failed_; }
+    void fail(std::exception_ptr e) {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (!error_) error_ = e;
+            failed_ = true;
+        }
+        turn_.notify_all();
+    }
+    // write() once every section before `index` is written; false (nothing run) after an error.
+    template <class Write>
+    bool in_turn(std::size_t index, const Write& write) {
+        std::unique_lock<std::mutex> lock(mutex_);
+        turn_.wait(lock, [&] { return failed_ || next_ == index; });
+        if (failed_) return false;
+        write();
+        ++next_;
+        lock.unlock();
+        turn_.notify_all();
+        return true;
+    }
+    void rethrow() const {
+        if (error_) std::rethrow_exception(error_);
+    }
+
+private:
+    std::mutex mutex_;
+    std::condition_variable turn_;
+    std::size_t next_ = 0;
+    std::exception_ptr error_;  // the first one, under mutex_
+    std::atomic<bool> failed_{false};
+};
+
+}  // namespace
+
+void AudioStretcher::run(AudioSource& source, AudioSink& sink) {
+    if (finished_ || consumed_ != 0 || buffered_ != 0) throw Error("run on a stretcher already in use");
+    finished_ = true;
+    SectionReads reads(source, channels_, section_frames_);
+    OrderedWrites writes;
     const auto work = [&](BellCache& bells) {
         try {
             for (;;) {
                 std::unique_ptr<Section> section;
-                std::size_t index = 0;
+                std::size_t index = 0, held = 0;
                 {
-                    std::lock_guard<std::mutex> lock(read_mutex);
-                    if (failed || (input_ended && ahead[0].empty())) return;
-                    index = next_read++;
-                    std::vector<std::vector<float>> in(channels_);
-                    in.swap(ahead);
-                    for (auto& ch : in) ch.reserve(S);
-                    fill(in, S);
-                    if (!input_ended) {
-                        for (auto& ch : ahead) ch.reserve(S);
-                        fill(ahead, half);
-                        if (ahead[0].size() < half) {  // the input ends within half a section: the last one
-                            for (std::size_t c = 0; c < channels_; ++c) {
-                                in[c].insert(in[c].end(), ahead[c].begin(), ahead[c].end());
-                                ahead[c].clear();
-                            }
-                        }
-                    }
-                    const std::size_t held = in[0].size() + ahead[0].size();
+                    std::lock_guard<std::mutex> lock(reads.mutex);
+                    std::vector<std::vector<float>> in;
+                    if (writes.failed() || !reads.next(in, index, held)) return;
                     stats_.peak_buffered_frames = std::max(stats_.peak_buffered_frames, held);
                     if (in[0].empty()) return;
                     section = cut_section(std::move(in));
                 }
                 section->run(analysis_, bells);
-                std::unique_lock<std::mutex> lock(write_mutex);
-                write_turn.wait(lock, [&] { return failed || next_write == index; });
-                if (failed) return;
-                if (section->error) std::rethrow_exception(section->error);
-                count(*section);
-                if (section->out_frames > 0) sink.write(section->warped.channels, section->out_frames);
-                ++next_write;
-                lock.unlock();
-                write_turn.notify_all();
+                const bool written = writes.in_turn(index, [&] {
+                    if (section->error) std::rethrow_exception(section->error);
+                    count(*section);
+                    if (section->out_frames > 0) sink.write(section->warped.channels, section->out_frames);
+                });
+                if (!written) return;
             }
         } catch (...) {
-            fail(std::current_exception());
+            writes.fail(std::current_exception());
         }
     };
-    std::vector<std::thread> helpers;
-    try {
-        for (unsigned t = 1; t < threads_; ++t)
-            helpers.emplace_back([&] {
-                BellCache bells;
-                work(bells);
-            });
-    } catch (const std::system_error&) {
-        // No thread to spare: the ones started do the work.
-    }
+    ThreadPool helpers(threads_ - 1);
+    std::vector<std::future<void>> helped;
+    for (unsigned t = 0; t < helpers.size(); ++t)
+        helped.push_back(helpers.submit([&](unsigned) {
+            BellCache bells;
+            work(bells);
+        }));
     work(bells_);
-    for (std::thread& t : helpers) t.join();
-    if (error) std::rethrow_exception(error);
+    for (std::future<void>& f : helped) f.wait();
+    writes.rethrow();
 }
 
 Track stretch_audio(const Track& input, const OutputClock& clock, const AudioAnalysisParams& analysis,

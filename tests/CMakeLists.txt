@@ -12,7 +12,9 @@ target_compile_definitions(tfwarp_tests PRIVATE
   TFWARP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TFWARP_BINARY="$<TARGET_FILE:tfwarp>")
 add_dependencies(tfwarp_tests tfwarp tfwarp_media)
-catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+# A test whose data is missing (tests/shared_data.hpp) ends with exit code 4: skipped, not passed.
+catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                     PROPERTIES SKIP_RETURN_CODE 4 ENVIRONMENT TFWARP_SKIP_EXIT_CODE=4)
 
 # The AVX2 onset path exports no AVX code (see the script). GCC on x86-64 only: elsewhere the
 # file compiles to a stub.

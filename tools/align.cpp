@@ -1,18 +1,19 @@
 // tfwarp align GUIDE DUB OUT: DUB warped so that its timing follows GUIDE (design §7).
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 #include <memory>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
-#include "av/text_file.hpp"
 #include "av/time_map_csv.hpp"
 #include "motion_retime.hpp"
+#include "option_checks.hpp"
+#include "report_json.hpp"
+#include "reports.hpp"
 #include "stopwatch.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
@@ -29,36 +30,37 @@ namespace {
 constexpr double kSegmentMinConfidence = 0.5;
 constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound detectable beyond
 constexpr double kMinSpeechFraction = 0.2;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
+// "BEGIN-END" in seconds of the dub, 0 <= BEGIN < END.
+bool parse_time_range(const std::string& s, warp::TimeRange& range) {
+    const auto dash = s.find('-', 1);
+    if (dash == std::string::npos) return false;
+    const std::string a = s.substr(0, dash), b = s.substr(dash + 1);
+    char* end = nullptr;
+    range.begin_seconds = std::strtod(a.c_str(), &end);
+    if (end == a.c_str() || *end != '\0') return false;
+    range.end_seconds = std::strtod(b.c_str(), &end);
+    if (end == b.c_str() || *end != '\0') return false;
+    return range.end_seconds > range.begin_seconds && range.begin_seconds >= 0;
+}
+
+const CLI::Validator kTimeRange(
+    [](std::string& s) {
+        warp::TimeRange range;
+        return parse_time_range(s, range) ? std::string()
+                                          : s + ": expected BEGIN-END in seconds of the dub, BEGIN < END";
+    },
+    "");
+
+// The --protect ranges, each checked by kTimeRange when the command line was parsed.
 std::vector<warp::TimeRange> parse_protect(const std::vector<std::string>& specs) {
-    std::vector<warp::TimeRange> out;
-    for (const std::string& s : specs) {
-        const auto dash = s.find('-', 1);
-        char* end = nullptr;
-        warp::TimeRange r;
-        bool ok = dash != std::string::npos;
-        if (ok) {
-            const std::string a = s.substr(0, dash), b = s.substr(dash + 1);
-            r.begin_seconds = std::strtod(a.c_str(), &end);
-            ok = end != a.c_str() && *end == '\0';
-            r.end_seconds = std::strtod(b.c_str(), &end);
-            ok = ok && end != b.c_str() && *end == '\0';
-        }
-        if (!ok || !(r.end_seconds > r.begin_seconds) || r.begin_seconds < 0)
-            throw av::Error("--protect " + s + ": expected BEGIN-END in seconds of the dub, BEGIN < END");
-        out.push_back(r);
-    }
+    std::vector<warp::TimeRange> out(specs.size());
+    for (std::size_t i = 0; i < specs.size(); ++i) parse_time_range(specs[i], out[i]);
     return out;
 }
 
 void check_request(const AlignRequest& r) {
-    if (!(r.max_shift > 0) || !std::isfinite(r.max_shift))
-        throw av::Error("--max-shift " + format_number(r.max_shift) +
-                        " must be a positive number of seconds");
-    if (!(r.max_rate > 1.0 && r.max_rate <= 4.0))
-        throw av::Error("--max-rate " + format_number(r.max_rate) + " must be greater than 1 and at most 4");
-    if (!r.map_in.empty() && !r.protect.empty())
-        throw av::Error("--protect applies to the alignment; it cannot change a map given with --map-in");
     av::check_output_path(r.dub, r.output);
     av::check_output_path(r.guide, r.output);
     for (const std::string* extra : {&r.report, &r.map_out}) {
@@ -77,163 +79,166 @@ void check_request(const AlignRequest& r) {
 
 double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.frames) / info.rate; }
 
-nlohmann::json map_points_json(const warp::TimeMap& map) {
-    nlohmann::json pts = nlohmann::json::array();
-    for (const warp::TimePoint& p : map.points()) pts.push_back({p.input_seconds, p.output_seconds});
-    return pts;
+std::vector<SecondsPair> map_points(const warp::TimeMap& map) {
+    std::vector<SecondsPair> points;
+    for (const warp::TimePoint& p : map.points()) points.push_back({p.input_seconds, p.output_seconds});
+    return points;
 }
 
-int run_align(const AlignRequest& r) {
-    check_request(r);
-    const std::vector<warp::TimeRange> protect = parse_protect(r.protect);
-    Stopwatch clock;
-    AudioFileInput guide = open_sync_input(r.guide, "guide");
-    AudioFileInput dub = open_sync_input(r.dub, "dub");
-    const double t_read = clock.lap_ms();
-    const double guide_seconds = seconds_of(guide.info()), dub_seconds = seconds_of(dub.info());
+// A map saved by an earlier run (--map-in), checked against the rates audio is warped at.
+warp::TimeMap read_map_in(const AlignRequest& r, double dub_seconds) {
+    const warp::TimeMap map = av::read_time_map(r.map_in, dub_seconds);
+    if (map.min_rate() < 0.25 || map.max_rate() > 4.0)
+        throw av::Error(r.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
+                        format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
+    return map;
+}
 
-    nlohmann::json report;
-    report["guide"] = r.guide;
-    report["dub"] = r.dub;
-    report["output"] = r.output;
-    report["guide_seconds"] = guide_seconds;
-    report["dub_seconds"] = dub_seconds;
-    report["guide_rate"] = guide.info().rate;
-    report["dub_rate"] = dub.info().rate;
-
-    warp::TimeMap map = warp::TimeMap::from_durations(dub_seconds, guide_seconds);
-    double confidence = 1.0;
-    std::vector<std::string> warnings;
-    double t_features = 0, t_dtw = 0;
-    if (!r.map_in.empty()) {
-        map = av::read_time_map(r.map_in, dub_seconds);
-        report["map_in"] = r.map_in;
-        if (map.min_rate() < 0.25 || map.max_rate() > 4.0)
-            throw av::Error(r.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
-                            format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
-    } else {
-        const warp::FeatureFrames fg = stream_features(guide, "guide");
-        const warp::FeatureFrames fd = stream_features(dub, "dub");
-        t_features = clock.lap_ms();
-        warp::DtwParams dp;
-        dp.max_shift_seconds = r.max_shift;
-        dp.max_rate = r.max_rate;
-        dp.protect = protect;
-        const warp::Alignment al = warp::align_features(fg, fd, guide_seconds, dub_seconds, dp);
-        t_dtw = clock.lap_ms();
-        map = al.map;
-        confidence = al.confidence;
-        report["confidence"] = confidence;
-        nlohmann::json segs = nlohmann::json::array();
-        for (const warp::AlignmentSegment& s : al.segments) {
-            const bool speech = s.speech_fraction >= kMinSpeechFraction;
-            const bool poor =
-                speech && (s.confidence < kSegmentMinConfidence || s.residual_ms > kSegmentMaxResidualMs);
-            segs.push_back({{"dub_begin", s.dub_begin},
-                            {"dub_end", s.dub_end},
-                            {"guide_begin", s.guide_begin},
-                            {"guide_end", s.guide_end},
-                            {"speech_fraction", s.speech_fraction},
-                            {"confidence", s.confidence},
-                            {"offset_ms", s.offset_ms},
-                            {"residual_ms", s.residual_ms},
-                            {"poor", poor}});
-            if (poor) {
-                char buf[256];
-                std::snprintf(
-                    buf, sizeof buf, "dub %.2f-%.2f s: %s (confidence %.2f, residual %.0f ms)", s.dub_begin,
-                    s.dub_end,
-                    s.confidence < kSegmentMinConfidence ? "weak match" : "the map could not follow the path",
-                    s.confidence, s.residual_ms);
-                warnings.push_back(buf);
-            }
-        }
-        report["segments"] = segs;
-        // The offset the map applies (guide - dub), every 0.1 s of the dub.
-        nlohmann::json curve = nlohmann::json::array();
-        for (double t = 0; t <= dub_seconds + 1e-9; t += 0.1)
-            curve.push_back({t, 1000.0 * (map.output_of_input(t) - t)});
-        report["offset_curve_ms"] = curve;
-        report["max_shift_seconds"] = r.max_shift;
-        report["max_rate"] = r.max_rate;
-        nlohmann::json prot = nlohmann::json::array();
-        for (const auto& p : protect) prot.push_back({p.begin_seconds, p.end_seconds});
-        report["protect"] = prot;
-    }
-    report["map_points"] = map_points_json(map);
-    report["warnings"] = warnings;
-
-    const bool matched = confidence >= r.min_confidence;
-    if (!matched && !r.force) {
-        report["written"] = false;
-        if (!r.report.empty()) av::write_text_file(r.report, report.dump(2) + "\n");
+// The segments into the report; a poor one where there is speech also as a warning.
+void report_segments(const std::vector<warp::AlignmentSegment>& segments, AlignReport& report) {
+    report.segments.emplace();
+    for (const warp::AlignmentSegment& s : segments) {
+        AlignSegmentReport seg;
+        static_cast<warp::AlignmentSegment&>(seg) = s;
+        const bool speech = s.speech_fraction >= kMinSpeechFraction;
+        seg.poor = speech && (s.confidence < kSegmentMinConfidence || s.residual_ms > kSegmentMaxResidualMs);
+        report.segments->push_back(seg);
+        if (!seg.poor) continue;
         char buf[256];
+        std::snprintf(
+            buf, sizeof buf, "dub %.2f-%.2f s: %s (confidence %.2f, residual %.0f ms)", s.dub_begin,
+            s.dub_end,
+            s.confidence < kSegmentMinConfidence ? "weak match" : "the map could not follow the path",
+            s.confidence, s.residual_ms);
+        report.warnings.push_back(buf);
+    }
+}
+
+// DUB aligned to GUIDE by their features (warp::align_features); the alignment's members of the
+// report filled in and the times of its phases added to `timing`.
+warp::TimeMap align_dub(const AlignRequest& r, AudioFileInput& guide, AudioFileInput& dub, Stopwatch& clock,
+                        AlignReport& report, AlignTiming& timing) {
+    const warp::FeatureFrames fg = stream_features(guide, "guide");
+    const warp::FeatureFrames fd = stream_features(dub, "dub");
+    timing.features = clock.lap_ms();
+    warp::DtwParams dp;
+    dp.max_shift_seconds = r.max_shift;
+    dp.max_rate = r.max_rate;
+    dp.protect = parse_protect(r.protect);
+    const warp::Alignment al = warp::align_features(fg, fd, report.guide_seconds, report.dub_seconds, dp);
+    timing.dtw = clock.lap_ms();
+    report.confidence = al.confidence;
+    report_segments(al.segments, report);
+    // The offset the map applies (guide - dub), every 0.1 s of the dub.
+    report.offset_curve_ms.emplace();
+    for (double t = 0; t <= report.dub_seconds + 1e-9; t += 0.1)
+        report.offset_curve_ms->push_back({t, 1000.0 * (al.map.output_of_input(t) - t)});
+    report.max_shift_seconds = r.max_shift;
+    report.max_rate = r.max_rate;
+    report.protect.emplace();
+    for (const auto& p : dp.protect) report.protect->push_back({p.begin_seconds, p.end_seconds});
+    return al.map;
+}
+
+// Below --min-confidence the dub is taken as unrelated: refused (the report says so) unless
+// --force, which writes it with a warning.
+void check_match(const AlignRequest& r, double confidence, AlignReport& report) {
+    if (confidence >= r.min_confidence) return;
+    char buf[256];
+    if (!r.force) {
+        report.written = false;
+        if (!r.report.empty()) write_report(r.report, report);
         std::snprintf(buf, sizeof buf,
                       "%s does not match %s: confidence %.2f (below %.2f); nothing written "
                       "(--force writes it anyway)",
                       r.dub.c_str(), r.guide.c_str(), confidence, r.min_confidence);
         throw av::Error(buf);
     }
-    if (!matched) {
-        char buf[128];
-        std::snprintf(buf, sizeof buf,
-                      "the dub does not match the guide (confidence %.2f); written because of --force",
-                      confidence);
-        warnings.push_back(buf);
-    }
+    std::snprintf(buf, sizeof buf,
+                  "the dub does not match the guide (confidence %.2f); written because of --force",
+                  confidence);
+    report.warnings.push_back(buf);
+}
 
-    // The dub read again block by block and warped as `stretch` does: a map is applied the same
-    // streaming way whichever command computed it.
+// The dub read again block by block and warped as `stretch` does: a map is applied the same
+// streaming way whichever command computed it.
+AudioFileWarpResult warp_dub(const AlignRequest& r, AudioFileInput& dub, const warp::TimeMap& map) {
     const double rate = dub.info().rate;
     const auto output_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * rate));
     AudioFileWarpParams params;
     params.threads = threads_or_default(r.threads);
     if (!r.map_in.empty()) params.before_commit = [&](float peak) { refuse_silence(r.dub, "dub", peak); };
-    const AudioFileWarpResult done = warp_audio_file(
-        dub, r.output, warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames),
-        output_frames, params);
-    const double t_warp = clock.lap_ms() - done.write_ms;
-    const warp::StretchStats& stats = done.stats;
-    const av::AudioWriteResult& written = done.written;
-    const double out_seconds = static_cast<double>(done.output_frames) / rate;
-    if (!r.map_out.empty()) av::write_time_map(r.map_out, map);
+    return warp_audio_file(dub, r.output,
+                           warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames),
+                           output_frames, params);
+}
 
-    RetimeResult retimed;
-    if (!r.retime_motion.empty()) {
-        // The motion was made for the guide; it must now follow the dub: dub time -> guide time
-        // is exactly "new time -> old time".
-        retimed = retime_motion_file(r.retime_motion[0], r.retime_motion[1], map);
-        report["retime_motion"] = {{"input", r.retime_motion[0]},
-                                   {"output", r.retime_motion[1]},
-                                   {"input_frames", retimed.input_frames},
-                                   {"output_frames", retimed.output_frames},
-                                   {"rate", retimed.rate}};
-    }
-    const double t_write = clock.lap_ms() + done.write_ms;
+void report_output(const AudioFileWarpResult& done, double rate, AlignReport& report) {
+    report.written = true;
+    report.output_frames = done.output_frames;
+    report.output_seconds = static_cast<double>(done.output_frames) / rate;
+    report.duration_error_samples = static_cast<double>(done.output_frames) - report.guide_seconds * rate;
+    report.clipped_samples = done.written.clipped_samples;
+    report.jumps = done.stats.jumps;
+    report.sections = done.stats.sections;
+}
 
-    report["written"] = true;
-    report["output_frames"] = done.output_frames;
-    report["output_seconds"] = out_seconds;
-    report["duration_error_samples"] = static_cast<double>(done.output_frames) - guide_seconds * rate;
-    report["clipped_samples"] = written.clipped_samples;
-    report["warnings"] = warnings;
-    report["jumps"] = stats.jumps;
-    report["sections"] = stats.sections;
-    report["timing_ms"] = {{"read", t_read}, {"features", t_features}, {"dtw", t_dtw},
-                           {"warp", t_warp}, {"write", t_write},       {"total", clock.total_ms()}};
-    if (!r.report.empty()) av::write_text_file(r.report, report.dump(2) + "\n");
-
-    for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
+void print_summary(const AlignRequest& r, const AlignReport& report, const warp::TimeMap& map, bool matched,
+                   double total_ms) {
+    for (const std::string& w : report.warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
+    const std::size_t poor = report.warnings.size() - (matched ? 0 : 1);
     std::printf(
         "%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
         "confidence %.2f, %zu poor segment%s; %.0f ms\n",
-        r.dub.c_str(), r.output.c_str(), r.guide.c_str(), dub_seconds, out_seconds, guide_seconds,
-        map.min_rate(), map.max_rate(), confidence, warnings.size() - (matched ? 0 : 1),
-        warnings.size() - (matched ? 0 : 1) == 1 ? "" : "s", clock.total_ms());
-    if (!r.retime_motion.empty())
+        r.dub.c_str(), r.output.c_str(), r.guide.c_str(), report.dub_seconds, *report.output_seconds,
+        report.guide_seconds, map.min_rate(), map.max_rate(), report.confidence.value_or(1.0), poor,
+        poor == 1 ? "" : "s", total_ms);
+    if (report.retime_motion)
         std::printf("%s -> %s: retimed to follow the dub, %zu -> %zu frames at %s fps\n",
-                    r.retime_motion[0].c_str(), r.retime_motion[1].c_str(), retimed.input_frames,
-                    retimed.output_frames, format_number(retimed.rate).c_str());
+                    report.retime_motion->input.c_str(), report.retime_motion->output.c_str(),
+                    report.retime_motion->input_frames, report.retime_motion->output_frames,
+                    format_number(report.retime_motion->rate).c_str());
+}
+
+int run_align(const AlignRequest& r) {
+    check_request(r);
+    Stopwatch clock;
+    AudioFileInput guide = open_sync_input(r.guide, "guide");
+    AudioFileInput dub = open_sync_input(r.dub, "dub");
+    AlignTiming timing;
+    timing.read = clock.lap_ms();
+    AlignReport report;
+    report.guide = r.guide;
+    report.dub = r.dub;
+    report.output = r.output;
+    report.guide_seconds = seconds_of(guide.info());
+    report.dub_seconds = seconds_of(dub.info());
+    report.guide_rate = guide.info().rate;
+    report.dub_rate = dub.info().rate;
+    if (!r.map_in.empty()) report.map_in = r.map_in;
+
+    const warp::TimeMap map = r.map_in.empty() ? align_dub(r, guide, dub, clock, report, timing)
+                                               : read_map_in(r, report.dub_seconds);
+    report.map_points = map_points(map);
+    const double confidence = report.confidence.value_or(1.0);
+    check_match(r, confidence, report);
+
+    const AudioFileWarpResult done = warp_dub(r, dub, map);
+    timing.warp = clock.lap_ms() - done.write_ms;
+    if (!r.map_out.empty()) av::write_time_map(r.map_out, map);
+    if (!r.retime_motion.empty()) {
+        // The motion was made for the guide; it must now follow the dub: dub time -> guide time
+        // is exactly "new time -> old time".
+        const RetimeResult retimed = retime_motion_file(r.retime_motion[0], r.retime_motion[1], map);
+        report.retime_motion = RetimeMotionReport{r.retime_motion[0], r.retime_motion[1],
+                                                  retimed.input_frames, retimed.output_frames, retimed.rate};
+    }
+    timing.write = clock.lap_ms() + done.write_ms;
+    report_output(done, dub.info().rate, report);
+    timing.total = clock.total_ms();
+    report.timing_ms = timing;
+    if (!r.report.empty()) write_report(r.report, report);
+    print_summary(r, report, map, confidence >= r.min_confidence, clock.total_ms());
     return 0;
 }
 
@@ -248,16 +253,21 @@ RunCommand add_align_command(CLI::App& app) {
         ->required();
     cmd->add_option("--max-shift", req->max_shift, "how far (s) the timing may wander from a uniform fit")
         ->capture_default_str()
-        ->type_name("S");
+        ->type_name("S")
+        ->check(finite_number({0.0, kInfinity, true, "a positive number of seconds"}));
     cmd->add_option("--max-rate", req->max_rate, "largest local stretch or squeeze, > 1, <= 4")
         ->capture_default_str()
-        ->type_name("R");
+        ->type_name("R")
+        ->check(finite_number({1.0, 4.0, true, "greater than 1 and at most 4"}));
     cmd->add_option("--map-out", req->map_out,
                     "write the map dub time -> guide time (CSV, or JSON by extension)")
         ->type_name("F.csv|F.json");
-    cmd->add_option("--map-in", req->map_in, "apply this saved map instead of aligning")->type_name("F");
+    auto* map_in =
+        cmd->add_option("--map-in", req->map_in, "apply this saved map instead of aligning")->type_name("F");
     cmd->add_option("--protect", req->protect, "keep this region of the dub (seconds) at rate 1; repeatable")
-        ->type_name("A-B");
+        ->type_name("A-B")
+        ->check(kTimeRange)
+        ->excludes(map_in);
     cmd->add_option("--retime-motion", req->retime_motion,
                     "retime a motion/parameter track made for GUIDE so that it follows DUB")
         ->expected(2)

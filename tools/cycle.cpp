@@ -1,14 +1,16 @@
 // tfwarp cycle IN: the fundamental cycle of a stream and how sure the detector is.
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
-
-#include <nlohmann/json.hpp>
 
 #include "av/audio_input.hpp"
 #include "av/error.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
+#include "option_checks.hpp"
+#include "report_json.hpp"
+#include "reports.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "warp/cycle.hpp"
@@ -19,16 +21,15 @@ namespace {
 
 // Audio: a pitch period, 20 Hz .. 500 Hz.
 constexpr double kAudioMinSeconds = 0.002, kAudioMaxSeconds = 0.05;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 int run_cycle_audio(const CycleRequest& r) {
     warp::CycleParams params;
     params.min_seconds = r.min_seconds.value_or(kAudioMinSeconds);
     params.max_seconds = r.max_seconds.value_or(kAudioMaxSeconds);
-    if (!(std::isfinite(params.min_seconds) && std::isfinite(params.max_seconds) && params.min_seconds > 0 &&
-          params.min_seconds < params.max_seconds))
+    if (!(params.min_seconds < params.max_seconds))
         throw av::Error("the search range --min-seconds " + format_number(params.min_seconds) +
-                        " .. --max-seconds " + format_number(params.max_seconds) +
-                        " must be positive and increasing");
+                        " .. --max-seconds " + format_number(params.max_seconds) + " must be increasing");
 
     const av::AudioInput in = av::read_audio_any(r.input, r.stream);
     const warp::Track& track = in.track;
@@ -40,15 +41,15 @@ int run_cycle_audio(const CycleRequest& r) {
     const warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
 
     if (r.json) {
-        nlohmann::json out;
-        out["input"] = r.input;
-        out["found"] = cycle.found;
-        out["cycle_samples"] = cycle.frames;
-        out["cycle_seconds"] = cycle.seconds;
-        out["confidence"] = cycle.confidence;
-        out["rate"] = track.rate;
-        out["search_seconds"] = {params.min_seconds, params.max_seconds};
-        std::printf("%s\n", out.dump(2).c_str());
+        AudioCycleReport report;
+        report.input = r.input;
+        report.found = cycle.found;
+        report.cycle_samples = cycle.frames;
+        report.cycle_seconds = cycle.seconds;
+        report.confidence = cycle.confidence;
+        report.rate = track.rate;
+        report.search_seconds = {params.min_seconds, params.max_seconds};
+        std::fputs(report_json(report).c_str(), stdout);
     } else if (cycle.found) {
         std::printf("%s: cycle %.2f samples (%.3f ms, %.1f Hz), confidence %.2f\n", r.input.c_str(),
                     cycle.frames, cycle.seconds * 1000.0, 1.0 / cycle.seconds, cycle.confidence);
@@ -64,22 +65,21 @@ int run_cycle_audio(const CycleRequest& r) {
 
 RunCommand add_cycle_command(CLI::App& app) {
     auto req = std::make_shared<CycleRequest>();
-    auto lo = std::make_shared<double>(0.0), hi = std::make_shared<double>(0.0);
+    const CLI::Validator seconds = finite_number({0.0, kInfinity, true, "a positive number of seconds"});
     auto* cmd = app.add_subcommand("cycle", "Detect the fundamental cycle (period) of IN");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON: found, cycle_samples, cycle_seconds, confidence");
     cmd->add_option("--stream", req->stream,
                     "audio: stream N of the input container (as ffprobe numbers them)")
         ->type_name("N");
-    auto* min_opt = cmd->add_option("--min-seconds", *lo, "shortest cycle searched (audio: 0.002)");
-    auto* max_opt = cmd->add_option("--max-seconds", *hi, "longest cycle searched (audio: 0.05)");
+    cmd->add_option("--min-seconds", req->min_seconds, "shortest cycle searched (audio: 0.002)")
+        ->check(seconds);
+    cmd->add_option("--max-seconds", req->max_seconds, "longest cycle searched (audio: 0.05)")
+        ->check(seconds);
     add_threads_option(cmd, req->threads);
-    return [req, lo, hi, min_opt, max_opt]() {
-        CycleRequest r = *req;
-        if (min_opt->count()) r.min_seconds = *lo;
-        if (max_opt->count()) r.max_seconds = *hi;
-        if (is_motion_path(r.input)) return run_cycle_motion(r);
-        return run_cycle_audio(r);
+    return [req]() {
+        if (is_motion_path(req->input)) return run_cycle_motion(*req);
+        return run_cycle_audio(*req);
     };
 }
 

@@ -2,11 +2,11 @@
 #include <cstdio>
 #include <memory>
 
-#include <nlohmann/json.hpp>
-
 #include "av/audio_input.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
+#include "report_json.hpp"
+#include "reports.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 
@@ -16,15 +16,14 @@ namespace {
 int run_info_audio(const InfoRequest& r) {
     const av::AudioInfo info = av::probe_audio_any(r.input, r.stream);
     if (r.json) {
-        nlohmann::json out;
-        out["input"] = r.input;
-        out["kind"] = "audio";
-        out["duration_seconds"] = info.seconds;
-        out["frames"] = info.frames;
-        out["rate"] = info.rate;
-        out["channels"] = info.channels;
-        out["format"] = info.format_name;
-        std::printf("%s\n", out.dump(2).c_str());
+        AudioInfoReport report;
+        report.input = r.input;
+        report.duration_seconds = info.seconds;
+        report.frames = info.frames;
+        report.rate = info.rate;
+        report.channels = info.channels;
+        report.format = info.format_name;
+        std::fputs(report_json(report).c_str(), stdout);
     } else {
         std::printf("%s: audio, %.3f s, %zu frames, %s Hz, %zu channel%s, %s\n", r.input.c_str(),
                     info.seconds, info.frames, format_number(info.rate).c_str(), info.channels,

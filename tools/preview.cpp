@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 
@@ -14,28 +15,21 @@
 #include "av/media_plugin.hpp"
 #include "av/path_extension.hpp"
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "stretch_target.hpp"
 
 namespace tfwarp {
 namespace {
 
 struct PreviewRequest {
-    std::string output, motion, audio, original, size = "960x540", codec = "libx264";
+    std::string output, motion, audio, original, codec = "libx264";
+    PixelSize size{960, 540};
     double fps = 0;
     int stream = -1;
     bool quiet = false;
 };
 
-std::string base_name(const std::string& path) {
-    const auto slash = path.find_last_of('/');
-    return slash == std::string::npos ? path : path.substr(slash + 1);
-}
-
-void parse_size(const std::string& s, int& w, int& h) {
-    char x = 0, extra = 0;
-    if (std::sscanf(s.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || (x != 'x' && x != 'X'))
-        throw av::Error("--size " + s + ": expected WxH, e.g. 960x540");
-}
+std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
 av::Bvh read_bvh_motion(const std::string& path, const char* option) {
     if (av::lowercase_extension(path) != "bvh")
@@ -73,15 +67,14 @@ int run_preview(const PreviewRequest& r) {
     const std::string ext = av::lowercase_extension(r.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
-    if (!(r.fps >= 0 && r.fps <= 1000))
-        throw av::Error("--fps " + format_number(r.fps) + " must be in 1 .. 1000");
     // A bad output path fails before the render, not after it.
     for (const std::string* in : {&r.motion, &r.audio, &r.original})
         if (!in->empty()) av::check_output_path(*in, r.output);
 
     av::PreviewParams params;
     params.path = r.output;
-    parse_size(r.size, params.width, params.height);
+    params.width = r.size.width;
+    params.height = r.size.height;
     params.video_codec = r.codec;
     if (r.fps > 0) params.fps = av::media_plugin().rational_frame_rate(r.fps);
 
@@ -127,9 +120,12 @@ RunCommand add_preview_command(CLI::App& app) {
         ->type_name("A");
     cmd->add_option("--stream", req->stream, "audio: stream N of the --audio container")->type_name("N");
     cmd->add_option("--size", req->size, "video size WxH (default 960x540; odd sizes lose a row/column)")
-        ->type_name("WxH");
+        ->type_name("WxH")
+        ->check(pixel_size_in({av::kPreviewMinWidth, av::kPreviewMinHeight},
+                              {av::kPreviewMaxWidth, av::kPreviewMaxHeight}));
     cmd->add_option("--fps", req->fps, "frames per second (default: the motion's rate, or 30)")
-        ->type_name("F");
+        ->type_name("F")
+        ->check(finite_number({0.0, 1000.0, false, "in 1 .. 1000 (0: the default)"}));
     cmd->add_option("--side-by-side", req->original, "draw this original motion beside --motion")
         ->type_name("ORIG.bvh");
     cmd->add_option("--codec", req->codec,

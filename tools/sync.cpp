@@ -6,18 +6,17 @@
 #include <memory>
 #include <optional>
 
-#include <nlohmann/json.hpp>
-
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
 #include "av/media_plugin.hpp"
-#include "av/text_file.hpp"
 #include "av/time_map_csv.hpp"
 #include "motion_commands.hpp"
 #include "motion_retime.hpp"
+#include "report_json.hpp"
+#include "reports.hpp"
 #include "stopwatch.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
@@ -101,141 +100,165 @@ std::string grid_note(double error_frames, const std::string& unit) {
     return buf;
 }
 
-int run_sync(const SyncRequest& r) {
-    if (r.method != "lct" && r.method != "resample")
-        throw av::Error("--method " + r.method + ": expected lct or resample");
-    if (!r.ref_stream.empty() && r.ref_stream != "audio" && r.ref_stream != "video")
-        throw av::Error("--ref-stream " + r.ref_stream + ": expected audio or video");
+void check_sync_paths(const SyncRequest& r) {
     av::check_output_path(r.input, r.output);
     if (!r.report.empty()) {
         if (r.report == r.output) throw av::Error(r.report + ": the report would overwrite the output");
         av::check_output_path(r.input, r.report);
     }
-    if (r.beats) return run_sync_beats(r);
-    Stopwatch clock;
-    const Reference ref = probe_reference(r);
-    const bool motion = is_motion_path(r.input);
+}
 
-    double in_seconds = 0, in_rate = 0;
-    std::size_t in_frames = 0;
-    std::optional<AudioFileInput> audio;  // streamed through the warp or the varispeed
-    if (motion) {
-        const RetimeResult m = probe_motion_file(r.input);
-        in_seconds = m.input_seconds;
-        in_rate = m.rate;
-        in_frames = m.input_frames;
+// IN's length, and the audio opened to be streamed through the warp or the varispeed.
+struct SyncInput {
+    bool motion = false;
+    double seconds = 0.0, rate = 0.0;
+    std::size_t frames = 0;
+    std::optional<AudioFileInput> audio;
+};
+
+SyncInput open_input(const std::string& path) {
+    SyncInput in;
+    in.motion = is_motion_path(path);
+    if (in.motion) {
+        const RetimeResult m = probe_motion_file(path);
+        in.seconds = m.input_seconds;
+        in.rate = m.rate;
+        in.frames = m.input_frames;
     } else {
-        audio.emplace(open_sync_input(r.input, "input"));
-        in_rate = audio->info().rate;
-        in_frames = audio->info().frames;
-        in_seconds = static_cast<double>(in_frames) / in_rate;
+        in.audio.emplace(open_sync_input(path, "input"));
+        in.rate = in.audio->info().rate;
+        in.frames = in.audio->info().frames;
+        in.seconds = static_cast<double>(in.frames) / in.rate;
     }
-    const double factor = ref.seconds / in_seconds;
+    return in;
+}
+
+double checked_factor(const SyncRequest& r, const SyncInput& in, const Reference& ref) {
+    const double factor = ref.seconds / in.seconds;
     if (!(factor >= kMinRatio && factor <= kMaxRatio))
-        throw av::Error("fitting " + r.input + " (" + format_number(in_seconds) + " s) to " + r.reference +
+        throw av::Error("fitting " + r.input + " (" + format_number(in.seconds) + " s) to " + r.reference +
                         " (" + format_number(ref.seconds) + " s) needs a factor " + format_number(factor) +
                         ", outside the supported " + format_number(kMinRatio) + " .. " +
                         format_number(kMaxRatio));
+    return factor;
+}
+
+struct SyncOutput {
+    std::size_t frames = 0;
+    std::size_t jumps = 0;  // audio, --method lct
+};
+
+// Block by block, as `stretch` does: memory stays a few sections whatever the length. Resampled,
+// the pitch follows the speed.
+SyncOutput sync_audio(const SyncRequest& r, SyncInput& in, const warp::TimeMap& map, std::size_t out_frames) {
+    AudioFileWarpParams params;
+    params.threads = threads_or_default(r.threads);
+    params.before_commit = [&](float peak) { refuse_silence(r.input, "input", peak); };
+    const AudioFileWarpResult done =
+        r.method == "resample"
+            ? varispeed_audio_file(*in.audio, r.output, map, out_frames, params)
+            : warp_audio_file(*in.audio, r.output,
+                              warp::OutputClock::from_map(map, in.rate, in.frames, out_frames), out_frames,
+                              params);
+    return SyncOutput{done.output_frames, done.stats.jumps};
+}
+
+// Slower or faster, every frame of the motion kept in order.
+std::size_t resample_motion(const SyncRequest& r, const warp::TimeMap& map, double in_seconds,
+                            double ref_seconds) {
+    std::vector<warp::TimePoint> inverse;
+    for (const auto& p : map.points()) inverse.push_back({p.output_seconds, p.input_seconds});
+    return retime_motion_file(r.input, r.output, warp::TimeMap::from_points(inverse, ref_seconds, in_seconds))
+        .output_frames;
+}
+
+// Whole cycles, through the motion front end's stretch; 0 frames when it failed.
+std::size_t stretch_motion(const SyncRequest& r, const warp::TimeMap& map, double rate,
+                           std::size_t out_frames, int& status) {
+    StretchRequest s;
+    s.input = r.input;
+    s.output = r.output;
+    s.length = static_cast<long long>(out_frames);
+    s.threads = r.threads;
+    std::string map_file;
+    if (r.markers) {
+        map_file = r.output + ".sync-map.csv";
+        av::write_time_map_csv(map_file, map);
+        s.length.reset();
+        s.timemap = map_file;
+        s.duration = static_cast<double>(out_frames) / rate;
+    }
+    status = run_stretch_motion(s);
+    if (!map_file.empty()) std::filesystem::remove(map_file);
+    return status == 0 ? probe_motion_file(r.output).input_frames : 0;
+}
+
+SyncReport sync_report(const SyncRequest& r, const SyncInput& in, const Reference& ref, double factor,
+                       const SyncOutput& out, const warp::TimeMap& map) {
+    SyncReport report;
+    report.input = r.input;
+    report.output = r.output;
+    report.reference = r.reference;
+    report.reference_kind = ref.kind;
+    report.reference_duration_from = ref.which;
+    report.reference_seconds = ref.seconds;
+    if (ref.frames >= 0) report.reference_frames = ref.frames;
+    if (ref.rate > 0) report.reference_rate = ref.rate;
+    report.input_seconds = in.seconds;
+    report.input_frames = in.frames;
+    report.rate = in.rate;
+    report.factor = factor;
+    report.method = r.method;
+    report.output_frames = out.frames;
+    report.output_seconds = static_cast<double>(out.frames) / in.rate;
+    const double error_frames = static_cast<double>(out.frames) - ref.seconds * in.rate;
+    (in.motion ? report.duration_error_frames : report.duration_error_samples) = error_frames;
+    report.duration_error_seconds = report.output_seconds - ref.seconds;
+    report.exact = std::abs(error_frames) < 1e-6;
+    report.duration_note = grid_note(error_frames, in.motion ? "frames" : "samples");
+    if (!in.motion && r.method == "lct") report.jumps = out.jumps;
+    if (r.markers) {
+        report.markers = *r.markers;
+        report.map_points.emplace();
+        for (const auto& p : map.points()) report.map_points->push_back({p.input_seconds, p.output_seconds});
+    }
+    return report;
+}
+
+int run_sync(const SyncRequest& r) {
+    check_sync_paths(r);
+    if (r.beats) return run_sync_beats(r);
+    Stopwatch clock;
+    const Reference ref = probe_reference(r);
+    SyncInput in = open_input(r.input);
+    const double factor = checked_factor(r, in, ref);
     warp::MarkerLimits limits{kMinRatio, kMaxRatio};
     const warp::TimeMap map = r.markers
-                                  ? av::read_marker_time_map(*r.markers, in_seconds, ref.seconds, limits)
-                                  : warp::TimeMap::from_durations(in_seconds, ref.seconds);
-    const double wanted = ref.seconds * in_rate;
-    const auto out_frames = static_cast<std::size_t>(std::llround(wanted));
+                                  ? av::read_marker_time_map(*r.markers, in.seconds, ref.seconds, limits)
+                                  : warp::TimeMap::from_durations(in.seconds, ref.seconds);
+    const auto out_frames = static_cast<std::size_t>(std::llround(ref.seconds * in.rate));
     if (out_frames == 0)
         throw av::Error(r.reference + ": the reference is shorter than one frame of the input");
 
-    std::size_t produced = 0;
-    std::size_t jumps = 0;
-    if (!motion) {
-        // Block by block, as `stretch` does: memory stays a few sections whatever the length.
-        AudioFileWarpParams params;
-        params.threads = threads_or_default(r.threads);
-        params.before_commit = [&](float peak) { refuse_silence(r.input, "input", peak); };
-        const AudioFileWarpResult done =
-            r.method == "resample"
-                ? varispeed_audio_file(*audio, r.output, map, out_frames,
-                                       params)  // the pitch follows the speed
-                : warp_audio_file(*audio, r.output,
-                                  warp::OutputClock::from_map(map, in_rate, in_frames, out_frames),
-                                  out_frames, params);
-        jumps = done.stats.jumps;
-        produced = done.output_frames;
+    SyncOutput out;
+    if (!in.motion) {
+        out = sync_audio(r, in, map, out_frames);
     } else if (r.method == "resample") {
-        // Slower or faster, every frame of the motion kept in order.
-        const RetimeResult m =
-            retime_motion_file(r.input, r.output,
-                               warp::TimeMap::from_points(
-                                   [&] {
-                                       std::vector<warp::TimePoint> inv;
-                                       for (const auto& p : map.points())
-                                           inv.push_back({p.output_seconds, p.input_seconds});
-                                       return inv;
-                                   }(),
-                                   ref.seconds, in_seconds));
-        produced = m.output_frames;
+        out.frames = resample_motion(r, map, in.seconds, ref.seconds);
     } else {
-        // Whole cycles, through the motion front end's stretch.
-        StretchRequest s;
-        s.input = r.input;
-        s.output = r.output;
-        s.length = static_cast<long long>(out_frames);
-        s.threads = r.threads;
-        std::string map_file;
-        if (r.markers) {
-            map_file = r.output + ".sync-map.csv";
-            av::write_time_map_csv(map_file, map);
-            s.length.reset();
-            s.timemap = map_file;
-            s.duration = static_cast<double>(out_frames) / in_rate;
-        }
-        const int rc = run_stretch_motion(s);
-        if (!map_file.empty()) std::filesystem::remove(map_file);
-        if (rc != 0) return rc;
-        produced = probe_motion_file(r.output).input_frames;
+        int status = 0;
+        out.frames = stretch_motion(r, map, in.rate, out_frames, status);
+        if (status != 0) return status;
     }
-
-    const std::string unit = motion ? "frames" : "samples";
-    const double error_frames = static_cast<double>(produced) - wanted;
-    const std::string note = grid_note(error_frames, unit);
-    const double out_seconds = static_cast<double>(produced) / in_rate;
-    if (!r.report.empty()) {
-        nlohmann::json j;
-        j["input"] = r.input;
-        j["output"] = r.output;
-        j["reference"] = r.reference;
-        j["reference_kind"] = ref.kind;
-        j["reference_duration_from"] = ref.which;
-        j["reference_seconds"] = ref.seconds;
-        if (ref.frames >= 0) j["reference_frames"] = ref.frames;
-        if (ref.rate > 0) j["reference_rate"] = ref.rate;
-        j["input_seconds"] = in_seconds;
-        j["input_frames"] = in_frames;
-        j["rate"] = in_rate;
-        j["factor"] = factor;
-        j["method"] = r.method;
-        j["output_frames"] = produced;
-        j["output_seconds"] = out_seconds;
-        j["duration_error_" + unit] = error_frames;
-        j["duration_error_seconds"] = out_seconds - ref.seconds;
-        j["exact"] = std::abs(error_frames) < 1e-6;
-        j["duration_note"] = note;
-        if (!motion && r.method == "lct") j["jumps"] = jumps;
-        if (r.markers) {
-            j["markers"] = *r.markers;
-            nlohmann::json pts = nlohmann::json::array();
-            for (const auto& p : map.points()) pts.push_back({p.input_seconds, p.output_seconds});
-            j["map_points"] = pts;
-        }
-        j["timing_ms"] = clock.total_ms();
-        av::write_text_file(r.report, j.dump(2) + "\n");
-    }
+    SyncReport report = sync_report(r, in, ref, factor, out, map);
+    report.timing_ms = clock.total_ms();
+    if (!r.report.empty()) write_report(r.report, report);
     std::printf(
         "%s -> %s: %.6f s -> %.6f s to fit %s (%.6f s, %s), factor %s, %zu -> %zu %s at %s/s; "
         "duration error %s\n",
-        r.input.c_str(), r.output.c_str(), in_seconds, out_seconds, r.reference.c_str(), ref.seconds,
-        ref.which.c_str(), format_number(factor).c_str(), in_frames, produced, unit.c_str(),
-        format_number(in_rate).c_str(), note.c_str());
+        r.input.c_str(), r.output.c_str(), in.seconds, report.output_seconds, r.reference.c_str(),
+        ref.seconds, ref.which.c_str(), format_number(factor).c_str(), in.frames, out.frames,
+        in.motion ? "frames" : "samples", format_number(in.rate).c_str(), report.duration_note.c_str());
     return 0;
 }
 
@@ -243,7 +266,6 @@ int run_sync(const SyncRequest& r) {
 
 RunCommand add_sync_command(CLI::App& app) {
     auto req = std::make_shared<SyncRequest>();
-    auto markers = std::make_shared<std::string>();
     auto* cmd =
         app.add_subcommand("sync", "Stretch IN so that its duration equals REF's (to the sample or frame)");
     cmd->add_option("IN", req->input, "audio, or motion (.bvh, .csv)")->required();
@@ -253,23 +275,20 @@ RunCommand add_sync_command(CLI::App& app) {
         ->type_name("REF");
     cmd->add_option("--ref-stream", req->ref_stream,
                     "use REF's audio or video stream's duration (default: the longest)")
-        ->type_name("audio|video");
-    auto* m =
-        cmd->add_option("--markers", *markers, "CSV lines in_s,ref_s: IN's event at in_s lands at ref_s")
-            ->type_name("FILE.csv");
+        ->type_name("audio|video")
+        ->check(CLI::IsMember({"audio", "video"}));
+    cmd->add_option("--markers", req->markers, "CSV lines in_s,ref_s: IN's event at in_s lands at ref_s")
+        ->type_name("FILE.csv");
     cmd->add_option("--method", req->method, "lct (keep pitch / cadence) or resample (speed up or slow down)")
         ->capture_default_str()
-        ->type_name("lct|resample");
+        ->type_name("lct|resample")
+        ->check(CLI::IsMember({"lct", "resample"}));
     cmd->add_option("--report", req->report, "write durations, factor and error as JSON")
         ->type_name("FILE.json");
     cmd->add_flag("--beats", req->beats,
                   "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
     add_threads_option(cmd, req->threads);
-    return [req, markers, m]() {
-        SyncRequest r = *req;
-        if (m->count()) r.markers = *markers;
-        return run_sync(r);
-    };
+    return [req]() { return run_sync(*req); };
 }
 
 }  // namespace tfwarp

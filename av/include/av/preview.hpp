@@ -25,6 +25,10 @@ struct PreviewInput {
     std::string audio_label = "audio";
 };
 
+// The sizes render_preview accepts, in pixels.
+constexpr int kPreviewMinWidth = 160, kPreviewMinHeight = 120;
+constexpr int kPreviewMaxWidth = 7680, kPreviewMaxHeight = 4320;
+
 struct PreviewParams {
     std::string path;
     int width = 960, height = 540;

@@ -167,9 +167,12 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
         throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
     if (in.original && !in.motion)
         throw Error(p.path + ": a side by side needs the motion beside the original");
-    if (p.width < 160 || p.height < 120 || p.width > 7680 || p.height > 4320)
+    if (p.width < kPreviewMinWidth || p.height < kPreviewMinHeight || p.width > kPreviewMaxWidth ||
+        p.height > kPreviewMaxHeight)
         throw Error(p.path + ": size " + std::to_string(p.width) + "x" + std::to_string(p.height) +
-                    " is outside 160x120 .. 7680x4320");
+                    " is outside " + std::to_string(kPreviewMinWidth) + "x" +
+                    std::to_string(kPreviewMinHeight) + " .. " + std::to_string(kPreviewMaxWidth) + "x" +
+                    std::to_string(kPreviewMaxHeight));
     if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate > 0)))
         throw Error(p.path + ": the audio has no samples");
 

@@ -1,7 +1,6 @@
 // tfwarp align GUIDE DUB OUT: DUB warped so that its timing follows GUIDE (design §7).
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -32,34 +31,6 @@ constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound de
 constexpr double kMinSpeechFraction = 0.2;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// "BEGIN-END" in seconds of the dub, 0 <= BEGIN < END.
-bool parse_time_range(const std::string& s, warp::TimeRange& range) {
-    const auto dash = s.find('-', 1);
-    if (dash == std::string::npos) return false;
-    const std::string a = s.substr(0, dash), b = s.substr(dash + 1);
-    char* end = nullptr;
-    range.begin_seconds = std::strtod(a.c_str(), &end);
-    if (end == a.c_str() || *end != '\0') return false;
-    range.end_seconds = std::strtod(b.c_str(), &end);
-    if (end == b.c_str() || *end != '\0') return false;
-    return range.end_seconds > range.begin_seconds && range.begin_seconds >= 0;
-}
-
-const CLI::Validator kTimeRange(
-    [](std::string& s) {
-        warp::TimeRange range;
-        return parse_time_range(s, range) ? std::string()
-                                          : s + ": expected BEGIN-END in seconds of the dub, BEGIN < END";
-    },
-    "");
-
-// The --protect ranges, each checked by kTimeRange when the command line was parsed.
-std::vector<warp::TimeRange> parse_protect(const std::vector<std::string>& specs) {
-    std::vector<warp::TimeRange> out(specs.size());
-    for (std::size_t i = 0; i < specs.size(); ++i) parse_time_range(specs[i], out[i]);
-    return out;
-}
-
 void check_request(const AlignRequest& r) {
     av::check_output_path(r.dub, r.output);
     av::check_output_path(r.guide, r.output);
@@ -78,12 +49,6 @@ void check_request(const AlignRequest& r) {
 }
 
 double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.frames) / info.rate; }
-
-std::vector<SecondsPair> map_points(const warp::TimeMap& map) {
-    std::vector<SecondsPair> points;
-    for (const warp::TimePoint& p : map.points()) points.push_back({p.input_seconds, p.output_seconds});
-    return points;
-}
 
 // A map saved by an earlier run (--map-in), checked against the rates audio is warped at.
 warp::TimeMap read_map_in(const AlignRequest& r, double dub_seconds) {
@@ -124,7 +89,7 @@ warp::TimeMap align_dub(const AlignRequest& r, AudioFileInput& guide, AudioFileI
     warp::DtwParams dp;
     dp.max_shift_seconds = r.max_shift;
     dp.max_rate = r.max_rate;
-    dp.protect = parse_protect(r.protect);
+    for (const SecondsRange& p : r.protect) dp.protect.push_back({p.begin, p.end});
     const warp::Alignment al = warp::align_features(fg, fd, report.guide_seconds, report.dub_seconds, dp);
     timing.dtw = clock.lap_ms();
     report.confidence = al.confidence;
@@ -219,7 +184,7 @@ int run_align(const AlignRequest& r) {
 
     const warp::TimeMap map = r.map_in.empty() ? align_dub(r, guide, dub, clock, report, timing)
                                                : read_map_in(r, report.dub_seconds);
-    report.map_points = map_points(map);
+    report.map_points = map_points_of(map);
     const double confidence = report.confidence.value_or(1.0);
     check_match(r, confidence, report);
 
@@ -266,7 +231,7 @@ RunCommand add_align_command(CLI::App& app) {
         cmd->add_option("--map-in", req->map_in, "apply this saved map instead of aligning")->type_name("F");
     cmd->add_option("--protect", req->protect, "keep this region of the dub (seconds) at rate 1; repeatable")
         ->type_name("A-B")
-        ->check(kTimeRange)
+        ->check(seconds_range("seconds of the dub"))
         ->excludes(map_in);
     cmd->add_option("--retime-motion", req->retime_motion,
                     "retime a motion/parameter track made for GUIDE so that it follows DUB")

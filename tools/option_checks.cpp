@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iterator>
 #include <utility>
 
@@ -46,6 +47,37 @@ CLI::Validator pixel_size_in(PixelSize min, PixelSize max) {
             if (s.width < min.width || s.height < min.height || s.width > max.width || s.height > max.height)
                 return text + " is outside " + to_string(min) + " .. " + to_string(max);
             return std::string();
+        },
+        "");
+}
+
+bool parse_seconds_range(const std::string& text, SecondsRange& range) {
+    const auto dash = text.find('-', 1);  // a leading '-' is the sign of BEGIN
+    if (dash == std::string::npos) return false;
+    const std::string a = text.substr(0, dash), b = text.substr(dash + 1);
+    char* end = nullptr;
+    const double begin = std::strtod(a.c_str(), &end);
+    if (end == a.c_str() || *end != '\0') return false;
+    const double finish = std::strtod(b.c_str(), &end);
+    if (end == b.c_str() || *end != '\0') return false;
+    if (!(finish > begin) || begin < 0) return false;
+    range = SecondsRange{begin, finish};
+    return true;
+}
+
+std::istream& operator>>(std::istream& in, SecondsRange& range) {
+    const std::string text(std::istreambuf_iterator<char>(in), {});
+    if (!parse_seconds_range(text, range)) in.setstate(std::ios::failbit);
+    return in;
+}
+
+CLI::Validator seconds_range(const std::string& of_what) {
+    return CLI::Validator(
+        [of_what](std::string& text) {
+            SecondsRange range;
+            return parse_seconds_range(text, range)
+                       ? std::string()
+                       : text + ": expected BEGIN-END in " + of_what + ", BEGIN < END";
         },
         "");
 }

@@ -32,4 +32,15 @@ std::string to_string(const PixelSize& size);
 // A WxH size within min .. max in both dimensions.
 CLI::Validator pixel_size_in(PixelSize min, PixelSize max);
 
+// A range of seconds given as BEGIN-END ("0.5-1.25"), 0 <= BEGIN < END.
+struct SecondsRange {
+    double begin = 0.0, end = 0.0;
+};
+// Reads "BEGIN-END" from the whole of `text`; false when it is not that or not increasing.
+bool parse_seconds_range(const std::string& text, SecondsRange& range);
+// What CLI11 converts such a value with (after seconds_range has checked it).
+std::istream& operator>>(std::istream& in, SecondsRange& range);
+// A BEGIN-END range; `of_what` ends the message ("seconds of the dub").
+CLI::Validator seconds_range(const std::string& of_what);
+
 }  // namespace tfwarp

@@ -13,10 +13,18 @@
 #include "json_optional.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
+#include "warp/time_map.hpp"
 
 namespace tfwarp {
 
 using SecondsPair = std::array<double, 2>;  // [a, b]: a time map point, a range, a curve sample
+
+// The points of `map` as [input_s, output_s] pairs.
+inline std::vector<SecondsPair> map_points_of(const warp::TimeMap& map) {
+    std::vector<SecondsPair> points;
+    for (const warp::TimePoint& p : map.points()) points.push_back({p.input_seconds, p.output_seconds});
+    return points;
+}
 
 // tfwarp info IN --json, audio.
 struct AudioInfoReport {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 
 namespace tfwarp {
 
@@ -25,7 +26,7 @@ struct AlignRequest {
     double max_shift = 0.5;
     double max_rate = 2.0;
     std::string map_out, map_in;
-    std::vector<std::string> protect;        // "a-b" in dub seconds
+    std::vector<SecondsRange> protect;       // --protect BEGIN-END, dub seconds
     std::vector<std::string> retime_motion;  // empty or {IN, OUT}
     std::string report;
     bool force = false;            // write even when the dub does not match the guide

@@ -5,8 +5,17 @@
 # One source list per part; include/warp/ is what av/ and tools/ include, src/<part>/*.hpp
 # is private to the engine.
 set(WARP_CORE_SOURCES
-  src/core/bell.cpp src/core/cycle.cpp src/core/dct4.cpp src/core/lct.cpp src/core/partition.cpp
-  src/core/plan.cpp src/core/planner.cpp src/core/thread_pool.cpp src/core/time_map.cpp src/core/track.cpp
+  src/core/bell.cpp
+  src/core/channel_mix.cpp
+  src/core/cycle.cpp
+  src/core/dct4.cpp
+  src/core/lct.cpp
+  src/core/partition.cpp
+  src/core/plan.cpp
+  src/core/planner.cpp
+  src/core/thread_pool.cpp
+  src/core/time_map.cpp
+  src/core/track.cpp
   src/core/warp.cpp)
 set(WARP_AUDIO_SOURCES
   src/audio/audio_analysis.cpp src/audio/audio_source.cpp src/audio/audio_stretcher.cpp

@@ -13,6 +13,7 @@
 #include "reports.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
+#include "warp/channel_mix.hpp"
 #include "warp/cycle.hpp"
 #include "worker_threads.hpp"
 
@@ -34,10 +35,7 @@ int run_cycle_audio(const CycleRequest& r) {
     const av::AudioInput in = av::read_audio_any(r.input, r.stream);
     const warp::Track& track = in.track;
     // The cycle of the mix: one period for all channels, as one partition serves them all.
-    std::vector<float> mono(track.frames(), 0.0f);
-    const float scale = 1.0f / static_cast<float>(track.channel_count());
-    for (const auto& channel : track.channels)
-        for (std::size_t i = 0; i < mono.size(); ++i) mono[i] += channel[i] * scale;
+    const std::vector<float> mono = warp::mono_mix(track);
     const warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
 
     if (r.json) {

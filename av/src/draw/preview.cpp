@@ -11,6 +11,7 @@
 #include "av/canvas.hpp"
 #include "av/error.hpp"
 #include "av/skeleton_renderer.hpp"
+#include "warp/channel_mix.hpp"
 
 namespace av {
 namespace {
@@ -199,10 +200,7 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
         if (in.audio->channel_count() <= 2) {
             audio.channels = in.audio->channels;
         } else {
-            audio.channels.assign(1, std::vector<float>(in.audio->frames(), 0.0f));
-            const float g = 1.0f / static_cast<float>(in.audio->channel_count());
-            for (const auto& ch : in.audio->channels)
-                for (std::size_t i = 0; i < ch.size(); ++i) audio.channels[0][i] += ch[i] * g;
+            audio.channels.assign(1, warp::mono_mix(*in.audio));
         }
     }
 

@@ -1,0 +1,202 @@
+#include "plot_panels.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "stretch_target.hpp"
+#include "warp/channel_mix.hpp"
+#include "warp/cycle.hpp"
+#include "warp/lct.hpp"
+#include "warp/time_map.hpp"
+
+namespace tfwarp {
+
+const av::Rgba kInputColour{0.15, 0.4, 0.75, 1}, kWarpedColour{0.1, 0.55, 0.3, 1};
+
+namespace {
+
+const av::Rgba kPalette[] = {
+    {0.15, 0.4, 0.75, 1}, {0.85, 0.45, 0.1, 1}, {0.2, 0.6, 0.3, 1}, {0.6, 0.3, 0.7, 1}};
+
+std::vector<double> bound_seconds(const warp::Partition& p, double rate) {
+    std::vector<double> s;
+    for (std::size_t k = 1; k + 1 < p.bounds.size(); ++k)
+        s.push_back(static_cast<double>(p.bounds[k]) / rate);
+    return s;
+}
+
+av::LinePlot curves_plot(const PlotStream& l, const std::vector<std::size_t>& chosen,
+                         const std::string& title) {
+    av::LinePlot p;
+    p.title = title;
+    if (!l.motion) {
+        av::PlotSeries s;
+        s.values = l.mono;
+        s.dx = 1.0 / l.rate;
+        s.colour = kInputColour;
+        p.series.push_back(std::move(s));
+        p.envelope = true;
+        p.y_label = "amplitude (full scale = 1)";
+        return p;
+    }
+    bool all_rotation = true;
+    for (std::size_t i = 0; i < chosen.size(); ++i) {
+        const std::size_t c = chosen[i];
+        const bool rot = l.curves.layout.curves[c].kind == warp::CurveKind::RotationVector;
+        all_rotation = all_rotation && rot;
+        av::PlotSeries s;
+        s.values = l.curves.track.channels[c];
+        if (rot)
+            for (float& v : s.values) v = static_cast<float>(v * kDegrees);
+        s.dx = 1.0 / l.rate;
+        s.name = curve_name(l, c);
+        s.colour = kPalette[i % 4];
+        p.series.push_back(std::move(s));
+    }
+    p.y_label = all_rotation ? "rotation (degrees, vs mean pose)" : "value (file units)";
+    return p;
+}
+
+// Marks are drawn only where they can be told apart: at least 4 pixels apart on average.
+void add_marks(av::LinePlot& p, std::vector<double> marks, std::vector<double> jumps, double pixels,
+               std::size_t windows) {
+    if (pixels / std::max<std::size_t>(1, marks.size()) < 4.0) {
+        p.note += (p.note.empty() ? "" : "; ") + std::to_string(windows) +
+                  " windows, too dense to mark here: zoom with --from/--to";
+        marks.clear();
+    } else {
+        p.note += (p.note.empty() ? "" : "; ") + std::to_string(windows) + " windows";
+    }
+    p.marks = std::move(marks);
+    p.strong_marks = std::move(jumps);
+}
+
+void clip_marks(std::vector<double>& marks, double from, double to) {
+    marks.erase(std::remove_if(marks.begin(), marks.end(), [&](double m) { return m < from || m > to; }),
+                marks.end());
+}
+
+// The plan `stretch` makes for a uniform stretch of IN to `n_out` frames.
+warp::Plan uniform_plan(const PlotStream& in, const PlotWindows& win, std::size_t n_out, long long window) {
+    const warp::TimeMap map = warp::TimeMap::from_durations(in.frames() / in.rate, n_out / in.rate);
+    if (in.motion)
+        return warp::warp_motion(in.curves.track, win.motion, map, n_out,
+                                 plot_motion_params(window, in.curves.layout))
+            .plans.at(0);
+    return warp::plan_warp(win.partition, win.cost, map, in.rate, n_out, win.planner);
+}
+
+}  // namespace
+
+av::LinePlot input_curves_panel(const PlotStream& in, const PlotWindows& win,
+                                const std::vector<std::size_t>& chosen, const CurvesView& view,
+                                const std::string& title) {
+    av::LinePlot p = curves_plot(in, chosen, title);
+    const double seconds = in.seconds();
+    p.x_from = std::max(0.0, view.from);
+    p.x_to = view.to > view.from ? std::min(view.to, seconds) : seconds;
+    std::vector<double> marks = bound_seconds(win.partition, in.rate);
+    clip_marks(marks, p.x_from, p.x_to);
+    add_marks(p, marks, {}, view.plot_pixels, win.partition.window_count());
+    if (in.motion)
+        p.note += "; window " + std::to_string(win.motion.window) + " frames (" +
+                  format_number(win.motion.window / in.rate) + " s)";
+    return p;
+}
+
+av::LinePlot warped_curves_panel(const PlotStream& in, const PlotWindows& win, const PlotStream& out,
+                                 const std::vector<std::size_t>& chosen, const CurvesView& view,
+                                 long long window, const std::string& title) {
+    const std::size_t n_out = out.frames();
+    const warp::Plan plan = uniform_plan(in, win, n_out, window);
+    std::vector<double> bounds, jumps;
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < plan.windows.size(); ++k) {
+        if (k > 0) (plan.is_jump(k) ? jumps : bounds).push_back(at / in.rate);
+        at += plan.windows[k].length;
+    }
+    av::LinePlot q = curves_plot(out, chosen, title);
+    for (auto& s : q.series) s.colour = in.motion ? s.colour : kWarpedColour;
+    const double out_seconds = n_out / out.rate;
+    const double scale = out_seconds / in.seconds();
+    q.x_from = view.to > view.from ? std::max(0.0, view.from) * scale : 0.0;
+    q.x_to = view.to > view.from ? std::min(view.to * scale, out_seconds) : out_seconds;
+    clip_marks(bounds, q.x_from, q.x_to);
+    clip_marks(jumps, q.x_from, q.x_to);
+    add_marks(q, bounds, jumps, view.plot_pixels, plan.windows.size());
+    q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) + ", " +
+              std::to_string(plan.jump_count()) + " jumps";
+    q.strong_label = "jumps (window repeated or dropped)";
+    return q;
+}
+
+av::LinePlot cycle_panel(const PlotStream& l, const PlotWindows& w, const std::string& name,
+                         av::Rgba colour) {
+    av::LinePlot p;
+    p.title = name + ": autocorrelation";
+    p.x_label = "lag (s)";
+    p.y_label = "normalised autocorrelation";
+    av::PlotSeries s;
+    warp::Cycle cycle;
+    double lo, hi;
+    if (l.motion) {
+        const warp::MotionPlanParams mp = plot_motion_params(0, l.curves.layout);
+        lo = mp.cycle.min_seconds, hi = mp.cycle.max_seconds;
+        const std::vector<double> mean = warp::mean_autocorrelation(l.curves.track, driving_channels(l, w));
+        s.values.assign(mean.begin(), mean.end());
+        cycle.found = w.motion.cycle_found;
+        cycle.seconds = w.motion.cycle_frames / l.rate;
+        s.name = "mean over " + driving_group_name(l, w) + " curves";
+    } else {
+        lo = 0.002, hi = 0.05;
+        const auto rho = warp::autocorrelation(l.mono.data(), l.mono.size());
+        s.values.assign(rho.begin(), rho.end());
+        warp::CycleParams cp;
+        cp.min_seconds = lo, cp.max_seconds = hi;
+        cycle = warp::detect_cycle(l.mono.data(), l.mono.size(), l.rate, cp);
+        s.name = "mono mix";
+    }
+    s.dx = 1.0 / l.rate;
+    s.colour = colour;
+    p.series.push_back(std::move(s));
+    p.x_from = 0;
+    p.x_to = std::min(1.2 * hi, l.seconds() / 2);
+    p.shade_from = lo;
+    p.shade_to = hi;
+    if (cycle.found) {
+        const std::string seconds = format_number(std::round(cycle.seconds * 1e4) / 1e4);
+        p.strong_marks.push_back(cycle.seconds);
+        p.strong_label = "cycle " + seconds + " s";
+        p.note = "cycle " + seconds + " s (" + format_number(std::round(cycle.seconds * l.rate * 10) / 10) +
+                 " frames); shaded: search range";
+    } else {
+        p.note = "no clear cycle in the shaded search range";
+    }
+    return p;
+}
+
+av::TfPlot tf_panel(const PlotStream& l, const PlotWindows& w, const std::string& name) {
+    std::vector<double> signal;
+    std::string what;
+    if (l.motion) {
+        const std::size_t c = chosen_curves(l, w).at(0);
+        const auto& v = l.curves.track.channels[c];
+        signal.assign(v.begin(), v.end());
+        what = curve_name(l, c);
+    } else {
+        signal.assign(l.mono.begin(), l.mono.end());
+        what = "mono mix";
+    }
+    const warp::LctImage image = warp::lct_forward(signal.data(), w.partition);
+    av::TfPlot p;
+    p.title = name + ": LCT of " + what + ", " + std::to_string(w.partition.window_count()) + " windows";
+    p.rate = l.rate;
+    p.max_frequency = l.motion ? std::min(l.rate / 2, 10.0) : std::min(l.rate / 2, 8000.0);
+    for (std::size_t j = 0; j < image.partition.window_count(); ++j)
+        p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate, image.partition.end(j) / l.rate,
+                                         image.coefficients[j]});
+    p.dynamic_range_db = l.motion ? 60 : 80;
+    return p;
+}
+
+}  // namespace tfwarp

@@ -1,0 +1,61 @@
+#pragma once
+// What `tfwarp plot` draws from one stream: its samples reduced to what is plotted (the mono
+// mix of audio, the curves of motion), and the windows `stretch` would warp it with.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "av/motion_stream.hpp"
+#include "warp/joint_groups.hpp"
+#include "warp/motion_curves.hpp"
+#include "warp/motion_plan.hpp"
+#include "warp/partition.hpp"
+#include "warp/planner.hpp"
+
+namespace tfwarp {
+
+struct PlotStream {
+    bool motion = false;
+    double rate = 0;
+    std::vector<float> mono;  // audio: the mix
+    av::MotionStream stream;  // motion
+    warp::MotionCurves curves;
+    std::vector<warp::ChannelGroup> groups;
+
+    std::size_t frames() const { return motion ? curves.track.frames() : mono.size(); }
+    double seconds() const { return frames() / rate; }
+};
+
+// Audio (stream N of a container, -1: the file's audio) or motion, by the path's kind. Throws
+// av::Error "<path>: ..." for a file too short to plot.
+PlotStream load_plot_stream(const std::string& path, int stream);
+
+// Partition, costs and planner settings as `stretch` computes them.
+struct PlotWindows {
+    warp::Partition partition;
+    std::vector<double> cost;
+    warp::PlannerParams planner;
+    warp::MotionAnalysis motion;
+};
+
+// The motion planner's settings as `stretch` sets them, so the plotted plan is the one it
+// makes (a one-cycle clip is continued at its ends, rates as they are: that needs the rate
+// flags). window > 0: fixed windows of that many frames.
+warp::MotionPlanParams plot_motion_params(long long window, const warp::MotionCurveLayout& layout);
+
+PlotWindows analyse_plot_stream(const PlotStream& s, long long window);
+
+// The curves worth looking at: the three most varied of the driving group (or of all).
+std::vector<std::size_t> chosen_curves(const PlotStream& s, const PlotWindows& w);
+
+// A curve's legend: joint and component, or the CSV column's name.
+std::string curve_name(const PlotStream& s, std::size_t curve);
+
+// The channels of the group the cycle is found from, and its name.
+const std::vector<std::size_t>& driving_channels(const PlotStream& s, const PlotWindows& w);
+const std::string& driving_group_name(const PlotStream& s, const PlotWindows& w);
+
+// Rotation vectors (radians) are plotted in degrees.
+constexpr double kDegrees = 180.0 / 3.14159265358979323846;
+
+}  // namespace tfwarp

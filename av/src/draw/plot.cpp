@@ -124,9 +124,14 @@ Rgba heat(double v) {
 
 }  // namespace
 
-void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
-    cairo_t* cr = canvas.context();
-    cairo_save(cr);
+namespace {
+
+// The x range shown and the y range of what lies in it.
+struct DataRange {
+    double x0, x1, y0, y1;
+};
+
+DataRange data_range(const LinePlot& p) {
     double x0 = p.x_from, x1 = p.x_to;
     if (!(x1 > x0)) {
         x0 = std::numeric_limits<double>::max();
@@ -154,18 +159,16 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
         const double m = std::max(std::abs(y0), std::abs(y1));
         y0 = -m, y1 = m;
     }
-    const double pad = 0.06 * (y1 - y0);
-    const Axes a = draw_axes(cr, area, x0, x1, y0 - pad, y1 + pad, p.title, p.note, p.x_label, p.y_label);
-    const double fs = font_size(area);
+    return DataRange{x0, x1, y0, y1};
+}
 
-    cairo_rectangle(cr, a.left, a.top, a.width, a.height);
-    cairo_clip(cr);
+// The shaded range and the window boundaries, dashed (only where they can be told apart).
+void draw_shade_and_marks(cairo_t* cr, const Axes& a, const LinePlot& p, double x0, double x1) {
     if (p.shade_to > p.shade_from) {
         cairo_set_source_rgba(cr, 0.2, 0.6, 0.3, 0.1);
         cairo_rectangle(cr, a.px(p.shade_from), a.top, a.px(p.shade_to) - a.px(p.shade_from), a.height);
         cairo_fill(cr);
     }
-    // Window boundaries, dashed, only where they can be told apart.
     const double dash[] = {3.0, 3.0};
     cairo_set_dash(cr, dash, 2, 0);
     cairo_set_line_width(cr, 1.0);
@@ -178,43 +181,46 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
     }
     cairo_stroke(cr);
     cairo_set_dash(cr, nullptr, 0, 0);
+}
 
-    for (const auto& s : p.series) {
-        colour(cr, s.colour);
-        if (p.envelope) {
-            cairo_set_line_width(cr, 1.0);
-            const double per_px = (x1 - x0) / a.width;
-            for (int c = 0; c < static_cast<int>(a.width); ++c) {
-                const double xa = x0 + c * per_px, xb = xa + per_px;
-                const long ia = std::max(0L, static_cast<long>(std::floor((xa - s.x0) / s.dx)));
-                const long ib = std::min(static_cast<long>(s.values.size()),
-                                         static_cast<long>(std::ceil((xb - s.x0) / s.dx)));
-                if (ia >= ib) continue;
-                float lo = s.values[static_cast<std::size_t>(ia)], hi = lo;
-                for (long i = ia; i < ib; ++i) {
-                    lo = std::min(lo, s.values[static_cast<std::size_t>(i)]);
-                    hi = std::max(hi, s.values[static_cast<std::size_t>(i)]);
-                }
-                const double X = a.left + c + 0.5;
-                cairo_move_to(cr, X, a.py(hi) - 0.5);
-                cairo_line_to(cr, X, a.py(lo) + 0.5);
-            }
-            cairo_stroke(cr);
-        } else {
-            cairo_set_line_width(cr, 1.6);
-            bool started = false;
-            for (std::size_t i = 0; i < s.values.size(); ++i) {
-                const double x = s.x0 + s.dx * static_cast<double>(i);
-                if (x < x0 - s.dx || x > x1 + s.dx) continue;
-                if (!started)
-                    cairo_move_to(cr, a.px(x), a.py(s.values[i]));
-                else
-                    cairo_line_to(cr, a.px(x), a.py(s.values[i]));
-                started = true;
-            }
-            cairo_stroke(cr);
+// Audio: the lowest and highest sample under each pixel column.
+void draw_envelope(cairo_t* cr, const Axes& a, const PlotSeries& s, double x0, double x1) {
+    cairo_set_line_width(cr, 1.0);
+    const double per_px = (x1 - x0) / a.width;
+    for (int c = 0; c < static_cast<int>(a.width); ++c) {
+        const double xa = x0 + c * per_px, xb = xa + per_px;
+        const long ia = std::max(0L, static_cast<long>(std::floor((xa - s.x0) / s.dx)));
+        const long ib =
+            std::min(static_cast<long>(s.values.size()), static_cast<long>(std::ceil((xb - s.x0) / s.dx)));
+        if (ia >= ib) continue;
+        float lo = s.values[static_cast<std::size_t>(ia)], hi = lo;
+        for (long i = ia; i < ib; ++i) {
+            lo = std::min(lo, s.values[static_cast<std::size_t>(i)]);
+            hi = std::max(hi, s.values[static_cast<std::size_t>(i)]);
         }
+        const double X = a.left + c + 0.5;
+        cairo_move_to(cr, X, a.py(hi) - 0.5);
+        cairo_line_to(cr, X, a.py(lo) + 0.5);
     }
+    cairo_stroke(cr);
+}
+
+void draw_line(cairo_t* cr, const Axes& a, const PlotSeries& s, double x0, double x1) {
+    cairo_set_line_width(cr, 1.6);
+    bool started = false;
+    for (std::size_t i = 0; i < s.values.size(); ++i) {
+        const double x = s.x0 + s.dx * static_cast<double>(i);
+        if (x < x0 - s.dx || x > x1 + s.dx) continue;
+        if (!started)
+            cairo_move_to(cr, a.px(x), a.py(s.values[i]));
+        else
+            cairo_line_to(cr, a.px(x), a.py(s.values[i]));
+        started = true;
+    }
+    cairo_stroke(cr);
+}
+
+void draw_strong_marks(cairo_t* cr, const Axes& a, const LinePlot& p, double x0, double x1) {
     colour(cr, kStrong);
     cairo_set_line_width(cr, 2.0);
     for (double m : p.strong_marks) {
@@ -223,9 +229,10 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
         cairo_line_to(cr, a.px(m), a.top + a.height);
     }
     cairo_stroke(cr);
-    cairo_reset_clip(cr);
+}
 
-    // Legend, top right inside the axes.
+// Top right inside the axes.
+void draw_legend(cairo_t* cr, const Axes& a, const LinePlot& p, double fs) {
     std::vector<std::pair<std::string, Rgba>> legend;
     for (const auto& s : p.series)
         if (!s.name.empty()) legend.emplace_back(s.name, s.colour);
@@ -248,6 +255,30 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
         cairo_stroke(cr);
         text(cr, lx + fs * 2.3, y, legend[i].first, fs * 0.85, kInk);
     }
+}
+
+}  // namespace
+
+void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
+    cairo_t* cr = canvas.context();
+    cairo_save(cr);
+    const DataRange d = data_range(p);
+    const double pad = 0.06 * (d.y1 - d.y0);
+    const Axes a =
+        draw_axes(cr, area, d.x0, d.x1, d.y0 - pad, d.y1 + pad, p.title, p.note, p.x_label, p.y_label);
+    cairo_rectangle(cr, a.left, a.top, a.width, a.height);
+    cairo_clip(cr);
+    draw_shade_and_marks(cr, a, p, d.x0, d.x1);
+    for (const auto& s : p.series) {
+        colour(cr, s.colour);
+        if (p.envelope)
+            draw_envelope(cr, a, s, d.x0, d.x1);
+        else
+            draw_line(cr, a, s, d.x0, d.x1);
+    }
+    draw_strong_marks(cr, a, p, d.x0, d.x1);
+    cairo_reset_clip(cr);
+    draw_legend(cr, a, p, font_size(area));
     cairo_restore(cr);
 }
 

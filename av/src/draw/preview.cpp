@@ -163,7 +163,9 @@ Rational rational_frame_rate(double fps) {
     return Rational{static_cast<int>(std::llround(fps * 1000)), 1000};
 }
 
-PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
+namespace {
+
+void check_preview(const PreviewInput& in, const PreviewParams& p) {
     if (!in.motion && !in.audio)
         throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
     if (in.original && !in.motion)
@@ -176,39 +178,145 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
                     std::to_string(kPreviewMaxHeight));
     if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate > 0)))
         throw Error(p.path + ": the audio has no samples");
+}
 
-    std::unique_ptr<SkeletonView> motion, original;
-    if (in.motion) motion = std::make_unique<SkeletonView>(*in.motion);
-    if (in.original) original = std::make_unique<SkeletonView>(*in.original);
-
-    Rational fps = p.fps;
-    if (fps.num <= 0 || fps.den <= 0)
-        fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
-    const double rate = static_cast<double>(fps.num) / fps.den;
-    auto frames_for = [&](double seconds) { return static_cast<int64_t>(std::ceil(seconds * rate - 1e-6)); };
+// The video's frame rate and length: as long as the longest of the motions and the audio.
+struct VideoClock {
+    Rational fps;
+    double rate = 0;  // fps as a number
     int64_t frames = 0;
-    if (motion) frames = std::max(frames, frames_for(motion->frames() * motion->frame_time()));
-    if (original) frames = std::max(frames, frames_for(original->frames() * original->frame_time()));
-    if (in.audio) frames = std::max(frames, frames_for(in.audio->seconds()));
-    frames = std::max<int64_t>(frames, 1);
-    const double total = static_cast<double>(frames) / rate;
+    double total = 0;  // seconds
+};
 
-    // Audio: mono or stereo as given, more channels mixed to mono.
-    warp::Track audio;
-    if (in.audio) {
-        audio.rate = in.audio->rate;
-        if (in.audio->channel_count() <= 2) {
-            audio.channels = in.audio->channels;
-        } else {
-            audio.channels.assign(1, warp::mono_mix(*in.audio));
-        }
+VideoClock video_clock(const PreviewParams& p, const SkeletonView* motion, const SkeletonView* original,
+                       const warp::Track* audio) {
+    VideoClock c;
+    c.fps = p.fps;
+    if (c.fps.num <= 0 || c.fps.den <= 0)
+        c.fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
+    c.rate = static_cast<double>(c.fps.num) / c.fps.den;
+    auto frames_for = [&](double seconds) {
+        return static_cast<int64_t>(std::ceil(seconds * c.rate - 1e-6));
+    };
+    if (motion) c.frames = std::max(c.frames, frames_for(motion->frames() * motion->frame_time()));
+    if (original) c.frames = std::max(c.frames, frames_for(original->frames() * original->frame_time()));
+    if (audio) c.frames = std::max(c.frames, frames_for(audio->seconds()));
+    c.frames = std::max<int64_t>(c.frames, 1);
+    c.total = static_cast<double>(c.frames) / c.rate;
+    return c;
+}
+
+// Audio: mono or stereo as given, more channels mixed to mono.
+warp::Track preview_audio(const warp::Track& audio) {
+    warp::Track t;
+    t.rate = audio.rate;
+    if (audio.channel_count() <= 2)
+        t.channels = audio.channels;
+    else
+        t.channels.assign(1, warp::mono_mix(audio));
+    return t;
+}
+
+Layout make_layout(int W, int H, bool audio, bool motion, bool original) {
+    Layout L;
+    L.font = std::max(11.0, H / 36.0);
+    const double ruler_h = std::round(std::max(34.0, 0.08 * H));
+    const double margin = std::round(std::max(6.0, W / 120.0));
+    const double wave_h = audio ? (motion ? std::round(0.2 * H) : H - ruler_h - 2 * margin) : 0.0;
+    const double panel_h = H - ruler_h - wave_h - (audio && motion ? 3 : 2) * margin;
+    L.ruler = PanelRect{margin, H - ruler_h, W - 2 * margin, ruler_h};
+    if (audio) L.wave = PanelRect{margin, motion ? margin * 2 + panel_h : margin, W - 2 * margin, wave_h};
+    if (original) {
+        const double w = (W - 3 * margin) / 2;
+        L.left = PanelRect{margin, margin, w, panel_h};
+        L.right = PanelRect{2 * margin + w, margin, w, panel_h};
+    } else {
+        L.left = PanelRect{margin, margin, W - 2 * margin, panel_h};
     }
+    return L;
+}
+
+// What every frame draws: the skeletons with their framing, the waveform and the layout.
+struct Scene {
+    const PreviewInput* in = nullptr;
+    std::unique_ptr<SkeletonView> motion, original;
+    SkeletonFraming frame_motion, frame_original;
+    Layout layout;
+    Envelope envelope;
+};
+
+// One scale for both panels, so what the warp did is what differs between them.
+void frame_skeletons(Scene& scene) {
+    if (scene.motion) scene.frame_motion = scene.motion->framing();
+    if (scene.original) {
+        scene.frame_original = scene.original->framing();
+        scene.frame_motion.body_size = scene.frame_original.body_size =
+            std::max(scene.frame_motion.body_size, scene.frame_original.body_size);
+        scene.frame_motion.view_azimuth = scene.frame_original.view_azimuth;
+    }
+}
+
+void draw_frame(Canvas& canvas, const Scene& scene, const VideoClock& clock, int64_t k) {
+    const double t = static_cast<double>(k) / clock.rate;
+    const Layout& L = scene.layout;
+    cairo_t* cr = canvas.context();
+    canvas.clear(kBackground);
+    auto motion_frame = [&](const SkeletonView& v) {
+        return static_cast<std::size_t>(std::max<long long>(0, std::llround(t / v.frame_time())));
+    };
+    if (scene.original) {
+        canvas.fill_rect(L.left.x, L.left.y, L.left.width, L.left.height, kPanel);
+        scene.original->draw(canvas, L.left, motion_frame(*scene.original), scene.frame_original,
+                             Rgba{0.8, 0.8, 0.82, 1});
+        text(cr, L.left.x + 8, L.left.y + L.font * 1.4, scene.in->original_label, L.font, kText);
+    }
+    if (scene.motion) {
+        const PanelRect& r = scene.original ? L.right : L.left;
+        canvas.fill_rect(r.x, r.y, r.width, r.height, kPanel);
+        scene.motion->draw(canvas, r, motion_frame(*scene.motion), scene.frame_motion,
+                           Rgba{0.95, 0.95, 0.97, 1});
+        text(cr, r.x + 8, r.y + L.font * 1.4, scene.in->motion_label, L.font, kText);
+    }
+    if (scene.in->audio) draw_waveform(cr, L, scene.envelope, t, clock.total, scene.in->audio_label);
+    draw_ruler(cr, L, t, clock.total, k, clock.frames);
+}
+
+// The audio written as the video goes: up to the end of frame k after it (sample n plays at
+// n / rate, as frame k at k / fps).
+class AudioFeed {
+public:
+    explicit AudioFeed(const warp::Track& audio) : audio_(audio), planar_(audio.channel_count()) {}
+    void write_until_frame_end(Mp4Writer& writer, int64_t k, double fps) {
+        const auto until = std::min<std::size_t>(
+            audio_.frames(), static_cast<std::size_t>(std::llround((k + 1) * audio_.rate / fps)));
+        if (until <= done_) return;
+        for (std::size_t c = 0; c < planar_.size(); ++c) planar_[c] = audio_.channels[c].data() + done_;
+        writer.write_audio(planar_.data(), static_cast<int>(until - done_));
+        done_ = until;
+    }
+
+private:
+    const warp::Track& audio_;
+    std::vector<const float*> planar_;
+    std::size_t done_ = 0;
+};
+
+}  // namespace
+
+PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
+    check_preview(in, p);
+    Scene scene;
+    scene.in = &in;
+    if (in.motion) scene.motion = std::make_unique<SkeletonView>(*in.motion);
+    if (in.original) scene.original = std::make_unique<SkeletonView>(*in.original);
+    const VideoClock clock = video_clock(p, scene.motion.get(), scene.original.get(), in.audio);
+    const warp::Track audio = in.audio ? preview_audio(*in.audio) : warp::Track{};
 
     Mp4WriterParams wp;
     wp.path = p.path;
     wp.width = p.width;
     wp.height = p.height;
-    wp.fps = fps;
+    wp.fps = clock.fps;
     wp.video_codec = p.video_codec;
     if (in.audio) {
         wp.audio_rate = static_cast<int>(std::lround(audio.rate));
@@ -217,81 +325,27 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     Mp4Writer writer(wp);
     const int W = writer.width(), H = writer.height();
     Canvas canvas(W, H);
-    cairo_t* cr = canvas.context();
+    scene.layout = make_layout(W, H, in.audio != nullptr, scene.motion != nullptr, scene.original != nullptr);
+    frame_skeletons(scene);
+    if (in.audio)
+        scene.envelope =
+            envelope(audio, static_cast<int>(scene.layout.wave.width), clock.total / scene.layout.wave.width);
 
-    Layout L;
-    L.font = std::max(11.0, H / 36.0);
-    const double ruler_h = std::round(std::max(34.0, 0.08 * H));
-    const double margin = std::round(std::max(6.0, W / 120.0));
-    const double wave_h = in.audio ? (motion ? std::round(0.2 * H) : H - ruler_h - 2 * margin) : 0.0;
-    const double panel_h = H - ruler_h - wave_h - (in.audio && motion ? 3 : 2) * margin;
-    L.ruler = PanelRect{margin, H - ruler_h, W - 2 * margin, ruler_h};
-    if (in.audio) L.wave = PanelRect{margin, motion ? margin * 2 + panel_h : margin, W - 2 * margin, wave_h};
-    if (original) {
-        const double w = (W - 3 * margin) / 2;
-        L.left = PanelRect{margin, margin, w, panel_h};
-        L.right = PanelRect{2 * margin + w, margin, w, panel_h};
-    } else {
-        L.left = PanelRect{margin, margin, W - 2 * margin, panel_h};
-    }
-
-    // One scale for both panels, so what the warp did is what differs between them.
-    SkeletonFraming frame_motion, frame_original;
-    if (motion) frame_motion = motion->framing();
-    if (original) {
-        frame_original = original->framing();
-        frame_motion.body_size = frame_original.body_size =
-            std::max(frame_motion.body_size, frame_original.body_size);
-        frame_motion.view_azimuth = frame_original.view_azimuth;
-    }
-    const Envelope env =
-        in.audio ? envelope(audio, static_cast<int>(L.wave.width), total / L.wave.width) : Envelope{};
-
-    const std::size_t audio_frames = audio.frames();
-    std::size_t audio_done = 0;
-    std::vector<const float*> planar(audio.channel_count());
-    for (int64_t k = 0; k < frames; ++k) {
-        const double t = static_cast<double>(k) / rate;
-        canvas.clear(kBackground);
-        auto motion_frame = [&](const SkeletonView& v) {
-            return static_cast<std::size_t>(std::max<long long>(0, std::llround(t / v.frame_time())));
-        };
-        if (original) {
-            canvas.fill_rect(L.left.x, L.left.y, L.left.width, L.left.height, kPanel);
-            original->draw(canvas, L.left, motion_frame(*original), frame_original, Rgba{0.8, 0.8, 0.82, 1});
-            text(cr, L.left.x + 8, L.left.y + L.font * 1.4, in.original_label, L.font, kText);
-        }
-        if (motion) {
-            const PanelRect& r = original ? L.right : L.left;
-            canvas.fill_rect(r.x, r.y, r.width, r.height, kPanel);
-            motion->draw(canvas, r, motion_frame(*motion), frame_motion, Rgba{0.95, 0.95, 0.97, 1});
-            text(cr, r.x + 8, r.y + L.font * 1.4, in.motion_label, L.font, kText);
-        }
-        if (in.audio) draw_waveform(cr, L, env, t, total, in.audio_label);
-        draw_ruler(cr, L, t, total, k, frames);
+    AudioFeed feed(audio);
+    for (int64_t k = 0; k < clock.frames; ++k) {
+        draw_frame(canvas, scene, clock, k);
         writer.write_video_frame(canvas.rgba(), canvas.rgba_stride());
-
-        if (in.audio) {
-            // Audio up to the end of this frame: sample n plays at n / rate, as frame k at k / fps.
-            const auto until = std::min<std::size_t>(
-                audio_frames, static_cast<std::size_t>(std::llround((k + 1) * audio.rate / rate)));
-            if (until > audio_done) {
-                for (std::size_t c = 0; c < planar.size(); ++c)
-                    planar[c] = audio.channels[c].data() + audio_done;
-                writer.write_audio(planar.data(), static_cast<int>(until - audio_done));
-                audio_done = until;
-            }
-        }
-        if (p.progress) p.progress(k + 1, frames);
+        if (in.audio) feed.write_until_frame_end(writer, k, clock.rate);
+        if (p.progress) p.progress(k + 1, clock.frames);
     }
     writer.finish();
 
     PreviewResult res;
-    res.video_frames = frames;
-    res.fps = fps;
+    res.video_frames = clock.frames;
+    res.fps = clock.fps;
     res.width = W;
     res.height = H;
-    res.seconds = total;
+    res.seconds = clock.total;
     return res;
 }
 

@@ -341,6 +341,45 @@ TEST_CASE("impossible factors, lengths and durations fail cleanly", "[bad_input]
     check_all(in.dir, cases);
 }
 
+TEST_CASE("option values out of range or of the wrong shape fail while parsing, before any file is read",
+          "[bad_input]") {
+    // Every input here is missing: the option's error must come first.
+    Inputs in;
+    const std::vector<std::string> align = {"align", "@missing.wav", "@missing.wav", "@out.wav"};
+    auto with = [](std::vector<std::string> args, const std::vector<std::string>& more) {
+        args.insert(args.end(), more.begin(), more.end());
+        return args;
+    };
+    check_all(
+        in.dir,
+        {
+            {with(align, {"--max-rate", "5"}), {"--max-rate", "5"}, {"at most 4"}},
+            {with(align, {"--max-shift", "inf"}), {"--max-shift", "inf"}, {"positive number"}},
+            {with(align, {"--protect", "2-1"}), {"--protect", "2-1"}, {"BEGIN < END"}},
+            {with(align, {"--protect", "1"}), {"--protect"}, {"BEGIN-END"}},
+            {with(align, {"--protect", "0-1", "--map-in", "@map.csv"}),
+             {"--protect", "--map-in"},
+             {"excludes"}},
+            {{"sync", "@missing.wav", "@out.wav", "--to", "@in.wav", "--method", "fast"},
+             {"--method", "fast"},
+             {}},
+            {{"sync", "@missing.wav", "@out.wav", "--to", "@in.wav", "--ref-stream", "subtitle"},
+             {"--ref-stream", "subtitle"},
+             {}},
+            {{"stretch", "@missing.wav", "@out.wav", "--factor", "nan"}, {"--factor", "nan"}, {"must be"}},
+            {{"stretch", "@missing.wav", "@out.wav", "--window", "-2"}, {"--window"}, {"must be"}},
+            {{"cycle", "@missing.wav", "--min-seconds", "-1"}, {"--min-seconds"}, {"positive number"}},
+            {{"plot", "@missing.wav", "--png", "@out.png", "--what", "pie"}, {"--what", "pie"}, {}},
+            {{"plot", "@missing.wav", "--png", "@out.png", "--size", "100x100"},
+             {"--size", "100x100"},
+             {"outside 200x150 .. 8000x8000"}},
+            {{"preview", "@out.mp4", "--motion", "@missing.bvh", "--size", "960"},
+             {"--size"},
+             {"expected WxH"}},
+            {{"preview", "@out.mp4", "--motion", "@missing.bvh", "--fps", "2000"}, {"--fps"}, {"1 .. 1000"}},
+        });
+}
+
 TEST_CASE("an output path equal to an input, also through a symlink, fails cleanly", "[bad_input]") {
     Inputs in;
     REQUIRE(symlink(in.dir.file("in.wav").c_str(), in.dir.file("link.wav").c_str()) == 0);

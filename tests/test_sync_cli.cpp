@@ -120,6 +120,14 @@ TEST_CASE("sync fits audio to a WAV's duration to the sample", "[sync_cli]") {
     CHECK(r["duration_error_samples"].get<double>() == 0.0);
     CHECK(r["exact"].get<bool>());
     CHECK(r["factor"].get<double>() == Approx(2.7183 / 2.0).epsilon(1e-4));
+    // What applies to audio is there; what does not (motion frames, markers) is left out, not null.
+    CHECK(r.contains("jumps"));
+    CHECK(r["reference_frames"] == av::probe_audio_file(ref).frames);
+    CHECK(r["reference_rate"] == 44100.0);
+    for (const char* absent : {"duration_error_frames", "markers", "map_points"}) {
+        INFO(absent);
+        CHECK_FALSE(r.contains(absent));
+    }
 }
 
 TEST_CASE("sync fits audio to an MP4's duration within half a sample, and to its video stream",
@@ -172,6 +180,20 @@ TEST_CASE("align says an unrelated dub does not match and writes nothing; --forc
     CHECK(status == 2);
     CHECK_THAT(msg, Catch::Contains("does not match") && Catch::Contains("confidence"));
     CHECK(!exists(out));
+    // The report of a refused dub has the alignment but nothing about an output.
+    const std::string rep = dir.file("refused.json");
+    capture_all(kTfwarp + " align " + quote(guide) + " " + quote(other) + " " + quote(out) + " --report " +
+                    quote(rep),
+                status);
+    CHECK(status == 2);
+    const auto refused = read_json(rep);
+    CHECK(refused["written"] == false);
+    CHECK(refused.contains("confidence"));
+    CHECK(refused.contains("segments"));
+    for (const char* absent : {"output_frames", "jumps", "timing_ms", "map_in", "retime_motion"}) {
+        INFO(absent);
+        CHECK_FALSE(refused.contains(absent));
+    }
     msg = capture_all(kTfwarp + " align --force " + quote(guide) + " " + quote(other) + " " + quote(out),
                       status);
     CHECK(status == 0);

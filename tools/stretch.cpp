@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -13,6 +14,7 @@
 #include "av/error.hpp"
 #include "commands.hpp"
 #include "motion_commands.hpp"
+#include "option_checks.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
 #include "stopwatch.hpp"
@@ -125,19 +127,25 @@ RunCommand add_stretch_command(CLI::App& app) {
                     "any media file FFmpeg reads; motion: BVH, CSV)")
         ->required();
     cmd->add_option("OUT", req->output, "output; the container follows its extension")->required();
+    const double inf = std::numeric_limits<double>::infinity();
     cmd->add_option("--factor", req->factor, "output duration = R x input duration (audio: 0.25 .. 4)")
-        ->type_name("R");
+        ->type_name("R")
+        ->check(finite_number({0.0, inf, true, "a finite number > 0"}));
     cmd->add_option("--duration", req->duration,
                     "output duration in seconds (with --timemap: where the map's end is placed)")
-        ->type_name("S");
-    cmd->add_option("--length", req->length, "output length in samples")->type_name("N");
+        ->type_name("S")
+        ->check(finite_number({0.0, inf, true, "a finite number of seconds > 0"}));
+    cmd->add_option("--length", req->length, "output length in samples")
+        ->type_name("N")
+        ->check(finite_number({0.0, inf, true, "a number of frames > 0"}));
     cmd->add_option("--timemap", req->timemap,
                     "time map file: CSV lines input_s,output_s or JSON {\"points\": [[in, out], ...]}")
         ->type_name("FILE");
     add_threads_option(cmd, req->threads);
     cmd->add_option("--window", req->window,
                     "fixed window length in samples (the paper's WS); default: adaptive")
-        ->type_name("N");
+        ->type_name("N")
+        ->check(finite_number({0.0, inf, false, ">= 0"}));
     cmd->add_option("--stream", req->stream,
                     "audio: which stream of a media container to read (as ffprobe numbers them)")
         ->type_name("N");

@@ -183,7 +183,7 @@ TEST_CASE("preview: clear one-line errors for bad inputs, and no output left beh
         {"preview " + quote(mp4) + " --motion " + quote(dir.file("missing.bvh")) + " --quiet", "missing.bvh"},
         {"preview " + quote(dir.file("out.avi")) + " --motion " + quote(bvh), "name it .mp4"},
         {"preview " + quote(mp4) + " --motion " + quote(bvh) + " --size 12x9", "outside"},
-        {"preview " + quote(mp4) + " --side-by-side " + quote(bvh), "needs --motion"},
+        {"preview " + quote(mp4) + " --side-by-side " + quote(bvh), "--side-by-side requires --motion"},
         {"info " + quote(bad), bad + ": "},
         {"info " + quote(cut), cut + ": "},
         {"cycle " + quote(cut), cut + ": "},

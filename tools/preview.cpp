@@ -61,8 +61,6 @@ private:
 };
 
 int run_preview(const PreviewRequest& r) {
-    if (!r.original.empty() && r.motion.empty())
-        throw av::Error("--side-by-side ORIG.bvh needs --motion (the warped motion drawn beside it)");
     if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
     const std::string ext = av::lowercase_extension(r.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
@@ -115,7 +113,7 @@ RunCommand add_preview_command(CLI::App& app) {
     auto* cmd = app.add_subcommand(
         "preview", "Render OUT.mp4: the motion's skeleton and/or the audio's waveform, in sync");
     cmd->add_option("OUT", req->output, "output video (.mp4: H.264 + AAC, plays in a browser)")->required();
-    cmd->add_option("--motion", req->motion, "motion to draw (BVH)")->type_name("M.bvh");
+    auto* motion = cmd->add_option("--motion", req->motion, "motion to draw (BVH)")->type_name("M.bvh");
     cmd->add_option("--audio", req->audio, "audio track: WAV/FLAC/OGG/AIFF or any container FFmpeg reads")
         ->type_name("A");
     cmd->add_option("--stream", req->stream, "audio: stream N of the --audio container")->type_name("N");
@@ -127,6 +125,7 @@ RunCommand add_preview_command(CLI::App& app) {
         ->type_name("F")
         ->check(finite_number({0.0, 1000.0, false, "in 1 .. 1000 (0: the default)"}));
     cmd->add_option("--side-by-side", req->original, "draw this original motion beside --motion")
+        ->needs(motion)
         ->type_name("ORIG.bvh");
     cmd->add_option("--codec", req->codec,
                     "video encoder: libx264 (H.264) or mpeg4 (fallback; browsers do not play it)")

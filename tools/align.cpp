@@ -195,8 +195,7 @@ int run_align(const AlignRequest& r) {
         // The motion was made for the guide; it must now follow the dub: dub time -> guide time
         // is exactly "new time -> old time".
         const RetimeResult retimed = retime_motion_file(r.retime_motion[0], r.retime_motion[1], map);
-        report.retime_motion = RetimeMotionReport{r.retime_motion[0], r.retime_motion[1],
-                                                  retimed.input_frames, retimed.output_frames, retimed.rate};
+        report.retime_motion = RetimeMotionReport{{retimed}, r.retime_motion[0], r.retime_motion[1]};
     }
     timing.write = clock.lap_ms() + done.write_ms;
     report_output(done, dub.info().rate, report);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "json_optional.hpp"
+#include "motion_retime.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
 #include "warp/time_map.hpp"
@@ -119,11 +120,9 @@ struct AlignSegmentReport : warp::AlignmentSegment {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AlignSegmentReport, dub_begin, dub_end, guide_begin, guide_end,
                                    speech_fraction, confidence, offset_ms, residual_ms, poor)
 
-// The motion track align retimed (--retime-motion).
-struct RetimeMotionReport {
+// The motion track align retimed (--retime-motion): its files and frame counts.
+struct RetimeMotionReport : RetimeResult {
     std::string input, output;
-    std::size_t input_frames = 0, output_frames = 0;
-    double rate = 0.0;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(RetimeMotionReport, input, output, input_frames, output_frames, rate)
 

@@ -4,18 +4,35 @@
 # first use (av/media_plugin.hpp): loading FFmpeg and cairo's 136 libraries costs every run
 # ~30 ms of CPU.
 set(AV_AUDIO_SOURCES
-  src/audio/audio_file.cpp src/audio/audio_input.cpp src/audio/audio_stream.cpp
-  src/audio/media_info.cpp src/audio/sndfile_handle.cpp)
+  src/audio/audio_file.cpp
+  src/audio/audio_input.cpp
+  src/audio/audio_stream.cpp
+  src/audio/media_info.cpp
+  src/audio/sndfile_handle.cpp)
 set(AV_MOTION_SOURCES
-  src/motion/bvh_reader.cpp src/motion/bvh_writer.cpp src/motion/motion_csv_reader.cpp
-  src/motion/motion_csv_writer.cpp src/motion/motion_stream.cpp)
+  src/motion/bvh_reader.cpp
+  src/motion/bvh_writer.cpp
+  src/motion/motion_csv_reader.cpp
+  src/motion/motion_csv_writer.cpp
+  src/motion/motion_stream.cpp)
 set(AV_TEXT_SOURCES
-  src/text/jobs_csv.cpp src/text/markers_csv.cpp src/text/number_text.cpp src/text/text_file.cpp
+  src/text/jobs_csv.cpp
+  src/text/markers_csv.cpp
+  src/text/number_text.cpp
+  src/text/text_file.cpp
   src/text/time_map_csv.cpp)
-set(AV_IO_SOURCES src/io/atomic_file.cpp src/io/mapped_file.cpp src/io/media_plugin.cpp)
-set(AV_MEDIA_SOURCES src/media/media_audio.cpp src/media/mp4_writer.cpp)
-set(AV_DRAW_SOURCES src/draw/canvas.cpp src/draw/plot.cpp src/draw/preview.cpp
-                    src/draw/skeleton_renderer.cpp)
+set(AV_IO_SOURCES
+  src/io/atomic_file.cpp
+  src/io/mapped_file.cpp
+  src/io/media_plugin.cpp)
+set(AV_MEDIA_SOURCES
+  src/media/media_audio.cpp
+  src/media/mp4_writer.cpp)
+set(AV_DRAW_SOURCES
+  src/draw/canvas.cpp
+  src/draw/plot.cpp
+  src/draw/preview.cpp
+  src/draw/skeleton_renderer.cpp)
 
 add_library(av STATIC ${AV_AUDIO_SOURCES} ${AV_MOTION_SOURCES} ${AV_TEXT_SOURCES} ${AV_IO_SOURCES})
 set_target_properties(av PROPERTIES POSITION_INDEPENDENT_CODE ON)

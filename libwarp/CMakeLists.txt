@@ -18,15 +18,30 @@ set(WARP_CORE_SOURCES
   src/core/track.cpp
   src/core/warp.cpp)
 set(WARP_AUDIO_SOURCES
-  src/audio/audio_analysis.cpp src/audio/audio_source.cpp src/audio/audio_stretcher.cpp
-  src/audio/onset.cpp src/audio/onset_spectrum_avx2.cpp src/audio/varispeed.cpp)
+  src/audio/audio_analysis.cpp
+  src/audio/audio_source.cpp
+  src/audio/audio_stretcher.cpp
+  src/audio/onset.cpp
+  src/audio/onset_spectrum_avx2.cpp
+  src/audio/varispeed.cpp)
 set(WARP_MOTION_SOURCES
-  src/motion/foot_lock.cpp src/motion/footfalls.cpp src/motion/forward_kinematics.cpp
-  src/motion/heading.cpp src/motion/joint_groups.cpp src/motion/leg_ik.cpp
-  src/motion/motion_curves.cpp src/motion/motion_partition.cpp src/motion/motion_plan.cpp
-  src/motion/rotation.cpp src/motion/turn_budget.cpp)
+  src/motion/foot_lock.cpp
+  src/motion/footfalls.cpp
+  src/motion/forward_kinematics.cpp
+  src/motion/heading.cpp
+  src/motion/joint_groups.cpp
+  src/motion/leg_ik.cpp
+  src/motion/motion_curves.cpp
+  src/motion/motion_partition.cpp
+  src/motion/motion_plan.cpp
+  src/motion/rotation.cpp
+  src/motion/turn_budget.cpp)
 set(WARP_SYNC_SOURCES
-  src/sync/beat_map.cpp src/sync/beats.cpp src/sync/dtw.cpp src/sync/features.cpp src/sync/markers.cpp)
+  src/sync/beat_map.cpp
+  src/sync/beats.cpp
+  src/sync/dtw.cpp
+  src/sync/features.cpp
+  src/sync/markers.cpp)
 
 add_library(libwarp STATIC ${WARP_CORE_SOURCES} ${WARP_AUDIO_SOURCES} ${WARP_MOTION_SOURCES}
                            ${WARP_SYNC_SOURCES})

@@ -1,10 +1,30 @@
 # tools: the tfwarp command line, one file per subcommand plus what they share.
 set(TOOL_SOURCES
-  align.cpp audio_file_warp.cpp batch.cpp command_table.cpp cycle.cpp heap_reserve.cpp info.cpp
-  loop.cpp main.cpp motion_commands.cpp motion_retime.cpp option_checks.cpp plot.cpp plot_panels.cpp
-  plot_stream.cpp preview.cpp
-  report_json.cpp stream_kind.cpp stretch.cpp stretch_target.cpp sync.cpp sync_audio_input.cpp
-  sync_beats.cpp sync_reference.cpp worker_threads.cpp)
+  align.cpp
+  audio_file_warp.cpp
+  batch.cpp
+  command_table.cpp
+  cycle.cpp
+  heap_reserve.cpp
+  info.cpp
+  loop.cpp
+  main.cpp
+  motion_commands.cpp
+  motion_retime.cpp
+  option_checks.cpp
+  plot.cpp
+  plot_panels.cpp
+  plot_stream.cpp
+  preview.cpp
+  report_json.cpp
+  stream_kind.cpp
+  stretch.cpp
+  stretch_target.cpp
+  sync.cpp
+  sync_audio_input.cpp
+  sync_beats.cpp
+  sync_reference.cpp
+  worker_threads.cpp)
 add_executable(tfwarp ${TOOL_SOURCES})
 set_target_properties(tfwarp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_include_directories(tfwarp PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

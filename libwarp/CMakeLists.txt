@@ -26,6 +26,7 @@ set(WARP_AUDIO_SOURCES
   src/audio/varispeed.cpp)
 set(WARP_MOTION_SOURCES
   src/motion/foot_lock.cpp
+  src/motion/footfall_sync.cpp
   src/motion/footfalls.cpp
   src/motion/forward_kinematics.cpp
   src/motion/heading.cpp
@@ -34,6 +35,7 @@ set(WARP_MOTION_SOURCES
   src/motion/motion_curves.cpp
   src/motion/motion_partition.cpp
   src/motion/motion_plan.cpp
+  src/motion/motion_stretcher.cpp
   src/motion/rotation.cpp
   src/motion/turn_budget.cpp)
 set(WARP_SYNC_SOURCES

@@ -10,6 +10,7 @@ set(TOOL_SOURCES
   loop.cpp
   main.cpp
   motion_commands.cpp
+  motion_input.cpp
   motion_retime.cpp
   option_checks.cpp
   plot.cpp

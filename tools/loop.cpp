@@ -12,7 +12,9 @@ RunCommand add_loop_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("loop", "Make a seamless loop of whole cycles of a motion (BVH or CSV)");
     cmd->add_option("IN", req->input, "input motion (.bvh, .csv)")->required();
     cmd->add_option("OUT", req->output, "output motion, same format")->required();
-    cmd->add_option("--cycles", req->cycles, "whole cycles in the loop (default 2)")->type_name("K");
+    cmd->add_option("--cycles", req->cycles, "whole cycles in the loop (default 2)")
+        ->type_name("K")
+        ->check(CLI::Range(1LL, 1000LL));
     cmd->add_option("--root", req->root, "root travel per cycle kept (travel) or removed (inplace)")
         ->check(CLI::IsMember({"travel", "inplace"}));
     cmd->add_option("--feet", req->feet,

@@ -10,7 +10,7 @@ namespace tfwarp {
 
 struct LoopRequest {
     std::string input, output;
-    long long cycles = 2;         // whole cycles in the loop
+    long long cycles = 2;         // whole cycles in the loop, 1 .. 1000 (checked by the option)
     std::string root = "travel";  // travel | inplace
     long long window = 0;         // > 0: cycle length in frames (needed when none is found)
     std::string groups;           // joint groups JSON, empty = automatic

@@ -5,37 +5,16 @@
 // (forward and sideways speed per frame, turning rate per frame), its height stays a curve,
 // and its remaining tilt is a rotation vector relative to its heading. Going back integrates
 // the root again, so a cyclified walk keeps walking and turning at the same speed.
-//
-// The skeleton is described here as plain channel indices, not a file type: av builds it from
-// a BVH (or leaves it empty for CSV parameter tracks, whose columns are all plain curves).
 #include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
 
 #include "warp/rotation.hpp"
+#include "warp/skeleton_channels.hpp"
 #include "warp/track.hpp"
 
 namespace warp {
-
-struct JointChannels {
-    std::string name;
-    int parent = -1;                                   // index into SkeletonChannels::joints
-    std::array<double, 3> offset{};                    // rest offset from the parent (for topology)
-    std::string rotation_order;                        // axes in channel order, e.g. "ZXY"; may be ""
-    std::array<long, 3> rotation_columns{-1, -1, -1};  // column of the X, Y, Z rotation, -1: none
-    std::array<long, 3> position_columns{-1, -1, -1};  // column of the X, Y, Z position, -1: none
-};
-
-struct SkeletonChannels {
-    std::vector<JointChannels> joints;  // parents precede children
-    std::size_t column_count = 0;       // columns of the raw table (every channel of the file)
-};
-
-enum class RootMode {
-    Travel,   // integrate the warped velocities: the character keeps travelling and turning
-    InPlace,  // no travel: ground position and heading stay at the first frame's
-};
 
 struct MotionCurveParams {
     RootMode root = RootMode::Travel;

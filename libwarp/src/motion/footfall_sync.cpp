@@ -1,0 +1,76 @@
+#include "warp/footfall_sync.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace warp {
+namespace {
+
+// How well a walk of `frames` frames, whose footfalls are the input's and then one every step,
+// would be placed on the beats by a pinned map: the mean offset (infinity: not placed).
+double whole_cycles_score(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
+                          const BeatMap& paced, long long frames, const FootfallSyncParams& p) {
+    const double seconds = static_cast<double>(frames) / p.rate;
+    std::vector<double> predicted;
+    for (double t : footfalls)
+        if (t < seconds) predicted.push_back(t);
+    while (!predicted.empty() && predicted.back() + paced.step_seconds < seconds)
+        predicted.push_back(predicted.back() + paced.step_seconds);
+    const BeatMap trial = plan_beat_map(predicted, beat_times, seconds, p.reference_seconds, 1.0);
+    if (!trial.placed) return std::numeric_limits<double>::infinity();
+    std::vector<double> mapped;
+    for (double t : predicted) mapped.push_back(trial.map.output_of_input(t));
+    return mean_offset_to_beats(mapped, beat_times, trial.steps == 2);
+}
+
+// How many cycles: the count whose predicted footfalls a pinned map places best (the stretch
+// itself then runs once, for the chosen count).
+long long staged_length(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
+                        const BeatMap& paced, const FootfallSyncParams& p) {
+    const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
+    const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * p.rate));
+    const auto in_frames = static_cast<long long>(p.input_frames);
+    const long long k0 = std::llround((p.reference_seconds / paced.pace - p.input_seconds) / cycle_seconds);
+    long long k = k0;
+    double best_score = std::numeric_limits<double>::infinity();
+    for (long long kk = k0 - 1; kk <= k0 + 1; ++kk) {
+        const long long frames = in_frames + kk * cycle;
+        if (frames < cycle + 2) continue;
+        const double score = whole_cycles_score(footfalls, beat_times, paced, frames, p);
+        if (score < best_score) {
+            best_score = score;
+            k = kk;
+        }
+    }
+    return std::max<long long>(cycle + 2, in_frames + k * cycle);
+}
+
+}  // namespace
+
+FootfallSyncPlan plan_footfall_sync(const std::vector<double>& footfalls,
+                                    const std::vector<double>& beat_times, const FootfallSyncParams& p) {
+    FootfallSyncPlan plan;
+    const double factor = p.reference_seconds / p.input_seconds;
+    plan.map =
+        plan_beat_map(footfalls, beat_times, p.input_seconds, p.reference_seconds, p.resample ? factor : 1.0);
+    if (p.resample || plan.map.placed) return plan;
+    plan.paced = plan_beat_map(footfalls, beat_times, p.input_seconds, 0.0, 1.0);
+    if (!plan.paced.placed) return plan;
+    plan.whole_cycles_first = true;
+    plan.staged_frames = staged_length(footfalls, beat_times, plan.paced, p);
+    return plan;
+}
+
+FootfallOffsets footfall_offsets(const std::vector<double>& input, const std::vector<double>& output,
+                                 const std::vector<double>& beat_times, double factor, bool subdivide) {
+    FootfallOffsets o;
+    o.input_as_is = mean_offset_to_beats(input, beat_times, subdivide);
+    std::vector<double> fitted;
+    for (double t : input) fitted.push_back(t * factor);
+    o.duration_fit_only = mean_offset_to_beats(fitted, beat_times, subdivide);
+    o.output = mean_offset_to_beats(output, beat_times, subdivide);
+    return o;
+}
+
+}  // namespace warp

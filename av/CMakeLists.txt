@@ -50,6 +50,8 @@ add_library(av_media OBJECT ${AV_MEDIA_SOURCES} ${AV_DRAW_SOURCES})
 set_target_properties(av_media PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(av_media PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(av_media PUBLIC av libwarp PkgConfig::FFMPEG PkgConfig::CAIRO Threads::Threads)
+# The skeleton renderer computes its camera with Eigen (the engine keeps Eigen to itself).
+target_link_libraries(av_media PRIVATE Eigen3::Eigen)
 add_library(tfwarp_media MODULE src/media/media_plugin_entry.cpp)
 set_target_properties(tfwarp_media PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(tfwarp_media PRIVATE av_media av libwarp PkgConfig::FFMPEG PkgConfig::CAIRO

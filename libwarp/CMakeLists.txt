@@ -31,12 +31,15 @@ set(WARP_MOTION_SOURCES
   src/motion/forward_kinematics.cpp
   src/motion/heading.cpp
   src/motion/joint_groups.cpp
+  src/motion/kept_turn.cpp
   src/motion/leg_ik.cpp
   src/motion/motion_curves.cpp
   src/motion/motion_partition.cpp
   src/motion/motion_plan.cpp
   src/motion/motion_stretcher.cpp
+  src/motion/motion_warp.cpp
   src/motion/rotation.cpp
+  src/motion/stance_feet.cpp)
   src/motion/turn_budget.cpp)
 set(WARP_SYNC_SOURCES
   src/sync/beat_map.cpp
@@ -54,7 +57,12 @@ target_compile_options(libwarp PRIVATE -fno-semantic-interposition)
 target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
-target_link_libraries(libwarp PUBLIC Eigen3::Eigen Threads::Threads PRIVATE PkgConfig::KISSFFT)
+  Eigen3::Eigen
+  PRIVATE
+  PUBLIC
+  PkgConfig::KISSFFT)
+  Threads::Threads
+  target_link_libraries(libwarp
 # KissFFT's butterflies multiply std::complex values; without this GCC follows every product
 # with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
 set_source_files_properties(src/core/dct4.cpp PROPERTIES

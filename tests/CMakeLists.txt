@@ -6,8 +6,9 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(tfwarp_tests catch_main.cpp ${TEST_SOURCES})
 target_include_directories(tfwarp_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
                                         ${CMAKE_SOURCE_DIR}/libwarp/src ${CMAKE_SOURCE_DIR}/av/src)
+# Eigen: the tests of the engine's private motion headers (rotations, kinematics, IK).
 target_link_libraries(tfwarp_tests PRIVATE av_media av libwarp Catch2::Catch2 nlohmann_json::nlohmann_json
-                                           PkgConfig::FFMPEG PkgConfig::CAIRO)
+                                           Eigen3::Eigen PkgConfig::FFMPEG PkgConfig::CAIRO)
 target_compile_definitions(tfwarp_tests PRIVATE
   TFWARP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TFWARP_BINARY="$<TARGET_FILE:tfwarp>")

@@ -8,9 +8,9 @@
 #include <vector>
 
 #include "av/motion_stream.hpp"
-#include "warp/forward_kinematics.hpp"
+#include "motion/forward_kinematics.hpp"
+#include "motion/rotation.hpp"
 #include "warp/joint_groups.hpp"
-#include "warp/rotation.hpp"
 
 namespace motion_metrics {
 

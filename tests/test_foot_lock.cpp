@@ -1,5 +1,5 @@
-// Planted feet stay planted (issue 4): the two-bone leg IK (warp/leg_ik.hpp) and the
-// foot-locking pass after the warp (warp/foot_lock.hpp).
+// Planted feet stay planted (issue 4): the two-bone leg IK (motion/leg_ik.hpp) and the
+// foot-locking pass after the warp (motion/foot_lock.hpp).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -7,12 +7,12 @@
 
 #include "av/motion_stream.hpp"
 #include "cli_run.hpp"
+#include "motion/foot_lock.hpp"
+#include "motion/forward_kinematics.hpp"
+#include "motion/leg_ik.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "temp_dir.hpp"
-#include "warp/foot_lock.hpp"
-#include "warp/forward_kinematics.hpp"
-#include "warp/leg_ik.hpp"
 
 using namespace warp;
 

@@ -6,8 +6,8 @@
 
 #include "av/bvh.hpp"
 #include "av/motion_stream.hpp"
+#include "motion/forward_kinematics.hpp"
 #include "preview_fixtures.hpp"
-#include "warp/forward_kinematics.hpp"
 
 TEST_CASE("forward kinematics: offsets, root position channels and a 90 degree arm turn", "[fk]") {
     const av::Bvh b = av::parse_bvh(preview_fixtures::event_bvh(3, 30, 1, 5.0), "event.bvh");

@@ -5,8 +5,8 @@
 #include <cmath>
 
 #include "av/motion_stream.hpp"
+#include "motion/heading.hpp"
 #include "shared_data.hpp"
-#include "warp/heading.hpp"
 #include "warp/motion_curves.hpp"
 
 using namespace warp;

@@ -57,8 +57,10 @@ TEST_CASE("curves and motion converted on several threads are those of one threa
         const MotionCurves b = motion_to_curves(m.skeleton, m.raw, three);
         REQUIRE(a.track.channels == b.track.channels);
         CHECK(a.layout.start_heading == b.layout.start_heading);
-        for (std::size_t j = 0; j < a.layout.reference.size(); ++j)
-            CHECK(a.layout.reference[j].coeffs() == b.layout.reference[j].coeffs());
+        for (std::size_t j = 0; j < a.layout.reference.size(); ++j) {
+            const QuaternionCoeffs &qa = a.layout.reference[j], &qb = b.layout.reference[j];
+            CHECK((qa.w == qb.w && qa.x == qb.x && qa.y == qb.y && qa.z == qb.z));
+        }
         CHECK(curves_to_motion(m.skeleton, a.layout, a.track).channels ==
               curves_to_motion(m.skeleton, b.layout, a.track).channels);
     }

@@ -6,7 +6,7 @@
 #include <random>
 
 #include "motion/motion_partition.hpp"
-#include "warp/motion_plan.hpp"
+#include "warp/motion_warp.hpp"
 
 using namespace warp;
 

@@ -8,7 +8,7 @@
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "warp/joint_groups.hpp"
-#include "warp/motion_plan.hpp"
+#include "warp/motion_warp.hpp"
 
 using namespace warp;
 
@@ -357,7 +357,7 @@ TEST_CASE(
     "[motion_stretch]") {
     // bvhpython's walk turns 180 degrees and every whole cycle in it turns (bench/RESULTS.md,
     // motion): the cycles added by the stretch turn too; the tool takes that turn back out
-    // (warp/turn_budget.hpp) and says so.
+    // (motion/kept_turn.hpp) and says so.
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const std::string in = dir + "/bvhpython_test_freebvh.bvh";

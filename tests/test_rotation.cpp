@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "warp/rotation.hpp"
+#include "motion/rotation.hpp"
 
 using namespace warp;
 

@@ -8,7 +8,7 @@
 #include "av/motion_stream.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
-#include "warp/motion_plan.hpp"
+#include "warp/motion_warp.hpp"
 #include "warp/partition.hpp"
 #include "warp/planner.hpp"
 

@@ -9,7 +9,7 @@
 
 #include "av/bvh.hpp"
 #include "av/canvas.hpp"
-#include "warp/forward_kinematics.hpp"
+#include "warp/skeleton_points.hpp"
 
 namespace av {
 
@@ -39,7 +39,7 @@ public:
     // Body size, floor and a camera direction looking across the main direction of travel.
     SkeletonFraming framing() const;
     // A joint's world position at a frame (joints in file order; end sites follow them).
-    warp::Vec3 point(std::size_t frame, std::size_t index) const {
+    const warp::Point3& point(std::size_t frame, std::size_t index) const {
         return positions_[frame * points_ + index];
     }
     std::size_t point_count() const { return points_; }
@@ -50,15 +50,15 @@ public:
               const Rgba& bone) const;
 
     // The camera's look-at point (up axis at mid body) for a frame: root travel smoothed.
-    warp::Vec3 camera_target(std::size_t frame, const SkeletonFraming& framing) const;
+    warp::Point3 camera_target(std::size_t frame, const SkeletonFraming& framing) const;
 
 private:
     std::size_t frames_ = 0, points_ = 0;
     double frame_time_ = 0;
-    std::vector<warp::Vec3> positions_;       // frames_ x points_
-    std::vector<std::pair<int, int>> bones_;  // point index pairs
-    std::vector<int> side_;                   // per point: -1 right, 0 centre, +1 left
-    std::vector<warp::Vec3> smoothed_root_;   // per frame: root ground position, smoothed
+    std::vector<warp::Point3> positions_;      // frames_ x points_
+    std::vector<std::pair<int, int>> bones_;   // point index pairs
+    std::vector<int> side_;                    // per point: -1 right, 0 centre, +1 left
+    std::vector<warp::Point3> smoothed_root_;  // per frame: root ground position, smoothed
 };
 
 }  // namespace av

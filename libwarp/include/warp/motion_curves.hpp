@@ -10,11 +10,16 @@
 #include <string>
 #include <vector>
 
-#include "warp/rotation.hpp"
 #include "warp/skeleton_channels.hpp"
 #include "warp/track.hpp"
 
 namespace warp {
+
+// A rotation as a unit quaternion w + x i + y j + z k, in plain numbers (the engine computes
+// with its own quaternion type and copies the coefficients exactly).
+struct QuaternionCoeffs {
+    double w = 1.0, x = 0.0, y = 0.0, z = 0.0;
+};
 
 struct MotionCurveParams {
     RootMode root = RootMode::Travel;
@@ -43,13 +48,13 @@ struct Curve {
 // What curves_to_motion needs besides the (warped) curves: what each curve means and where
 // the reconstruction starts.
 struct MotionCurveLayout {
-    std::vector<Curve> curves;               // one per curve channel
-    std::vector<Quat> reference;             // per joint: orientation rotation vectors are relative to
-    std::vector<char> uses_heading;          // per joint: 1 for the travel joint (tilt relative to heading)
-    int travel_joint = -1;                   // the joint whose positions travel, -1: none
-    std::array<double, 3> start_position{};  // travel joint position at frame 0
-    double start_heading = 0.0;              // radians about the up axis at frame 0
-    std::vector<double> first_row;           // raw values of frame 0 (Euler continuity hints)
+    std::vector<Curve> curves;                // one per curve channel
+    std::vector<QuaternionCoeffs> reference;  // per joint: orientation rotation vectors are relative to
+    std::vector<char> uses_heading;           // per joint: 1 for the travel joint (tilt relative to heading)
+    int travel_joint = -1;                    // the joint whose positions travel, -1: none
+    std::array<double, 3> start_position{};   // travel joint position at frame 0
+    double start_heading = 0.0;               // radians about the up axis at frame 0
+    std::vector<double> first_row;            // raw values of frame 0 (Euler continuity hints)
     MotionCurveParams params;
 };
 

@@ -3,7 +3,7 @@
 // on plain x86-64), four registers held apart so that each stays a register. One running sum
 // waits on each of its additions; eight independent ones keep the adder busy, and each lane adds
 // its terms in the order one sum alone would, so the same values (the pose mismatches of
-// motion_partition.cpp and the window costs of motion_plan.cpp).
+// motion_partition.cpp and the window costs of motion_warp.cpp).
 #include <cstddef>
 
 #if defined(__SSE2__)

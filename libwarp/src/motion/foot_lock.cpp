@@ -1,10 +1,10 @@
-#include "warp/foot_lock.hpp"
+#include "motion/foot_lock.hpp"
 
 #include <algorithm>
 #include <cmath>
 
+#include "motion/forward_kinematics.hpp"
 #include "warp/footfalls.hpp"
-#include "warp/forward_kinematics.hpp"
 
 namespace warp {
 
@@ -290,162 +290,228 @@ std::vector<std::size_t> loop_sources(std::size_t begin, std::size_t distinct, s
     return source;
 }
 
-FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const FootContactReference& reference,
-                         RootMode root, int travel_joint, bool cyclic, const std::vector<std::size_t>& source,
-                         const FootLockParams& params) {
-    FootLockReport report;
-    const std::size_t n = raw.frames();
-    const int up = reference.up_axis;
-    const std::vector<LegChain>& legs = reference.legs;
-    if (legs.empty() || n < 4 || raw.channel_count() != skeleton.column_count) return report;
-    if (root == RootMode::InPlace) travel_joint = -1;  // its ground position and heading stay put
-    const LegPaths paths = leg_paths(skeleton, raw, legs, travel_joint, {0, n - 2, n - 1});
-    std::vector<double> limit(legs.size());
-    for (std::size_t k = 0; k < legs.size(); ++k)
-        limit[k] = reference.low[k] + params.low * (reference.high[k] - reference.low[k]);
+namespace {
 
-    // In place, the ground under the feet moves back at the walking speed: the median step of
-    // the low feet, per axis.
+// In place, the ground under the feet moves back at the walking speed: the median step of the
+// low feet, per axis. Zero when the root travels.
+Vec3 ground_step_of(const LegPaths& paths, const std::vector<double>& limit, std::size_t n, int up,
+                    RootMode root) {
     Vec3 ground_step = Vec3::Zero();
-    if (root == RootMode::InPlace) {
-        std::array<std::vector<double>, 3> steps;
-        for (std::size_t k = 0; k < legs.size(); ++k)
-            for (std::size_t f = 0; f + 1 < n; ++f)
-                if (paths.ankle[k][f][up] < limit[k]) {
-                    const Vec3 d = horizontal(paths.ankle[k][f + 1] - paths.ankle[k][f], up);
-                    for (int a = 0; a < 3; ++a) steps[a].push_back(d[a]);
-                }
-        for (int a = 0; a < 3; ++a) ground_step[a] = a == up ? 0.0 : percentile(steps[a], 0.5);
-    }
+    if (root != RootMode::InPlace) return ground_step;
+    std::array<std::vector<double>, 3> steps;
+    for (std::size_t k = 0; k < limit.size(); ++k)
+        for (std::size_t f = 0; f + 1 < n; ++f)
+            if (paths.ankle[k][f][up] < limit[k]) {
+                const Vec3 d = horizontal(paths.ankle[k][f + 1] - paths.ankle[k][f], up);
+                for (int a = 0; a < 3; ++a) steps[a].push_back(d[a]);
+            }
+    for (int a = 0; a < 3; ++a) ground_step[a] = a == up ? 0.0 : percentile(steps[a], 0.5);
+    return ground_step;
+}
 
-    // A loop's frame 0 follows its last frame in a world moved by the root's travel over the
-    // loop: the root's ground pose one frame step past the last frame, against frame 0's.
+// A loop's frame 0 follows its last frame in a world moved by the root's travel over the loop:
+// the root's ground pose one frame step past the last frame, against frame 0's.
+GroundMove loop_wrap(const LegPaths& paths, int up) {
     GroundMove wrap;
-    if (cyclic && travel_joint >= 0) {
-        const JointPose &first = paths.root[0], &before = paths.root[1], &last = paths.root[2];
-        const double turn_step =
-            wrapped(heading_of(last.orientation, up) - heading_of(before.orientation, up));
-        const Quat step_turn(Eigen::AngleAxisd(turn_step, Vec3::Unit(up)));
-        const Vec3 next = horizontal(last.position + step_turn * (last.position - before.position), up);
-        const double turn =
-            wrapped(heading_of(last.orientation, up) + turn_step - heading_of(first.orientation, up));
-        wrap.turn = Quat(Eigen::AngleAxisd(turn, Vec3::Unit(up)));
-        wrap.from = horizontal(first.position, up);
-        wrap.to = next;
-    }
+    const JointPose &first = paths.root[0], &before = paths.root[1], &last = paths.root[2];
+    const double turn_step = wrapped(heading_of(last.orientation, up) - heading_of(before.orientation, up));
+    const Quat step_turn(Eigen::AngleAxisd(turn_step, Vec3::Unit(up)));
+    const Vec3 next = horizontal(last.position + step_turn * (last.position - before.position), up);
+    const double turn =
+        wrapped(heading_of(last.orientation, up) + turn_step - heading_of(first.orientation, up));
+    wrap.turn = Quat(Eigen::AngleAxisd(turn, Vec3::Unit(up)));
+    wrap.from = horizontal(first.position, up);
+    wrap.to = next;
+    return wrap;
+}
 
-    const auto ease = static_cast<std::size_t>(std::max(2.0, std::round(params.ease_seconds * raw.rate)));
-    std::vector<std::vector<double>> weight(legs.size(), std::vector<double>(n, 0.0));
-    std::vector<std::vector<Vec3>> target(legs.size(), std::vector<Vec3>(n, Vec3::Zero()));
-    for (std::size_t k = 0; k < legs.size(); ++k) {
-        const std::vector<Vec3>& a = paths.ankle[k];
-        // A loop is read from a frame in the middle of the foot's longest swing, so that no
-        // contact (nor its ease) crosses the ends of what is read; frames past the wrap are
-        // carried into the next repeat's world.
-        std::size_t start = 0;
-        if (cyclic) {
-            std::size_t best = 0, run = 0;
-            for (std::size_t i = 0; i < 2 * n; ++i) {
-                const std::size_t f = i % n;
-                run = a[f][up] < limit[k] ? 0 : run + 1;
-                if (run > best && run <= n) {
-                    best = run;
-                    start = (f + n - run / 2) % n;
-                }
-            }
-        }
-        std::vector<Vec3> p(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t f = (start + i) % n;
-            p[i] = f < start ? wrap.apply(a[f]) : a[f];
-        }
-        const std::vector<float>& input_slide = reference.slide_at[k];
-        const double fast = params.slow * reference.swing[k];
-        std::vector<double> w(n, 0.0);
-        std::vector<Vec3> move(n, Vec3::Zero());  // horizontal correction of the ankle
-        std::vector<char> planted(n, 0);
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t f = (start + i) % n;
-            planted[i] =
-                f < source.size() && source[f] < input_slide.size() && input_slide[source[f]] >= 0.0f;
-        }
-        for (const Contact& c : find_contacts(p, up, limit[k], fast, ground_step, planted)) {
-            ++report.contacts;
-            // The input's slide over the frames this contact shows (its mean where they are
-            // not in contact there).
-            double natural = 0.0;
-            for (std::size_t i = c.begin; i < c.end; ++i) {
-                const std::size_t f = (start + i) % n;
-                const float s =
-                    f < source.size() && source[f] < input_slide.size() ? input_slide[source[f]] : -1.0f;
-                natural += s >= 0.0f ? s : reference.slide;
-            }
-            natural /= static_cast<double>(c.end - c.begin);
-            const double frames = static_cast<double>(c.end - c.begin);
-            if (!(c.slide > params.tolerance * natural) ||
-                !((c.slide - natural) * frames > params.drift * reference.length[k]))
-                continue;
-            ++report.held;
-            // The contact's path against the ground, shrunk about its mean point until it
-            // slides as the input does (a still foot, where the input's stood still).
-            const double keep = std::clamp(natural / c.slide, 0.0, 1.0);
-            Vec3 mean = Vec3::Zero();
-            auto on_ground = [&](std::size_t i) -> Vec3 {
-                return horizontal(p[i], up) -
-                       (static_cast<double>(i) - static_cast<double>(c.begin)) * ground_step;
-            };
-            for (std::size_t i = c.begin; i < c.end; ++i) mean += on_ground(i);
-            mean /= static_cast<double>(c.end - c.begin);
-            auto correction = [&](std::size_t i) -> Vec3 { return (1.0 - keep) * (mean - on_ground(i)); };
-            // Whole inside the contact and for half the smoothing's span beyond it (so the
-            // smoothing leaves the contact's own frames nearly whole); further out, the edge's
-            // correction fades out along a raised cosine, so the swing keeps its own path.
-            const std::size_t held_lo = c.begin >= ease / 2 ? c.begin - ease / 2 : 0,
-                              held_hi = std::min(n, c.end + ease / 2);
-            const std::size_t lo = held_lo >= ease ? held_lo - ease : 0, hi = std::min(n, held_hi + ease);
-            for (std::size_t i = lo; i < hi; ++i) {
-                const double off = i < held_lo    ? static_cast<double>(held_lo - i)
-                                   : i >= held_hi ? static_cast<double>(i + 1 - held_hi)
-                                                  : 0.0;
-                const double wi = 0.5 + 0.5 * std::cos(kPi * off / static_cast<double>(ease + 1));
-                if (!(wi > w[i])) continue;
-                w[i] = wi;
-                move[i] = wi * correction(std::clamp(i, c.begin, c.end - 1));
-            }
-        }
-        // The corrections, smoothed over the ease's span, so that the correction's velocity, not
-        // only the correction, runs on without a step at a contact's edges (a step there shows
-        // as a jump of the leg's angular velocity).
-        const std::vector<Vec3> smooth = smoothed(move, w, ease);
-        for (std::size_t i = 0; i < n; ++i) {
-            if (!(w[i] > 0.0)) continue;
-            const std::size_t f = (start + i) % n;
-            Vec3 t = p[i] + smooth[i];
-            if (f < start) t = wrap.undo(t);
-            weight[k][f] = w[i];
-            target[k][f] = t;
-            report.largest_move = std::max(report.largest_move, (t - a[f]).norm());
+// A loop is read from a frame in the middle of the foot's longest swing, so that no contact (nor
+// its ease) crosses the ends of what is read.
+std::size_t middle_of_longest_swing(const std::vector<Vec3>& a, int up, double limit) {
+    const std::size_t n = a.size();
+    std::size_t start = 0, best = 0, run = 0;
+    for (std::size_t i = 0; i < 2 * n; ++i) {
+        const std::size_t f = i % n;
+        run = a[f][up] < limit ? 0 : run + 1;
+        if (run > best && run <= n) {
+            best = run;
+            start = (f + n - run / 2) % n;
         }
     }
+    return start;
+}
 
-    // Each changed frame: the legs' IK on the frame's own pose, written back as Euler angles in
-    // each joint's channel order, continuous with the angles the frame had.
+// One leg's ankle path as lock_feet reads it: from `start` on, frames past the wrap carried
+// into the next repeat's world; its horizontal correction and that correction's weight.
+struct LegPass {
+    std::size_t start = 0;
+    std::vector<Vec3> p;
+    std::vector<double> w;
+    std::vector<Vec3> move;
+};
+
+// What one held contact needs besides the leg's pass.
+struct HoldSettings {
+    double natural = 0.0;  // the input's slide over the frames the contact shows
+    Vec3 ground_step;
+    std::size_t ease = 0;
+};
+
+// The contact's path against the ground, shrunk about its mean point until it slides as the
+// input does (a still foot, where the input's stood still). Whole inside the contact and for
+// half the smoothing's span beyond it (so the smoothing leaves the contact's own frames nearly
+// whole); further out, the edge's correction fades out along a raised cosine, so the swing
+// keeps its own path.
+void hold_contact(LegPass& leg, const Contact& c, const HoldSettings& h, int up) {
+    const std::size_t n = leg.p.size(), ease = h.ease;
+    const double keep = std::clamp(h.natural / c.slide, 0.0, 1.0);
+    Vec3 mean = Vec3::Zero();
+    auto on_ground = [&](std::size_t i) -> Vec3 {
+        return horizontal(leg.p[i], up) -
+               (static_cast<double>(i) - static_cast<double>(c.begin)) * h.ground_step;
+    };
+    for (std::size_t i = c.begin; i < c.end; ++i) mean += on_ground(i);
+    mean /= static_cast<double>(c.end - c.begin);
+    auto correction = [&](std::size_t i) -> Vec3 { return (1.0 - keep) * (mean - on_ground(i)); };
+    const std::size_t held_lo = c.begin >= ease / 2 ? c.begin - ease / 2 : 0,
+                      held_hi = std::min(n, c.end + ease / 2);
+    const std::size_t lo = held_lo >= ease ? held_lo - ease : 0, hi = std::min(n, held_hi + ease);
+    for (std::size_t i = lo; i < hi; ++i) {
+        const double off = i < held_lo    ? static_cast<double>(held_lo - i)
+                           : i >= held_hi ? static_cast<double>(i + 1 - held_hi)
+                                          : 0.0;
+        const double wi = 0.5 + 0.5 * std::cos(kPi * off / static_cast<double>(ease + 1));
+        if (!(wi > leg.w[i])) continue;
+        leg.w[i] = wi;
+        leg.move[i] = wi * correction(std::clamp(i, c.begin, c.end - 1));
+    }
+}
+
+// Per leg and frame: the weight of the ankle's correction (0: none) and its target.
+struct LegTargets {
+    std::vector<std::vector<double>> weight;
+    std::vector<std::vector<Vec3>> target;
+};
+
+// What every leg's pass reads.
+struct LockSetting {
+    const FootContactReference& reference;
+    const std::vector<std::size_t>& source;
+    const FootLockParams& params;
+    const LegPaths& paths;
+    std::vector<double> limit;  // per leg: the ankle's height below which it is low
+    Vec3 ground_step;
+    GroundMove wrap;
+    std::size_t ease = 0;
+    bool cyclic = false;
+    int up = 1;
+
+    LockSetting(const FootContactReference& r, const std::vector<std::size_t>& s, const FootLockParams& p,
+                const LegPaths& l)
+        : reference(r), source(s), params(p), paths(l) {}
+
+    // The input's slide at the input frame output frame f shows (< 0: not in contact there).
+    float input_slide(std::size_t k, std::size_t f) const {
+        const std::vector<float>& slide = reference.slide_at[k];
+        return f < source.size() && source[f] < slide.size() ? slide[source[f]] : -1.0f;
+    }
+    LegPass read_leg(std::size_t k) const;
+    void correct_leg(LegTargets& out, FootLockReport& report, std::size_t k) const;
+};
+
+LegPass LockSetting::read_leg(std::size_t k) const {
+    const std::vector<Vec3>& a = paths.ankle[k];
+    const std::size_t n = a.size();
+    LegPass leg;
+    if (cyclic) leg.start = middle_of_longest_swing(a, up, limit[k]);
+    leg.p.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t f = (leg.start + i) % n;
+        leg.p[i] = f < leg.start ? wrap.apply(a[f]) : a[f];
+    }
+    leg.w.assign(n, 0.0);
+    leg.move.assign(n, Vec3::Zero());  // horizontal correction of the ankle
+    return leg;
+}
+
+void LockSetting::correct_leg(LegTargets& out, FootLockReport& report, std::size_t k) const {
+    const std::vector<Vec3>& a = paths.ankle[k];
+    const std::size_t n = a.size();
+    LegPass leg = read_leg(k);
+    std::vector<char> planted(n, 0);
+    for (std::size_t i = 0; i < n; ++i) planted[i] = input_slide(k, (leg.start + i) % n) >= 0.0f;
+    const double fast = params.slow * reference.swing[k];
+    for (const Contact& c : find_contacts(leg.p, up, limit[k], fast, ground_step, planted)) {
+        ++report.contacts;
+        // The input's slide over the frames this contact shows (its mean where they are not in
+        // contact there).
+        double natural = 0.0;
+        for (std::size_t i = c.begin; i < c.end; ++i) {
+            const float s = input_slide(k, (leg.start + i) % n);
+            natural += s >= 0.0f ? s : reference.slide;
+        }
+        natural /= static_cast<double>(c.end - c.begin);
+        const double frames = static_cast<double>(c.end - c.begin);
+        if (!(c.slide > params.tolerance * natural) ||
+            !((c.slide - natural) * frames > params.drift * reference.length[k]))
+            continue;
+        ++report.held;
+        hold_contact(leg, c, {natural, ground_step, ease}, up);
+    }
+    // The corrections, smoothed over the ease's span, so that the correction's velocity, not
+    // only the correction, runs on without a step at a contact's edges (a step there shows as a
+    // jump of the leg's angular velocity).
+    const std::vector<Vec3> smooth = smoothed(leg.move, leg.w, ease);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!(leg.w[i] > 0.0)) continue;
+        const std::size_t f = (leg.start + i) % n;
+        Vec3 t = leg.p[i] + smooth[i];
+        if (f < leg.start) t = wrap.undo(t);
+        out.weight[k][f] = leg.w[i];
+        out.target[k][f] = t;
+        report.largest_move = std::max(report.largest_move, (t - a[f]).norm());
+    }
+}
+
+// The leg's hip, knee and ankle rotations after the IK, written as Euler angles in each joint's
+// channel order, continuous with the angles the frame had (row).
+void write_leg_rotations(Track& raw, std::size_t f, const SkeletonChannels& skeleton,
+                         const std::pair<std::size_t, Quat> (&local)[3], const std::vector<double>& row) {
+    for (const auto& [j, q] : local) {
+        const JointChannels& joint = skeleton.joints[j];
+        std::array<long, 3> column{};
+        std::array<double, 3> before{};
+        for (int i = 0; i < 3; ++i) {
+            column[i] = joint.rotation_columns[joint.rotation_order[i] - 'X'];
+            before[i] = row[column[i]];
+        }
+        const std::array<double, 3> e =
+            quat_to_euler_degrees_continuous(q.normalized(), joint.rotation_order, before);
+        for (int i = 0; i < 3; ++i)
+            raw.channels[static_cast<std::size_t>(column[i])][f] = static_cast<float>(e[i]);
+    }
+}
+
+// Each changed frame: the legs' IK on the frame's own pose.
+void apply_leg_ik(Track& raw, FootLockReport& report, const SkeletonChannels& skeleton,
+                  const FootContactReference& reference, const LegTargets& legs_at) {
+    const std::vector<LegChain>& legs = reference.legs;
     std::vector<JointPose> poses;
     std::vector<double> row(skeleton.column_count);
-    for (std::size_t f = 0; f < n; ++f) {
+    for (std::size_t f = 0; f < raw.frames(); ++f) {
         bool any = false;
-        for (std::size_t k = 0; k < legs.size(); ++k) any = any || weight[k][f] > 0.0;
+        for (std::size_t k = 0; k < legs.size(); ++k) any = any || legs_at.weight[k][f] > 0.0;
         if (!any) continue;
         for (std::size_t c = 0; c < row.size(); ++c) row[c] = raw.channels[c][f];
         forward_kinematics(poses, skeleton, row.data());
         for (std::size_t k = 0; k < legs.size(); ++k) {
-            if (!(weight[k][f] > 0.0)) continue;
+            if (!(legs_at.weight[k][f] > 0.0)) continue;
             const LegChain& leg = legs[k];
             const JointPose &hip = poses[leg.hip], &knee = poses[leg.knee], &ankle = poses[leg.ankle];
             const Vec3 hinge = hip.orientation * reference.hinge[k];
             const TwoBoneRotations r = solve_two_bone_ik(
                 hip.position, knee.position, ankle.position,
-                within_reach(target[k][f], hip.position, knee.position, ankle.position), hinge);
+                within_reach(legs_at.target[k][f], hip.position, knee.position, ankle.position), hinge);
             if (!r.reached) ++report.unreached;
             const int parent = skeleton.joints[leg.hip].parent;
             const Quat parent_world =
@@ -456,22 +522,38 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
                 {leg.knee, hip_world.conjugate() * knee_world},
                 {leg.ankle, knee_world.conjugate() * ankle.orientation},
             };
-            for (const auto& [j, q] : local) {
-                const JointChannels& joint = skeleton.joints[j];
-                std::array<long, 3> column{};
-                std::array<double, 3> before{};
-                for (int i = 0; i < 3; ++i) {
-                    column[i] = joint.rotation_columns[joint.rotation_order[i] - 'X'];
-                    before[i] = row[column[i]];
-                }
-                const std::array<double, 3> e =
-                    quat_to_euler_degrees_continuous(q.normalized(), joint.rotation_order, before);
-                for (int i = 0; i < 3; ++i)
-                    raw.channels[static_cast<std::size_t>(column[i])][f] = static_cast<float>(e[i]);
-            }
+            write_leg_rotations(raw, f, skeleton, local, row);
         }
         ++report.frames_changed;
     }
+}
+
+}  // namespace
+
+FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const FootContactReference& reference,
+                         RootMode root, int travel_joint, bool cyclic, const std::vector<std::size_t>& source,
+                         const FootLockParams& params) {
+    FootLockReport report;
+    const std::size_t n = raw.frames();
+    const int up = reference.up_axis;
+    const std::vector<LegChain>& legs = reference.legs;
+    if (legs.empty() || n < 4 || raw.channel_count() != skeleton.column_count) return report;
+    if (root == RootMode::InPlace) travel_joint = -1;  // its ground position and heading stay put
+    const LegPaths paths = leg_paths(skeleton, raw, legs, travel_joint, {0, n - 2, n - 1});
+    LockSetting s(reference, source, params, paths);
+    s.limit.resize(legs.size());
+    for (std::size_t k = 0; k < legs.size(); ++k)
+        s.limit[k] = reference.low[k] + params.low * (reference.high[k] - reference.low[k]);
+    s.ground_step = ground_step_of(paths, s.limit, n, up, root);
+    if (cyclic && travel_joint >= 0) s.wrap = loop_wrap(paths, up);
+    s.ease = static_cast<std::size_t>(std::max(2.0, std::round(params.ease_seconds * raw.rate)));
+    s.cyclic = cyclic;
+    s.up = up;
+    LegTargets at;
+    at.weight.assign(legs.size(), std::vector<double>(n, 0.0));
+    at.target.assign(legs.size(), std::vector<Vec3>(n, Vec3::Zero()));
+    for (std::size_t k = 0; k < legs.size(); ++k) s.correct_leg(at, report, k);
+    apply_leg_ik(raw, report, skeleton, reference, at);
     return report;
 }
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-#include "warp/forward_kinematics.hpp"
+#include "motion/forward_kinematics.hpp"
 
 namespace warp {
 

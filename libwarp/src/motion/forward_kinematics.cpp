@@ -1,4 +1,5 @@
-#include "warp/forward_kinematics.hpp"
+#include "motion/forward_kinematics.hpp"
+#include "warp/skeleton_points.hpp"
 
 #include <cmath>
 
@@ -43,6 +44,28 @@ void forward_kinematics(std::vector<JointPose>& out, const SkeletonChannels& ske
     out.resize(skeleton.joints.size());
     for (std::size_t j = 0; j < skeleton.joints.size(); ++j)
         if (j < needed.size() && needed[j]) pose_joint(out, skeleton, row, j);
+}
+
+}  // namespace warp
+
+namespace warp {
+
+std::vector<Point3> skeleton_points(const SkeletonChannels& skeleton, const double* values,
+                                    std::size_t frames, const std::vector<EndSite>& end_sites) {
+    const std::size_t joints = skeleton.joints.size(), points = joints + end_sites.size();
+    std::vector<Point3> out(frames * points);
+    std::vector<JointPose> pose;
+    auto point3 = [](const Vec3& v) { return Point3{v[0], v[1], v[2]}; };
+    for (std::size_t f = 0; f < frames; ++f) {
+        forward_kinematics(pose, skeleton, values + f * skeleton.column_count);
+        Point3* row = &out[f * points];
+        for (std::size_t j = 0; j < joints; ++j) row[j] = point3(pose[j].position);
+        for (std::size_t e = 0; e < end_sites.size(); ++e) {
+            const auto& o = end_sites[e].offset;
+            row[joints + e] = point3(point_in_joint_frame(pose[end_sites[e].joint], Vec3(o[0], o[1], o[2])));
+        }
+    }
+    return out;
 }
 
 }  // namespace warp

@@ -1,4 +1,4 @@
-#include "warp/heading.hpp"
+#include "motion/heading.hpp"
 
 #include <cstddef>
 

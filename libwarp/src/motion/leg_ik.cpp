@@ -1,9 +1,9 @@
-#include "warp/leg_ik.hpp"
+#include "motion/leg_ik.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-#include "warp/forward_kinematics.hpp"
+#include "motion/forward_kinematics.hpp"
 
 namespace warp {
 

@@ -104,7 +104,7 @@ struct PhaseMatchParams {
     std::size_t radius = 16;        // compared span each side of a bound = the fold radius
     double search_fraction = 0.06;  // window lengths within this share of the cycle (>= 1 frame) of it
     // Frames at each end of the curves that are not the clip but its continuation by one cycle
-    // (warp/motion_plan.hpp: a clip too short for a cycle and its folds), there for the folds
+    // (warp/motion_warp.hpp: a clip too short for a cycle and its folds), there for the folds
     // to read: no bound lies in them, each edge window keeps at least one frame of the clip.
     std::size_t continued = 0;
 };

@@ -4,12 +4,13 @@
 #include <future>
 #include <utility>
 
-#include "warp/foot_lock.hpp"
-#include "warp/heading.hpp"
+#include "motion/foot_lock.hpp"
+#include "motion/heading.hpp"
+#include "motion/kept_turn.hpp"
+#include "motion/stance_feet.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
-#include "warp/motion_plan.hpp"
-#include "warp/turn_budget.hpp"
+#include "warp/motion_warp.hpp"
 
 namespace warp {
 namespace {

@@ -1,4 +1,4 @@
-#include "warp/rotation.hpp"
+#include "motion/rotation.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// The turn happens once (issue 4, warp/turn_budget.hpp): a walk whose every window turns,
+// The turn happens once (motion/kept_turn.hpp): a walk whose every window turns,
 // stretched, turns as much as the input, with seams as clean as the input's own frames; a
 // walk that already turns as the input does is left byte for byte.
 #include <catch2/catch.hpp>
@@ -7,12 +7,13 @@
 
 #include "av/motion_stream.hpp"
 #include "cli_run.hpp"
+#include "motion/heading.hpp"
+#include "motion/kept_turn.hpp"
+#include "motion/stance_feet.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "temp_dir.hpp"
-#include "warp/heading.hpp"
-#include "warp/motion_plan.hpp"
-#include "warp/turn_budget.hpp"
+#include "warp/motion_warp.hpp"
 
 #include <nlohmann/json.hpp>
 

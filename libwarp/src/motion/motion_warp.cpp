@@ -1,4 +1,4 @@
-#include "warp/motion_plan.hpp"
+#include "warp/motion_warp.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -391,16 +391,12 @@ std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
     return window_costs(curves, p, channels, protect_ratio, spreads(curves));
 }
 
-MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
-                              const MotionPlanParams& params) {
-    MotionAnalysis a;
-    const std::size_t n = curves.frames();
-    if (n < 2) throw Error("the motion is too short to warp (" + std::to_string(n) + " frames)");
-    // Measured once: the cycles, the partition and the costs all scale poses by it.
-    const std::vector<double> spread = spreads(curves);
-    a.groups = group_cycles(curves, groups, params.cycle, spread, params.threads);
-    // A body with legs is periodic when its legs are: a cycle only the spine or one arm shows
-    // (a jitter, a sway) is not a gait. Without legs (CSV tracks, one whole-body group), any group.
+namespace {
+
+// The driving group and its cycle: a body with legs is periodic when its legs are (a cycle only
+// the spine or one arm shows, a jitter or a sway, is not a gait); without legs (CSV tracks, one
+// whole-body group), any group. Sets driving_group, cycle_found and cycle_frames.
+void choose_driving_cycle(MotionAnalysis& a, const MotionPlanParams& params, double rate) {
     bool has_legs = false;
     for (const GroupCycle& gc : a.groups) has_legs = has_legs || gc.group.is_leg;
     for (std::size_t g = 0; g < a.groups.size(); ++g) {
@@ -422,8 +418,54 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
                 best_confidence = gc.cycle.confidence;
                 a.cycle_frames = gc.cycle.frames;
             }
-        if (!(a.cycle_frames > 0)) a.cycle_frames = std::max(1.0, std::round(curves.rate));
+        if (!(a.cycle_frames > 0)) a.cycle_frames = std::max(1.0, std::round(rate));
     }
+}
+
+// The windows of a partition of the continued clip (`continued` frames before the clip) on the
+// clip of n frames itself, their radii clipped to the clip.
+Partition clip_partition(const Partition& on_continued, std::size_t continued, std::size_t n) {
+    std::vector<std::size_t> bounds{0};
+    for (std::size_t j = 1; j + 1 < on_continued.bounds.size(); ++j)
+        bounds.push_back(on_continued.bounds[j] - continued);
+    bounds.push_back(n);
+    Partition p = make_partition_from_bounds(bounds, 0);
+    for (std::size_t j = 1; j + 1 < p.bounds.size(); ++j) {
+        const std::size_t left = j == 1 ? p.length(0) : p.length(j - 1) / 2;
+        const std::size_t right = j + 2 == p.bounds.size() ? p.length(j) : p.length(j) / 2;
+        p.radii[j] = std::min({on_continued.radii[j], left, right});
+    }
+    return p;
+}
+
+// A window whose end does not meet its start (seam much worse than the median one) is not
+// repeated or dropped either.
+void protect_bad_seams(std::vector<double>& cost, const std::vector<double>& seam_mismatch,
+                       double protect_ratio) {
+    std::vector<double> seams;
+    for (double m : seam_mismatch)
+        if (std::isfinite(m)) seams.push_back(m);
+    const double typical = std::max(1e-6, median(seams));
+    for (std::size_t j = 0; j < cost.size(); ++j) {
+        const double ratio = seam_mismatch[j] / typical;
+        const double seam_cost =
+            std::isfinite(ratio) ? std::clamp((ratio - 1.0) / std::max(1e-6, protect_ratio - 1.0), 0.0, 1.0)
+                                 : 1.0;
+        cost[j] = std::max(cost[j], seam_cost);
+    }
+}
+
+}  // namespace
+
+MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
+                              const MotionPlanParams& params) {
+    MotionAnalysis a;
+    const std::size_t n = curves.frames();
+    if (n < 2) throw Error("the motion is too short to warp (" + std::to_string(n) + " frames)");
+    // Measured once: the cycles, the partition and the costs all scale poses by it.
+    const std::vector<double> spread = spreads(curves);
+    a.groups = group_cycles(curves, groups, params.cycle, spread, params.threads);
+    choose_driving_cycle(a, params, curves.rate);
     a.window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(a.cycle_frames)), 4, n);
     std::vector<std::size_t> all;
     for (const ChannelGroup& g : groups) all.insert(all.end(), g.channels.begin(), g.channels.end());
@@ -463,34 +505,11 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         a.continued = pmp.continued;
         a.continued_period = period;
         a.continued_partition = pm.partition;
-        std::vector<std::size_t> bounds{0};
-        for (std::size_t j = 1; j + 1 < pm.partition.bounds.size(); ++j)
-            bounds.push_back(pm.partition.bounds[j] - a.continued);
-        bounds.push_back(n);
-        Partition& p = a.partition;
-        p = make_partition_from_bounds(bounds, 0);
-        for (std::size_t j = 1; j + 1 < p.bounds.size(); ++j) {
-            const std::size_t left = j == 1 ? p.length(0) : p.length(j - 1) / 2;
-            const std::size_t right = j + 2 == p.bounds.size() ? p.length(j) : p.length(j) / 2;
-            p.radii[j] = std::min({pm.partition.radii[j], left, right});
-        }
+        a.partition = clip_partition(pm.partition, a.continued, n);
     } else {
         a.partition = pm.partition;
     }
-    // A window whose end does not meet its start (seam much worse than the median one) is not
-    // repeated or dropped either.
-    std::vector<double> seams;
-    for (double m : pm.seam_mismatch)
-        if (std::isfinite(m)) seams.push_back(m);
-    const double typical = std::max(1e-6, median(seams));
-    for (std::size_t j = 0; j < a.cost.size(); ++j) {
-        const double ratio = pm.seam_mismatch[j] / typical;
-        const double seam_cost =
-            std::isfinite(ratio)
-                ? std::clamp((ratio - 1.0) / std::max(1e-6, params.protect_ratio - 1.0), 0.0, 1.0)
-                : 1.0;
-        a.cost[j] = std::max(a.cost[j], seam_cost);
-    }
+    protect_bad_seams(a.cost, pm.seam_mismatch, params.protect_ratio);
     return a;
 }
 
@@ -611,6 +630,118 @@ Track resample_motion(const Track& curves, const TimeMap& map, std::size_t outpu
     return out;
 }
 
+namespace {
+
+// What the search for a loop's wrap reads: the pose distance on the (continued) clip of m
+// frames, whose clip proper is n frames from frame e.
+struct WrapSearch {
+    const PoseDistance& distance;
+    std::size_t n = 0, m = 0, e = 0;
+    double radius_fraction = 0.5;
+    long reach = 1;  // lengths within this many frames of the cycles are tried
+
+    // A total length of `distinct` cycles that fits, and its fold radius.
+    bool usable(long total, std::size_t distinct, std::size_t& radius) const {
+        if (total < static_cast<long>(4 * distinct)) return false;
+        const std::size_t T = static_cast<std::size_t>(total);
+        radius = window_radius(T / distinct, radius_fraction);
+        return T + 2 * radius <= m && T <= n;
+    }
+    std::vector<std::vector<double>> mismatches(long centre, std::size_t distinct) const;
+};
+
+// The squared wrap mismatches of every length tried (index total - (centre - reach)), those of
+// one radius in one pass.
+std::vector<std::vector<double>> WrapSearch::mismatches(long centre, std::size_t distinct) const {
+    std::vector<std::vector<double>> at_length(static_cast<std::size_t>(2 * reach + 1));
+    for (long total = centre - reach; total <= centre + reach;) {
+        std::size_t radius = 0, next_radius = 0;
+        if (!usable(total, distinct, radius)) {
+            ++total;
+            continue;
+        }
+        long last = total;
+        while (last < centre + reach && usable(last + 1, distinct, next_radius) && next_radius == radius)
+            ++last;
+        std::vector<std::vector<double>> run = distance.squared_mismatch_at_lags(
+            static_cast<std::size_t>(total), static_cast<std::size_t>(last - total + 1), radius);
+        for (long k = total; k <= last; ++k)
+            at_length[static_cast<std::size_t>(k - (centre - reach))] = std::move(run[k - total]);
+        total = last + 1;
+    }
+    return at_length;
+}
+
+// The best wrap found: where the looped cycles start, how many distinct ones, their total length
+// and fold radius.
+struct WrapChoice {
+    double mismatch = INFINITY;
+    std::size_t begin = 0, distinct = 0, total = 0, radius = 0;
+};
+
+// The wrap is a jump like any repeat: its length is searched around the cycles, as the
+// partition searches each window's, and its place where the pose matches best. A clip that
+// cannot hold the cycles gives its best single cycle, repeated.
+WrapChoice best_wrap(const WrapSearch& w, double cycle_frames, std::size_t cycles) {
+    WrapChoice best;
+    for (const std::size_t distinct : {cycles, std::size_t{1}}) {
+        const double exact = cycle_frames * static_cast<double>(distinct);
+        const long centre = std::lround(exact);
+        const std::vector<std::vector<double>> at_length = w.mismatches(centre, distinct);
+        for (long total = centre - w.reach; total <= centre + w.reach; ++total) {
+            std::size_t radius = 0;
+            if (!w.usable(total, distinct, radius)) continue;
+            const std::size_t T = static_cast<std::size_t>(total);
+            const std::vector<double>& sq = at_length[static_cast<std::size_t>(total - (centre - w.reach))];
+            for (std::size_t s = std::max(radius, w.e); s + T + radius <= w.m && s + T <= w.e + w.n; ++s) {
+                const double mm = std::sqrt(sq[s]);
+                // Ties (perfect periodicity) go to the length nearest the exact cycle count.
+                const bool nearer = std::abs(static_cast<double>(T) - exact) <
+                                    std::abs(static_cast<double>(best.total) - exact);
+                if (mm < best.mismatch - 1e-9 || (mm < best.mismatch + 1e-9 && nearer))
+                    best = {mm, s, distinct, T, radius};
+            }
+        }
+        if (std::isfinite(best.mismatch) || distinct == 1) break;
+    }
+    return best;
+}
+
+// The loop's windows: its distinct cycles, of nearly equal length, `cycles` of them in turn.
+std::vector<Segment> loop_windows(const WrapChoice& best, std::size_t cycles) {
+    const std::size_t d = best.distinct;
+    std::vector<Segment> distinct_windows;
+    std::size_t at = best.begin;
+    for (std::size_t k = 0; k < d; ++k) {
+        const std::size_t end = best.begin + (best.total * (k + 1) + d / 2) / d;
+        distinct_windows.push_back({at, end - at});
+        at = end;
+    }
+    std::vector<Segment> loop;
+    for (std::size_t k = 0; k < cycles; ++k) loop.push_back(distinct_windows[k % d]);
+    return loop;
+}
+
+// Unfold [last, all cycles, first]: the wrap joint then occurs at both ends, folded the same
+// way, so the middle part is exactly periodic.
+Plan unfolded_loop_plan(const std::vector<Segment>& loop, std::size_t input_frames, std::size_t radius) {
+    Plan plan;
+    plan.input_frames = input_frames;
+    plan.windows.push_back(loop.back());
+    plan.windows.insert(plan.windows.end(), loop.begin(), loop.end());
+    plan.windows.push_back(loop.front());
+    std::size_t shortest = input_frames;
+    for (const Segment& sgm : loop) shortest = std::min(shortest, sgm.length);
+    const std::size_t r = std::min(radius, shortest / 2);
+    plan.radii.assign(plan.windows.size() + 1, r);
+    plan.radii.front() = plan.radii.back() = 0;
+    const std::string problem = check_plan(plan);
+    if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
+    return plan;
+}
+
+}  // namespace
+
 MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std::size_t cycles,
                        const MotionPlanParams& params) {
     const std::size_t n = curves.frames();
@@ -624,100 +755,29 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     std::vector<std::size_t> all(curves.channel_count());
     for (std::size_t c = 0; c < all.size(); ++c) all[c] = c;
     const PoseDistance distance = pose_distance(source, all, spreads_of(source, analysis));
-
-    // The wrap is a jump like any repeat: its length is searched around the cycles, as the
-    // partition searches each window's, and its place where the pose matches best. A clip that
-    // cannot hold the cycles gives its best single cycle, repeated.
-    MotionLoop best;
-    best.seam_mismatch = INFINITY;
-    std::size_t best_total = 0, best_radius = 0;
     const long reach = std::max(1L, std::lround(params.search_fraction * analysis.cycle_frames));
-    for (const std::size_t distinct : {cycles, std::size_t{1}}) {
-        const double exact = analysis.cycle_frames * static_cast<double>(distinct);
-        const long centre = std::lround(exact);
-        // The mismatches of every length tried, those of one radius in one pass.
-        std::vector<std::vector<double>> at_length(static_cast<std::size_t>(2 * reach + 1));
-        auto usable = [&](long total, std::size_t& radius) {
-            if (total < static_cast<long>(4 * distinct)) return false;
-            const std::size_t T = static_cast<std::size_t>(total);
-            radius = window_radius(T / distinct, params.radius_fraction);
-            return T + 2 * radius <= m && T <= n;
-        };
-        for (long total = centre - reach; total <= centre + reach;) {
-            std::size_t radius = 0, next_radius = 0;
-            if (!usable(total, radius)) {
-                ++total;
-                continue;
-            }
-            long last = total;
-            while (last < centre + reach && usable(last + 1, next_radius) && next_radius == radius) ++last;
-            std::vector<std::vector<double>> run = distance.squared_mismatch_at_lags(
-                static_cast<std::size_t>(total), static_cast<std::size_t>(last - total + 1), radius);
-            for (long k = total; k <= last; ++k)
-                at_length[static_cast<std::size_t>(k - (centre - reach))] = std::move(run[k - total]);
-            total = last + 1;
-        }
-        for (long total = centre - reach; total <= centre + reach; ++total) {
-            if (total < static_cast<long>(4 * distinct)) continue;
-            const std::size_t T = static_cast<std::size_t>(total);
-            const std::size_t radius = window_radius(T / distinct, params.radius_fraction);
-            if (T + 2 * radius > m || T > n) continue;
-            const std::vector<double>& sq = at_length[static_cast<std::size_t>(total - (centre - reach))];
-            for (std::size_t s = std::max(radius, e); s + T + radius <= m && s + T <= e + n; ++s) {
-                const double mm = std::sqrt(sq[s]);
-                // Ties (perfect periodicity) go to the length nearest the exact cycle count.
-                const bool nearer = std::abs(static_cast<double>(T) - exact) <
-                                    std::abs(static_cast<double>(best_total) - exact);
-                if (mm < best.seam_mismatch - 1e-9 || (mm < best.seam_mismatch + 1e-9 && nearer)) {
-                    best.seam_mismatch = mm;
-                    best.begin = s;
-                    best.distinct = distinct;
-                    best_total = T;
-                    best_radius = radius;
-                }
-            }
-        }
-        if (std::isfinite(best.seam_mismatch) || distinct == 1) break;
-    }
-    if (!std::isfinite(best.seam_mismatch))
+    const WrapChoice wrap =
+        best_wrap({distance, n, m, e, params.radius_fraction, reach}, analysis.cycle_frames, cycles);
+    if (!std::isfinite(wrap.mismatch))
         throw Error("the input (" + std::to_string(n) + " frames) is too short for one cycle of " +
                     std::to_string(analysis.window) + " frames and the overlap on both sides");
 
-    // The loop's windows: its distinct cycles, of nearly equal length, `cycles` of them in turn.
-    const std::size_t d = best.distinct;
-    std::vector<Segment> distinct_windows;
-    std::size_t at = best.begin;
-    for (std::size_t k = 0; k < d; ++k) {
-        const std::size_t end = best.begin + (best_total * (k + 1) + d / 2) / d;
-        distinct_windows.push_back({at, end - at});
-        at = end;
-    }
-    std::vector<Segment> loop;
-    for (std::size_t k = 0; k < cycles; ++k) loop.push_back(distinct_windows[k % d]);
+    MotionLoop best;
+    best.seam_mismatch = wrap.mismatch;
+    best.begin = wrap.begin;
+    best.distinct = wrap.distinct;
+    const std::vector<Segment> loop = loop_windows(wrap, cycles);
     std::size_t loop_frames = 0;
     for (const Segment& sgm : loop) loop_frames += sgm.length;
-    // Unfold [last, all cycles, first]: the wrap joint then occurs at both ends, folded the same
-    // way, so the middle part is exactly periodic.
-    Plan& plan = best.plan;
-    plan.input_frames = m;
-    plan.windows.push_back(loop.back());
-    plan.windows.insert(plan.windows.end(), loop.begin(), loop.end());
-    plan.windows.push_back(loop.front());
-    std::size_t shortest = m;
-    for (const Segment& sgm : loop) shortest = std::min(shortest, sgm.length);
-    const std::size_t r = std::min(best_radius, shortest / 2);
-    plan.radii.assign(plan.windows.size() + 1, r);
-    plan.radii.front() = plan.radii.back() = 0;
-    const std::string problem = check_plan(plan);
-    if (!problem.empty()) throw Error("internal error: loop plan: " + problem);
-    best.curves = middle_frames(apply_plan(source, plan, BellShape::Smooth, params.threads),
+    best.plan = unfolded_loop_plan(loop, m, wrap.radius);
+    best.curves = middle_frames(apply_plan(source, best.plan, BellShape::Smooth, params.threads),
                                 loop.back().length, loop_frames);
     best.begin -= e;
     best.window = loop_frames / cycles;
     best.cycles = cycles;
     if (e > 0) {
-        plan.input_frames = n;
-        for (Segment& sgm : plan.windows) sgm.in_begin -= e;
+        best.plan.input_frames = n;
+        for (Segment& sgm : best.plan.windows) sgm.in_begin -= e;
     }
     return best;
 }

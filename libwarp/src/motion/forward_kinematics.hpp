@@ -8,8 +8,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "motion/rotation.hpp"
 #include "warp/motion_curves.hpp"
-#include "warp/rotation.hpp"
 
 namespace warp {
 

@@ -2,7 +2,7 @@
 // Feet that were planted stay planted (issue 4). The warp joins windows whose feet stand at
 // different places (a fold between two phases of a turning walk, the wrap of a loop): for a few
 // frames at each join a foot that should stand still slides, and moving the root
-// (plant_stance_feet, warp/turn_budget.hpp) can hold only one foot. This pass holds each foot
+// (plant_stance_feet, motion/stance_feet.hpp) can hold only one foot. This pass holds each foot
 // itself. It finds the contacts in the output: the ankle low (below a share of the input's own
 // ankle height range) and either slow (against the input's swing speed) or showing an input
 // frame where that foot was planted (a fold drags a planted foot fast). Each contact's slide is
@@ -10,7 +10,7 @@
 // much (and drifts further than a small share of the leg), its ground path is shrunk about its
 // mean point until it slides as the input's did (a foot that stood still in the input stands
 // still), its height kept as it was, so the heel-toe roll stays. Two-bone IK of that leg
-// (warp/leg_ik.hpp) puts the ankle there: hip and knee turn, and the ankle joint takes back
+// (motion/leg_ik.hpp) puts the ankle there: hip and knee turn, and the ankle joint takes back
 // their turn so the foot keeps its world orientation. The correction eases in and out over a
 // quarter of a second around the contact and is smoothed over the same span, so neither the
 // pose nor the leg's angular velocity steps. Other contacts are left as they are, so outputs
@@ -32,7 +32,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "warp/leg_ik.hpp"
+#include "motion/leg_ik.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/track.hpp"
 

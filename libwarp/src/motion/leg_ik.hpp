@@ -1,6 +1,6 @@
 #pragma once
 // Legs as two-bone chains (hip, knee, ankle) and the analytic two-bone IK that puts an ankle on a
-// target (the foot-locking pass, warp/foot_lock.hpp, holds planted feet with it).
+// target (the foot-locking pass, motion/foot_lock.hpp, holds planted feet with it).
 //
 // The IK keeps the leg's own bend: the knee opens or closes about the axis normal to the plane
 // the hip, knee and ankle span (the knee's hinge as the pose has it), to the angle the law of
@@ -9,8 +9,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "motion/rotation.hpp"
 #include "warp/motion_curves.hpp"
-#include "warp/rotation.hpp"
 
 namespace warp {
 

@@ -13,13 +13,6 @@
 // (the rate averaged over one cycle, so each step's own sway of the hips stays) is scaled by
 // one factor chosen so that the output turns as much as the input. The turn then happens in
 // the window's first showing; its repeats walk on in the direction it reached.
-//
-// Taking the turn out of the hips leaves the legs as they were, posed for a body that turns:
-// the stance foot, which stayed planted while the hips turned above it, would swing round the
-// hips by the removed turn (and the fold that joins two phases of a slowing turn already makes
-// the root's travel disagree with the legs'). plant_stance_feet moves the root's ground
-// position so that the foot in contact stays where it landed, which turns the removed turn
-// into a rotation about the stance foot, as a body turning on a planted foot does.
 #include <cstddef>
 #include <vector>
 
@@ -62,15 +55,5 @@ void plan_sources(std::vector<std::size_t>& source, std::vector<char>& repeated,
 // and nothing at all when the turns already agree within the tolerance.
 TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Track& in, const Plan& plan,
                            std::size_t window, const TurnBudgetParams& params = {});
-
-// raw: the output motion (curves_to_motion of the corrected curves). At every frame step the
-// root's ground position moves against the horizontal step of the foot in contact (the feet
-// are detect_footfalls' leaves, held at the joint above; a foot is in contact within the
-// lower 20-30 % of its height range, and of two in contact the stiller one counts most), and
-// the shift carries on to every later frame. Only when `budget` was applied (the other outputs
-// keep their bytes). Returns the largest shift in file units (0: nothing done: not applied,
-// no feet, no travel joint).
-double plant_stance_feet(Track& raw, const SkeletonChannels& skeleton, const MotionCurveLayout& layout,
-                         const TurnBudget& budget);
 
 }  // namespace warp

@@ -252,52 +252,40 @@ std::vector<std::vector<double>> PoseDistance::squared_mismatch_at_lags(std::siz
     return out;
 }
 
-PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, double cycle_frames,
-                                              const PhaseMatchParams& params) {
+namespace {
+
+// One window over the whole clip (no seam).
+PhaseMatchedPartition whole_clip(std::size_t n) {
     PhaseMatchedPartition out;
-    const std::size_t n = distance.frames();
-    const double c = std::max(4.0, cycle_frames);
-    const long nominal = std::lround(c);
-    const long spread = std::max(1L, std::lround(params.search_fraction * c));
-    const std::size_t lmin = static_cast<std::size_t>(std::max(4L, nominal - spread));
-    const std::size_t lmax =
-        static_cast<std::size_t>(std::max<long>(static_cast<long>(lmin), nominal + spread));
-    std::size_t r = std::max<std::size_t>(2, params.radius);
-    // Bounds lie in [first, n - first]: every fold has its frames, and none is in a continuation.
-    const std::size_t margin = params.continued > 0 ? params.continued + 1 : 0;
-    if (n < lmin + 2 * std::max(r, margin)) r = n >= lmin + 4 && margin == 0 ? (n - lmin) / 2 : 0;
-    if (r < 2) {
-        out.partition = make_partition_from_bounds({0, n}, 0);
-        out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
-        return out;
-    }
+    out.partition = make_partition_from_bounds({0, n}, 0);
+    out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
+    return out;
+}
 
-    const std::size_t lags = lmax - lmin + 1;
-    const std::vector<std::vector<double>> sq = distance.squared_mismatch_at_lags(lmin, lags, r);
-
-    // A window is worth having when its seam is within twice the clip's typical best seam (the
-    // median over frames of the best match at any searched length): the chain of bounds
-    // maximises the sum of (threshold^2 - seam^2), so clean cycles are all kept and a start-up,
-    // a stop or a stumble at either end is left to the edge windows rather than bought at the
-    // price of bounds off the phase.
-    const std::size_t first = std::max(r, margin);
+// A window is worth having when its seam is within twice the clip's typical best seam (the
+// median over frames of the best match at any searched length): the chain of bounds maximises
+// the sum of (threshold^2 - seam^2), so clean cycles are all kept and a start-up, a stop or a
+// stumble at either end is left to the edge windows rather than bought at the price of bounds
+// off the phase. Returns threshold^2, or -1 when no bound in [first, n - first] has a seam.
+double seam_threshold_sq(const std::vector<std::vector<double>>& sq, std::size_t first, std::size_t n) {
     std::vector<double> best_seam;
     for (std::size_t a = first; a + first <= n; ++a) {
         double m = std::numeric_limits<double>::infinity();
-        for (std::size_t k = 0; k < lags; ++k) m = std::min(m, sq[k][a]);
+        for (std::size_t k = 0; k < sq.size(); ++k) m = std::min(m, sq[k][a]);
         if (std::isfinite(m)) best_seam.push_back(m);
     }
-    if (best_seam.empty()) {
-        out.partition = make_partition_from_bounds({0, n}, 0);
-        out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
-        return out;
-    }
+    if (best_seam.empty()) return -1.0;
     std::nth_element(best_seam.begin(), best_seam.begin() + static_cast<long>(best_seam.size() / 2),
                      best_seam.end());
-    const double threshold_sq = 4.0 * best_seam[best_seam.size() / 2];
+    return 4.0 * best_seam[best_seam.size() / 2];
+}
 
-    // value[b]: the best chain of bounds ending at b (at least one window); bounds lie in
-    // [r, n - r] so that every fold has its frames.
+// The inner bounds of the best chain (empty: none). value[b]: the best chain of bounds ending
+// at b (at least one window); bounds lie in [first, n - first] so that every fold has its
+// frames. sq[k]: the squared seams of windows lmin + k long.
+std::vector<std::size_t> best_bound_chain(const std::vector<std::vector<double>>& sq, std::size_t first,
+                                          std::size_t n, std::size_t lmin, double threshold_sq) {
+    const std::size_t lags = sq.size();
     const double none = -std::numeric_limits<double>::infinity();
     std::vector<double> value(n + 1, none);
     std::vector<long> prev(n + 1, -1);
@@ -316,11 +304,7 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     long end = -1;
     for (std::size_t b = first; b + first <= n; ++b)
         if (value[b] > none && (end < 0 || value[b] > value[end])) end = static_cast<long>(b);
-    if (end < 0) {
-        out.partition = make_partition_from_bounds({0, n}, 0);
-        out.seam_mismatch.assign(1, std::numeric_limits<double>::infinity());
-        return out;
-    }
+    if (end < 0) return {};
     // prev >= 0: the previous bound; <= -2: the chain started at bound -(prev + 2).
     std::vector<std::size_t> inner{static_cast<std::size_t>(end)};
     for (long b = end; prev[b] != -1;) {
@@ -334,7 +318,13 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
         }
     }
     std::reverse(inner.begin(), inner.end());
+    return inner;
+}
 
+// The partition of [0, n) with these inner bounds, fold radii up to r, and its windows' seams.
+PhaseMatchedPartition partition_at(const PoseDistance& distance, const std::vector<std::size_t>& inner,
+                                   std::size_t n, std::size_t r) {
+    PhaseMatchedPartition out;
     Partition& p = out.partition;
     p.bounds.push_back(0);
     p.bounds.insert(p.bounds.end(), inner.begin(), inner.end());
@@ -356,6 +346,32 @@ PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, doub
     const std::vector<double> seams = distance.mismatches(begins, ends, r);
     std::copy(seams.begin(), seams.end(), out.seam_mismatch.begin() + (J > 2 ? 1 : 0));
     return out;
+}
+
+}  // namespace
+
+PhaseMatchedPartition phase_matched_partition(const PoseDistance& distance, double cycle_frames,
+                                              const PhaseMatchParams& params) {
+    const std::size_t n = distance.frames();
+    const double c = std::max(4.0, cycle_frames);
+    const long nominal = std::lround(c);
+    const long spread = std::max(1L, std::lround(params.search_fraction * c));
+    const std::size_t lmin = static_cast<std::size_t>(std::max(4L, nominal - spread));
+    const std::size_t lmax =
+        static_cast<std::size_t>(std::max<long>(static_cast<long>(lmin), nominal + spread));
+    std::size_t r = std::max<std::size_t>(2, params.radius);
+    // Bounds lie in [first, n - first]: every fold has its frames, and none is in a continuation.
+    const std::size_t margin = params.continued > 0 ? params.continued + 1 : 0;
+    if (n < lmin + 2 * std::max(r, margin)) r = n >= lmin + 4 && margin == 0 ? (n - lmin) / 2 : 0;
+    if (r < 2) return whole_clip(n);
+    const std::size_t lags = lmax - lmin + 1;
+    const std::vector<std::vector<double>> sq = distance.squared_mismatch_at_lags(lmin, lags, r);
+    const std::size_t first = std::max(r, margin);
+    const double threshold_sq = seam_threshold_sq(sq, first, n);
+    if (threshold_sq < 0.0) return whole_clip(n);
+    const std::vector<std::size_t> inner = best_bound_chain(sq, first, n, lmin, threshold_sq);
+    if (inner.empty()) return whole_clip(n);
+    return partition_at(distance, inner, n, r);
 }
 
 }  // namespace warp

@@ -13,6 +13,7 @@ set(WARP_CORE_SOURCES
   src/core/partition.cpp
   src/core/plan.cpp
   src/core/planner.cpp
+  src/core/stretch_target.cpp
   src/core/thread_pool.cpp
   src/core/time_map.cpp
   src/core/track.cpp

@@ -1,4 +1,4 @@
-// Planted feet stay planted (issue 4): the two-bone leg IK (motion/leg_ik.hpp) and the
+// Planted feet stay planted: the two-bone leg IK (motion/leg_ik.hpp) and the
 // foot-locking pass after the warp (motion/foot_lock.hpp).
 #include <catch2/catch.hpp>
 

@@ -378,7 +378,7 @@ TEST_CASE(
     CHECK(straight.err.find("turns") == std::string::npos);
 }
 
-// One-off events are not repeated (issue 4): a walk of 12 cycles with a 180-degree turn over one
+// One-off events are not repeated: a walk of 12 cycles with a 180-degree turn over one
 // cycle in the middle (turning rate and a changed stride there), stretched x2 and x3.5 by the
 // one window-cost planner: the output turns 180 degrees once, its extra cycles come from the
 // straight walking.

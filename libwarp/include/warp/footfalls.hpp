@@ -1,5 +1,5 @@
 #pragma once
-// Footfalls of a skeleton's motion (issue 5, `sync --beats`): the instants each foot comes
+// Footfalls of a skeleton's motion (for `sync --beats`): the instants each foot comes
 // down. The feet are the two leaf joints that are lowest on average (toes or ankles, whatever
 // the skeleton names them); a foot is down while its height is within the lower 25% of its
 // own range (5th to 95th percentile) and up again above 45% (hysteresis, so capture jitter at

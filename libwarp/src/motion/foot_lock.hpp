@@ -1,5 +1,5 @@
 #pragma once
-// Feet that were planted stay planted (issue 4). The warp joins windows whose feet stand at
+// Feet that were planted stay planted. The warp joins windows whose feet stand at
 // different places (a fold between two phases of a turning walk, the wrap of a loop): for a few
 // frames at each join a foot that should stand still slides, and moving the root
 // (plant_stance_feet, motion/stance_feet.hpp) can hold only one foot. This pass holds each foot

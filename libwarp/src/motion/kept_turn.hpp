@@ -1,5 +1,5 @@
 #pragma once
-// The turn happens once (issue 4): a stretch that repeats windows of a walk repeats whatever
+// The turn happens once: a stretch that repeats windows of a walk repeats whatever
 // turning those windows hold, and one that drops windows loses theirs. On a long walk the
 // window costs keep a turn out of the repeats (the extra cycles come from the straight
 // walking), but a clip whose every whole cycle turns (a walk round a corner, shorter than a

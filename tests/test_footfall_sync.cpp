@@ -1,0 +1,54 @@
+// warp::plan_footfall_sync: a walk whose cadence is near the tempo is placed by one map; one
+// the map cannot fit keeps its cadence by whole cycles first (lct), or not (resample); the
+// offsets it reports are those of mean_offset_to_beats.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <vector>
+
+#include "warp/footfall_sync.hpp"
+
+using namespace warp;
+
+namespace {
+
+std::vector<double> every(double first, double step, int count) {
+    std::vector<double> t;
+    for (int k = 0; k < count; ++k) t.push_back(first + step * k);
+    return t;
+}
+
+}  // namespace
+
+TEST_CASE("footfalls near the tempo are placed by one map without whole cycles", "[footfall_sync]") {
+    const std::vector<double> steps = every(0.4, 0.55, 12), beats = every(0.3, 0.5, 14);
+    const FootfallSyncPlan plan = plan_footfall_sync(steps, beats, {7.0, 7.0, 30.0, 210, false});
+    CHECK(plan.map.placed);
+    CHECK_FALSE(plan.whole_cycles_first);
+}
+
+TEST_CASE("a walk twice too short takes whole cycles first, unless it is resampled", "[footfall_sync]") {
+    // 10 footfalls at the beats' own spacing, fitted to a soundtrack twice as long: the map
+    // that fits the duration would halve the pace.
+    const std::vector<double> steps = every(0.3, 0.5, 10), beats = every(0.3, 0.5, 20);
+    const FootfallSyncParams lct{5.0, 10.0, 30.0, 150, false};
+    const FootfallSyncPlan cycles = plan_footfall_sync(steps, beats, lct);
+    CHECK_FALSE(cycles.map.placed);
+    REQUIRE(cycles.whole_cycles_first);
+    CHECK(cycles.paced.placed);
+    // About the soundtrack's length, in whole cycles of two steps (30 frames).
+    CHECK(std::abs(static_cast<double>(cycles.staged_frames) - 300.0) <= 30.0);
+    CHECK((cycles.staged_frames - 150) % 30 == 0);
+    FootfallSyncParams resample = lct;
+    resample.resample = true;
+    CHECK_FALSE(plan_footfall_sync(steps, beats, resample).whole_cycles_first);
+}
+
+TEST_CASE("footfall offsets are the mean distances to the beats before, fitted and after",
+          "[footfall_sync]") {
+    const std::vector<double> beats = every(0.0, 0.5, 10);
+    const FootfallOffsets o = footfall_offsets({0.1, 0.6}, {0.5, 1.0}, beats, 2.0, false);
+    CHECK(o.input_as_is == Approx(0.1));
+    CHECK(o.duration_fit_only == Approx(0.2));  // 0.2 and 1.2
+    CHECK(o.output == Approx(0.0).margin(1e-12));
+}

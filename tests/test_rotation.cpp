@@ -124,6 +124,61 @@ TEST_CASE("the polynomial sin, cos and atan2 are within 5e-16 of long double lib
     }
 }
 
+namespace {
+
+// The log map and the exp map in curve form against the per-frame functions, on q and on
+// rotation vectors made from its log map (scaled by `small`, with a few zero and huge ones).
+void check_rotation_vector_curves(const std::vector<Quat>& q, std::mt19937& rng,
+                                  std::uniform_real_distribution<float>& small) {
+    const std::size_t n = q.size();
+    std::vector<Vec3> v(n);
+    quats_to_rotation_vectors(v.data(), q.data(), n);
+    std::array<std::vector<float>, 3> vf;
+    for (auto& c : vf) c.resize(n);
+    bool same = true;
+    for (std::size_t t = 0; t < n; ++t) {
+        same = same && v[t] == quat_to_rotation_vector(q[t]);
+        for (int k = 0; k < 3; ++k) vf[k][t] = t % 50 == 0 ? 0.0f : static_cast<float>(v[t][k] * small(rng));
+    }
+    CHECK(same);
+    vf[1][7] = 4e5f;  // beyond the kernels' range
+    std::vector<Quat> r(n);
+    rotation_vectors_to_quats(r.data(), {vf[0].data(), vf[1].data(), vf[2].data()}, n);
+    same = true;
+    for (std::size_t t = 0; t < n; ++t)
+        same = same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
+    CHECK(same);
+}
+
+// The forward direction of the fused forms: left * q, the log map, the rotation vector
+// continuity, against the step-by-step functions on the rotations of the vectors v.
+void check_forward_fused_form(const std::array<std::vector<float>, 3>& v, const Quat& left) {
+    const std::size_t n = v[0].size();
+    std::vector<Quat> q(n);
+    for (std::size_t t = 0; t < n; ++t) q[t] = rotation_vector_to_quat(Vec3(v[0][t], v[1][t], v[2][t]));
+    make_quat_signs_continuous(q);
+    std::array<std::vector<float>, 3> r;
+    for (auto& c : r) c.resize(n);
+    const Vec3 start(0.1, 0.2, -0.3);
+    const Vec3 last = quats_to_rotation_vectors_continuous({r[0].data(), r[1].data(), r[2].data()}, q.data(),
+                                                           n, left, start);
+    Vec3 previous = start;
+    bool same = true;
+    int flips = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+        const Vec3 plain = quat_to_rotation_vector(left * q[t]);
+        const Vec3 c = rotation_vector_continuous(plain, previous);
+        flips += c != plain;
+        for (int k = 0; k < 3; ++k) same = same && r[k][t] == static_cast<float>(c[k]);
+        previous = c;
+    }
+    CHECK(same);
+    CHECK(last == previous);
+    CHECK(flips > 0);  // some frames took the other vector of the same rotation
+}
+
+}  // namespace
+
 TEST_CASE("the curve forms of the conversions give exactly the per-frame results, continuity included",
           "[rotation]") {
     std::mt19937 rng(9);
@@ -184,25 +239,7 @@ TEST_CASE("the curve forms of the conversions give exactly the per-frame results
         CHECK(same);
         CHECK(last == previous);
 
-        std::vector<Vec3> v(n);
-        quats_to_rotation_vectors(v.data(), q.data(), n);
-        std::array<std::vector<float>, 3> vf;
-        for (auto& c : vf) c.resize(n);
-        same = true;
-        for (std::size_t t = 0; t < n; ++t) {
-            same = same && v[t] == quat_to_rotation_vector(q[t]);
-            for (int k = 0; k < 3; ++k)
-                vf[k][t] = t % 50 == 0 ? 0.0f : static_cast<float>(v[t][k] * small(rng));
-        }
-        CHECK(same);
-        vf[1][7] = 4e5f;  // beyond the kernels' range
-        std::vector<Quat> r(n);
-        rotation_vectors_to_quats(r.data(), {vf[0].data(), vf[1].data(), vf[2].data()}, n);
-        same = true;
-        for (std::size_t t = 0; t < n; ++t)
-            same =
-                same && r[t].coeffs() == rotation_vector_to_quat(Vec3(vf[0][t], vf[1][t], vf[2][t])).coeffs();
-        CHECK(same);
+        check_rotation_vector_curves(q, rng, small);
     }
 }
 
@@ -272,27 +309,6 @@ TEST_CASE("the fused curve forms give exactly the step-by-step conversions, wrap
             CHECK(wraps > 5);  // the curve did cross +-180 (the slow path was taken)
         }
 
-        // The forward direction: left * q, the log map, the rotation vector continuity.
-        std::vector<Quat> q(n);
-        for (std::size_t t = 0; t < n; ++t) q[t] = rotation_vector_to_quat(Vec3(v[0][t], v[1][t], v[2][t]));
-        make_quat_signs_continuous(q);
-        std::array<std::vector<float>, 3> r;
-        for (auto& c : r) c.resize(n);
-        const Vec3 start(0.1, 0.2, -0.3);
-        const Vec3 last = quats_to_rotation_vectors_continuous({r[0].data(), r[1].data(), r[2].data()},
-                                                               q.data(), n, left, start);
-        Vec3 previous = start;
-        bool same = true;
-        int flips = 0;
-        for (std::size_t t = 0; t < n; ++t) {
-            const Vec3 plain = quat_to_rotation_vector(left * q[t]);
-            const Vec3 c = rotation_vector_continuous(plain, previous);
-            flips += c != plain;
-            for (int k = 0; k < 3; ++k) same = same && r[k][t] == static_cast<float>(c[k]);
-            previous = c;
-        }
-        CHECK(same);
-        CHECK(last == previous);
-        CHECK(flips > 0);  // some frames took the other vector of the same rotation
+        check_forward_fused_form(v, left);
     }
 }

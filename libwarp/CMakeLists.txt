@@ -36,12 +36,10 @@ set(WARP_MOTION_SOURCES
   src/motion/leg_ik.cpp
   src/motion/motion_curves.cpp
   src/motion/motion_partition.cpp
-  src/motion/motion_plan.cpp
   src/motion/motion_stretcher.cpp
   src/motion/motion_warp.cpp
   src/motion/rotation.cpp
   src/motion/stance_feet.cpp)
-  src/motion/turn_budget.cpp)
 set(WARP_SYNC_SOURCES
   src/sync/beat_map.cpp
   src/sync/beats.cpp
@@ -58,12 +56,7 @@ target_compile_options(libwarp PRIVATE -fno-semantic-interposition)
 target_include_directories(libwarp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                    PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_include_directories(libwarp SYSTEM PRIVATE ${KISSFFT_INCLUDE_DIRS})
-  Eigen3::Eigen
-  PRIVATE
-  PUBLIC
-  PkgConfig::KISSFFT)
-  Threads::Threads
-  target_link_libraries(libwarp
+target_link_libraries(libwarp PUBLIC Threads::Threads PRIVATE Eigen3::Eigen PkgConfig::KISSFFT)
 # KissFFT's butterflies multiply std::complex values; without this GCC follows every product
 # with a NaN/infinity recovery test (C99 Annex G). Products of finite numbers are unchanged.
 set_source_files_properties(src/core/dct4.cpp PROPERTIES

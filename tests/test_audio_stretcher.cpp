@@ -209,8 +209,12 @@ TEST_CASE("a stretcher with threads can be dropped halfway without waiting for i
         std::vector<const float*> planar;
         for (const auto& ch : in.channels) planar.push_back(ch.data());
         s.push(planar.data(), in.frames() / 2);  // sections queued and running, never finished
+        REQUIRE(s.input_frames() == static_cast<long long>(in.frames() / 2));
     }
-    SUCCEED("destroyed while sections were in flight");
+    // Dropped while sections were in flight, it stopped its workers without finishing the
+    // stream; a new stretcher on threads still warps the whole input to its exact length.
+    const Track whole = stretch_audio(in, OutputClock::from_factor(1.3), {}, sections);
+    REQUIRE(whole.frames() == static_cast<std::size_t>(std::llround(1.3 * static_cast<double>(in.frames()))));
 }
 
 namespace {

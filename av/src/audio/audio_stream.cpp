@@ -52,14 +52,14 @@ template <typename T>
 }
 
 // The same, clamped to [lo, hi] (NaN: 0), counting in `clipped` the values clamped or NaN. The
-// clamp is a chain of selects and the count a sum of non-short-circuit tests (`|`, not `||`), so
-// the loop has no branch and vectorises.
+// clamp is a chain of selects and the count a sum of non-short-circuit tests (`|` on their 0 or
+// 1, not `||`), so the loop has no branch and vectorises.
 template <typename T>
 [[gnu::always_inline]] inline T quantise_clamped(float in, double scale, double lo, double hi, int shift,
                                                  std::size_t& clipped) {
     constexpr double kRound = 6755399441055744.0;
     double r = (static_cast<double>(in) * scale + kRound) - kRound;
-    clipped += !(r >= lo) | !(r <= hi);
+    clipped += static_cast<unsigned>(!(r >= lo)) | static_cast<unsigned>(!(r <= hi));
     r = r < lo ? lo : r;
     r = r > hi ? hi : r;
     r = r == r ? r : 0.0;

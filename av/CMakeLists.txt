@@ -16,6 +16,7 @@ set(AV_MOTION_SOURCES
   src/motion/motion_csv_writer.cpp
   src/motion/motion_stream.cpp)
 set(AV_TEXT_SOURCES
+  src/text/csv_lines.cpp
   src/text/jobs_csv.cpp
   src/text/markers_csv.cpp
   src/text/number_text.cpp

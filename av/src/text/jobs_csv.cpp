@@ -2,6 +2,8 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "text/csv_lines.hpp"
+#include "text/text_scan.hpp"
 
 namespace av {
 
@@ -35,13 +37,6 @@ bool split_csv_line(std::string_view line, std::vector<std::string>& fields) {
     return !quoted;
 }
 
-std::string trim(const std::string& s) {
-    const auto b = s.find_first_not_of(" \t");
-    if (b == std::string::npos) return {};
-    const auto e = s.find_last_not_of(" \t");
-    return s.substr(b, e - b + 1);
-}
-
 // Shell-like words: white space separates, "double quotes" group.
 bool split_words(const std::string& text, std::vector<std::string>& words) {
     std::string word;
@@ -69,39 +64,23 @@ bool split_words(const std::string& text, std::vector<std::string>& words) {
 
 std::vector<JobLine> parse_jobs_csv(std::string_view text, const std::string& name) {
     std::vector<JobLine> jobs;
-    std::size_t line_no = 0, pos = 0;
     std::vector<std::string> fields;
-    while (pos <= text.size()) {
-        std::size_t end = text.find_first_of("\r\n", pos);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(pos, end - pos);
-        ++line_no;
-        pos = end + 1;
-        if (end < text.size() && text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n') ++pos;
-        const std::string where = name + ":" + std::to_string(line_no) + ": ";
-        if (line_no == 1 && line.size() >= 3 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);
-        const std::string trimmed = trim(std::string(line));
-        if (trimmed.empty() || trimmed[0] == '#') {
-            if (end >= text.size()) break;
-            continue;
-        }
-        if (!split_csv_line(line, fields)) throw Error(where + "unterminated quote");
-        for (std::string& f : fields) f = trim(f);
-        if (fields[0] == "command" && jobs.empty()) {
-            if (end >= text.size()) break;
-            continue;
-        }
+    text::CsvLines lines(text, text::Comments::whole_line);
+    for (text::CsvRecord r; lines.next(r);) {
+        const std::string where = text::record_where(name, r);
+        if (!split_csv_line(r.text, fields)) throw Error(where + "unterminated quote");
+        for (std::string& f : fields) f = std::string(text::trim(f));
+        if (fields[0] == "command" && jobs.empty()) continue;  // the header
         if (fields.size() < 2 || fields[0].empty() || fields[1].empty())
             throw Error(where + "a job needs at least a command and an input");
         if (fields.size() > 4) throw Error(where + "more than four fields (quote the options?)");
         JobLine job;
-        job.line = line_no;
+        job.line = r.line;
         job.args = {fields[0], fields[1]};
         if (fields.size() > 2 && !fields[2].empty()) job.args.push_back(fields[2]);
         if (fields.size() > 3 && !split_words(fields[3], job.args))
             throw Error(where + "unterminated quote in the options");
         jobs.push_back(std::move(job));
-        if (end >= text.size()) break;
     }
     return jobs;
 }

@@ -1,45 +1,26 @@
 #include "av/markers_csv.hpp"
 
-#include <cerrno>
-#include <cstdlib>
+#include <string_view>
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "text/csv_lines.hpp"
 #include "warp/error.hpp"
 
 namespace av {
 
 namespace {
 
-bool is_separator(char c) { return c == ',' || c == ';' || c == '\t' || c == ' '; }
-
-// Two numbers separated by one separator run; false for anything else.
-bool parse_pair(const std::string& line, double& a, double& b) {
-    const char* p = line.c_str();
-    char* end = nullptr;
-    errno = 0;
-    a = std::strtod(p, &end);
-    if (end == p || errno) return false;
-    p = end;
-    bool sep = false;
-    while (*p && is_separator(*p)) {
-        sep = true;
-        ++p;
-    }
-    if (!sep) return false;
-    const char* q = p;
-    b = std::strtod(q, &end);
-    if (end == q || errno) return false;
-    p = end;
-    while (*p == ' ' || *p == '\t' || *p == ',' || *p == ';') ++p;
-    return *p == '\0';
-}
-
-std::string trimmed(const std::string& s) {
-    std::size_t a = 0, b = s.size();
-    while (a < b && (s[a] == ' ' || s[a] == '\t')) ++a;
-    while (b > a && (s[b - 1] == ' ' || s[b - 1] == '\t')) --b;
-    return s.substr(a, b - a);
+// Two numbers with a run of separators (comma, semicolon, tab, space) between them, and
+// nothing but separators after them; false for anything else.
+bool parse_pair(std::string_view line, std::vector<std::string_view>& fields, double& a, double& b) {
+    text::split_fields(line, ",; \t", fields);
+    std::size_t second = 1;
+    while (second < fields.size() && fields[second].empty()) ++second;
+    if (fields.size() < 2 || second == fields.size()) return false;
+    for (std::size_t k = second + 1; k < fields.size(); ++k)
+        if (!fields[k].empty()) return false;
+    return text::parse_finite(fields[0], a) && text::parse_finite(fields[second], b);
 }
 
 }  // namespace
@@ -47,30 +28,16 @@ std::string trimmed(const std::string& s) {
 std::vector<warp::Marker> read_markers_csv(const std::string& path) {
     const std::string text = read_text_file(path);
     std::vector<warp::Marker> markers;
-    std::size_t line_no = 0, pos = 0;
-    bool first_content = true;
-    while (pos <= text.size()) {
-        std::size_t end = text.find_first_of("\r\n", pos);
-        if (end == std::string::npos) end = text.size();
-        std::string line = text.substr(pos, end - pos);
-        ++line_no;
-        if (end < text.size() && text[end] == '\r' && end + 1 < text.size() && text[end + 1] == '\n') ++end;
-        pos = end + 1;
-        const auto hash = line.find('#');
-        if (hash != std::string::npos) line.erase(hash);
-        line = trimmed(line);
-        if (line.empty()) continue;
+    std::vector<std::string_view> fields;
+    text::CsvLines lines(text, text::Comments::anywhere);
+    for (text::CsvRecord r; lines.next(r);) {
         double a = 0, b = 0;
-        if (!parse_pair(line, a, b)) {
-            if (first_content) {  // a header such as "in_s,ref_s"
-                first_content = false;
-                continue;
-            }
-            throw Error(path + ":" + std::to_string(line_no) + ": expected two numbers 'in_s,ref_s', got '" +
-                        line + "'");
+        if (parse_pair(r.text, fields, a, b)) {
+            markers.push_back({a, b, r.line});
+        } else if (!r.first) {  // the first may be a header such as "in_s,ref_s"
+            throw Error(text::record_where(path, r) + "expected two numbers 'in_s,ref_s', got '" +
+                        std::string(r.text) + "'");
         }
-        first_content = false;
-        markers.push_back({a, b, line_no});
     }
     if (markers.empty()) throw Error(path + ": no markers (expected lines 'in_s,ref_s')");
     return markers;

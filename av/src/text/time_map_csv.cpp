@@ -8,28 +8,12 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "text/csv_lines.hpp"
+#include "text/text_scan.hpp"
 #include "warp/error.hpp"
 
 namespace av {
 namespace {
-
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; }
-
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && is_blank(s.front())) s.remove_prefix(1);
-    while (!s.empty() && is_blank(s.back())) s.remove_suffix(1);
-    return s;
-}
-
-// One whole field as a finite number; false for anything else.
-bool parse_number(std::string_view field, double& value) {
-    field = trim(field);
-    if (!field.empty() && field.front() == '+') field.remove_prefix(1);
-    if (field.empty()) return false;
-    const char* end = field.data() + field.size();
-    const auto [ptr, ec] = std::from_chars(field.data(), end, value);
-    return ec == std::errc() && ptr == end && std::isfinite(value);
-}
 
 // Splits "a,b" / "a;b" / "a\tb" / "a b" into exactly two fields.
 bool split_pair(std::string_view line, std::string_view& a, std::string_view& b) {
@@ -39,7 +23,7 @@ bool split_pair(std::string_view line, std::string_view& a, std::string_view& b)
         if (sep == std::string_view::npos) return false;
     }
     a = line.substr(0, sep);
-    b = trim(line.substr(sep + 1));
+    b = text::trim(line.substr(sep + 1));
     return b.find_first_of(",;\t ") == std::string_view::npos;
 }
 
@@ -70,38 +54,16 @@ std::size_t line_of_offset(std::string_view text, std::size_t offset) {
 
 std::vector<warp::TimePoint> parse_time_points_csv(std::string_view text, const std::string& path) {
     std::vector<warp::TimePoint> points;
-    bool header_allowed = true;
-    std::size_t line_no = 0;
-    std::size_t pos = 0;
-    if (text.substr(0, 3) == "\xEF\xBB\xBF") pos = 3;  // UTF-8 byte order mark
-    while (pos < text.size()) {
-        auto end = text.find_first_of("\r\n", pos);
-        if (end == std::string::npos) end = text.size();
-        std::string_view line(text.data() + pos, end - pos);
-        ++line_no;
-        // LF, CRLF and CR-only line ends all end one line.
-        pos = end;
-        if (pos < text.size())
-            pos += (text[pos] == '\r' && pos + 1 < text.size() && text[pos + 1] == '\n') ? 2 : 1;
-
-        const auto hash = line.find('#');
-        if (hash != std::string_view::npos) line = line.substr(0, hash);
-        line = trim(line);
-        if (line.empty()) continue;
-
+    text::CsvLines lines(text, text::Comments::anywhere);
+    for (text::CsvRecord r; lines.next(r);) {
         std::string_view a, b;
         double in = 0.0, out = 0.0;
-        const bool numeric = split_pair(line, a, b) && parse_number(a, in) && parse_number(b, out);
-        if (!numeric) {
-            if (header_allowed) {
-                header_allowed = false;
-                continue;
-            }
-            throw Error(path + ":" + std::to_string(line_no) +
-                        ": expected two numbers 'input_s,output_s', got '" + std::string(line) + "'");
+        if (split_pair(r.text, a, b) && text::parse_finite(a, in) && text::parse_finite(b, out)) {
+            points.push_back({in, out});
+        } else if (!r.first) {  // the first may be a header
+            throw Error(text::record_where(path, r) + "expected two numbers 'input_s,output_s', got '" +
+                        std::string(r.text) + "'");
         }
-        header_allowed = false;
-        points.push_back({in, out});
     }
     if (points.empty()) throw Error(path + ": no time pairs found (expected lines 'input_s,output_s')");
     return points;

@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         if (fixed > n) continue;
         warp::AudioAnalysisParams params;
         params.fixed_window = fixed;
-        const warp::Analysis analysis = warp::analyse_audio(track, params);
+        const warp::AudioAnalysis analysis = warp::analyse_audio(track, params);
         // A request the windows cannot meet (a few samples squeezed to fewer) is a documented
         // warp::Error, which the tools report as a one-line error.
         warp::Plan plan;

@@ -19,7 +19,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr double kRate = 44100.0;
 
 struct Stretched {
-    Analysis analysis;
+    AudioAnalysis analysis;
     Plan plan;
     Track out;
 };
@@ -125,7 +125,7 @@ TEST_CASE("the adaptive warp gives the exact length, no NaN and no clipping, 0.2
 
 TEST_CASE("a harmonic tone is cut into windows of one pitch period", "[audio]") {
     const Track in = vibrato_tone(44100);
-    const Analysis a = analyse_audio(in);
+    const AudioAnalysis a = analyse_audio(in);
     std::size_t near_period = 0, inner = 0;
     for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j, ++inner)
         near_period += std::abs(double(a.partition.length(j)) - 200.0) <= 6.0 ? 1 : 0;
@@ -262,12 +262,12 @@ TEST_CASE("jumps land between samples: a tone whose period is not whole stretche
     for (double r : {0.75, 1.5}) {
         INFO("r = " << r);
         const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
-        Analysis a = analyse_audio(in);
+        AudioAnalysis a = analyse_audio(in);
         REQUIRE(a.planner.subsample_joins);
         const TimeMap map = TimeMap::from_factor(r, in.seconds());
         const Plan sub = plan_warp(a.partition, a.cost, map, in.rate, m, a.planner);
         std::size_t shifted = 0;
-        for (const Segment& s : sub.windows) shifted += s.offset != 0.0 ? 1 : 0;
+        for (const OutputWindow& s : sub.windows) shifted += s.offset != 0.0 ? 1 : 0;
         REQUIRE(shifted > sub.windows.size() / 2);
         a.planner.subsample_joins = false;
         const Plan whole = plan_warp(a.partition, a.cost, map, in.rate, m, a.planner);
@@ -287,7 +287,7 @@ TEST_CASE("a clean high tone gets windows of a few periods under 3 ms", "[audio]
     Track in = make_track(1, n, kRate);
     for (std::size_t i = 0; i < n; ++i)
         in.channels[0][i] = static_cast<float>(0.5 * std::sin(2 * kPi * 3600.0 * i / kRate));
-    const Analysis a = analyse_audio(in);
+    const AudioAnalysis a = analyse_audio(in);
     std::vector<std::size_t> lengths;
     for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j) lengths.push_back(a.partition.length(j));
     std::sort(lengths.begin(), lengths.end());

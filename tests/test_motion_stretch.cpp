@@ -246,7 +246,7 @@ TEST_CASE("a walk warped releasing its curves gives the same curves and keeps on
     Track consumed = p.curves.track;
     std::vector<bool> keep(consumed.channel_count(), false);
     keep.back() = true;
-    const MotionWarp w = warp_motion_releasing_input(consumed, keep, p.analysis, map, frames, p.params);
+    const MotionWarp w = warp_motion(consumed, KeptChannels{keep}, p.analysis, map, frames, p.params);
     REQUIRE(w.curves.channels == expected.curves.channels);
     REQUIRE(consumed.channel_count() == p.curves.track.channel_count());
     for (std::size_t c = 0; c + 1 < consumed.channel_count(); ++c) CHECK(consumed.channels[c].empty());

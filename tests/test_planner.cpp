@@ -16,7 +16,7 @@ namespace {
 // Output window k's input start for every output frame, to locate where input frames land.
 std::vector<std::size_t> copies_per_window(const Plan& plan, const Partition& p) {
     std::vector<std::size_t> copies(p.window_count(), 0);
-    for (const Segment& s : plan.windows)
+    for (const OutputWindow& s : plan.windows)
         for (std::size_t j = 0; j < p.window_count(); ++j)
             if (s.in_begin <= p.begin(j) && s.in_begin + s.length >= p.end(j)) ++copies[j];
     return copies;
@@ -93,7 +93,7 @@ TEST_CASE("protected windows are copied exactly once and land where the map send
         REQUIRE(plan.output_frames() == m);
         std::size_t out = 0;
         std::vector<int> seen(p.window_count(), 0);
-        for (const Segment& s : plan.windows) {
+        for (const OutputWindow& s : plan.windows) {
             for (std::size_t j = 0; j < p.window_count(); ++j) {
                 if (cost[j] < 1.0 || s.in_begin != p.begin(j)) continue;
                 ++seen[j];
@@ -115,7 +115,7 @@ TEST_CASE("a time-varying map is followed", "[planner]") {
     const Plan plan = plan_warp(p, std::vector<double>(p.window_count(), 0.0), map, 44100, 88200);
     std::size_t out = 0;
     double worst = 0;
-    for (const Segment& s : plan.windows) {
+    for (const OutputWindow& s : plan.windows) {
         worst = std::max(worst, std::abs(out - map.output_of_input(s.in_begin / 44100.0) * 44100));
         out += s.length;
     }
@@ -164,7 +164,7 @@ TEST_CASE("with a join cost, the exact length is reached and each span's joins s
         // The output segment that holds the protected window: the jumps up to it land it.
         std::size_t landing = plan.windows.size();
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-            const Segment& s = plan.windows[k];
+            const OutputWindow& s = plan.windows[k];
             if (s.in_begin <= p.begin(onset) && s.in_begin + s.length >= p.begin(onset + 1)) landing = k;
         }
         REQUIRE(landing < plan.windows.size());

@@ -49,7 +49,7 @@ double largest_step(const std::vector<float>& x) {
 Track stretch_fixed(const Track& in, std::size_t window, double factor) {
     AudioAnalysisParams params;
     params.fixed_window = window;
-    const Analysis a = analyse_audio(in, params);
+    const AudioAnalysis a = analyse_audio(in, params);
     const std::size_t m = static_cast<std::size_t>(std::llround(factor * in.frames()));
     const Plan plan = plan_warp(a.partition, a.cost, TimeMap::from_factor(factor, in.seconds()), in.rate, m);
     return apply_plan(in, plan);
@@ -75,8 +75,7 @@ TEST_CASE("a plan carried out releasing the input gives the same output and empt
     const Track expected = apply_plan(in, plan, BellShape::Smooth, 2);
     for (unsigned threads : {1u, 2u}) {
         Track consumed = in;
-        const Track out =
-            apply_plan_releasing_input(consumed, plan, BellShape::Smooth, threads, {false, true});
+        const Track out = apply_plan(consumed, plan, BellShape::Smooth, threads, KeptChannels{{false, true}});
         REQUIRE(out.channels == expected.channels);
         REQUIRE(consumed.channel_count() == 4);
         CHECK(consumed.channels[0].empty());
@@ -142,7 +141,7 @@ TEST_CASE("stereo channels share one plan and stay sample-aligned", "[warp]") {
         in.channels[0][i] = static_cast<float>(std::sin(2 * kPi * 220 * t / 44100)) + g(rng);
         in.channels[1][i] = i >= 13 ? in.channels[0][i - 13] : 0.0f;
     }
-    const Analysis a = analyse_audio(in);
+    const AudioAnalysis a = analyse_audio(in);
     const Plan plan = plan_warp(a.partition, a.cost, TimeMap::from_factor(1.5, 1.0), 44100, 66150);
     const Track out = apply_plan(in, plan);
     REQUIRE(out.channel_count() == 2);

@@ -31,30 +31,30 @@ constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound de
 constexpr double kMinSpeechFraction = 0.2;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-void check_request(const AlignRequest& r) {
-    av::check_output_path(r.dub, r.output);
-    av::check_output_path(r.guide, r.output);
-    for (const std::string* extra : {&r.report, &r.map_out}) {
+void check_request(const AlignRequest& request) {
+    av::check_output_path(request.dub, request.output);
+    av::check_output_path(request.guide, request.output);
+    for (const std::string* extra : {&request.report, &request.map_out}) {
         if (extra->empty()) continue;
-        if (*extra == r.output) throw av::Error(*extra + ": would overwrite the output");
-        av::check_output_path(r.dub, *extra);
+        if (*extra == request.output) throw av::Error(*extra + ": would overwrite the output");
+        av::check_output_path(request.dub, *extra);
     }
-    if (!r.retime_motion.empty()) {
-        if (r.retime_motion.size() != 2)
+    if (!request.retime_motion.empty()) {
+        if (request.retime_motion.size() != 2)
             throw av::Error("--retime-motion takes two files: IN.bvh|IN.csv OUT.bvh|OUT.csv");
-        av::check_output_path(r.retime_motion[0], r.retime_motion[1]);
+        av::check_output_path(request.retime_motion[0], request.retime_motion[1]);
         // Read the motion now: a bad one must fail before any output is written.
-        probe_motion_file(r.retime_motion[0]);
+        probe_motion_file(request.retime_motion[0]);
     }
 }
 
 double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.frames) / info.rate; }
 
 // A map saved by an earlier run (--map-in), checked against the rates audio is warped at.
-warp::TimeMap read_map_in(const AlignRequest& r, double dub_seconds) {
-    const warp::TimeMap map = av::read_time_map(r.map_in, dub_seconds);
+warp::TimeMap read_map_in(const AlignRequest& request, double dub_seconds) {
+    const warp::TimeMap map = av::read_time_map(request.map_in, dub_seconds);
     if (map.min_rate() < 0.25 || map.max_rate() > 4.0)
-        throw av::Error(r.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
+        throw av::Error(request.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
                         format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
     return map;
 }
@@ -81,15 +81,15 @@ void report_segments(const std::vector<warp::AlignmentSegment>& segments, AlignR
 
 // DUB aligned to GUIDE by their features (warp::align_features); the alignment's members of the
 // report filled in and the times of its phases added to `timing`.
-warp::TimeMap align_dub(const AlignRequest& r, AudioFileInput& guide, AudioFileInput& dub, Stopwatch& clock,
-                        AlignReport& report, AlignTiming& timing) {
+warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, AudioFileInput& dub,
+                        Stopwatch& clock, AlignReport& report, AlignTiming& timing) {
     const warp::FeatureFrames fg = stream_features(guide, "guide");
     const warp::FeatureFrames fd = stream_features(dub, "dub");
     timing.features = clock.lap_ms();
     warp::DtwParams dp;
-    dp.max_shift_seconds = r.max_shift;
-    dp.max_rate = r.max_rate;
-    for (const SecondsRange& p : r.protect) dp.protect.push_back({p.begin, p.end});
+    dp.max_shift_seconds = request.max_shift;
+    dp.max_rate = request.max_rate;
+    for (const SecondsRange& p : request.protect) dp.protect.push_back({p.begin, p.end});
     const warp::Alignment al = warp::align_features(fg, fd, report.guide_seconds, report.dub_seconds, dp);
     timing.dtw = clock.lap_ms();
     report.confidence = al.confidence;
@@ -98,8 +98,8 @@ warp::TimeMap align_dub(const AlignRequest& r, AudioFileInput& guide, AudioFileI
     report.offset_curve_ms.emplace();
     for (double t = 0; t <= report.dub_seconds + 1e-9; t += 0.1)
         report.offset_curve_ms->push_back({t, 1000.0 * (al.map.output_of_input(t) - t)});
-    report.max_shift_seconds = r.max_shift;
-    report.max_rate = r.max_rate;
+    report.max_shift_seconds = request.max_shift;
+    report.max_rate = request.max_rate;
     report.protect.emplace();
     for (const auto& p : dp.protect) report.protect->push_back({p.begin_seconds, p.end_seconds});
     return al.map;
@@ -107,16 +107,16 @@ warp::TimeMap align_dub(const AlignRequest& r, AudioFileInput& guide, AudioFileI
 
 // Below --min-confidence the dub is taken as unrelated: refused (the report says so) unless
 // --force, which writes it with a warning.
-void check_match(const AlignRequest& r, double confidence, AlignReport& report) {
-    if (confidence >= r.min_confidence) return;
+void check_match(const AlignRequest& request, double confidence, AlignReport& report) {
+    if (confidence >= request.min_confidence) return;
     char buf[256];
-    if (!r.force) {
+    if (!request.force) {
         report.written = false;
-        if (!r.report.empty()) write_report(r.report, report);
+        if (!request.report.empty()) write_report(request.report, report);
         std::snprintf(buf, sizeof buf,
                       "%s does not match %s: confidence %.2f (below %.2f); nothing written "
                       "(--force writes it anyway)",
-                      r.dub.c_str(), r.guide.c_str(), confidence, r.min_confidence);
+                      request.dub.c_str(), request.guide.c_str(), confidence, request.min_confidence);
         throw av::Error(buf);
     }
     std::snprintf(buf, sizeof buf,
@@ -127,13 +127,14 @@ void check_match(const AlignRequest& r, double confidence, AlignReport& report) 
 
 // The dub read again block by block and warped as `stretch` does: a map is applied the same
 // streaming way whichever command computed it.
-AudioFileWarpResult warp_dub(const AlignRequest& r, AudioFileInput& dub, const warp::TimeMap& map) {
+AudioFileWarpResult warp_dub(const AlignRequest& request, AudioFileInput& dub, const warp::TimeMap& map) {
     const double rate = dub.info().rate;
     const auto output_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * rate));
     AudioFileWarpParams params;
-    params.threads = threads_or_default(r.threads);
-    if (!r.map_in.empty()) params.before_commit = [&](float peak) { refuse_silence(r.dub, "dub", peak); };
-    return warp_audio_file(dub, r.output,
+    params.threads = threads_or_default(request.threads);
+    if (!request.map_in.empty())
+        params.before_commit = [&](float peak) { refuse_silence(request.dub, "dub", peak); };
+    return warp_audio_file(dub, request.output,
                            warp::OutputClock::from_map(map, rate, dub.info().frames, output_frames),
                            output_frames, params);
 }
@@ -148,16 +149,16 @@ void report_output(const AudioFileWarpResult& done, double rate, AlignReport& re
     report.sections = done.stats.sections;
 }
 
-void print_summary(const AlignRequest& r, const AlignReport& report, const warp::TimeMap& map, bool matched,
-                   double total_ms) {
+void print_summary(const AlignRequest& request, const AlignReport& report, const warp::TimeMap& map,
+                   bool matched, double total_ms) {
     for (const std::string& w : report.warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     const std::size_t poor = report.warnings.size() - (matched ? 0 : 1);
     std::printf(
         "%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
         "confidence %.2f, %zu poor segment%s; %.0f ms\n",
-        r.dub.c_str(), r.output.c_str(), r.guide.c_str(), report.dub_seconds, *report.output_seconds,
-        report.guide_seconds, map.min_rate(), map.max_rate(), report.confidence.value_or(1.0), poor,
-        poor == 1 ? "" : "s", total_ms);
+        request.dub.c_str(), request.output.c_str(), request.guide.c_str(), report.dub_seconds,
+        *report.output_seconds, report.guide_seconds, map.min_rate(), map.max_rate(),
+        report.confidence.value_or(1.0), poor, poor == 1 ? "" : "s", total_ms);
     if (report.retime_motion)
         std::printf("%s -> %s: retimed to follow the dub, %zu -> %zu frames at %s fps\n",
                     report.retime_motion->input.c_str(), report.retime_motion->output.c_str(),
@@ -165,44 +166,46 @@ void print_summary(const AlignRequest& r, const AlignReport& report, const warp:
                     format_number(report.retime_motion->rate).c_str());
 }
 
-int run_align(const AlignRequest& r) {
-    check_request(r);
+int run_align(const AlignRequest& request) {
+    check_request(request);
     Stopwatch clock;
-    AudioFileInput guide = open_sync_input(r.guide, "guide");
-    AudioFileInput dub = open_sync_input(r.dub, "dub");
+    AudioFileInput guide = open_sync_input(request.guide, "guide");
+    AudioFileInput dub = open_sync_input(request.dub, "dub");
     AlignTiming timing;
     timing.read = clock.lap_ms();
     AlignReport report;
-    report.guide = r.guide;
-    report.dub = r.dub;
-    report.output = r.output;
+    report.guide = request.guide;
+    report.dub = request.dub;
+    report.output = request.output;
     report.guide_seconds = seconds_of(guide.info());
     report.dub_seconds = seconds_of(dub.info());
     report.guide_rate = guide.info().rate;
     report.dub_rate = dub.info().rate;
-    if (!r.map_in.empty()) report.map_in = r.map_in;
+    if (!request.map_in.empty()) report.map_in = request.map_in;
 
-    const warp::TimeMap map = r.map_in.empty() ? align_dub(r, guide, dub, clock, report, timing)
-                                               : read_map_in(r, report.dub_seconds);
+    const warp::TimeMap map = request.map_in.empty() ? align_dub(request, guide, dub, clock, report, timing)
+                                                     : read_map_in(request, report.dub_seconds);
     report.map_points = map_points_of(map);
     const double confidence = report.confidence.value_or(1.0);
-    check_match(r, confidence, report);
+    check_match(request, confidence, report);
 
-    const AudioFileWarpResult done = warp_dub(r, dub, map);
+    const AudioFileWarpResult done = warp_dub(request, dub, map);
     timing.warp = clock.lap_ms() - done.write_ms;
-    if (!r.map_out.empty()) av::write_time_map(r.map_out, map);
-    if (!r.retime_motion.empty()) {
+    if (!request.map_out.empty()) av::write_time_map(request.map_out, map);
+    if (!request.retime_motion.empty()) {
         // The motion was made for the guide; it must now follow the dub: dub time -> guide time
         // is exactly "new time -> old time".
-        const RetimeResult retimed = retime_motion_file(r.retime_motion[0], r.retime_motion[1], map);
-        report.retime_motion = RetimeMotionReport{{retimed}, r.retime_motion[0], r.retime_motion[1]};
+        const RetimeResult retimed =
+            retime_motion_file(request.retime_motion[0], request.retime_motion[1], map);
+        report.retime_motion =
+            RetimeMotionReport{{retimed}, request.retime_motion[0], request.retime_motion[1]};
     }
     timing.write = clock.lap_ms() + done.write_ms;
     report_output(done, dub.info().rate, report);
     timing.total = clock.total_ms();
     report.timing_ms = timing;
-    if (!r.report.empty()) write_report(r.report, report);
-    print_summary(r, report, map, confidence >= r.min_confidence, clock.total_ms());
+    if (!request.report.empty()) write_report(request.report, report);
+    print_summary(request, report, map, confidence >= request.min_confidence, clock.total_ms());
     return 0;
 }
 

@@ -24,23 +24,23 @@ namespace {
 constexpr double kAudioMinSeconds = 0.002, kAudioMaxSeconds = 0.05;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-int run_cycle_audio(const CycleRequest& r) {
+int run_cycle_audio(const CycleRequest& request) {
     warp::CycleParams params;
-    params.min_seconds = r.min_seconds.value_or(kAudioMinSeconds);
-    params.max_seconds = r.max_seconds.value_or(kAudioMaxSeconds);
+    params.min_seconds = request.min_seconds.value_or(kAudioMinSeconds);
+    params.max_seconds = request.max_seconds.value_or(kAudioMaxSeconds);
     if (!(params.min_seconds < params.max_seconds))
         throw av::Error("the search range --min-seconds " + format_number(params.min_seconds) +
                         " .. --max-seconds " + format_number(params.max_seconds) + " must be increasing");
 
-    const av::AudioInput in = av::read_audio_any(r.input, r.stream);
+    const av::AudioInput in = av::read_audio_any(request.input, request.stream);
     const warp::Track& track = in.track;
     // The cycle of the mix: one period for all channels, as one partition serves them all.
     const std::vector<float> mono = warp::mono_mix(track);
     const warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
 
-    if (r.json) {
+    if (request.json) {
         AudioCycleReport report;
-        report.input = r.input;
+        report.input = request.input;
         report.found = cycle.found;
         report.cycle_samples = cycle.frames;
         report.cycle_seconds = cycle.seconds;
@@ -49,10 +49,10 @@ int run_cycle_audio(const CycleRequest& r) {
         report.search_seconds = {params.min_seconds, params.max_seconds};
         std::fputs(report_json(report).c_str(), stdout);
     } else if (cycle.found) {
-        std::printf("%s: cycle %.2f samples (%.3f ms, %.1f Hz), confidence %.2f\n", r.input.c_str(),
+        std::printf("%s: cycle %.2f samples (%.3f ms, %.1f Hz), confidence %.2f\n", request.input.c_str(),
                     cycle.frames, cycle.seconds * 1000.0, 1.0 / cycle.seconds, cycle.confidence);
     } else {
-        std::printf("%s: no clear cycle between %s and %s s (best confidence %.2f)\n", r.input.c_str(),
+        std::printf("%s: no clear cycle between %s and %s s (best confidence %.2f)\n", request.input.c_str(),
                     format_number(params.min_seconds).c_str(), format_number(params.max_seconds).c_str(),
                     cycle.confidence);
     }

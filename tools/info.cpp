@@ -13,11 +13,11 @@
 namespace tfwarp {
 namespace {
 
-int run_info_audio(const InfoRequest& r) {
-    const av::AudioInfo info = av::probe_audio_any(r.input, r.stream);
-    if (r.json) {
+int run_info_audio(const InfoRequest& request) {
+    const av::AudioInfo info = av::probe_audio_any(request.input, request.stream);
+    if (request.json) {
         AudioInfoReport report;
-        report.input = r.input;
+        report.input = request.input;
         report.duration_seconds = info.seconds;
         report.frames = info.frames;
         report.rate = info.rate;
@@ -25,7 +25,7 @@ int run_info_audio(const InfoRequest& r) {
         report.format = info.format_name;
         std::fputs(report_json(report).c_str(), stdout);
     } else {
-        std::printf("%s: audio, %.3f s, %zu frames, %s Hz, %zu channel%s, %s\n", r.input.c_str(),
+        std::printf("%s: audio, %.3f s, %zu frames, %s Hz, %zu channel%s, %s\n", request.input.c_str(),
                     info.seconds, info.frames, format_number(info.rate).c_str(), info.channels,
                     info.channels == 1 ? "" : "s", info.format_name.c_str());
     }

@@ -34,16 +34,16 @@ std::string window_note(const warp::MotionCycleSummary& a, bool fixed) {
     return s;
 }
 
-MotionStretchReport stretch_report(const StretchRequest& r, const LoadedMotion& m,
+MotionStretchReport stretch_report(const StretchRequest& request, const LoadedMotion& m,
                                    const warp::MotionStretchResult& s) {
     MotionStretchReport j;
-    j.input = r.input;
-    j.output = r.output;
+    j.input = request.input;
+    j.output = request.output;
     j.input_frames = m.stretcher->input_frames();
     j.output_frames = s.raw.frames();
     j.rate = m.stretcher->rate();
-    j.method = r.method;
-    j.root = r.root;
+    j.method = request.method;
+    j.root = request.root;
     j.cycle_found = s.cycle.cycle_found;
     j.cycle_frames = s.cycle.cycle_frames;
     j.window_frames = s.cycle.window_frames;
@@ -59,7 +59,7 @@ MotionStretchReport stretch_report(const StretchRequest& r, const LoadedMotion& 
     j.turn_kept = s.turn_kept;
     j.turn_scale = s.turn_scale;
     j.planted_root_shift = s.planted_root_shift;
-    j.feet = r.feet;
+    j.feet = request.feet;
     j.foot_contacts = s.foot_contacts;
     j.foot_contacts_held = s.foot_contacts_held;
     j.foot_frames_changed = s.foot_frames_changed;
@@ -80,61 +80,64 @@ void print_turn_note(const warp::MotionStretchResult& s) {
                      s.output_turn_degrees, s.input_turn_degrees);
 }
 
-void print_stretch_summary(const StretchRequest& r, const LoadedMotion& m,
+void print_stretch_summary(const StretchRequest& request, const LoadedMotion& m,
                            const warp::MotionStretchResult& s) {
-    const bool resample = r.method == "resample";
+    const bool resample = request.method == "resample";
     const std::string windows = resample ? ""
                                          : std::to_string(s.cycle.input_windows) + " windows in, " +
                                                std::to_string(s.output_windows) + " out, " +
                                                std::to_string(s.jumps) + " jumps";
-    std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", r.input.c_str(),
-                r.output.c_str(), m.stretcher->input_frames(), s.raw.frames(),
+    std::printf("%s -> %s: %zu -> %zu frames at %s fps (%.3f s -> %.3f s), %s; %s%s\n", request.input.c_str(),
+                request.output.c_str(), m.stretcher->input_frames(), s.raw.frames(),
                 format_number(m.stretcher->rate()).c_str(), m.stretcher->input_seconds(), s.raw.seconds(),
-                window_note(s.cycle, r.window > 0).c_str(), resample ? "resampled" : "", windows.c_str());
+                window_note(s.cycle, request.window > 0).c_str(), resample ? "resampled" : "",
+                windows.c_str());
 }
 
 }  // namespace
 
-int run_stretch_motion(const StretchRequest& r) {
-    check_stretch_options(r);
-    av::check_output_path(r.input, r.output);
-    if (r.method != "lct" && r.method != "resample")
-        throw av::Error("--method " + r.method + ": expected lct or resample");
+int run_stretch_motion(const StretchRequest& request) {
+    check_stretch_options(request);
+    av::check_output_path(request.input, request.output);
+    if (request.method != "lct" && request.method != "resample")
+        throw av::Error("--method " + request.method + ": expected lct or resample");
     Stopwatch clock;
-    LoadedMotion m = load_motion(r.input, {r.root, r.groups, r.feet, r.threads, r.window});
+    LoadedMotion m = load_motion(
+        request.input, {request.root, request.groups, request.feet, request.threads, request.window});
     clock.lap_ms();
-    const StretchTarget target = resolve_stretch_target(r, m.stretcher->input_frames(), m.stretcher->rate(),
-                                                        kMotionMinRatio, kMotionMaxRatio, "motion");
-    check_window(r.window, m.stretcher->input_frames());
-    const warp::MotionStretchResult s = r.method == "resample"
+    const StretchTarget target =
+        resolve_stretch_target(request, m.stretcher->input_frames(), m.stretcher->rate(), kMotionMinRatio,
+                               kMotionMaxRatio, "motion");
+    check_window(request.window, m.stretcher->input_frames());
+    const warp::MotionStretchResult s = request.method == "resample"
                                             ? m.stretcher->resample(target.map, target.output_frames)
                                             : m.stretcher->stretch(target.map, target.output_frames);
     clock.lap_ms();
-    av::write_motion(r.output, m.stream, s.raw, m.threads);
+    av::write_motion(request.output, m.stream, s.raw, m.threads);
     const double t_write = clock.lap_ms();
-    if (!r.quiet) print_turn_note(s);
-    if (!r.report.empty()) {
-        MotionStretchReport report = stretch_report(r, m, s);
+    if (!request.quiet) print_turn_note(s);
+    if (!request.report.empty()) {
+        MotionStretchReport report = stretch_report(request, m, s);
         report.timing_ms.write = t_write;
         report.timing_ms.total = clock.total_ms();
-        av::write_text_file(r.report, nlohmann::json(report).dump(2) + "\n");
+        av::write_text_file(request.report, nlohmann::json(report).dump(2) + "\n");
     }
-    if (!r.quiet) print_stretch_summary(r, m, s);
+    if (!request.quiet) print_stretch_summary(request, m, s);
     return 0;
 }
 
-int run_cycle_motion(const CycleRequest& r) {
-    const LoadedMotion m = load_motion(r.input, {"travel", "", "lock", r.threads, 0});
+int run_cycle_motion(const CycleRequest& request) {
+    const LoadedMotion m = load_motion(request.input, {"travel", "", "lock", request.threads, 0});
     warp::MotionCycleSearch search;
-    if (r.min_seconds) search.min_seconds = *r.min_seconds;
-    if (r.max_seconds) search.max_seconds = *r.max_seconds;
+    if (request.min_seconds) search.min_seconds = *request.min_seconds;
+    if (request.max_seconds) search.max_seconds = *request.max_seconds;
     if (!(search.min_seconds > 0 && search.min_seconds < search.max_seconds))
         throw av::Error("the search range must be positive and increasing");
     const warp::MotionCycles a = m.stretcher->find_cycles(search);
     const double rate = m.stretcher->rate();
-    if (r.json) {
+    if (request.json) {
         MotionCycleReport out;
-        out.input = r.input;
+        out.input = request.input;
         out.rate = rate;
         out.frames = m.stretcher->input_frames();
         out.groups_from = a.groups_from;
@@ -155,29 +158,29 @@ int run_cycle_motion(const CycleRequest& r) {
             std::printf("%-10s no clear cycle (best confidence %.2f)\n", g.name.c_str(), g.confidence);
     }
     if (a.cycle.cycle_found)
-        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", r.input.c_str(),
+        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", request.input.c_str(),
                     a.cycle.cycle_frames, a.cycle.cycle_frames / rate, format_number(rate).c_str(),
                     a.cycle.driving_group.c_str());
     else
-        std::printf("%s: no clear cycle between %s and %s s\n", r.input.c_str(),
+        std::printf("%s: no clear cycle between %s and %s s\n", request.input.c_str(),
                     format_number(search.min_seconds).c_str(), format_number(search.max_seconds).c_str());
     return 0;
 }
 
-int run_info_motion(const InfoRequest& r) {
+int run_info_motion(const InfoRequest& request) {
     std::vector<std::string> warnings;
-    const av::MotionStream s = av::read_motion(r.input, 0, &warnings);
+    const av::MotionStream s = av::read_motion(request.input, 0, &warnings);
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     const bool bvh = s.format == av::MotionFormat::Bvh;
-    if (r.json) {
-        const MotionInfoReport report{
-            r.input,    "motion",        bvh ? "bvh" : "csv",   s.raw.frames(),
-            s.raw.rate, s.raw.seconds(), s.raw.channel_count(), s.bvh.joints.size()};
+    if (request.json) {
+        const MotionInfoReport report{request.input,         "motion",           bvh ? "bvh" : "csv",
+                                      s.raw.frames(),        s.raw.rate,         s.raw.seconds(),
+                                      s.raw.channel_count(), s.bvh.joints.size()};
         nlohmann::json out = report;
         if (!bvh) out.erase("joints");
         std::printf("%s\n", out.dump(2).c_str());
     } else {
-        std::printf("%s: motion (%s), %.3f s, %zu frames at %s fps, %zu channels%s\n", r.input.c_str(),
+        std::printf("%s: motion (%s), %.3f s, %zu frames at %s fps, %zu channels%s\n", request.input.c_str(),
                     bvh ? "BVH" : "CSV", s.raw.seconds(), s.raw.frames(), format_number(s.raw.rate).c_str(),
                     s.raw.channel_count(),
                     bvh ? (", " + std::to_string(s.bvh.joints.size()) + " joints").c_str() : "");
@@ -201,29 +204,30 @@ void print_loop_turn_note(double turn) {
 
 }  // namespace
 
-int run_loop_motion(const LoopRequest& r) {
-    av::check_output_path(r.input, r.output);
-    LoadedMotion m = load_motion(r.input, {r.root, r.groups, r.feet, r.threads, r.window});
-    check_window(r.window, m.stretcher->input_frames());
+int run_loop_motion(const LoopRequest& request) {
+    av::check_output_path(request.input, request.output);
+    LoadedMotion m = load_motion(
+        request.input, {request.root, request.groups, request.feet, request.threads, request.window});
+    check_window(request.window, m.stretcher->input_frames());
     warp::MotionLoopResult loop;
     try {
-        loop = m.stretcher->loop(static_cast<std::size_t>(r.cycles));
+        loop = m.stretcher->loop(static_cast<std::size_t>(request.cycles));
     } catch (const warp::NoCycleError&) {
-        throw av::Error(r.input +
+        throw av::Error(request.input +
                         ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
                         "loop windows of N frames anyway");
     }
-    av::write_motion(r.output, m.stream, loop.raw, m.threads);
-    const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + r.root;
+    av::write_motion(request.output, m.stream, loop.raw, m.threads);
+    const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + request.root;
     // The loop's length follows the measured cycle (126.4 frames for 4 of 31.6 round to 127),
     // so say the frames a cycle it really has, not the window's whole-frame length.
     std::printf(
         "%s -> %s: %lld cycle%s%s from frame %zu, %zu frames (%.2f a cycle) at %s fps (%.3f s), %s%s\n",
-        r.input.c_str(), r.output.c_str(), r.cycles, r.cycles == 1 ? "" : "s",
+        request.input.c_str(), request.output.c_str(), request.cycles, request.cycles == 1 ? "" : "s",
         loop.distinct < loop.cycles ? " (the input's best cycle, repeated: it holds fewer)" : "", loop.begin,
-        loop.raw.frames(), static_cast<double>(loop.raw.frames()) / static_cast<double>(r.cycles),
+        loop.raw.frames(), static_cast<double>(loop.raw.frames()) / static_cast<double>(request.cycles),
         format_number(loop.raw.rate).c_str(), loop.raw.seconds(),
-        window_note(loop.cycle, r.window > 0).c_str(), root_note.c_str());
+        window_note(loop.cycle, request.window > 0).c_str(), root_note.c_str());
     print_loop_turn_note(loop.turn_degrees);
     return 0;
 }

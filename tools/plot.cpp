@@ -61,70 +61,71 @@ void add_tf_panel(av::PlotPicture& picture, const av::PanelRect& area, const av:
 
 using DrawPanels = void (*)(const PlotRequest&, const PlotInputs&, av::PlotPicture&);
 
-void draw_curves(const PlotRequest& r, const PlotInputs& p, av::PlotPicture& picture) {
+void draw_curves(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     const std::vector<std::size_t> chosen =
         p.in.motion ? chosen_curves(p.in, p.windows) : std::vector<std::size_t>{};
-    const CurvesView view{r.from, r.to, picture.width - 100.0};
+    const CurvesView view{request.from, request.to, picture.width - 100.0};
     add_line_panel(picture, panel_rect(picture, 0, panels),
-                   input_curves_panel(p.in, p.windows, chosen, view, "input: " + base_name(r.input)));
+                   input_curves_panel(p.in, p.windows, chosen, view, "input: " + base_name(request.input)));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
-                       warped_curves_panel(p.in, p.windows, *p.out, chosen, view, r.window,
-                                           "warped: " + base_name(r.warped)));
+                       warped_curves_panel(p.in, p.windows, *p.out, chosen, view, request.window,
+                                           "warped: " + base_name(request.warped)));
 }
 
-void draw_cycles(const PlotRequest& r, const PlotInputs& p, av::PlotPicture& picture) {
+void draw_cycles(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     add_line_panel(picture, panel_rect(picture, 0, panels),
-                   cycle_panel(p.in, p.windows, "input: " + base_name(r.input), kInputColour));
+                   cycle_panel(p.in, p.windows, "input: " + base_name(request.input), kInputColour));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
-                       cycle_panel(*p.out, analyse_plot_stream(*p.out, r.window),
-                                   "warped: " + base_name(r.warped), kWarpedColour));
+                       cycle_panel(*p.out, analyse_plot_stream(*p.out, request.window),
+                                   "warped: " + base_name(request.warped), kWarpedColour));
 }
 
-void draw_tf(const PlotRequest& r, const PlotInputs& p, av::PlotPicture& picture) {
+void draw_tf(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     add_tf_panel(picture, panel_rect(picture, 0, panels),
-                 tf_panel(p.in, p.windows, "input: " + base_name(r.input)));
+                 tf_panel(p.in, p.windows, "input: " + base_name(request.input)));
     if (p.out)
-        add_tf_panel(
-            picture, panel_rect(picture, 1, panels),
-            tf_panel(*p.out, analyse_plot_stream(*p.out, r.window), "warped: " + base_name(r.warped)));
+        add_tf_panel(picture, panel_rect(picture, 1, panels),
+                     tf_panel(*p.out, analyse_plot_stream(*p.out, request.window),
+                              "warped: " + base_name(request.warped)));
 }
 
 const std::map<std::string, DrawPanels> kPlots = {
     {"curves", draw_curves}, {"cycle", draw_cycles}, {"tf", draw_tf}};
 
-PlotInputs load_inputs(const PlotRequest& r) {
-    PlotInputs p{load_plot_stream(r.input, r.stream), {}, std::nullopt};
-    if (!r.warped.empty()) {
-        p.out = load_plot_stream(r.warped, r.stream);
+PlotInputs load_inputs(const PlotRequest& request) {
+    PlotInputs p{load_plot_stream(request.input, request.stream), {}, std::nullopt};
+    if (!request.warped.empty()) {
+        p.out = load_plot_stream(request.warped, request.stream);
         if (p.out->motion != p.in.motion)
-            throw av::Error(r.warped + ": WARPED must be the same kind of stream as IN");
+            throw av::Error(request.warped + ": WARPED must be the same kind of stream as IN");
         if (p.in.motion && p.out->curves.track.channel_count() != p.in.curves.track.channel_count())
-            throw av::Error(r.warped + ": WARPED has other channels than IN (" +
+            throw av::Error(request.warped + ": WARPED has other channels than IN (" +
                             std::to_string(p.out->curves.track.channel_count()) + " curves, not " +
                             std::to_string(p.in.curves.track.channel_count()) + ")");
     }
-    p.windows = analyse_plot_stream(p.in, r.window);
+    p.windows = analyse_plot_stream(p.in, request.window);
     return p;
 }
 
-int run_plot(const PlotRequest& r) {
+int run_plot(const PlotRequest& request) {
     // A bad output path fails before the drawing, not after it.
-    av::check_output_path(r.input, r.png);
-    if (!r.warped.empty()) av::check_output_path(r.warped, r.png);
-    const PlotInputs inputs = load_inputs(r);
+    av::check_output_path(request.input, request.png);
+    if (!request.warped.empty()) av::check_output_path(request.warped, request.png);
+    const PlotInputs inputs = load_inputs(request);
     // Drawn by the media plugin (cairo), which only `plot` and `preview` load.
     av::PlotPicture picture;
-    picture.width = r.size.width;
-    picture.height = r.size.height;
-    kPlots.at(r.what)(r, inputs, picture);
-    av::media_plugin().save_plot_png(r.png, picture);
-    std::printf("%s: %dx%d, %s of %s%s\n", r.png.c_str(), picture.width, picture.height, r.what.c_str(),
-                r.input.c_str(), inputs.out ? (" and " + r.warped).c_str() : "");
+    picture.width = request.size.width;
+    picture.height = request.size.height;
+    kPlots.at(request.what)(request, inputs, picture);
+    av::media_plugin().save_plot_png(request.png, picture);
+    std::printf("%s: %dx%d, %s of %s%s\n", request.png.c_str(), picture.width, picture.height,
+                request.what.c_str(), request.input.c_str(),
+                inputs.out ? (" and " + request.warped).c_str() : "");
     return 0;
 }
 

@@ -69,7 +69,7 @@ PlotWindows analyse_plot_stream(const PlotStream& s, long long window) {
         t.channels.push_back(s.mono);
         warp::AudioAnalysisParams ap;
         ap.fixed_window = static_cast<std::size_t>(std::max(0LL, window));
-        const warp::Analysis a = warp::analyse_audio(t, ap);
+        const warp::AudioAnalysis a = warp::analyse_audio(t, ap);
         w.partition = a.partition;
         w.cost = a.cost;
         w.planner = a.planner;

@@ -60,49 +60,51 @@ private:
     int last_ = -1;
 };
 
-int run_preview(const PreviewRequest& r) {
-    if (r.motion.empty() && r.audio.empty()) throw av::Error("give --motion M.bvh, --audio A, or both");
-    const std::string ext = av::lowercase_extension(r.output);
+int run_preview(const PreviewRequest& request) {
+    if (request.motion.empty() && request.audio.empty())
+        throw av::Error("give --motion M.bvh, --audio A, or both");
+    const std::string ext = av::lowercase_extension(request.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
-        throw av::Error(r.output + ": the preview is an MP4 video: name it .mp4");
+        throw av::Error(request.output + ": the preview is an MP4 video: name it .mp4");
     // A bad output path fails before the render, not after it.
-    for (const std::string* in : {&r.motion, &r.audio, &r.original})
-        if (!in->empty()) av::check_output_path(*in, r.output);
+    for (const std::string* in : {&request.motion, &request.audio, &request.original})
+        if (!in->empty()) av::check_output_path(*in, request.output);
 
     av::PreviewParams params;
-    params.path = r.output;
-    params.width = r.size.width;
-    params.height = r.size.height;
-    params.video_codec = r.codec;
-    if (r.fps > 0) params.fps = av::media_plugin().rational_frame_rate(r.fps);
+    params.path = request.output;
+    params.width = request.size.width;
+    params.height = request.size.height;
+    params.video_codec = request.codec;
+    if (request.fps > 0) params.fps = av::media_plugin().rational_frame_rate(request.fps);
 
     std::optional<av::Bvh> motion, original;
     std::optional<av::AudioInput> audio;
     av::PreviewInput input;
-    if (!r.motion.empty()) {
-        motion = read_bvh_motion(r.motion, "--motion");
+    if (!request.motion.empty()) {
+        motion = read_bvh_motion(request.motion, "--motion");
         input.motion = &*motion;
-        input.motion_label = r.original.empty() ? base_name(r.motion) : "warped: " + base_name(r.motion);
+        input.motion_label =
+            request.original.empty() ? base_name(request.motion) : "warped: " + base_name(request.motion);
     }
-    if (!r.original.empty()) {
-        original = read_bvh_motion(r.original, "--side-by-side");
+    if (!request.original.empty()) {
+        original = read_bvh_motion(request.original, "--side-by-side");
         input.original = &*original;
-        input.original_label = "input: " + base_name(r.original);
+        input.original_label = "input: " + base_name(request.original);
     }
-    if (!r.audio.empty()) {
-        audio = av::read_audio_any(r.audio, r.stream);
+    if (!request.audio.empty()) {
+        audio = av::read_audio_any(request.audio, request.stream);
         input.audio = &audio->track;
-        input.audio_label = base_name(r.audio);
+        input.audio_label = base_name(request.audio);
     }
 
-    ProgressBar bar(!r.quiet && isatty(STDERR_FILENO));
+    ProgressBar bar(!request.quiet && isatty(STDERR_FILENO));
     params.progress = [&bar](int64_t done, int64_t total) { bar(done, total); };
     const av::PreviewResult res = av::media_plugin().render_preview(input, params);
-    if (!r.quiet)
-        std::printf("%s: %dx%d, %lld frames at %s fps (%.3f s), %s%s\n", r.output.c_str(), res.width,
+    if (!request.quiet)
+        std::printf("%s: %dx%d, %lld frames at %s fps (%.3f s), %s%s\n", request.output.c_str(), res.width,
                     res.height, static_cast<long long>(res.video_frames),
                     format_number(static_cast<double>(res.fps.num) / res.fps.den).c_str(), res.seconds,
-                    r.codec == "mpeg4" ? "MPEG-4 Part 2" : "H.264", audio ? " + AAC" : "");
+                    request.codec == "mpeg4" ? "MPEG-4 Part 2" : "H.264", audio ? " + AAC" : "");
     return 0;
 }
 

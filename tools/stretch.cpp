@@ -28,40 +28,43 @@ namespace {
 // Audio keeps its quality within these ratios of output to input duration.
 constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
 
-void check_audio_paths(const StretchRequest& r) {
-    if (r.output != "-") av::check_output_path(r.input, r.output);
-    if (!r.report.empty()) {
-        if (r.report == r.output) throw av::Error(r.report + ": the report would overwrite the output");
-        av::check_output_path(r.input, r.report);
+void check_audio_paths(const StretchRequest& request) {
+    if (request.output != "-") av::check_output_path(request.input, request.output);
+    if (!request.report.empty()) {
+        if (request.report == request.output)
+            throw av::Error(request.report + ": the report would overwrite the output");
+        av::check_output_path(request.input, request.report);
     }
-    av::check_audio_output_extension(r.output == "-" ? std::string("stdout.wav") : r.output);
+    av::check_audio_output_extension(request.output == "-" ? std::string("stdout.wav") : request.output);
 }
 
 // The map and exact length for an input of known length; none for a stream of unknown length,
 // which only --factor can stretch.
-std::optional<StretchTarget> audio_target(const StretchRequest& r, const av::AudioInfo& info) {
+std::optional<StretchTarget> audio_target(const StretchRequest& request, const av::AudioInfo& info) {
     const bool length_known = info.frames > 0;
-    if (!length_known && !r.factor)
-        throw av::Error(r.input + ": the length of a stream is not known in advance: use --factor");
+    if (!length_known && !request.factor)
+        throw av::Error(request.input + ": the length of a stream is not known in advance: use --factor");
     std::optional<StretchTarget> target;
     if (length_known)
-        target = resolve_stretch_target(r, info.frames, info.rate, kAudioMinRatio, kAudioMaxRatio, "audio");
-    else if (!(*r.factor >= kAudioMinRatio && *r.factor <= kAudioMaxRatio))
-        throw av::Error("--factor " + format_number(*r.factor) + " is outside the audio range " +
+        target =
+            resolve_stretch_target(request, info.frames, info.rate, kAudioMinRatio, kAudioMaxRatio, "audio");
+    else if (!(*request.factor >= kAudioMinRatio && *request.factor <= kAudioMaxRatio))
+        throw av::Error("--factor " + format_number(*request.factor) + " is outside the audio range " +
                         format_number(kAudioMinRatio) + " .. " + format_number(kAudioMaxRatio));
-    if (r.window > 0 && (r.window < 2 || (length_known && static_cast<std::size_t>(r.window) > info.frames)))
-        throw av::Error("--window " + std::to_string(r.window) +
+    if (request.window > 0 &&
+        (request.window < 2 || (length_known && static_cast<std::size_t>(request.window) > info.frames)))
+        throw av::Error("--window " + std::to_string(request.window) +
                         " must be between 2 and the input's length (" + std::to_string(info.frames) +
                         " frames)");
     return target;
 }
 
-AudioStretchReport audio_stretch_report(const StretchRequest& r, const av::AudioInfo& info,
+AudioStretchReport audio_stretch_report(const StretchRequest& request, const av::AudioInfo& info,
                                         const AudioFileWarpResult& done, unsigned threads, double total_ms) {
     AudioStretchReport report;
     static_cast<warp::StretchStats&>(report) = done.stats;
-    report.input = r.input;
-    report.output = r.output;
+    report.input = request.input;
+    report.output = request.output;
     report.input_frames = done.input_frames;
     report.input_seconds = static_cast<double>(done.input_frames) / info.rate;
     report.output_frames = done.output_frames;
@@ -71,7 +74,7 @@ AudioStretchReport audio_stretch_report(const StretchRequest& r, const av::Audio
     report.channels = info.channels;
     report.input_format = info.format_name;
     report.output_format = av::audio_format_name(done.written.format);
-    report.window_mode = r.window > 0 ? "fixed" : "adaptive";
+    report.window_mode = request.window > 0 ? "fixed" : "adaptive";
     report.threads = threads;
     report.clipped_samples = done.written.clipped_samples;
     report.timing_ms = {done.read_ms,       done.stats.analyse_ms, done.stats.plan_ms,
@@ -94,24 +97,25 @@ void print_audio_summary(const AudioStretchReport& s) {
                  s.output_format.c_str(), s.input_windows, s.jumps, clipped_note.c_str(), s.timing_ms.total);
 }
 
-int run_stretch_audio(const StretchRequest& r) {
-    check_stretch_options(r);
-    check_audio_paths(r);
+int run_stretch_audio(const StretchRequest& request) {
+    check_stretch_options(request);
+    check_audio_paths(request);
     Stopwatch clock;
-    AudioFileInput input(r.input, r.stream);
+    AudioFileInput input(request.input, request.stream);
     const av::AudioInfo& info = input.info();
-    const std::optional<StretchTarget> target = audio_target(r, info);
+    const std::optional<StretchTarget> target = audio_target(request, info);
 
     AudioFileWarpParams params;
-    params.analysis.fixed_window = static_cast<std::size_t>(r.window);
-    params.threads = threads_or_default(r.threads);
+    params.analysis.fixed_window = static_cast<std::size_t>(request.window);
+    params.threads = threads_or_default(request.threads);
     const warp::OutputClock output_clock =
         target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
-               : warp::OutputClock::from_factor(*r.factor);
+               : warp::OutputClock::from_factor(*request.factor);
     const AudioFileWarpResult done =
-        warp_audio_file(input, r.output, output_clock, target ? target->output_frames : 0, params);
-    const AudioStretchReport report = audio_stretch_report(r, info, done, params.threads, clock.total_ms());
-    if (!r.report.empty()) write_report(r.report, report);
+        warp_audio_file(input, request.output, output_clock, target ? target->output_frames : 0, params);
+    const AudioStretchReport report =
+        audio_stretch_report(request, info, done, params.threads, clock.total_ms());
+    if (!request.report.empty()) write_report(request.report, report);
     print_audio_summary(report);
     return 0;
 }

@@ -5,26 +5,26 @@
 namespace tfwarp {
 namespace {
 
-warp::StretchRequestSpec spec_of(const StretchRequest& r) {
+warp::StretchRequestSpec spec_of(const StretchRequest& request) {
     warp::StretchRequestSpec s;
-    s.factor = r.factor;
-    s.duration = r.duration;
-    s.length = r.length;
-    s.time_map = r.timemap;
+    s.factor = request.factor;
+    s.duration = request.duration;
+    s.length = request.length;
+    s.time_map = request.timemap;
     s.read_time_map = [](const std::string& path, double input_seconds, double output_seconds) {
         return av::read_time_map(path, input_seconds, output_seconds);
     };
-    s.window = r.window;
+    s.window = request.window;
     return s;
 }
 
 }  // namespace
 
-void check_stretch_options(const StretchRequest& r) { warp::check_stretch_request(spec_of(r)); }
+void check_stretch_options(const StretchRequest& request) { warp::check_stretch_request(spec_of(request)); }
 
-StretchTarget resolve_stretch_target(const StretchRequest& r, std::size_t input_frames, double rate,
+StretchTarget resolve_stretch_target(const StretchRequest& request, std::size_t input_frames, double rate,
                                      double min_ratio, double max_ratio, const std::string& kind) {
-    return warp::resolve_stretch_request(spec_of(r), input_frames, rate, min_ratio, max_ratio, kind);
+    return warp::resolve_stretch_request(spec_of(request), input_frames, rate, min_ratio, max_ratio, kind);
 }
 
 }  // namespace tfwarp

@@ -40,11 +40,12 @@ std::string grid_note(double error_frames, const std::string& unit) {
     return buf;
 }
 
-void check_sync_paths(const SyncRequest& r) {
-    av::check_output_path(r.input, r.output);
-    if (!r.report.empty()) {
-        if (r.report == r.output) throw av::Error(r.report + ": the report would overwrite the output");
-        av::check_output_path(r.input, r.report);
+void check_sync_paths(const SyncRequest& request) {
+    av::check_output_path(request.input, request.output);
+    if (!request.report.empty()) {
+        if (request.report == request.output)
+            throw av::Error(request.report + ": the report would overwrite the output");
+        av::check_output_path(request.input, request.report);
     }
 }
 
@@ -73,13 +74,13 @@ SyncInput open_input(const std::string& path) {
     return in;
 }
 
-double checked_factor(const SyncRequest& r, const SyncInput& in, const Reference& ref) {
+double checked_factor(const SyncRequest& request, const SyncInput& in, const Reference& ref) {
     const double factor = ref.seconds / in.seconds;
     if (!(factor >= kMinRatio && factor <= kMaxRatio))
-        throw av::Error("fitting " + r.input + " (" + format_number(in.seconds) + " s) to " + r.reference +
-                        " (" + format_number(ref.seconds) + " s) needs a factor " + format_number(factor) +
-                        ", outside the supported " + format_number(kMinRatio) + " .. " +
-                        format_number(kMaxRatio));
+        throw av::Error("fitting " + request.input + " (" + format_number(in.seconds) + " s) to " +
+                        request.reference + " (" + format_number(ref.seconds) + " s) needs a factor " +
+                        format_number(factor) + ", outside the supported " + format_number(kMinRatio) +
+                        " .. " + format_number(kMaxRatio));
     return factor;
 }
 
@@ -90,39 +91,41 @@ struct SyncOutput {
 
 // Block by block, as `stretch` does: memory stays a few sections whatever the length. Resampled,
 // the pitch follows the speed.
-SyncOutput sync_audio(const SyncRequest& r, SyncInput& in, const warp::TimeMap& map, std::size_t out_frames) {
+SyncOutput sync_audio(const SyncRequest& request, SyncInput& in, const warp::TimeMap& map,
+                      std::size_t out_frames) {
     AudioFileWarpParams params;
-    params.threads = threads_or_default(r.threads);
-    params.before_commit = [&](float peak) { refuse_silence(r.input, "input", peak); };
+    params.threads = threads_or_default(request.threads);
+    params.before_commit = [&](float peak) { refuse_silence(request.input, "input", peak); };
     const AudioFileWarpResult done =
-        r.method == "resample"
-            ? varispeed_audio_file(*in.audio, r.output, map, out_frames, params)
-            : warp_audio_file(*in.audio, r.output,
+        request.method == "resample"
+            ? varispeed_audio_file(*in.audio, request.output, map, out_frames, params)
+            : warp_audio_file(*in.audio, request.output,
                               warp::OutputClock::from_map(map, in.rate, in.frames, out_frames), out_frames,
                               params);
     return SyncOutput{done.output_frames, done.stats.jumps};
 }
 
 // Slower or faster, every frame of the motion kept in order.
-std::size_t resample_motion(const SyncRequest& r, const warp::TimeMap& map, double in_seconds,
+std::size_t resample_motion(const SyncRequest& request, const warp::TimeMap& map, double in_seconds,
                             double ref_seconds) {
     std::vector<warp::TimePoint> inverse;
     for (const auto& p : map.points()) inverse.push_back({p.output_seconds, p.input_seconds});
-    return retime_motion_file(r.input, r.output, warp::TimeMap::from_points(inverse, ref_seconds, in_seconds))
+    return retime_motion_file(request.input, request.output,
+                              warp::TimeMap::from_points(inverse, ref_seconds, in_seconds))
         .output_frames;
 }
 
 // Whole cycles, through the motion front end's stretch; 0 frames when it failed.
-std::size_t stretch_motion(const SyncRequest& r, const warp::TimeMap& map, double rate,
+std::size_t stretch_motion(const SyncRequest& request, const warp::TimeMap& map, double rate,
                            std::size_t out_frames, int& status) {
     StretchRequest s;
-    s.input = r.input;
-    s.output = r.output;
+    s.input = request.input;
+    s.output = request.output;
     s.length = static_cast<long long>(out_frames);
-    s.threads = r.threads;
+    s.threads = request.threads;
     std::string map_file;
-    if (r.markers) {
-        map_file = r.output + ".sync-map.csv";
+    if (request.markers) {
+        map_file = request.output + ".sync-map.csv";
         av::write_time_map_csv(map_file, map);
         s.length.reset();
         s.timemap = map_file;
@@ -130,15 +133,15 @@ std::size_t stretch_motion(const SyncRequest& r, const warp::TimeMap& map, doubl
     }
     status = run_stretch_motion(s);
     if (!map_file.empty()) std::filesystem::remove(map_file);
-    return status == 0 ? probe_motion_file(r.output).input_frames : 0;
+    return status == 0 ? probe_motion_file(request.output).input_frames : 0;
 }
 
-SyncReport sync_report(const SyncRequest& r, const SyncInput& in, const Reference& ref, double factor,
+SyncReport sync_report(const SyncRequest& request, const SyncInput& in, const Reference& ref, double factor,
                        const SyncOutput& out, const warp::TimeMap& map) {
     SyncReport report;
-    report.input = r.input;
-    report.output = r.output;
-    report.reference = r.reference;
+    report.input = request.input;
+    report.output = request.output;
+    report.reference = request.reference;
     report.reference_kind = ref.kind;
     report.reference_duration_from = ref.which;
     report.reference_seconds = ref.seconds;
@@ -148,7 +151,7 @@ SyncReport sync_report(const SyncRequest& r, const SyncInput& in, const Referenc
     report.input_frames = in.frames;
     report.rate = in.rate;
     report.factor = factor;
-    report.method = r.method;
+    report.method = request.method;
     report.output_frames = out.frames;
     report.output_seconds = static_cast<double>(out.frames) / in.rate;
     const double error_frames = static_cast<double>(out.frames) - ref.seconds * in.rate;
@@ -156,48 +159,49 @@ SyncReport sync_report(const SyncRequest& r, const SyncInput& in, const Referenc
     report.duration_error_seconds = report.output_seconds - ref.seconds;
     report.exact = std::abs(error_frames) < 1e-6;
     report.duration_note = grid_note(error_frames, in.motion ? "frames" : "samples");
-    if (!in.motion && r.method == "lct") report.jumps = out.jumps;
-    if (r.markers) {
-        report.markers = *r.markers;
+    if (!in.motion && request.method == "lct") report.jumps = out.jumps;
+    if (request.markers) {
+        report.markers = *request.markers;
         report.map_points = map_points_of(map);
     }
     return report;
 }
 
-int run_sync(const SyncRequest& r) {
-    check_sync_paths(r);
-    if (r.beats) return run_sync_beats(r);
+int run_sync(const SyncRequest& request) {
+    check_sync_paths(request);
+    if (request.beats) return run_sync_beats(request);
     Stopwatch clock;
-    const Reference ref = probe_reference(r);
-    SyncInput in = open_input(r.input);
-    const double factor = checked_factor(r, in, ref);
+    const Reference ref = probe_reference(request);
+    SyncInput in = open_input(request.input);
+    const double factor = checked_factor(request, in, ref);
     warp::MarkerLimits limits{kMinRatio, kMaxRatio};
-    const warp::TimeMap map = r.markers
-                                  ? av::read_marker_time_map(*r.markers, in.seconds, ref.seconds, limits)
-                                  : warp::TimeMap::from_durations(in.seconds, ref.seconds);
+    const warp::TimeMap map =
+        request.markers ? av::read_marker_time_map(*request.markers, in.seconds, ref.seconds, limits)
+                        : warp::TimeMap::from_durations(in.seconds, ref.seconds);
     const auto out_frames = static_cast<std::size_t>(std::llround(ref.seconds * in.rate));
     if (out_frames == 0)
-        throw av::Error(r.reference + ": the reference is shorter than one frame of the input");
+        throw av::Error(request.reference + ": the reference is shorter than one frame of the input");
 
     SyncOutput out;
     if (!in.motion) {
-        out = sync_audio(r, in, map, out_frames);
-    } else if (r.method == "resample") {
-        out.frames = resample_motion(r, map, in.seconds, ref.seconds);
+        out = sync_audio(request, in, map, out_frames);
+    } else if (request.method == "resample") {
+        out.frames = resample_motion(request, map, in.seconds, ref.seconds);
     } else {
         int status = 0;
-        out.frames = stretch_motion(r, map, in.rate, out_frames, status);
+        out.frames = stretch_motion(request, map, in.rate, out_frames, status);
         if (status != 0) return status;
     }
-    SyncReport report = sync_report(r, in, ref, factor, out, map);
+    SyncReport report = sync_report(request, in, ref, factor, out, map);
     report.timing_ms = clock.total_ms();
-    if (!r.report.empty()) write_report(r.report, report);
+    if (!request.report.empty()) write_report(request.report, report);
     std::printf(
         "%s -> %s: %.6f s -> %.6f s to fit %s (%.6f s, %s), factor %s, %zu -> %zu %s at %s/s; "
         "duration error %s\n",
-        r.input.c_str(), r.output.c_str(), in.seconds, report.output_seconds, r.reference.c_str(),
-        ref.seconds, ref.which.c_str(), format_number(factor).c_str(), in.frames, out.frames,
-        in.motion ? "frames" : "samples", format_number(in.rate).c_str(), report.duration_note.c_str());
+        request.input.c_str(), request.output.c_str(), in.seconds, report.output_seconds,
+        request.reference.c_str(), ref.seconds, ref.which.c_str(), format_number(factor).c_str(), in.frames,
+        out.frames, in.motion ? "frames" : "samples", format_number(in.rate).c_str(),
+        report.duration_note.c_str());
     return 0;
 }
 

@@ -42,24 +42,25 @@ struct BeatsInputs {
     warp::Footfalls falls;
 };
 
-BeatsInputs read_inputs(const SyncRequest& r) {
-    if (!is_motion_path(r.input)) throw av::Error("--beats places a motion's footfalls: IN must be .bvh");
-    if (r.markers) throw av::Error("--beats and --markers both decide the timing: give one");
-    if (is_motion_path(r.reference)) throw av::Error("--beats needs a soundtrack as REF, not motion");
+BeatsInputs read_inputs(const SyncRequest& request) {
+    if (!is_motion_path(request.input))
+        throw av::Error("--beats places a motion's footfalls: IN must be .bvh");
+    if (request.markers) throw av::Error("--beats and --markers both decide the timing: give one");
+    if (is_motion_path(request.reference)) throw av::Error("--beats needs a soundtrack as REF, not motion");
     BeatsInputs in;
-    in.motion = av::read_motion(r.input);
+    in.motion = av::read_motion(request.input);
     if (in.motion.skeleton.joints.empty())
-        throw av::Error(r.input + ": --beats needs a skeleton (BVH) to find footfalls");
+        throw av::Error(request.input + ": --beats needs a skeleton (BVH) to find footfalls");
     in.fps = in.motion.raw.rate;
     in.in_seconds = in.motion.raw.seconds();
     // The soundtrack read block by block into its onset frames (a long one is never whole).
-    AudioFileInput music = open_sync_input(r.reference, "soundtrack");
+    AudioFileInput music = open_sync_input(request.reference, "soundtrack");
     const av::AudioInfo& info = music.info();
     in.ref_seconds = static_cast<double>(info.frames) / info.rate;
     in.factor = in.ref_seconds / in.in_seconds;
     if (!(in.factor >= 0.25 && in.factor <= 4.0))
-        throw av::Error("fitting " + r.input + " (" + format_number(in.in_seconds) + " s) to " + r.reference +
-                        " (" + format_number(in.ref_seconds) + " s) needs a factor " +
+        throw av::Error("fitting " + request.input + " (" + format_number(in.in_seconds) + " s) to " +
+                        request.reference + " (" + format_number(in.ref_seconds) + " s) needs a factor " +
                         format_number(in.factor) + ", outside the supported 0.25 .. 4");
     const warp::BeatParams beat_params;
     const warp::FeatureFrames onsets =
@@ -77,10 +78,10 @@ struct BeatsOutcome {
     std::vector<double> staged_falls;  // the footfalls after the whole cycles
 };
 
-void stretch_to_length(const SyncRequest& r, const std::string& input, const std::string& output,
+void stretch_to_length(const SyncRequest& request, const std::string& input, const std::string& output,
                        long long frames, bool quiet) {
     StretchRequest s;
-    s.threads = r.threads;
+    s.threads = request.threads;
     s.input = input;
     s.output = output;
     s.length = frames;
@@ -90,39 +91,41 @@ void stretch_to_length(const SyncRequest& r, const std::string& input, const std
 
 // The walk with whole cycles added, beside the output as a hidden temporary (the name
 // AtomicFile's temporaries have).
-std::string staged_path(const SyncRequest& r) {
-    const std::filesystem::path out_path(r.output);
+std::string staged_path(const SyncRequest& request) {
+    const std::filesystem::path out_path(request.output);
     return (out_path.parent_path() /
             ("." + out_path.filename().string() + ".tmp-beats-" + std::to_string(::getpid()) +
-             std::filesystem::path(r.input).extension().string()))
+             std::filesystem::path(request.input).extension().string()))
         .string();
 }
 
 // Whole cycles first, then the footfalls pinned on the beats (or, when the cycled walk fits no
 // pinned map, the duration by whole cycles only).
-BeatsOutcome place_after_whole_cycles(const SyncRequest& r, const BeatsInputs& in,
+BeatsOutcome place_after_whole_cycles(const SyncRequest& request, const BeatsInputs& in,
                                       const warp::FootfallSyncPlan& plan, std::size_t out_frames) {
     struct Remove {  // removed on every way out of this scope
         std::string path;
         ~Remove() {
             if (!path.empty()) std::filesystem::remove(path);
         }
-    } staged{staged_path(r)};
+    } staged{staged_path(request)};
     const auto in_frames = static_cast<long long>(in.motion.raw.frames());
     if (plan.staged_frames != in_frames)
-        stretch_to_length(r, r.input, staged.path, plan.staged_frames, true);  // only sync's summary
+        stretch_to_length(request, request.input, staged.path, plan.staged_frames,
+                          true);  // only sync's summary
     else
-        std::filesystem::copy_file(r.input, staged.path, std::filesystem::copy_options::overwrite_existing);
+        std::filesystem::copy_file(request.input, staged.path,
+                                   std::filesystem::copy_options::overwrite_existing);
     const av::MotionStream mid = av::read_motion(staged.path);
     BeatsOutcome o;
     o.staged_falls = footfalls_of(mid);
     const warp::BeatMap pinned =
         warp::plan_beat_map(o.staged_falls, in.beats.times, mid.raw.seconds(), in.ref_seconds, 1.0);
     if (pinned.placed) {
-        retime_motion_file(staged.path, r.output, pinned.map.inverse());
+        retime_motion_file(staged.path, request.output, pinned.map.inverse());
         o.map = pinned;
     } else {
-        stretch_to_length(r, staged.path, r.output, static_cast<long long>(out_frames), false);
+        stretch_to_length(request, staged.path, request.output, static_cast<long long>(out_frames), false);
         o.map = plan.paced;
         o.map.placed = false;
         o.map.why = pinned.why;
@@ -132,19 +135,19 @@ BeatsOutcome place_after_whole_cycles(const SyncRequest& r, const BeatsInputs& i
     return o;
 }
 
-BeatsOutcome fit(const SyncRequest& r, const BeatsInputs& in, std::vector<std::string>& warnings) {
-    const bool resample = r.method == "resample";
+BeatsOutcome fit(const SyncRequest& request, const BeatsInputs& in, std::vector<std::string>& warnings) {
+    const bool resample = request.method == "resample";
     const warp::FootfallSyncPlan plan =
         warp::plan_footfall_sync(in.falls.times, in.beats.times,
                                  {in.in_seconds, in.ref_seconds, in.fps, in.motion.raw.frames(), resample});
     const auto out_frames = static_cast<std::size_t>(std::llround(in.ref_seconds * in.fps));
     if (out_frames < 2)
-        throw av::Error(r.reference + ": the soundtrack is shorter than two frames of the motion");
+        throw av::Error(request.reference + ": the soundtrack is shorter than two frames of the motion");
     if (in.beats.times.size() < 2)
-        warnings.push_back(r.reference + ": no beats found; the duration is fitted only");
+        warnings.push_back(request.reference + ": no beats found; the duration is fitted only");
     BeatsOutcome o;
     if (plan.whole_cycles_first) {
-        o = place_after_whole_cycles(r, in, plan, out_frames);
+        o = place_after_whole_cycles(request, in, plan, out_frames);
     } else {
         o.map = plan.map;
         o.staged_falls = in.falls.times;
@@ -155,22 +158,22 @@ BeatsOutcome fit(const SyncRequest& r, const BeatsInputs& in, std::vector<std::s
     if (resample || o.map.placed) {
         const warp::TimeMap map =
             o.map.placed ? o.map.map : warp::TimeMap::from_durations(in.in_seconds, in.ref_seconds);
-        retime_motion_file(r.input, r.output, map.inverse());
+        retime_motion_file(request.input, request.output, map.inverse());
     } else {
-        stretch_to_length(r, r.input, r.output, static_cast<long long>(out_frames), false);
+        stretch_to_length(request, request.input, request.output, static_cast<long long>(out_frames), false);
     }
     return o;
 }
 
-SyncBeatsReport beats_report(const SyncRequest& r, const BeatsInputs& in, const BeatsOutcome& o,
+SyncBeatsReport beats_report(const SyncRequest& request, const BeatsInputs& in, const BeatsOutcome& o,
                              const av::MotionStream& out, const std::vector<double>& out_falls,
                              const warp::FootfallOffsets& offsets) {
     const warp::BeatMap& bm = o.map;
     SyncBeatsReport j;
-    j.input = r.input;
-    j.output = r.output;
-    j.reference = r.reference;
-    j.method = r.method;
+    j.input = request.input;
+    j.output = request.output;
+    j.reference = request.reference;
+    j.method = request.method;
     j.input_seconds = in.in_seconds;
     j.reference_seconds = in.ref_seconds;
     j.output_frames = out.raw.frames();
@@ -183,7 +186,7 @@ SyncBeatsReport beats_report(const SyncRequest& r, const BeatsInputs& in, const 
     j.footfalls_in = in.falls.times;
     j.footfalls_out = out_falls;
     j.placed = bm.placed;
-    j.whole_cycles = r.method != "resample" && (o.cycles || !bm.placed);
+    j.whole_cycles = request.method != "resample" && (o.cycles || !bm.placed);
     j.cycle_frames_added = o.cycle_frames_added;
     j.footfalls_after_cycles = o.staged_falls;
     j.not_placed_because = bm.why;
@@ -197,7 +200,7 @@ SyncBeatsReport beats_report(const SyncRequest& r, const BeatsInputs& in, const 
     return j;
 }
 
-void print_summary(const SyncRequest& r, const BeatsInputs& in, const warp::BeatMap& bm,
+void print_summary(const SyncRequest& request, const BeatsInputs& in, const warp::BeatMap& bm,
                    const av::MotionStream& out, const warp::FootfallOffsets& offsets) {
     const std::string placement =
         bm.placed ? std::to_string(bm.anchors.size()) + " anchored, " + std::to_string(bm.steps) + " step" +
@@ -207,33 +210,33 @@ void print_summary(const SyncRequest& r, const BeatsInputs& in, const warp::Beat
     std::printf(
         "%s -> %s: %.3f s -> %.3f s to fit %s (%.3f s, %.1f BPM); %zu footfalls, %s; mean footfall-to-beat "
         "offset %.0f ms before (as is), %.0f ms after (a plain fit: %.0f ms); duration error %+.3f frames\n",
-        r.input.c_str(), r.output.c_str(), in.in_seconds, out.raw.seconds(), r.reference.c_str(),
-        in.ref_seconds, in.beats.bpm, in.falls.times.size(), placement.c_str(), 1000 * offsets.input_as_is,
-        1000 * offsets.output, 1000 * offsets.duration_fit_only,
+        request.input.c_str(), request.output.c_str(), in.in_seconds, out.raw.seconds(),
+        request.reference.c_str(), in.ref_seconds, in.beats.bpm, in.falls.times.size(), placement.c_str(),
+        1000 * offsets.input_as_is, 1000 * offsets.output, 1000 * offsets.duration_fit_only,
         static_cast<double>(out.raw.frames()) - in.ref_seconds * in.fps);
 }
 
 }  // namespace
 
-int run_sync_beats(const SyncRequest& r) {
+int run_sync_beats(const SyncRequest& request) {
     Stopwatch clock;
-    const BeatsInputs in = read_inputs(r);
+    const BeatsInputs in = read_inputs(request);
     std::vector<std::string> warnings;
-    const BeatsOutcome o = fit(r, in, warnings);
-    const av::MotionStream out = av::read_motion(r.output);
+    const BeatsOutcome o = fit(request, in, warnings);
+    const av::MotionStream out = av::read_motion(request.output);
     const std::vector<double> out_falls = footfalls_of(out);
     const warp::FootfallOffsets offsets = warp::footfall_offsets(in.falls.times, out_falls, in.beats.times,
                                                                  in.factor, o.map.placed && o.map.steps == 2);
-    if (!r.report.empty()) {
-        SyncBeatsReport report = beats_report(r, in, o, out, out_falls, offsets);
+    if (!request.report.empty()) {
+        SyncBeatsReport report = beats_report(request, in, o, out, out_falls, offsets);
         report.warnings = warnings;
         report.timing_ms = clock.total_ms();
         nlohmann::json j = report;
         if (o.map.placed) j.erase("not_placed_because");
-        av::write_text_file(r.report, j.dump(2) + "\n");
+        av::write_text_file(request.report, j.dump(2) + "\n");
     }
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
-    print_summary(r, in, o.map, out, offsets);
+    print_summary(request, in, o.map, out, offsets);
     return 0;
 }
 

@@ -14,7 +14,7 @@
 #include "audio/sndfile_handle.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "warp/vector_clones.hpp"
+#include "warp/avx2_multiversion.hpp"
 
 namespace av {
 
@@ -114,16 +114,16 @@ template <typename T>
     return clipped;
 }
 
-// The writer's conversions compiled for plain x86-64 and for AVX2 (warp/vector_clones.hpp; the
+// The writer's conversions compiled for plain x86-64 and for AVX2 (warp/avx2_multiversion.hpp; the
 // helpers above are inlined into each).
 
-WARP_VECTOR_CLONES std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels,
-                                              std::size_t n) {
+WARP_AVX2_MULTIVERSION std::size_t quantise_pcm16(short* out, const float* const* in, std::size_t channels,
+                                                  std::size_t n) {
     return quantise_interleaved(out, in, channels, n, 32768.0, -32768.0, 32767.0, 0);
 }
 
-WARP_VECTOR_CLONES std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels,
-                                              std::size_t n, int bits) {
+WARP_AVX2_MULTIVERSION std::size_t quantise_pcm32(int* out, const float* const* in, std::size_t channels,
+                                                  std::size_t n, int bits) {
     const double scale = std::ldexp(1.0, bits - 1);
     return quantise_interleaved(out, in, channels, n, scale, -scale, scale - 1.0, 32 - bits);
 }
@@ -145,8 +145,8 @@ void float_channel(float* out, const float* in, std::size_t stride, std::size_t 
 }
 
 // Integer PCM to planar floats, compiled like the writer's conversions.
-WARP_VECTOR_CLONES void int_to_float_planar(float* const* out, const int* in, std::size_t channels,
-                                            std::size_t n) {
+WARP_AVX2_MULTIVERSION void int_to_float_planar(float* const* out, const int* in, std::size_t channels,
+                                                std::size_t n) {
     for (std::size_t c = 0; c < channels; ++c) {
         if (channels == 1)
             int_to_float_channel<1>(out[c], in + c, 1, n);

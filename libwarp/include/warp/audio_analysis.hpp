@@ -49,13 +49,13 @@ struct AudioAnalysisParams {
     double nominal_seconds = 0.020;
 };
 
-struct Analysis {
+struct AudioAnalysis {
     Partition partition;
     std::vector<double> cost;         // one per window: 0 = repeat freely, >= 1 = never (onsets, edges)
     std::vector<std::size_t> onsets;  // detected onset samples (adaptive mode)
     PlannerParams planner;            // how plan_warp should join this stream's windows
 };
 
-Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params = {});
+AudioAnalysis analyse_audio(const Track& track, const AudioAnalysisParams& params = {});
 
 }  // namespace warp

@@ -119,14 +119,12 @@ struct MotionWarp {
 // The curves warped to exactly output_frames following `map`.
 MotionWarp warp_motion(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
                        std::size_t output_frames, const MotionPlanParams& params = {});
-// The same, releasing the channels of `curves` that `keep` does not mark as their output is made
-// (apply_plan_releasing_input): they are left empty, and the output reuses their memory (100k
-// frames x 60 joints: 73 MB fewer fresh pages). curves keeps its channel count; frames() then
+// The same, consuming `curves`: the channels that `kept` does not keep are emptied as their output
+// is made, and the output reuses their memory. curves keeps its channel count; frames() then
 // reads channel 0, so the caller notes the input's length first. A continued clip or groups
 // planned apart (which read the curves again) release nothing.
-MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep,
-                                       const MotionAnalysis& analysis, const TimeMap& map,
-                                       std::size_t output_frames, const MotionPlanParams& params = {});
+MotionWarp warp_motion(Track& curves, const KeptChannels& kept, const MotionAnalysis& analysis,
+                       const TimeMap& map, std::size_t output_frames, const MotionPlanParams& params = {});
 
 // Plain time resampling (the reparametrisation the paper compares against): output frame u
 // samples the input at map.input_of_output, linearly interpolated; channels flagged as rates

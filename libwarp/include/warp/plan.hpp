@@ -9,7 +9,7 @@
 
 namespace warp {
 
-struct Segment {
+struct OutputWindow {
     std::size_t in_begin = 0;  // first input frame of this output window
     std::size_t length = 0;    // frames; the output window covers input [in_begin, in_begin+length)
     // A fraction of a frame (|offset| <= 0.5) added to every read position of this window: the
@@ -21,8 +21,8 @@ struct Segment {
 
 struct Plan {
     std::size_t input_frames = 0;
-    std::vector<Segment> windows;    // output windows in output order
-    std::vector<std::size_t> radii;  // fold radius at each output bound; size windows.size()+1, ends 0
+    std::vector<OutputWindow> windows;  // output windows in output order
+    std::vector<std::size_t> radii;     // fold radius at each output bound; size windows.size()+1, ends 0
 
     std::size_t output_frames() const;
     // True when output window k (k >= 1) does not continue where window k-1 ended in the input

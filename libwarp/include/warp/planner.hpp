@@ -86,7 +86,7 @@ struct PlannerParams {
     // With join_cost: every jump between periodic windows (cost < free_shift_cost, no
     // protected window in the one it lands on) lands on the sub-sample lag at which its join
     // matches best (the join cost's minimum, parabola through three whole lags), the fraction
-    // carried on as the landing window's Segment::offset and the whole part moved into its
+    // carried on as the landing window's OutputWindow::offset and the whole part moved into its
     // start; so the phase step of whole-sample jumps is gone (a chirp's joins; audio).
     bool subsample_joins = false;
     // The join cost's minimum is looked for downhill from the planner's lag (with the drift the

@@ -19,4 +19,12 @@ struct Track {
 // A Track with `channels` channels of `frames` zeros.
 Track make_track(std::size_t channels, std::size_t frames, double rate);
 
+// The channels a call that consumes its input Track keeps: marked[c] true keeps channel c; every
+// other channel (and any index beyond marked's size) is emptied as soon as the call is done with
+// it, so its memory goes back to the heap for the output to take.
+struct KeptChannels {
+    std::vector<bool> marked;
+    bool keeps(std::size_t c) const { return c < marked.size() && marked[c]; }
+};
+
 }  // namespace warp

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "audio/onset.hpp"
-#include "warp/vector_clones.hpp"
+#include "warp/avx2_multiversion.hpp"
 
 namespace warp {
 
@@ -35,7 +35,7 @@ private:
 
 // The channels' mean, one pass per frame (the same additions in the same order as channel by
 // channel), with its float copy for the partition search and the join cost.
-WARP_VECTOR_CLONES void mono_mix(Scratch<double>& mono, Scratch<float>& mono_float, const Track& track) {
+WARP_AVX2_MULTIVERSION void mono_mix(Scratch<double>& mono, Scratch<float>& mono_float, const Track& track) {
     const std::size_t n = track.frames(), channels = track.channel_count();
     mono = Scratch<double>(n);
     mono_float = Scratch<float>(n);
@@ -63,7 +63,7 @@ WARP_VECTOR_CLONES void mono_mix(Scratch<double>& mono, Scratch<float>& mono_flo
 // Sum of p[i] * q[i] for i < n in eight independent partial sums of floats, a shape the
 // compiler turns into SIMD multiply-adds (the partition search and the join cost are mostly
 // this; float keeps 7 digits, far more than a similarity threshold needs).
-WARP_VECTOR_CLONES float dot(const float* p, const float* q, std::size_t n) {
+WARP_AVX2_MULTIVERSION float dot(const float* p, const float* q, std::size_t n) {
     float acc[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     std::size_t i = 0;
     for (; i + 8 <= n; i += 8)
@@ -76,7 +76,7 @@ WARP_VECTOR_CLONES float dot(const float* p, const float* q, std::size_t n) {
 // out[j] = dot(p, q + j, n) for j < 4 in one pass over p: each lag's eight partial sums are
 // dot's, added in the same order (the same bits), but p is loaded once for four lags (the
 // coarse period scan correlates one window with every lag in turn).
-WARP_VECTOR_CLONES void dot4(float* out, const float* p, const float* q, std::size_t n) {
+WARP_AVX2_MULTIVERSION void dot4(float* out, const float* p, const float* q, std::size_t n) {
     typedef float V8 __attribute__((vector_size(32)));
     V8 acc[4] = {};
     std::size_t i = 0;
@@ -398,8 +398,8 @@ PlannerParams audio_planner_params(const AudioAnalysisParams& params, double rat
 
 }  // namespace
 
-Analysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
-    Analysis result;
+AudioAnalysis analyse_audio(const Track& track, const AudioAnalysisParams& params) {
+    AudioAnalysis result;
     const std::size_t n = track.frames();
     if (n == 0) return result;
     if (params.fixed_window > 0) {

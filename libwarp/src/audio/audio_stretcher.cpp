@@ -89,7 +89,7 @@ struct AudioStretcher::Section {
                 return std::chrono::duration<double, std::milli>(b - a).count();
             };
             const auto t0 = clock::now();
-            const Analysis a = analyse_audio(input, params);
+            const AudioAnalysis a = analyse_audio(input, params);
             const auto t1 = clock::now();
             const Plan plan = plan_warp(a.partition, a.cost, *map, input.rate, out_frames, a.planner);
             const auto t2 = clock::now();

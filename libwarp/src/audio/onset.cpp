@@ -14,7 +14,7 @@
 
 #include "audio/onset_spectrum_lanes.hpp"
 #include "core/fft_lanes.hpp"
-#include "warp/vector_clones.hpp"
+#include "warp/avx2_multiversion.hpp"
 
 namespace warp {
 
@@ -47,8 +47,8 @@ private:
 
 }  // namespace
 
-WARP_VECTOR_CLONES void onset_window_frame(float* frame, const double* window, const double* x,
-                                           std::size_t n) {
+WARP_AVX2_MULTIVERSION void onset_window_frame(float* frame, const double* window, const double* x,
+                                               std::size_t n) {
     for (std::size_t i = 0; i < n; ++i) frame[i] = static_cast<float>(window[i] * x[i]);
 }
 

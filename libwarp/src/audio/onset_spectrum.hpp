@@ -7,7 +7,7 @@
 namespace warp {
 
 // frame[i] = window[i] * x[i] rounded to float, for i < n (onset.cpp; compiled for plain x86-64
-// and for AVX2, see warp/vector_clones.hpp).
+// and for AVX2, see warp/avx2_multiversion.hpp).
 void onset_window_frame(float* frame, const double* window, const double* x, std::size_t n);
 
 // power[t * bands + b] = the power of frame t (x[t * hop, t * hop + frame_length), Hann-

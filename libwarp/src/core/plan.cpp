@@ -9,7 +9,7 @@ namespace warp {
 
 std::size_t Plan::output_frames() const {
     std::size_t n = 0;
-    for (const Segment& s : windows) n += s.length;
+    for (const OutputWindow& s : windows) n += s.length;
     return n;
 }
 
@@ -31,7 +31,7 @@ std::string check_plan(const Plan& plan) {
     if (K > 0 && (plan.radii.front() != 0 || plan.radii.back() != 0))
         return "the outer radii of a plan must be 0";
     for (std::size_t k = 0; k < K; ++k) {
-        const Segment& s = plan.windows[k];
+        const OutputWindow& s = plan.windows[k];
         const std::string w = "output window " + std::to_string(k);
         if (s.length == 0) return w + " is empty";
         if (!(std::abs(s.offset) <= 0.5)) return w + ": its sub-sample offset is not within half a frame";

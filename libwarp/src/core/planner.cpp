@@ -88,8 +88,8 @@ std::size_t radius_at(const Partition& p, std::size_t input_frame, std::size_t f
 
 // Consecutive output windows that are neighbours in the input become one segment.
 void merge_contiguous(Plan& plan) {
-    std::vector<Segment> merged;
-    for (const Segment& s : plan.windows) {
+    std::vector<OutputWindow> merged;
+    for (const OutputWindow& s : plan.windows) {
         if (!merged.empty() && merged.back().in_begin + merged.back().length == s.in_begin)
             merged.back().length += s.length;
         else
@@ -124,8 +124,8 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, b
     for (std::size_t r : p.radii) typical = std::max(typical, r);
     plan.radii.assign(K + 1, 0);
     for (std::size_t k = 1; k < K; ++k) {
-        const Segment& a = plan.windows[k - 1];
-        const Segment& b = plan.windows[k];
+        const OutputWindow& a = plan.windows[k - 1];
+        const OutputWindow& b = plan.windows[k];
         const std::size_t a_end = a.in_begin + a.length;
         std::size_t r = jump_radius > 0
                             ? jump_radius
@@ -217,8 +217,8 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
     const long reach = static_cast<long>(params.subsample_reach);
     long drift = 0;  // how far window k-1 was moved from the planner's place
     for (std::size_t k = 1; k < plan.windows.size(); ++k) {
-        Segment& s = plan.windows[k];
-        const Segment& prev = plan.windows[k - 1];
+        OutputWindow& s = plan.windows[k];
+        const OutputWindow& prev = plan.windows[k - 1];
         const std::size_t rmax = plan.radii[k];
         const std::size_t from = prev.in_begin + prev.length;
         s.offset = 0.0;
@@ -285,8 +285,8 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
     const std::size_t C = static_cast<std::size_t>(2 * W + 1);
     std::vector<double> landing_costs(K * C);
     parallel_for(K, K >= 64 ? params.threads : 1, [&](std::size_t i, std::size_t) {
-        const Segment& prev = plan.windows[ks[i] - 1];
-        const Segment& s = plan.windows[ks[i]];
+        const OutputWindow& prev = plan.windows[ks[i] - 1];
+        const OutputWindow& s = plan.windows[ks[i]];
         const std::size_t from = prev.in_begin + prev.length;
         // The landings a move may make: the window starts d frames earlier (begin = in_begin - d)
         // and ends where it did, so it must start at or after frame 0 and keep 2 frames, and
@@ -326,7 +326,7 @@ long choose_shifts(Plan& plan, const std::vector<std::size_t>& ks, long delta, c
     long sum = delta;
     for (std::size_t i = K; i-- > 0;) {
         const long d = choice[i * static_cast<std::size_t>(width) + static_cast<std::size_t>(sum - lo)];
-        Segment& s = plan.windows[ks[i]];
+        OutputWindow& s = plan.windows[ks[i]];
         s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - d);
         s.length = static_cast<std::size_t>(static_cast<long>(s.length) + d);
         out += static_cast<double>(d);
@@ -349,7 +349,7 @@ void land_on_target(Plan& plan, std::size_t span_begin, long delta, const Planne
     }
     // Moves window k's start by up to `want` (sign of delta) within its share; returns the move.
     auto move = [&](std::size_t k, long want) {
-        Segment& s = plan.windows[k];
+        OutputWindow& s = plan.windows[k];
         const long limit =
             std::max(1L, static_cast<long>(params.max_residual_share * static_cast<double>(s.length)));
         long d = std::clamp(want, -limit, limit);
@@ -554,8 +554,8 @@ long shift_by_periods(Plan& plan, const std::vector<std::size_t>& jumps, long re
         std::size_t best = plan.windows.size();
         double best_change = INFINITY;
         for (std::size_t k : jumps) {
-            const Segment& s = plan.windows[k];
-            const Segment& prev = plan.windows[k - 1];
+            const OutputWindow& s = plan.windows[k];
+            const OutputWindow& prev = plan.windows[k - 1];
             const long limit = std::max(
                 1L, static_cast<long>(params.max_residual_share *
                                       static_cast<double>(input.length(window_of(input, s.in_begin)))));
@@ -575,7 +575,7 @@ long shift_by_periods(Plan& plan, const std::vector<std::size_t>& jumps, long re
             }
         }
         if (best == plan.windows.size()) break;
-        Segment& s = plan.windows[best];
+        OutputWindow& s = plan.windows[best];
         s.in_begin = static_cast<std::size_t>(static_cast<long>(s.in_begin) - step);
         s.length = static_cast<std::size_t>(static_cast<long>(s.length) + step);
         residual -= step;
@@ -592,7 +592,7 @@ long spread_over_jumps(Plan& plan, const std::vector<std::size_t>& jumps, long r
                                               static_cast<long>(jumps.size());
     for (std::size_t k : jumps) {
         if (residual == 0) break;
-        Segment& s = plan.windows[k];
+        OutputWindow& s = plan.windows[k];
         const long limit = static_cast<long>(params.max_residual_share * static_cast<double>(s.length));
         long delta = std::clamp(residual, -std::min(per_jump, limit), std::min(per_jump, limit));
         // Lengthen by starting earlier (never before the input or before the previous
@@ -622,12 +622,12 @@ void split_for_residual(Plan& plan, long residual, const Partition& input,
         }
         // Split output window best_k-1 (or the only window) at a point x in the input.
         std::size_t k = plan.windows.size() == 1 ? 0 : best_k - 1;
-        Segment& s = plan.windows[k];
+        OutputWindow& s = plan.windows[k];
         if (residual > 0) {
             const std::size_t d = std::min<std::size_t>(static_cast<std::size_t>(residual), s.length / 2 + 1);
             const std::size_t x = s.in_begin + s.length - (s.length - d) / 2;  // jump back by d at x
-            Segment first{s.in_begin, x - s.in_begin};
-            Segment second{x - d, s.in_begin + s.length - (x - d)};
+            OutputWindow first{s.in_begin, x - s.in_begin};
+            OutputWindow second{x - d, s.in_begin + s.length - (x - d)};
             plan.windows[k] = first;
             plan.windows.insert(plan.windows.begin() + static_cast<long>(k) + 1, second);
             residual -= static_cast<long>(d);
@@ -636,12 +636,12 @@ void split_for_residual(Plan& plan, long residual, const Partition& input,
             std::size_t longest = 0;
             for (std::size_t i = 0; i < plan.windows.size(); ++i)
                 if (plan.windows[i].length > plan.windows[longest].length) longest = i;
-            Segment& w = plan.windows[longest];
+            OutputWindow& w = plan.windows[longest];
             if (w.length < 3) throw Error("the output is too short for the input's windows");
             const std::size_t d = std::min<std::size_t>(static_cast<std::size_t>(-residual), w.length - 2);
             const std::size_t x = w.in_begin + (w.length - d) / 2;
-            Segment first{w.in_begin, x - w.in_begin};
-            Segment second{x + d, w.in_begin + w.length - (x + d)};
+            OutputWindow first{w.in_begin, x - w.in_begin};
+            OutputWindow second{x + d, w.in_begin + w.length - (x + d)};
             w = first;
             plan.windows.insert(plan.windows.begin() + static_cast<long>(longest) + 1, second);
             residual += static_cast<long>(d);
@@ -698,7 +698,7 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         // ends the input). Protected windows inside may move with the drift (at most
         // subsample_reach frames, an onset by a millisecond or so).
         align_subsample(plan, params, [&](std::size_t k) {
-            const Segment& s = plan.windows[k];
+            const OutputWindow& s = plan.windows[k];
             return window_cost[window_of(input, s.in_begin)] < params.free_shift_cost &&
                    s.in_begin + s.length < N;
         });

@@ -10,8 +10,8 @@
 
 #include "core/dct4.hpp"
 #include "core/parallel_for.hpp"
+#include "warp/avx2_multiversion.hpp"
 #include "warp/lct.hpp"
-#include "warp/vector_clones.hpp"
 
 namespace warp {
 
@@ -71,7 +71,7 @@ FractionalTaps fractional_taps(double offset) {
 // float: each output's taps summed in tap order, as a tap-by-tap pass over the whole window
 // would (the same bits), but eight outputs at a time held in a register across all the taps,
 // so the window is not loaded and stored again for every tap.
-WARP_VECTOR_CLONES void fir_taps(float* a, const float* src, const float* h, std::size_t count) {
+WARP_AVX2_MULTIVERSION void fir_taps(float* a, const float* src, const float* h, std::size_t count) {
     typedef float V8 __attribute__((vector_size(32)));
     std::size_t i = 0;
     for (; i + 8 <= count; i += 8) {
@@ -129,7 +129,7 @@ void read_shifted(std::vector<T>& y, std::vector<float>& padded, const float* x,
 template <class T>
 class WindowSource {
 public:
-    void set(const float* x, std::size_t n, const Segment& s, std::size_t radius_left,
+    void set(const float* x, std::size_t n, const OutputWindow& s, std::size_t radius_left,
              std::size_t radius_right, const FractionalTaps& taps) {
         if (s.offset == 0.0) {
             begin_ = nullptr;
@@ -162,7 +162,7 @@ struct PlanTables {
 
 PlanTables plan_tables(const Plan& plan, BellCache& bells) {
     PlanTables t;
-    for (const Segment& s : plan.windows) t.any_offset |= s.offset != 0.0;
+    for (const OutputWindow& s : plan.windows) t.any_offset |= s.offset != 0.0;
     t.taps.resize(t.any_offset ? plan.windows.size() : 0);
     for (std::size_t k = 0; k < t.taps.size(); ++k)
         if (plan.windows[k].offset != 0.0) t.taps[k] = fractional_taps(plan.windows[k].offset);
@@ -183,12 +183,13 @@ void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const P
                   const PlanTables& t) {
     yc.reserve(plan.output_frames());
     if (!t.any_offset) {
-        for (const Segment& s : plan.windows) yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
+        for (const OutputWindow& s : plan.windows)
+            yc.insert(yc.end(), x + s.in_begin, x + s.in_begin + s.length);
         float* y = yc.data();
         std::size_t pos = 0;
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
             if (t.join_bell[k]) {
-                const Segment& prev = plan.windows[k - 1];
+                const OutputWindow& prev = plan.windows[k - 1];
                 join_at_jump(y, pos, x + prev.in_begin + prev.length, x + plan.windows[k].in_begin,
                              *t.join_bell[k]);
             }
@@ -202,7 +203,7 @@ void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const P
     WindowSource<float> sources[2];
     std::size_t pos = 0;
     for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-        const Segment& s = plan.windows[k];
+        const OutputWindow& s = plan.windows[k];
         WindowSource<float>& src = sources[k % 2];
         src.set(x, n, s, plan.radii[k], plan.radii[k + 1], t.taps[k]);
         yc.insert(yc.end(), src.at(0), src.at(static_cast<std::ptrdiff_t>(s.length)));
@@ -220,7 +221,7 @@ void warp_channel(std::vector<float>& yc, const float* x, std::size_t n, const P
 // release: when not null, input channels it does not keep are emptied (their memory returned
 // to the heap) as soon as their output is made.
 Track apply_plan_on_threads(const Track& input, const Plan& plan, BellCache& bells, unsigned threads,
-                            Track* release = nullptr, const std::vector<bool>* keep = nullptr) {
+                            Track* release = nullptr, const KeptChannels* kept = nullptr) {
     assert(check_plan(plan).empty());
     assert(input.frames() == plan.input_frames);
     Track out;
@@ -230,7 +231,7 @@ Track apply_plan_on_threads(const Track& input, const Plan& plan, BellCache& bel
     const PlanTables tables = plan_tables(plan, bells);
     parallel_for(input.channel_count(), threads, [&](std::size_t c, std::size_t) {
         warp_channel(out.channels[c], input.channels[c].data(), n, plan, tables);
-        if (release && !(c < keep->size() && (*keep)[c])) std::vector<float>().swap(release->channels[c]);
+        if (release && !kept->keeps(c)) std::vector<float>().swap(release->channels[c]);
     });
     return out;
 }
@@ -251,10 +252,10 @@ Track apply_plan(const Track& input, const Plan& plan, BellCache& bells) {
     return apply_plan_on_threads(input, plan, bells, 1);
 }
 
-Track apply_plan_releasing_input(Track& input, const Plan& plan, BellShape shape, unsigned threads,
-                                 const std::vector<bool>& keep) {
+Track apply_plan(Track& input, const Plan& plan, BellShape shape, unsigned threads,
+                 const KeptChannels& kept) {
     BellCache bells(shape);
-    return apply_plan_on_threads(input, plan, bells, threads, &input, &keep);
+    return apply_plan_on_threads(input, plan, bells, threads, &input, &kept);
 }
 
 Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShape shape) {
@@ -264,7 +265,7 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
     Dct4Cache dcts;
     Partition out_partition;
     out_partition.bounds.push_back(0);
-    for (const Segment& s : plan.windows)
+    for (const OutputWindow& s : plan.windows)
         out_partition.bounds.push_back(out_partition.bounds.back() + s.length);
     out_partition.radii = plan.radii;
 
@@ -274,7 +275,7 @@ Track apply_plan_via_coefficients(const Track& input, const Plan& plan, BellShap
         std::copy(input.channels[c].begin(), input.channels[c].end(), x.begin());
         std::size_t pos = 0;
         for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-            const Segment& s = plan.windows[k];
+            const OutputWindow& s = plan.windows[k];
             folded.resize(s.length);
             coefficients.resize(s.length);
             // Each selected window gets the bells of the output bounds it sits between, so

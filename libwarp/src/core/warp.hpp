@@ -16,14 +16,13 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape, unsigned
 // The same with the caller's bell tables (of bells.shape()), kept from one call to the next: a
 // stream of sections needs the same few dozen fold radii again and again.
 Track apply_plan(const Track& input, const Plan& plan, BellCache& bells);
-// The same on `threads` threads, releasing each input channel that `keep` does not mark (an
-// index beyond keep's size is not marked) as soon as its output is made: released channels are
+// The same on `threads` threads, consuming the input: each channel that `kept` does not keep is
+// emptied as soon as its output is made: released channels are
 // left empty and their memory goes back to the heap, where the output's next channels take it.
 // A long motion's output then reuses the input's memory instead of fresh pages, which the
 // kernel must zero first (on the VMs measured, 0.6 ms a MB in 4 KiB pages, 0.1-3 in huge
 // pages). The same output.
-Track apply_plan_releasing_input(Track& input, const Plan& plan, BellShape shape, unsigned threads,
-                                 const std::vector<bool>& keep);
+Track apply_plan(Track& input, const Plan& plan, BellShape shape, unsigned threads, const KeptChannels& kept);
 
 // The reference path: the LCT image of the selected windows (fold, DCT-IV), then the inverse
 // (DCT-IV, unfold). Agrees with apply_plan to rounding; used by tests and wherever the image

@@ -75,7 +75,7 @@ void plan_sources(std::vector<std::size_t>& source, std::vector<char>& repeated,
     if (plan.input_frames == 0) return;
     std::vector<char> seen(plan.input_frames, 0);
     std::size_t u = 0;
-    for (const Segment& s : plan.windows) {
+    for (const OutputWindow& s : plan.windows) {
         for (std::size_t i = 0; i < s.length && u < output_frames; ++i, ++u) {
             const std::size_t f = std::min(s.in_begin + i, plan.input_frames - 1);
             source[u] = f;
@@ -113,9 +113,9 @@ TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Tr
     for (std::size_t u = 0; u < n; ++u) marks[u] = repeated[u] ? 1.0 : 0.0;
     std::size_t at = 0;
     for (std::size_t k = 0; k < plan.windows.size(); ++k) {
-        const Segment& s = plan.windows[k];
+        const OutputWindow& s = plan.windows[k];
         if (k > 0) {
-            const Segment& p = plan.windows[k - 1];
+            const OutputWindow& p = plan.windows[k - 1];
             if (s.in_begin > p.in_begin + p.length) {
                 const std::size_t a = at >= window / 2 ? at - window / 2 : 0,
                                   e = std::min(n, at + window / 2);

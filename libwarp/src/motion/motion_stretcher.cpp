@@ -143,10 +143,10 @@ WarpedCurves MotionStretcher::Impl::warp_curves(const MotionAnalysis& analysis, 
     }
     // The input's curves are released as the output is made, which reuses their memory; only its
     // turning rate is read again (the turn kept, the report).
-    std::vector<bool> keep(curves.layout.curves.size());
-    for (std::size_t c = 0; c < keep.size(); ++c)
-        keep[c] = curves.layout.curves[c].kind == CurveKind::RootTurn;
-    MotionWarp mw = warp_motion_releasing_input(curves.track, keep, analysis, map, output_frames, p);
+    KeptChannels turn{std::vector<bool>(curves.layout.curves.size())};
+    for (std::size_t c = 0; c < turn.marked.size(); ++c)
+        turn.marked[c] = curves.layout.curves[c].kind == CurveKind::RootTurn;
+    MotionWarp mw = warp_motion(curves.track, turn, analysis, map, output_frames, p);
     w.curves = std::move(mw.curves);  // not a copy: 150 MB for a long clip
     w.jumps = mw.plans.front().jump_count();
     w.output_windows = mw.plans.front().windows.size();

@@ -187,7 +187,7 @@ TimeMap continued_map(const TimeMap& map, double rate, std::size_t frames) {
 // the continued clip, not one check_plan would accept on the clip alone).
 Plan clip_plan(Plan plan, std::size_t continued, std::size_t n, std::size_t output_frames) {
     plan.input_frames = n;
-    for (Segment& s : plan.windows) s.in_begin = s.in_begin >= continued ? s.in_begin - continued : 0;
+    for (OutputWindow& s : plan.windows) s.in_begin = s.in_begin >= continued ? s.in_begin - continued : 0;
     if (plan.windows.empty()) return plan;
     plan.windows.front().length -= continued;
     plan.windows.back().length -= continued;
@@ -515,11 +515,11 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
 
 namespace {
 
-// release: when not null (it is `curves` itself), the shared plan's output is made releasing the
-// channels `keep` does not mark; only a Shared, not continued, warp reads nothing after that.
-MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
-                                 std::size_t output_frames, const MotionPlanParams& params, Track* release,
-                                 const std::vector<bool>* keep) {
+// release: when not null (it is `curves` itself), the shared plan's output is made emptying the
+// channels `kept` does not keep; only a Shared, not continued, warp reads nothing after that.
+MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
+                            std::size_t output_frames, const MotionPlanParams& params, Track* release,
+                            const KeptChannels* kept) {
     MotionWarp w;
     if (analysis.continued > 0) {
         // The plan of the continued clip; its edge windows hold the continuation, cut off again.
@@ -558,9 +558,8 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
                                   analysis.window, params);
         return plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     }();
-    w.curves = release
-                   ? apply_plan_releasing_input(*release, shared, BellShape::Smooth, params.threads, *keep)
-                   : apply_plan(curves, shared, BellShape::Smooth, params.threads);
+    w.curves = release ? apply_plan(*release, shared, BellShape::Smooth, params.threads, *kept)
+                       : apply_plan(curves, shared, BellShape::Smooth, params.threads);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);
     if (params.phase == GroupPhase::Shared) return w;
@@ -592,15 +591,14 @@ MotionWarp warp_motion_releasing(const Track& curves, const MotionAnalysis& anal
 
 MotionWarp warp_motion(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
                        std::size_t output_frames, const MotionPlanParams& params) {
-    return warp_motion_releasing(curves, analysis, map, output_frames, params, nullptr, nullptr);
+    return warp_motion_into(curves, analysis, map, output_frames, params, nullptr, nullptr);
 }
 
-MotionWarp warp_motion_releasing_input(Track& curves, const std::vector<bool>& keep,
-                                       const MotionAnalysis& analysis, const TimeMap& map,
-                                       std::size_t output_frames, const MotionPlanParams& params) {
+MotionWarp warp_motion(Track& curves, const KeptChannels& kept, const MotionAnalysis& analysis,
+                       const TimeMap& map, std::size_t output_frames, const MotionPlanParams& params) {
     const bool releases = analysis.continued == 0 && params.phase == GroupPhase::Shared;
-    return warp_motion_releasing(curves, analysis, map, output_frames, params, releases ? &curves : nullptr,
-                                 &keep);
+    return warp_motion_into(curves, analysis, map, output_frames, params, releases ? &curves : nullptr,
+                            &kept);
 }
 
 Track resample_motion(const Track& curves, const TimeMap& map, std::size_t output_frames,
@@ -708,30 +706,30 @@ WrapChoice best_wrap(const WrapSearch& w, double cycle_frames, std::size_t cycle
 }
 
 // The loop's windows: its distinct cycles, of nearly equal length, `cycles` of them in turn.
-std::vector<Segment> loop_windows(const WrapChoice& best, std::size_t cycles) {
+std::vector<OutputWindow> loop_windows(const WrapChoice& best, std::size_t cycles) {
     const std::size_t d = best.distinct;
-    std::vector<Segment> distinct_windows;
+    std::vector<OutputWindow> distinct_windows;
     std::size_t at = best.begin;
     for (std::size_t k = 0; k < d; ++k) {
         const std::size_t end = best.begin + (best.total * (k + 1) + d / 2) / d;
         distinct_windows.push_back({at, end - at});
         at = end;
     }
-    std::vector<Segment> loop;
+    std::vector<OutputWindow> loop;
     for (std::size_t k = 0; k < cycles; ++k) loop.push_back(distinct_windows[k % d]);
     return loop;
 }
 
 // Unfold [last, all cycles, first]: the wrap joint then occurs at both ends, folded the same
 // way, so the middle part is exactly periodic.
-Plan unfolded_loop_plan(const std::vector<Segment>& loop, std::size_t input_frames, std::size_t radius) {
+Plan unfolded_loop_plan(const std::vector<OutputWindow>& loop, std::size_t input_frames, std::size_t radius) {
     Plan plan;
     plan.input_frames = input_frames;
     plan.windows.push_back(loop.back());
     plan.windows.insert(plan.windows.end(), loop.begin(), loop.end());
     plan.windows.push_back(loop.front());
     std::size_t shortest = input_frames;
-    for (const Segment& sgm : loop) shortest = std::min(shortest, sgm.length);
+    for (const OutputWindow& sgm : loop) shortest = std::min(shortest, sgm.length);
     const std::size_t r = std::min(radius, shortest / 2);
     plan.radii.assign(plan.windows.size() + 1, r);
     plan.radii.front() = plan.radii.back() = 0;
@@ -766,9 +764,9 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     best.seam_mismatch = wrap.mismatch;
     best.begin = wrap.begin;
     best.distinct = wrap.distinct;
-    const std::vector<Segment> loop = loop_windows(wrap, cycles);
+    const std::vector<OutputWindow> loop = loop_windows(wrap, cycles);
     std::size_t loop_frames = 0;
-    for (const Segment& sgm : loop) loop_frames += sgm.length;
+    for (const OutputWindow& sgm : loop) loop_frames += sgm.length;
     best.plan = unfolded_loop_plan(loop, m, wrap.radius);
     best.curves = middle_frames(apply_plan(source, best.plan, BellShape::Smooth, params.threads),
                                 loop.back().length, loop_frames);
@@ -777,7 +775,7 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     best.cycles = cycles;
     if (e > 0) {
         best.plan.input_frames = n;
-        for (Segment& sgm : best.plan.windows) sgm.in_begin -= e;
+        for (OutputWindow& sgm : best.plan.windows) sgm.in_begin -= e;
     }
     return best;
 }

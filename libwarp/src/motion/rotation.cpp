@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "warp/vector_clones.hpp"
+#include "warp/avx2_multiversion.hpp"
 
 #include "motion/trig_kernels.hpp"
 
@@ -19,7 +19,7 @@ constexpr std::size_t kBlock = 256;
 // The curve forms (TFWARP_CURVE_FORM) also as AVX2 code, chosen at load time where the
 // processor has it: four doubles a vector instead of SSE2's two. The same operations in the
 // same order (no FMA), so the same results either way.
-#define TFWARP_CURVE_FORM WARP_VECTOR_CLONES
+#define TFWARP_CURVE_FORM WARP_AVX2_MULTIVERSION
 
 int axis_of(char c) { return c - 'X'; }
 
@@ -391,7 +391,7 @@ TFWARP_KERNEL void euler_block_to_quats(QuatBlock& q, const float* a0, const flo
     int beyond = 0;
     for (std::size_t t = 0; t < m; ++t) {
         euler_to_quat_renamed(q.w[t], qi[t], qj[t], qk[t], a0[t], a1[t], a2[t], o.s);
-        beyond |= beyond_kernel(a0[t]) | beyond_kernel(a1[t]) | beyond_kernel(a2[t]);
+        beyond |= int(beyond_kernel(a0[t])) | int(beyond_kernel(a1[t])) | int(beyond_kernel(a2[t]));
     }
     if (beyond)
         for (std::size_t t = 0; t < m; ++t)

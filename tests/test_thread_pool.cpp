@@ -42,14 +42,17 @@ TEST_CASE("submit hands back the task's result and its exception", "[thread_pool
     warp::ThreadPool pool(2);
     CHECK(pool.size() == 2);
     std::atomic<int> sum{0};
+    std::atomic<unsigned> most_worker{0};  // Catch's checks are for this thread only
     std::vector<std::future<void>> done;
     for (int k = 1; k <= 50; ++k)
-        done.push_back(pool.submit([&sum, k](unsigned worker) {
-            CHECK(worker < 2);
+        done.push_back(pool.submit([&sum, &most_worker, k](unsigned worker) {
+            unsigned seen = most_worker.load();
+            while (worker > seen && !most_worker.compare_exchange_weak(seen, worker)) {}
             sum += k;
         }));
     for (auto& f : done) f.get();
     CHECK(sum == 1275);
+    CHECK(most_worker < 2);
     auto failing = pool.submit([](unsigned) { throw std::logic_error("task failed"); });
     CHECK_THROWS_WITH(failing.get(), "task failed");
 }

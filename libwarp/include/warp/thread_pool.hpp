@@ -102,8 +102,12 @@ void ThreadPool::parallel_for(std::size_t count, const Fn& fn) {
         std::unique_lock<std::mutex> lock(loop->mutex);
         loop->all_done.wait(lock, [&] { return loop->finished == count; });
     }
-    for (const std::exception_ptr& e : loop->errors)
-        if (e) std::rethrow_exception(e);
+    std::exception_ptr first;
+    for (std::exception_ptr& e : loop->errors)
+        if (e && !first) first = std::move(e);
+    // The errors go here, not with `loop` on whichever thread lets go of it last.
+    loop->errors.clear();
+    if (first) std::rethrow_exception(first);
 }
 
 // fn(i, w) for i in [0, count) on up to `threads` threads (this one and a pool made for the

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 
 #include <fast_float/fast_float.h>
@@ -116,17 +117,20 @@ char* write_fixed(char* out, float v, int decimals) {
         return out + 1;
     }
     if (std::signbit(v)) *out++ = '-';
-    const fmt::format_int digits(units);
-    const char* const d = digits.data();
-    const int n = static_cast<int>(digits.size());
+    // The digits where the text goes, then the point put in (or "0.0..." before them).
+    char* end = fmt::format_to(out, FMT_COMPILE("{}"), units);
+    const int n = static_cast<int>(end - out);
     if (n > decimals) {
-        out = std::copy(d, d + n - decimals, out);
-        *out++ = '.';
-        out = std::copy(d + n - decimals, d + n, out);
+        std::memmove(end - decimals + 1, end - decimals, static_cast<std::size_t>(decimals));
+        end[-decimals] = '.';
+        out = end + 1;
     } else {
-        *out++ = '0';
-        *out++ = '.';
-        out = std::copy(d, d + n, std::fill_n(out, decimals - n, '0'));
+        const int shift = 2 + decimals - n;
+        std::memmove(out + shift, out, static_cast<std::size_t>(n));
+        out[0] = '0';
+        out[1] = '.';
+        std::fill_n(out + 2, decimals - n, '0');
+        out += shift + n;
     }
     while (out[-1] == '0') --out;
     return out[-1] == '.' ? out - 1 : out;

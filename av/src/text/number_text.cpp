@@ -159,7 +159,16 @@ double shortest_decimal_value(float v) {
 const char* parse_number(const char* first, const char* last, double& value, int& decimals) {
     const auto r = fast_float::from_chars(first, last, value);
     if (r.ec != std::errc()) return nullptr;
-    decimals = printed_decimals(first, r.ptr);
+    // The digits at the end: after a point they are the decimals, after nothing or a sign the
+    // number is whole; an exponent (or "inf") is for printed_decimals.
+    const char* digits = r.ptr;
+    while (digits != first && static_cast<unsigned>(digits[-1] - '0') < 10) --digits;
+    if (digits != first && digits[-1] == '.')
+        decimals = static_cast<int>(r.ptr - digits);
+    else if (digits == first || (digits - 1 == first && *first == '-'))
+        decimals = 0;
+    else
+        decimals = printed_decimals(first, r.ptr);
     return r.ptr;
 }
 

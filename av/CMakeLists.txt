@@ -1,8 +1,8 @@
 # av: file formats and media, one folder per kind. The core (libsndfile, BVH/CSV text, files)
 # is linked into tfwarp; media/ (FFmpeg: decoding containers, MP4 writing) and draw/ (cairo:
 # preview frames, plots) are the media plugin libtfwarp_media.so, which tfwarp dlopen()s on
-# first use (av/media_plugin.hpp): loading FFmpeg and cairo's 136 libraries costs every run
-# ~30 ms of CPU.
+# first use (av/media_plugin.hpp): loading FFmpeg and cairo's libraries would cost every run
+# CPU time that only those commands need.
 set(AV_AUDIO_SOURCES
   src/audio/audio_file.cpp
   src/audio/audio_input.cpp

@@ -1,7 +1,7 @@
 #pragma once
 // Heap memory made ready for big buffers: grown once, marked for transparent huge pages and kept
 // after it is freed, so the buffers allocated later fault in 2 MiB at a time (not 4 KiB, each
-// fault about 6 us on this project's virtual machine) and reuse what earlier stages freed.
+// fault a costly trap on a virtual machine) and reuse what earlier stages freed.
 #include <cstddef>
 #include <cstdint>
 

@@ -33,8 +33,8 @@ int print_error(std::string message) {
 int main(int argc, char** argv) {
 #ifdef __GLIBC__
     // Every audio section allocates and frees buffers of a few MB; left to its defaults glibc
-    // hands them back to the kernel and faults them in again for the next section (25,800 page
-    // faults for a 60 s stretch). Keeping them costs a few MB and saves about a sixth of the CPU.
+    // hands them back to the kernel and faults them in again for the next section. Keeping them
+    // costs a few MB and saves a good part of the CPU (bench/RESULTS.md, the speed profile).
     mallopt(M_MMAP_THRESHOLD, 64 << 20);
     mallopt(M_TRIM_THRESHOLD, 256 << 20);
     tfwarp::reserve_heap_with_huge_pages(std::size_t{48} << 20);

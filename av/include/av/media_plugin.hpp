@@ -1,6 +1,6 @@
 #pragma once
 // FFmpeg and cairo live in a plugin (libtfwarp_media.so) loaded on first use: linked into
-// tfwarp they cost every run ~30 ms of CPU and ~30 MiB to load 136 libraries, although only
+// tfwarp they would cost every run the time and memory of loading over a hundred libraries, although only
 // MP4/MKV/MP3 input, `preview` and `plot` need them. media_plugin() dlopen()s it once and
 // hands out this table; the plugin's av::Error exceptions reach the caller as av::Error (one
 // libstdc++, type_info compared by name).

@@ -86,7 +86,7 @@ template <std::size_t Stride, typename T>
 // out[f * channels + c] = in[c][f] quantised, for f < n; returns how many samples were clamped
 // or NaN. A block that stays within 0.99 of full scale cannot clamp and takes the plain loop.
 // Stereo goes frame by frame, both channels in one loop, so the stores are contiguous (channel
-// by channel they were single-lane stores two ints apart, 1.4x slower).
+// by channel they would be single-lane stores two ints apart, which is slower).
 template <typename T>
 [[gnu::always_inline]] inline std::size_t quantise_interleaved(T* out, const float* const* in,
                                                                std::size_t channels, std::size_t n,

@@ -17,11 +17,9 @@ Track apply_plan(const Track& input, const Plan& plan, BellShape shape, unsigned
 // stream of sections needs the same few dozen fold radii again and again.
 Track apply_plan(const Track& input, const Plan& plan, BellCache& bells);
 // The same on `threads` threads, consuming the input: each channel that `kept` does not keep is
-// emptied as soon as its output is made: released channels are
-// left empty and their memory goes back to the heap, where the output's next channels take it.
-// A long motion's output then reuses the input's memory instead of fresh pages, which the
-// kernel must zero first (on the VMs measured, 0.6 ms a MB in 4 KiB pages, 0.1-3 in huge
-// pages). The same output.
+// emptied as soon as its output is made, and its memory goes back to the heap, where the
+// output's next channels take it. A long motion's output then reuses the input's memory instead
+// of fresh pages, which the kernel must zero first. The same output.
 Track apply_plan(Track& input, const Plan& plan, BellShape shape, unsigned threads, const KeptChannels& kept);
 
 // The reference path: the LCT image of the selected windows (fold, DCT-IV), then the inverse

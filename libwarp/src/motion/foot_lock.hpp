@@ -18,10 +18,10 @@
 //
 // Why twice: a captured ankle rolls from heel to toe, so a planted one still moves (the Bandai
 // walks' by 0.6-1.1 cm a frame), and a correction at a landing, where the leg decelerates
-// hardest, adds to the frame's angular-velocity jump: holding also the Bandai folds that slide
-// 1.1-2x the input's lifted their share of frames over the input's 99th percentile jump from
-// 1.2-2.1 % to 2.4-3.3 % (bench/motion.py). Held from 2x (bvhpython's folds slide 4-9x, a few
-// Bandai ones 3x), one frame of bandai2 x2 goes over (1.04x the p99).
+// hardest, adds to the frame's angular-velocity jump: holding also the folds that slide a little
+// more than the input's roughly doubled their share of frames over the input's 99th percentile
+// jump (bench/motion.py, bench/RESULTS.md). Held from 2x, the folds that slide several times the
+// input's are mended and the seams stay within the input's range.
 //
 // In-place motion (RootMode::InPlace) walks on a treadmill: a planted foot moves back at the
 // walking speed, so the path is measured against the ground's velocity (the median step of the

@@ -380,9 +380,8 @@ Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout
 // The columns are made in the curves' own buffers where they can be: a plain curve is its
 // column, a joint's three rotation-vector curves become its three angle columns (each block
 // read whole before its angles are written, see rotation.hpp), so a long output is not laid
-// into fresh memory a second time (100k-frame x 60-joint BVH x2: 146 MB of page faults and
-// fill saved). Only the columns no curve holds (the travel joint's ground plane, columns
-// without curves) are new.
+// into fresh memory a second time (its page faults and fill are saved). Only the columns no curve holds (the
+// travel joint's ground plane, columns without curves) are new.
 Track curves_to_motion(const SkeletonChannels& skeleton, const MotionCurveLayout& L, Track&& curves) {
     if (curves.channel_count() != L.curves.size()) throw Error("the curves do not match their layout");
     // Read before the plain curves move out (frames() reads the first channel).

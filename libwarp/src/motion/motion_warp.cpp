@@ -549,9 +549,8 @@ MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis,
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
     }
     const std::vector<double> spread = spreads_of(curves, analysis);
-    // The planner's pose distance (a scaled copy of the curves: 73 MB for 100k frames x 60
-    // joints) is gone before the output is made, which then reuses its memory instead of
-    // fresh pages the kernel must zero.
+    // The planner's pose distance (a scaled copy of the curves) is gone before the output is made, which then
+    // reuses its memory instead of fresh pages the kernel must zero.
     const Plan shared = [&] {
         const PlannerParams planner =
             motion_planner_params(curves, all_channels(curves, analysis.groups), spread, analysis.partition,

@@ -103,10 +103,11 @@ char* write_shortest(char* out, double v) { return write_shortest_text(out, v); 
 char* write_fixed(char* out, float v, int decimals) {
     const double a = std::fabs(static_cast<double>(v));
     if (!(a < 4294967296.0)) return write_shortest(out, v);
-    // fmt's own fixed notation ("{:.5f}") costs ten times this. The product is exact (24 bits of
-    // the float times 10^decimals, at most 19 bits besides its power of two), so rounding it
-    // to an integer rounds the value as printf does: adding and taking away 2^52 rounds to
-    // nearest, ties to even, below 2^52; above it every double is a whole number.
+    // An integer for fmt to write, not fmt's own fixed notation ("{:.5f}"), which is far
+    // slower. The product is exact (24 bits of the float times 10^decimals, at most 19 bits
+    // besides its power of two), so rounding it to an integer rounds the value as printf does:
+    // adding and taking away 2^52 rounds to nearest, ties to even, below 2^52; above it every
+    // double is a whole number.
     static constexpr double kPow10[kMaxFixedDecimals + 1] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8};
     constexpr double k2To52 = 4503599627370496.0;
     const double scaled = a * kPow10[decimals];

@@ -1,7 +1,8 @@
 // fmt's shortest text ("{}") has the digits std::to_chars has but its own layout: fixed
 // notation from 1e-4 up to 1e16 whatever the length, and a whole number's digits padded with
-// zeros. Here fmt's text is taken as it is where the two layouts agree (almost every motion
-// value) and laid out again where they do not.
+// zeros. So the shortest digits are taken from fmt's Dragonbox itself
+// (fmt::detail::dragonbox::to_decimal, exported by libfmt; format_to's layer around it costs
+// more than the digits) and laid out here as std::to_chars lays them out.
 #include "text/number_text.hpp"
 
 #include <algorithm>
@@ -32,12 +33,10 @@ int exponent_chars(int n, int first) {
 
 // The n digits at `digits` as d.ddde±XX at `out`; returns the end.
 char* write_exponent_form(char* out, const char* digits, int n, int first) {
-    char mantissa[24] = {};  // `digits` may lie where the text goes
-    std::copy(digits, digits + n, mantissa);
-    *out++ = mantissa[0];
+    *out++ = digits[0];
     if (n > 1) {
         *out++ = '.';
-        out = std::copy(mantissa + 1, mantissa + n, out);
+        out = std::copy(digits + 1, digits + n, out);
     }
     *out++ = 'e';
     *out++ = first < 0 ? '-' : '+';
@@ -50,49 +49,33 @@ char* write_whole(char* out, T v) {
     return fmt::format_to(out, FMT_COMPILE("{:.0f}"), v);
 }
 
-// fmt's exponent text at out .. end (digits at `digits`, 'e' at `e`) as std::to_chars lays
-// it out: the same unless fixed notation is shorter, which makes it a whole number.
-template <class T>
-char* relayout_exponent_text(char* out, char* end, const char* digits, const char* e, T v) {
-    const int n = static_cast<int>(e - digits) - (e - digits > 1 ? 1 : 0);
-    int magnitude = 0;
-    for (const char* p = e + 2; p != end; ++p) magnitude = magnitude * 10 + (*p - '0');
-    const int first = e[1] == '-' ? -magnitude : magnitude;
-    return fixed_chars(n, first) <= exponent_chars(n, first) ? write_whole(out, v) : end;
-}
-
-// fmt's fixed text of a number below one ("0.000123") as std::to_chars lays it out.
-char* relayout_fraction_text(char* end, char* digits) {
-    const char* d = digits + 2;
-    while (*d == '0') ++d;
-    const int n = static_cast<int>(end - d), first = -static_cast<int>(d - digits - 1);
-    if (fixed_chars(n, first) <= exponent_chars(n, first)) return end;
-    return write_exponent_form(digits, d, n, first);
-}
-
-// fmt's fixed text of a whole number ("1200", "123456790") as std::to_chars lays it out.
-template <class T>
-char* relayout_whole_text(char* out, char* end, char* digits, T v) {
-    const char* last = end;
-    while (last[-1] == '0') --last;
-    if (last == end) return end;  // no zeros padded in: the digits are the value
-    const int n = static_cast<int>(last - digits), first = static_cast<int>(end - digits) - 1;
-    if (fixed_chars(n, first) > exponent_chars(n, first))
-        return write_exponent_form(digits, digits, n, first);
-    // Beyond 2^digits the padded digits may not be the value's own.
-    constexpr T kExact = static_cast<T>(std::uint64_t{1} << std::numeric_limits<T>::digits);
-    return std::fabs(v) >= kExact ? write_whole(out, v) : end;
-}
-
+// The shortest digits laid out as std::to_chars lays them out.
 template <class T>
 char* write_shortest_text(char* out, T v) {
-    char* const end = fmt::format_to(out, FMT_COMPILE("{}"), v);
-    char* const digits = out + (*out == '-' ? 1 : 0);
-    const char* const e = std::find(digits, end, 'e');
-    if (e != end) return relayout_exponent_text(out, end, digits, e, v);
-    const char* const point = std::find(digits, end, '.');
-    if (point == end) return relayout_whole_text(out, end, digits, v);
-    return digits[0] == '0' ? relayout_fraction_text(end, digits) : end;
+    if (std::signbit(v)) *out++ = '-';
+    if (v == 0) {
+        *out = '0';
+        return out + 1;
+    }
+    auto decimal = fmt::detail::dragonbox::to_decimal(std::fabs(v));
+    const fmt::format_int text(decimal.significand);
+    const char* const digits = text.data();
+    const int n = static_cast<int>(text.size()), first = decimal.exponent + n - 1;
+    if (fixed_chars(n, first) > exponent_chars(n, first)) return write_exponent_form(out, digits, n, first);
+    if (decimal.exponent >= 0) {
+        // Beyond 2^digits the padded digits may not be the value's own.
+        constexpr T kExact = static_cast<T>(std::uint64_t{1} << std::numeric_limits<T>::digits);
+        if (std::fabs(v) >= kExact) return write_whole(out, std::fabs(v));
+        return std::fill_n(std::copy(digits, digits + n, out), decimal.exponent, '0');
+    }
+    if (first >= 0) {
+        out = std::copy(digits, digits + first + 1, out);
+        *out++ = '.';
+        return std::copy(digits + first + 1, digits + n, out);
+    }
+    *out++ = '0';
+    *out++ = '.';
+    return std::copy(digits, digits + n, std::fill_n(out, -first - 1, '0'));
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 #pragma once
-// Decimal text of numbers for the motion text formats (BVH, CSV): fmt writes the digits
-// (shortest round trip by Dragonbox, or a fixed count correctly rounded), fast_float reads
-// them; both ignore the process locale. The layout is std::to_chars', which the files
-// tfwarp has always written use.
+// Decimal text of numbers for the motion text formats (BVH, CSV): fmt gives the digits (the
+// shortest that read back exactly, by its Dragonbox; integers), fast_float reads them; both
+// ignore the process locale. The layout is std::to_chars', which the files tfwarp has always
+// written use.
 #include <cstddef>
 
 namespace av {

@@ -20,6 +20,7 @@ set(AV_TEXT_SOURCES
   src/text/jobs_csv.cpp
   src/text/markers_csv.cpp
   src/text/number_text.cpp
+  src/text/plain_decimal.cpp
   src/text/text_file.cpp
   src/text/time_map_csv.cpp)
 set(AV_IO_SOURCES

@@ -128,6 +128,22 @@ def cpu_of(argv, tmp):
     return wall, ru.ru_utime + ru.ru_stime, rss, out.decode(errors="replace")
 
 
+def library(build, name):
+    """A static library of the build: in its part's folder (av/, libwarp/) or, in older
+    layouts, at the top."""
+    for sub in ("av", "libwarp", ""):
+        path = os.path.join(build, sub, name)
+        if os.path.exists(path):
+            return path
+    return os.path.join(build, name)
+
+
+def extra_libs(root):
+    """What the av library links besides itself: fmt where the text writer uses it."""
+    uses_fmt = os.path.exists(os.path.join(root, "av/src/text/number_text.cpp"))
+    return (["-lfmt"] if uses_fmt else []) + ["-lpthread"]
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--tfwarp", default="./build/tfwarp")
@@ -166,7 +182,7 @@ def main():
         cc = ["g++", "-O2", "-std=c++17", "-I" + os.path.join(root, "av/include"),
               "-I" + os.path.join(root, "libwarp/include"), "-I/usr/include/eigen3",
               os.path.join(root, "bench/bvh_parse_speed.cpp"),
-              os.path.join(build, "libav.a"), os.path.join(build, "libwarp.a"), "-o", exe]
+              library(build, "libav.a"), library(build, "libwarp.a"), "-o", exe] + extra_libs(root)
         p = subprocess.run(cc, capture_output=True, text=True)
         if p.returncode == 0:
             p = subprocess.run([exe, big, str(max(3, args.repeats))], capture_output=True, text=True)

@@ -319,3 +319,33 @@ TEST_CASE("a number's printed decimals count its exponent, and the reader counts
         CHECK(d == decimals(s));
     }
 }
+
+TEST_CASE("numbers inside a longer text read as std::from_chars reads them (the eight-byte path)",
+          "[number_text]") {
+    // With 16 readable chars after the number, plain decimals of up to 7 + 7 digits take the
+    // path that reads 8 chars at a time; every other form goes on to fast_float.
+    std::mt19937_64 rng(5);
+    std::size_t mismatches = 0;
+    for (int i = 0; i < 300000; ++i) {
+        std::string s;
+        if (rng() % 2) s += '-';
+        const int whole = static_cast<int>(rng() % 10), decimals = static_cast<int>(rng() % 10);
+        for (int k = 0; k < whole; ++k) s += static_cast<char>('0' + rng() % 10);
+        if (decimals || rng() % 2) s += '.';
+        for (int k = 0; k < decimals; ++k) s += static_cast<char>('0' + rng() % 10);
+        if (rng() % 8 == 0) s += "e" + std::to_string(rng() % 30);
+        const std::size_t length = s.size();
+        s += rng() % 2 ? "                " : "\n12.5 7 -3.25 1 ";
+        double mine = 0, theirs = 0;
+        int printed = -1;
+        const char* end = av::text::parse_number(s.data(), s.data() + s.size(), mine, printed);
+        const auto r = std::from_chars(s.data(), s.data() + length, theirs);
+        const long n = end ? static_cast<long>(end - s.data()) : -1L;
+        const long their_n = r.ec == std::errc() ? static_cast<long>(r.ptr - s.data()) : -1L;
+        const bool same =
+            n == their_n &&
+            (n < 0 || (same_bits(mine, theirs) && printed == av::text::printed_decimals(s.data(), end)));
+        if (!same && ++mismatches < 10) FAIL_CHECK(s.substr(0, length) << ": " << mine << " vs " << theirs);
+    }
+    CHECK(mismatches == 0);
+}

@@ -5,6 +5,8 @@
 // more than the digits) and laid out here as std::to_chars lays them out.
 #include "text/number_text.hpp"
 
+#include "text/plain_decimal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -84,6 +86,7 @@ char* write_shortest(char* out, float v) { return write_shortest_text(out, v); }
 char* write_shortest(char* out, double v) { return write_shortest_text(out, v); }
 
 char* write_fixed(char* out, float v, int decimals) {
+    if (char* end = plain::write_fixed(out, v, decimals)) return end;
     const double a = std::fabs(static_cast<double>(v));
     if (!(a < 4294967296.0)) return write_shortest(out, v);
     // An integer for fmt to write, not fmt's own fixed notation ("{:.5f}"), which is far
@@ -141,6 +144,7 @@ double shortest_decimal_value(float v) {
 }
 
 const char* parse_number(const char* first, const char* last, double& value, int& decimals) {
+    if (const char* end = plain::read(first, last, value, decimals)) return end;
     const auto r = fast_float::from_chars(first, last, value);
     if (r.ec != std::errc()) return nullptr;
     // The digits at the end: after a point they are the decimals, after nothing or a sign the

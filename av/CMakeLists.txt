@@ -12,9 +12,9 @@ set(AV_AUDIO_SOURCES
 set(AV_MOTION_SOURCES
   src/motion/bvh_reader.cpp
   src/motion/bvh_writer.cpp
+  src/motion/motion_clip.cpp
   src/motion/motion_csv_reader.cpp
-  src/motion/motion_csv_writer.cpp
-  src/motion/motion_stream.cpp)
+  src/motion/motion_csv_writer.cpp)
 set(AV_TEXT_SOURCES
   src/text/csv_lines.cpp
   src/text/jobs_csv.cpp
@@ -22,7 +22,7 @@ set(AV_TEXT_SOURCES
   src/text/number_text.cpp
   src/text/plain_decimal.cpp
   src/text/text_file.cpp
-  src/text/time_map_csv.cpp)
+  src/text/time_map_file.cpp)
 set(AV_IO_SOURCES
   src/io/atomic_file.cpp
   src/io/mapped_file.cpp

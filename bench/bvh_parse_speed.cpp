@@ -7,7 +7,7 @@
 //       build/libav.a build/libwarp.a -lpthread -o /tmp/bvh_parse_speed
 //   /tmp/bvh_parse_speed /tmp/big.bvh 3 quick
 #include "av/bvh.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 
 #include <algorithm>
@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
         repeats, [&] { av::parse_bvh_columns(columns, decimals, text, argv[1], nullptr, 2); }, &cpu);
     line("parse_bvh_columns, 2 threads", t, cpu, "");
 
-    av::MotionStream stream;
+    av::MotionClip stream;
     stream.bvh = av::parse_bvh_columns(stream.raw.channels, text, argv[1]);
     stream.raw.rate = 1.0 / stream.bvh.frame_time;
     std::size_t bytes = 0;

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "av/error.hpp"
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 #include "warp/error.hpp"
 #include "warp/time_map.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "motion/forward_kinematics.hpp"
 #include "motion/rotation.hpp"
 #include "warp/joint_groups.hpp"

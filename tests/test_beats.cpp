@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "av/audio_file.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "media_fixtures.hpp"
 #include "warp/beat_map.hpp"
 #include "warp/beats.hpp"
@@ -112,7 +112,7 @@ TEST_CASE("noise without clicks yields no confident tempo or few beats", "[beats
 }
 
 TEST_CASE("footfalls of the project's walk alternate feet at about half its cycle", "[beats]") {
-    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    const av::MotionClip m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
     const warp::Footfalls f = warp::detect_footfalls(m.skeleton, m.raw);
     REQUIRE(f.feet.size() == 2);
     REQUIRE(f.times.size() >= 8);

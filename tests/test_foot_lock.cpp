@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "cli_run.hpp"
 #include "motion/foot_lock.hpp"
 #include "motion/forward_kinematics.hpp"
@@ -114,7 +114,7 @@ TEST_CASE("the legs are hip, knee and ankle around the two longest bones of each
 TEST_CASE("a walk with no contact sliding more than the input's is left byte for byte", "[foot_lock]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    const av::MotionStream input = av::read_motion(dir + "/games105_walk_forward.bvh");
+    const av::MotionClip input = av::read_motion(dir + "/games105_walk_forward.bvh");
     const FootContactReference ref = measure_foot_contacts(input.skeleton, input.raw, 1);
     REQUIRE(ref.legs.size() == 2);
     Track out = input.raw;  // the input itself: every contact shows itself
@@ -131,7 +131,7 @@ TEST_CASE("foot contacts measured with only the legs' channels left are those of
           "[foot_lock]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    const av::MotionStream input = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
+    const av::MotionClip input = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
     const FootContactReference whole = measure_foot_contacts(input.skeleton, input.raw, 1);
     const FootContactLegs legs = find_contact_legs(input.skeleton, input.raw, 1);
     REQUIRE(legs.legs.size() == 2);
@@ -156,7 +156,7 @@ namespace {
 
 // Per contact of one foot (frames in the lowest 15 % of its height range, as bench/motion.py
 // counts them): the farthest the foot gets, on the ground, from where it landed.
-std::vector<double> contact_drifts(const av::MotionStream& m, const std::string& joint) {
+std::vector<double> contact_drifts(const av::MotionClip& m, const std::string& joint) {
     std::size_t j = 0;
     while (j < m.skeleton.joints.size() && m.skeleton.joints[j].name != joint) ++j;
     REQUIRE(j < m.skeleton.joints.size());
@@ -206,8 +206,8 @@ TEST_CASE("tfwarp stretch x2 of the walk-and-turn clip keeps its planted feet pl
     INFO(a.err << b.err);
     REQUIRE(a.status == 0);
     REQUIRE(b.status == 0);
-    const av::MotionStream input = av::read_motion(in), out = av::read_motion(locked),
-                           loose = av::read_motion(free);
+    const av::MotionClip input = av::read_motion(in), out = av::read_motion(locked),
+                         loose = av::read_motion(free);
     REQUIRE(out.raw.frames() == 138);
     const double slide_in = motion_metrics::foot_slide(input.skeleton, input.raw);
     const double slide_free = motion_metrics::foot_slide(loose.skeleton, loose.raw);

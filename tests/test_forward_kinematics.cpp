@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "av/bvh.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "motion/forward_kinematics.hpp"
 #include "preview_fixtures.hpp"
 

@@ -6,7 +6,7 @@
 #include <string_view>
 
 #include "av/error.hpp"
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 #include "warp/error.hpp"
 #include "warp/time_map.hpp"
 

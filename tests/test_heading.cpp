@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "motion/heading.hpp"
 #include "shared_data.hpp"
 #include "warp/motion_curves.hpp"
@@ -52,7 +52,7 @@ TEST_CASE("the heading change read from the curves is the turn of the root's pat
 TEST_CASE("the shared walk-and-turn clip turns about half a circle", "[heading]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    const av::MotionStream m = av::read_motion(dir + "/bvhpython_test_freebvh.bvh");
+    const av::MotionClip m = av::read_motion(dir + "/bvhpython_test_freebvh.bvh");
     const MotionCurves c = motion_to_curves(m.skeleton, m.raw);
     const double turn = std::abs(total_turn_degrees(c.layout, c.track));
     CHECK(turn > 150.0);

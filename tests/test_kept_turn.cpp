@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "cli_run.hpp"
 #include "motion/heading.hpp"
 #include "motion/kept_turn.hpp"
@@ -145,7 +145,7 @@ TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks 
     if (dir.empty()) return;
     const std::string in = dir + "/bvhpython_test_freebvh.bvh";
     tfwarp_test::TempDir tmp;
-    const av::MotionStream input = av::read_motion(in);
+    const av::MotionClip input = av::read_motion(in);
     const MotionCurves in_curves = motion_to_curves(input.skeleton, input.raw);
     const double turn_in = total_turn_degrees(in_curves.layout, in_curves.track);
     const auto in_stats = motion_metrics::frame_stats(input.skeleton, input.raw);
@@ -167,7 +167,7 @@ TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks 
         // steps or jumps more than the input's own largest (1.18x its 99th percentile, a frame
         // the output copies; bench/RESULTS.md, motion: 1.5 % / 0.8 % of the frames over p99,
         // the input's own 2.9 %).
-        const av::MotionStream back = av::read_motion(out);
+        const av::MotionClip back = av::read_motion(out);
         const MotionCurves c = motion_to_curves(back.skeleton, back.raw);
         CHECK(total_turn_degrees(c.layout, c.track) == Approx(turn_in).margin(3.0));
         const auto s = motion_metrics::frame_stats(back.skeleton, back.raw);

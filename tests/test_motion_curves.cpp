@@ -2,7 +2,7 @@
 // motion; joint groups come from names, or from the hierarchy's shape when names say nothing.
 #include <catch2/catch.hpp>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "warp/joint_groups.hpp"
@@ -21,7 +21,7 @@ TEST_CASE("curves and back give every real file's rotations and root path again"
     if (dir.empty()) return;
     for (const char* name : kFiles) {
         INFO(name);
-        const av::MotionStream m = av::read_motion(dir + "/" + name);
+        const av::MotionClip m = av::read_motion(dir + "/" + name);
         const MotionCurves c = motion_to_curves(m.skeleton, m.raw);
         const Track back = curves_to_motion(m.skeleton, c.layout, c.track);
         REQUIRE(back.frames() == m.raw.frames());
@@ -50,7 +50,7 @@ TEST_CASE("curves and motion converted on several threads are those of one threa
     if (dir.empty()) return;
     for (const char* name : kFiles) {
         INFO(name);
-        const av::MotionStream m = av::read_motion(dir + "/" + name);
+        const av::MotionClip m = av::read_motion(dir + "/" + name);
         MotionCurveParams one, three;
         three.threads = 3;
         const MotionCurves a = motion_to_curves(m.skeleton, m.raw, one);
@@ -69,7 +69,7 @@ TEST_CASE("curves and motion converted on several threads are those of one threa
 TEST_CASE("in place removes the root's travel but keeps the joint rotations", "[motion_curves]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    const av::MotionStream m = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
+    const av::MotionClip m = av::read_motion(dir + "/bandai1_walk_normal_001.bvh");
     MotionCurveParams p;
     p.root = RootMode::InPlace;
     const MotionCurves c = motion_to_curves(m.skeleton, m.raw, p);
@@ -90,7 +90,7 @@ TEST_CASE("joint groups come from real names: four limbs and a spine", "[motion_
     for (const char* name : {"bandai1_walk_normal_001.bvh", "bvhpython_test_freebvh.bvh",
                              "fairmotion_cmu_01_01.bvh", "games105_walk_forward.bvh"}) {
         INFO(name);
-        const av::MotionStream m = av::read_motion(dir + "/" + name);
+        const av::MotionClip m = av::read_motion(dir + "/" + name);
         const JointGrouping g = automatic_joint_groups(m.skeleton);
         REQUIRE(g.source == GroupSource::Names);
         REQUIRE(g.groups.size() == 5);
@@ -110,7 +110,7 @@ TEST_CASE("without telling names the hierarchy's shape finds the same limbs", "[
     for (const char* name :
          {"bandai1_walk_normal_001.bvh", "fairmotion_cmu_01_01.bvh", "games105_walk_forward.bvh"}) {
         INFO(name);
-        const av::MotionStream m = av::read_motion(dir + "/" + name);
+        const av::MotionClip m = av::read_motion(dir + "/" + name);
         const JointGrouping by_name = automatic_joint_groups(m.skeleton);
         SkeletonChannels anonymous = m.skeleton;
         for (std::size_t j = 0; j < anonymous.joints.size(); ++j)

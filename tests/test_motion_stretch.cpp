@@ -3,7 +3,7 @@
 // same layout; cycles found on walks and not on kicks or jumps.
 #include <catch2/catch.hpp>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "cli_run.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
@@ -18,7 +18,7 @@ const char* kWalks[] = {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.
                         "bandai2_walk_normal_001.bvh"};
 
 struct Prepared {
-    av::MotionStream stream;
+    av::MotionClip stream;
     MotionCurves curves;
     std::vector<ChannelGroup> groups;
     MotionPlanParams params;  // with the rate curves, as the tools pass them
@@ -42,7 +42,7 @@ Prepared prepare(const std::string& path, RootMode root = RootMode::Travel) {
 // Reparse what the writer would write: the same layout, the values as a file holds them.
 Track written_and_read(const Prepared& p, const Track& raw) {
     const std::string text = av::format_motion(p.stream, raw);
-    const av::MotionStream back = av::motion_from_bvh(av::parse_bvh(text, "output.bvh"));
+    const av::MotionClip back = av::motion_from_bvh(av::parse_bvh(text, "output.bvh"));
     REQUIRE(back.bvh.joints.size() == p.stream.bvh.joints.size());
     for (std::size_t j = 0; j < back.bvh.joints.size(); ++j) {
         REQUIRE(back.bvh.joints[j].name == p.stream.bvh.joints[j].name);
@@ -320,7 +320,7 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     REQUIRE(loop.status == 0);
     CHECK(loop.out.find("2 cycles (the input's best cycle, repeated") != std::string::npos);
     CHECK(loop.out.find("cycle 96.5 frames (left_leg)") != std::string::npos);
-    const av::MotionStream back = av::read_motion(looped);
+    const av::MotionClip back = av::read_motion(looped);
     CHECK(back.raw.frames() == Approx(2 * 96.5).margin(2.0));
     const tfwarp_test::Run stretch = tfwarp_test::run_tfwarp({"stretch", in, stretched, "--factor", "2"});
     INFO(stretch.err);

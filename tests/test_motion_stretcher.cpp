@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "cli_run.hpp"
 #include "warp/motion_stretcher.hpp"
 
@@ -22,7 +22,7 @@ namespace {
 const std::string kWalk = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
 
 // The CLI's output file beside the same motion formatted from the front end's frames.
-void check_same_as_cli(const std::vector<std::string>& args, const av::MotionStream& like, const Track& raw) {
+void check_same_as_cli(const std::vector<std::string>& args, const av::MotionClip& like, const Track& raw) {
     TempDir dir;
     std::vector<std::string> full = args;
     full.insert(full.begin() + 1, {kWalk, dir.file("out.bvh")});
@@ -32,7 +32,7 @@ void check_same_as_cli(const std::vector<std::string>& args, const av::MotionStr
 }
 
 // Sum over the rotation channels of the angle between frames a and b (degrees, the shorter way).
-double rotation_step(const av::MotionStream& s, const Track& raw, std::size_t a, std::size_t b) {
+double rotation_step(const av::MotionClip& s, const Track& raw, std::size_t a, std::size_t b) {
     double sum = 0;
     for (const JointChannels& j : s.skeleton.joints)
         for (long c : j.rotation_columns) {
@@ -46,7 +46,7 @@ double rotation_step(const av::MotionStream& s, const Track& raw, std::size_t a,
 }  // namespace
 
 TEST_CASE("MotionStretcher stretches to the frames the stretch command writes", "[motion_stretcher]") {
-    av::MotionStream s = av::read_motion(kWalk);
+    av::MotionClip s = av::read_motion(kWalk);
     MotionStretcher stretcher(s.skeleton, s.raw);
     const std::size_t frames = stretcher.input_frames();
     REQUIRE(frames == s.raw.frames());
@@ -61,7 +61,7 @@ TEST_CASE("MotionStretcher stretches to the frames the stretch command writes", 
 }
 
 TEST_CASE("MotionStretcher resamples to the frames stretch --method resample writes", "[motion_stretcher]") {
-    av::MotionStream s = av::read_motion(kWalk);
+    av::MotionClip s = av::read_motion(kWalk);
     MotionStretchParams p;
     p.root = RootMode::InPlace;
     MotionStretcher stretcher(s.skeleton, s.raw, p);
@@ -75,7 +75,7 @@ TEST_CASE("MotionStretcher resamples to the frames stretch --method resample wri
 }
 
 TEST_CASE("MotionStretcher loops whole cycles whose end flows into their start", "[motion_stretcher]") {
-    av::MotionStream s = av::read_motion(kWalk);
+    av::MotionClip s = av::read_motion(kWalk);
     MotionStretcher stretcher(s.skeleton, s.raw);
     const MotionLoopResult loop = stretcher.loop(3);
     REQUIRE(loop.cycles == 3);
@@ -91,7 +91,7 @@ TEST_CASE("MotionStretcher loops whole cycles whose end flows into their start",
 }
 
 TEST_CASE("MotionStretcher finds the walk's cycle in every leg group", "[motion_stretcher]") {
-    av::MotionStream s = av::read_motion(kWalk);
+    av::MotionClip s = av::read_motion(kWalk);
     const MotionStretcher stretcher(s.skeleton, s.raw);
     const MotionCycles c = stretcher.find_cycles({});
     CHECK(c.cycle.cycle_found);
@@ -101,7 +101,7 @@ TEST_CASE("MotionStretcher finds the walk's cycle in every leg group", "[motion_
 }
 
 TEST_CASE("MotionStretcher refuses joint groups that name no joint of the skeleton", "[motion_stretcher]") {
-    av::MotionStream s = av::read_motion(kWalk);
+    av::MotionClip s = av::read_motion(kWalk);
     MotionStretchParams p;
     p.groups = {{"legs", {"NoSuchJoint"}}};
     CHECK_THROWS_AS(MotionStretcher(s.skeleton, s.raw, p), JointGroupsError);

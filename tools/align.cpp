@@ -8,7 +8,7 @@
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 #include "motion_retime.hpp"
 #include "option_checks.hpp"
 #include "report_json.hpp"

@@ -8,7 +8,7 @@
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 #include "motion_input.hpp"
 #include "motion_report.hpp"
@@ -169,7 +169,7 @@ int run_cycle_motion(const CycleRequest& request) {
 
 int run_info_motion(const InfoRequest& request) {
     std::vector<std::string> warnings;
-    const av::MotionStream s = av::read_motion(request.input, 0, &warnings);
+    const av::MotionClip s = av::read_motion(request.input, 0, &warnings);
     for (const std::string& w : warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     const bool bvh = s.format == av::MotionFormat::Bvh;
     if (request.json) {

@@ -5,13 +5,13 @@
 #include <memory>
 #include <string>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "warp/motion_stretcher.hpp"
 
 namespace tfwarp {
 
 struct LoadedMotion {
-    av::MotionStream stream;  // its raw channels moved into the stretcher
+    av::MotionClip stream;  // its raw channels moved into the stretcher
     std::unique_ptr<warp::MotionStretcher> stretcher;
     unsigned threads = 1;
     double read_ms = 0;  // for the report's timing

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/path_extension.hpp"
 #include "warp/motion_stretcher.hpp"
 
@@ -23,7 +23,7 @@ std::size_t output_frames_for(const warp::TimeMap& new_to_old, double rate) {
 }  // namespace
 
 RetimeResult probe_motion_file(const std::string& path) {
-    const av::MotionStream m = av::read_motion(path);
+    const av::MotionClip m = av::read_motion(path);
     RetimeResult r;
     r.input_frames = m.raw.frames();
     r.rate = m.raw.rate;
@@ -37,7 +37,7 @@ RetimeResult retime_motion_file(const std::string& input, const std::string& out
     if (is_bvh(input) != is_bvh(output))
         throw av::Error(output + ": the retimed motion must be written in the input's format (" +
                         (is_bvh(input) ? std::string(".bvh") : std::string(".csv")) + ")");
-    av::MotionStream m = av::read_motion(input);
+    av::MotionClip m = av::read_motion(input);
     RetimeResult r;
     r.input_frames = m.raw.frames();
     r.rate = m.raw.rate;

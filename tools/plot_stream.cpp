@@ -12,8 +12,7 @@ namespace tfwarp {
 namespace {
 
 // Every curve in one group without a skeleton (CSV), else the skeleton's automatic groups.
-std::vector<warp::ChannelGroup> plot_groups(const av::MotionStream& stream,
-                                            const warp::MotionCurves& curves) {
+std::vector<warp::ChannelGroup> plot_groups(const av::MotionClip& stream, const warp::MotionCurves& curves) {
     std::vector<warp::ChannelGroup> groups;
     if (stream.skeleton.joints.empty()) {
         warp::ChannelGroup all{"curves", {}, false};

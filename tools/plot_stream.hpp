@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/motion_warp.hpp"
@@ -18,7 +18,7 @@ struct PlotStream {
     bool motion = false;
     double rate = 0;
     std::vector<float> mono;  // audio: the mix
-    av::MotionStream stream;  // motion
+    av::MotionClip stream;    // motion
     warp::MotionCurves curves;
     std::vector<warp::ChannelGroup> groups;
 

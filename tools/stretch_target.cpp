@@ -1,6 +1,6 @@
 #include "stretch_target.hpp"
 
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 
 namespace tfwarp {
 namespace {

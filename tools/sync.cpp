@@ -9,7 +9,7 @@
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 #include "motion_commands.hpp"
 #include "motion_retime.hpp"
 #include "report_json.hpp"

@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 #include "motion_commands.hpp"
 #include "motion_report.hpp"
@@ -28,7 +28,7 @@ namespace tfwarp {
 
 namespace {
 
-std::vector<double> footfalls_of(const av::MotionStream& m) {
+std::vector<double> footfalls_of(const av::MotionClip& m) {
     return warp::detect_footfalls(m.skeleton, m.raw).times;
 }
 
@@ -36,7 +36,7 @@ nlohmann::json nan_to_null(double v) { return std::isfinite(v) ? nlohmann::json(
 
 // The motion, its footfalls and the soundtrack's beats.
 struct BeatsInputs {
-    av::MotionStream motion;
+    av::MotionClip motion;
     double in_seconds = 0, ref_seconds = 0, fps = 0, factor = 1;
     warp::Beats beats;
     warp::Footfalls falls;
@@ -116,7 +116,7 @@ BeatsOutcome place_after_whole_cycles(const SyncRequest& request, const BeatsInp
     else
         std::filesystem::copy_file(request.input, staged.path,
                                    std::filesystem::copy_options::overwrite_existing);
-    const av::MotionStream mid = av::read_motion(staged.path);
+    const av::MotionClip mid = av::read_motion(staged.path);
     BeatsOutcome o;
     o.staged_falls = footfalls_of(mid);
     const warp::BeatMap pinned =
@@ -166,7 +166,7 @@ BeatsOutcome fit(const SyncRequest& request, const BeatsInputs& in, std::vector<
 }
 
 SyncBeatsReport beats_report(const SyncRequest& request, const BeatsInputs& in, const BeatsOutcome& o,
-                             const av::MotionStream& out, const std::vector<double>& out_falls,
+                             const av::MotionClip& out, const std::vector<double>& out_falls,
                              const warp::FootfallOffsets& offsets) {
     const warp::BeatMap& bm = o.map;
     SyncBeatsReport j;
@@ -201,7 +201,7 @@ SyncBeatsReport beats_report(const SyncRequest& request, const BeatsInputs& in, 
 }
 
 void print_summary(const SyncRequest& request, const BeatsInputs& in, const warp::BeatMap& bm,
-                   const av::MotionStream& out, const warp::FootfallOffsets& offsets) {
+                   const av::MotionClip& out, const warp::FootfallOffsets& offsets) {
     const std::string placement =
         bm.placed ? std::to_string(bm.anchors.size()) + " anchored, " + std::to_string(bm.steps) + " step" +
                         (bm.steps > 1 ? "s" : "") + " per " + std::to_string(bm.beats) + " beat" +
@@ -223,7 +223,7 @@ int run_sync_beats(const SyncRequest& request) {
     const BeatsInputs in = read_inputs(request);
     std::vector<std::string> warnings;
     const BeatsOutcome o = fit(request, in, warnings);
-    const av::MotionStream out = av::read_motion(request.output);
+    const av::MotionClip out = av::read_motion(request.output);
     const std::vector<double> out_falls = footfalls_of(out);
     const warp::FootfallOffsets offsets = warp::footfall_offsets(in.falls.times, out_falls, in.beats.times,
                                                                  in.factor, o.map.placed && o.map.steps == 2);

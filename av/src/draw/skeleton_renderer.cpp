@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "warp/joint_groups.hpp"
 
 namespace av {

@@ -2,8 +2,8 @@
 // The two number forms that make up nearly all of a motion file, read and written eight
 // characters at a time: a plain decimal of at most seven digits either side of the point
 // ("-123.4567"), and a float with a few fixed decimals. They stand in front of fast_float and
-// fmt (text/number_text.cpp), which do every other form; on a motion file of tens of millions
-// of numbers the libraries' general paths cost half as much again (bench/RESULTS.md, motion
+// fmt (text/number_text.cpp), which do every other form: on a motion file of tens of millions
+// of numbers their general paths cost more per number (bench/RESULTS.md, motion
 // speed). Each gives exactly what the general path gives, or declines.
 #include <cstdint>
 

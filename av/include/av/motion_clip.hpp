@@ -1,7 +1,7 @@
 #pragma once
-// A motion file (BVH or CSV parameter track) as the engine sees it: one Track channel per
-// column of the file, beside what the writer needs to write it back with the same layout
-// (design §2: the engine sees only channels).
+// A motion clip: a whole BVH or CSV parameter-track file in memory, as the engine sees it: one
+// Track channel per column of the file, beside what the writer needs to write it back with the
+// same layout (design §2: the engine sees only channels).
 #include <string>
 #include <utility>
 #include <vector>
@@ -15,7 +15,7 @@ namespace av {
 
 enum class MotionFormat { Bvh, Csv };
 
-struct MotionStream {
+struct MotionClip {
     MotionFormat format = MotionFormat::Bvh;
     warp::Track raw;                  // one channel per BVH channel column or CSV curve
     Bvh bvh;                          // BVH: hierarchy and frame time (values left empty)
@@ -37,19 +37,18 @@ constexpr int kExtraDecimals = 1;
 // By extension: .bvh or .csv (any case). csv_rate: frames per second for a CSV without a time
 // column. threads: a long BVH's rows are read on up to 2 (parse_bvh_columns). Throws av::Error
 // "path:line: problem".
-MotionStream read_motion(const std::string& path, double csv_rate = 0,
-                         std::vector<std::string>* warnings = nullptr, unsigned threads = 1);
-MotionStream motion_from_bvh(Bvh bvh);
+MotionClip read_motion(const std::string& path, double csv_rate = 0,
+                       std::vector<std::string>* warnings = nullptr, unsigned threads = 1);
+MotionClip motion_from_bvh(Bvh bvh);
 
 // The layout of `like` with the frames of `raw` (same channel count; any frame count and the
 // same rate), BVH values at like.decimals' precision. Written atomically (temporary file,
 // renamed). Throws av::Error.
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw);
+void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw);
 // The same, BVH text formatted on up to `threads` threads (same bytes for any count).
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw,
-                  unsigned threads);
+void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw, unsigned threads);
 // The same as text, for tests and reports.
-std::string format_motion(const MotionStream& like, const warp::Track& raw);
+std::string format_motion(const MotionClip& like, const warp::Track& raw);
 
 warp::SkeletonChannels skeleton_channels(const Bvh& bvh);
 

@@ -1,8 +1,8 @@
-// Motion streams (av/motion_stream.hpp): BVH read straight into float channels and written back
+// Motion streams (av/motion_clip.hpp): BVH read straight into float channels and written back
 // block by block from them, with the same values and text as the whole-file paths.
 #include "av/bvh.hpp"
 #include "av/error.hpp"
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 #include "shared_data.hpp"
 #include "temp_dir.hpp"
@@ -26,7 +26,7 @@ bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
 }  // namespace
 
 TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, for every real file",
-          "[motion_stream]") {
+          "[motion_clip]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     std::size_t files = 0;
@@ -34,7 +34,7 @@ TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, f
         if (entry.path().extension() != ".bvh") continue;
         const std::string path = entry.path().string();
         INFO(path);
-        const av::MotionStream m = av::read_motion(path);
+        const av::MotionClip m = av::read_motion(path);
         const av::Bvh b = av::read_bvh(path);
         REQUIRE(m.raw.channel_count() == b.channel_count);
         REQUIRE(m.raw.frames() == b.frames());
@@ -52,11 +52,11 @@ TEST_CASE("read_motion's float channels are the floats of parse_bvh's doubles, f
 }
 
 TEST_CASE("a BVH motion written block by block is format_motion's text and reads back as the same floats",
-          "[motion_stream]") {
+          "[motion_clip]") {
     const tfwarp_test::TempDir tmp;
     const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
     // Without the input's precision: every value as the shortest text of its float.
-    av::MotionStream m = av::read_motion(path);
+    av::MotionClip m = av::read_motion(path);
     m.decimals.clear();
     // Longer than many write blocks, with values of every kind: angles, tiny and large
     // numbers, negative zero, exact integers.
@@ -76,7 +76,7 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
     av::write_motion(tmp.file("out.bvh"), m, raw);
     CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
 
-    const av::MotionStream back = av::read_motion(tmp.file("out.bvh"));
+    const av::MotionClip back = av::read_motion(tmp.file("out.bvh"));
     REQUIRE(back.raw.channel_count() == raw.channel_count());
     REQUIRE(back.raw.frames() == raw.frames());
     for (std::size_t c = 0; c < raw.channel_count(); ++c)
@@ -91,10 +91,10 @@ TEST_CASE("a BVH motion written block by block is format_motion's text and reads
 TEST_CASE(
     "a BVH motion is written at its input's precision plus one decimal, and read back within half its last "
     "digit",
-    "[motion_stream]") {
+    "[motion_clip]") {
     const tfwarp_test::TempDir tmp;
     const std::string path = std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh";
-    const av::MotionStream m = av::read_motion(path);
+    const av::MotionClip m = av::read_motion(path);
     REQUIRE(m.decimals.size() == m.raw.channel_count());
     // A joint's rotation channels share their precision.
     for (const warp::JointChannels& j : m.skeleton.joints)
@@ -109,7 +109,7 @@ TEST_CASE(
     const std::string text = av::format_motion(m, raw);
     av::write_motion(tmp.file("out.bvh"), m, raw, 2);
     CHECK(av::read_text_file(tmp.file("out.bvh")) == text);
-    const av::MotionStream back = av::read_motion(tmp.file("out.bvh"));
+    const av::MotionClip back = av::read_motion(tmp.file("out.bvh"));
     REQUIRE(back.raw.frames() == raw.frames());
     std::size_t far = 0;
     for (std::size_t c = 0; c < raw.channel_count(); ++c) {
@@ -125,7 +125,7 @@ TEST_CASE(
     CHECK(far == 0);
 }
 
-TEST_CASE("every real BVH file written back unchanged reads as the same floats", "[motion_stream]") {
+TEST_CASE("every real BVH file written back unchanged reads as the same floats", "[motion_clip]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     const tfwarp_test::TempDir tmp;
@@ -133,9 +133,9 @@ TEST_CASE("every real BVH file written back unchanged reads as the same floats",
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         if (entry.path().extension() != ".bvh") continue;
         INFO(entry.path().string());
-        const av::MotionStream m = av::read_motion(entry.path().string());
+        const av::MotionClip m = av::read_motion(entry.path().string());
         av::write_motion(tmp.file("same.bvh"), m, m.raw, 2);
-        const av::MotionStream back = av::read_motion(tmp.file("same.bvh"));
+        const av::MotionClip back = av::read_motion(tmp.file("same.bvh"));
         REQUIRE(back.raw.channel_count() == m.raw.channel_count());
         REQUIRE(back.raw.frames() == m.raw.frames());
         bool same = true;
@@ -152,9 +152,9 @@ TEST_CASE("every real BVH file written back unchanged reads as the same floats",
     CHECK(files >= 8);
 }
 
-TEST_CASE("a BVH motion written on several threads is the same text as on one", "[motion_stream]") {
+TEST_CASE("a BVH motion written on several threads is the same text as on one", "[motion_clip]") {
     const tfwarp_test::TempDir tmp;
-    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    const av::MotionClip m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
     // Many runs of blocks per thread, the last one partial.
     warp::Track raw = warp::make_track(m.raw.channel_count(), 23457, m.raw.rate);
     std::mt19937 rng(3);
@@ -178,9 +178,9 @@ TEST_CASE("a BVH motion written on several threads is the same text as on one", 
     CHECK(!std::filesystem::exists(tmp.file("bad.bvh")));
 }
 
-TEST_CASE("a motion that cannot be written leaves no file and names the frame", "[motion_stream]") {
+TEST_CASE("a motion that cannot be written leaves no file and names the frame", "[motion_clip]") {
     const tfwarp_test::TempDir tmp;
-    const av::MotionStream m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
+    const av::MotionClip m = av::read_motion(std::string(TFWARP_SOURCE_DIR) + "/media/walk.bvh");
     warp::Track raw = m.raw;
     raw.channels[2][raw.frames() - 1] = std::nanf("");
     try {

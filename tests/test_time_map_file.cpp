@@ -7,7 +7,7 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 #include "temp_dir.hpp"
 
 using tfwarp_test::TempDir;
@@ -22,7 +22,7 @@ std::string write(const TempDir& dir, const std::string& name, const std::string
 
 }  // namespace
 
-TEST_CASE("time map CSV accepts a header, comments, blank lines and any line ending", "[time_map_csv]") {
+TEST_CASE("time map CSV accepts a header, comments, blank lines and any line ending", "[time_map_file]") {
     TempDir dir;
     for (const std::string eol : {"\n", "\r\n", "\r"}) {
         const std::string text = "# made by hand" + eol + "input_s,output_s" + eol + eol + "0,0" + eol +
@@ -37,7 +37,7 @@ TEST_CASE("time map CSV accepts a header, comments, blank lines and any line end
     }
 }
 
-TEST_CASE("time map CSV without a header starts at the first pair", "[time_map_csv]") {
+TEST_CASE("time map CSV without a header starts at the first pair", "[time_map_file]") {
     TempDir dir;
     const auto points = av::read_time_points_csv(write(dir, "m.csv", "0.5,1\n1 2\n"));
     REQUIRE(points.size() == 2);
@@ -45,7 +45,7 @@ TEST_CASE("time map CSV without a header starts at the first pair", "[time_map_c
     CHECK(points[1].output_seconds == 2.0);
 }
 
-TEST_CASE("time map CSV names file and line of a value that is not a number", "[time_map_csv]") {
+TEST_CASE("time map CSV names file and line of a value that is not a number", "[time_map_file]") {
     TempDir dir;
     const std::string path = write(dir, "bad.csv", "input_s,output_s\n0,0\n\n1,abc\n");
     CHECK_THROWS_AS(av::read_time_points_csv(path), av::Error);
@@ -64,7 +64,7 @@ TEST_CASE("time map CSV names file and line of a value that is not a number", "[
     CHECK_THROWS_WITH(av::read_time_points_csv(half), Catch::StartsWith(half + ":2: "));
 }
 
-TEST_CASE("time map files without pairs, or missing, are errors naming the file", "[time_map_csv]") {
+TEST_CASE("time map files without pairs, or missing, are errors naming the file", "[time_map_file]") {
     TempDir dir;
     const std::string empty = write(dir, "empty.csv", "");
     CHECK_THROWS_WITH(av::read_time_points_csv(empty), Catch::StartsWith(empty + ": "));
@@ -74,7 +74,7 @@ TEST_CASE("time map files without pairs, or missing, are errors naming the file"
     CHECK_THROWS_WITH(av::read_time_points(missing), Catch::StartsWith(missing + ": no such file"));
 }
 
-TEST_CASE("read_time_map reports a non-monotone map with the file's name", "[time_map_csv]") {
+TEST_CASE("read_time_map reports a non-monotone map with the file's name", "[time_map_file]") {
     TempDir dir;
     const std::string path = write(dir, "back.csv", "0,0\n2,2\n1,3\n");
     CHECK_THROWS_AS(av::read_time_map(path, 4.0), av::Error);
@@ -86,7 +86,7 @@ TEST_CASE("read_time_map reports a non-monotone map with the file's name", "[tim
     CHECK(map.output_of_input(1.0) == Approx(2.0));
 }
 
-TEST_CASE("time maps written as CSV and JSON read back exactly", "[time_map_csv]") {
+TEST_CASE("time maps written as CSV and JSON read back exactly", "[time_map_file]") {
     TempDir dir;
     const warp::TimeMap map =
         warp::TimeMap::from_points({{0.1, 0.3}, {1.0 / 3.0, 0.7}, {2.0, 2.0 + 1e-9}}, 2.5, 4.0);
@@ -107,7 +107,7 @@ TEST_CASE("time maps written as CSV and JSON read back exactly", "[time_map_csv]
     CHECK(dir.temp_leftovers().empty());
 }
 
-TEST_CASE("time map JSON errors name the file, and the line of a syntax error", "[time_map_csv]") {
+TEST_CASE("time map JSON errors name the file, and the line of a syntax error", "[time_map_file]") {
     TempDir dir;
     const std::string broken = write(dir, "broken.json", "{\n\"points\": [[0, 0],\n[1, ]]}\n");
     CHECK_THROWS_WITH(av::read_time_points(broken), Catch::StartsWith(broken + ":3: "));
@@ -121,7 +121,8 @@ TEST_CASE("time map JSON errors name the file, and the line of a syntax error", 
     CHECK(points[1].output_seconds == 3.0);
 }
 
-TEST_CASE("the in-memory parsers read what the file readers read and name the given name", "[time_map_csv]") {
+TEST_CASE("the in-memory parsers read what the file readers read and name the given name",
+          "[time_map_file]") {
     const auto csv = av::parse_time_points_csv("input_s,output_s\r\n0,0\r\n1.5,2.25\r\n", "m.csv");
     REQUIRE(csv.size() == 2);
     CHECK(csv[1].input_seconds == 1.5);

@@ -1,4 +1,4 @@
-#include "av/time_map_csv.hpp"
+#include "av/time_map_file.hpp"
 
 #include <charconv>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "av/motion_stream.hpp"
+#include "av/motion_clip.hpp"
 #include "av/path_extension.hpp"
 
 #include <algorithm>
@@ -18,7 +18,7 @@ namespace av {
 
 namespace {
 
-void check_bvh_channels(const MotionStream& like, const warp::Track& raw) {
+void check_bvh_channels(const MotionClip& like, const warp::Track& raw) {
     if (raw.channel_count() != like.bvh.channel_count)
         throw Error("internal error: " + std::to_string(raw.channel_count()) + " channels for a BVH of " +
                     std::to_string(like.bvh.channel_count));
@@ -59,7 +59,7 @@ std::size_t rows_per_block(std::size_t channels) {
 
 // Digits after the point per channel for text::write_row: like.decimals plus the margin, or
 // -1 (shortest text) where that is more than write_fixed writes or nothing is known.
-std::vector<signed char> written_decimals(const MotionStream& like, std::size_t channels) {
+std::vector<signed char> written_decimals(const MotionClip& like, std::size_t channels) {
     std::vector<signed char> d(channels, -1);
     if (like.decimals.size() != channels) return d;
     for (std::size_t c = 0; c < channels; ++c) {
@@ -94,8 +94,8 @@ warp::SkeletonChannels skeleton_channels(const Bvh& bvh) {
     return s;
 }
 
-MotionStream motion_from_bvh(Bvh bvh) {
-    MotionStream m;
+MotionClip motion_from_bvh(Bvh bvh) {
+    MotionClip m;
     m.format = MotionFormat::Bvh;
     const std::size_t frames = bvh.frames();
     m.raw = warp::make_track(bvh.channel_count, frames, 1.0 / bvh.frame_time);
@@ -109,12 +109,12 @@ MotionStream motion_from_bvh(Bvh bvh) {
     return m;
 }
 
-MotionStream read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings,
-                         unsigned threads) {
+MotionClip read_motion(const std::string& path, double csv_rate, std::vector<std::string>* warnings,
+                       unsigned threads) {
     const std::string ext = lowercase_extension(path);
     if (ext == "bvh") {
         // Straight into float channels; the text is gone before the stream is built.
-        MotionStream m;
+        MotionClip m;
         m.format = MotionFormat::Bvh;
         {
             const MappedTextFile file(path);
@@ -132,7 +132,7 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
         return m;
     }
     if (ext == "csv") {
-        MotionStream m;
+        MotionClip m;
         m.format = MotionFormat::Csv;
         CurveTable t = parse_motion_csv(read_text_file(path), path, csv_rate, warnings);
         m.raw = warp::make_track(t.columns.size(), t.frames(), t.rate);
@@ -147,7 +147,7 @@ MotionStream read_motion(const std::string& path, double csv_rate, std::vector<s
     throw Error(path + ": not a motion file (expected .bvh or .csv)");
 }
 
-std::string format_motion(const MotionStream& like, const warp::Track& raw) {
+std::string format_motion(const MotionClip& like, const warp::Track& raw) {
     const std::size_t frames = raw.frames();
     if (like.format == MotionFormat::Bvh) {
         check_bvh_channels(like, raw);
@@ -175,7 +175,7 @@ std::string format_motion(const MotionStream& like, const warp::Track& raw) {
     return format_motion_csv(t);
 }
 
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw) {
+void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw) {
     write_motion(path, like, raw, 1);
 }
 
@@ -262,8 +262,7 @@ void write_rows_on_threads(const RowWriter& w, unsigned threads) {
 
 }  // namespace
 
-void write_motion(const std::string& path, const MotionStream& like, const warp::Track& raw,
-                  unsigned threads) {
+void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw, unsigned threads) {
     if (like.format != MotionFormat::Bvh) {
         write_text_file(path, format_motion(like, raw));
         return;

@@ -11,6 +11,7 @@
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/motion_warp.hpp"
+#include "warp/thread_pool.hpp"
 
 namespace warp {
 namespace {
@@ -125,10 +126,10 @@ MotionAnalysis MotionStretcher::Impl::analyse_with_feet(FootContactReference& fe
     const FootContactLegs legs = contact_legs(warped);
     for (std::size_t c = 0; c < raw.channels.size(); ++c)
         if (!(c < legs.channels.size() && legs.channels[c])) std::vector<float>().swap(raw.channels[c]);
-    std::future<FootContactReference> feet_job = std::async(
-        p.threads > 1 ? std::launch::async : std::launch::deferred, [&] { return foot_reference(legs); });
+    ThreadPool helper(p.threads > 1 ? 1 : 0);  // no worker: the contacts are found here, first
+    std::future<void> feet_done = helper.submit([&](unsigned) { feet = foot_reference(legs); });
     MotionAnalysis analysis = analyse_motion(curves.track, groups, p);
-    feet = feet_job.get();
+    feet_done.get();
     raw.channels = {};
     return analysis;
 }

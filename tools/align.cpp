@@ -1,5 +1,4 @@
 // tfwarp align GUIDE DUB OUT: DUB warped so that its timing follows GUIDE (design §7).
-#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <memory>

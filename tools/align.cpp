@@ -12,13 +12,13 @@
 #include "option_checks.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
-#include "stopwatch.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "sync_commands.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
+#include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -81,7 +81,7 @@ void report_segments(const std::vector<warp::AlignmentSegment>& segments, AlignR
 // DUB aligned to GUIDE by their features (warp::align_features); the alignment's members of the
 // report filled in and the times of its phases added to `timing`.
 warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, AudioFileInput& dub,
-                        Stopwatch& clock, AlignReport& report, AlignTiming& timing) {
+                        warp::Stopwatch& clock, AlignReport& report, AlignTiming& timing) {
     const warp::FeatureFrames fg = stream_features(guide, "guide");
     const warp::FeatureFrames fd = stream_features(dub, "dub");
     timing.features = clock.lap_ms();
@@ -167,7 +167,7 @@ void print_summary(const AlignRequest& request, const AlignReport& report, const
 
 int run_align(const AlignRequest& request) {
     check_request(request);
-    Stopwatch clock;
+    warp::Stopwatch clock;
     AudioFileInput guide = open_sync_input(request.guide, "guide");
     AudioFileInput dub = open_sync_input(request.dub, "dub");
     AlignTiming timing;

@@ -9,7 +9,7 @@
 #endif
 
 #include "av/error.hpp"
-#include "stopwatch.hpp"
+#include "warp/stopwatch.hpp"
 #include "warp/varispeed.hpp"
 
 namespace tfwarp {
@@ -21,7 +21,7 @@ class ReaderSource final : public warp::AudioSource {
 public:
     ReaderSource(std::unique_ptr<av::AudioReader> reader, double& ms) : reader_(std::move(reader)), ms_(ms) {}
     std::size_t read(float* const* planar, std::size_t frames) override {
-        Stopwatch w;
+        warp::Stopwatch w;
         const std::size_t n = reader_->read(planar, frames);
         ms_ += w.lap_ms();
         return n;
@@ -55,7 +55,7 @@ class WriterSink final : public warp::AudioSink {
 public:
     explicit WriterSink(av::AudioWriter& writer) : writer_(writer) {}
     void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
-        Stopwatch w;
+        warp::Stopwatch w;
         writer_.write(block, 0, frames);
         ms += w.lap_ms();
         written += frames;
@@ -141,7 +141,7 @@ AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& ou
     if (expected_frames > 0 && sink.written != expected_frames)
         throw av::Error("internal error: " + std::to_string(sink.written) + " frames were produced, not " +
                         std::to_string(expected_frames));
-    Stopwatch fin;
+    warp::Stopwatch fin;
     result.written = writer.finish();
     result.write_ms = sink.ms + fin.lap_ms();
     result.read_ms = in.read_ms() - read_before;

@@ -12,9 +12,9 @@
 #include "av/text_file.hpp"
 #include "motion_input.hpp"
 #include "motion_report.hpp"
-#include "stopwatch.hpp"
 #include "stretch_target.hpp"
 #include "warp/motion_stretcher.hpp"
+#include "warp/stopwatch.hpp"
 
 namespace tfwarp {
 namespace {
@@ -101,7 +101,7 @@ int run_stretch_motion(const StretchRequest& request) {
     av::check_output_path(request.input, request.output);
     if (request.method != "lct" && request.method != "resample")
         throw av::Error("--method " + request.method + ": expected lct or resample");
-    Stopwatch clock;
+    warp::Stopwatch clock;
     LoadedMotion m = load_motion(
         request.input, {request.root, request.groups, request.feet, request.threads, request.window});
     clock.lap_ms();

@@ -7,7 +7,7 @@
 
 #include "av/error.hpp"
 #include "heap_reserve.hpp"
-#include "stopwatch.hpp"
+#include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -30,7 +30,7 @@ warp::FeetMode feet_mode(const std::string& feet) {
 LoadedMotion load_motion(const std::string& path, const MotionOptions& o) {
     LoadedMotion m;
     m.threads = threads_or_default(o.threads);
-    Stopwatch clock;
+    warp::Stopwatch clock;
     std::error_code size_error;
     const std::uintmax_t file_bytes = std::filesystem::file_size(path, size_error);
     prepare_heap_for_motion(size_error ? 0 : file_bytes);  // before the first big buffer

@@ -17,9 +17,9 @@
 #include "option_checks.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
-#include "stopwatch.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
+#include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -100,7 +100,7 @@ void print_audio_summary(const AudioStretchReport& s) {
 int run_stretch_audio(const StretchRequest& request) {
     check_stretch_options(request);
     check_audio_paths(request);
-    Stopwatch clock;
+    warp::Stopwatch clock;
     AudioFileInput input(request.input, request.stream);
     const av::AudioInfo& info = input.info();
     const std::optional<StretchTarget> target = audio_target(request, info);

@@ -14,7 +14,6 @@
 #include "motion_retime.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
-#include "stopwatch.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
@@ -22,6 +21,7 @@
 #include "sync_commands.hpp"
 #include "sync_reference.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -170,7 +170,7 @@ SyncReport sync_report(const SyncRequest& request, const SyncInput& in, const Re
 int run_sync(const SyncRequest& request) {
     check_sync_paths(request);
     if (request.beats) return run_sync_beats(request);
-    Stopwatch clock;
+    warp::Stopwatch clock;
     const Reference ref = probe_reference(request);
     SyncInput in = open_input(request.input);
     const double factor = checked_factor(request, in, ref);

@@ -16,13 +16,13 @@
 #include "motion_commands.hpp"
 #include "motion_report.hpp"
 #include "motion_retime.hpp"
-#include "stopwatch.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "warp/beats.hpp"
 #include "warp/footfall_sync.hpp"
 #include "warp/footfalls.hpp"
+#include "warp/stopwatch.hpp"
 
 namespace tfwarp {
 
@@ -219,7 +219,7 @@ void print_summary(const SyncRequest& request, const BeatsInputs& in, const warp
 }  // namespace
 
 int run_sync_beats(const SyncRequest& request) {
-    Stopwatch clock;
+    warp::Stopwatch clock;
     const BeatsInputs in = read_inputs(request);
     std::vector<std::string> warnings;
     const BeatsOutcome o = fit(request, in, warnings);

@@ -1,6 +1,5 @@
 #include "warp/motion_stretcher.hpp"
 
-#include <chrono>
 #include <future>
 #include <utility>
 
@@ -11,24 +10,11 @@
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/motion_warp.hpp"
+#include "warp/stopwatch.hpp"
 #include "warp/thread_pool.hpp"
 
 namespace warp {
 namespace {
-
-// Milliseconds since construction or the last lap.
-class LapClock {
-public:
-    double lap_ms() {
-        const auto now = std::chrono::steady_clock::now();
-        const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
-        last_ = now;
-        return ms;
-    }
-
-private:
-    std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
 
 MotionCycleSummary summarise(const MotionAnalysis& a) {
     MotionCycleSummary s;
@@ -160,7 +146,7 @@ WarpedCurves MotionStretcher::Impl::warp_curves(const MotionAnalysis& analysis, 
 }
 
 MotionStretchResult MotionStretcher::Impl::run(const TimeMap& map, std::size_t output_frames, bool warped) {
-    LapClock clock;
+    Stopwatch clock;
     MotionStretchResult r;
     r.timing.curves = curves_ms;
     const MotionPlanParams p = plan_params();
@@ -198,7 +184,7 @@ MotionStretcher::MotionStretcher(const SkeletonChannels& skeleton, Track raw,
     m.raw = std::move(raw);
     m.params = params;
     m.input_frames = m.raw.frames();
-    LapClock clock;
+    Stopwatch clock;
     MotionCurveParams cp;
     cp.root = params.root;
     cp.threads = params.threads;

@@ -1,8 +1,9 @@
 #pragma once
-// Milliseconds since construction or the last lap, for the timing in reports.
+// Milliseconds since construction or the last lap, for the timing_ms of the reports: the
+// engine times its own stages (motion) and the tools the rest.
 #include <chrono>
 
-namespace tfwarp {
+namespace warp {
 
 class Stopwatch {
 public:
@@ -21,4 +22,4 @@ private:
     std::chrono::steady_clock::time_point last_ = start_;
 };
 
-}  // namespace tfwarp
+}  // namespace warp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/raised_cosine.hpp"
 #include "motion/forward_kinematics.hpp"
 #include "warp/footfalls.hpp"
 
@@ -153,13 +154,7 @@ struct GroundMove {
 // the moves are taken as zero); w is widened to every frame the smoothed move reaches.
 std::vector<Vec3> smoothed(const std::vector<Vec3>& move, std::vector<double>& w, std::size_t width) {
     const std::size_t n = move.size();
-    std::vector<double> kernel(width);
-    double sum = 0.0;
-    for (std::size_t i = 0; i < width; ++i) {
-        kernel[i] =
-            0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
-        sum += kernel[i];
-    }
+    const std::vector<double> kernel = raised_cosine_kernel(width);
     const long half = static_cast<long>(width / 2);
     std::vector<Vec3> out(n, Vec3::Zero());
     std::vector<double> reach(n, 0.0);
@@ -168,7 +163,7 @@ std::vector<Vec3> smoothed(const std::vector<Vec3>& move, std::vector<double>& w
         for (std::size_t i = 0; i < width; ++i) {
             const long u = static_cast<long>(t) + static_cast<long>(i) - half;
             if (u < 0 || u >= static_cast<long>(n)) continue;
-            out[static_cast<std::size_t>(u)] += (kernel[i] / sum) * move[t];
+            out[static_cast<std::size_t>(u)] += kernel[i] * move[t];
             reach[static_cast<std::size_t>(u)] = 1.0;
         }
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/raised_cosine.hpp"
 #include "motion/forward_kinematics.hpp"
 #include "warp/footfalls.hpp"
 
@@ -43,14 +44,7 @@ std::vector<double> slow_part(const std::vector<float>& v, std::size_t span) {
 std::vector<double> smooth_marks(const std::vector<double>& marks, std::size_t width) {
     const std::size_t n = marks.size();
     if (width < 2) return marks;
-    std::vector<double> kernel(width);
-    double sum = 0.0;
-    for (std::size_t i = 0; i < width; ++i) {
-        kernel[i] =
-            0.5 - 0.5 * std::cos(2.0 * kPi * (static_cast<double>(i) + 0.5) / static_cast<double>(width));
-        sum += kernel[i];
-    }
-    for (double& k : kernel) k /= sum;
+    const std::vector<double> kernel = raised_cosine_kernel(width);
     const long half = static_cast<long>(width / 2);
     std::vector<double> out(n, 0.0);
     for (std::size_t t = 0; t < n; ++t) {

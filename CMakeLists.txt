@@ -24,6 +24,11 @@ endif()
 add_compile_options(-Wall -Wextra)
 if(TFWARP_WERROR)
   add_compile_options(-Werror)
+  # GCC's flow analysis under -fsanitize at -O1 reports "may be used uninitialized" inside
+  # libstdc++'s own headers (std::regex, through Catch2); left as warnings there.
+  if(TFWARP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    add_compile_options(-Wno-error=maybe-uninitialized)
+  endif()
 endif()
 if(TFWARP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -251,7 +251,7 @@ void write_rows_on_threads(const RowWriter& w, unsigned threads) {
     for (std::size_t i = 0; i < run_count; ++i) {
         if (formatting.size() == slots.size()) write_next();
         Slot& s = slots[i % slots.size()];
-        formatting.push_back(pool.submit([&w, &s, i, run_frames, kBlocksPerRun](unsigned) {
+        formatting.push_back(pool.submit([&w, &s, i, run_frames](unsigned) {
             if (s.text.empty()) s.text.resize(w.block_chars() * kBlocksPerRun);
             const std::size_t first = i * run_frames;
             s.end = w.format(s.text.data(), s.rows, first, std::min(w.frames, first + run_frames));

@@ -28,8 +28,17 @@ set(AV_IO_SOURCES
   src/io/mapped_file.cpp
   src/io/media_plugin.cpp)
 set(AV_MEDIA_SOURCES
+  src/media/aac_track_encoder.cpp
+  src/media/film_copy.cpp
+  src/media/film_probe.cpp
+  src/media/film_retime.cpp
   src/media/media_audio.cpp
-  src/media/mp4_writer.cpp)
+  src/media/media_input.cpp
+  src/media/mp4_writer.cpp
+  src/media/output_container.cpp
+  src/media/stream_copy.cpp
+  src/media/video_frames.cpp
+  src/media/x264_encoder.cpp)
 set(AV_DRAW_SOURCES
   src/draw/canvas.cpp
   src/draw/plot.cpp

@@ -1,10 +1,15 @@
 # tools: the tfwarp command line, one file per subcommand plus what they share.
 set(TOOL_SOURCES
   align.cpp
+  align_segments.cpp
   audio_file_warp.cpp
   batch.cpp
   command_table.cpp
   cycle.cpp
+  film_audio.cpp
+  film_dub.cpp
+  film_options.cpp
+  film_retime.cpp
   heap_reserve.cpp
   info.cpp
   loop.cpp

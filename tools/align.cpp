@@ -7,7 +7,10 @@
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
+#include "av/film.hpp"
 #include "av/time_map_file.hpp"
+#include "align_segments.hpp"
+#include "film_commands.hpp"
 #include "motion_retime.hpp"
 #include "option_checks.hpp"
 #include "report_json.hpp"
@@ -24,13 +27,10 @@
 namespace tfwarp {
 namespace {
 
-// Where a segment's alignment is called poor in the report and on stderr.
-constexpr double kSegmentMinConfidence = 0.5;
-constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound detectable beyond
-constexpr double kMinSpeechFraction = 0.2;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 void check_request(const AlignRequest& request) {
+    check_film_only_options(request.output, request.film);
     av::check_output_path(request.dub, request.output);
     av::check_output_path(request.guide, request.output);
     for (const std::string* extra : {&request.report, &request.map_out}) {
@@ -56,26 +56,6 @@ warp::TimeMap read_map_in(const AlignRequest& request, double dub_seconds) {
         throw av::Error(request.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
                         format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
     return map;
-}
-
-// The segments into the report; a poor one where there is speech also as a warning.
-void report_segments(const std::vector<warp::AlignmentSegment>& segments, AlignReport& report) {
-    report.segments.emplace();
-    for (const warp::AlignmentSegment& s : segments) {
-        AlignSegmentReport seg;
-        static_cast<warp::AlignmentSegment&>(seg) = s;
-        const bool speech = s.speech_fraction >= kMinSpeechFraction;
-        seg.poor = speech && (s.confidence < kSegmentMinConfidence || s.residual_ms > kSegmentMaxResidualMs);
-        report.segments->push_back(seg);
-        if (!seg.poor) continue;
-        char buf[256];
-        std::snprintf(
-            buf, sizeof buf, "dub %.2f-%.2f s: %s (confidence %.2f, residual %.0f ms)", s.dub_begin,
-            s.dub_end,
-            s.confidence < kSegmentMinConfidence ? "weak match" : "the map could not follow the path",
-            s.confidence, s.residual_ms);
-        report.warnings.push_back(buf);
-    }
 }
 
 // DUB aligned to GUIDE by their features (warp::align_features); the alignment's members of the
@@ -168,7 +148,7 @@ void print_summary(const AlignRequest& request, const AlignReport& report, const
 int run_align(const AlignRequest& request) {
     check_request(request);
     warp::Stopwatch clock;
-    AudioFileInput guide = open_sync_input(request.guide, "guide");
+    AudioFileInput guide = open_sync_input(request.guide, "guide", request.film.stream);
     AudioFileInput dub = open_sync_input(request.dub, "dub");
     AlignTiming timing;
     timing.read = clock.lap_ms();
@@ -188,7 +168,8 @@ int run_align(const AlignRequest& request) {
     const double confidence = report.confidence.value_or(1.0);
     check_match(request, confidence, report);
 
-    const AudioFileWarpResult done = warp_dub(request, dub, map);
+    const AudioFileWarpResult done =
+        av::is_film_path(request.output) ? lay_aligned_dub(request, dub, map) : warp_dub(request, dub, map);
     timing.warp = clock.lap_ms() - done.write_ms;
     if (!request.map_out.empty()) av::write_time_map(request.map_out, map);
     if (!request.retime_motion.empty()) {
@@ -215,8 +196,11 @@ RunCommand add_align_command(CLI::App& app) {
     auto* cmd = app.add_subcommand("align", "Warp DUB so that its timing follows GUIDE (dubbing, lip-sync)");
     cmd->add_option("GUIDE", req->guide, "guide take: audio, or a video whose audio is used")->required();
     cmd->add_option("DUB", req->dub, "the take to warp: audio, or the audio of a video")->required();
-    cmd->add_option("OUT", req->output, "warped dub (audio; the container follows the extension)")
+    cmd->add_option("OUT", req->output, "warped dub: audio, or GUIDE's film with the dub as its audio")
         ->required();
+    cmd->add_option("--stream", req->film.stream, "GUIDE's dialogue stream (as ffprobe numbers them)")
+        ->type_name("N");
+    add_film_audio_options(cmd, req->film);
     cmd->add_option("--max-shift", req->max_shift, "how far (s) the timing may wander from a uniform fit")
         ->capture_default_str()
         ->type_name("S")

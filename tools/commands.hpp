@@ -11,6 +11,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "film_options.hpp"
+
 namespace tfwarp {
 
 using RunCommand = std::function<int()>;
@@ -31,6 +33,7 @@ struct StretchRequest {
     std::string feet = "lock";    // lock | free (planted feet held after the warp)
     bool quiet = false;           // no summary line (a step inside another command)
     unsigned threads = 0;         // --threads; 0 = threads_or_default
+    FilmOptions film;             // a film's picture and audio (film_commands.cpp)
 };
 
 struct CycleRequest {

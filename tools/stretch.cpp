@@ -12,7 +12,9 @@
 #include "av/audio_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/error.hpp"
+#include "av/film.hpp"
 #include "commands.hpp"
+#include "film_commands.hpp"
 #include "motion_commands.hpp"
 #include "option_checks.hpp"
 #include "report_json.hpp"
@@ -139,7 +141,7 @@ RunCommand add_stretch_command(CLI::App& app) {
                     "output duration in seconds (with --timemap: where the map's end is placed)")
         ->type_name("S")
         ->check(finite_number({0.0, inf, true, "a finite number of seconds > 0"}));
-    cmd->add_option("--length", req->length, "output length in samples")
+    cmd->add_option("--length", req->length, "output length in samples (motion and film: frames)")
         ->type_name("N")
         ->check(finite_number({0.0, inf, true, "a number of frames > 0"}));
     cmd->add_option("--timemap", req->timemap,
@@ -165,7 +167,9 @@ RunCommand add_stretch_command(CLI::App& app) {
                     "input's is held by leg IK) or left as warped (free)")
         ->check(CLI::IsMember({"lock", "free"}));
 
+    add_film_encode_options(cmd, req->film);
     return [req]() {
+        if (av::is_film_path(req->output)) return run_stretch_film(*req);
         if (is_motion_path(req->input)) return run_stretch_motion(*req);
         return run_stretch_audio(*req);
     };

@@ -8,8 +8,10 @@
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/film.hpp"
 #include "av/markers_csv.hpp"
 #include "av/time_map_file.hpp"
+#include "film_commands.hpp"
 #include "motion_commands.hpp"
 #include "motion_retime.hpp"
 #include "report_json.hpp"
@@ -168,6 +170,8 @@ SyncReport sync_report(const SyncRequest& request, const SyncInput& in, const Re
 }
 
 int run_sync(const SyncRequest& request) {
+    if (av::is_film_path(request.output)) return run_sync_film(request);
+    check_film_only_options(request.output, request.film);
     check_sync_paths(request);
     if (request.beats) return run_sync_beats(request);
     warp::Stopwatch clock;
@@ -211,8 +215,10 @@ RunCommand add_sync_command(CLI::App& app) {
     auto req = std::make_shared<SyncRequest>();
     auto* cmd =
         app.add_subcommand("sync", "Stretch IN so that its duration equals REF's (to the sample or frame)");
-    cmd->add_option("IN", req->input, "audio, or motion (.bvh, .csv)")->required();
-    cmd->add_option("OUT", req->output, "output, the same kind as IN")->required();
+    cmd->add_option("IN", req->input, "audio, motion (.bvh, .csv), or a film to retime")->required();
+    cmd->add_option("OUT", req->output,
+                    "output, the same kind as IN; a film (.mp4/.m4v/.mov/.mkv) when IN or REF is one")
+        ->required();
     cmd->add_option("--to", req->reference, "REF: audio, motion, or any video/audio file FFmpeg reads")
         ->required()
         ->type_name("REF");
@@ -230,6 +236,11 @@ RunCommand add_sync_command(CLI::App& app) {
         ->type_name("FILE.json");
     cmd->add_flag("--beats", req->beats,
                   "motion to a soundtrack: footfalls on its beats where the tempo allows, then its duration");
+    cmd->add_option("--audio", req->film.audio,
+                    "a film fitted to REF: REF's audio (default when REF is audio), its own warped, or both")
+        ->check(CLI::IsMember({"ref", "own", "both"}));
+    add_film_encode_options(cmd, req->film);
+    add_film_audio_options(cmd, req->film);
     add_threads_option(cmd, req->threads);
     return [req]() { return run_sync(*req); };
 }

@@ -4,12 +4,12 @@
 
 namespace tfwarp {
 
-AudioFileInput open_sync_input(const std::string& path, const std::string& role) {
+AudioFileInput open_sync_input(const std::string& path, const std::string& role, int stream) {
     if (path == "-")
         throw av::Error("-: the " + role +
                         " must be a file, not standard input (its length is needed first, "
                         "and it may be read twice)");
-    AudioFileInput in(path);
+    AudioFileInput in(path, stream);
     if (in.info().frames == 0) throw av::Error(path + ": the " + role + " has no samples");
     return in;
 }

@@ -19,6 +19,7 @@ struct SyncRequest {
     std::string report;                  // JSON path, empty = none
     bool beats = false;
     unsigned threads = 0;  // --threads for the stretch; 0 = threads_or_default
+    FilmOptions film;      // OUT a film: its picture and audio (film_commands.cpp)
 };
 
 struct AlignRequest {
@@ -32,6 +33,7 @@ struct AlignRequest {
     bool force = false;            // write even when the dub does not match the guide
     double min_confidence = 0.45;  // bench: unrelated speech ~0.3, noisy matching dubs ~0.8
     unsigned threads = 0;          // --threads for the warp; 0 = threads_or_default
+    FilmOptions film;              // OUT a film: GUIDE's picture with the dub laid in
 };
 
 RunCommand add_sync_command(CLI::App& app);

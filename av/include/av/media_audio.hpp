@@ -40,6 +40,7 @@ struct MediaStream {
     int width = 0, height = 0;  // video only
     double fps = 0.0;           // video only: average frame rate, 0 when unknown
     bool is_default = false;    // the stream FFmpeg would pick for its type
+    std::string language;       // the stream's language tag ("eng"), empty when untagged
 };
 
 struct MediaInfo {

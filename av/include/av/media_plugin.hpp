@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "av/film.hpp"
 #include "av/media_audio.hpp"
 #include "av/plot.hpp"
 #include "av/preview.hpp"
@@ -29,7 +30,7 @@ struct PlotPicture {
 };
 
 // Bumped when an entry changes meaning; new entries go at the end (and raise `size`).
-constexpr uint32_t kMediaPluginVersion = 1;
+constexpr uint32_t kMediaPluginVersion = 2;
 
 struct MediaPlugin {
     uint32_t size = sizeof(MediaPlugin);
@@ -40,6 +41,10 @@ struct MediaPlugin {
     PreviewResult (*render_preview)(const PreviewInput& input, const PreviewParams& params) = nullptr;
     // Draws the panels and writes a PNG atomically; throws av::Error "<path>: …".
     void (*save_plot_png)(const std::string& path, const PlotPicture& picture) = nullptr;
+    // Films (av/film.hpp).
+    FilmVideo (*probe_film_video)(const std::string& path, int stream) = nullptr;
+    FilmWriteResult (*write_film_copy)(const FilmCopyParams& params) = nullptr;
+    FilmWriteResult (*write_film_retimed)(const FilmRetimeParams& params) = nullptr;
 };
 
 // The plugin's table, loaded on the first call (thread-safe) from the running executable's

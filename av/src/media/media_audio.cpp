@@ -5,18 +5,10 @@
 #include <cstdio>
 
 #include "media/ffmpeg_handles.hpp"
+#include "media/media_input.hpp"
 
 namespace av {
 namespace {
-
-ff::InputFormat open_input(const std::string& path) {
-    AVFormatContext* raw = nullptr;
-    int r = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
-    if (r < 0) throw Error(path + ": cannot open as a media file: " + ff::error_text(r));
-    ff::InputFormat fmt(raw);
-    ff::check(avformat_find_stream_info(raw, nullptr), path, "cannot read the stream information");
-    return fmt;
-}
 
 // Matroska states per-track durations only as a "DURATION" tag ("HH:MM:SS.nnnnnnnnn").
 double tag_duration(const AVStream* st) {
@@ -235,7 +227,7 @@ void trim_to_stated(DecodedAudio& result, const AVFormatContext* fmt, const AVSt
 }  // namespace
 
 DecodedAudio decode_audio(const std::string& path, int stream_index) {
-    ff::InputFormat fmt = open_input(path);
+    ff::InputFormat fmt = ff::open_media_input(path);
     const int idx = pick_audio_stream(fmt.get(), path, stream_index);
     AVStream* st = fmt->streams[idx];
 
@@ -258,7 +250,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
 void quiet_ffmpeg_log() { av_log_set_level(AV_LOG_QUIET); }
 
 MediaInfo probe_media(const std::string& path) {
-    ff::InputFormat fmt = open_input(path);
+    ff::InputFormat fmt = ff::open_media_input(path);
     MediaInfo info;
     info.container = fmt->iformat->name;
     info.container_duration = container_seconds(fmt.get());
@@ -273,6 +265,8 @@ MediaInfo probe_media(const std::string& path) {
         s.codec = avcodec_get_name(par->codec_id);
         s.start_time = ff::seconds(st->start_time, st->time_base, 0.0);
         s.duration = stream_seconds(st);
+        if (const AVDictionaryEntry* lang = av_dict_get(st->metadata, "language", nullptr, 0))
+            s.language = lang->value;
         if (par->codec_type == AVMEDIA_TYPE_AUDIO) {
             s.sample_rate = par->sample_rate;
             s.channels = par->ch_layout.nb_channels;

@@ -25,6 +25,9 @@ MediaPlugin make_table() {
     t.rational_frame_rate = &rational_frame_rate;
     t.render_preview = &render_preview;
     t.save_plot_png = &save_plot_png;
+    t.probe_film_video = &probe_film_video;
+    t.write_film_copy = &write_film_copy;
+    t.write_film_retimed = &write_film_retimed;
     return t;
 }
 

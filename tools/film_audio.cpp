@@ -1,0 +1,61 @@
+#include "film_audio.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "av/media_plugin.hpp"
+#include "warp/audio_stretcher.hpp"
+
+namespace tfwarp {
+
+std::vector<FilmAudioStream> film_audio_streams(const std::string& path) {
+    std::vector<FilmAudioStream> out;
+    for (const av::MediaStream& s : av::media_plugin().probe_media(path).streams)
+        if (s.type == "audio") out.push_back({s.index, s.language});
+    return out;
+}
+
+void place_track(warp::Track& track, double seconds, std::size_t frames) {
+    const long long shift = std::llround(seconds * track.rate);
+    for (auto& ch : track.channels) {
+        if (shift > 0)
+            ch.insert(ch.begin(), static_cast<std::size_t>(shift), 0.0f);
+        else if (shift < 0)
+            ch.erase(ch.begin(),
+                     ch.begin() + std::min<std::size_t>(ch.size(), static_cast<std::size_t>(-shift)));
+        ch.resize(frames, 0.0f);
+    }
+}
+
+warp::Track film_audio_on_film_time(const std::string& path, int index, double video_start_seconds) {
+    av::DecodedAudio d = av::media_plugin().decode_audio(path, index);
+    const double offset = d.start_time - video_start_seconds;
+    const auto frames = static_cast<std::size_t>(
+        std::max(0LL, static_cast<long long>(d.track.frames()) + std::llround(offset * d.track.rate)));
+    place_track(d.track, offset, frames);
+    return std::move(d.track);
+}
+
+warp::Track read_whole(AudioFileInput& in) {
+    warp::Track t;
+    t.rate = in.info().rate;
+    t.channels.resize(in.info().channels);
+    for (auto& ch : t.channels) ch.reserve(in.info().frames);
+    in.for_each_block([&](const float* const* planar, std::size_t frames) {
+        for (std::size_t c = 0; c < t.channels.size(); ++c)
+            t.channels[c].insert(t.channels[c].end(), planar[c], planar[c] + frames);
+    });
+    return t;
+}
+
+warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::size_t frames,
+                       unsigned threads) {
+    warp::SectionParams sections;
+    sections.threads = threads;
+    const warp::OutputClock clock = warp::OutputClock::from_map(map, in.rate, in.frames(), frames);
+    warp::Track out = warp::stretch_audio(in, clock, {}, sections);
+    for (auto& ch : out.channels) ch.resize(frames, 0.0f);
+    return out;
+}
+
+}  // namespace tfwarp

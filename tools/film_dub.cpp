@@ -1,0 +1,114 @@
+// A dub laid into a film: the film's picture (and, with --keep-original, its own audio) copied
+// packet for packet, the dub fitted to it (`sync --to FILM`) or aligned to its dialogue
+// (`align FILM DUB OUT`) encoded as its audio.
+#include <cmath>
+#include <cstdio>
+
+#include "av/atomic_file.hpp"
+#include "av/error.hpp"
+#include "av/markers_csv.hpp"
+#include "av/media_plugin.hpp"
+#include "film_audio.hpp"
+#include "film_commands.hpp"
+#include "film_report.hpp"
+#include "report_json.hpp"
+#include "stretch_target.hpp"
+#include "sync_audio_input.hpp"
+#include "warp/stopwatch.hpp"
+#include "worker_threads.hpp"
+
+namespace tfwarp {
+
+int run_sync_film_to_reference(const SyncRequest& request);  // film_retime.cpp
+
+namespace {
+
+constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
+
+av::FilmVideo picture_of(const std::string& film, const std::string& role) {
+    try {
+        return av::media_plugin().probe_film_video(film, -1);
+    } catch (const av::Error& e) {
+        throw av::Error(std::string(e.what()) + " (the " + role + " must be a film, as OUT is one)");
+    }
+}
+
+av::FilmWriteResult lay_into(const std::string& film, const std::string& output, warp::Track dub,
+                             const FilmOptions& o) {
+    av::FilmCopyParams p;
+    p.film = film;
+    p.output = output;
+    p.audio.push_back({std::move(dub), o.language, ""});
+    p.keep_original_audio = o.keep_original;
+    return av::media_plugin().write_film_copy(p);
+}
+
+}  // namespace
+
+int run_sync_film(const SyncRequest& request) {
+    if (request.beats) throw av::Error(request.output + ": --beats writes motion, not a film");
+    if (av::is_film_path(request.input)) return run_sync_film_to_reference(request);
+    av::check_output_path(request.input, request.output);
+    av::check_output_path(request.reference, request.output);
+    if (!request.report.empty() && request.report == request.output)
+        throw av::Error(request.report + ": the report would overwrite the output");
+    warp::Stopwatch clock;
+    const av::FilmVideo v = picture_of(request.reference, "reference");
+    AudioFileInput in = open_sync_input(request.input, "dub");
+    const warp::Track dub = read_whole(in);
+    warp::MarkerLimits limits{kMinRatio, kMaxRatio};
+    const warp::TimeMap map =
+        request.markers ? av::read_marker_time_map(*request.markers, dub.seconds(), v.seconds, limits)
+                        : warp::TimeMap::from_durations(dub.seconds(), v.seconds);
+    if (map.min_rate() < kMinRatio || map.max_rate() > kMaxRatio)
+        throw av::Error("fitting " + request.input + " to " + request.reference + " needs a factor " +
+                        format_number(v.seconds / dub.seconds()) + ", outside the supported 0.25 .. 4");
+    const auto frames = static_cast<std::size_t>(std::llround(v.seconds * dub.rate));
+    const av::FilmWriteResult done =
+        lay_into(request.reference, request.output,
+                 warp_track(dub, map, frames, threads_or_default(request.threads)), request.film);
+    FilmReport report;
+    report.input = request.input;
+    report.output = request.output;
+    report.reference = request.reference;
+    report.picture = "copied";
+    report.input_seconds = dub.seconds();
+    report.output_seconds = v.seconds;
+    report.input_frames = static_cast<long long>(dub.frames());
+    report.output_frames = done.video_frames;
+    report.fps = v.fps.num > 0 ? static_cast<double>(v.fps.num) / v.fps.den : 0.0;
+    report.factor = v.seconds / dub.seconds();
+    report.audio.push_back(request.input + ", fitted");
+    if (request.film.keep_original) report.audio.push_back(request.reference + "'s own audio, copied");
+    report.audio_samples = done.audio_samples;
+    report.copied_packets = done.copied_packets;
+    report.timing_ms = clock.total_ms();
+    if (!request.report.empty()) write_report(request.report, report);
+    std::printf(
+        "%s -> %s: %.3f s fitted to %s (%.3f s, factor %s), its picture copied (%lld packets); %.0f ms\n",
+        request.input.c_str(), request.output.c_str(), dub.seconds(), request.reference.c_str(), v.seconds,
+        format_number(report.factor).c_str(), done.copied_packets, report.timing_ms);
+    return 0;
+}
+
+AudioFileWarpResult lay_aligned_dub(const AlignRequest& request, AudioFileInput& dub,
+                                    const warp::TimeMap& map) {
+    const av::FilmVideo v = picture_of(request.guide, "guide");
+    const warp::Track whole = read_whole(dub);
+    const auto warped_frames = static_cast<std::size_t>(std::llround(map.output_seconds() * whole.rate));
+    warp::Track warped = warp_track(whole, map, warped_frames, threads_or_default(request.threads));
+    // The map's output is the guide's time, which starts where the dialogue stream does.
+    double guide_start = 0.0;
+    for (const av::MediaStream& s : av::media_plugin().probe_media(request.guide).streams)
+        if (s.type == "audio" && (request.film.stream < 0 ? s.is_default : s.index == request.film.stream))
+            guide_start = s.start_time;
+    place_track(warped, guide_start - v.start_seconds,
+                static_cast<std::size_t>(std::llround(v.seconds * whole.rate)));
+    AudioFileWarpResult result;
+    result.input_frames = whole.frames();
+    result.output_frames = warped_frames;
+    lay_into(request.guide, request.output, std::move(warped), request.film);
+    return result;
+}
+
+}  // namespace tfwarp

@@ -8,6 +8,7 @@ set(TOOL_SOURCES
   cycle.cpp
   film_audio.cpp
   film_dub.cpp
+  film_info.cpp
   film_options.cpp
   film_retime.cpp
   heap_reserve.cpp

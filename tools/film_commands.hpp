@@ -10,6 +10,9 @@
 namespace tfwarp {
 
 int run_stretch_film(const StretchRequest& request);
+int run_info_film(const InfoRequest& request);
+// Whether `path` is a film container holding a video stream (what `info` lists stream by stream).
+bool has_picture(const std::string& path);
 int run_sync_film(const SyncRequest& request);
 
 // `align` into a film: the dub warped along `map` (dub -> guide seconds) laid into GUIDE's

@@ -1,6 +1,7 @@
 // A dub laid into a film: the film's picture (and, with --keep-original, its own audio) copied
 // packet for packet, the dub fitted to it (`sync --to FILM`) or aligned to its dialogue
 // (`align FILM DUB OUT`) encoded as its audio.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -33,12 +34,28 @@ av::FilmVideo picture_of(const std::string& film, const std::string& role) {
     }
 }
 
+// The whole film's span in film time: from the earliest stream's start (a soundtrack may begin
+// before the first frame) to the latest one's end.
+struct FilmSpan {
+    double start = 0.0, seconds = 0.0;
+};
+
+FilmSpan span_of(const std::string& film, const av::FilmVideo& v) {
+    double begin = 0.0, end = v.seconds;
+    for (const av::MediaStream& s : av::media_plugin().probe_media(film).streams) {
+        if (s.type != "audio" || s.duration <= 0) continue;
+        begin = std::min(begin, s.start_time - v.start_seconds);
+        end = std::max(end, s.start_time - v.start_seconds + s.duration);
+    }
+    return {begin, end - begin};
+}
+
 av::FilmWriteResult lay_into(const std::string& film, const std::string& output, warp::Track dub,
-                             const FilmOptions& o) {
+                             double start, const FilmOptions& o) {
     av::FilmCopyParams p;
     p.film = film;
     p.output = output;
-    p.audio.push_back({std::move(dub), o.language, ""});
+    p.audio.push_back({std::move(dub), start, o.language, ""});
     p.keep_original_audio = o.keep_original;
     return av::media_plugin().write_film_copy(p);
 }
@@ -54,30 +71,31 @@ int run_sync_film(const SyncRequest& request) {
         throw av::Error(request.report + ": the report would overwrite the output");
     warp::Stopwatch clock;
     const av::FilmVideo v = picture_of(request.reference, "reference");
+    const FilmSpan span = span_of(request.reference, v);
     AudioFileInput in = open_sync_input(request.input, "dub");
     const warp::Track dub = read_whole(in);
     warp::MarkerLimits limits{kMinRatio, kMaxRatio};
     const warp::TimeMap map =
-        request.markers ? av::read_marker_time_map(*request.markers, dub.seconds(), v.seconds, limits)
-                        : warp::TimeMap::from_durations(dub.seconds(), v.seconds);
+        request.markers ? av::read_marker_time_map(*request.markers, dub.seconds(), span.seconds, limits)
+                        : warp::TimeMap::from_durations(dub.seconds(), span.seconds);
     if (map.min_rate() < kMinRatio || map.max_rate() > kMaxRatio)
         throw av::Error("fitting " + request.input + " to " + request.reference + " needs a factor " +
-                        format_number(v.seconds / dub.seconds()) + ", outside the supported 0.25 .. 4");
-    const auto frames = static_cast<std::size_t>(std::llround(v.seconds * dub.rate));
+                        format_number(span.seconds / dub.seconds()) + ", outside the supported 0.25 .. 4");
+    const auto frames = static_cast<std::size_t>(std::llround(span.seconds * dub.rate));
     const av::FilmWriteResult done =
         lay_into(request.reference, request.output,
-                 warp_track(dub, map, frames, threads_or_default(request.threads)), request.film);
+                 warp_track(dub, map, frames, threads_or_default(request.threads)), span.start, request.film);
     FilmReport report;
     report.input = request.input;
     report.output = request.output;
     report.reference = request.reference;
     report.picture = "copied";
     report.input_seconds = dub.seconds();
-    report.output_seconds = v.seconds;
+    report.output_seconds = span.seconds;
     report.input_frames = static_cast<long long>(dub.frames());
     report.output_frames = done.video_frames;
     report.fps = v.fps.num > 0 ? static_cast<double>(v.fps.num) / v.fps.den : 0.0;
-    report.factor = v.seconds / dub.seconds();
+    report.factor = span.seconds / dub.seconds();
     report.audio.push_back(request.input + ", fitted");
     if (request.film.keep_original) report.audio.push_back(request.reference + "'s own audio, copied");
     report.audio_samples = done.audio_samples;
@@ -86,7 +104,7 @@ int run_sync_film(const SyncRequest& request) {
     if (!request.report.empty()) write_report(request.report, report);
     std::printf(
         "%s -> %s: %.3f s fitted to %s (%.3f s, factor %s), its picture copied (%lld packets); %.0f ms\n",
-        request.input.c_str(), request.output.c_str(), dub.seconds(), request.reference.c_str(), v.seconds,
+        request.input.c_str(), request.output.c_str(), dub.seconds(), request.reference.c_str(), span.seconds,
         format_number(report.factor).c_str(), done.copied_packets, report.timing_ms);
     return 0;
 }
@@ -102,12 +120,10 @@ AudioFileWarpResult lay_aligned_dub(const AlignRequest& request, AudioFileInput&
     for (const av::MediaStream& s : av::media_plugin().probe_media(request.guide).streams)
         if (s.type == "audio" && (request.film.stream < 0 ? s.is_default : s.index == request.film.stream))
             guide_start = s.start_time;
-    place_track(warped, guide_start - v.start_seconds,
-                static_cast<std::size_t>(std::llround(v.seconds * whole.rate)));
     AudioFileWarpResult result;
     result.input_frames = whole.frames();
     result.output_frames = warped_frames;
-    lay_into(request.guide, request.output, std::move(warped), request.film);
+    lay_into(request.guide, request.output, std::move(warped), guide_start - v.start_seconds, request.film);
     return result;
 }
 

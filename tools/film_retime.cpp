@@ -46,7 +46,7 @@ void add_own_audio(const std::string& film, const av::FilmVideo& v, const warp::
         warp::Track t = film_audio_on_film_time(film, s.index, v.start_seconds);
         place_track(t, 0.0, static_cast<std::size_t>(std::llround(map.input_seconds() * t.rate)));
         const auto frames = static_cast<std::size_t>(std::llround(out_seconds * t.rate));
-        p.audio.push_back({warp_track(t, map, frames, threads), s.language, ""});
+        p.audio.push_back({warp_track(t, map, frames, threads), 0.0, s.language, ""});
         report.audio.push_back(film + " stream " + std::to_string(s.index) + ", warped");
     }
 }
@@ -138,7 +138,7 @@ int run_sync_film_to_reference(const SyncRequest& request) {
         AudioFileInput in = open_sync_input(request.reference, "reference");
         warp::Track t = read_whole(in);
         place_track(t, 0.0, static_cast<std::size_t>(std::llround(out_seconds * t.rate)));
-        p.audio.push_back({std::move(t), request.film.language, ""});
+        p.audio.push_back({std::move(t), 0.0, request.film.language, ""});
         report.audio.push_back(request.reference + ", as it is");
     }
     if (mode != "ref")

@@ -4,6 +4,7 @@
 
 #include "av/audio_input.hpp"
 #include "commands.hpp"
+#include "film_commands.hpp"
 #include "motion_commands.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
@@ -36,7 +37,8 @@ int run_info_audio(const InfoRequest& request) {
 
 RunCommand add_info_command(CLI::App& app) {
     auto req = std::make_shared<InfoRequest>();
-    auto* cmd = app.add_subcommand("info", "Print duration, rate, channels and format of IN");
+    auto* cmd =
+        app.add_subcommand("info", "Print duration, rate, channels and format of IN (a film: every stream)");
     cmd->add_option("IN", req->input, "input file")->required();
     cmd->add_flag("--json", req->json, "print JSON");
     cmd->add_option("--stream", req->stream,
@@ -44,6 +46,7 @@ RunCommand add_info_command(CLI::App& app) {
         ->type_name("N");
     return [req]() {
         if (is_motion_path(req->input)) return run_info_motion(*req);
+        if (req->stream < 0 && has_picture(req->input)) return run_info_film(*req);
         return run_info_audio(*req);
     };
 }

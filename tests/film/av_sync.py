@@ -4,9 +4,12 @@ its 1 kHz beep's onset, read with the ffmpeg command line on the file's own time
 
     av_sync.py FILM [--audio N]   prints JSON: flashes, beeps (seconds), offsets (flash - beep, ms)
 
-The clip itself is made by `av_sync.py --make OUT.mp4 [--seconds S] [--fps F]`."""
+The clip itself is made by `av_sync.py --make OUT.mp4 [--seconds S] [--fps F] [--phase S] [--vfr]
+[--rotate DEG] [--audio-streams N]`."""
 import json
+import os
 import re
+import statistics
 import subprocess
 import sys
 
@@ -57,20 +60,56 @@ def measure(path, stream=0):
     return {"flashes": f, "beeps": b, "offsets_ms": offsets}
 
 
-def make(out, seconds=6, fps=25, extra=()):
-    video = (f"color=c=black:s=320x180:r={fps}:d={seconds}[bg];color=c=white:s=320x180:r={fps}:d={seconds}[w];"
+def make(out, seconds=6, fps=25, phase=0.0, vfr=False, rotate=None, audio_streams=1, size="320x180"):
+    """Flash (3 frames) and beep (0.1 s) together every second. With `phase` the picture starts
+    `phase` seconds after the audio (a non-zero start time: an MP4 edit list), still in sync;
+    `vfr` drops every fifth frame but the flashes' (a variable frame rate); `rotate` tags the
+    picture's rotation; `audio_streams` copies of the audio."""
+    video = (f"color=c=black:s={size}:r={fps}:d={seconds}[bg];color=c=white:s={size}:r={fps}:d={seconds}[w];"
              "[bg][w]overlay=enable='lt(mod(t\\,1)\\,%g)'" % (3.0 / fps))
-    audio = (f"aevalsrc='if(lt(mod(t\\,1)\\,0.1)\\,0.5*sin(2*PI*1000*t)\\,0)|"
-             f"if(lt(mod(t\\,1)\\,0.1)\\,0.5*sin(2*PI*1000*t)\\,0)':s=48000:d={seconds}")
-    subprocess.run(["ffmpeg", "-v", "error", "-y", "-f", "lavfi", "-i", video, "-f", "lavfi", "-i", audio,
-                    "-c:v", "libx264", "-preset", "veryfast", "-pix_fmt", "yuv420p", "-c:a", "aac",
-                    *extra, "-shortest", out], check=True)
+    if vfr:
+        video += ",select='not(eq(mod(n\\,5)\\,2))'"
+    beep = "if(lt(mod(t-%g\\,1)\\,0.1)*gte(t\\,%g)\\,0.5*sin(2*PI*1000*t)\\,0)" % (phase, phase)
+    base = out + ".parts"
+    run = ["ffmpeg", "-v", "error", "-y"]
+    subprocess.run(run + ["-f", "lavfi", "-i", video, "-c:v", "libx264", "-preset", "veryfast", "-pix_fmt",
+                          "yuv420p"] + (["-vsync", "vfr"] if vfr else []) + [base + ".v.mp4"], check=True)
+    subprocess.run(run + ["-f", "lavfi", "-i", f"aevalsrc='{beep}|{beep}':s=48000:d={seconds + phase}", "-c:a",
+                          "aac", base + ".a.m4a"], check=True)
+    cmd = run + (["-itsoffset", str(phase)] if phase else []) + ["-i", base + ".v.mp4", "-i", base + ".a.m4a",
+                                                                   "-map", "0:v"]
+    cmd += ["-map", "1:a"] * audio_streams + ["-c", "copy"]
+    if rotate is not None:
+        cmd += ["-metadata:s:v:0", f"rotate={rotate}"]
+    subprocess.run(cmd + [out], check=True)
+    for part in (base + ".v.mp4", base + ".a.m4a"):
+        os.remove(part)
+
+
+def summary(m):
+    offsets = sorted(abs(x) for x in m["offsets_ms"])
+    m["median_abs_ms"] = statistics.median(offsets) if offsets else None
+    m["max_abs_ms"] = offsets[-1] if offsets else None
+    return m
+
+
+def main(args):
+    if args and args[0] == "--make":
+        opts = {"seconds": 6, "fps": 25, "phase": 0.0, "vfr": False, "rotate": None, "audio_streams": 1}
+        i = 2
+        while i < len(args):
+            key = args[i].lstrip("-").replace("-", "_")
+            if key == "vfr":
+                opts["vfr"] = True
+                i += 1
+                continue
+            opts[key] = type(opts[key])(args[i + 1]) if opts[key] is not None else int(args[i + 1])
+            i += 2
+        make(args[1], **opts)
+    else:
+        stream = int(args[args.index("--audio") + 1]) if "--audio" in args else 0
+        print(json.dumps(summary(measure(args[0], stream))))
 
 
 if __name__ == "__main__":
-    args = sys.argv[1:]
-    if args and args[0] == "--make":
-        make(args[1], int(args[3]) if "--seconds" in args else 6)
-    else:
-        stream = int(args[args.index("--audio") + 1]) if "--audio" in args else 0
-        print(json.dumps(measure(args[0], stream)))
+    main(sys.argv[1:])

@@ -40,7 +40,10 @@ inline bool is_film_path(const std::string& path) {
 }
 
 struct FilmAudioTrack {
-    warp::Track audio;     // planar float; starts at film time 0
+    warp::Track audio;  // planar float
+    // Film time of sample 0 (negative: before the first video frame). A retimed film's
+    // tracks start with its picture, at 0.
+    double start_seconds = 0.0;
     std::string language;  // ISO 639-2 ("eng"), empty: not tagged
     std::string title;     // handler name / track title, empty: none
 };

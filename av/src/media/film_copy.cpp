@@ -22,7 +22,7 @@ Encoders add_audio_tracks(ff::OutputContainer& out, const std::vector<FilmAudioT
         ff::AacTrackParams p;
         p.language = t.language;
         p.title = t.title;
-        p.start_seconds = start;
+        p.start_seconds = start + t.start_seconds;
         if (bitrate > 0) p.bitrate_per_channel = bitrate;
         encoders.push_back(std::make_unique<ff::AacTrackEncoder>(out, t.audio, p));
     }

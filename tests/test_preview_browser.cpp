@@ -107,3 +107,32 @@ TEST_CASE("preview in Chromium: the mpeg4 fallback loads its audio but no pictur
     CHECK(r["duration"].get<double>() == Approx(2.0).margin(0.03));
     CHECK(r["videoWidth"] == 0);
 }
+
+TEST_CASE("films in Chromium: every MP4 the film commands write loads with its duration and picture",
+          "[film][browser]") {
+    if (!have_chromium()) return;
+    TempDir dir;
+    const std::string av_sync =
+        "/usr/bin/python3 " + quote(std::string(TFWARP_SOURCE_DIR) + "/tests/film/av_sync.py");
+    const std::string film = dir.file("film.mp4"), dub = dir.file("dub.wav");
+    REQUIRE(media_fixtures::run(av_sync + " --make " + quote(film) + " --phase 0.3") == 0);
+    REQUIRE(preview_fixtures::tfwarp("stretch " + quote(film) + " " + quote(dub) + " --factor 1.2") == 0);
+    const std::vector<std::pair<std::string, double>> commands = {
+        {"stretch " + quote(film) + " OUT --factor 1.5 --preset ultrafast", 9.0},
+        {"sync " + quote(dub) + " OUT --to " + quote(film) + " --keep-original", 6.3},
+        {"align " + quote(film) + " " + quote(dub) + " OUT", 6.3},
+        {"sync " + quote(film) + " OUT --to " + quote(dub) + " --preset ultrafast", 7.56},
+    };
+    for (const auto& [command, seconds] : commands) {
+        TempDir page;
+        std::string cmd = command;
+        cmd.replace(cmd.find("OUT"), 3, quote(page.file("preview.mp4")));
+        REQUIRE(preview_fixtures::tfwarp(cmd) == 0);
+        const nlohmann::json r = load_in_chromium(page);
+        INFO(command << " -> " << r.dump());
+        CHECK(r["error"] == 0);
+        CHECK(r["readyState"].get<int>() >= 2);
+        CHECK(r["duration"].get<double>() == Approx(seconds).margin(0.05));
+        CHECK(r["videoWidth"] == 320);
+    }
+}

@@ -54,8 +54,8 @@ double probe_number(const std::string& film, const std::string& entries, const s
 // One MD5 per video packet, as `ffmpeg -f framemd5` lists them: the hash column only, since a
 // change of container (MP4 to Matroska) rounds the timestamps to its own time base.
 std::string packet_hashes(const std::string& film) {
-    std::string out =
-        capture("ffmpeg -v error -i " + quote(film) + " -map 0:v -c copy -f framemd5 - | grep -v '^#' | awk -F, '{print $NF}'");
+    std::string out = capture("ffmpeg -v error -i " + quote(film) +
+                              " -map 0:v -c copy -f framemd5 - | grep -v '^#' | awk -F, '{print $NF}'");
     return out;
 }
 

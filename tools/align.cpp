@@ -3,13 +3,13 @@
 #include <limits>
 #include <memory>
 
+#include "align_segments.hpp"
 #include "audio_file_warp.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
 #include "av/film.hpp"
 #include "av/time_map_file.hpp"
-#include "align_segments.hpp"
 #include "film_commands.hpp"
 #include "motion_retime.hpp"
 #include "option_checks.hpp"

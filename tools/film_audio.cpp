@@ -5,6 +5,7 @@
 
 #include "av/media_plugin.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "warp/varispeed.hpp"
 
 namespace tfwarp {
 
@@ -48,8 +49,9 @@ warp::Track read_whole(AudioFileInput& in) {
     return t;
 }
 
-warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::size_t frames,
-                       unsigned threads) {
+warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::size_t frames, unsigned threads,
+                       bool varispeed) {
+    if (varispeed) return warp::varispeed_track(in, map, frames);
     warp::SectionParams sections;
     sections.threads = threads;
     const warp::OutputClock clock = warp::OutputClock::from_map(map, in.rate, in.frames(), frames);

@@ -30,7 +30,9 @@ warp::Track read_whole(AudioFileInput& in);
 // `track` shifted by `seconds` (later when positive) and cut or padded to `frames`.
 void place_track(warp::Track& track, double seconds, std::size_t frames);
 
-// `in` warped by the engine along `map` (its seconds -> output seconds) to exactly `frames`.
-warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::size_t frames, unsigned threads);
+// `in` warped by the engine along `map` (its seconds -> output seconds) to exactly `frames`;
+// with `varispeed`, played at the map's speed instead (the pitch follows, `sync --method resample`).
+warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::size_t frames, unsigned threads,
+                       bool varispeed = false);
 
 }  // namespace tfwarp

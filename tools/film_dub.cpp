@@ -82,9 +82,10 @@ int run_sync_film(const SyncRequest& request) {
         throw av::Error("fitting " + request.input + " to " + request.reference + " needs a factor " +
                         format_number(span.seconds / dub.seconds()) + ", outside the supported 0.25 .. 4");
     const auto frames = static_cast<std::size_t>(std::llround(span.seconds * dub.rate));
-    const av::FilmWriteResult done =
-        lay_into(request.reference, request.output,
-                 warp_track(dub, map, frames, threads_or_default(request.threads)), span.start, request.film);
+    const av::FilmWriteResult done = lay_into(
+        request.reference, request.output,
+        warp_track(dub, map, frames, threads_or_default(request.threads), request.method == "resample"),
+        span.start, request.film);
     FilmReport report;
     report.input = request.input;
     report.output = request.output;

@@ -34,19 +34,26 @@ void check_paths(const std::string& input, const std::string& output, const std:
 }
 
 av::FilmVideo probe_picture(const std::string& path) {
-    av::FilmVideo v = av::media_plugin().probe_film_video(path, -1);
+    av::FilmVideo v;
+    try {
+        v = av::media_plugin().probe_film_video(path, -1);
+    } catch (const av::Error& e) {
+        throw av::Error(std::string(e.what()) +
+                        " (a film output needs a picture; write audio as .wav or .flac)");
+    }
     if (v.fps.num <= 0 || v.fps.den <= 0) throw av::Error(path + ": the video states no frame rate");
     return v;
 }
 
 // Each audio stream of the film on film time, warped along `map` to the output's duration.
 void add_own_audio(const std::string& film, const av::FilmVideo& v, const warp::TimeMap& map,
-                   double out_seconds, unsigned threads, av::FilmRetimeParams& p, FilmReport& report) {
+                   double out_seconds, unsigned threads, bool varispeed, av::FilmRetimeParams& p,
+                   FilmReport& report) {
     for (const FilmAudioStream& s : film_audio_streams(film)) {
         warp::Track t = film_audio_on_film_time(film, s.index, v.start_seconds);
         place_track(t, 0.0, static_cast<std::size_t>(std::llround(map.input_seconds() * t.rate)));
         const auto frames = static_cast<std::size_t>(std::llround(out_seconds * t.rate));
-        p.audio.push_back({warp_track(t, map, frames, threads), 0.0, s.language, ""});
+        p.audio.push_back({warp_track(t, map, frames, threads, varispeed), 0.0, s.language, ""});
         report.audio.push_back(film + " stream " + std::to_string(s.index) + ", warped");
     }
 }
@@ -106,7 +113,7 @@ int run_stretch_film(const StretchRequest& request) {
     p.frames = static_cast<long long>(target.output_frames);
     FilmReport report;
     add_own_audio(request.input, v, target.map, static_cast<double>(p.frames) / fps,
-                  threads_or_default(request.threads), p, report);
+                  threads_or_default(request.threads), false, p, report);
     return write_retimed(request.input, v, p, request.film, report, request.report, clock);
 }
 
@@ -142,7 +149,8 @@ int run_sync_film_to_reference(const SyncRequest& request) {
         report.audio.push_back(request.reference + ", as it is");
     }
     if (mode != "ref")
-        add_own_audio(request.input, v, p.map, out_seconds, threads_or_default(request.threads), p, report);
+        add_own_audio(request.input, v, p.map, out_seconds, threads_or_default(request.threads),
+                      request.method == "resample", p, report);
     return write_retimed(request.input, v, p, request.film, report, request.report, clock);
 }
 

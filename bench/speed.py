@@ -112,7 +112,7 @@ def main():
     args = ap.parse_args()
     only = [s.strip() for s in args.only.split(",") if s.strip()]
     tf = os.path.abspath(args.tfwarp)
-    listed = tl.tools(args.tfwarp, with_fixed=False)
+    listed = tl.tools(args.tfwarp, with_fixed=False, with_signalsmith=False)
     # tfwarp warps sections on the cores that the load average leaves idle; the same binary held
     # to one thread and to every core of the CPU set shows what the threads cost in CPU and gain
     # in wall time (every peer here but Rubber Band R2 runs on one thread).

@@ -13,8 +13,24 @@ def _tempo(n, m):
     return "%.10f" % (n / m)
 
 
-def tools(tfwarp_path, with_fixed=True):
-    """Ordered list of (name, builder, available, why_not). tfwarp rows first."""
+SS_ENV = "TFWARP_SS_STRETCH"
+SS_DEFAULT = os.path.expanduser("~/.cache/signalsmith-anchor/ss-stretch")
+
+
+def signalsmith_path():
+    """The Signalsmith Stretch peer (`ss-stretch IN OUT RATIO`, built outside the repo by
+    ../shared/anchors/signalsmith/make.sh): $TFWARP_SS_STRETCH, else ss-stretch on PATH, else
+    make.sh's default folder. None when absent."""
+    for cand in (os.environ.get(SS_ENV), shutil.which("ss-stretch"), SS_DEFAULT):
+        if cand and os.path.isfile(cand) and os.access(cand, os.X_OK):
+            return os.path.abspath(cand)
+    return None
+
+
+def tools(tfwarp_path, with_fixed=True, with_signalsmith=True):
+    """Ordered list of (name, builder, available, why_not). tfwarp rows first.
+    with_signalsmith=False leaves out the WASM-in-Node peer, whose CPU time is not comparable
+    with native builds."""
     tf = os.path.abspath(tfwarp_path)
     have_tf = os.path.isfile(tf) and os.access(tf, os.X_OK)
     rows = [
@@ -46,6 +62,13 @@ def tools(tfwarp_path, with_fixed=True):
     ]
     for name, exe, b in peers:
         rows.append((name, b, shutil.which(exe) is not None, "missing: %s" % exe))
+    if with_signalsmith:
+        ss = signalsmith_path()
+        # RATIO with 12 decimals: ss-stretch writes round(RATIO * n) frames, which is m exactly.
+        rows.insert(3 if with_fixed else 2, (
+            "Signalsmith Stretch", lambda i, o, n, m, sr: [ss, i, o, "%.12f" % (m / n)],
+            ss is not None, "absent: ss-stretch (set $%s, or build it with "
+            "../shared/anchors/signalsmith/make.sh)" % SS_ENV))
     return rows
 
 

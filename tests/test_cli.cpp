@@ -257,16 +257,16 @@ TEST_CASE("tfwarp errors exit 2 with one line and leave no output or temporary f
         CHECK(dir.entries() == with_text);
     }
     SECTION("factors that are not a stretch") {
-        for (const std::string f : {"0", "-1", "nan", "inf", "1e9", "0.2", "4.5", "abc"}) {
+        for (const std::string f : {"0", "-1", "nan", "inf", "1e9", "0.04", "21", "abc"}) {
             INFO("factor " << f);
             check_clean(tfwarp({"stretch", in, out, "--factor", f}));
         }
-        check_clean(tfwarp({"stretch", in, out, "--factor", "1e9"}), "0.25 .. 4");
+        check_clean(tfwarp({"stretch", in, out, "--factor", "1e9"}), "0.05 .. 20");
     }
     SECTION("lengths and durations that are not possible") {
         check_clean(tfwarp({"stretch", in, out, "--length", "0"}));
         check_clean(tfwarp({"stretch", in, out, "--length", "-5"}));
-        check_clean(tfwarp({"stretch", in, out, "--length", "1000000"}), "0.25 .. 4");
+        check_clean(tfwarp({"stretch", in, out, "--length", "1000000"}), "0.05 .. 20");
         check_clean(tfwarp({"stretch", in, out, "--duration", "-1"}));
         check_clean(tfwarp({"stretch", in, out, "--duration", "nan"}));
     }

@@ -3,6 +3,7 @@ set(TOOL_SOURCES
   align.cpp
   align_segments.cpp
   audio_file_warp.cpp
+  audio_ratio_range.cpp
   batch.cpp
   command_table.cpp
   cycle.cpp

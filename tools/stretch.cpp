@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "audio_file_warp.hpp"
+#include "audio_ratio_range.hpp"
 #include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/audio_input.hpp"
@@ -26,9 +27,6 @@
 
 namespace tfwarp {
 namespace {
-
-// Audio keeps its quality within these ratios of output to input duration.
-constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
 
 void check_audio_paths(const StretchRequest& request) {
     if (request.output != "-") av::check_output_path(request.input, request.output);
@@ -58,6 +56,7 @@ std::optional<StretchTarget> audio_target(const StretchRequest& request, const a
         throw av::Error("--window " + std::to_string(request.window) +
                         " must be between 2 and the input's length (" + std::to_string(info.frames) +
                         " frames)");
+    warn_when_audio_stretch_degrades(request, target, info.frames);
     return target;
 }
 
@@ -134,7 +133,8 @@ RunCommand add_stretch_command(CLI::App& app) {
         ->required();
     cmd->add_option("OUT", req->output, "output; the container follows its extension")->required();
     const double inf = std::numeric_limits<double>::infinity();
-    cmd->add_option("--factor", req->factor, "output duration = R x input duration (audio: 0.25 .. 4)")
+    cmd->add_option("--factor", req->factor,
+                    "output duration = R x input duration (audio: 0.05 .. 20; best within 0.25 .. 4)")
         ->type_name("R")
         ->check(finite_number({0.0, inf, true, "a finite number > 0"}));
     cmd->add_option("--duration", req->duration,

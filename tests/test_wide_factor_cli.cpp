@@ -1,0 +1,94 @@
+// Audio factors from 0.05 to 20: exact lengths, one warning line outside the range where audio
+// keeps its quality, and a transient that stays one event. Run through the real binary.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <sndfile.h>
+
+#include "audio/onset.hpp"
+#include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
+#include "temp_dir.hpp"
+
+using tfwarp_test::quote;
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
+using tfwarp_test::TempDir;
+
+namespace {
+
+Run tfwarp(const std::vector<std::string>& args) { return tfwarp_test::run_tfwarp(args); }
+
+std::size_t line_count(const std::string& s) {
+    std::size_t n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames, int rate = 22050) {
+    const std::string path = dir.file(name);
+    tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, rate, 1,
+                           tfwarp_test::harmonic_pcm16(frames, 1, rate, 150.0));
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("audio factors from 0.05 to 20 give exact lengths, with one warning outside 0.25 .. 4", "[cli]") {
+    TempDir dir;
+    const std::size_t n = 22050;
+    const std::string in = make_wav(dir, "in.wav", n);
+    for (const double f : {0.05, 0.1, 8.0, 20.0}) {
+        const std::string out = dir.file("out.wav");
+        const Run r = tfwarp({"stretch", in, out, "--factor", std::to_string(f)});
+        INFO("factor " << f << ", stderr: " << r.err);
+        REQUIRE(r.status == 0);
+        CHECK(line_count(r.err) == 1);
+        CHECK(contains(r.err, "warning"));
+        CHECK(contains(r.err, "quality"));
+        CHECK(tfwarp_test::read_raw(out).frames() == static_cast<std::size_t>(std::llround(f * n)));
+    }
+    const Run inside = tfwarp({"stretch", in, dir.file("ok.wav"), "--factor", "1.5"});
+    CHECK(inside.status == 0);
+    CHECK(inside.err.empty());
+    const Run length = tfwarp({"stretch", in, dir.file("long.wav"), "--length", std::to_string(10 * n)});
+    CHECK(length.status == 0);
+    CHECK(line_count(length.err) == 1);
+    for (const std::string f : {"0.04", "21"}) {
+        const Run r = tfwarp({"stretch", in, dir.file("no.wav"), "--factor", f});
+        CHECK(r.status == 2);
+        CHECK(contains(r.err, "0.05 .. 20"));
+    }
+}
+
+TEST_CASE("a click stretched 20 times stays one event where the map puts it", "[cli]") {
+    TempDir dir;
+    const double rate = 22050;
+    const std::size_t n = 22050, click = 11025;
+    std::mt19937 rng(3);
+    std::normal_distribution<double> g(0.0, 0.01);
+    std::vector<float> x(n);
+    for (std::size_t i = 0; i < n; ++i)
+        x[i] = static_cast<float>(0.1 * std::sin(2 * M_PI * 220.0 * i / rate) + g(rng));
+    for (std::size_t i = 0; i < 300; ++i)
+        x[click + i] += static_cast<float>(0.8 * std::exp(-double(i) / 40.0) * g(rng) * 60.0);
+    const std::string in = dir.file("click.wav"), out = dir.file("click20.wav");
+    tfwarp_test::write_raw_float(in, SF_FORMAT_WAV | SF_FORMAT_FLOAT, static_cast<int>(rate), 1, x);
+    const Run r = tfwarp({"stretch", in, out, "--factor", "20"});
+    REQUIRE(r.status == 0);
+    const tfwarp_test::RawAudio y = tfwarp_test::read_raw(out);
+    REQUIRE(y.frames() == 20 * n);
+    std::vector<double> yd(y.samples.size());
+    for (std::size_t i = 0; i < yd.size(); ++i) yd[i] = y.samples[i] / 2147483648.0;
+    const std::vector<std::size_t> onsets = warp::detect_onsets(yd.data(), yd.size(), rate);
+    INFO("onsets at " << ::Catch::Detail::stringify(onsets));
+    REQUIRE(onsets.size() == 1);
+    CHECK(std::abs(double(onsets[0]) - 20.0 * click) <= 0.010 * rate);
+}

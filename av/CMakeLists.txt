@@ -8,6 +8,7 @@ set(AV_AUDIO_SOURCES
   src/audio/audio_input.cpp
   src/audio/audio_stream.cpp
   src/audio/media_info.cpp
+  src/audio/pipe_wav_sink.cpp
   src/audio/sndfile_handle.cpp)
 set(AV_MOTION_SOURCES
   src/motion/bvh_reader.cpp

@@ -48,7 +48,8 @@ AudioInfo probe_audio_file(const std::string& path);
 // The format a file written to `path` gets: the container from the extension (.wav .flac .ogg
 // .oga .aif .aiff), keeping `source`'s sample type where the container can hold it (PCM
 // depth; float in WAV/AIFF), otherwise the container's nearest (FLAC: 16/24-bit PCM;
-// OGG: Vorbis). Throws av::Error for any other extension.
+// OGG: Vorbis; WAV/AIFF from a lossy or coded source such as MP3: 16-bit PCM). Throws
+// av::Error for any other extension.
 AudioFormat audio_format_for_path(const std::string& path, const AudioFormat& source = {});
 
 // "WAV, 16-bit PCM", "OGG, Vorbis", ...

@@ -48,8 +48,9 @@ public:
     AudioWriter& operator=(const AudioWriter&) = delete;
 
     // A hint that about `frames` frames will be written: for fixed-size samples (PCM, float)
-    // their disk space is reserved now (AtomicFile::reserve). Ignored for "-" and compressed
-    // formats.
+    // their disk space is reserved now (AtomicFile::reserve). For "-" into a pipe, the WAV
+    // header announces exactly this length (without the call: 0xFFFFFFFF, "to the end").
+    // Ignored for compressed formats.
     void reserve(std::size_t frames);
     // Writes frames [begin, begin + frames) of every planar[c].
     void write(const std::vector<std::vector<float>>& planar, std::size_t begin, std::size_t frames);

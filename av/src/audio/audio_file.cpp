@@ -20,6 +20,19 @@ bool is_float_type(int sample_type) {
     return sample_type == SF_FORMAT_FLOAT || sample_type == SF_FORMAT_DOUBLE;
 }
 
+bool is_plain_sample_type(int sample_type) {
+    switch (sample_type) {
+        case SF_FORMAT_PCM_S8:
+        case SF_FORMAT_PCM_U8:
+        case SF_FORMAT_PCM_16:
+        case SF_FORMAT_PCM_24:
+        case SF_FORMAT_PCM_32:
+            return true;
+        default:
+            return is_float_type(sample_type);
+    }
+}
+
 // The container an extension asks for, and whether `container` already is one of its kind
 // (so .wav keeps WAVEX or RF64 input as it was).
 int container_for_extension(const std::string& ext) {
@@ -156,6 +169,10 @@ AudioFormat audio_format_for_path(const std::string& path, const AudioFormat& so
     }
 
     int sample_type = source_type;
+    // A lossy or otherwise coded source (MP3, Vorbis, ADPCM, ...) decodes to PCM: a WAV or AIFF
+    // output holds plain samples, not a re-encoding in the source's codec.
+    const bool plain_container = container != SF_FORMAT_OGG && container != SF_FORMAT_FLAC;
+    if (plain_container && !is_plain_sample_type(sample_type)) sample_type = 0;
     if (sample_type == 0 || !format_ok(container | sample_type, 1, 44100))
         sample_type = fallback_sample_type(container, source_type);
     return AudioFormat{container | sample_type};

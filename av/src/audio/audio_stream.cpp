@@ -11,6 +11,7 @@
 #include <sndfile.h>
 #include <unistd.h>
 
+#include "audio/pipe_wav_sink.hpp"
 #include "audio/sndfile_handle.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
@@ -342,6 +343,7 @@ std::size_t AudioReader::read(float* const* planar, std::size_t max_frames) {
 struct AudioWriter::Impl {
     std::string path;
     std::optional<AtomicFile> temp;
+    std::optional<PipeWavSink> pipe;  // "-" that cannot seek: a pipe, a socket, a terminal
     SndfileHandle file;
     AudioWriteResult result;
     std::size_t channels = 0;
@@ -373,7 +375,11 @@ AudioWriter::AudioWriter(const std::string& path, const AudioFormat& format, std
     if (!sf_format_check(&info))
         throw Error(path + ": cannot write " + audio_format_name(m.result.format) + " with " +
                     std::to_string(channels) + " channels at " + std::to_string(info.samplerate) + " Hz");
-    if (to_stdout) {
+    if (to_stdout && ::lseek(STDOUT_FILENO, 0, SEEK_CUR) < 0) {
+        m.pipe.emplace(STDOUT_FILENO);
+        SF_VIRTUAL_IO io = PipeWavSink::io();
+        m.file.reset(sf_open_virtual(&io, SFM_WRITE, &info, &*m.pipe));
+    } else if (to_stdout) {
         m.file.reset(sf_open_fd(STDOUT_FILENO, SFM_WRITE, &info, 0));
     } else {
         m.temp.emplace(path);
@@ -388,7 +394,7 @@ AudioWriter::~AudioWriter() = default;
 void AudioWriter::reserve(std::size_t frames) {
     Impl& m = *impl_;
     // FLAC holds PCM subtypes too, compressed: its size is not known in advance.
-    if (!m.temp || (m.result.format.sndfile_format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC) return;
+    if ((m.result.format.sndfile_format & SF_FORMAT_TYPEMASK) == SF_FORMAT_FLAC) return;
     // Fixed-size samples only: integer PCM (bits_of), float and double.
     const std::size_t bytes_per_sample = is_integer_pcm(m.type)
                                              ? static_cast<std::size_t>(bits_of(m.type) / 8)
@@ -396,6 +402,8 @@ void AudioWriter::reserve(std::size_t frames) {
                                          : m.type == SF_FORMAT_DOUBLE ? 8
                                                                       : 0;
     if (bytes_per_sample == 0) return;  // compressed: the size is not known in advance
+    if (m.pipe) m.pipe->expect(frames, bytes_per_sample * m.channels);
+    if (!m.temp) return;
     // The samples only, not the header: an exact hint reserves no more than is written.
     if (frames > (std::size_t{1} << 40) / (bytes_per_sample * m.channels)) return;
     m.temp->reserve(static_cast<unsigned long long>(frames * m.channels * bytes_per_sample));
@@ -409,6 +417,7 @@ void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size
     for (const auto& c : planar)
         if (c.size() < begin + frames) throw Error(m.path + ": channels shorter than the frames to write");
     std::size_t& clipped = m.result.clipped_samples;
+    if (m.pipe && !m.pipe->send_header()) throw Error(m.path + ": write failed (the pipe is closed)");
     m.sources.resize(channels);
     for (std::size_t start = begin; start < begin + frames; start += kBlockFrames) {
         const std::size_t n = std::min(kBlockFrames, begin + frames - start);
@@ -441,6 +450,7 @@ void AudioWriter::write(const std::vector<std::vector<float>>& planar, std::size
         }
         if (wrote != static_cast<sf_count_t>(n))
             throw Error(m.path + ": write failed (" + std::string(sf_strerror(m.file.get())) + ")");
+        if (m.pipe && !m.pipe->ok()) throw Error(m.path + ": write failed (the pipe is closed)");
     }
 }
 
@@ -449,6 +459,8 @@ AudioWriteResult AudioWriter::finish() {
     const int err = sf_close(m.file.release());
     if (err != 0)
         throw Error(m.path + ": could not finish writing (" + std::string(sf_error_number(err)) + ")");
+    if (m.pipe && !(m.pipe->send_header() && m.pipe->ok()))
+        throw Error(m.path + ": write failed (the pipe is closed)");
     if (m.temp) m.temp->commit();
     return m.result;
 }

@@ -1,0 +1,141 @@
+// What an audio output file holds: a lossy or coded input written as PCM (float stays float) in
+// every output container, and a WAV written into a pipe with a header a stream reader can trust.
+// Run through the real binary.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <sndfile.h>
+
+#include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
+#include "temp_dir.hpp"
+
+using tfwarp_test::quote;
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
+using tfwarp_test::TempDir;
+
+namespace {
+
+Run tfwarp(const std::vector<std::string>& args) { return tfwarp_test::run_tfwarp(args); }
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames, int rate = 22050) {
+    const std::string path = dir.file(name);
+    tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, rate, 1,
+                           tfwarp_test::harmonic_pcm16(frames, 1, rate, 150.0));
+    return path;
+}
+
+std::uint32_t u32_at(const std::string& bytes, std::size_t at) {
+    std::uint32_t v = 0;
+    for (int k = 3; k >= 0; --k) v = (v << 8) | static_cast<unsigned char>(bytes[at + k]);
+    return v;
+}
+
+// Offset of the chunk `id` in a RIFF file's bytes (npos when absent).
+std::size_t chunk_at(const std::string& bytes, const std::string& id) {
+    std::size_t at = 12;
+    while (at + 8 <= bytes.size()) {
+        if (bytes.compare(at, 4, id) == 0) return at;
+        const std::uint32_t size = u32_at(bytes, at + 4);
+        if (size == 0xFFFFFFFFu) break;
+        at += 8 + size + (size & 1);
+    }
+    return std::string::npos;
+}
+
+}  // namespace
+
+TEST_CASE("lossy and coded inputs are written as PCM, float stays float, in every output container",
+          "[cli]") {
+    TempDir dir;
+    const int rate = 16000;
+    const std::size_t n = 16000;
+    std::vector<float> tone(n);
+    for (std::size_t i = 0; i < n; ++i)
+        tone[i] = static_cast<float>(0.4 * std::sin(2 * M_PI * 330.0 * i / rate));
+    struct Source {
+        std::string name;
+        int format;
+        int wav_type;  // the sample type a WAV or AIFF output must get
+    };
+    const std::vector<Source> sources = {
+        {"pcm16.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_16, SF_FORMAT_PCM_16},
+        {"pcm24.wav", SF_FORMAT_WAV | SF_FORMAT_PCM_24, SF_FORMAT_PCM_24},
+        {"float.wav", SF_FORMAT_WAV | SF_FORMAT_FLOAT, SF_FORMAT_FLOAT},
+        {"adpcm.wav", SF_FORMAT_WAV | SF_FORMAT_IMA_ADPCM, SF_FORMAT_PCM_16},
+        {"ulaw.wav", SF_FORMAT_WAV | SF_FORMAT_ULAW, SF_FORMAT_PCM_16},
+        {"gsm.wav", SF_FORMAT_WAV | SF_FORMAT_GSM610, SF_FORMAT_PCM_16},
+        {"pcm16.flac", SF_FORMAT_FLAC | SF_FORMAT_PCM_16, SF_FORMAT_PCM_16},
+        {"vorbis.ogg", SF_FORMAT_OGG | SF_FORMAT_VORBIS, SF_FORMAT_PCM_16},
+        {"opus.ogg", SF_FORMAT_OGG | SF_FORMAT_OPUS, SF_FORMAT_PCM_16},
+        {"mp3.mp3", SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, SF_FORMAT_PCM_16},
+        {"pcm16.aif", SF_FORMAT_AIFF | SF_FORMAT_PCM_16, SF_FORMAT_PCM_16},
+    };
+    for (const Source& s : sources) {
+        SF_INFO probe{};
+        probe.format = s.format;
+        probe.channels = 1;
+        probe.samplerate = s.format == (SF_FORMAT_OGG | SF_FORMAT_OPUS) ? 48000 : rate;
+        REQUIRE(sf_format_check(&probe));  // every codec here is one Debian's libsndfile writes
+        const std::string in = dir.file(s.name);
+        std::vector<float> src = tone;
+        if (probe.samplerate != rate) src.resize(3 * n, 0.1f);
+        tfwarp_test::write_raw_float(in, s.format, probe.samplerate, 1, src);
+        for (const std::string ext : {"wav", "aif", "flac", "ogg"}) {
+            const std::string out = dir.file("out." + ext);
+            const Run r = tfwarp({"stretch", in, out, "--factor", "1.25"});
+            INFO(s.name << " -> ." << ext << ": " << r.err);
+            REQUIRE(r.status == 0);
+            const int type = tfwarp_test::read_raw(out).format & SF_FORMAT_SUBMASK;
+            if (ext == "wav" || ext == "aif") CHECK(type == s.wav_type);
+            if (ext == "flac") CHECK((type == SF_FORMAT_PCM_16 || type == SF_FORMAT_PCM_24));
+            if (ext == "ogg") CHECK((type == SF_FORMAT_VORBIS || type == SF_FORMAT_OPUS));
+            CHECK(contains(r.out, ext == "aif"    ? "AIFF"
+                                  : ext == "ogg"  ? "OGG"
+                                  : ext == "flac" ? "FLAC"
+                                                  : "WAV"));
+        }
+    }
+}
+
+TEST_CASE("a WAV written into a pipe has a header a stream reader can trust", "[cli]") {
+    TempDir dir;
+    const std::size_t n = 30000;
+    const std::string in = make_wav(dir, "in.wav", n);
+    const std::string file_out = dir.file("file.wav"), known = dir.file("known.wav"),
+                      unknown = dir.file("unknown.wav");
+    REQUIRE(tfwarp({"stretch", in, file_out, "--factor", "1.2"}).status == 0);
+    const std::string bin = quote(TFWARP_BINARY);
+    // A file of known length: the header states the exact sizes.
+    REQUIRE(std::system(("/bin/sh -c " + quote(bin + " stretch " + quote(in) +
+                                               " - --factor 1.2 2>/dev/null | cat > " + quote(known)))
+                            .c_str()) == 0);
+    // Standard input of unknown length: the sizes say "to the end".
+    REQUIRE(
+        std::system(("/bin/sh -c " + quote("cat " + quote(in) + " | " + bin +
+                                           " stretch - - --factor 1.2 2>/dev/null | cat > " + quote(unknown)))
+                        .c_str()) == 0);
+    const std::string expected = slurp(file_out), k = slurp(known), u = slurp(unknown);
+    REQUIRE(k.size() > 44);
+    REQUIRE(k.compare(0, 4, "RIFF") == 0);
+    CHECK(u32_at(k, 4) + 8 == k.size());
+    const std::size_t data = chunk_at(k, "data");
+    REQUIRE(data != std::string::npos);
+    CHECK(u32_at(k, data + 4) == std::llround(1.2 * n) * 2);
+    CHECK(data + 8 + u32_at(k, data + 4) == k.size());
+    CHECK(tfwarp_test::read_raw(known).samples == tfwarp_test::read_raw(file_out).samples);
+
+    REQUIRE(u.compare(0, 4, "RIFF") == 0);
+    const std::size_t udata = chunk_at(u, "data");
+    REQUIRE(udata != std::string::npos);
+    CHECK(u32_at(u, udata + 4) == 0xFFFFFFFFu);
+    CHECK(u.substr(udata + 8) == expected.substr(chunk_at(expected, "data") + 8));
+}

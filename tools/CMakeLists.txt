@@ -28,10 +28,12 @@ set(TOOL_SOURCES
   stream_kind.cpp
   stretch.cpp
   stretch_target.cpp
+  suggest.cpp
   sync.cpp
   sync_audio_input.cpp
   sync_beats.cpp
   sync_reference.cpp
+  verbosity.cpp
   worker_threads.cpp)
 add_executable(tfwarp ${TOOL_SOURCES})
 set_target_properties(tfwarp PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -132,17 +132,17 @@ void print_summary(const AlignRequest& request, const AlignReport& report, const
                    bool matched, double total_ms) {
     for (const std::string& w : report.warnings) std::fprintf(stderr, "tfwarp: warning: %s\n", w.c_str());
     const std::size_t poor = report.warnings.size() - (matched ? 0 : 1);
-    std::printf(
-        "%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
-        "confidence %.2f, %zu poor segment%s; %.0f ms\n",
-        request.dub.c_str(), request.output.c_str(), request.guide.c_str(), report.dub_seconds,
-        *report.output_seconds, report.guide_seconds, map.min_rate(), map.max_rate(),
-        report.confidence.value_or(1.0), poor, poor == 1 ? "" : "s", total_ms);
+    std::fprintf(summary_file(),
+                 "%s -> %s: follows %s; %.3f s -> %.3f s (guide %.3f s), local rate %.2f .. %.2f, "
+                 "confidence %.2f, %zu poor segment%s; %.0f ms\n",
+                 request.dub.c_str(), request.output.c_str(), request.guide.c_str(), report.dub_seconds,
+                 *report.output_seconds, report.guide_seconds, map.min_rate(), map.max_rate(),
+                 report.confidence.value_or(1.0), poor, poor == 1 ? "" : "s", total_ms);
     if (report.retime_motion)
-        std::printf("%s -> %s: retimed to follow the dub, %zu -> %zu frames at %s fps\n",
-                    report.retime_motion->input.c_str(), report.retime_motion->output.c_str(),
-                    report.retime_motion->input_frames, report.retime_motion->output_frames,
-                    format_number(report.retime_motion->rate).c_str());
+        std::fprintf(summary_file(), "%s -> %s: retimed to follow the dub, %zu -> %zu frames at %s fps\n",
+                     report.retime_motion->input.c_str(), report.retime_motion->output.c_str(),
+                     report.retime_motion->input_frames, report.retime_motion->output_frames,
+                     format_number(report.retime_motion->rate).c_str());
 }
 
 int run_align(const AlignRequest& request) {

@@ -4,7 +4,9 @@
 #include <stdexcept>
 
 #include "motion_commands.hpp"
+#include "suggest.hpp"
 #include "sync_commands.hpp"
+#include "verbosity.hpp"
 
 namespace tfwarp {
 
@@ -25,6 +27,7 @@ int run_command_line(const std::vector<std::string>& args, unsigned threads) {
     CLI::App app{"tfwarp job", "tfwarp"};
     app.require_subcommand(1);
     const CommandTable commands = register_commands(app);
+    add_verbosity_flags(app);
     std::vector<std::string> words = args;
     if (threads > 0 && !words.empty()) {
         const std::string& name = words.front();
@@ -40,8 +43,10 @@ int run_command_line(const std::vector<std::string>& args, unsigned threads) {
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {
-        throw std::runtime_error(e.what());
+        const std::string hint = parse_error_hint(app, args);
+        throw std::runtime_error(hint.empty() ? e.what() : hint);
     }
+    take_verbosity(app);
     for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
     throw std::runtime_error("no subcommand given");
 }

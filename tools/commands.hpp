@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 
 #include "film_options.hpp"
+#include "verbosity.hpp"
 
 namespace tfwarp {
 

@@ -9,6 +9,7 @@
 #include <exception>
 #include <map>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -17,7 +18,9 @@
 #include "commands.hpp"
 #include "heap_reserve.hpp"
 #include "motion_commands.hpp"
+#include "suggest.hpp"
 #include "sync_commands.hpp"
+#include "verbosity.hpp"
 
 namespace {
 
@@ -50,14 +53,19 @@ int main(int argc, char** argv) {
 
     tfwarp::CommandTable commands = tfwarp::register_commands(app);
     commands["batch"] = tfwarp::add_batch_command(app);
+    tfwarp::add_verbosity_flags(app);
 
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
             return app.exit(e);  // --help, --version
-        return print_error(e.what());
+        if (argc <= 1) return print_error(tfwarp::command_list(app));
+        const std::string hint =
+            tfwarp::parse_error_hint(app, std::vector<std::string>(argv + 1, argv + argc));
+        return print_error(hint.empty() ? e.what() : hint);
     }
+    tfwarp::take_verbosity(app);
 
     try {
         for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();

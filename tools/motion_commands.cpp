@@ -122,7 +122,7 @@ int run_stretch_motion(const StretchRequest& request) {
         report.timing_ms.total = clock.total_ms();
         av::write_text_file(request.report, nlohmann::json(report).dump(2) + "\n");
     }
-    if (!request.quiet) print_stretch_summary(request, m, s);
+    if (!request.quiet && !quiet()) print_stretch_summary(request, m, s);
     return 0;
 }
 

@@ -123,9 +123,10 @@ int run_plot(const PlotRequest& request) {
     picture.height = request.size.height;
     kPlots.at(request.what)(request, inputs, picture);
     av::media_plugin().save_plot_png(request.png, picture);
-    std::printf("%s: %dx%d, %s of %s%s\n", request.png.c_str(), picture.width, picture.height,
-                request.what.c_str(), request.input.c_str(),
-                inputs.out ? (" and " + request.warped).c_str() : "");
+    if (!quiet())
+        std::printf("%s: %dx%d, %s of %s%s\n", request.png.c_str(), picture.width, picture.height,
+                    request.what.c_str(), request.input.c_str(),
+                    inputs.out ? (" and " + request.warped).c_str() : "");
     return 0;
 }
 

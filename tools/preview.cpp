@@ -132,7 +132,7 @@ RunCommand add_preview_command(CLI::App& app) {
     cmd->add_option("--codec", req->codec,
                     "video encoder: libx264 (H.264) or mpeg4 (fallback; browsers do not play it)")
         ->check(CLI::IsMember({"libx264", "mpeg4"}));
-    cmd->add_flag("--quiet", req->quiet, "no progress bar and no summary line");
+    cmd->add_flag("-q,--quiet", req->quiet, "no progress bar and no summary line");
     return [req]() { return run_preview(*req); };
 }
 

@@ -98,6 +98,17 @@ void print_audio_summary(const AudioStretchReport& s) {
                  s.output_format.c_str(), s.input_windows, s.jumps, clipped_note.c_str(), s.timing_ms.total);
 }
 
+// -v: where the time went, and the formats and sections behind the summary's counts.
+void print_audio_details(const AudioStretchReport& s) {
+    std::fprintf(stderr,
+                 "tfwarp: %s -> %s; %zu section%s, %zu input windows, %zu output windows, %zu jumps, "
+                 "%u thread%s; read %.0f ms, analyse %.0f ms, plan %.0f ms, warp %.0f ms, write %.0f ms\n",
+                 s.input_format.c_str(), s.output_format.c_str(), s.sections, s.sections == 1 ? "" : "s",
+                 s.input_windows, s.output_windows, s.jumps, s.threads, s.threads == 1 ? "" : "s",
+                 s.timing_ms.read, s.timing_ms.analyse, s.timing_ms.plan, s.timing_ms.warp,
+                 s.timing_ms.write);
+}
+
 int run_stretch_audio(const StretchRequest& request) {
     check_stretch_options(request);
     check_audio_paths(request);
@@ -117,7 +128,8 @@ int run_stretch_audio(const StretchRequest& request) {
     const AudioStretchReport report =
         audio_stretch_report(request, info, done, params.threads, clock.total_ms());
     if (!request.report.empty()) write_report(request.report, report);
-    print_audio_summary(report);
+    if (!quiet()) print_audio_summary(report);
+    if (verbose()) print_audio_details(report);
     return 0;
 }
 

@@ -199,6 +199,7 @@ int run_sync(const SyncRequest& request) {
     SyncReport report = sync_report(request, in, ref, factor, out, map);
     report.timing_ms = clock.total_ms();
     if (!request.report.empty()) write_report(request.report, report);
+    if (quiet()) return 0;
     std::printf(
         "%s -> %s: %.6f s -> %.6f s to fit %s (%.6f s, %s), factor %s, %zu -> %zu %s at %s/s; "
         "duration error %s\n",

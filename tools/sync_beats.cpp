@@ -207,6 +207,7 @@ void print_summary(const SyncRequest& request, const BeatsInputs& in, const warp
                         (bm.steps > 1 ? "s" : "") + " per " + std::to_string(bm.beats) + " beat" +
                         (bm.beats > 1 ? "s" : "") + ", pace x" + format_number(bm.pace)
                   : "not placed";
+    if (quiet()) return;
     std::printf(
         "%s -> %s: %.3f s -> %.3f s to fit %s (%.3f s, %.1f BPM); %zu footfalls, %s; mean footfall-to-beat "
         "offset %.0f ms before (as is), %.0f ms after (a plain fit: %.0f ms); duration error %+.3f frames\n",

@@ -1,0 +1,90 @@
+// The command line as a new user meets it: mistyped commands and options, a bare `tfwarp`, and
+// -q/-v on every command. Run through the real binary.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <sndfile.h>
+
+#include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
+#include "temp_dir.hpp"
+
+using tfwarp_test::quote;
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
+using tfwarp_test::TempDir;
+
+namespace {
+
+Run tfwarp(const std::vector<std::string>& args) { return tfwarp_test::run_tfwarp(args); }
+
+std::size_t line_count(const std::string& s) {
+    std::size_t n = 0;
+    for (char c : s) n += c == '\n';
+    return n;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames, int rate = 22050) {
+    const std::string path = dir.file(name);
+    tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, rate, 1,
+                           tfwarp_test::harmonic_pcm16(frames, 1, rate, 150.0));
+    return path;
+}
+
+}  // namespace
+
+TEST_CASE("a mistyped command or option gets the nearest name and the usage, in one line", "[cli]") {
+    TempDir dir;
+    const std::string in = make_wav(dir, "in.wav", 8000);
+    const Run cmd = tfwarp({"strech", in, dir.file("o.wav"), "--factor", "1.2"});
+    CHECK(cmd.status == 2);
+    CHECK(line_count(cmd.err) == 1);
+    CHECK(contains(cmd.err, "did you mean 'stretch'?"));
+    const Run opt = tfwarp({"stretch", in, dir.file("o.wav"), "--facter", "1.2"});
+    CHECK(opt.status == 2);
+    CHECK(line_count(opt.err) == 1);
+    CHECK(contains(opt.err, "did you mean '--factor'?"));
+    CHECK(contains(opt.err, "usage: tfwarp stretch"));
+    const Run swapped = tfwarp({"cycle", in, "--jsno"});
+    CHECK(contains(swapped.err, "did you mean '--json'?"));
+    const Run far = tfwarp({"stretch", in, dir.file("o.wav"), "--bogus", "1"});
+    CHECK(far.status == 2);
+    CHECK_FALSE(contains(far.err, "did you mean"));
+    const Run bare = tfwarp({});
+    CHECK(bare.status == 2);
+    CHECK(line_count(bare.err) == 1);
+    for (const std::string c :
+         {"stretch", "cycle", "loop", "sync", "align", "preview", "plot", "info", "batch"})
+        CHECK(contains(bare.err, c));
+    CHECK(dir.entries() == std::vector<std::string>{"in.wav"});
+}
+
+TEST_CASE("-q and -v are taken by every command; -q silences the summary, -v adds the stages", "[cli]") {
+    for (const std::string c :
+         {"stretch", "cycle", "loop", "sync", "align", "preview", "plot", "info", "batch"}) {
+        const Run help = tfwarp({c, "--help"});
+        INFO(c);
+        CHECK(contains(help.out, "-q,--quiet"));
+        CHECK(contains(help.out, "-v,--verbose"));
+    }
+    TempDir dir;
+    const std::string in = make_wav(dir, "in.wav", 22050);
+    const Run normal = tfwarp({"stretch", in, dir.file("a.wav"), "--factor", "1.3"});
+    CHECK(line_count(normal.out) == 1);
+    const Run quiet = tfwarp({"stretch", in, dir.file("b.wav"), "--factor", "1.3", "-q"});
+    CHECK(quiet.status == 0);
+    CHECK(quiet.out.empty());
+    CHECK(quiet.err.empty());
+    CHECK(slurp(dir.file("a.wav")) == slurp(dir.file("b.wav")));
+    const Run verbose = tfwarp({"stretch", in, dir.file("c.wav"), "--factor", "1.3", "--verbose"});
+    CHECK(line_count(verbose.out) == 1);
+    CHECK(contains(verbose.err, "analyse"));
+    CHECK(tfwarp({"stretch", in, dir.file("d.wav"), "--factor", "1.3", "-q", "-v"}).status == 2);
+}

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "audio_ratio_range.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/markers_csv.hpp"
@@ -105,8 +106,10 @@ int run_stretch_film(const StretchRequest& request) {
     const av::FilmVideo v = probe_picture(request.input);
     const double fps = fps_of(v);
     const auto in_frames = static_cast<std::size_t>(std::max(1LL, std::llround(v.seconds * fps)));
+    // The film's audio goes through the engine, so a film takes audio's range.
     const StretchTarget target =
-        resolve_stretch_target(request, in_frames, fps, kMinRatio, kMaxRatio, "film");
+        resolve_stretch_target(request, in_frames, fps, kAudioMinRatio, kAudioMaxRatio, "film");
+    warn_when_audio_stretch_degrades(request, target, in_frames);
     av::FilmRetimeParams p;
     p.output = request.output;
     p.map = target.map;

@@ -37,6 +37,7 @@ set(AV_MEDIA_SOURCES
   src/media/media_input.cpp
   src/media/mp4_writer.cpp
   src/media/output_container.cpp
+  src/media/picture_window.cpp
   src/media/stream_copy.cpp
   src/media/video_frames.cpp
   src/media/x264_encoder.cpp)

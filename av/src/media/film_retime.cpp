@@ -8,34 +8,12 @@
 #include "av/film.hpp"
 #include "media/aac_track_encoder.hpp"
 #include "media/output_container.hpp"
+#include "media/picture_window.hpp"
 #include "media/video_frames.hpp"
 #include "media/x264_encoder.hpp"
 
 namespace av {
 namespace {
-
-// The two input pictures around a film time: `a` on screen at that time, `b` the one after
-// (none at the end of the stream).
-class PictureWindow {
-public:
-    explicit PictureWindow(ff::VideoFrames& frames) : frames_(frames) {
-        if (!frames_.next(a_)) throw Error("the film has no decodable video frame");
-        has_b_ = frames_.next(b_);
-    }
-    void advance_to(double seconds) {
-        while (has_b_ && b_.seconds <= seconds) {
-            a_ = std::move(b_);
-            has_b_ = frames_.next(b_);
-        }
-    }
-    const ff::Picture& a() const { return a_; }
-    const ff::Picture* b() const { return has_b_ ? &b_ : nullptr; }
-
-private:
-    ff::VideoFrames& frames_;
-    ff::Picture a_, b_;
-    bool has_b_ = false;
-};
 
 // (1 - w) a + w b, plane by plane, into `out` (yuv420p, the same size).
 void blend_into(const AVFrame* a, const AVFrame* b, double w, AVFrame* out) {
@@ -78,7 +56,7 @@ void copy_display_matrix(const AVStream* src, AVStream* dst, const std::string& 
 
 struct RetimeLoop {
     const FilmRetimeParams& p;
-    PictureWindow& window;
+    ff::PictureWindow& window;
     ff::X264Encoder& video;
     Encoders& audio;
     ff::Frame blended;
@@ -136,7 +114,7 @@ FilmWriteResult write_film_retimed(const FilmRetimeParams& p) {
     Encoders audio = add_audio(out, p);
     out.write_header();
 
-    PictureWindow window(frames);
+    ff::PictureWindow window(frames);
     RetimeLoop{p, window, video, audio, nullptr}.run();
     video.finish();
     FilmWriteResult result;

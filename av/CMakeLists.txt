@@ -43,6 +43,8 @@ set(AV_MEDIA_SOURCES
   src/media/x264_encoder.cpp)
 set(AV_DRAW_SOURCES
   src/draw/canvas.cpp
+  src/draw/curve_panel.cpp
+  src/draw/film_picture.cpp
   src/draw/plot.cpp
   src/draw/preview.cpp
   src/draw/skeleton_renderer.cpp)

@@ -1,5 +1,6 @@
-// tfwarp preview OUT.mp4: the motion's skeleton and/or the audio's waveform as a video that
-// plays in a browser (H.264 + AAC, +faststart), optionally beside the original motion.
+// tfwarp preview OUT.mp4: a film's picture, the motion's skeleton (optionally beside the
+// original) or a CSV track's face, and the waveforms of the audio and a guide take, as a video
+// that plays in a browser (H.264 + AAC, +faststart).
 #include <unistd.h>
 
 #include <cctype>
@@ -13,6 +14,7 @@
 #include "av/bvh.hpp"
 #include "av/error.hpp"
 #include "av/media_plugin.hpp"
+#include "av/motion_csv.hpp"
 #include "av/path_extension.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
@@ -22,7 +24,7 @@ namespace tfwarp {
 namespace {
 
 struct PreviewRequest {
-    std::string output, motion, audio, original, codec = "libx264";
+    std::string output, motion, audio, original, video, guide, codec = "libx264";
     PixelSize size{960, 540};
     double fps = 0;
     int stream = -1;
@@ -33,9 +35,11 @@ std::string base_name(const std::string& path) { return std::filesystem::path(pa
 
 av::Bvh read_bvh_motion(const std::string& path, const char* option) {
     if (av::lowercase_extension(path) != "bvh")
-        throw av::Error(path + ": " + option + " takes a BVH skeleton (CSV curves: use tfwarp plot)");
+        throw av::Error(path + ": " + option + " takes a BVH skeleton");
     return av::read_bvh(path);
 }
+
+bool is_csv(const std::string& path) { return av::lowercase_extension(path) == "csv"; }
 
 // A one-line bar that redraws itself; only on a terminal.
 class ProgressBar {
@@ -61,13 +65,14 @@ private:
 };
 
 int run_preview(const PreviewRequest& request) {
-    if (request.motion.empty() && request.audio.empty())
-        throw av::Error("give --motion M.bvh, --audio A, or both");
+    if (request.motion.empty() && request.audio.empty() && request.video.empty())
+        throw av::Error("give --motion M.bvh|M.csv, --video FILM, --audio A, or several");
     const std::string ext = av::lowercase_extension(request.output);
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(request.output + ": the preview is an MP4 video: name it .mp4");
     // A bad output path fails before the render, not after it.
-    for (const std::string* in : {&request.motion, &request.audio, &request.original})
+    for (const std::string* in :
+         {&request.motion, &request.audio, &request.original, &request.video, &request.guide})
         if (!in->empty()) av::check_output_path(*in, request.output);
 
     av::PreviewParams params;
@@ -78,9 +83,20 @@ int run_preview(const PreviewRequest& request) {
     if (request.fps > 0) params.fps = av::media_plugin().rational_frame_rate(request.fps);
 
     std::optional<av::Bvh> motion, original;
-    std::optional<av::AudioInput> audio;
+    std::optional<av::CurveTable> curves;
+    std::optional<av::AudioInput> audio, guide;
     av::PreviewInput input;
-    if (!request.motion.empty()) {
+    if (!request.video.empty()) {
+        input.film = request.video;
+        input.film_label = base_name(request.video);
+    }
+    if (is_csv(request.motion)) {
+        if (!request.original.empty())
+            throw av::Error("--side-by-side draws two BVH skeletons, not a CSV track");
+        curves = av::read_motion_csv(request.motion);
+        input.curves = &*curves;
+        input.curves_label = base_name(request.motion);
+    } else if (!request.motion.empty()) {
         motion = read_bvh_motion(request.motion, "--motion");
         input.motion = &*motion;
         input.motion_label =
@@ -95,6 +111,11 @@ int run_preview(const PreviewRequest& request) {
         audio = av::read_audio_any(request.audio, request.stream);
         input.audio = &audio->track;
         input.audio_label = base_name(request.audio);
+    }
+    if (!request.guide.empty()) {
+        guide = av::read_audio_any(request.guide);
+        input.guide = &guide->track;
+        input.guide_label = "guide: " + base_name(request.guide);
     }
 
     ProgressBar bar(!request.quiet && isatty(STDERR_FILENO));
@@ -113,17 +134,28 @@ int run_preview(const PreviewRequest& request) {
 RunCommand add_preview_command(CLI::App& app) {
     auto req = std::make_shared<PreviewRequest>();
     auto* cmd = app.add_subcommand(
-        "preview", "Render OUT.mp4: the motion's skeleton and/or the audio's waveform, in sync");
+        "preview", "Render OUT.mp4: a film's picture, a skeleton or a CSV face, and waveforms, in sync");
     cmd->add_option("OUT", req->output, "output video (.mp4: H.264 + AAC, plays in a browser)")->required();
-    auto* motion = cmd->add_option("--motion", req->motion, "motion to draw (BVH)")->type_name("M.bvh");
-    cmd->add_option("--audio", req->audio, "audio track: WAV/FLAC/OGG/AIFF or any container FFmpeg reads")
-        ->type_name("A");
+    cmd->add_option("--video", req->video, "film whose picture is drawn (MP4/MOV/MKV, any FFmpeg reads)")
+        ->type_name("FILM");
+    auto* motion = cmd->add_option("--motion", req->motion,
+                                   "motion to draw: a BVH skeleton, or a CSV track (a curve named *mouth* "
+                                   "or *jaw* as a face, the others as bars)")
+                       ->type_name("M.bvh|M.csv");
+    auto* audio =
+        cmd->add_option("--audio", req->audio,
+                        "audio track heard and drawn: WAV/FLAC/OGG/AIFF or any container FFmpeg reads")
+            ->type_name("A");
+    cmd->add_option("--guide", req->guide, "guide take drawn under the audio's waveform (not heard)")
+        ->needs(audio)
+        ->type_name("G");
     cmd->add_option("--stream", req->stream, "audio: stream N of the --audio container")->type_name("N");
     cmd->add_option("--size", req->size, "video size WxH (default 960x540; odd sizes lose a row/column)")
         ->type_name("WxH")
         ->check(pixel_size_in({av::kPreviewMinWidth, av::kPreviewMinHeight},
                               {av::kPreviewMaxWidth, av::kPreviewMaxHeight}));
-    cmd->add_option("--fps", req->fps, "frames per second (default: the motion's rate, or 30)")
+    cmd->add_option("--fps", req->fps,
+                    "frames per second (default: the film's rate, else the motion's, or 30)")
         ->type_name("F")
         ->check(finite_number({0.0, 1000.0, false, "in 1 .. 1000 (0: the default)"}));
     cmd->add_option("--side-by-side", req->original, "draw this original motion beside --motion")

@@ -30,6 +30,9 @@ public:
 
     void clear(Rgba color);
     void fill_rect(double x, double y, double w, double h, Rgba color);
+    // `s` in DejaVu Sans of `size` pixels, its baseline at y; `align` 0 puts its left end at x,
+    // 1 its right end, 0.5 its middle.
+    void text(double x, double y, const std::string& s, double size, Rgba color, double align = 0);
 
     // The current pixels as straight (not premultiplied) RGBA, R first, rows of 4 * width()
     // bytes, top row first. Valid until the next call.

@@ -1,28 +1,40 @@
 #pragma once
-// The preview video `tfwarp preview` writes: the skeleton (or two side by side), the audio's
-// waveform with a playhead, and a time ruler, encoded by Mp4Writer (H.264/AAC, +faststart).
+// The preview video `tfwarp preview` writes: a film's picture, the skeleton (or two side by
+// side) or a CSV parameter track (a mouth curve drawn as a face), the waveforms of the audio and
+// of a guide take with a playhead, and a time ruler, encoded by Mp4Writer (H.264/AAC, +faststart).
 //
-// Timing: video frame k shows time k / fps. At the default fps (the motion's rate) frame k is
-// motion frame k, so every motion frame is one video frame. The video lasts as long as the
-// longer of motion and audio (the shorter holds its last pose / goes silent); audio sample n
-// is written at n / rate, so an event in both at time t lands in the same video frame.
+// Timing: video frame k shows time k / fps. At the default fps (the film's rate, else the
+// motion's) frame k is film or motion frame k. The film's picture at time t is the one on
+// screen then by its timestamps, so a variable frame rate keeps its timing. The video lasts as
+// long as the longest input (the shorter ones hold their last picture or pose, or go silent);
+// audio sample n is written at n / rate, so an event in both at time t lands in the same frame.
 #include <cstdint>
 #include <functional>
 #include <string>
 
 #include "av/bvh.hpp"
+#include "av/motion_csv.hpp"
 #include "av/mp4_writer.hpp"
 #include "warp/track.hpp"
 
 namespace av {
 
 struct PreviewInput {
-    const Bvh* motion = nullptr;    // the motion shown (the warped one in a side by side)
-    const Bvh* original = nullptr;  // optional: drawn on the left, the motion on the right
-    const warp::Track* audio = nullptr;
+    const Bvh* motion = nullptr;         // the motion shown (the warped one in a side by side)
+    const Bvh* original = nullptr;       // optional: drawn on the left, the motion on the right
+    const warp::Track* audio = nullptr;  // the preview's sound, drawn as a waveform
     std::string motion_label = "motion";
     std::string original_label = "input";
     std::string audio_label = "audio";
+    // A film whose picture is drawn (empty: none), decoded one frame at a time while drawing;
+    // film time 0 (its first frame) is preview time 0.
+    std::string film;
+    int film_stream = -1;  // -1: the file's best video stream
+    std::string film_label = "film";
+    const warp::Track* guide = nullptr;  // a second waveform under the audio's (not heard)
+    std::string guide_label = "guide";
+    const CurveTable* curves = nullptr;  // a CSV parameter track, drawn where a skeleton would be
+    std::string curves_label = "curves";
 };
 
 // The sizes render_preview accepts, in pixels.
@@ -32,7 +44,7 @@ constexpr int kPreviewMaxWidth = 7680, kPreviewMaxHeight = 4320;
 struct PreviewParams {
     std::string path;
     int width = 960, height = 540;
-    Rational fps{0, 1};  // num 0: the motion's frame rate, or 30 without motion
+    Rational fps{0, 1};  // num 0: the film's frame rate, else the motion's or the curves', else 30
     std::string video_codec = "libx264";
     // Called after each frame with (frames done, frames in all).
     std::function<void(int64_t, int64_t)> progress;

@@ -45,6 +45,19 @@ void Canvas::fill_rect(double x, double y, double w, double h, Rgba c) {
     cairo_restore(cr_.get());
 }
 
+void Canvas::text(double x, double y, const std::string& s, double size, Rgba c, double align) {
+    cairo_t* cr = cr_.get();
+    cairo_save(cr);
+    cairo_select_font_face(cr, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr, size);
+    cairo_text_extents_t e;
+    cairo_text_extents(cr, s.c_str(), &e);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, c.a);
+    cairo_move_to(cr, x - align * e.x_advance, y);
+    cairo_show_text(cr, s.c_str());
+    cairo_restore(cr);
+}
+
 const uint8_t* Canvas::rgba() {
     cairo_surface_flush(surface_.get());
     const unsigned char* data = cairo_image_surface_get_data(surface_.get());

@@ -10,7 +10,10 @@
 
 #include "av/canvas.hpp"
 #include "av/error.hpp"
+#include "av/film.hpp"
 #include "av/skeleton_renderer.hpp"
+#include "draw/curve_panel.hpp"
+#include "draw/film_picture.hpp"
 #include "warp/channel_mix.hpp"
 
 namespace av {
@@ -79,13 +82,14 @@ Envelope envelope(const warp::Track& audio, int columns, double seconds_per_colu
 
 struct Layout {
     PanelRect left, right;  // right unused without a side by side
-    PanelRect wave, ruler;
+    PanelRect film;         // unused without a film
+    PanelRect wave, guide;  // guide unused without a guide
+    PanelRect ruler;
     double font = 12;
 };
 
-void draw_waveform(cairo_t* cr, const Layout& L, const Envelope& env, double t, double total,
-                   const std::string& label) {
-    const PanelRect& w = L.wave;
+void draw_waveform(cairo_t* cr, const Layout& L, const PanelRect& w, const Envelope& env, double t,
+                   double total, const std::string& label) {
     cairo_save(cr);
     set_colour(cr, kPanel);
     cairo_rectangle(cr, w.x, w.y, w.width, w.height);
@@ -147,8 +151,10 @@ void draw_ruler(cairo_t* cr, const Layout& L, double t, double total, int64_t fr
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.3f / %.3f s   frame %lld / %lld", t, total,
                   static_cast<long long>(frame), static_cast<long long>(frames));
-    const PanelRect& top = L.left.width > 0 ? L.left : L.wave;
-    const double right_edge = L.right.width > 0 ? L.right.x + L.right.width : top.x + top.width;
+    // Over the film's label strip when there is a film: a side panel may be too narrow for it.
+    const PanelRect& top = L.film.width > 0 ? L.film : L.left.width > 0 ? L.left : L.wave;
+    const double right_edge =
+        L.film.width == 0 && L.right.width > 0 ? L.right.x + L.right.width : top.x + top.width;
     text(cr, right_edge - 8, top.y + L.font * 1.4, buf, L.font * 0.9, kText, 1.0);
 }
 
@@ -166,10 +172,11 @@ Rational rational_frame_rate(double fps) {
 namespace {
 
 void check_preview(const PreviewInput& in, const PreviewParams& p) {
-    if (!in.motion && !in.audio)
-        throw Error(p.path + ": nothing to draw: give a motion, an audio track or both");
+    if (!in.motion && !in.audio && !in.curves && in.film.empty())
+        throw Error(p.path + ": nothing to draw: give a film, a motion, an audio track or several");
     if (in.original && !in.motion)
         throw Error(p.path + ": a side by side needs the motion beside the original");
+    if (in.motion && in.curves) throw Error(p.path + ": draw a skeleton or a CSV track, not both");
     if (p.width < kPreviewMinWidth || p.height < kPreviewMinHeight || p.width > kPreviewMaxWidth ||
         p.height > kPreviewMaxHeight)
         throw Error(p.path + ": size " + std::to_string(p.width) + "x" + std::to_string(p.height) +
@@ -178,9 +185,13 @@ void check_preview(const PreviewInput& in, const PreviewParams& p) {
                     std::to_string(kPreviewMaxHeight));
     if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate > 0)))
         throw Error(p.path + ": the audio has no samples");
+    if (in.guide && (in.guide->frames() == 0 || !(in.guide->rate > 0)))
+        throw Error(p.path + ": the guide has no samples");
+    if (in.curves && (in.curves->frames() == 0 || !(in.curves->rate > 0)))
+        throw Error(p.path + ": the CSV track has no frames");
 }
 
-// The video's frame rate and length: as long as the longest of the motions and the audio.
+// The video's frame rate and length: as long as the longest input.
 struct VideoClock {
     Rational fps;
     double rate = 0;  // fps as a number
@@ -188,19 +199,19 @@ struct VideoClock {
     double total = 0;  // seconds
 };
 
-VideoClock video_clock(const PreviewParams& p, const SkeletonView* motion, const SkeletonView* original,
-                       const warp::Track* audio) {
+// What sets the clock: the rate of the input that leads (film, motion, CSV track) and how
+// long every input lasts.
+struct ClockSources {
+    Rational rate{30, 1};
+    std::vector<double> seconds;
+};
+
+VideoClock video_clock(const PreviewParams& p, const ClockSources& sources) {
     VideoClock c;
-    c.fps = p.fps;
-    if (c.fps.num <= 0 || c.fps.den <= 0)
-        c.fps = motion ? rational_frame_rate(1.0 / motion->frame_time()) : Rational{30, 1};
+    c.fps = p.fps.num > 0 && p.fps.den > 0 ? p.fps : sources.rate;
     c.rate = static_cast<double>(c.fps.num) / c.fps.den;
-    auto frames_for = [&](double seconds) {
-        return static_cast<int64_t>(std::ceil(seconds * c.rate - 1e-6));
-    };
-    if (motion) c.frames = std::max(c.frames, frames_for(motion->frames() * motion->frame_time()));
-    if (original) c.frames = std::max(c.frames, frames_for(original->frames() * original->frame_time()));
-    if (audio) c.frames = std::max(c.frames, frames_for(audio->seconds()));
+    for (double seconds : sources.seconds)
+        c.frames = std::max(c.frames, static_cast<int64_t>(std::ceil(seconds * c.rate - 1e-6)));
     c.frames = std::max<int64_t>(c.frames, 1);
     c.total = static_cast<double>(c.frames) / c.rate;
     return c;
@@ -217,32 +228,55 @@ warp::Track preview_audio(const warp::Track& audio) {
     return t;
 }
 
-Layout make_layout(int W, int H, bool audio, bool motion, bool original) {
+// Top row: the film, then the skeletons or the CSV track beside it; under them the audio's and
+// the guide's waveforms; the ruler at the bottom.
+Layout make_layout(int W, int H, const PreviewInput& in) {
     Layout L;
+    const bool film = !in.film.empty(), side = in.motion || in.curves, top = film || side;
+    const int strips = (in.audio ? 1 : 0) + (in.guide ? 1 : 0);
     L.font = std::max(11.0, H / 36.0);
     const double ruler_h = std::round(std::max(34.0, 0.08 * H));
     const double margin = std::round(std::max(6.0, W / 120.0));
-    const double wave_h = audio ? (motion ? std::round(0.2 * H) : H - ruler_h - 2 * margin) : 0.0;
-    const double panel_h = H - ruler_h - wave_h - (audio && motion ? 3 : 2) * margin;
+    const double waves_h = strips == 0 ? 0.0
+                           : top       ? std::round((strips == 1 ? 0.2 : 0.3) * H)
+                                       : H - ruler_h - 2 * margin;
+    const double panel_h = H - ruler_h - waves_h - (strips > 0 && top ? 3 : 2) * margin;
     L.ruler = PanelRect{margin, H - ruler_h, W - 2 * margin, ruler_h};
-    if (audio) L.wave = PanelRect{margin, motion ? margin * 2 + panel_h : margin, W - 2 * margin, wave_h};
-    if (original) {
-        const double w = (W - 3 * margin) / 2;
-        L.left = PanelRect{margin, margin, w, panel_h};
-        L.right = PanelRect{2 * margin + w, margin, w, panel_h};
-    } else {
-        L.left = PanelRect{margin, margin, W - 2 * margin, panel_h};
+    const double waves_y = top ? margin * 2 + panel_h : margin;
+    if (strips == 1) (in.audio ? L.wave : L.guide) = PanelRect{margin, waves_y, W - 2 * margin, waves_h};
+    if (strips == 2) {
+        const double h = std::round((waves_h - margin) / 2);
+        L.wave = PanelRect{margin, waves_y, W - 2 * margin, h};
+        L.guide = PanelRect{margin, waves_y + h + margin, W - 2 * margin, waves_h - margin - h};
+    }
+    double x = margin, width = W - 2 * margin;
+    if (film) {
+        const double film_w = side ? std::round((W - 3 * margin) * 0.62) : width;
+        L.film = PanelRect{margin, margin, film_w, panel_h};
+        x += film_w + margin;
+        width -= film_w + margin;
+    }
+    if (in.original) {
+        const double w = (width - margin) / 2;
+        L.left = PanelRect{x, margin, w, panel_h};
+        L.right = PanelRect{x + w + margin, margin, w, panel_h};
+    } else if (side || !film) {
+        L.left = PanelRect{x, margin, width, panel_h};
     }
     return L;
 }
 
-// What every frame draws: the skeletons with their framing, the waveform and the layout.
+// What every frame draws: the film, the skeletons with their framing or the CSV track, the
+// waveforms and the layout.
 struct Scene {
     const PreviewInput* in = nullptr;
     std::unique_ptr<SkeletonView> motion, original;
     SkeletonFraming frame_motion, frame_original;
+    std::unique_ptr<CurvePanel> curves;
+    FilmVideo film_video;
+    std::unique_ptr<FilmPicture> film;
     Layout layout;
-    Envelope envelope;
+    Envelope envelope, guide_envelope;
 };
 
 // One scale for both panels, so what the warp did is what differs between them.
@@ -254,6 +288,39 @@ void frame_skeletons(Scene& scene) {
             std::max(scene.frame_motion.body_size, scene.frame_original.body_size);
         scene.frame_motion.view_azimuth = scene.frame_original.view_azimuth;
     }
+}
+
+ClockSources clock_sources(const Scene& scene) {
+    ClockSources s;
+    const PreviewInput& in = *scene.in;
+    if (scene.film) {
+        const FilmVideo& v = scene.film_video;
+        s.rate = v.fps.num > 0 && v.fps.den > 0
+                     ? rational_frame_rate(static_cast<double>(v.fps.num) / v.fps.den)
+                     : Rational{30, 1};
+        s.seconds.push_back(v.seconds);
+    } else if (scene.motion) {
+        s.rate = rational_frame_rate(1.0 / scene.motion->frame_time());
+    } else if (scene.curves) {
+        s.rate = rational_frame_rate(scene.curves->rate());
+    }
+    for (const SkeletonView* v : {scene.motion.get(), scene.original.get()})
+        if (v) s.seconds.push_back(v->frames() * v->frame_time());
+    if (scene.curves) s.seconds.push_back(scene.curves->seconds());
+    for (const warp::Track* a : {in.audio, in.guide})
+        if (a) s.seconds.push_back(a->seconds());
+    return s;
+}
+
+// The film's picture under a strip for its label (and the time, drawn with the ruler).
+void draw_film(Canvas& canvas, const Scene& scene, double t) {
+    const Layout& L = scene.layout;
+    const PanelRect& f = L.film;
+    canvas.fill_rect(f.x, f.y, f.width, f.height, kPanel);
+    const double strip = std::round(L.font * 2), inset = 4;
+    scene.film->draw(canvas,
+                     PanelRect{f.x + inset, f.y + strip, f.width - 2 * inset, f.height - strip - inset}, t);
+    text(canvas.context(), f.x + 8, f.y + L.font * 1.4, scene.in->film_label, L.font, kText);
 }
 
 void draw_frame(Canvas& canvas, const Scene& scene, const VideoClock& clock, int64_t k) {
@@ -277,7 +344,14 @@ void draw_frame(Canvas& canvas, const Scene& scene, const VideoClock& clock, int
                            Rgba{0.95, 0.95, 0.97, 1});
         text(cr, r.x + 8, r.y + L.font * 1.4, scene.in->motion_label, L.font, kText);
     }
-    if (scene.in->audio) draw_waveform(cr, L, scene.envelope, t, clock.total, scene.in->audio_label);
+    if (scene.curves) {
+        scene.curves->draw(canvas, L.left, std::round(L.font * 2), L.font, t);
+        text(cr, L.left.x + 8, L.left.y + L.font * 1.4, scene.in->curves_label, L.font, kText);
+    }
+    if (scene.film) draw_film(canvas, scene, t);
+    if (scene.in->audio) draw_waveform(cr, L, L.wave, scene.envelope, t, clock.total, scene.in->audio_label);
+    if (scene.in->guide)
+        draw_waveform(cr, L, L.guide, scene.guide_envelope, t, clock.total, scene.in->guide_label);
     draw_ruler(cr, L, t, clock.total, k, clock.frames);
 }
 
@@ -309,7 +383,12 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     scene.in = &in;
     if (in.motion) scene.motion = std::make_unique<SkeletonView>(*in.motion);
     if (in.original) scene.original = std::make_unique<SkeletonView>(*in.original);
-    const VideoClock clock = video_clock(p, scene.motion.get(), scene.original.get(), in.audio);
+    if (in.curves) scene.curves = std::make_unique<CurvePanel>(*in.curves);
+    if (!in.film.empty()) {
+        scene.film_video = probe_film_video(in.film, in.film_stream);
+        scene.film = std::make_unique<FilmPicture>(in.film, scene.film_video);
+    }
+    const VideoClock clock = video_clock(p, clock_sources(scene));
     const warp::Track audio = in.audio ? preview_audio(*in.audio) : warp::Track{};
 
     Mp4WriterParams wp;
@@ -325,11 +404,14 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     Mp4Writer writer(wp);
     const int W = writer.width(), H = writer.height();
     Canvas canvas(W, H);
-    scene.layout = make_layout(W, H, in.audio != nullptr, scene.motion != nullptr, scene.original != nullptr);
+    scene.layout = make_layout(W, H, in);
     frame_skeletons(scene);
     if (in.audio)
         scene.envelope =
             envelope(audio, static_cast<int>(scene.layout.wave.width), clock.total / scene.layout.wave.width);
+    if (in.guide)
+        scene.guide_envelope = envelope(*in.guide, static_cast<int>(scene.layout.guide.width),
+                                        clock.total / scene.layout.guide.width);
 
     AudioFeed feed(audio);
     for (int64_t k = 0; k < clock.frames; ++k) {

@@ -52,7 +52,8 @@ TEST_CASE("a long input is stretched in sections with an exact length", "[stream
     REQUIRE(report["output_frames"].get<long>() == std::lround(1.1 * 16000 * 40));
 }
 
-TEST_CASE("stretch takes the audio of a media container and refuses a container as output", "[stream][cli]") {
+TEST_CASE("stretch takes the audio of a media container; a film container as output is a film",
+          "[stream][cli]") {
     tfwarp_test::TempDir dir;
     const std::string bin = TFWARP_BINARY;
     const std::string mp4 = dir.file("clip.mp4");
@@ -65,6 +66,9 @@ TEST_CASE("stretch takes the audio of a media container and refuses a container 
     const long in_frames = report["input_frames"].get<long>();
     REQUIRE(std::abs(in_frames - 88200) <= 45);  // AAC padding trimmed to the stated duration
     REQUIRE(report["output_frames"].get<long>() == std::lround(1.5 * in_frames));
-    REQUIRE(sh(bin + " stretch " + mp4 + " " + dir.file("out.mp4") + " --factor 1.5 2> /dev/null") == 2);
+    // An audio-only container is read, not written; a film container gets the retimed film.
+    REQUIRE(sh(bin + " stretch " + mp4 + " " + dir.file("out.m4a") + " --factor 1.5 2> /dev/null") == 2);
+    REQUIRE(sh(bin + " stretch " + mp4 + " " + dir.file("out.mp4") +
+               " --factor 1.5 --preset ultrafast > /dev/null") == 0);
     REQUIRE(dir.temp_leftovers().empty());
 }

@@ -41,6 +41,7 @@ double rotation_of(const AVStream* st) {
 struct PacketTimes {
     std::vector<int64_t> pts;
     int64_t end = AV_NOPTS_VALUE;
+    bool last_has_duration = true;  // the packet that ends last states how long it lasts
 };
 
 PacketTimes read_packet_times(AVFormatContext* fmt, int idx, const std::string& path) {
@@ -53,7 +54,10 @@ PacketTimes read_packet_times(AVFormatContext* fmt, int idx, const std::string& 
         if (pkt->stream_index == idx && pkt->pts != AV_NOPTS_VALUE) {
             t.pts.push_back(pkt->pts);
             const int64_t end = pkt->pts + std::max<int64_t>(pkt->duration, 0);
-            if (t.end == AV_NOPTS_VALUE || end > t.end) t.end = end;
+            if (t.end == AV_NOPTS_VALUE || end > t.end) {
+                t.end = end;
+                t.last_has_duration = pkt->duration > 0;
+            }
         }
         av_packet_unref(pkt.get());
     }
@@ -93,8 +97,16 @@ FilmVideo probe_film_video(const std::string& path, int stream) {
                     std::to_string(st->nb_frames) + " video frames the file states");
     v.frames = static_cast<long long>(t.pts.size());
     const int64_t first = *std::min_element(t.pts.begin(), t.pts.end());
+    // Packets without durations (some muxers write none): the last frame lasts as long as the
+    // one before it.
+    int64_t end = t.end;
+    if (!t.last_has_duration && t.pts.size() > 1) {
+        std::vector<int64_t> sorted = t.pts;
+        std::sort(sorted.begin(), sorted.end());
+        end += sorted.back() - sorted[sorted.size() - 2];
+    }
     v.start_seconds = ff::seconds(first, st->time_base, 0.0);
-    v.seconds = ff::seconds(t.end - first, st->time_base, 0.0);
+    v.seconds = ff::seconds(end - first, st->time_base, 0.0);
     v.variable_rate = varies(t.pts);
     if (v.fps.num <= 0 && v.seconds > 0)
         v.fps = Rational{static_cast<int>(std::lround(v.frames / v.seconds)), 1};

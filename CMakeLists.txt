@@ -55,9 +55,14 @@ find_package(Threads REQUIRED)
 find_package(fmt REQUIRED)
 find_path(FAST_FLOAT_INCLUDE fast_float/fast_float.h REQUIRED)
 
+include(GNUInstallDirs)
+
 add_subdirectory(libwarp)
 add_subdirectory(av)
 add_subdirectory(tools)
+add_subdirectory(api)
+add_subdirectory(python)
+include(packaging/install.cmake)
 
 if(TFWARP_TESTS)
   enable_testing()

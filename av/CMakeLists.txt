@@ -56,9 +56,10 @@ target_include_directories(av PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                               PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${FAST_FLOAT_INCLUDE})
 target_link_libraries(av PUBLIC libwarp nlohmann_json::nlohmann_json
                          PRIVATE PkgConfig::SNDFILE fmt::fmt Threads::Threads ${CMAKE_DL_LIBS})
-# The loader looks next to the running executable first, then here (tests, fuzz targets).
+# The loader looks next to the running executable first, then in the library folder of its
+# prefix (installed, packaging/install.cmake), then here (tests, fuzz targets).
 set_source_files_properties(src/io/media_plugin.cpp PROPERTIES
-                            COMPILE_DEFINITIONS "TFWARP_MEDIA_PLUGIN_DIR=\"${CMAKE_BINARY_DIR}\"")
+                            COMPILE_DEFINITIONS "TFWARP_MEDIA_PLUGIN_DIR=\"${CMAKE_BINARY_DIR}\";TFWARP_MEDIA_PLUGIN_INSTALL_DIR=\"${CMAKE_INSTALL_LIBDIR}/tfwarp\"")
 
 # The media code as objects (the tests link them directly) and as the plugin.
 add_library(av_media OBJECT ${AV_MEDIA_SOURCES} ${AV_DRAW_SOURCES})

@@ -1,0 +1,52 @@
+#include "tfwarp/align.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "facade.hpp"
+#include "warp/dtw.hpp"
+#include "warp/features.hpp"
+
+namespace tfwarp {
+namespace {
+
+// Below this peak (-80 dBFS) an input counts as silent, as the command refuses it.
+constexpr float kSilentPeak = 1e-4f;
+
+// The features as the command computes them, block by block from the file.
+warp::FeatureFrames features_of(const warp::Track& track, const char* role) {
+    float peak = 0.0f;
+    for (const std::vector<float>& ch : track.channels)
+        for (float v : ch) peak = std::max(peak, std::abs(v));
+    if (peak < kSilentPeak) throw Error(std::string("the ") + role + " is silent (peak below -80 dBFS)");
+    warp::FeatureStream features(track.channel_count(), track.frames(), track.rate);
+    std::vector<const float*> planar;
+    for (const std::vector<float>& ch : track.channels) planar.push_back(ch.data());
+    features.push(planar.data(), track.frames());
+    return features.finish();
+}
+
+}  // namespace
+
+Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& options) {
+    return translate_errors([&] {
+        const warp::Track g = track_of(guide, "the guide");
+        const warp::Track d = track_of(dub, "the dub");
+        const warp::FeatureFrames fg = features_of(g, "guide");
+        const warp::FeatureFrames fd = features_of(d, "dub");
+        warp::DtwParams dp;
+        dp.max_shift_seconds = options.max_shift;
+        dp.max_rate = options.max_rate;
+        for (const auto& p : options.protect) dp.protect.push_back({p.first, p.second});
+        const warp::Alignment al = warp::align_features(fg, fd, g.seconds(), d.seconds(), dp);
+        Alignment out;
+        out.map = wrap_map(al.map);
+        out.confidence = al.confidence;
+        for (const warp::AlignmentSegment& s : al.segments)
+            out.segments.push_back({s.dub_begin, s.dub_end, s.guide_begin, s.guide_end, s.confidence,
+                                    s.speech_fraction, s.offset_ms, s.residual_ms});
+        return out;
+    });
+}
+
+}  // namespace tfwarp

@@ -1,6 +1,9 @@
 // tfwarp.Motion, read_bvh / write_bvh, stretch_motion, loop_motion and motion_cycle: the motion
 // keeps its hierarchy; its channels are a frames x channels float32 array.
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include <filesystem>
 
 #include "arrays.hpp"
 #include "tfwarp/cycle.hpp"
@@ -106,13 +109,12 @@ void bind_motion(py::module_& m) {
                 mo.set_channels(planar_of(a));
             })
         .def("copy", [](const tfwarp::Motion& mo) { return tfwarp::Motion(mo); });
-    m.def("read_motion", &tfwarp::Motion::read, py::arg("path"), "Read a BVH or CSV motion file.");
-    m.def("read_bvh", &tfwarp::Motion::read, py::arg("path"), "Read a BVH file.");
-    m.def(
-        "write_bvh", [](const tfwarp::Motion& mo, const std::string& path) { mo.write(path); }, py::arg("motion"),
-        py::arg("path"), "Write the motion (atomically) in its own format.");
-    m.def("write_motion", [](const tfwarp::Motion& mo, const std::string& path) { mo.write(path); },
-          py::arg("motion"), py::arg("path"));
+    const auto read = [](const std::filesystem::path& path) { return tfwarp::Motion::read(path.string()); };
+    const auto write = [](const tfwarp::Motion& mo, const std::filesystem::path& path) { mo.write(path.string()); };
+    m.def("read_motion", read, py::arg("path"), "Read a BVH or CSV motion file.");
+    m.def("read_bvh", read, py::arg("path"), "Read a BVH file.");
+    m.def("write_motion", write, py::arg("motion"), py::arg("path"), "Write the motion atomically in its format.");
+    m.def("write_bvh", write, py::arg("motion"), py::arg("path"), "Write the motion atomically in its format.");
     m.def("stretch_motion", &stretch_motion, py::arg("motion"), py::kw_only(), py::arg("factor") = py::none(),
           py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
           py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("method") = "lct",

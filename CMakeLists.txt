@@ -62,6 +62,7 @@ add_subdirectory(av)
 add_subdirectory(tools)
 add_subdirectory(api)
 add_subdirectory(python)
+add_subdirectory(blender)
 include(packaging/install.cmake)
 
 if(TFWARP_TESTS)

@@ -30,7 +30,8 @@ struct AudioFileWriter::Impl {
     av::AudioWriter writer;
 };
 
-AudioFileWriter::AudioFileWriter(const std::string& path, std::size_t channels, double rate, int format_code) {
+AudioFileWriter::AudioFileWriter(const std::string& path, std::size_t channels, double rate,
+                                 int format_code) {
     translate_errors([&] {
         const av::AudioFormat format = av::audio_format_for_path(path, av::AudioFormat{format_code});
         impl_.reset(new Impl{av::AudioWriter(path, format, channels, rate)});
@@ -39,7 +40,8 @@ AudioFileWriter::AudioFileWriter(const std::string& path, std::size_t channels, 
 
 AudioFileWriter::~AudioFileWriter() = default;
 
-void AudioFileWriter::write(const std::vector<std::vector<float>>& block, std::size_t begin, std::size_t frames) {
+void AudioFileWriter::write(const std::vector<std::vector<float>>& block, std::size_t begin,
+                            std::size_t frames) {
     translate_errors([&] { impl_->writer.write(block, begin, frames); });
 }
 

@@ -40,8 +40,7 @@ StretchTarget StretchTarget::by_time_map(std::vector<TimePoint> points) {
 warp::Track track_of(const Audio& audio, const char* what) {
     if (!(std::isfinite(audio.rate) && audio.rate > 0))
         throw Error(std::string(what) + ": the rate must be a finite number > 0");
-    if (audio.channels.empty() || audio.frames() == 0)
-        throw Error(std::string(what) + " has no samples");
+    if (audio.channels.empty() || audio.frames() == 0) throw Error(std::string(what) + " has no samples");
     for (const std::vector<float>& ch : audio.channels)
         if (ch.size() != audio.frames()) throw Error(std::string(what) + ": channels of unequal length");
     warp::Track track;
@@ -83,7 +82,8 @@ warp::StretchTarget resolve_audio_target(const StretchTarget& target, std::size_
 }
 
 std::size_t stretched_length(std::size_t input_frames, double rate, const StretchTarget& target) {
-    return translate_errors([&] { return resolve_audio_target(target, input_frames, rate, 0).output_frames; });
+    return translate_errors(
+        [&] { return resolve_audio_target(target, input_frames, rate, 0).output_frames; });
 }
 
 Audio stretch(const Audio& input, const StretchTarget& target, const StretchOptions& options) {

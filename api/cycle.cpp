@@ -22,7 +22,8 @@ Cycle find_cycle(const Audio& input, const CycleSearch& search) {
         params.max_seconds = search.max_seconds > 0 ? search.max_seconds : kAudioMaxSeconds;
         if (!(params.min_seconds < params.max_seconds))
             throw Error("the search range --min-seconds " + warp::format_number(params.min_seconds) +
-                        " .. --max-seconds " + warp::format_number(params.max_seconds) + " must be increasing");
+                        " .. --max-seconds " + warp::format_number(params.max_seconds) +
+                        " must be increasing");
         const warp::Track track = track_of(input);
         // The cycle of the mix: one period for all channels, as one partition serves them all.
         const std::vector<float> mono = warp::mono_mix(track);

@@ -11,7 +11,8 @@ namespace {
 
 av::BvhChannel channel_of(const std::string& name, const std::string& joint) {
     for (int c = 0; c < 6; ++c)
-        if (name == av::bvh_channel_name(static_cast<av::BvhChannel>(c))) return static_cast<av::BvhChannel>(c);
+        if (name == av::bvh_channel_name(static_cast<av::BvhChannel>(c)))
+            return static_cast<av::BvhChannel>(c);
     throw Error(joint + ": unknown channel " + name + " (expected Xposition .. Zrotation)");
 }
 
@@ -75,7 +76,8 @@ Motion Motion::from_joints(std::vector<Joint> joints, double rate, std::vector<s
 }
 
 void Motion::write(const std::string& path, unsigned threads) const {
-    translate_errors([&] { av::write_motion(path, impl_->clip, impl_->clip.raw, threads > 0 ? threads : 1); });
+    translate_errors(
+        [&] { av::write_motion(path, impl_->clip, impl_->clip.raw, threads > 0 ? threads : 1); });
 }
 
 bool Motion::is_bvh() const { return impl_->clip.format == av::MotionFormat::Bvh; }
@@ -112,7 +114,8 @@ const std::vector<std::vector<float>>& Motion::channels() const { return impl_->
 void Motion::set_channels(std::vector<std::vector<float>> channels) {
     const std::size_t expected = is_bvh() ? impl_->clip.bvh.channel_count : impl_->clip.csv.names.size();
     if (channels.size() != expected)
-        throw Error("expected " + std::to_string(expected) + " channels, got " + std::to_string(channels.size()));
+        throw Error("expected " + std::to_string(expected) + " channels, got " +
+                    std::to_string(channels.size()));
     const std::size_t frames = channels.empty() ? 0 : channels.front().size();
     if (frames == 0) throw Error("the motion has no frames");
     for (const std::vector<float>& ch : channels) {

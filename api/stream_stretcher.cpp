@@ -37,7 +37,8 @@ struct StreamStretcher::Impl {
     warp::AudioStretcher stretcher;
 };
 
-StreamStretcher::StreamStretcher(std::size_t channels, double rate, double factor, const StretchOptions& options) {
+StreamStretcher::StreamStretcher(std::size_t channels, double rate, double factor,
+                                 const StretchOptions& options) {
     translate_errors([&] {
         check_stream(channels, rate);
         warp::check_stretch_request(spec_of(StretchTarget::by_factor(factor), options.window));
@@ -60,9 +61,9 @@ StreamStretcher::StreamStretcher(std::size_t channels, double rate, std::size_t 
         const warp::StretchTarget resolved = resolve_audio_target(target, input_frames, rate, options.window);
         const warp::OutputClock clock =
             warp::OutputClock::from_map(resolved.map, rate, input_frames, resolved.output_frames);
-        impl_.reset(new Impl{channels, rate, resolved.output_frames,
-                             warp::AudioStretcher(channels, rate, clock, analysis_of(options),
-                                                  sections_of(options))});
+        impl_.reset(new Impl{
+            channels, rate, resolved.output_frames,
+            warp::AudioStretcher(channels, rate, clock, analysis_of(options), sections_of(options))});
     });
 }
 

@@ -37,8 +37,12 @@ TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds
     });
 }
 
-double TimeMap::output_of_input(double input_seconds) const { return impl_->map.output_of_input(input_seconds); }
-double TimeMap::input_of_output(double output_seconds) const { return impl_->map.input_of_output(output_seconds); }
+double TimeMap::output_of_input(double input_seconds) const {
+    return impl_->map.output_of_input(input_seconds);
+}
+double TimeMap::input_of_output(double output_seconds) const {
+    return impl_->map.input_of_output(output_seconds);
+}
 double TimeMap::input_seconds() const { return impl_->map.input_seconds(); }
 double TimeMap::output_seconds() const { return impl_->map.output_seconds(); }
 double TimeMap::min_rate() const { return impl_->map.min_rate(); }

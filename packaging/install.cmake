@@ -30,14 +30,17 @@ string(REGEX REPLACE "/$" "" PC_TO_PREFIX "${PC_TO_PREFIX}")
 configure_file(${CMAKE_CURRENT_LIST_DIR}/tfwarp.pc.in ${PROJECT_BINARY_DIR}/tfwarp.pc @ONLY)
 install(FILES ${PROJECT_BINARY_DIR}/tfwarp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT library)
 
-# The man page from the command's own --help (help2man), when help2man is there.
+# The man page from the command's own --help and each subcommand's (help2man), when help2man
+# is there.
 find_program(HELP2MAN help2man)
 if(HELP2MAN)
+  set(MAN_COMMANDS ${PROJECT_BINARY_DIR}/tfwarp-commands.h2m)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/tfwarp.1
+    COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/man_commands.sh $<TARGET_FILE:tfwarp> ${MAN_COMMANDS}
     COMMAND ${HELP2MAN} --no-info --no-discard-stderr --version-string=${PROJECT_VERSION}
-            --name "time-warp audio, motion capture and video by whole cycles"
+            --name "time-warp audio, motion capture and video by whole cycles" --include ${MAN_COMMANDS}
             --output ${PROJECT_BINARY_DIR}/tfwarp.1 $<TARGET_FILE:tfwarp>
-    DEPENDS tfwarp VERBATIM)
+    DEPENDS tfwarp ${CMAKE_CURRENT_LIST_DIR}/man_commands.sh VERBATIM)
   add_custom_target(tfwarp_man ALL DEPENDS ${PROJECT_BINARY_DIR}/tfwarp.1)
   install(FILES ${PROJECT_BINARY_DIR}/tfwarp.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 COMPONENT cli)
 else()

@@ -18,7 +18,8 @@ set(TFWARP_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 
 # The package in the build tree: build/python/tfwarp/{__init__.py, _tfwarp.*.so}.
 set(PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/tfwarp)
-pybind11_add_module(tfwarp_python
+# NO_EXTRAS: no link-time optimisation of the bindings (it only slows the link).
+pybind11_add_module(tfwarp_python NO_EXTRAS
   arrays.cpp
   audio_bindings.cpp
   module.cpp

@@ -23,7 +23,8 @@ tfwarp::StretchOptions options_of(std::optional<long long> window, std::optional
 }
 
 py::array_t<float> stretch(const FloatArray& samples, double rate, OptDouble factor, OptDouble duration,
-                           OptLong length, OptObject time_map, OptLong window, std::optional<unsigned> threads) {
+                           OptLong length, OptObject time_map, OptLong window,
+                           std::optional<unsigned> threads) {
     const tfwarp::StretchTarget target = target_of(factor, duration, length, time_map);
     const tfwarp::StretchOptions options = options_of(window, threads);
     tfwarp::Audio in{rate, planar_of(samples)};
@@ -78,7 +79,8 @@ std::unique_ptr<tfwarp::StreamStretcher> make_stream(std::size_t channels, doubl
     const tfwarp::StretchOptions options = options_of(window, threads);
     if (!input_frames) {
         if (!factor || duration || length || (time_map && !time_map->is_none()))
-            throw py::value_error("the length of a stream is not known in advance: use factor (or give input_frames)");
+            throw py::value_error(
+                "the length of a stream is not known in advance: use factor (or give input_frames)");
         return std::make_unique<tfwarp::StreamStretcher>(channels, rate, *factor, options);
     }
     if (*input_frames <= 0) throw py::value_error("input_frames must be > 0");
@@ -109,9 +111,9 @@ py::array_t<float> pull(tfwarp::StreamStretcher& s) {
 }  // namespace
 
 void bind_audio(py::module_& m) {
-    m.def("stretch", &stretch, py::arg("samples"), py::arg("rate"), py::kw_only(), py::arg("factor") = py::none(),
-          py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
-          py::arg("window") = py::none(), py::arg("threads") = py::none(),
+    m.def("stretch", &stretch, py::arg("samples"), py::arg("rate"), py::kw_only(),
+          py::arg("factor") = py::none(), py::arg("duration") = py::none(), py::arg("length") = py::none(),
+          py::arg("time_map") = py::none(), py::arg("window") = py::none(), py::arg("threads") = py::none(),
           "Stretch samples (frames, or frames x channels) to exactly the requested length; float32 out.");
     m.def("cycle", &cycle, py::arg("samples"), py::arg("rate"), py::kw_only(),
           py::arg("min_seconds") = py::none(), py::arg("max_seconds") = py::none(),
@@ -124,13 +126,15 @@ void bind_audio(py::module_& m) {
                                         "Push blocks (frames x channels), pull the output as it is ready.")
         .def(py::init(&make_stream), py::arg("channels"), py::arg("rate"), py::kw_only(),
              py::arg("input_frames") = py::none(), py::arg("factor") = py::none(),
-             py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
-             py::arg("window") = py::none(), py::arg("threads") = py::none())
+             py::arg("duration") = py::none(), py::arg("length") = py::none(),
+             py::arg("time_map") = py::none(), py::arg("window") = py::none(),
+             py::arg("threads") = py::none())
         .def("push", &push, py::arg("block"))
-        .def("finish", [](tfwarp::StreamStretcher& s) {
-            py::gil_scoped_release unlocked;
-            s.finish();
-        })
+        .def("finish",
+             [](tfwarp::StreamStretcher& s) {
+                 py::gil_scoped_release unlocked;
+                 s.finish();
+             })
         .def("pull", &pull)
         .def_property_readonly("output_length", &tfwarp::StreamStretcher::output_length)
         .def_property_readonly("input_frames", &tfwarp::StreamStretcher::input_frames)

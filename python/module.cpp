@@ -11,7 +11,8 @@ void bind_time_map(py::module_& m) {
     using tfwarp::TimeMap;
     py::class_<TimeMap>(m, "TimeMap", "A monotone piecewise-linear map from input to output seconds.")
         .def_static("from_factor", &TimeMap::from_factor, py::arg("factor"), py::arg("input_seconds"))
-        .def_static("from_durations", &TimeMap::from_durations, py::arg("input_seconds"), py::arg("output_seconds"))
+        .def_static("from_durations", &TimeMap::from_durations, py::arg("input_seconds"),
+                    py::arg("output_seconds"))
         .def_static(
             "from_points",
             [](const py::object& pairs, double input_seconds, double output_seconds) {

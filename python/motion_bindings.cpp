@@ -18,7 +18,8 @@ using OptLong = std::optional<long long>;
 tfwarp::MotionOptions options_of(const std::string& root, const std::string& feet, const std::string& method,
                                  OptLong window, std::optional<unsigned> threads) {
     tfwarp::MotionOptions o;
-    if (root != "travel" && root != "inplace") throw py::value_error("--root " + root + ": expected travel or inplace");
+    if (root != "travel" && root != "inplace")
+        throw py::value_error("--root " + root + ": expected travel or inplace");
     if (feet != "lock" && feet != "free") throw py::value_error("--feet " + feet + ": expected lock or free");
     if (method != "lct" && method != "resample")
         throw py::value_error("--method " + method + ": expected lct or resample");
@@ -54,9 +55,10 @@ tfwarp::Motion from_joints(const py::list& joints, double rate, const FloatArray
     return tfwarp::Motion::from_joints(std::move(js), rate, planar_of(channels));
 }
 
-tfwarp::Motion stretch_motion(const tfwarp::Motion& motion, OptDouble factor, OptDouble duration, OptLong length,
-                              std::optional<py::object> time_map, const std::string& root, const std::string& feet,
-                              const std::string& method, OptLong window, std::optional<unsigned> threads) {
+tfwarp::Motion stretch_motion(const tfwarp::Motion& motion, OptDouble factor, OptDouble duration,
+                              OptLong length, std::optional<py::object> time_map, const std::string& root,
+                              const std::string& feet, const std::string& method, OptLong window,
+                              std::optional<unsigned> threads) {
     const tfwarp::StretchTarget target = target_of(factor, duration, length, time_map);
     const tfwarp::MotionOptions options = options_of(root, feet, method, window, threads);
     py::gil_scoped_release unlocked;
@@ -80,7 +82,8 @@ py::dict motion_cycle(const tfwarp::Motion& motion, OptDouble min_seconds, OptDo
     py::list groups;
     for (const tfwarp::GroupCycle& g : c.groups)
         groups.append(py::dict(py::arg("name") = g.name, py::arg("found") = g.cycle.found,
-                               py::arg("cycle_frames") = g.cycle.frames, py::arg("cycle_seconds") = g.cycle.seconds,
+                               py::arg("cycle_frames") = g.cycle.frames,
+                               py::arg("cycle_seconds") = g.cycle.seconds,
                                py::arg("confidence") = g.cycle.confidence));
     return py::dict(py::arg("found") = c.cycle.found, py::arg("cycle_frames") = c.cycle.frames,
                     py::arg("cycle_seconds") = c.cycle.seconds, py::arg("confidence") = c.cycle.confidence,
@@ -110,11 +113,15 @@ void bind_motion(py::module_& m) {
             })
         .def("copy", [](const tfwarp::Motion& mo) { return tfwarp::Motion(mo); });
     const auto read = [](const std::filesystem::path& path) { return tfwarp::Motion::read(path.string()); };
-    const auto write = [](const tfwarp::Motion& mo, const std::filesystem::path& path) { mo.write(path.string()); };
+    const auto write = [](const tfwarp::Motion& mo, const std::filesystem::path& path) {
+        mo.write(path.string());
+    };
     m.def("read_motion", read, py::arg("path"), "Read a BVH or CSV motion file.");
     m.def("read_bvh", read, py::arg("path"), "Read a BVH file.");
-    m.def("write_motion", write, py::arg("motion"), py::arg("path"), "Write the motion atomically in its format.");
-    m.def("write_bvh", write, py::arg("motion"), py::arg("path"), "Write the motion atomically in its format.");
+    m.def("write_motion", write, py::arg("motion"), py::arg("path"),
+          "Write the motion atomically in its format.");
+    m.def("write_bvh", write, py::arg("motion"), py::arg("path"),
+          "Write the motion atomically in its format.");
     m.def("stretch_motion", &stretch_motion, py::arg("motion"), py::kw_only(), py::arg("factor") = py::none(),
           py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
           py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("method") = "lct",
@@ -122,8 +129,8 @@ void bind_motion(py::module_& m) {
     m.def("loop_motion", &loop_motion, py::arg("motion"), py::kw_only(), py::arg("cycles"),
           py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("window") = py::none(),
           py::arg("threads") = py::none());
-    m.def("motion_cycle", &motion_cycle, py::arg("motion"), py::kw_only(), py::arg("min_seconds") = py::none(),
-          py::arg("max_seconds") = py::none());
+    m.def("motion_cycle", &motion_cycle, py::arg("motion"), py::kw_only(),
+          py::arg("min_seconds") = py::none(), py::arg("max_seconds") = py::none());
 }
 
 }  // namespace tfwarp_python

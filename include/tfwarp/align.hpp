@@ -13,8 +13,8 @@
 namespace tfwarp {
 
 struct AlignOptions {
-    double max_shift = 0.5;  // seconds the timing may wander from the straight line
-    double max_rate = 2.0;   // local rate limit (> 1)
+    double max_shift = 0.5;                          // seconds the timing may wander from the straight line
+    double max_rate = 2.0;                           // local rate limit (> 1)
     std::vector<std::pair<double, double>> protect;  // dub seconds (begin, end) kept at rate 1
 };
 

@@ -22,10 +22,10 @@ struct Audio {
 
 // How long the output is: exactly one of these, as `tfwarp stretch` takes --factor,
 // --duration, --length or --timemap (with time_map, duration places the map's end).
-struct StretchTarget {
-    std::optional<double> factor;          // output duration = factor x input duration
-    std::optional<double> duration;        // output seconds
-    std::optional<long long> length;       // output frames
+struct TFWARP_API StretchTarget {
+    std::optional<double> factor;                    // output duration = factor x input duration
+    std::optional<double> duration;                  // output seconds
+    std::optional<long long> length;                 // output frames
     std::optional<std::vector<TimePoint>> time_map;  // (input s, output s) pairs
 
     static StretchTarget by_factor(double factor);

@@ -31,8 +31,8 @@ struct GroupCycle {
 };
 
 struct MotionCycle {
-    Cycle cycle;                 // the driving group's (confidence: that group's)
-    std::string driving_group;   // empty when none was found
+    Cycle cycle;                // the driving group's (confidence: that group's)
+    std::string driving_group;  // empty when none was found
     std::vector<GroupCycle> groups;
 };
 

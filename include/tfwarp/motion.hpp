@@ -31,7 +31,8 @@ public:
     static Motion read(const std::string& path);
     // A skeleton made by a program (an armature): channels[c][frame] for the joints' channels in
     // order, `rate` frames per second.
-    static Motion from_joints(std::vector<Joint> joints, double rate, std::vector<std::vector<float>> channels);
+    static Motion from_joints(std::vector<Joint> joints, double rate,
+                              std::vector<std::vector<float>> channels);
     Motion(const Motion&);
     Motion& operator=(const Motion&);
     Motion(Motion&&) noexcept;
@@ -46,8 +47,8 @@ public:
     double rate() const;  // frames per second
     std::size_t frames() const;
     std::size_t channel_count() const;
-    std::vector<Joint> joints() const;           // empty for CSV curves
-    std::vector<std::string> channel_names() const;  // "Joint.Xrotation" or the CSV's column names
+    std::vector<Joint> joints() const;                        // empty for CSV curves
+    std::vector<std::string> channel_names() const;           // "Joint.Xrotation" or the CSV's column names
     const std::vector<std::vector<float>>& channels() const;  // channels[c][frame]
     // New values for every channel (the same count, any number of frames > 0).
     void set_channels(std::vector<std::vector<float>> channels);
@@ -60,8 +61,8 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-enum class RootMode { Travel, InPlace };  // root travel kept, or the motion made to stay in place
-enum class FeetMode { Lock, Free };       // planted feet held by leg IK, or left as warped
+enum class RootMode { Travel, InPlace };    // root travel kept, or the motion made to stay in place
+enum class FeetMode { Lock, Free };         // planted feet held by leg IK, or left as warped
 enum class MotionMethod { Lct, Resample };  // whole cycles repeated or dropped, or plain resampling
 
 struct MotionOptions {

@@ -36,7 +36,8 @@ struct LoadedPlugin {
         if (!exe.empty()) candidates.push_back(exe + "/" + kMediaPluginFile);
 #ifdef TFWARP_MEDIA_PLUGIN_INSTALL_DIR
         // Installed: bin/tfwarp finds lib/tfwarp/ (the library folder of the same prefix).
-        if (!exe.empty()) candidates.push_back(exe + "/../" TFWARP_MEDIA_PLUGIN_INSTALL_DIR "/" + kMediaPluginFile);
+        if (!exe.empty())
+            candidates.push_back(exe + "/../" TFWARP_MEDIA_PLUGIN_INSTALL_DIR "/" + kMediaPluginFile);
 #endif
 #ifdef TFWARP_MEDIA_PLUGIN_DIR
         candidates.push_back(std::string(TFWARP_MEDIA_PLUGIN_DIR) + "/" + kMediaPluginFile);

@@ -31,5 +31,9 @@ target_include_directories(tfwarp_library
          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tfwarp_library PRIVATE av libwarp Threads::Threads)
-target_link_options(tfwarp_library PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map
-                                           -Wl,--no-undefined)
+target_link_options(tfwarp_library PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+# Every symbol resolved at link time, except under the sanitizers, whose runtime may come from
+# the executable.
+if(NOT TFWARP_SANITIZE AND NOT TFWARP_TSAN)
+  target_link_options(tfwarp_library PRIVATE -Wl,--no-undefined)
+endif()

@@ -57,7 +57,9 @@ set(CPACK_PACKAGE_CONTACT "tfwarp maintainers <tfwarp@localhost>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Time-warping of audio, motion capture and video by whole cycles")
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-numpy")
+# The Python module is built for the system Python's ABI (3.11 on Debian 12); numpy is imported
+# by the module's users, not linked.
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3 (>= 3.11~), python3 (<< 3.12), python3-numpy")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)
 set(CPACK_GENERATOR DEB)

@@ -1,6 +1,12 @@
 # python: the tfwarp module (pybind11 over the public interface), built whenever Debian's
 # pybind11 and the system Python are found. The system interpreter is used, not whichever
 # python3 is first on PATH: Debian's has numpy, and Blender runs the same Python 3.11.
+# Under the sanitizers the module would need their runtime loaded before the interpreter
+# starts; the sanitizer builds test the engine through the C++ tests instead.
+if(TFWARP_SANITIZE OR TFWARP_TSAN)
+  message(STATUS "tfwarp: sanitizer build; the Python module is not built")
+  return()
+endif()
 if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3)
 endif()

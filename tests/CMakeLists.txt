@@ -17,6 +17,10 @@ add_dependencies(tfwarp_tests tfwarp tfwarp_media)
 catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      PROPERTIES SKIP_RETURN_CODE 4 ENVIRONMENT TFWARP_SKIP_EXIT_CODE=4)
 
+# libtfwarp.so exports the tfwarp namespace only; its headers include nobody else's (see the script).
+add_test(NAME library_exports_only_tfwarp
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/library_exports_only_tfwarp.sh $<TARGET_FILE:tfwarp_library>
+                 ${PROJECT_SOURCE_DIR}/include/tfwarp)
 # The AVX2 onset path exports no AVX code (see the script). GCC on x86-64 only: elsewhere the
 # file compiles to a stub.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")

@@ -31,9 +31,9 @@ configure_file(${CMAKE_CURRENT_LIST_DIR}/tfwarp.pc.in ${PROJECT_BINARY_DIR}/tfwa
 install(FILES ${PROJECT_BINARY_DIR}/tfwarp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig COMPONENT library)
 
 # The man page from the command's own --help and each subcommand's (help2man), when help2man
-# is there.
+# is there (not in the sanitizer builds, which install nothing).
 find_program(HELP2MAN help2man)
-if(HELP2MAN)
+if(HELP2MAN AND NOT TFWARP_SANITIZE AND NOT TFWARP_TSAN)
   set(MAN_COMMANDS ${PROJECT_BINARY_DIR}/tfwarp-commands.h2m)
   add_custom_command(OUTPUT ${PROJECT_BINARY_DIR}/tfwarp.1
     COMMAND sh ${CMAKE_CURRENT_LIST_DIR}/man_commands.sh $<TARGET_FILE:tfwarp> ${MAN_COMMANDS}

@@ -17,6 +17,13 @@ add_dependencies(tfwarp_tests tfwarp tfwarp_media)
 catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      PROPERTIES SKIP_RETURN_CODE 4 ENVIRONMENT TFWARP_SKIP_EXIT_CODE=4)
 
+# The public interface through libtfwarp.so alone, in a binary of its own: one that also linked
+# the engine statically would hold two copies of its globals.
+add_executable(tfwarp_public_api_tests catch_main.cpp public_api/test_public_api.cpp)
+target_include_directories(tfwarp_public_api_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tfwarp_public_api_tests PRIVATE tfwarp_library Catch2::Catch2)
+catch_discover_tests(tfwarp_public_api_tests TEST_PREFIX "api/")
+
 # libtfwarp.so exports the tfwarp namespace only; its headers include nobody else's (see the script).
 add_test(NAME library_exports_only_tfwarp
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/library_exports_only_tfwarp.sh $<TARGET_FILE:tfwarp_library>

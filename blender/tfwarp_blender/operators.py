@@ -3,6 +3,7 @@ call on it and writes the result back as keys on whole frames (undoable)."""
 import bpy
 
 from . import action_motion
+from . import engine
 from .engine import tfwarp
 
 
@@ -64,30 +65,36 @@ class TFWARP_OT_loop_action(bpy.types.Operator):
         return _retime(self, context, lambda m: tfwarp.loop_motion(m, cycles=self.cycles, root=self.root))
 
 
-def _sound_seconds(scene, strip_name):
+def _sound_strip(scene, strip_name):
     strips = scene.sequence_editor.sequences_all if scene.sequence_editor else []
     sounds = [s for s in strips if s.type == "SOUND" and (not strip_name or s.name == strip_name)]
     if not sounds:
         raise ValueError(f"no sound strip {strip_name!r}" if strip_name else "the scene has no sound strip")
-    return sounds[0].frame_final_duration / (scene.render.fps / scene.render.fps_base)
+    return sounds[0]
 
 
 class TFWARP_OT_fit_to_sound(bpy.types.Operator):
-    """Fit the action to the duration of a sound strip"""
+    """Fit the action to the duration of a sound strip (with Beats, its footfalls on the beats)"""
 
     bl_idname = "tfwarp.fit_to_sound"
     bl_label = "Fit to Sound"
     bl_options = {"REGISTER", "UNDO"}
 
     strip: bpy.props.StringProperty(name="Sound strip", default="", description="empty: the first sound strip")
+    beats: bpy.props.BoolProperty(
+        name="Beats", default=False,
+        description="footfalls on the beats of the whole sound file, fitted to its duration (tfwarp sync --beats)")
 
     def execute(self, context):
         try:
-            seconds = _sound_seconds(context.scene, self.strip)
+            strip = _sound_strip(context.scene, self.strip)
         except ValueError as e:
             self.report({"ERROR"}, str(e))
             return {"CANCELLED"}
-        frames = max(1, round(seconds * _rate(context.scene)))
+        if self.beats:
+            path = bpy.path.abspath(strip.sound.filepath)
+            return _retime(self, context, lambda m: engine.sync_to_beats(m, path))
+        frames = strip.frame_final_duration
         return _retime(self, context, lambda m: tfwarp.stretch_motion(m, length=frames))
 
 

@@ -90,15 +90,25 @@ def test_errors_are_reported():
         raise AssertionError("fit_action on a cube did not report an error")
 
 
-def test_fit_to_sound(bvh):
+def test_fit_to_sound(bvh, sound, beats):
     for obj in list(bpy.data.objects):
         bpy.data.objects.remove(obj)
-    obj = import_bvh(bvh)
+    ours = import_bvh(bvh)
     scene = bpy.context.scene
     scene.sequence_editor_create()
-    strip = scene.sequence_editor.sequences.new_sound("voice", str(ROOT / "media" / "voice.wav"), 1, 1)
-    assert bpy.ops.tfwarp.fit_to_sound() == {"FINISHED"}
-    assert keyed_frames(obj.animation_data.action) == strip.frame_final_duration
+    for strip in list(scene.sequence_editor.sequences):
+        scene.sequence_editor.sequences.remove(strip)
+    strip = scene.sequence_editor.sequences.new_sound("sound", str(sound), 1, 1)
+    assert bpy.ops.tfwarp.fit_to_sound(beats=beats) == {"FINISHED"}
+    frames = keyed_frames(ours.animation_data.action)
+    assert frames == strip.frame_final_duration
+    if beats:  # the footfalls placed as the command places them
+        out = TMP / "cli.bvh"
+        subprocess.run([CLI, "sync", str(bvh), str(out), "--to", str(sound), "--beats"], check=True,
+                       capture_output=True)
+        theirs = import_bvh(out)
+        worst = assert_same_poses(ours, theirs, frames)
+        print(f"{bvh.name} fit_to_sound beats {sound.name}: {frames} frames, worst {worst:.2e}")
 
 
 def main():
@@ -116,7 +126,8 @@ def main():
         raise AssertionError(f"shared test data missing in CI: {shared}")
     else:
         print(f"skipped: shared test data not found at {shared}")
-    test_fit_to_sound(walk)
+    test_fit_to_sound(walk, ROOT / "media" / "voice.wav", False)
+    test_fit_to_sound(walk, ROOT / "media" / "clicks.wav", True)
     assert bpy.ops.tfwarp.detect_cycle() == {"FINISHED"}
     assert "frames" in bpy.context.window_manager.tfwarp_cycle
     test_errors_are_reported()

@@ -129,13 +129,13 @@ void bind_audio(py::module_& m) {
              py::arg("duration") = py::none(), py::arg("length") = py::none(),
              py::arg("time_map") = py::none(), py::arg("window") = py::none(),
              py::arg("threads") = py::none())
-        .def("push", &push, py::arg("block"))
+        .def("push", &push, py::arg("block"), "Append a block: frames, or frames x channels.")
         .def("finish",
              [](tfwarp::StreamStretcher& s) {
                  py::gil_scoped_release unlocked;
                  s.finish();
              })
-        .def("pull", &pull)
+        .def("pull", &pull, "The output ready so far, frames x channels float32.")
         .def_property_readonly("output_length", &tfwarp::StreamStretcher::output_length)
         .def_property_readonly("input_frames", &tfwarp::StreamStretcher::input_frames)
         .def_property_readonly("output_frames", &tfwarp::StreamStretcher::output_frames);

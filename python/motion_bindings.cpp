@@ -111,7 +111,12 @@ void bind_motion(py::module_& m) {
                 if (a.ndim() != 2) throw py::value_error("channels must be a 2-D array (frames x channels)");
                 mo.set_channels(planar_of(a));
             })
-        .def("copy", [](const tfwarp::Motion& mo) { return tfwarp::Motion(mo); });
+        .def("copy", [](const tfwarp::Motion& mo) { return tfwarp::Motion(mo); })
+        .def("__repr__", [](const tfwarp::Motion& mo) {
+            return "<tfwarp.Motion " + std::string(mo.is_bvh() ? "BVH" : "CSV") + ", " +
+                   std::to_string(mo.frames()) + " frames at " + std::to_string(mo.rate()) + " fps, " +
+                   std::to_string(mo.channel_count()) + " channels>";
+        });
     const auto read = [](const std::filesystem::path& path) { return tfwarp::Motion::read(path.string()); };
     const auto write = [](const tfwarp::Motion& mo, const std::filesystem::path& path) {
         mo.write(path.string());
@@ -122,13 +127,15 @@ void bind_motion(py::module_& m) {
           "Write the motion atomically in its format.");
     m.def("write_bvh", write, py::arg("motion"), py::arg("path"),
           "Write the motion atomically in its format.");
-    m.def("stretch_motion", &stretch_motion, py::arg("motion"), py::kw_only(), py::arg("factor") = py::none(),
-          py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
-          py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("method") = "lct",
-          py::arg("window") = py::none(), py::arg("threads") = py::none());
+    m.def(
+        "stretch_motion", &stretch_motion, py::arg("motion"), py::kw_only(), py::arg("factor") = py::none(),
+        py::arg("duration") = py::none(), py::arg("length") = py::none(), py::arg("time_map") = py::none(),
+        py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("method") = "lct",
+        py::arg("window") = py::none(), py::arg("threads") = py::none(),
+        "The motion at exactly the requested length by whole cycles (method='resample': plain resampling).");
     m.def("loop_motion", &loop_motion, py::arg("motion"), py::kw_only(), py::arg("cycles"),
           py::arg("root") = "travel", py::arg("feet") = "lock", py::arg("window") = py::none(),
-          py::arg("threads") = py::none());
+          py::arg("threads") = py::none(), "A seamless loop of `cycles` whole cycles.");
     m.def("motion_cycle", &motion_cycle, py::arg("motion"), py::kw_only(),
           py::arg("min_seconds") = py::none(), py::arg("max_seconds") = py::none());
 }

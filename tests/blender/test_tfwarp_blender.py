@@ -3,6 +3,7 @@
 module; TFWARP_CLI: the tfwarp binary). A BVH is imported, each operator run on its action,
 and the poses compared with Blender's import of the command's output for the same request."""
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -135,4 +136,7 @@ def main():
     print("tfwarp_blender: all checks passed")
 
 
-main()
+try:
+    main()
+finally:
+    shutil.rmtree(TMP, ignore_errors=True)

@@ -1,7 +1,8 @@
 #pragma once
 // Streaming audio stretch: push input blocks of any size, pull output as it becomes ready.
-// Memory stays about a section (a few seconds) of input whatever the stream's length, and the
-// samples are the same as tfwarp::stretch gives for the whole buffer at once.
+// Memory stays about a section (a few seconds) of input whatever the stream's length. With the
+// input's length given, the samples are those tfwarp::stretch gives for the whole buffer at once,
+// however the input is cut into blocks.
 #include <cstddef>
 #include <memory>
 #include <vector>

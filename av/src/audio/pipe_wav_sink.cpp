@@ -54,13 +54,15 @@ sf_count_t PipeWavSink::write(const void* data, sf_count_t count) {
     const char* p = static_cast<const char*>(data);
     if (!header_sent_) {
         const auto at = static_cast<std::size_t>(pos_);
-        if (held_.size() < at + static_cast<std::size_t>(count)) held_.resize(at + static_cast<std::size_t>(count));
+        if (held_.size() < at + static_cast<std::size_t>(count))
+            held_.resize(at + static_cast<std::size_t>(count));
         std::memcpy(&held_[at], p, static_cast<std::size_t>(count));
     } else {
         // What lies before sent_ is the header's final rewrite: the pipe already has its bytes.
         const sf_count_t skip = std::clamp<sf_count_t>(sent_ - pos_, 0, count);
         if (pos_ + skip > sent_) ok_ = false;  // a gap: the pipe cannot skip ahead
-        if (ok_ && count > skip && send(p + skip, static_cast<std::size_t>(count - skip))) sent_ += count - skip;
+        if (ok_ && count > skip && send(p + skip, static_cast<std::size_t>(count - skip)))
+            sent_ += count - skip;
     }
     pos_ += count;
     end_ = std::max(end_, pos_);

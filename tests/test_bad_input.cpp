@@ -472,9 +472,10 @@ TEST_CASE("a video without an audio stream fails cleanly where audio is needed",
                   {{"stretch", "@video_only.mp4", "@out.wav", "--factor", "2"},
                    {"@video_only.mp4"},
                    {"no audio stream", "not a readable audio file"}},
-                  {{"info", "@video_only.mp4"},
+                  // `info` lists a film's streams, with or without audio.
+                  {{"info", "@video_only.mp4", "--stream", "0"},
                    {"@video_only.mp4"},
-                   {"no audio stream", "not a readable audio file"}},
+                   {"not audio", "no audio stream", "not a readable audio file"}},
               });
 }
 

@@ -66,7 +66,7 @@ TEST_CASE("a mistyped command or option gets the nearest name and the usage, in 
     CHECK(dir.entries() == std::vector<std::string>{"in.wav"});
 }
 
-TEST_CASE("-q and -v are taken by every command; -q silences the summary, -v adds the stages", "[cli]") {
+TEST_CASE("every command takes -q and -v: -q silences the summary, -v adds the stages", "[cli]") {
     for (const std::string c :
          {"stretch", "cycle", "loop", "sync", "align", "preview", "plot", "info", "batch"}) {
         const Run help = tfwarp({c, "--help"});

@@ -15,6 +15,7 @@
 #include "report_json.hpp"
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
+#include "verbosity.hpp"
 #include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
@@ -103,7 +104,8 @@ int run_sync_film(const SyncRequest& request) {
     report.copied_packets = done.copied_packets;
     report.timing_ms = clock.total_ms();
     if (!request.report.empty()) write_report(request.report, report);
-    std::printf(
+    std::fprintf(
+        summary_file(),
         "%s -> %s: %.3f s fitted to %s (%.3f s, factor %s), its picture copied (%lld packets); %.0f ms\n",
         request.input.c_str(), request.output.c_str(), dub.seconds(), request.reference.c_str(), span.seconds,
         format_number(report.factor).c_str(), done.copied_packets, report.timing_ms);

@@ -16,6 +16,7 @@
 #include "stretch_target.hpp"
 #include "sync_audio_input.hpp"
 #include "sync_reference.hpp"
+#include "verbosity.hpp"
 #include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
 
@@ -82,7 +83,8 @@ int write_retimed(const std::string& input, const av::FilmVideo& v, av::FilmReti
     report.audio_samples = done.audio_samples;
     report.timing_ms = clock.total_ms();
     if (!report_path.empty()) write_report(report_path, report);
-    std::printf(
+    std::fprintf(
+        summary_file(),
         "%s -> %s: %.3f s -> %.3f s (x%s), %lld -> %lld frames at %s fps (%s), %zu audio track%s; %.0f ms\n",
         input.c_str(), p.output.c_str(), v.seconds, done.video_seconds, format_number(report.factor).c_str(),
         v.frames, done.video_frames, format_number(report.fps).c_str(), o.frames.c_str(), p.audio.size(),

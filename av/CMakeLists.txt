@@ -13,6 +13,7 @@ set(AV_AUDIO_SOURCES
 set(AV_MOTION_SOURCES
   src/motion/bvh_reader.cpp
   src/motion/bvh_writer.cpp
+  src/motion/frame_time_snap.cpp
   src/motion/motion_clip.cpp
   src/motion/motion_csv_reader.cpp
   src/motion/motion_csv_writer.cpp)

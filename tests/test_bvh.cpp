@@ -105,17 +105,17 @@ struct RealFile {
     const char* name;
     std::size_t joints, frames, channels;
     const char* order;  // every rotating joint's order in this file
-    double frame_time;
+    double frame_time;  // as read: the printed Frame Time snapped to the rate it rounds from
 };
 
 const RealFile kRealFiles[] = {
-    {"bandai1_kick_normal_001.bvh", 22, 358, 132, "ZXY", 0.0333333},
-    {"bandai1_walk_active_001.bvh", 22, 146, 132, "ZXY", 0.0333333},
-    {"bandai1_walk_normal_001.bvh", 22, 195, 132, "ZXY", 0.0333333},
-    {"bandai2_walk_normal_001.bvh", 22, 273, 132, "ZXY", 0.0333333},
-    {"bvhpython_test_freebvh.bvh", 55, 69, 168, "ZYX", 0.0333333},
-    {"fairmotion_cmu_01_01.bvh", 31, 2752, 96, "ZYX", 0.0083333},
-    {"fairmotion_sinusoidal.bvh", 4, 120, 15, "XYZ", 0.016666666666666666},
+    {"bandai1_kick_normal_001.bvh", 22, 358, 132, "ZXY", 1.0 / 30},
+    {"bandai1_walk_active_001.bvh", 22, 146, 132, "ZXY", 1.0 / 30},
+    {"bandai1_walk_normal_001.bvh", 22, 195, 132, "ZXY", 1.0 / 30},
+    {"bandai2_walk_normal_001.bvh", 22, 273, 132, "ZXY", 1.0 / 30},
+    {"bvhpython_test_freebvh.bvh", 55, 69, 168, "ZYX", 1.0 / 30},
+    {"fairmotion_cmu_01_01.bvh", 31, 2752, 96, "ZYX", 1.0 / 120},
+    {"fairmotion_sinusoidal.bvh", 4, 120, 15, "XYZ", 1.0 / 60},
     {"games105_walk_forward.bvh", 20, 100, 63, "XYZ", 0.01},
 };
 
@@ -154,7 +154,7 @@ TEST_CASE("real BVH files: the quirks named in the MANIFEST are read correctly",
 
     SECTION("CMU: Frame Time .0083333, ZYX, first and last values") {
         const av::Bvh b = av::read_bvh(dir + "/fairmotion_cmu_01_01.bvh");
-        CHECK(b.frame_time == 0.0083333);
+        CHECK(b.frame_time == 1.0 / 120);
         CHECK(b.joints[0].name == "Hips");
         CHECK(b.joints[1].name == "LHipJoint");
         CHECK(b.joints.back().name == "RThumb");
@@ -343,7 +343,7 @@ TEST_CASE("BVH text as exporters write it: any line ends, tabs, number forms, na
         CHECK(b.value(0, 4) == 100.0);
         CHECK(b.value(0, 8) == 7.0);
         const av::Bvh t = av::parse_bvh(small_with_line(18, "Frame Time: .0083333"), "a.bvh");
-        CHECK(t.frame_time == 0.0083333);
+        CHECK(t.frame_time == 1.0 / 120);  // the 120 fps that .0083333 is printed from
     }
     SECTION("joint names with spaces, ':' and '.', brace on the name's line, named End Site") {
         const auto lines = lines_of(small_with_line(6, "\tJOINT Left Leg.001:mixamo {"));
@@ -641,4 +641,23 @@ TEST_CASE("a long BVH read in two halves gives one pass's values, precision, err
         }
         CHECK(messages[0] == messages[1]);
     }
+}
+
+TEST_CASE("a Frame Time printed with a few decimals reads as the common rate it rounds from", "[bvh]") {
+    const auto frame_time = [](const std::string& printed) {
+        return av::parse_bvh(small_with_line(18, "Frame Time: " + printed), "walk.bvh").frame_time;
+    };
+    CHECK(frame_time("0.033333") == 1.0 / 30);
+    CHECK(frame_time(".0083333") == 1.0 / 120);
+    CHECK(frame_time("0.008333") == 1.0 / 120);
+    CHECK(frame_time("0.041708") == 1001.0 / 24000);
+    CHECK(frame_time("0.033367") == 1001.0 / 30000);
+    CHECK(frame_time("0.0333") == 1.0 / 30);
+    // Too far from every common rate for its printed digits, or not plain decimals: as written.
+    CHECK(frame_time("0.033") == 1.0 / 30);
+    CHECK(frame_time("0.0333330") == 0.033333);
+    CHECK(frame_time("0.0345") == 0.0345);
+    CHECK(frame_time("3.3333e-2") == 3.3333e-2);
+    // A 9 s clip at 30 fps written by a 6-decimal tool lasts 9 s, not 8.99991 s.
+    CHECK(270 * frame_time("0.033333") == Approx(9.0).epsilon(1e-15));
 }

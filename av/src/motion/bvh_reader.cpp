@@ -5,6 +5,7 @@
 
 #include "av/error.hpp"
 #include "av/text_file.hpp"
+#include "motion/frame_time_snap.hpp"
 #include "text/number_text.hpp"
 #include "text/text_scan.hpp"
 #include "warp/thread_pool.hpp"
@@ -304,7 +305,7 @@ private:
             fail(time_line,
                  "expected the frame time in seconds, found " + quote(t) + " (" + text::describe(st) + ")");
         if (!(ft > 0)) fail(time_line, "frame time must be positive, found " + quote(t));
-        b.frame_time = ft;
+        b.frame_time = snap_frame_time(ft, t);
         if (!text::trim(rest_of_line()).empty()) fail(time_line, "unexpected text after the frame time");
         if (text::consume_line_end(s_, pos_)) ++line_;
 

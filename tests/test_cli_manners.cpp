@@ -9,6 +9,7 @@
 #include <vector>
 
 #include <sndfile.h>
+#include <nlohmann/json.hpp>
 
 #include "cli_run.hpp"
 #include "sndfile_fixture.hpp"
@@ -66,7 +67,8 @@ TEST_CASE("a mistyped command or option gets the nearest name and the usage, in 
     CHECK(dir.entries() == std::vector<std::string>{"in.wav"});
 }
 
-TEST_CASE("every command takes -q and -v: -q silences the summary, -v adds the stages", "[cli]") {
+TEST_CASE("every command takes --quiet and --verbose: quiet drops the summary, verbose adds the stages",
+          "[cli]") {
     for (const std::string c :
          {"stretch", "cycle", "loop", "sync", "align", "preview", "plot", "info", "batch"}) {
         const Run help = tfwarp({c, "--help"});
@@ -87,4 +89,30 @@ TEST_CASE("every command takes -q and -v: -q silences the summary, -v adds the s
     CHECK(line_count(verbose.out) == 1);
     CHECK(contains(verbose.err, "analyse"));
     CHECK(tfwarp({"stretch", in, dir.file("d.wav"), "--factor", "1.3", "-q", "-v"}).status == 2);
+}
+
+TEST_CASE("cycle with the period beyond its search range says where the strongest repetition is", "[cli]") {
+    // The paper's Fig. 14 kind of signal at 1 kHz: periods of 115 and 23 samples, so the cycle
+    // (115 ms) lies beyond audio's default 2 .. 50 ms, where only the 23-sample part repeats.
+    TempDir dir;
+    std::vector<float> x(4000);
+    for (std::size_t t = 0; t < x.size(); ++t)
+        x[t] = static_cast<float>(0.5 * std::sin(2 * M_PI * t / 115.0) + 0.3 * std::sin(2 * M_PI * t / 23.0));
+    const std::string in = dir.file("fig14.wav");
+    tfwarp_test::write_raw_float(in, SF_FORMAT_WAV | SF_FORMAT_FLOAT, 1000, 1, x);
+    const Run r = tfwarp({"cycle", in});
+    CHECK(r.status == 0);
+    CHECK(contains(r.out, "no clear cycle in 2 .. 50 ms"));
+    CHECK(contains(r.out, "use --max-seconds"));
+    const Run json = tfwarp({"cycle", in, "--json"});
+    const nlohmann::json j = nlohmann::json::parse(json.out);
+    CHECK_FALSE(j["found"].get<bool>());
+    CHECK(std::abs(j["beyond_seconds"].get<double>() - 0.115) < 0.0005);
+    CHECK(j["beyond_confidence"].get<double>() > j["confidence"].get<double>() + 0.1);
+    const Run wide = tfwarp({"cycle", in, "--max-seconds", "0.2"});
+    CHECK(contains(wide.out, "cycle 115.0"));
+    // A cycle inside the range is reported as before.
+    for (std::size_t t = 0; t < x.size(); ++t) x[t] = static_cast<float>(0.5 * std::sin(2 * M_PI * t / 23.0));
+    tfwarp_test::write_raw_float(in, SF_FORMAT_WAV | SF_FORMAT_FLOAT, 1000, 1, x);
+    CHECK(contains(tfwarp({"cycle", in}).out, "cycle 23.0"));
 }

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "av/audio_input.hpp"
 #include "av/error.hpp"
@@ -23,6 +25,22 @@ namespace {
 // Audio: a pitch period, 20 Hz .. 500 Hz.
 constexpr double kAudioMinSeconds = 0.002, kAudioMaxSeconds = 0.05;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// A repetition beyond the range this much more alike than the best within it is the real cycle
+// (a harmonic's period inside the range matches only partly).
+constexpr double kBeyondMargin = 0.1;
+
+// The strongest repetition beyond `params`' range, up to the longest lag the autocorrelation
+// can measure (two cycles in the input), when it beats `inside` clearly; none otherwise.
+std::optional<warp::Cycle> stronger_beyond(const std::vector<float>& mono, double rate,
+                                           const warp::CycleParams& params, const warp::Cycle& inside) {
+    warp::CycleParams wide = params;
+    wide.min_seconds = params.max_seconds;
+    wide.max_seconds = 0.5 * static_cast<double>(mono.size()) / rate;
+    if (!(wide.max_seconds > wide.min_seconds)) return std::nullopt;
+    const warp::Cycle beyond = warp::detect_cycle(mono.data(), mono.size(), rate, wide);
+    if (!beyond.found || beyond.confidence < inside.confidence + kBeyondMargin) return std::nullopt;
+    return beyond;
+}
 
 int run_cycle_audio(const CycleRequest& request) {
     warp::CycleParams params;
@@ -36,7 +54,9 @@ int run_cycle_audio(const CycleRequest& request) {
     const warp::Track& track = in.track;
     // The cycle of the mix: one period for all channels, as one partition serves them all.
     const std::vector<float> mono = warp::mono_mix(track);
-    const warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
+    warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
+    const std::optional<warp::Cycle> beyond = stronger_beyond(mono, track.rate, params, cycle);
+    if (beyond) cycle.found = false;
 
     if (request.json) {
         AudioCycleReport report;
@@ -47,10 +67,18 @@ int run_cycle_audio(const CycleRequest& request) {
         report.confidence = cycle.confidence;
         report.rate = track.rate;
         report.search_seconds = {params.min_seconds, params.max_seconds};
+        if (beyond) report.beyond_seconds = beyond->seconds, report.beyond_confidence = beyond->confidence;
         std::fputs(report_json(report).c_str(), stdout);
     } else if (cycle.found) {
         std::printf("%s: cycle %.2f samples (%.3f ms, %.1f Hz), confidence %.2f\n", request.input.c_str(),
                     cycle.frames, cycle.seconds * 1000.0, 1.0 / cycle.seconds, cycle.confidence);
+    } else if (beyond) {
+        std::printf(
+            "%s: no clear cycle in %s .. %s ms; the strongest repetition is at %.3f ms (%.2f samples, "
+            "confidence %.2f): use --max-seconds\n",
+            request.input.c_str(), format_number(1000 * params.min_seconds).c_str(),
+            format_number(1000 * params.max_seconds).c_str(), 1000 * beyond->seconds, beyond->frames,
+            beyond->confidence);
     } else {
         std::printf("%s: no clear cycle between %s and %s s (best confidence %.2f)\n", request.input.c_str(),
                     format_number(params.min_seconds).c_str(), format_number(params.max_seconds).c_str(),

@@ -49,9 +49,11 @@ struct AudioCycleReport {
     double confidence = 0.0;
     double rate = 0.0;
     SecondsPair search_seconds{};  // [min, max] searched
+    // Not found in the range because a clearly stronger repetition lies beyond it: that one.
+    std::optional<double> beyond_seconds, beyond_confidence;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AudioCycleReport, input, found, cycle_samples, cycle_seconds, confidence,
-                                   rate, search_seconds)
+                                   rate, search_seconds, beyond_seconds, beyond_confidence)
 
 // Milliseconds per phase of `stretch` on audio.
 struct StretchTiming {

@@ -513,6 +513,9 @@ TEST_CASE("preview and plot fail cleanly on bad inputs and outputs", "[bad_input
     cases.push_back({{"plot", "@walk.bvh", "--png", "@in.wav/out.png"},
                      {"@in.wav/out.png"},
                      {"not a folder", "not a directory"}});
+    // PNG bytes under another picture format's name.
+    cases.push_back({{"plot", "@in.wav", "--png", "@out.jpg"}, {"@out.jpg"}, {"PNG", ".png"}});
+    cases.push_back({{"plot", "@walk.bvh", "--png", "@out"}, {"@out"}, {"PNG"}});
     check_all(in.dir, cases);
 }
 

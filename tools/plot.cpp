@@ -13,6 +13,7 @@
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "av/media_plugin.hpp"
+#include "av/path_extension.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
 #include "plot_panels.hpp"
@@ -113,7 +114,10 @@ PlotInputs load_inputs(const PlotRequest& request) {
 }
 
 int run_plot(const PlotRequest& request) {
-    // A bad output path fails before the drawing, not after it.
+    // A bad output path fails before the drawing, not after it; PNG bytes in a .jpg would
+    // mislead every viewer that trusts the name.
+    if (av::lowercase_extension(request.png) != "png")
+        throw av::Error(request.png + ": the picture is a PNG: name it .png");
     av::check_output_path(request.input, request.png);
     if (!request.warped.empty()) av::check_output_path(request.warped, request.png);
     const PlotInputs inputs = load_inputs(request);

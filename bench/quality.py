@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Audio quality benchmark: tfwarp and the peers of design.md section 9 on synthetic signals
-with exact ground truth, at r = 0.75 and 1.5, all in one run. Writes the tables into
+with exact ground truth, at r = 0.5, 0.75, 1.5 and 2, all in one run. Writes the tables into
 bench/RESULTS.md (section 'quality') and prints them.
 
   /usr/bin/python3 bench/quality.py [--tfwarp build/tfwarp] [--keep DIR] [--no-write]
@@ -25,7 +25,7 @@ import signals as sg  # noqa: E402
 import tools as tl  # noqa: E402
 import wavio  # noqa: E402
 
-RATIOS = (0.75, 1.5)
+RATIOS = (0.5, 0.75, 1.5, 2.0)
 
 CALIBRATION = """Against design.md section 9's reference (r = 1.5): tone LSD (floor 60 dB under the
 reference's maximum) and chirp LSD (chirp 200 -> 4000 Hz; with 200 -> 2000 Hz the WSOLA peers
@@ -38,6 +38,9 @@ within +-10 ms depends on where the clicks fall on the peer's segment grid (movi
 train changes SoundTouch between 1/12 and 7/12 and sox -s between 6/12 and 10/12; WSOLA
 peers place clicks 10-30 ms early at r = 1.5), so their click columns match the reference
 only roughly (events 19-21 as in the reference; sox -s doubles here, unlike there).
+Signalsmith Stretch is its author's WASM build (npm signalsmith-stretch 1.3.2) run in Node by
+../shared/anchors/signalsmith/make.sh's ss-stretch (presetDefault, exact length, latency
+compensated); its samples are the library's, so the quality columns stand for it.
 """
 
 
@@ -131,7 +134,9 @@ def selftest():
         keep = (t > 0.1) & (t < len(gt) / sg.SR - 0.1)
         bias = np.sqrt(np.mean((1200 * np.log2(f[keep] / true[keep])) ** 2))
         print("r=%g: track_f0 on ground truth vs analytic f0: %.2f cents RMS" % (r, bias))
-        ok &= bias < 3.0
+        # At r = 0.5 the vibrato runs twice as fast through the tracker's window, which smooths
+        # it more; the f0 column compares with the tracker on the ground truth, so this cancels.
+        ok &= bias < (4.0 if r < 0.75 else 3.0)
     return ok
 
 

@@ -58,14 +58,15 @@ av::LinePlot curves_plot(const PlotStream& l, const std::vector<std::size_t>& ch
 }
 
 // Marks are drawn only where they can be told apart: at least 4 pixels apart on average.
+// `what` names the windows counted ("input", "output"), as every count printed does.
 void add_marks(av::LinePlot& p, std::vector<double> marks, std::vector<double> jumps, double pixels,
-               std::size_t windows) {
+               std::size_t windows, const std::string& what) {
+    const std::string count = std::to_string(windows) + " " + what + " windows";
     if (pixels / std::max<std::size_t>(1, marks.size()) < 4.0) {
-        p.note += (p.note.empty() ? "" : "; ") + std::to_string(windows) +
-                  " windows, too dense to mark here: zoom with --from/--to";
+        p.note += (p.note.empty() ? "" : "; ") + count + ", too dense to mark here: zoom with --from/--to";
         marks.clear();
     } else {
-        p.note += (p.note.empty() ? "" : "; ") + std::to_string(windows) + " windows";
+        p.note += (p.note.empty() ? "" : "; ") + count;
     }
     p.marks = std::move(marks);
     p.strong_marks = std::move(jumps);
@@ -97,7 +98,7 @@ av::LinePlot input_curves_panel(const PlotStream& in, const PlotWindows& win,
     p.x_to = view.to > view.from ? std::min(view.to, seconds) : seconds;
     std::vector<double> marks = bound_seconds(win.partition, in.rate);
     clip_marks(marks, p.x_from, p.x_to);
-    add_marks(p, marks, {}, view.plot_pixels, win.partition.window_count());
+    add_marks(p, marks, {}, view.plot_pixels, win.partition.window_count(), "input");
     if (in.motion)
         p.note += "; window " + std::to_string(win.motion.window) + " frames (" +
                   format_number(win.motion.window / in.rate) + " s)";
@@ -123,7 +124,7 @@ av::LinePlot warped_curves_panel(const PlotStream& in, const PlotWindows& win, c
     q.x_to = view.to > view.from ? std::min(view.to * scale, out_seconds) : out_seconds;
     clip_marks(bounds, q.x_from, q.x_to);
     clip_marks(jumps, q.x_from, q.x_to);
-    add_marks(q, bounds, jumps, view.plot_pixels, plan.windows.size());
+    add_marks(q, bounds, jumps, view.plot_pixels, plan.windows.size(), "output");
     q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) + ", " +
               std::to_string(plan.jump_count()) + " jumps";
     q.strong_label = "jumps (window repeated or dropped)";
@@ -169,6 +170,10 @@ av::LinePlot cycle_panel(const PlotStream& l, const PlotWindows& w, const std::s
         p.strong_label = "cycle " + seconds + " s";
         p.note = "cycle " + seconds + " s (" + format_number(std::round(cycle.seconds * l.rate * 10) / 10) +
                  " frames); shaded: search range";
+        // The curve is the plain autocorrelation; the confidence is the Hann-windowed one's.
+        if (!l.motion)
+            p.note += "; confidence " + format_number(std::round(cycle.confidence * 100) / 100) +
+                      " (windowed autocorrelation at the cycle)";
     } else {
         p.note = "no clear cycle in the shaded search range";
     }
@@ -189,7 +194,8 @@ av::TfPlot tf_panel(const PlotStream& l, const PlotWindows& w, const std::string
     }
     const warp::LctImage image = warp::lct_forward(signal.data(), w.partition);
     av::TfPlot p;
-    p.title = name + ": LCT of " + what + ", " + std::to_string(w.partition.window_count()) + " windows";
+    p.title =
+        name + ": LCT of " + what + ", " + std::to_string(w.partition.window_count()) + " input windows";
     p.rate = l.rate;
     p.max_frequency = l.motion ? std::min(l.rate / 2, 10.0) : std::min(l.rate / 2, 8000.0);
     for (std::size_t j = 0; j < image.partition.window_count(); ++j)

@@ -84,14 +84,14 @@ AudioStretchReport audio_stretch_report(const StretchRequest& request, const av:
 }
 
 // With the audio on standard output, the summary goes to standard error. (The plan's output
-// "windows" are runs of input between jumps, so the line counts the input's windows and the
-// jumps; the report has both counts.)
+// windows are runs of input between jumps, so the line counts the input's windows, and says so,
+// and the jumps; the report has both counts.)
 void print_audio_summary(const AudioStretchReport& s) {
     const std::string clipped_note =
         s.clipped_samples ? ", " + std::to_string(s.clipped_samples) + " samples clipped" : std::string();
     std::fprintf(s.output == "-" ? stderr : stdout,
                  "%s -> %s: %.3f s -> %.3f s (x%s), %zu -> %zu frames at %s Hz, %zu channel%s, %s; "
-                 "%zu windows, %zu jumps%s; %.0f ms\n",
+                 "%zu input windows, %zu jumps%s; %.0f ms\n",
                  s.input.c_str(), s.output.c_str(), s.input_seconds, s.output_seconds,
                  format_number(s.ratio).c_str(), s.input_frames, s.output_frames,
                  format_number(s.rate).c_str(), s.channels, s.channels == 1 ? "" : "s",

@@ -13,6 +13,10 @@ target_compile_definitions(tfwarp_tests PRIVATE
   TFWARP_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TFWARP_BINARY="$<TARGET_FILE:tfwarp>")
 add_dependencies(tfwarp_tests tfwarp tfwarp_media)
+# The tools are tested through the binary, except the progress bar, which needs a terminal the
+# binary cannot be given here: its one dependency-free source is built into the tests.
+target_sources(tfwarp_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools/progress_bar.cpp)
+target_include_directories(tfwarp_tests PRIVATE ${CMAKE_SOURCE_DIR}/tools)
 # A test whose data is missing (tests/shared_data.hpp) ends with exit code 4: skipped, not passed.
 catch_discover_tests(tfwarp_tests WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                      PROPERTIES SKIP_RETURN_CODE 4 ENVIRONMENT TFWARP_SKIP_EXIT_CODE=4)

@@ -24,6 +24,7 @@ set(TOOL_SOURCES
   plot_panels.cpp
   plot_stream.cpp
   preview.cpp
+  progress_bar.cpp
   report_json.cpp
   stream_kind.cpp
   stretch.cpp

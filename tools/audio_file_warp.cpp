@@ -9,6 +9,8 @@
 #endif
 
 #include "av/error.hpp"
+#include "progress_bar.hpp"
+#include "verbosity.hpp"
 #include "warp/stopwatch.hpp"
 #include "warp/varispeed.hpp"
 
@@ -50,21 +52,27 @@ private:
     float peak_ = 0.0f;
 };
 
-// Each section's output written as it comes, in order; the time and the frames counted.
+// Each section's output written as it comes, in order; the time and the frames counted, and
+// the seconds written shown on the progress bar (of `expected` frames; 0: not known).
 class WriterSink final : public warp::AudioSink {
 public:
-    explicit WriterSink(av::AudioWriter& writer) : writer_(writer) {}
+    WriterSink(av::AudioWriter& writer, ProgressBar& bar, double rate, std::size_t expected)
+        : writer_(writer), bar_(bar), rate_(rate), expected_(expected) {}
     void write(std::vector<std::vector<float>>& block, std::size_t frames) override {
         warp::Stopwatch w;
         writer_.write(block, 0, frames);
         ms += w.lap_ms();
         written += frames;
+        bar_.update(static_cast<double>(written) / rate_, static_cast<double>(expected_) / rate_);
     }
     double ms = 0.0;
     std::size_t written = 0;
 
 private:
     av::AudioWriter& writer_;
+    ProgressBar& bar_;
+    double rate_;
+    std::size_t expected_;
 };
 
 }  // namespace
@@ -128,7 +136,10 @@ AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& ou
     av::AudioWriter writer(output, info.format, info.channels, info.rate);
     if (expected_frames > 0) writer.reserve(expected_frames);
     const double read_before = in.read_ms();
-    WriterSink sink(writer);
+    ProgressBarParams bar_params;
+    bar_params.enabled = !quiet();
+    ProgressBar bar("tfwarp " + (output == "-" ? std::string("stdout") : output), bar_params);
+    WriterSink sink(writer, bar, info.rate, expected_frames);
     const std::unique_ptr<warp::AudioSource> pass = in.open_pass();
     AudioFileWarpResult result;
     if (params.before_commit) {
@@ -141,6 +152,7 @@ AudioFileWarpResult process_audio_file(AudioFileInput& in, const std::string& ou
     if (expected_frames > 0 && sink.written != expected_frames)
         throw av::Error("internal error: " + std::to_string(sink.written) + " frames were produced, not " +
                         std::to_string(expected_frames));
+    bar.finish();
     warp::Stopwatch fin;
     result.written = writer.finish();
     result.write_ms = sink.ms + fin.lap_ms();

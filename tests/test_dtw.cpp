@@ -184,3 +184,56 @@ TEST_CASE("Features computed block by block are exactly the whole track's, for a
         }
     }
 }
+
+namespace {
+
+// Frames of `src` from t0 for `seconds` (loud), or `seconds` of a flat, quiet pause.
+void append_speech(warp::FeatureFrames& f, const Source& src, double t0, double seconds) {
+    const auto n = static_cast<std::size_t>(std::lround(seconds / 0.01));
+    for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t d = 0; d < src.dims; ++d)
+            f.values.push_back(src.at(d, t0 + 0.01 * static_cast<double>(k)));
+        f.energy_db.push_back(0.0f);
+    }
+}
+void append_pause(warp::FeatureFrames& f, std::size_t dims, double seconds) {
+    const auto n = static_cast<std::size_t>(std::lround(seconds / 0.01));
+    for (std::size_t k = 0; k < n; ++k) {
+        for (std::size_t d = 0; d < dims; ++d) f.values.push_back(-1.0f);
+        f.energy_db.push_back(-90.0f);
+    }
+}
+// Two words of `src` with a pause of `pause` seconds between them.
+warp::FeatureFrames two_words(const Source& src, double pause) {
+    warp::FeatureFrames f;
+    f.dims = src.dims;
+    f.hop_seconds = 0.01;
+    append_speech(f, src, 0.0, 1.0);
+    append_pause(f, src.dims, pause);
+    append_speech(f, src, 1.0, 1.0);
+    return f;
+}
+double seconds_of(const warp::FeatureFrames& f) { return 0.01 * static_cast<double>(f.frames() - 1); }
+
+}  // namespace
+
+TEST_CASE("DTW crosses a pause six times longer in the guide and keeps the next onset", "[dtw]") {
+    const Source src(6);
+    const warp::FeatureFrames guide = two_words(src, 0.6), dub = two_words(src, 0.1);
+    const warp::Alignment al = warp::align_features(guide, dub, seconds_of(guide), seconds_of(dub));
+    // The second word starts at 1.1 s in the dub and at 1.6 s in the guide: at rate 2 the
+    // 0.1 s pause could only reach 1.3 s.
+    CHECK(std::abs(al.map.output_of_input(1.1) - 1.6) < 0.015);
+    CHECK(std::abs(al.map.output_of_input(0.5) - 0.5) < 0.015);
+    // In speech the rate limit still holds: the words themselves are not stretched.
+    const double word = al.map.output_of_input(1.9) - al.map.output_of_input(1.2);
+    CHECK(word / 0.7 == Approx(1.0).margin(0.05));
+}
+
+TEST_CASE("DTW squeezes a long dub pause without touching the words", "[dtw]") {
+    const Source src(7);
+    const warp::FeatureFrames guide = two_words(src, 0.1), dub = two_words(src, 0.6);
+    const warp::Alignment al = warp::align_features(guide, dub, seconds_of(guide), seconds_of(dub));
+    CHECK(std::abs(al.map.output_of_input(1.6) - 1.1) < 0.015);
+    CHECK(std::abs(al.map.output_of_input(0.9) - 0.9) < 0.015);
+}

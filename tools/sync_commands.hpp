@@ -24,7 +24,7 @@ struct SyncRequest {
 
 struct AlignRequest {
     std::string guide, dub, output;
-    double max_shift = 0.5;
+    double max_shift = 1.5;
     double max_rate = 2.0;
     std::string map_out, map_in;
     std::vector<SecondsRange> protect;       // --protect BEGIN-END, dub seconds

@@ -5,10 +5,14 @@
 // The band follows the straight line from (0, 0) to (dub end, guide end): a dub read at an
 // overall other pace stays inside it, and `max_shift_seconds` bounds how far the timing may
 // wander from that line. The steps are (a, b) frame moves with 1 <= a, b <= 4 and
-// 1/max_rate <= b/a <= max_rate, so every local rate of the path, and of the smoothed map
-// (a moving average of rate-bounded curves stays rate-bounded), lies in [1/max_rate, max_rate].
-// Inside a protected region only (1, 1) steps are allowed, and the smoothing leaves it alone:
-// its rate is exactly 1.
+// 1/max_rate <= b/a <= max_rate, so in speech every local rate of the path, and of the
+// smoothed map (a moving average of rate-bounded curves stays rate-bounded), lies in
+// [1/max_rate, max_rate]. In a pause (a quiet run of the dub, or of the guide while one dub
+// frame is held) the path may also take steps of up to 8 frames against 1: two readings'
+// pauses differ far more than their words, and silence has nothing a steep rate could damage.
+// A pause's path is straight between its ends and kept out of the smoothing, so the words on
+// either side keep their onsets. Inside a protected region only (1, 1) steps are allowed, and
+// the smoothing leaves it alone: its rate is exactly 1.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -24,8 +28,8 @@ struct TimeRange {
 };
 
 struct DtwParams {
-    double max_shift_seconds = 0.5;  // band half-width around the straight line
-    double max_rate = 2.0;           // local rate limit (> 1)
+    double max_shift_seconds = 1.5;  // band half-width around the straight line
+    double max_rate = 2.0;           // local rate limit in speech (> 1)
     double smooth_seconds = 0.15;    // moving-average width applied to the path
     std::vector<TimeRange> protect;  // dub seconds kept at rate 1
     double segment_seconds = 1.0;    // length of the quality segments (dub time)

@@ -19,8 +19,17 @@ constexpr double kCleanContrast = 0.55;
 
 struct Step {
     int dub = 1, guide = 1;
+    bool pause_only = false;  // taken only while the dub is silent
 };
-constexpr int kMaxStep = 4;  // frames a step moves on either side
+constexpr int kMaxStep = 4;  // frames a step moves on either side in speech
+// In a pause of the dub there is no pitch or timbre for a steep rate to damage (silence is
+// repeated or dropped), and two takes' pauses differ far more than their words: there the
+// path may move up to kPauseStep guide frames per dub frame, or the reverse.
+constexpr int kPauseStep = 8;
+// Each pause step also costs this many typical frame distances of its row: a real pause is
+// crossed in a few steps, while a path that merely wanders through a quiet stretch (where
+// every guide frame fits about as well) pays for every turn.
+constexpr double kPauseStepCost = 2.0;
 
 std::vector<Step> make_steps(double max_rate) {
     std::vector<Step> steps;
@@ -31,6 +40,11 @@ std::vector<Step> make_steps(double max_rate) {
             if (slope > max_rate * (1 + 1e-9) || slope < (1 - 1e-9) / max_rate) continue;
             steps.push_back({a, b});
         }
+    for (int k = 2; k <= kPauseStep; ++k) {
+        if (k <= max_rate * (1 + 1e-9) && k <= kMaxStep) continue;
+        steps.push_back({1, k, true});
+        steps.push_back({k, 1, true});
+    }
     return steps;
 }
 
@@ -144,6 +158,31 @@ std::vector<std::uint8_t> locked_frames(const std::vector<TimeRange>& protect, s
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// The shortest quiet run taken for a pause.
+std::size_t pause_frames(double hop) { return static_cast<std::size_t>(std::lround(0.08 / hop)); }
+
+// Frames of one take quieter than its pauses' level: a little over its quietest tenth, and
+// never above (loudest - speech_db + 15 dB).
+std::vector<std::uint8_t> quiet_frames(const FeatureFrames& f, double speech_db, std::size_t min_frames) {
+    std::vector<float> v = f.energy_db;
+    auto at = v.begin() + static_cast<long>(v.size() / 10);
+    std::nth_element(v.begin(), at, v.end());
+    const float loud = *std::max_element(f.energy_db.begin(), f.energy_db.end());
+    const float level = std::min(*at + 6.0f, loud - static_cast<float>(speech_db) + 15.0f);
+    std::vector<std::uint8_t> quiet(f.energy_db.size());
+    for (std::size_t k = 0; k < quiet.size(); ++k) quiet[k] = f.energy_db[k] < level;
+    // A stop's closure inside a word is as quiet as a pause but short: runs under min_frames
+    // are not pauses.
+    for (std::size_t k = 0; k < quiet.size();) {
+        std::size_t e = k;
+        while (e < quiet.size() && quiet[e]) ++e;
+        if (e - k < min_frames)
+            std::fill(quiet.begin() + static_cast<long>(k), quiet.begin() + static_cast<long>(e), 0);
+        k = e + 1;
+    }
+    return quiet;
+}
+
 // The accumulated-cost recursion over the band. The frame distances and accumulated costs
 // are kept only for the rows a step can reach back to (kMaxStep + 1 rows, reused in turn):
 // the back-track needs only each cell's choice, and the quality measure only each row's
@@ -152,10 +191,13 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class BandedDtw {
 public:
     BandedDtw(const FeatureFrames& guide, const FeatureFrames& dub, const std::vector<std::uint8_t>& locked,
+              const std::vector<std::uint8_t>& dub_quiet, const std::vector<std::uint8_t>& guide_quiet,
               const Band& band, const std::vector<Step>& steps)
         : guide_(guide),
           dub_(dub),
           locked_(locked),
+          dub_quiet_(dub_quiet),
+          guide_quiet_(guide_quiet),
           band_(band),
           steps_(steps),
           m_(dub.frames()),
@@ -185,7 +227,7 @@ public:
     std::vector<std::uint8_t> choice;  // per band cell: the step that reached it
 
 private:
-    static constexpr std::size_t kRows = static_cast<std::size_t>(kMaxStep) + 1;
+    static constexpr std::size_t kRows = static_cast<std::size_t>(kPauseStep) + 1;
 
     double& cost_at(std::size_t i, std::size_t j) {
         return cost_rows_[(i % kRows) * widest_ + (j - band_.lo[i])];
@@ -213,6 +255,11 @@ private:
             const double from = cost_at(pi, pj);
             if (from == kInf) continue;
             if (any_locked_ && (st.dub != 1 || st.guide != 1) && touches_lock(pi, i)) continue;
+            // Dropping dub frames needs a dub pause; holding one may also fill a guide pause
+            // (the dub's reverberation tail against the guide's silence).
+            if (st.pause_only && !quiet_span(dub_quiet_, pi, i) &&
+                (st.dub != 1 || !quiet_span(guide_quiet_, pj, j)))
+                continue;
             // Symmetric weighting: a step costs its cells' distances times (a + b) / K,
             // so every complete path carries the same total weight m + n.
             const int K = std::max(st.dub, st.guide);
@@ -227,6 +274,7 @@ private:
                 else
                     c += w * dist_at(ci, cj);
             }
+            if (st.pause_only) c += kPauseStepCost * typical[i];
             if (inside && c < best) {
                 best = c;
                 best_step = static_cast<std::uint8_t>(s);
@@ -234,6 +282,12 @@ private:
         }
         cost_at(i, j) = best;
         choice[band_.at(i, j)] = best_step;
+    }
+
+    static bool quiet_span(const std::vector<std::uint8_t>& quiet, std::size_t first, std::size_t last) {
+        for (std::size_t k = first; k <= last; ++k)
+            if (!quiet[k]) return false;
+        return true;
     }
 
     bool touches_lock(std::size_t first, std::size_t last) const {
@@ -245,6 +299,8 @@ private:
     const FeatureFrames& guide_;
     const FeatureFrames& dub_;
     const std::vector<std::uint8_t>& locked_;
+    const std::vector<std::uint8_t>& dub_quiet_;
+    const std::vector<std::uint8_t>& guide_quiet_;
     const Band& band_;
     const std::vector<Step>& steps_;
     std::size_t m_, n_;
@@ -285,22 +341,18 @@ std::vector<double> guide_positions(const std::vector<std::pair<std::size_t, std
 // In a pause on both sides the frames carry no timing (noise against silence matches
 // anything equally well), so the path there is replaced by the straight line between
 // the pause's ends, where speech pins it. A chord of a rate-bounded curve is rate-bounded.
-void straighten_pauses(std::vector<double>& g, const FeatureFrames& guide, const FeatureFrames& dub,
-                       const std::vector<std::uint8_t>& locked, double speech_db, double hop_d) {
-    const std::size_t m = dub.frames(), n = guide.frames();
-    auto floor_db = [speech_db](const std::vector<float>& e) {
-        std::vector<float> v = e;
-        auto at = v.begin() + static_cast<long>(v.size() / 10);
-        std::nth_element(v.begin(), at, v.end());
-        const float loud = *std::max_element(e.begin(), e.end());
-        return std::min(*at + 6.0f, loud - static_cast<float>(speech_db) + 15.0f);
-    };
-    const float quiet_d = floor_db(dub.energy_db), quiet_g = floor_db(guide.energy_db);
-    std::vector<std::uint8_t> pause(m, 0);
+// Returns 1 for every frame of a straightened pause, its two end frames included: the
+// smoothing keeps them as they are, so a pause's steep chord is not averaged into the
+// word beside it (that would move the word's onset).
+std::vector<std::uint8_t> straighten_pauses(std::vector<double>& g, const std::vector<std::uint8_t>& quiet_g,
+                                            const std::vector<std::uint8_t>& quiet_d,
+                                            const std::vector<std::uint8_t>& locked, double hop_d) {
+    const std::size_t m = quiet_d.size(), n = quiet_g.size();
+    std::vector<std::uint8_t> pause(m, 0), straight(m, 0);
     for (std::size_t i = 0; i < m; ++i) {
         const auto j =
             static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
-        pause[i] = dub.energy_db[i] < quiet_d && guide.energy_db[j] < quiet_g && !locked[i];
+        pause[i] = quiet_d[i] && quiet_g[j] && !locked[i];
     }
     const auto min_run = static_cast<std::size_t>(std::lround(0.06 / hop_d));
     for (std::size_t i = 0; i < m;) {
@@ -311,11 +363,15 @@ void straighten_pauses(std::vector<double>& g, const FeatureFrames& guide, const
         std::size_t e = i;
         while (e < m && pause[e]) ++e;
         const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(e, m - 1);
-        if (e - i >= min_run && b > a)
+        if (e - i >= min_run && b > a) {
             for (std::size_t k = a + 1; k < b; ++k)
                 g[k] = g[a] + (g[b] - g[a]) * static_cast<double>(k - a) / static_cast<double>(b - a);
+            std::fill(straight.begin() + static_cast<long>(a), straight.begin() + static_cast<long>(b) + 1,
+                      1);
+        }
         i = e;
     }
+    return straight;
 }
 
 // g smoothed over each free span between anchors (the ends and the protected regions' edges).
@@ -432,7 +488,9 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
     const std::vector<Step> steps = make_steps(params.max_rate);
-    BandedDtw dtw(guide, dub, locked, band, steps);
+    const std::vector<std::uint8_t> quiet_d = quiet_frames(dub, params.speech_db, pause_frames(hop_d));
+    const std::vector<std::uint8_t> quiet_g = quiet_frames(guide, params.speech_db, pause_frames(hop_g));
+    BandedDtw dtw(guide, dub, locked, quiet_d, quiet_g, band, steps);
     if (dtw.run() == kInf)
         throw Error(params.protect.empty()
                         ? "no alignment fits within the maximum shift and rate limit"
@@ -441,9 +499,10 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const std::vector<std::pair<std::size_t, std::size_t>> path = back_track(band, steps, dtw.choice, m, n);
     std::vector<double> g = guide_positions(path, m);
-    straighten_pauses(g, guide, dub, locked, params.speech_db, hop_d);
+    std::vector<std::uint8_t> kept = straighten_pauses(g, quiet_g, quiet_d, locked, hop_d);
+    for (std::size_t i = 0; i < m; ++i) kept[i] |= locked[i];
     const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
-    const std::vector<double> f = smooth_free_spans(g, locked, half);
+    const std::vector<double> f = smooth_free_spans(g, kept, half);
 
     Alignment out;
     std::vector<TimePoint> points(m);

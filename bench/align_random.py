@@ -242,7 +242,7 @@ def run_case(tfwarp, info, work, extra):
     poor = [(s["dub_begin"], s["dub_end"]) for s in r["segments"] if s["poor"]]
     flagged = np.array([res["refused"] or any(a <= t < b for a, b in poor) for t in d_on], dtype=bool)
     res.update({"err_ms": err.tolist(), "flagged": flagged.tolist(), "confidence": r["confidence"],
-                "poor_segments": len(poor), "ms": r["timing_ms"]["total"]})
+                "poor_segments": len(poor), "segments": r["segments"], "ms": r["timing_ms"]["total"]})
     return res
 
 

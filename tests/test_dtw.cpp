@@ -237,3 +237,16 @@ TEST_CASE("DTW squeezes a long dub pause without touching the words", "[dtw]") {
     CHECK(std::abs(al.map.output_of_input(1.6) - 1.1) < 0.015);
     CHECK(std::abs(al.map.output_of_input(0.9) - 0.9) < 0.015);
 }
+
+TEST_CASE("DTW keeps the onset after a guide pause the dub barely has", "[dtw]") {
+    // 40 ms in the dub is too short to be a pause of its own: the path crosses the guide's
+    // 0.3 s by holding dub frames, and the smoothing must not spread that into the words.
+    const Source src(8);
+    const warp::FeatureFrames guide = two_words(src, 0.3), dub = two_words(src, 0.04);
+    const warp::Alignment al = warp::align_features(guide, dub, seconds_of(guide), seconds_of(dub));
+    // Averaged across the kink (rate about 7 into rate 1) the onset would move by ~100 ms; the
+    // path itself may land a few frames off (each pause step has a cost).
+    CHECK(std::abs(al.map.output_of_input(1.04) - 1.3) < 0.03);
+    CHECK(std::abs(al.map.output_of_input(1.1) - 1.36) < 0.015);
+    CHECK(std::abs(al.map.output_of_input(0.95) - 0.95) < 0.015);
+}

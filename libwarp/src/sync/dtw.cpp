@@ -374,6 +374,18 @@ std::vector<std::uint8_t> straighten_pauses(std::vector<double>& g, const std::v
     return straight;
 }
 
+// The dub frames of every step steeper than the rate limit (a pause step) marked to keep: the
+// smoothing must not average a pause's steep rate into the speech beside it.
+void keep_pause_steps(std::vector<std::uint8_t>& kept,
+                      const std::vector<std::pair<std::size_t, std::size_t>>& path, double max_rate) {
+    for (std::size_t p = 1; p < path.size(); ++p) {
+        const auto a = static_cast<double>(path[p].first - path[p - 1].first);
+        const auto b = static_cast<double>(path[p].second - path[p - 1].second);
+        if (b > max_rate * a * (1 + 1e-9) || a > max_rate * b * (1 + 1e-9))
+            for (std::size_t i = path[p - 1].first; i <= path[p].first; ++i) kept[i] = 1;
+    }
+}
+
 // g smoothed over each free span between anchors (the ends and the protected regions' edges).
 std::vector<double> smooth_free_spans(const std::vector<double>& g, const std::vector<std::uint8_t>& locked,
                                       std::size_t half) {
@@ -501,6 +513,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     std::vector<double> g = guide_positions(path, m);
     std::vector<std::uint8_t> kept = straighten_pauses(g, quiet_g, quiet_d, locked, hop_d);
     for (std::size_t i = 0; i < m; ++i) kept[i] |= locked[i];
+    keep_pause_steps(kept, path, params.max_rate);
     const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
     const std::vector<double> f = smooth_free_spans(g, kept, half);
 

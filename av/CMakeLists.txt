@@ -27,8 +27,10 @@ set(AV_TEXT_SOURCES
   src/text/time_map_file.cpp)
 set(AV_IO_SOURCES
   src/io/atomic_file.cpp
+  src/io/file_set.cpp
   src/io/mapped_file.cpp
-  src/io/media_plugin.cpp)
+  src/io/media_plugin.cpp
+  src/io/temp_registry.cpp)
 set(AV_MEDIA_SOURCES
   src/media/aac_track_encoder.cpp
   src/media/film_copy.cpp

@@ -35,11 +35,14 @@ public:
         std::sort(names.begin(), names.end());
         return names;
     }
-    // Entries that look like a leftover AtomicFile temporary (".<name>.tmp-XXXXXX").
+    // Entries that look like a leftover AtomicFile temporary (".tfw<pid>-XXXXXX<.ext>"), or one
+    // of the command's own hidden intermediates (".<name>.tmp-...").
     std::vector<std::string> temp_leftovers() const {
         std::vector<std::string> names;
         for (const auto& n : entries())
-            if (n.size() > 1 && n[0] == '.' && n.find(".tmp-") != std::string::npos) names.push_back(n);
+            if (n.rfind(".tfw", 0) == 0 ||
+                (n.size() > 1 && n[0] == '.' && n.find(".tmp-") != std::string::npos))
+                names.push_back(n);
         return names;
     }
 

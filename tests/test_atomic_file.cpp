@@ -43,8 +43,11 @@ TEST_CASE("AtomicFile creates a hidden temporary beside the target and renames i
     {
         av::AtomicFile file(target);
         const std::string temp = file.temp_path();
-        CHECK(temp.rfind(dir.path() + "/.out.wav.tmp-", 0) == 0);
-        CHECK(temp.size() == (dir.path() + "/.out.wav.tmp-XXXXXX").size());
+        // Hidden, named for this process, with the target's extension, not its whole name.
+        const std::string prefix = dir.path() + "/.tfw" + std::to_string(getpid()) + "-";
+        CHECK(temp.rfind(prefix, 0) == 0);
+        CHECK(temp.size() == (prefix + "XXXXXX.wav").size());
+        CHECK(temp.substr(temp.size() - 4) == ".wav");
         CHECK(exists(temp));
         CHECK_FALSE(exists(target));
         write_file(temp, "finished");

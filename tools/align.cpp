@@ -5,12 +5,13 @@
 
 #include "align_segments.hpp"
 #include "audio_file_warp.hpp"
-#include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/film.hpp"
 #include "av/time_map_file.hpp"
 #include "film_commands.hpp"
+#include "motion_input.hpp"
 #include "motion_retime.hpp"
 #include "option_checks.hpp"
 #include "report_json.hpp"
@@ -31,17 +32,14 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 void check_request(const AlignRequest& request) {
     check_film_only_options(request.output, request.film);
-    av::check_output_path(request.dub, request.output);
-    av::check_output_path(request.guide, request.output);
-    for (const std::string* extra : {&request.report, &request.map_out}) {
-        if (extra->empty()) continue;
-        if (*extra == request.output) throw av::Error(*extra + ": would overwrite the output");
-        av::check_output_path(request.dub, *extra);
-    }
+    if (!request.retime_motion.empty() && request.retime_motion.size() != 2)
+        throw av::Error("--retime-motion takes two files: IN.bvh|IN.csv OUT.bvh|OUT.csv");
+    const std::string motion_in = request.retime_motion.empty() ? "" : request.retime_motion[0];
+    const std::string motion_out = request.retime_motion.empty() ? "" : request.retime_motion[1];
+    av::declare_files({request.guide, request.dub, request.map_in, motion_in},
+                      {request.output, request.report, request.map_out, motion_out});
     if (!request.retime_motion.empty()) {
-        if (request.retime_motion.size() != 2)
-            throw av::Error("--retime-motion takes two files: IN.bvh|IN.csv OUT.bvh|OUT.csv");
-        av::check_output_path(request.retime_motion[0], request.retime_motion[1]);
+        check_motion_output(motion_in, motion_out);
         // Read the motion now: a bad one must fail before any output is written.
         probe_motion_file(request.retime_motion[0]);
     }
@@ -92,6 +90,7 @@ void check_match(const AlignRequest& request, double confidence, AlignReport& re
     if (!request.force) {
         report.written = false;
         if (!request.report.empty()) write_report(request.report, report);
+        av::commit_staged_outputs();  // the report says why nothing else was written
         std::snprintf(buf, sizeof buf,
                       "%s does not match %s: confidence %.2f (below %.2f); nothing written "
                       "(--force writes it anyway)",

@@ -10,8 +10,10 @@
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <tuple>
 
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/jobs_csv.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
@@ -56,6 +58,25 @@ void parse_shard(const std::string& text, std::size_t& index, std::size_t& count
     if (count == 0 || index >= count) throw av::Error("--shard K/N needs 0 <= K < N");
 }
 
+// Jobs run at once: two of them on standard input or output would interleave one stream.
+void check_standard_streams(const std::vector<av::JobLine>& jobs, const std::string& name) {
+    const av::JobLine* reader = nullptr;
+    const av::JobLine* writer = nullptr;
+    for (const av::JobLine& job : jobs) {
+        const bool reads = job.args.size() > 1 && job.args[1] == "-";
+        const bool writes = job.args.size() > 2 && job.args[2] == "-";
+        for (auto [uses, first, stream] :
+             {std::tuple{reads, &reader, "input"}, {writes, &writer, "output"}}) {
+            if (!uses) continue;
+            if (*first)
+                throw av::Error(name + ":" + std::to_string(job.line) + ": standard " + stream +
+                                " (-) is already used by the job of line " + std::to_string((*first)->line) +
+                                "; jobs run at once, so only one may use it");
+            *first = &job;
+        }
+    }
+}
+
 int run_batch(const BatchRequest& req) {
     std::vector<av::JobLine> jobs = av::read_jobs_csv(req.jobs);
     if (jobs.empty()) throw av::Error(req.jobs + ": no jobs in the file");
@@ -67,6 +88,9 @@ int run_batch(const BatchRequest& req) {
     for (const av::JobLine& job : mine)
         if (job.args.front() == "batch")
             throw av::Error(req.jobs + ":" + std::to_string(job.line) + ": a job may not be a batch");
+    check_standard_streams(mine, req.jobs);
+    // Every job's files against the others' and the jobs file (read into this set).
+    av::FileSet* const batch_files = av::FileSet::current();
 
     unsigned threads = req.threads ? req.threads : usable_cores();
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, std::max<std::size_t>(1, mine.size())));
@@ -80,7 +104,7 @@ int run_batch(const BatchRequest& req) {
         JobOutcome& out = outcomes[i];
         try {
             // One thread per job: the jobs already share the cores.
-            const int status = run_command_line(mine[i].args, 1);
+            const int status = run_command_line(mine[i].args, 1, batch_files);
             out.ok = status == 0;
             if (!out.ok) out.message = "exit status " + std::to_string(status);
         } catch (const std::exception& e) {

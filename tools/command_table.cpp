@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "av/file_set.hpp"
 #include "motion_commands.hpp"
 #include "suggest.hpp"
 #include "sync_commands.hpp"
@@ -23,7 +24,7 @@ CommandTable register_commands(CLI::App& app) {
     return commands;
 }
 
-int run_command_line(const std::vector<std::string>& args, unsigned threads) {
+int run_command_line(const std::vector<std::string>& args, unsigned threads, av::FileSet* batch_files) {
     CLI::App app{"tfwarp job", "tfwarp"};
     app.require_subcommand(1);
     const CommandTable commands = register_commands(app);
@@ -47,7 +48,12 @@ int run_command_line(const std::vector<std::string>& args, unsigned threads) {
         throw std::runtime_error(hint.empty() ? e.what() : hint);
     }
     take_verbosity(app);
-    for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
+    for (const CLI::App* sub : app.get_subcommands()) {
+        av::FileSet files(batch_files);
+        const int status = commands.at(sub->get_name())();
+        if (status == 0) files.commit();
+        return status;
+    }
     throw std::runtime_error("no subcommand given");
 }
 

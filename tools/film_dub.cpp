@@ -5,8 +5,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/markers_csv.hpp"
 #include "av/media_plugin.hpp"
 #include "film_audio.hpp"
@@ -66,10 +66,8 @@ av::FilmWriteResult lay_into(const std::string& film, const std::string& output,
 int run_sync_film(const SyncRequest& request) {
     if (request.beats) throw av::Error(request.output + ": --beats writes motion, not a film");
     if (av::is_film_path(request.input)) return run_sync_film_to_reference(request);
-    av::check_output_path(request.input, request.output);
-    av::check_output_path(request.reference, request.output);
-    if (!request.report.empty() && request.report == request.output)
-        throw av::Error(request.report + ": the report would overwrite the output");
+    av::declare_files({request.input, request.reference, request.markers.value_or("")},
+                      {request.output, request.report});
     warp::Stopwatch clock;
     const av::FilmVideo v = picture_of(request.reference, "reference");
     const FilmSpan span = span_of(request.reference, v);

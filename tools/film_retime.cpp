@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "audio_ratio_range.hpp"
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/markers_csv.hpp"
 #include "av/media_plugin.hpp"
 #include "film_audio.hpp"
@@ -27,13 +27,6 @@ namespace {
 constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
 
 double fps_of(const av::FilmVideo& v) { return static_cast<double>(v.fps.num) / v.fps.den; }
-
-void check_paths(const std::string& input, const std::string& output, const std::string& report) {
-    av::check_output_path(input, output);
-    if (report.empty()) return;
-    if (report == output) throw av::Error(report + ": the report would overwrite the output");
-    av::check_output_path(input, report);
-}
 
 av::FilmVideo probe_picture(const std::string& path) {
     av::FilmVideo v;
@@ -103,7 +96,7 @@ void check_film_only_options(const std::string& output, const FilmOptions& o) {
 
 int run_stretch_film(const StretchRequest& request) {
     check_stretch_options(request);
-    check_paths(request.input, request.output, request.report);
+    av::declare_files({request.input, request.timemap.value_or("")}, {request.output, request.report});
     warp::Stopwatch clock;
     const av::FilmVideo v = probe_picture(request.input);
     const double fps = fps_of(v);
@@ -124,8 +117,8 @@ int run_stretch_film(const StretchRequest& request) {
 
 // IN a film, OUT a film: IN's picture fitted to REF's duration (or through markers).
 int run_sync_film_to_reference(const SyncRequest& request) {
-    check_paths(request.input, request.output, request.report);
-    av::check_output_path(request.reference, request.output);
+    av::declare_files({request.input, request.reference, request.markers.value_or("")},
+                      {request.output, request.report});
     warp::Stopwatch clock;
     const Reference ref = probe_reference(request);
     const av::FilmVideo v = probe_picture(request.input);

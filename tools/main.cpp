@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "av/atomic_file.hpp"
+#include "av/file_set.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
 #include "heap_reserve.hpp"
@@ -68,7 +69,13 @@ int main(int argc, char** argv) {
     tfwarp::take_verbosity(app);
 
     try {
-        for (const CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
+        for (const CLI::App* sub : app.get_subcommands()) {
+            // Every file the command reads and writes, its outputs committed together at the end.
+            av::FileSet files;
+            const int status = commands.at(sub->get_name())();
+            if (status == 0) files.commit();
+            return status;
+        }
         return print_error("no subcommand given");
     } catch (const std::exception& e) {
         return print_error(e.what());

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <utility>
 
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 #include "motion_input.hpp"
@@ -96,9 +96,11 @@ void print_stretch_summary(const StretchRequest& request, const LoadedMotion& m,
 
 }  // namespace
 
-int run_stretch_motion(const StretchRequest& request) {
+int run_stretch_motion(const StretchRequest& request, std::size_t* output_frames) {
     check_stretch_options(request);
-    av::check_output_path(request.input, request.output);
+    check_motion_output(request.input, request.output);
+    av::declare_files({request.input, request.timemap.value_or(""), request.groups},
+                      {request.output, request.report});
     if (request.method != "lct" && request.method != "resample")
         throw av::Error("--method " + request.method + ": expected lct or resample");
     warp::Stopwatch clock;
@@ -122,6 +124,7 @@ int run_stretch_motion(const StretchRequest& request) {
         report.timing_ms.total = clock.total_ms();
         av::write_text_file(request.report, nlohmann::json(report).dump(2) + "\n");
     }
+    if (output_frames) *output_frames = s.raw.frames();
     if (!request.quiet && !quiet()) print_stretch_summary(request, m, s);
     return 0;
 }
@@ -205,7 +208,8 @@ void print_loop_turn_note(double turn) {
 }  // namespace
 
 int run_loop_motion(const LoopRequest& request) {
-    av::check_output_path(request.input, request.output);
+    check_motion_output(request.input, request.output);
+    av::declare_files({request.input, request.groups}, {request.output});
     LoadedMotion m = load_motion(
         request.input, {request.root, request.groups, request.feet, request.threads, request.window});
     check_window(request.window, m.stretcher->input_frames());

@@ -18,7 +18,8 @@ struct LoopRequest {
     unsigned threads = 0;         // --threads; 0 = threads_or_default
 };
 
-int run_stretch_motion(const StretchRequest& request);
+// output_frames, when given: the length written.
+int run_stretch_motion(const StretchRequest& request, std::size_t* output_frames = nullptr);
 int run_cycle_motion(const CycleRequest& request);
 int run_info_motion(const InfoRequest& request);
 int run_loop_motion(const LoopRequest& request);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "av/error.hpp"
+#include "av/path_extension.hpp"
 #include "heap_reserve.hpp"
 #include "warp/stopwatch.hpp"
 #include "worker_threads.hpp"
@@ -53,6 +54,13 @@ LoadedMotion load_motion(const std::string& path, const MotionOptions& o) {
         throw av::Error(o.groups + ": " + e.what());
     }
     return m;
+}
+
+void check_motion_output(const std::string& input, const std::string& output) {
+    const std::string ext = av::lowercase_extension(input);
+    if (ext == "bvh" || ext == "csv")
+        av::check_motion_output_extension(output,
+                                          ext == "bvh" ? av::MotionFormat::Bvh : av::MotionFormat::Csv);
 }
 
 void check_window(long long window, std::size_t frames) {

@@ -27,6 +27,9 @@ struct MotionOptions {
 // threads, for the per-joint conversions and the BVH text both ways. Throws av::Error.
 LoadedMotion load_motion(const std::string& path, const MotionOptions& options);
 
+// Throws av::Error unless OUT names the input's motion format (.bvh for .bvh, .csv for .csv).
+void check_motion_output(const std::string& input, const std::string& output);
+
 // Throws av::Error unless window is 0 or 4 .. frames.
 void check_window(long long window, std::size_t frames);
 

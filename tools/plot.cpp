@@ -10,8 +10,8 @@
 #include <memory>
 #include <optional>
 
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/media_plugin.hpp"
 #include "av/path_extension.hpp"
 #include "commands.hpp"
@@ -118,8 +118,7 @@ int run_plot(const PlotRequest& request) {
     // mislead every viewer that trusts the name.
     if (av::lowercase_extension(request.png) != "png")
         throw av::Error(request.png + ": the picture is a PNG: name it .png");
-    av::check_output_path(request.input, request.png);
-    if (!request.warped.empty()) av::check_output_path(request.warped, request.png);
+    av::declare_files({request.input, request.warped}, {request.png});
     const PlotInputs inputs = load_inputs(request);
     // Drawn by the media plugin (cairo), which only `plot` and `preview` load.
     av::PlotPicture picture;

@@ -9,10 +9,10 @@
 #include <memory>
 #include <optional>
 
-#include "av/atomic_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/bvh.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/media_plugin.hpp"
 #include "av/motion_csv.hpp"
 #include "av/path_extension.hpp"
@@ -71,9 +71,8 @@ int run_preview(const PreviewRequest& request) {
     if (ext != "mp4" && ext != "m4v" && ext != "mov")
         throw av::Error(request.output + ": the preview is an MP4 video: name it .mp4");
     // A bad output path fails before the render, not after it.
-    for (const std::string* in :
-         {&request.motion, &request.audio, &request.original, &request.video, &request.guide})
-        if (!in->empty()) av::check_output_path(*in, request.output);
+    av::declare_files({request.motion, request.audio, request.original, request.video, request.guide},
+                      {request.output});
 
     av::PreviewParams params;
     params.path = request.output;

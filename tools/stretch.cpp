@@ -9,10 +9,10 @@
 
 #include "audio_file_warp.hpp"
 #include "audio_ratio_range.hpp"
-#include "av/atomic_file.hpp"
 #include "av/audio_file.hpp"
 #include "av/audio_input.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/film.hpp"
 #include "commands.hpp"
 #include "film_commands.hpp"
@@ -29,12 +29,7 @@ namespace tfwarp {
 namespace {
 
 void check_audio_paths(const StretchRequest& request) {
-    if (request.output != "-") av::check_output_path(request.input, request.output);
-    if (!request.report.empty()) {
-        if (request.report == request.output)
-            throw av::Error(request.report + ": the report would overwrite the output");
-        av::check_output_path(request.input, request.report);
-    }
+    av::declare_files({request.input, request.timemap.value_or("")}, {request.output, request.report});
     av::check_audio_output_extension(request.output == "-" ? std::string("stdout.wav") : request.output);
 }
 

@@ -6,13 +6,14 @@
 #include <memory>
 #include <optional>
 
-#include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/film.hpp"
 #include "av/markers_csv.hpp"
 #include "av/time_map_file.hpp"
 #include "film_commands.hpp"
 #include "motion_commands.hpp"
+#include "motion_input.hpp"
 #include "motion_retime.hpp"
 #include "report_json.hpp"
 #include "reports.hpp"
@@ -43,12 +44,9 @@ std::string grid_note(double error_frames, const std::string& unit) {
 }
 
 void check_sync_paths(const SyncRequest& request) {
-    av::check_output_path(request.input, request.output);
-    if (!request.report.empty()) {
-        if (request.report == request.output)
-            throw av::Error(request.report + ": the report would overwrite the output");
-        av::check_output_path(request.input, request.report);
-    }
+    if (is_motion_path(request.input)) check_motion_output(request.input, request.output);
+    av::declare_files({request.input, request.reference, request.markers.value_or("")},
+                      {request.output, request.report});
 }
 
 // IN's length, and the audio opened to be streamed through the warp or the varispeed.
@@ -128,14 +126,17 @@ std::size_t stretch_motion(const SyncRequest& request, const warp::TimeMap& map,
     std::string map_file;
     if (request.markers) {
         map_file = request.output + ".sync-map.csv";
+        av::FileSet scratch;  // read back at once, not one of the command's outputs
         av::write_time_map_csv(map_file, map);
+        scratch.commit();
         s.length.reset();
         s.timemap = map_file;
         s.duration = static_cast<double>(out_frames) / rate;
     }
-    status = run_stretch_motion(s);
+    std::size_t written = 0;
+    status = run_stretch_motion(s, &written);
     if (!map_file.empty()) std::filesystem::remove(map_file);
-    return status == 0 ? probe_motion_file(request.output).input_frames : 0;
+    return status == 0 ? written : 0;
 }
 
 SyncReport sync_report(const SyncRequest& request, const SyncInput& in, const Reference& ref, double factor,

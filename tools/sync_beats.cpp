@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/motion_clip.hpp"
 #include "av/text_file.hpp"
 #include "motion_commands.hpp"
@@ -110,10 +111,12 @@ BeatsOutcome place_after_whole_cycles(const SyncRequest& request, const BeatsInp
         }
     } staged{staged_path(request)};
     const auto in_frames = static_cast<long long>(in.motion.raw.frames());
-    if (plan.staged_frames != in_frames)
+    if (plan.staged_frames != in_frames) {
+        av::FileSet scratch;  // read back at once, not one of the command's outputs
         stretch_to_length(request, request.input, staged.path, plan.staged_frames,
                           true);  // only sync's summary
-    else
+        scratch.commit();
+    } else
         std::filesystem::copy_file(request.input, staged.path,
                                    std::filesystem::copy_options::overwrite_existing);
     const av::MotionClip mid = av::read_motion(staged.path);
@@ -224,7 +227,8 @@ int run_sync_beats(const SyncRequest& request) {
     const BeatsInputs in = read_inputs(request);
     std::vector<std::string> warnings;
     const BeatsOutcome o = fit(request, in, warnings);
-    const av::MotionClip out = av::read_motion(request.output);
+    // Not yet in place: the outputs are committed together, after the report.
+    const av::MotionClip out = av::read_motion(av::finished_output_path(request.output));
     const std::vector<double> out_falls = footfalls_of(out);
     const warp::FootfallOffsets offsets = warp::footfall_offsets(in.falls.times, out_falls, in.beats.times,
                                                                  in.factor, o.map.placed && o.map.steps == 2);

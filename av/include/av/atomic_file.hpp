@@ -1,8 +1,14 @@
 #pragma once
 // Never a partial or clobbered output: write to a temporary file in the target's folder, then
-// rename over the target on success. A run that fails or is interrupted (SIGINT, SIGTERM)
-// removes its temporary file.
+// rename over the target on success. A run that fails or is interrupted (any signal that ends
+// the process and can be caught) removes its temporary file; one killed outright leaves it for
+// the next run in that folder to remove. Under a FileSet (av/file_set.hpp) commit() hands the
+// finished file to the set, which renames all of a command's outputs together.
 #include <string>
+
+namespace av {
+class FileSet;
+}
 
 namespace av {
 
@@ -26,18 +32,22 @@ public:
     // refuses, or more than half its free space, is not made (a full disk then fails the
     // writes, as without it).
     void reserve(unsigned long long bytes);
-    // Rename onto the target, without fsync; throws av::Error on failure.
+    // Rename onto the target, without fsync (or, under a FileSet, staged for the set's
+    // commit); throws av::Error on failure.
     void commit();
 
 private:
     std::string target_, temp_;
+    FileSet* set_ = nullptr;  // the thread's set when made: commit() stages into it
     unsigned long long reserved_ = 0;
     bool committed_ = false;
 };
 
-// Installs SIGINT/SIGTERM handlers that remove every live temporary file and exit non-zero
-// (128 + signal), and ignores SIGXFSZ so that a file-size limit fails the write (EFBIG) and
-// goes through the ordinary error path instead of killing the process mid-file.
+// Installs handlers for every catchable signal that ends the process (SIGHUP, SIGINT, SIGQUIT,
+// SIGTERM, SIGPIPE, ...) that remove every live temporary file and exit non-zero (128 + signal;
+// SIGBUS, an input truncated while mapped, says so and exits 2), and ignores SIGXFSZ so that a file-size
+// limit fails the write (EFBIG) and goes through the ordinary error path instead of killing the process
+// mid-file.
 void install_interrupt_cleanup();
 
 }  // namespace av

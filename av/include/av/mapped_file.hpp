@@ -16,8 +16,9 @@ public:
     MappedTextFile(const MappedTextFile&) = delete;
     MappedTextFile& operator=(const MappedTextFile&) = delete;
 
-    // Valid while this object lives. A file truncated by another process while mapped ends
-    // the process with SIGBUS; that is the price of not copying it.
+    // Valid while this object lives. A file truncated by another process while mapped raises
+    // SIGBUS, which the handler of install_interrupt_cleanup() turns into a one-line error
+    // (exit 2) after removing the temporaries; that is the price of not copying it.
     std::string_view text() const { return text_; }
 
 private:

@@ -41,6 +41,10 @@ MotionClip read_motion(const std::string& path, double csv_rate = 0,
                        std::vector<std::string>* warnings = nullptr, unsigned threads = 1);
 MotionClip motion_from_bvh(Bvh bvh);
 
+// Throws av::Error unless `path` ends in the format's extension (.bvh, .csv): a BVH written
+// to out.wav is a file nothing reads.
+void check_motion_output_extension(const std::string& path, MotionFormat format);
+
 // The layout of `like` with the frames of `raw` (same channel count; any frame count and the
 // same rate), BVH values at like.decimals' precision. Written atomically (temporary file,
 // renamed). Throws av::Error.

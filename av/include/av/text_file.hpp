@@ -1,13 +1,20 @@
 #pragma once
 // Whole text files in and out, for every text format in av (CSV, JSON, BVH, reports).
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <string_view>
 
 namespace av {
 
-// The file's bytes; throws av::Error "<path>: no such file" and the like.
-std::string read_text_file(const std::string& path);
+// The most a side file (time map, markers, groups, jobs) or a motion file may hold: a device
+// or a runaway pipe given as one is refused instead of read until memory runs out.
+constexpr std::size_t kSideFileMaxBytes = std::size_t{64} << 20;
+constexpr std::size_t kMotionFileMaxBytes = std::size_t{2} << 30;
+
+// The file's bytes; throws av::Error "<path>: no such file" and the like, and for a device, a
+// socket, or more than `max_bytes`. A pipe is read once, to its end.
+std::string read_text_file(const std::string& path, std::size_t max_bytes = kSideFileMaxBytes);
 
 // Writes `text` to `path` atomically (temporary file beside it, renamed); throws av::Error.
 void write_text_file(const std::string& path, const std::string& text);

@@ -4,6 +4,7 @@
 #include <cctype>
 
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/media_plugin.hpp"
 
 namespace av {
@@ -28,6 +29,7 @@ bool media_container_extension(const std::string& ext) {
 }
 
 AudioInput from_ffmpeg(const std::string& path, int stream) {
+    note_input(path);
     DecodedAudio d = media_plugin().decode_audio(path, stream);
     AudioInput in;
     in.track = std::move(d.track);

@@ -7,6 +7,7 @@
 #include <sys/stat.h>
 
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 
 namespace av {
 
@@ -24,6 +25,7 @@ bool is_integer_pcm(int sample_type) {
 }
 
 void check_readable_file(const std::string& path) {
+    note_input(path);
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) {
         const int err = errno;

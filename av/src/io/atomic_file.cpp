@@ -1,13 +1,16 @@
 #include "av/atomic_file.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cerrno>
 #include <climits>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
+#include <mutex>
+#include <set>
 #include <string>
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -15,6 +18,8 @@
 #include <unistd.h>
 
 #include "av/error.hpp"
+#include "av/file_set.hpp"
+#include "temp_registry.hpp"
 
 namespace av {
 namespace {
@@ -33,71 +38,65 @@ void split_path(const std::string& path, std::string& folder, std::string& name)
     }
 }
 
-// The registry of live temporary files that the SIGINT/SIGTERM handler removes. A signal
-// handler can only touch lock-free atomics and fixed storage, so this is the one piece of
-// process-wide mutable state in av: a fixed table of path buffers, each guarded by a state
-// word (free -> claimed while being written -> live). Signals are blocked around every change,
-// so the handler never sees a half-written entry of its own thread.
-constexpr int kSlotFree = 0, kSlotClaimed = 1, kSlotLive = 2;
-constexpr std::size_t kSlots = 64;
+// Temporaries are named ".tfw<pid>-XXXXXX" plus the target's extension (a muxer may choose its
+// container by it): short, so that any name the folder takes can be a target, and naming the
+// process, so that the temporaries of one that was killed (SIGKILL) can be told apart.
+constexpr const char* kTempPrefix = ".tfw";
+constexpr std::size_t kMaxKeptExtension = 12;
 
-struct Slot {
-    std::atomic<int> state{kSlotFree};
-    // Initialised (to zeros) so that g_slots is constant-initialised: left out, the table got a
-    // start-up constructor that wrote every slot's state, faulting in its 64 pages (260 KB) in
-    // every run, even `tfwarp --help`.
-    char path[PATH_MAX] = {};
-};
-static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs lock-free atomics");
-
-Slot g_slots[kSlots];
-
-// Blocks SIGINT and SIGTERM for its lifetime, so a registry change and the file-system call it
-// describes happen together as far as the handler is concerned.
-class SignalBlock {
-public:
-    SignalBlock() {
-        sigset_t set;
-        sigemptyset(&set);
-        sigaddset(&set, SIGINT);
-        sigaddset(&set, SIGTERM);
-        pthread_sigmask(SIG_BLOCK, &set, &old_);
-    }
-    ~SignalBlock() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
-    SignalBlock(const SignalBlock&) = delete;
-    SignalBlock& operator=(const SignalBlock&) = delete;
-
-private:
-    sigset_t old_;
-};
-
-// Returns the slot index, or -1 when the table is full (the file is then still removed by the
-// destructor, only not on a signal).
-int register_temp(const std::string& path) {
-    if (path.size() >= PATH_MAX) return -1;
-    for (std::size_t i = 0; i < kSlots; ++i) {
-        int expected = kSlotFree;
-        if (g_slots[i].state.compare_exchange_strong(expected, kSlotClaimed)) {
-            std::memcpy(g_slots[i].path, path.c_str(), path.size() + 1);
-            g_slots[i].state.store(kSlotLive);
-            return static_cast<int>(i);
-        }
-    }
-    return -1;
+std::string temp_pattern(const std::string& folder, const std::string& name, int& suffix_length) {
+    const auto dot = name.find_last_of('.');
+    std::string ext = dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
+    if (ext.size() > kMaxKeptExtension) ext.clear();
+    suffix_length = static_cast<int>(ext.size());
+    return folder + "/" + kTempPrefix + std::to_string(getpid()) + "-XXXXXX" + ext;
 }
 
-void unregister_temp(const std::string& path) {
-    for (std::size_t i = 0; i < kSlots; ++i) {
-        if (g_slots[i].state.load() == kSlotLive && path == g_slots[i].path) {
-            g_slots[i].state.store(kSlotFree);
-            return;
-        }
+// The pid a temporary's name gives, or 0 when it is not one of ours.
+pid_t temp_owner(const char* name) {
+    const std::size_t prefix = std::strlen(kTempPrefix);
+    if (std::strncmp(name, kTempPrefix, prefix) != 0) return 0;
+    char* end = nullptr;
+    const long pid = std::strtol(name + prefix, &end, 10);
+    return end != name + prefix && *end == '-' && pid > 0 && pid <= INT_MAX ? static_cast<pid_t>(pid) : 0;
+}
+
+// Removes, once per folder and process, the temporaries of processes that no longer exist
+// (killed by a signal no handler sees). Only the user's own files; a live process keeps its.
+void remove_stale_temps(const std::string& folder) {
+    static std::mutex mutex;
+    static std::set<std::string> swept;
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!swept.insert(folder).second) return;
+    }
+    std::unique_ptr<DIR, int (*)(DIR*)> dir(opendir(folder.c_str()), &closedir);
+    if (!dir) return;
+    const int dir_fd = dirfd(dir.get());
+    while (const dirent* e = readdir(dir.get())) {
+        const pid_t owner = temp_owner(e->d_name);
+        if (owner == 0 || owner == getpid()) continue;
+        if (kill(owner, 0) == 0 || errno != ESRCH) continue;
+        struct stat st {};
+        if (fstatat(dir_fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode) ||
+            st.st_uid != geteuid())
+            continue;
+        (void)unlinkat(dir_fd, e->d_name, 0);
     }
 }
 
 extern "C" void remove_temps_and_exit(int sig) {
-    for (std::size_t i = 0; i < kSlots; ++i)
-        if (g_slots[i].state.load() == kSlotLive) unlink(g_slots[i].path);
+    detail::remove_live_temps();
+    if (sig == SIGBUS) {
+        // A mapped input cut short by another process while it was read.
+        static const char kMessage[] = "tfwarp: error: an input file was truncated while it was being read\n";
+        (void)!write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+        _exit(2);
+    }
+    if (sig == SIGABRT) {
+        signal(SIGABRT, SIG_DFL);
+        raise(SIGABRT);
+    }
     _exit(128 + sig);  // 130 for SIGINT, 143 for SIGTERM, as a shell reports them
 }
 
@@ -136,11 +135,14 @@ void check_output_path(const std::string& input, const std::string& output) {
         throw Error(output + ": output folder " + folder + " is not writable");
 }
 
-AtomicFile::AtomicFile(const std::string& target) : target_(target) {
+AtomicFile::AtomicFile(const std::string& target) : target_(target), set_(FileSet::current()) {
     std::string folder, name;
     split_path(target, folder, name);
     if (name.empty()) throw Error(target + ": is a directory");
-    std::string pattern = folder + "/." + name + ".tmp-XXXXXX";
+    if (set_) set_->claim_output(target);
+    remove_stale_temps(folder);
+    int suffix_length = 0;
+    std::string pattern = temp_pattern(folder, name, suffix_length);
 
     // The output gets the target's permissions when it replaces a file, otherwise the usual
     // 0666 & ~umask (mkstemp creates 0600).
@@ -154,13 +156,13 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
         mode = 0666 & ~mask;
     }
 
-    SignalBlock block;
-    const int fd = mkstemp(&pattern[0]);
+    detail::SignalBlock block;
+    const int fd = mkstemps(&pattern[0], suffix_length);
     if (fd < 0) {
         const int err = errno;
         throw Error(target + ": cannot create a temporary file in " + folder + ": " + errno_text(err));
     }
-    register_temp(pattern);
+    detail::register_temp(pattern);
     temp_ = pattern;
     fchmod(fd, mode);
     close(fd);
@@ -168,9 +170,9 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target) {
 
 AtomicFile::~AtomicFile() {
     if (committed_) return;
-    SignalBlock block;
+    detail::SignalBlock block;
     unlink(temp_.c_str());
-    unregister_temp(temp_);
+    detail::unregister_temp(temp_);
 }
 
 void AtomicFile::reserve(unsigned long long bytes) {
@@ -211,26 +213,41 @@ void AtomicFile::commit() {
             }
         }
     }
-    SignalBlock block;
+    if (set_) {
+        // Renamed with the command's other outputs, once all of them are complete.
+        set_->stage(temp_, target_);
+        committed_ = true;
+        return;
+    }
+    detail::SignalBlock block;
     if (rename(temp_.c_str(), target_.c_str()) != 0) {
         const int err = errno;
         throw Error(target_ + ": cannot replace with the finished file: " + errno_text(err));
     }
     // Unregistered only after the rename: a signal in between then finds no file to remove
     // instead of leaving one behind.
-    unregister_temp(temp_);
+    detail::unregister_temp(temp_);
     committed_ = true;
 }
 
 void install_interrupt_cleanup() {
+    int count = 0;
+    const int* signals = detail::terminating_signals(count);
     struct sigaction action {};
     action.sa_handler = remove_temps_and_exit;
     sigemptyset(&action.sa_mask);
-    sigaddset(&action.sa_mask, SIGINT);
-    sigaddset(&action.sa_mask, SIGTERM);
+    for (int i = 0; i < count; ++i) sigaddset(&action.sa_mask, signals[i]);
     action.sa_flags = 0;
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
+    for (int i = 0; i < count; ++i) {
+        // A signal ignored by whoever started the process (nohup: SIGHUP) stays ignored.
+        struct sigaction old {};
+        if (sigaction(signals[i], nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+        sigaction(signals[i], &action, nullptr);
+    }
+    for (int s = SIGRTMIN; s <= SIGRTMAX; ++s) {
+        struct sigaction old {};
+        if (sigaction(s, nullptr, &old) == 0 && old.sa_handler == SIG_DFL) sigaction(s, &action, nullptr);
+    }
     // Past a file-size limit (ulimit -f) the kernel sends SIGXFSZ, whose default action kills
     // the process on the spot and leaves the temporary behind. Ignored, the write fails with
     // EFBIG instead, and the ordinary error path removes the temporary and reports it.

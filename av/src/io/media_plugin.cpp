@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "av/error.hpp"
+#include "temp_registry.hpp"
 
 namespace av {
 namespace {
@@ -55,6 +56,11 @@ struct LoadedPlugin {
                 throw Error(
                     path + ": cannot load the media plugin (FFmpeg/cairo): " + (why ? why : "dlopen failed"));
             }
+            // The plugin's copy of av keeps its temporaries in this process's registry (the
+            // signal handlers see them) and its outputs in the running command's FileSet.
+            using Share = void (*)(void*);
+            if (const auto share = reinterpret_cast<Share>(dlsym(handle.get(), "tfwarp_share_process_files")))
+                share(detail::process_files_of_host());
             using Entry = const MediaPlugin* (*)();
             const auto entry = reinterpret_cast<Entry>(dlsym(handle.get(), kMediaPluginEntry));
             if (!entry) throw Error(path + ": not a tfwarp media plugin (no " + kMediaPluginEntry + ")");

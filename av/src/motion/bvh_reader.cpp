@@ -4,6 +4,7 @@
 #include "av/bvh.hpp"
 
 #include "av/error.hpp"
+#include "av/frame_time_limits.hpp"
 #include "av/text_file.hpp"
 #include "motion/frame_time_snap.hpp"
 #include "text/number_text.hpp"
@@ -305,6 +306,8 @@ private:
             fail(time_line,
                  "expected the frame time in seconds, found " + quote(t) + " (" + text::describe(st) + ")");
         if (!(ft > 0)) fail(time_line, "frame time must be positive, found " + quote(t));
+        if (!frame_seconds_in_range(ft))
+            fail(time_line, "frame time " + quote(t) + " is outside " + frame_seconds_range_text());
         b.frame_time = snap_frame_time(ft, t);
         if (!text::trim(rest_of_line()).empty()) fail(time_line, "unexpected text after the frame time");
         if (text::consume_line_end(s_, pos_)) ++line_;
@@ -563,7 +566,7 @@ Bvh parse_bvh_columns(std::vector<std::vector<float>>& columns, std::vector<int>
 }
 
 Bvh read_bvh(const std::string& path, std::vector<std::string>* warnings) {
-    const std::string data = read_text_file(path);
+    const std::string data = read_text_file(path, kMotionFileMaxBytes);
     return parse_bvh(data, path, warnings);
 }
 

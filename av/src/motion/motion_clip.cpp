@@ -134,7 +134,7 @@ MotionClip read_motion(const std::string& path, double csv_rate, std::vector<std
     if (ext == "csv") {
         MotionClip m;
         m.format = MotionFormat::Csv;
-        CurveTable t = parse_motion_csv(read_text_file(path), path, csv_rate, warnings);
+        CurveTable t = parse_motion_csv(read_text_file(path, kMotionFileMaxBytes), path, csv_rate, warnings);
         m.raw = warp::make_track(t.columns.size(), t.frames(), t.rate);
         for (std::size_t c = 0; c < t.columns.size(); ++c)
             for (std::size_t i = 0; i < t.frames(); ++i)
@@ -173,6 +173,12 @@ std::string format_motion(const MotionClip& like, const warp::Track& raw) {
         for (std::size_t i = 0; i < frames; ++i)
             t.columns[c][i] = text::shortest_decimal_value(raw.channels[c][i]);
     return format_motion_csv(t);
+}
+
+void check_motion_output_extension(const std::string& path, MotionFormat format) {
+    const char* want = format == MotionFormat::Bvh ? "bvh" : "csv";
+    if (lowercase_extension(path) != want)
+        throw Error(path + ": the motion is written in the input's format: name the output ." + want);
 }
 
 void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw) {
@@ -263,6 +269,7 @@ void write_rows_on_threads(const RowWriter& w, unsigned threads) {
 }  // namespace
 
 void write_motion(const std::string& path, const MotionClip& like, const warp::Track& raw, unsigned threads) {
+    check_motion_output_extension(path, like.format);
     if (like.format != MotionFormat::Bvh) {
         write_text_file(path, format_motion(like, raw));
         return;

@@ -1,5 +1,6 @@
 // CSV parameter-track reader: one record per line, so every problem has a line number.
 #include "av/error.hpp"
+#include "av/frame_time_limits.hpp"
 #include "av/motion_csv.hpp"
 #include "av/text_file.hpp"
 #include "text/text_scan.hpp"
@@ -22,6 +23,9 @@ public:
     CurveTable parse(double caller_rate) {
         if (caller_rate != 0 && !(caller_rate > 0 && std::isfinite(caller_rate)))
             throw Error(name_ + ": rate must be a positive number of frames per second");
+        if (caller_rate != 0 && !frame_seconds_in_range(1.0 / caller_rate))
+            throw Error(name_ + ": a frame rate of " + std::to_string(caller_rate) +
+                        " puts the frame time outside " + frame_seconds_range_text());
         std::vector<std::string> header;
         std::size_t header_line = 0;
         while (next_record()) {
@@ -188,6 +192,9 @@ private:
         const double step = (time_at(rows - 1) - time_at(0)) / static_cast<double>(rows - 1);
         t.rate = 1.0 / step;
         if (!std::isfinite(t.rate)) fail(row_lines_[1], "time steps too small to give a frame rate");
+        if (!frame_seconds_in_range(step))
+            fail(row_lines_[1],
+                 "time step " + std::to_string(step) + " s is outside " + frame_seconds_range_text());
         if (caller_rate > 0 && std::fabs(caller_rate - t.rate) > 0.01 * t.rate && warnings_)
             warnings_->push_back(name_ + ":" + std::to_string(header_line) + ": the time column gives " +
                                  std::to_string(t.rate) + " frames per second, not the " +
@@ -216,7 +223,7 @@ CurveTable parse_motion_csv(std::string_view text, const std::string& name_for_e
 }
 
 CurveTable read_motion_csv(const std::string& path, double rate, std::vector<std::string>* warnings) {
-    return parse_motion_csv(read_text_file(path), path, rate, warnings);
+    return parse_motion_csv(read_text_file(path, kMotionFileMaxBytes), path, rate, warnings);
 }
 
 }  // namespace av

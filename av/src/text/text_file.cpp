@@ -1,14 +1,18 @@
 #include "av/text_file.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 
 namespace av {
 namespace {
@@ -18,31 +22,55 @@ struct FileCloser {
 };
 using FileHandle = std::unique_ptr<std::FILE, FileCloser>;
 
+struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+};
+
 }  // namespace
 
-std::string read_text_file(const std::string& path) {
+std::string read_text_file(const std::string& path, std::size_t max_bytes) {
+    note_input(path);
     struct stat st {};
     if (stat(path.c_str(), &st) != 0) {
         const int err = errno;
         throw Error(path + ": " + (err == ENOENT ? std::string("no such file") : std::strerror(err)));
     }
     if (S_ISDIR(st.st_mode)) throw Error(path + ": is a directory");
-    FileHandle file(std::fopen(path.c_str(), "rb"));
-    if (!file) {
+    // A device (/dev/zero, a terminal) or socket has no end to read to.
+    if (!S_ISREG(st.st_mode) && !S_ISFIFO(st.st_mode))
+        throw Error(path + ": not a regular file (a device or a socket)");
+    const std::string too_large =
+        path + ": larger than " + std::to_string(max_bytes >> 20) + " MiB, more than this input may be";
+    if (S_ISREG(st.st_mode) && static_cast<unsigned long long>(st.st_size) > max_bytes)
+        throw Error(too_large);
+    // Non-blocking open: a named pipe whose writer has gone reads as empty instead of waiting
+    // for a writer that never comes. The reads themselves block as usual.
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+    if (fd < 0) {
         const int err = errno;
         throw Error(path + ": cannot open: " + std::strerror(err));
     }
+    const FdCloser closer{fd};
+    ::fcntl(fd, F_SETFL, ::fcntl(fd, F_GETFL) & ~O_NONBLOCK);
     std::string text;
     // A regular file is read in one piece into a string of its size (no regrowth and copies
     // of a 150 MB motion file); pipes and files that change size keep reading in blocks.
-    if (S_ISREG(st.st_mode) && st.st_size > 0) {
-        text.resize(static_cast<std::size_t>(st.st_size));
-        text.resize(std::fread(&text[0], 1, text.size(), file.get()));
+    std::size_t have = 0;
+    if (S_ISREG(st.st_mode) && st.st_size > 0) text.resize(static_cast<std::size_t>(st.st_size));
+    for (;;) {
+        if (have == text.size()) {
+            if (have >= max_bytes + 1) throw Error(too_large);
+            text.resize(std::min(max_bytes + 1, std::max<std::size_t>(have * 2, 65536)));
+        }
+        const ssize_t got = ::read(fd, &text[have], text.size() - have);
+        if (got < 0 && errno == EINTR) continue;
+        if (got < 0) throw Error(path + ": read error: " + std::strerror(errno));
+        if (got == 0) break;
+        have += static_cast<std::size_t>(got);
     }
-    char buf[65536];
-    std::size_t got;
-    while ((got = std::fread(buf, 1, sizeof buf, file.get())) > 0) text.append(buf, got);
-    if (std::ferror(file.get())) throw Error(path + ": read error");
+    if (have > max_bytes) throw Error(too_large);
+    text.resize(have);
     return text;
 }
 

@@ -541,7 +541,10 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
         s.limit[k] = reference.low[k] + params.low * (reference.high[k] - reference.low[k]);
     s.ground_step = ground_step_of(paths, s.limit, n, up, root);
     if (cyclic && travel_joint >= 0) s.wrap = loop_wrap(paths, up);
-    s.ease = static_cast<std::size_t>(std::max(2.0, std::round(params.ease_seconds * raw.rate)));
+    // Never wider than twice the clip: past that a ramp reaches nothing more, and a rate read
+    // from a damaged file must not size a kernel by itself.
+    s.ease = static_cast<std::size_t>(
+        std::min(2.0 * static_cast<double>(n), std::max(2.0, std::round(params.ease_seconds * raw.rate))));
     s.cyclic = cyclic;
     s.up = up;
     LegTargets at;

@@ -1,0 +1,234 @@
+// Hostile input through the real binary: outputs that name an input or each other by another
+// spelling, inputs that never end (/dev/zero, a pipe without a writer, a huge side file),
+// frame times that would size the work by billions of frames, motion written under an audio
+// name, jobs that share standard output, and a run whose last output fails. Each case must
+// exit with a one-line error and leave the folder as it was. Every input is made here; the
+// memory cases run under `ulimit -v` so that a regression fails instead of exhausting memory.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <sndfile.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "cli_run.hpp"
+#include "sndfile_fixture.hpp"
+#include "temp_dir.hpp"
+
+using tfwarp_test::Run;
+using tfwarp_test::slurp;
+using tfwarp_test::TempDir;
+
+namespace {
+
+// A gigabyte of address space: far more than any case here needs once fixed, far less than
+// reading /dev/zero or a nanosecond frame time asked for before.
+const std::string kMemoryLimit = "ulimit -v 1000000;";
+
+void spit(const std::string& path, const std::string& bytes) {
+    std::ofstream(path, std::ios::binary) << bytes;
+}
+
+// A two-joint walk with a 1 s cycle, `frames` frames of `frame_time` seconds.
+std::string walk_bvh(int frames, const std::string& frame_time = "0.0333333") {
+    std::string s =
+        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n"
+        "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+        "\tJOINT Leg\n\t{\n\t\tOFFSET 0 -1 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+        "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -1 0\n\t\t}\n\t}\n}\nMOTION\n";
+    s += "Frames: " + std::to_string(frames) + "\nFrame Time: " + frame_time + "\n";
+    char row[512];
+    for (int f = 0; f < frames; ++f) {
+        const double p = 2 * 3.14159265358979323846 * f / 30.0;
+        std::snprintf(row, sizeof row, "%.5f %.5f 0 %.5f %.5f 0 %.5f %.5f %.5f\n", f / 3.0,
+                      90 + 2 * std::sin(2 * p), 5 * std::sin(p), 3 * std::cos(p), 30 * std::sin(p),
+                      10 * std::cos(p), 2 * std::sin(2 * p));
+        s += row;
+    }
+    return s;
+}
+
+// A parameter track: a time column at `step` seconds and `columns` sine curves.
+std::string curves_csv(int rows, int columns, double step) {
+    std::string s = "time";
+    for (int c = 0; c < columns; ++c) s += ",c" + std::to_string(c);
+    s += "\n";
+    char cell[64];
+    for (int r = 0; r < rows; ++r) {
+        std::snprintf(cell, sizeof cell, "%.9g", r * step);
+        s += cell;
+        for (int c = 0; c < columns; ++c) {
+            std::snprintf(cell, sizeof cell, ",%.6f", std::sin(0.1 * r + c));
+            s += cell;
+        }
+        s += "\n";
+    }
+    return s;
+}
+
+std::map<std::string, std::string> snapshot(const TempDir& dir) {
+    std::map<std::string, std::string> files;
+    for (const auto& name : dir.entries()) {
+        struct stat st {};
+        const std::string path = dir.file(name);
+        files[name] = lstat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode) ? slurp(path) : "<other>";
+    }
+    return files;
+}
+
+// The folder the cases run in (as the current folder, so that names can be spelled freely).
+struct Folder {
+    TempDir dir;
+    Folder() {
+        tfwarp_test::write_raw(dir.file("in.wav"), SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1,
+                               tfwarp_test::harmonic_pcm16(16000, 1, 16000, 150.0));
+        tfwarp_test::write_raw(dir.file("ref.wav"), SF_FORMAT_WAV | SF_FORMAT_PCM_16, 16000, 1,
+                               tfwarp_test::harmonic_pcm16(20000, 1, 16000, 150.0));
+        spit(dir.file("walk.bvh"), walk_bvh(120));
+        spit(dir.file("m.csv"), curves_csv(30, 2, 1.0 / 30));
+        spit(dir.file("map.csv"), "0,0\n1,1.5\n");
+        spit(dir.file("groups.bvh"), "{\"all\": [\"Hips\", \"Leg\"]}\n");
+        spit(dir.file("o.wav"), "the previous output, which must survive\n");
+        REQUIRE(mkdir(dir.file("sub").c_str(), 0755) == 0);
+        REQUIRE(symlink("in.wav", dir.file("link.json").c_str()) == 0);
+    }
+};
+
+// tfwarp run in `dir` as its current folder.
+Run tfwarp_in(const TempDir& dir, const std::vector<std::string>& args, const std::string& prefix = "") {
+    return tfwarp_test::run_tfwarp(args, "cd " + tfwarp_test::quote(dir.path()) + " && " + prefix);
+}
+
+void check_refused(const TempDir& dir, const std::vector<std::string>& args, const std::string& why,
+                   const std::string& prefix = "") {
+    std::string shown = "tfwarp";
+    for (const auto& a : args) shown += " " + a;
+    INFO(prefix + shown);
+    const auto before = snapshot(dir);
+    const Run r = tfwarp_in(dir, args, prefix);
+    INFO("stderr: " << r.err);
+    CHECK(r.status == 2);
+    CHECK(r.err.rfind("tfwarp: error: ", 0) == 0);
+    CHECK(r.err.find(why) != std::string::npos);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK(snapshot(dir) == before);
+}
+
+}  // namespace
+
+TEST_CASE("an output that is an input or another output, by any name, is refused", "[hostile]") {
+    const Folder f;
+    const std::vector<std::vector<std::string>> cases = {
+        {"stretch", "walk.bvh", "o.bvh", "--factor", "1.5", "--report", "walk.bvh"},
+        {"stretch", "walk.bvh", "o.bvh", "--factor", "1.5", "--report", "./o.bvh"},
+        {"stretch", "in.wav", "o.wav", "--factor", "1.5", "--report", "./o.wav"},
+        {"stretch", "in.wav", "sub/../n.wav", "--factor", "1.5", "--report", "n.wav"},
+        {"stretch", "in.wav", "n.wav", "--timemap", "map.csv", "--report", "map.csv"},
+        {"stretch", "in.wav", "n.wav", "--factor", "1.5", "--report", "link.json"},
+        {"sync", "in.wav", "ref.wav", "--to", "ref.wav"},
+        {"sync", "in.wav", "n.wav", "--to", "ref.wav", "--report", "./ref.wav"},
+        {"align", "ref.wav", "in.wav", "n.wav", "--retime-motion", "m.csv", "ref.wav"},
+        {"align", "ref.wav", "in.wav", "n.wav", "--map-out", "ref.wav"},
+        {"align", "ref.wav", "in.wav", "n.wav", "--report", "sub/../n.wav"},
+        {"loop", "walk.bvh", "groups.bvh", "--groups", "groups.bvh"},
+    };
+    for (const auto& args : cases) check_refused(f.dir, args, "is the same file as the");
+}
+
+TEST_CASE("a batch job may not write its jobs file, another job's output, or share stdout", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    spit(dir.file("self.csv"), "stretch,in.wav,self.csv,--factor 2\n");
+    const std::string jobs = slurp(dir.file("self.csv"));
+    Run r = tfwarp_in(dir, {"batch", "self.csv"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find("self.csv: is the same file as the input") != std::string::npos);
+    CHECK(slurp(dir.file("self.csv")) == jobs);
+
+    // One of the two writers of x.wav fails; the file is the other's whole output.
+    spit(dir.file("twice.csv"), "stretch,in.wav,x.wav,--factor 2\nstretch,in.wav,./x.wav,--factor 1.5\n");
+    r = tfwarp_in(dir, {"batch", "twice.csv"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find("is the same file as the output") != std::string::npos);
+    const tfwarp_test::RawAudio x = tfwarp_test::read_raw(dir.file("x.wav"));
+    CHECK((x.frames() == 32000 || x.frames() == 24000));
+
+    // Refused when the file is read, before any job runs.
+    spit(dir.file("stdout.csv"), "stretch,in.wav,-,--factor 2\nstretch,in.wav,-,--factor 1.5\n");
+    check_refused(dir, {"batch", "stdout.csv"}, "standard output (-) is already used by the job of line 1");
+}
+
+TEST_CASE("when a later output fails, the earlier ones are not committed either", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    // The warped dub (32 kB) fits under the 100 kB file-size limit; the retimed track
+    // (240 columns over 1 s at 60 fps, about 130 kB) does not, and it is written last.
+    spit(dir.file("big.csv"), curves_csv(60, 240, 1.0 / 60));
+    check_refused(dir, {"align", "in.wav", "in.wav", "o.wav", "--retime-motion", "big.csv", "big_out.csv"},
+                  "ile too large", "ulimit -f 100;");
+}
+
+TEST_CASE("inputs without an end are refused instead of read until memory runs out", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    REQUIRE(symlink("/dev/zero", dir.file("zero.bvh").c_str()) == 0);
+    REQUIRE(symlink("/dev/zero", dir.file("zero.csv").c_str()) == 0);
+    const std::string device = "not a regular file";
+    check_refused(dir, {"info", "zero.bvh"}, device, kMemoryLimit);
+    check_refused(dir, {"stretch", "zero.bvh", "n.bvh", "--factor", "2"}, device, kMemoryLimit);
+    check_refused(dir, {"stretch", "zero.csv", "n.csv", "--factor", "2"}, device, kMemoryLimit);
+    check_refused(dir, {"stretch", "in.wav", "n.wav", "--timemap", "/dev/zero"}, device, kMemoryLimit);
+    check_refused(dir, {"stretch", "walk.bvh", "n.bvh", "--factor", "2", "--groups", "/dev/zero"}, device,
+                  kMemoryLimit);
+    check_refused(dir, {"sync", "in.wav", "n.wav", "--to", "ref.wav", "--markers", "/dev/zero"}, device,
+                  kMemoryLimit);
+    check_refused(dir, {"batch", "/dev/zero"}, device, kMemoryLimit);
+
+    // A side file far larger than any time map: refused by its size, not read.
+    {
+        std::ofstream(dir.file("huge.csv")) << "0,0\n";
+        REQUIRE(truncate(dir.file("huge.csv").c_str(), off_t{65} << 20) == 0);
+    }
+    check_refused(dir, {"stretch", "in.wav", "n.wav", "--timemap", "huge.csv"}, "larger than 64 MiB",
+                  kMemoryLimit);
+
+    // A named pipe nobody writes to: an error, not a wait for ever (timeout ends a hang).
+    REQUIRE(mkfifo(dir.file("pipe.csv").c_str(), 0644) == 0);
+    check_refused(dir, {"stretch", "in.wav", "n.wav", "--timemap", "pipe.csv"}, "pipe.csv", "timeout 60");
+}
+
+TEST_CASE("frame times under 10 microseconds or over 10 seconds are refused", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    spit(dir.file("fast.bvh"), walk_bvh(120, "1e-9"));
+    spit(dir.file("slow.bvh"), walk_bvh(120, "20"));
+    spit(dir.file("fast.csv"), curves_csv(120, 2, 1e-9));
+    check_refused(dir, {"stretch", "fast.bvh", "n.bvh", "--factor", "2"}, "frame time", kMemoryLimit);
+    check_refused(dir, {"loop", "fast.bvh", "n.bvh"}, "frame time", kMemoryLimit);
+    check_refused(dir, {"stretch", "slow.bvh", "n.bvh", "--factor", "2"}, "frame time", kMemoryLimit);
+    check_refused(dir, {"stretch", "fast.csv", "n.csv", "--factor", "2"}, "time step", kMemoryLimit);
+    // The fastest allowed rate still runs, in bounded memory.
+    spit(dir.file("edge.bvh"), walk_bvh(120, "0.00001"));
+    const Run r = tfwarp_in(dir, {"stretch", "edge.bvh", "n.bvh", "--factor", "2"}, kMemoryLimit);
+    INFO(r.err);
+    CHECK(r.status == 0);
+}
+
+TEST_CASE("motion is written only under its own format's extension", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const std::string why = "the motion is written in the input's format";
+    check_refused(dir, {"stretch", "walk.bvh", "n.wav", "--factor", "1.2"}, why);
+    check_refused(dir, {"stretch", "walk.bvh", "n.csv", "--factor", "1.2"}, why);
+    check_refused(dir, {"stretch", "m.csv", "n.bvh", "--factor", "1.2"}, why);
+    check_refused(dir, {"loop", "walk.bvh", "n.csv"}, why);
+    check_refused(dir, {"sync", "walk.bvh", "o.wav", "--to", "in.wav"}, why);
+    check_refused(dir, {"align", "ref.wav", "in.wav", "n.wav", "--retime-motion", "walk.bvh", "n.csv"}, why);
+}

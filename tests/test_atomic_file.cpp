@@ -2,8 +2,10 @@
 
 #include <csignal>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -12,6 +14,7 @@
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/mapped_file.hpp"
 #include "temp_dir.hpp"
 
 using tfwarp_test::TempDir;
@@ -221,4 +224,93 @@ TEST_CASE("AtomicFile::reserve of an absurd size (a lying header) reserves nothi
         f.commit();
     }
     CHECK(read_file(target) == "ok");
+}
+
+TEST_CASE("every catchable signal that ends the process removes all live temporaries, however many",
+          "[atomic_file]") {
+    for (const int sig : {SIGHUP, SIGQUIT, SIGPIPE, SIGALRM, SIGUSR1, SIGXCPU, SIGTERM}) {
+        INFO("signal " << sig);
+        TempDir dir;
+        const pid_t pid = fork();
+        REQUIRE(pid >= 0);
+        if (pid == 0) {
+            av::install_interrupt_cleanup();
+            // More than any fixed table would hold (batch -j 70 has 70 live at once, and more).
+            std::vector<std::unique_ptr<av::AtomicFile>> files;
+            for (int i = 0; i < 200; ++i)
+                files.push_back(
+                    std::make_unique<av::AtomicFile>(dir.file("out" + std::to_string(i) + ".wav")));
+            raise(sig);
+            _exit(0);  // not reached: the handler exits
+        }
+        int status = 0;
+        REQUIRE(waitpid(pid, &status, 0) == pid);
+        REQUIRE(WIFEXITED(status));
+        CHECK(WEXITSTATUS(status) == 128 + sig);
+        CHECK(dir.entries().empty());
+    }
+}
+
+TEST_CASE("a new temporary removes those of processes that no longer exist, not of live ones",
+          "[atomic_file]") {
+    TempDir dir;
+    const pid_t dead = fork();
+    REQUIRE(dead >= 0);
+    if (dead == 0) _exit(0);
+    REQUIRE(waitpid(dead, nullptr, 0) == dead);
+    const std::string stale = ".tfw" + std::to_string(dead) + "-a1b2c3.wav";
+    const std::string live = ".tfw" + std::to_string(getppid()) + "-a1b2c3.wav";
+    write_file(dir.file(stale), "left by a killed run");
+    write_file(dir.file(live), "being written by a running one");
+    write_file(dir.file(".tfwnotapid-a1b2c3.wav"), "not ours");
+    {
+        av::AtomicFile f(dir.file("out.wav"));
+        write_file(f.temp_path(), "new");
+        f.commit();
+    }
+    CHECK_FALSE(exists(dir.file(stale)));
+    CHECK(exists(dir.file(live)));
+    CHECK(exists(dir.file(".tfwnotapid-a1b2c3.wav")));
+    CHECK(read_file(dir.file("out.wav")) == "new");
+}
+
+TEST_CASE("any name the folder takes can be a target: the temporary's name does not grow with it",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string name = std::string(251, 'n') + ".wav";  // 255, the usual NAME_MAX
+    {
+        av::AtomicFile f(dir.file(name));
+        CHECK(f.temp_path().size() < dir.path().size() + 40);
+        write_file(f.temp_path(), "long");
+        f.commit();
+    }
+    CHECK(read_file(dir.file(name)) == "long");
+}
+
+TEST_CASE("a mapped input truncated while it is read ends the run with one error line, exit 2",
+          "[atomic_file]") {
+    TempDir dir;
+    const std::string input = dir.file("big.bvh");
+    write_file(input, std::string(1 << 20, 'x'));
+    const std::string err = dir.file("err.txt");
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+        const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fd, 2);
+        av::install_interrupt_cleanup();
+        av::AtomicFile out(dir.file("out.bvh"));
+        const av::MappedTextFile mapped(input);
+        if (truncate(input.c_str(), 0) != 0) _exit(5);
+        volatile char c = mapped.text()[600000];  // past the new end: SIGBUS
+        (void)c;
+        _exit(0);
+    }
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+    CHECK(read_file(err) == "tfwarp: error: an input file was truncated while it was being read\n");
+    CHECK_FALSE(exists(dir.file("out.bvh")));
+    CHECK(dir.temp_leftovers().empty());
 }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -89,7 +90,7 @@ TEST_CASE("SIGINT or SIGTERM during the write removes the temporary and keeps th
     const std::string previous = "the previous output, which must survive\n";
     const std::vector<std::string> args = {"stretch", in, out, "--factor", "4", "--window", "1024"};
 
-    for (const int sig : {SIGINT, SIGTERM}) {
+    for (const int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) {
         INFO("signal " << sig);
         std::ofstream(out, std::ios::binary) << previous;
         // A loaded machine may finish before the poll sees the temporary: try a few times.
@@ -105,6 +106,40 @@ TEST_CASE("SIGINT or SIGTERM during the write removes the temporary and keeps th
         CHECK(o.exit_status == 128 + sig);  // 130 / 143, as a shell reports a signal
         CHECK(dir.temp_leftovers().empty());
         CHECK(slurp(out) == previous);
+    }
+}
+
+// A walk long enough that its video is still being encoded when the poll sees the temporary.
+std::string long_walk_bvh(int frames) {
+    std::string s =
+        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n"
+        "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+        "\tJOINT Leg\n\t{\n\t\tOFFSET 0 -10 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+        "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 -10 0\n\t\t}\n\t}\n}\nMOTION\n";
+    s += "Frames: " + std::to_string(frames) + "\nFrame Time: 0.0333333\n";
+    for (int f = 0; f < frames; ++f)
+        s += std::to_string(f * 0.3) + " 20 0 0 0 0 " + std::to_string(30 * ((f / 15) % 2 ? 1 : -1)) +
+             " 0 0\n";
+    return s;
+}
+
+TEST_CASE("a signal during preview removes the media plugin's temporary video too", "[interrupt]") {
+    TempDir dir;
+    std::ofstream(dir.file("walk.bvh"), std::ios::binary) << long_walk_bvh(3000);
+    const std::string out = dir.file("preview.mp4");
+    const std::vector<std::string> args = {"preview", out,      "--motion", dir.file("walk.bvh"),
+                                           "--size",  "320x240"};
+    for (const int sig : {SIGTERM, SIGHUP}) {
+        INFO("signal " << sig);
+        Outcome o;
+        for (int attempt = 0; attempt < 3 && !o.signalled_mid_write; ++attempt) {
+            o = interrupt_while_writing(dir, args, sig);
+            if (!o.signalled_mid_write) std::remove(out.c_str());
+        }
+        REQUIRE(o.signalled_mid_write);
+        CHECK(o.exit_status == 128 + sig);
+        CHECK(dir.temp_leftovers().empty());
+        CHECK_FALSE(std::ifstream(out).good());
     }
 }
 

@@ -52,6 +52,10 @@ struct Bvh {
     std::array<long, 3> position_channels(std::size_t joint) const;
     // Column of the joint's X, Y, Z rotation channel, -1 where it has none.
     std::array<long, 3> rotation_channels(std::size_t joint) const;
+    // The same two given the joint's first_channel, which a caller walking the joints in order
+    // keeps as a running sum: first_channel alone is linear in the joints before it.
+    std::array<long, 3> position_channels(std::size_t joint, std::size_t first) const;
+    std::array<long, 3> rotation_channels(std::size_t joint, std::size_t first) const;
     // Index of the joint named `name`, -1 if none.
     long find_joint(std::string_view name) const;
 };

@@ -525,9 +525,9 @@ namespace {
 
 // Per axis X, Y, Z: the column of the joint's channel of that axis for which `kind` holds, -1
 // where it has none.
-std::array<long, 3> axis_columns(const Bvh& b, std::size_t joint, bool (*kind)(BvhChannel)) {
+std::array<long, 3> axis_columns(const Bvh& b, std::size_t joint, std::size_t first,
+                                 bool (*kind)(BvhChannel)) {
     std::array<long, 3> out{-1, -1, -1};
-    const std::size_t first = b.first_channel(joint);
     const auto& ch = b.joints.at(joint).channels;
     for (std::size_t k = 0; k < ch.size(); ++k)
         if (kind(ch[k])) out[static_cast<std::size_t>(channel_axis(ch[k]))] = static_cast<long>(first + k);
@@ -537,11 +537,19 @@ std::array<long, 3> axis_columns(const Bvh& b, std::size_t joint, bool (*kind)(B
 }  // namespace
 
 std::array<long, 3> Bvh::position_channels(std::size_t joint) const {
-    return axis_columns(*this, joint, is_position);
+    return axis_columns(*this, joint, first_channel(joint), is_position);
 }
 
 std::array<long, 3> Bvh::rotation_channels(std::size_t joint) const {
-    return axis_columns(*this, joint, is_rotation);
+    return axis_columns(*this, joint, first_channel(joint), is_rotation);
+}
+
+std::array<long, 3> Bvh::position_channels(std::size_t joint, std::size_t first) const {
+    return axis_columns(*this, joint, first, is_position);
+}
+
+std::array<long, 3> Bvh::rotation_channels(std::size_t joint, std::size_t first) const {
+    return axis_columns(*this, joint, first, is_rotation);
 }
 
 long Bvh::find_joint(std::string_view name) const {

@@ -80,6 +80,7 @@ std::vector<const float*> column_pointers(const warp::Track& raw) {
 warp::SkeletonChannels skeleton_channels(const Bvh& bvh) {
     warp::SkeletonChannels s;
     s.column_count = bvh.channel_count;
+    std::size_t first = 0;  // the joint's first column
     for (std::size_t j = 0; j < bvh.joints.size(); ++j) {
         const BvhJoint& bj = bvh.joints[j];
         warp::JointChannels jc;
@@ -87,8 +88,9 @@ warp::SkeletonChannels skeleton_channels(const Bvh& bvh) {
         jc.parent = bj.parent;
         jc.offset = bj.offset;
         jc.rotation_order = bvh.rotation_order(j);
-        jc.rotation_columns = bvh.rotation_channels(j);
-        jc.position_columns = bvh.position_channels(j);
+        jc.rotation_columns = bvh.rotation_channels(j, first);
+        jc.position_columns = bvh.position_channels(j, first);
+        first += bj.channels.size();
         s.joints.push_back(std::move(jc));
     }
     return s;

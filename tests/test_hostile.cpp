@@ -221,6 +221,23 @@ TEST_CASE("frame times under 10 microseconds or over 10 seconds are refused", "[
     CHECK(r.status == 0);
 }
 
+TEST_CASE("options that would be ignored are refused: --groups for audio, an empty group, --fps 0.001",
+          "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    spit(dir.file("empty_group.json"), "{\"legs\": [], \"all\": [\"Hips\", \"Leg\"]}\n");
+    spit(dir.file("groups.json"), "{\"all\": [\"Hips\", \"Leg\"]}\n");
+    check_refused(dir, {"stretch", "in.wav", "n.wav", "--factor", "1.5", "--groups", "groups.json"},
+                  "joint groups are for motion");
+    check_refused(dir, {"stretch", "walk.bvh", "n.bvh", "--factor", "1.5", "--groups", "empty_group.json"},
+                  "group 'legs' names no joints");
+    check_refused(dir, {"preview", "n.mp4", "--motion", "walk.bvh", "--fps", "0.001"}, "--fps");
+    spit(dir.file("help.csv"), "stretch,in.wav,n.wav,--help\n");
+    const Run r = tfwarp_in(dir, {"batch", "help.csv"});
+    CHECK(r.status == 1);
+    CHECK(r.err.find("--help and --version are not jobs") != std::string::npos);
+}
+
 TEST_CASE("motion is written only under its own format's extension", "[hostile]") {
     const Folder f;
     const TempDir& dir = f.dir;

@@ -44,6 +44,9 @@ int run_command_line(const std::vector<std::string>& args, unsigned threads, av:
     try {
         app.parse(reversed);
     } catch (const CLI::ParseError& e) {
+        // --help and --version come out as "errors" whose text is meant for the programmer.
+        if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success))
+            throw std::runtime_error("--help and --version are not jobs: a job line runs a command");
         const std::string hint = parse_error_hint(app, args);
         throw std::runtime_error(hint.empty() ? e.what() : hint);
     }

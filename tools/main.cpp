@@ -8,8 +8,10 @@
 #include <cstdlib>
 #include <exception>
 #include <map>
+#include <new>
 #include <string>
 #include <vector>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 
@@ -77,6 +79,14 @@ int main(int argc, char** argv) {
             return status;
         }
         return print_error("no subcommand given");
+    } catch (const std::bad_alloc&) {
+        return print_error("out of memory: an allocation failed (is the address space limited, ulimit -v?)");
+    } catch (const std::system_error& e) {
+        // A thread that cannot be started says only "Resource temporarily unavailable".
+        if (e.code() == std::errc::resource_unavailable_try_again)
+            return print_error(std::string("cannot start a worker thread (") + e.what() +
+                               "): the limits on memory or processes are too low; try --threads 1");
+        return print_error(e.what());
     } catch (const std::exception& e) {
         return print_error(e.what());
     } catch (...) {

@@ -79,6 +79,8 @@ int run_preview(const PreviewRequest& request) {
     params.width = request.size.width;
     params.height = request.size.height;
     params.video_codec = request.codec;
+    if (request.fps != 0 && request.fps < 1)
+        throw av::Error("--fps " + std::to_string(request.fps) + ": in 1 .. 1000 (0: the default)");
     if (request.fps > 0) params.fps = av::media_plugin().rational_frame_rate(request.fps);
 
     std::optional<av::Bvh> motion, original;

@@ -106,6 +106,8 @@ void print_audio_details(const AudioStretchReport& s) {
 
 int run_stretch_audio(const StretchRequest& request) {
     check_stretch_options(request);
+    if (!request.groups.empty())
+        throw av::Error("--groups " + request.groups + ": joint groups are for motion");
     check_audio_paths(request);
     warp::Stopwatch clock;
     AudioFileInput input(request.input, request.stream);

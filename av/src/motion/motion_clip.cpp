@@ -317,6 +317,7 @@ std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_
                 throw Error(path + ": group '" + it.key() + "' holds something that is not a joint name");
             names.push_back(v.get<std::string>());
         }
+        if (names.empty()) throw Error(path + ": group '" + it.key() + "' names no joints");
         out.emplace_back(it.key(), std::move(names));
     }
     if (out.empty()) throw Error(path + ": no groups");

@@ -37,6 +37,19 @@ seed three_frames_x4 377 "$tmp/three.wav"
 head -c 600 "$tmp/voice16.wav" >"$tmp/cut.wav"
 seed truncated_x2 277 "$tmp/cut.wav"
 
+# --- fuzz_side_files: batch jobs, sync markers and joint groups.
+out=$corpus/fuzz_side_files
+rm -rf "$out"; mkdir -p "$out"
+printf 'command,input,output,options\nstretch,a.wav,b.wav,--factor 2\nloop,w.bvh,l.bvh,--cycles 4 --root inplace\ncycle,w.bvh,,--json\n' >"$out/jobs.csv"
+printf '# jobs\n"stretch","a b.wav","-","--report ""r.json"""\n\nsync,-,o.wav,--to ref.wav\n' >"$out/jobs_quoted.csv"
+printf 'stretch,a.wav,b.wav,"--factor 2\n' >"$out/jobs_open_quote.csv"
+printf 'in_s,ref_s\n0.5,0.6\n2;2.5\n# comment\n4\t5.1\n' >"$out/markers.csv"
+printf '1,1\n0.5,2\n' >"$out/markers_backwards.csv"
+printf '1e308,1e308\nnan,1\n' >"$out/markers_odd.csv"
+printf '{"groups": {"legs": ["LeftUpLeg", "RightUpLeg"], "arms": ["LeftArm"]}}\n' >"$out/groups.json"
+printf '{"legs": [], "all": ["Hips"]}' >"$out/groups_empty.json"
+printf '{"legs": ["Hips", 3]}' >"$out/groups_not_names.json"
+
 # --- fuzz_time_map: CSV and JSON time maps.
 out=$corpus/fuzz_time_map
 rm -rf "$out"; mkdir -p "$out"

@@ -3,6 +3,7 @@
 // Track channel per column of the file, beside what the writer needs to write it back with the
 // same layout (design §2: the engine sees only channels).
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -59,5 +60,8 @@ warp::SkeletonChannels skeleton_channels(const Bvh& bvh);
 // --groups FILE.json: {"groups": {"legs": ["LeftUpLeg", ...], "arms": [...]}} or the object
 // itself ({"legs": [...], ...}); order of groups as in the file. Throws av::Error naming the file.
 std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(const std::string& path);
+// The same on a file's text, errors naming `path`.
+std::vector<std::pair<std::string, std::vector<std::string>>> parse_joint_groups_json(
+    std::string_view text, const std::string& path);
 
 }  // namespace av

@@ -299,9 +299,14 @@ void write_motion(const std::string& path, const MotionClip& like, const warp::T
 
 std::vector<std::pair<std::string, std::vector<std::string>>> read_joint_groups_json(
     const std::string& path) {
+    return parse_joint_groups_json(read_text_file(path), path);
+}
+
+std::vector<std::pair<std::string, std::vector<std::string>>> parse_joint_groups_json(
+    std::string_view text, const std::string& path) {
     nlohmann::ordered_json j;
     try {
-        j = nlohmann::ordered_json::parse(read_text_file(path));
+        j = nlohmann::ordered_json::parse(text);
     } catch (const nlohmann::json::exception& e) {
         throw Error(path + ": not valid JSON (" + e.what() + ")");
     }

@@ -26,7 +26,10 @@ bool parse_pair(std::string_view line, std::vector<std::string_view>& fields, do
 }  // namespace
 
 std::vector<warp::Marker> read_markers_csv(const std::string& path) {
-    const std::string text = read_text_file(path);
+    return parse_markers_csv(read_text_file(path), path);
+}
+
+std::vector<warp::Marker> parse_markers_csv(std::string_view text, const std::string& path) {
     std::vector<warp::Marker> markers;
     std::vector<std::string_view> fields;
     text::CsvLines lines(text, text::Comments::anywhere);

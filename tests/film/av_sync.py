@@ -60,12 +60,20 @@ def measure(path, stream=0):
     return {"flashes": f, "beeps": b, "offsets_ms": offsets}
 
 
-def make(out, seconds=6, fps=25, phase=0.0, vfr=False, rotate=None, audio_streams=1, size="320x180"):
+def make(out, seconds=6, fps=25, phase=0.0, vfr=False, rotate=None, audio_streams=1, size="320x180",
+         background="black"):
     """Flash (3 frames) and beep (0.1 s) together every second. With `phase` the picture starts
     `phase` seconds after the audio (a non-zero start time: an MP4 edit list), still in sync;
     `vfr` drops every fifth frame but the flashes' (a variable frame rate); `rotate` tags the
-    picture's rotation; `audio_streams` copies of the audio."""
-    video = (f"color=c=black:s={size}:r={fps}:d={seconds}[bg];color=c=white:s={size}:r={fps}:d={seconds}[w];"
+    picture's rotation; `audio_streams` copies of the audio. `background` is "black" (flat) or
+    "testsrc2" (lavfi's moving test pattern, its luma scaled to 60 % so that only the white
+    flashes cross the detector's threshold): a textured, moving picture gives x264 the work a
+    real film would."""
+    if background == "testsrc2":
+        bg = f"testsrc2=s={size}:r={fps}:d={seconds},lutyuv=y=val*3/5[bg];"
+    else:
+        bg = f"color=c={background}:s={size}:r={fps}:d={seconds}[bg];"
+    video = (bg + f"color=c=white:s={size}:r={fps}:d={seconds}[w];"
              "[bg][w]overlay=enable='lt(mod(t\\,1)\\,%g)'" % (3.0 / fps))
     if vfr:
         video += ",select='not(eq(mod(n\\,5)\\,2))'"
@@ -95,7 +103,8 @@ def summary(m):
 
 def main(args):
     if args and args[0] == "--make":
-        opts = {"seconds": 6, "fps": 25, "phase": 0.0, "vfr": False, "rotate": None, "audio_streams": 1}
+        opts = {"seconds": 6, "fps": 25, "phase": 0.0, "vfr": False, "rotate": None, "audio_streams": 1,
+                "size": "320x180", "background": "black"}
         i = 2
         while i < len(args):
             key = args[i].lstrip("-").replace("-", "_")

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "av/media_plugin.hpp"
 #include "warp/audio_stretcher.hpp"
@@ -55,7 +56,22 @@ warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::siz
     warp::SectionParams sections;
     sections.threads = threads;
     const warp::OutputClock clock = warp::OutputClock::from_map(map, in.rate, in.frames(), frames);
-    warp::Track out = warp::stretch_audio(in, clock, {}, sections);
+    warp::AudioStretcher stretcher(in.channel_count(), in.rate, clock, {}, sections);
+    // Fed a second at a time and emptied as it goes, the stretcher holds a few sections, not a
+    // copy of the whole track and its whole warp; the output is reserved so it never regrows.
+    const auto block = static_cast<std::size_t>(std::max(1.0, in.rate));
+    warp::Track out;
+    out.rate = in.rate;
+    out.channels.resize(in.channel_count());
+    for (auto& ch : out.channels) ch.reserve(frames + block);
+    std::vector<const float*> planar(in.channel_count());
+    for (std::size_t at = 0; at < in.frames(); at += block) {
+        for (std::size_t c = 0; c < planar.size(); ++c) planar[c] = in.channels[c].data() + at;
+        stretcher.push(planar.data(), std::min(block, in.frames() - at));
+        stretcher.pull(out.channels);
+    }
+    stretcher.finish();
+    stretcher.pull(out.channels);
     for (auto& ch : out.channels) ch.resize(frames, 0.0f);
     return out;
 }

@@ -63,6 +63,12 @@ public:
         convert(const_cast<const uint8_t**>(f->extended_data), f->nb_samples);
     }
 
+    // Room for the frames the file states, so the track is not grown by doubling: each
+    // regrowth holds the old and the new buffer at once, well over twice the track's size.
+    void reserve(std::size_t frames) {
+        for (auto& ch : out_.channels) ch.reserve(frames);
+    }
+
     // Resampler delay, only non-zero when the input rate changed mid-stream.
     void drain() {
         if (swr_) convert(nullptr, 0);
@@ -224,6 +230,16 @@ void trim_to_stated(DecodedAudio& result, const AVFormatContext* fmt, const AVSt
     }
 }
 
+// The frames the stream states it has (0 when it states nothing believable), with a second
+// to spare for priming and the last codec frame's padding.
+std::size_t stated_frames(const AVFormatContext* fmt, const AVStream* st, int rate) {
+    constexpr double kMaxReservedSeconds = 6 * 3600.0;
+    double stated = stream_seconds(st);
+    if (stated <= 0.0) stated = container_seconds(fmt);
+    if (!durations_are_stated(fmt) || !(stated > 0.0) || stated > kMaxReservedSeconds) return 0;
+    return static_cast<std::size_t>(std::llround((stated + 1.0) * rate));
+}
+
 }  // namespace
 
 DecodedAudio decode_audio(const std::string& path, int stream_index) {
@@ -242,6 +258,7 @@ DecodedAudio decode_audio(const std::string& path, int stream_index) {
     result.start_time = ff::seconds(st->start_time, st->time_base, 0.0);
     const int rate = dec->sample_rate;
     Converter conv(path, dec->ch_layout, rate, result.track);
+    conv.reserve(stated_frames(fmt.get(), st, rate));
     const int64_t first_pts = decode_all(fmt.get(), dec.get(), conv, path, idx);
     trim_to_stated(result, fmt.get(), st, first_pts, rate, path);
     return result;

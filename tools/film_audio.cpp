@@ -58,20 +58,30 @@ warp::Track warp_track(const warp::Track& in, const warp::TimeMap& map, std::siz
     const warp::OutputClock clock = warp::OutputClock::from_map(map, in.rate, in.frames(), frames);
     warp::AudioStretcher stretcher(in.channel_count(), in.rate, clock, {}, sections);
     // Fed a second at a time and emptied as it goes, the stretcher holds a few sections, not a
-    // copy of the whole track and its whole warp; the output is reserved so it never regrows.
+    // copy of the whole track and its whole warp. Its sections are taken into `ready` and copied
+    // into the output, reserved for the exact length: pulled straight into an empty output, the
+    // first section would replace the reservation and the rest regrow it by doubling.
     const auto block = static_cast<std::size_t>(std::max(1.0, in.rate));
     warp::Track out;
     out.rate = in.rate;
     out.channels.resize(in.channel_count());
     for (auto& ch : out.channels) ch.reserve(frames + block);
+    std::vector<std::vector<float>> ready;
+    const auto take = [&] {
+        while (stretcher.pull_section(ready) > 0)
+            for (std::size_t c = 0; c < ready.size(); ++c) {
+                out.channels[c].insert(out.channels[c].end(), ready[c].begin(), ready[c].end());
+                ready[c].clear();
+            }
+    };
     std::vector<const float*> planar(in.channel_count());
     for (std::size_t at = 0; at < in.frames(); at += block) {
         for (std::size_t c = 0; c < planar.size(); ++c) planar[c] = in.channels[c].data() + at;
         stretcher.push(planar.data(), std::min(block, in.frames() - at));
-        stretcher.pull(out.channels);
+        take();
     }
     stretcher.finish();
-    stretcher.pull(out.channels);
+    take();
     for (auto& ch : out.channels) ch.resize(frames, 0.0f);
     return out;
 }

@@ -233,35 +233,47 @@ def body_text(a, fit, qual, dur, copy, checks, copy_qual, ref_packets, hd, loads
                              "A/V max ms"], rows))
     out.append("Ratio tfwarp/ffmpeg on the copy path: wall %.2f, peak RSS %.2f.\n"
                % (ct["wall"] / cf["wall"], ct["rss"] / cf["rss"]))
-    out.append(hd_text(hd, a))
+    out.append(hd_text(hd, a, tf["rss"]))
     return "\n".join(out)
 
 
-def hd_text(hd, a):
+def hd_text(hd, a, rss_small):
+    """The 1080p rows and the 10-minute estimate. Peak RSS is the larger of two phases: first
+    every audio track is decoded and warped whole (the decoded input and the warped output, both
+    float, held at once), then the picture is encoded with only the warped output held. At
+    640x360 the audio phase is the peak (its fixed part: the fit's RSS less the audio); at 1080p
+    the encoding phase is (its fixed part: each clip's RSS less its warped audio)."""
     if not hd:
         return ""
-    xs = [s for s, _, _ in hd]
-    ys = [r["rss"] for _, r, _ in hd]
-    c0, slope = line_fit(xs, ys)
-    w0, wslope = line_fit(xs, [r["wall"] for _, r, _ in hd])
+    second = 48000 * 2 * 4 / MIB / MIB  # one second of 48 kHz stereo float, MiB
+    audio_rate, video_rate = second * (1 + a.factor), second * a.factor
+    audio_fixed = rss_small - audio_rate * a.seconds
+    video_fixed = statistics.median(r["rss"] - video_rate * s for s, r, _ in hd)
+    minutes = 600
+    audio_peak, video_peak = audio_fixed + audio_rate * minutes, video_fixed + video_rate * minutes
+    w0, wslope = line_fit([s for s, _, _ in hd], [r["wall"] for _, r, _ in hd])
     rows = [["%d s" % s, "%.1f" % r["wall"], "%.1f" % r["cpu"], "%.0f" % r["rss"],
-             "%.1f / %.1f" % (q["median"], q["max"])] for s, r, q in hd]
-    est = c0 + slope * 600
-    # Every audio track is decoded and warped whole before the picture is encoded: 48 kHz stereo
-    # float in, and `factor` times as much out, per second of film.
-    audio_slope = 48000 * 2 * 4 * (1 + a.factor) / MIB / MIB
+             "%.0f" % (r["rss"] - video_rate * s), "%.1f / %.1f" % (q["median"], q["max"])]
+            for s, r, q in hd]
+    table = report.table(["clip", "wall s", "CPU s", "peak RSS MiB", "less the warped audio MiB",
+                          "A/V median / max ms"], rows)
     return ("### 1080p: what a 10-minute film needs\n\n`tfwarp stretch` x%g (veryfast, crf 23) of "
             "1920x1080 %d fps clips of the same pattern, one run each:\n\n%s\n"
-            "Estimate: peak RSS taken as a fixed part (decoder, scaler, x264's lookahead and "
-            "reference frames at 1080p) plus a part that grows with the duration (the audio tracks, "
-            "decoded and warped whole before the picture is encoded: 48 kHz stereo float in and "
-            "x%g out is %.2f MiB per second of film). The least-squares line through the points "
-            "above has %.0f MiB fixed and %.2f MiB/s; extrapolated to 600 s: **about %.0f MiB** "
-            "peak RSS for a 10-minute 1080p film (with the audio's own rate instead of the fitted "
-            "slope: %.0f MiB), and about %.0f s of wall time on this loaded machine.\n"
-            % (a.factor, FPS, report.table(["clip", "wall s", "CPU s", "peak RSS MiB",
-                                             "A/V median / max ms"], rows),
-               a.factor, audio_slope, c0, slope, est, c0 + audio_slope * 600, w0 + wslope * 600))
+            "How the estimate is made: tfwarp's peak RSS is the larger of two phases. First every "
+            "audio track is decoded and warped whole, the decoded input and the warped output held "
+            "at once (48 kHz stereo float: %.2f MiB per second of film at x%g); then the picture is "
+            "decoded and encoded frame by frame with only the warped output held (%.2f MiB per "
+            "second of film). At 640x360 the audio phase is the peak: %.0f MiB at %d s, %.0f MiB "
+            "without its audio. At 1080p the encoding phase is: the clips' RSS less their warped "
+            "audio stays flat (median %.0f MiB: decoder, x264's lookahead and reference frames). "
+            "A 10-minute 1080p film with stereo audio: audio phase %.0f + %.0f = %.0f MiB, encoding "
+            "phase %.0f + %.0f = %.0f MiB, so **about %.0f MiB** peak RSS (each more audio track "
+            "adds %.0f MiB). Wall time on this loaded machine, from a line through the clips: about "
+            "%.0f s.\n"
+            % (a.factor, FPS, table, audio_rate, a.factor, video_rate, rss_small, a.seconds,
+               audio_fixed, video_fixed, audio_fixed, audio_rate * minutes, audio_peak, video_fixed,
+               video_rate * minutes, video_peak, max(audio_peak, video_peak),
+               video_rate * minutes, w0 + wslope * minutes))
 
 
 def main():

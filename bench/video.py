@@ -180,6 +180,11 @@ def line_fit(xs, ys):
     return my - slope * mx, slope
 
 
+def paired_ratios(tf, ff):
+    """tfwarp's wall over ffmpeg's, round by round (the two runs of a round are adjacent)."""
+    return [t / f for t, f in zip(tf["walls"], ff["walls"])]
+
+
 def fmt_walls(w):
     return ", ".join("%.1f" % x for x in w)
 
@@ -210,10 +215,14 @@ def body_text(a, fit, qual, dur, copy, checks, copy_qual, ref_packets, hd, loads
                      "%d/%d" % (q["flashes"], q["beeps"])])
     out.append(report.table(cols, rows))
     wall_ratio, cpu_ratio = tf["wall"] / ff["wall"], tf["cpu"] / ff["cpu"]
-    out.append("Ratios tfwarp/ffmpeg: wall **%.2f** (target <= 1.15: %s), CPU %.2f, peak RSS %.2f. "
-               "tfwarp peak RSS %.0f MiB (target < 300 MiB: %s). Exact target: %d frames, %.3f s.\n"
-               % (wall_ratio, "met" if wall_ratio <= 1.15 else "NOT met", cpu_ratio, tf["rss"] / ff["rss"],
-                  tf["rss"], "met" if tf["rss"] < 300 else "NOT met", a.target_frames, a.target_seconds))
+    paired = paired_ratios(tf, ff)
+    out.append("Ratios tfwarp/ffmpeg: wall **%.2f** (target <= 1.15: %s; the median of each round's "
+               "ratio, the two runs next to each other in time: %.2f, from %.2f to %.2f), CPU %.2f, "
+               "peak RSS %.2f. tfwarp peak RSS %.0f MiB (target < 300 MiB: %s). Exact target: %d "
+               "frames, %.3f s.\n"
+               % (wall_ratio, "met" if wall_ratio <= 1.15 else "NOT met", statistics.median(paired),
+                  min(paired), max(paired), cpu_ratio, tf["rss"] / ff["rss"], tf["rss"],
+                  "met" if tf["rss"] < 300 else "NOT met", a.target_frames, a.target_seconds))
     ct, cf = copy["tfwarp"], copy["ffmpeg"]
     out.append("### Copy path\n\nDub: the film's audio stretched x%g by `tfwarp stretch film.mp4 "
                "dub.wav --factor %g`. tfwarp: `tfwarp sync dub.wav out.mp4 --to film.mp4`; ffmpeg: "
@@ -231,8 +240,8 @@ def body_text(a, fit, qual, dur, copy, checks, copy_qual, ref_packets, hd, loads
     out.append(report.table(["tool", "wall s (runs)", "CPU s", "peak RSS MiB", "video packets",
                              "same size+hash", "same framemd5 lines (incl. pts)", "A/V median ms",
                              "A/V max ms"], rows))
-    out.append("Ratio tfwarp/ffmpeg on the copy path: wall %.2f, peak RSS %.2f.\n"
-               % (ct["wall"] / cf["wall"], ct["rss"] / cf["rss"]))
+    out.append("Ratio tfwarp/ffmpeg on the copy path: wall %.2f (per round: median %.2f), peak RSS %.2f.\n"
+               % (ct["wall"] / cf["wall"], statistics.median(paired_ratios(ct, cf)), ct["rss"] / cf["rss"]))
     out.append(hd_text(hd, a, tf["rss"]))
     return "\n".join(out)
 

@@ -10,8 +10,8 @@
 #include <map>
 #include <new>
 #include <string>
-#include <vector>
 #include <system_error>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 

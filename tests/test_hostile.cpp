@@ -30,7 +30,13 @@ namespace {
 
 // A gigabyte of address space: far more than any case here needs once fixed, far less than
 // reading /dev/zero or a nanosecond frame time asked for before.
+#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer maps terabytes of shadow address space, which `ulimit -v` forbids: the
+// sanitizer build runs these cases unbounded, the Release build under the limit.
+const std::string kMemoryLimit = "";
+#else
 const std::string kMemoryLimit = "ulimit -v 1000000;";
+#endif
 
 void spit(const std::string& path, const std::string& bytes) {
     std::ofstream(path, std::ios::binary) << bytes;

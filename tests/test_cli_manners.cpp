@@ -11,35 +11,19 @@
 #include <sndfile.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_helpers.hpp"
 #include "cli_run.hpp"
 #include "sndfile_fixture.hpp"
 #include "temp_dir.hpp"
 
+using tfwarp_test::contains;
+using tfwarp_test::line_count;
+using tfwarp_test::make_wav;
 using tfwarp_test::quote;
 using tfwarp_test::Run;
 using tfwarp_test::slurp;
 using tfwarp_test::TempDir;
-
-namespace {
-
-Run tfwarp(const std::vector<std::string>& args) { return tfwarp_test::run_tfwarp(args); }
-
-std::size_t line_count(const std::string& s) {
-    std::size_t n = 0;
-    for (char c : s) n += c == '\n';
-    return n;
-}
-
-bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
-
-std::string make_wav(const TempDir& dir, const std::string& name, std::size_t frames, int rate = 22050) {
-    const std::string path = dir.file(name);
-    tfwarp_test::write_raw(path, SF_FORMAT_WAV | SF_FORMAT_PCM_16, rate, 1,
-                           tfwarp_test::harmonic_pcm16(frames, 1, rate, 150.0));
-    return path;
-}
-
-}  // namespace
+using tfwarp_test::tfwarp;
 
 TEST_CASE("a mistyped command or option gets the nearest name and the usage, in one line", "[cli]") {
     TempDir dir;

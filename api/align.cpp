@@ -10,15 +10,12 @@
 namespace tfwarp {
 namespace {
 
-// Below this peak (-80 dBFS) an input counts as silent, as the command refuses it.
-constexpr float kSilentPeak = 1e-4f;
-
 // The features as the command computes them, block by block from the file.
 warp::FeatureFrames features_of(const warp::Track& track, const char* role) {
     float peak = 0.0f;
     for (const std::vector<float>& ch : track.channels)
         for (float v : ch) peak = std::max(peak, std::abs(v));
-    if (peak < kSilentPeak) throw Error(std::string("the ") + role + " is silent (peak below -80 dBFS)");
+    warp::refuse_silence(peak, role);
     warp::FeatureStream features(track.channel_count(), track.frames(), track.rate);
     std::vector<const float*> planar;
     for (const std::vector<float>& ch : track.channels) planar.push_back(ch.data());
@@ -35,8 +32,8 @@ Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& option
         const warp::FeatureFrames fg = features_of(g, "guide");
         const warp::FeatureFrames fd = features_of(d, "dub");
         warp::DtwParams dp;
-        dp.max_shift_seconds = options.max_shift;
-        dp.max_rate = options.max_rate;
+        if (options.max_shift != 0.0) dp.max_shift_seconds = options.max_shift;
+        if (options.max_rate != 0.0) dp.max_rate = options.max_rate;
         for (const auto& p : options.protect) dp.protect.push_back({p.first, p.second});
         const warp::Alignment al = warp::align_features(fg, fd, g.seconds(), d.seconds(), dp);
         Alignment out;

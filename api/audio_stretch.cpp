@@ -4,15 +4,9 @@
 #include "facade.hpp"
 #include "tfwarp/audio.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "warp/stretch_limits.hpp"
 
 namespace tfwarp {
-namespace {
-
-// The ratios `tfwarp stretch` accepts for audio.
-constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
-
-}  // namespace
-
 StretchTarget StretchTarget::by_factor(double factor) {
     StretchTarget t;
     t.factor = factor;
@@ -73,17 +67,20 @@ warp::StretchRequestSpec spec_of(const StretchTarget& target, std::size_t window
 
 warp::StretchTarget resolve_audio_target(const StretchTarget& target, std::size_t input_frames, double rate,
                                          std::size_t window) {
-    warp::StretchTarget resolved = warp::resolve_stretch_request(spec_of(target, window), input_frames, rate,
-                                                                 kAudioMinRatio, kAudioMaxRatio, "audio");
-    if (window > 0 && (window < 2 || window > input_frames))
-        throw Error("--window " + std::to_string(window) + " must be between 2 and the input's length (" +
-                    std::to_string(input_frames) + " frames)");
-    return resolved;
+    return warp::resolve_audio_request(spec_of(target, window), input_frames, rate);
 }
 
 std::size_t stretched_length(std::size_t input_frames, double rate, const StretchTarget& target) {
     return translate_errors(
         [&] { return resolve_audio_target(target, input_frames, rate, 0).output_frames; });
+}
+
+std::string quality_warning(std::size_t input_frames, double rate, const StretchTarget& target) {
+    return translate_errors([&] {
+        const warp::StretchRequestSpec spec = spec_of(target);
+        return warp::audio_quality_warning(spec, resolve_audio_target(target, input_frames, rate, 0),
+                                           input_frames);
+    });
 }
 
 Audio stretch(const Audio& input, const StretchTarget& target, const StretchOptions& options) {

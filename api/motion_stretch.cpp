@@ -4,6 +4,7 @@
 #include "motion_clip_impl.hpp"
 #include "tfwarp/motion.hpp"
 #include "warp/motion_stretcher.hpp"
+#include "warp/stretch_limits.hpp"
 
 namespace tfwarp {
 namespace {
@@ -18,12 +19,6 @@ warp::MotionStretchParams params_of(const MotionOptions& o) {
     p.window = o.window;
     p.threads = o.threads > 0 ? o.threads : 1;
     return p;
-}
-
-void check_window(std::size_t window, std::size_t frames) {
-    if (window > 0 && (window < 4 || window > frames))
-        throw Error("--window " + std::to_string(window) + " must be between 4 and the input's length (" +
-                    std::to_string(frames) + " frames)");
 }
 
 const av::MotionClip& clip_of(const Motion& input) {
@@ -54,7 +49,7 @@ Motion stretch_motion(const Motion& input, const StretchTarget& target, const Mo
         warp::MotionStretcher stretcher(clip.skeleton, clip.raw, params_of(options));
         const warp::StretchTarget resolved = warp::resolve_stretch_request(
             spec, stretcher.input_frames(), stretcher.rate(), kMotionMinRatio, kMotionMaxRatio, "motion");
-        check_window(options.window, stretcher.input_frames());
+        warp::check_motion_window(static_cast<long long>(options.window), stretcher.input_frames());
         warp::MotionStretchResult s = options.method == MotionMethod::Resample
                                           ? stretcher.resample(resolved.map, resolved.output_frames)
                                           : stretcher.stretch(resolved.map, resolved.output_frames);
@@ -67,15 +62,9 @@ Motion loop_motion(const Motion& input, std::size_t cycles, const MotionOptions&
         if (cycles < 1) throw Error("--cycles " + std::to_string(cycles) + " must be at least 1");
         const av::MotionClip& clip = clip_of(input);
         warp::MotionStretcher stretcher(clip.skeleton, clip.raw, params_of(options));
-        check_window(options.window, stretcher.input_frames());
-        try {
-            warp::MotionLoopResult loop = stretcher.loop(cycles);
-            return motion_like(clip, std::move(loop.raw));
-        } catch (const warp::NoCycleError&) {
-            throw Error(
-                "no clear cycle found, so there is nothing to loop; give --window N (frames) to loop "
-                "windows of N frames anyway");
-        }
+        warp::check_motion_window(static_cast<long long>(options.window), stretcher.input_frames());
+        warp::MotionLoopResult loop = stretcher.loop(cycles);
+        return motion_like(clip, std::move(loop.raw));
     });
 }
 

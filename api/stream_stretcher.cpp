@@ -5,11 +5,10 @@
 
 #include "facade.hpp"
 #include "warp/audio_stretcher.hpp"
+#include "warp/stretch_limits.hpp"
 
 namespace tfwarp {
 namespace {
-
-constexpr double kAudioMinRatio = 0.25, kAudioMaxRatio = 4.0;
 
 void check_stream(std::size_t channels, double rate) {
     if (channels == 0) throw Error("the stream has no channels");
@@ -42,10 +41,8 @@ StreamStretcher::StreamStretcher(std::size_t channels, double rate, double facto
     translate_errors([&] {
         check_stream(channels, rate);
         warp::check_stretch_request(spec_of(StretchTarget::by_factor(factor), options.window));
-        if (!(factor >= kAudioMinRatio && factor <= kAudioMaxRatio))
-            throw Error("--factor " + warp::format_number(factor) + " is outside the audio range " +
-                        warp::format_number(kAudioMinRatio) + " .. " + warp::format_number(kAudioMaxRatio));
-        if (options.window == 1) throw Error("--window 1 must be between 2 and the input's length");
+        warp::check_audio_factor(factor);
+        warp::check_audio_window(static_cast<long long>(options.window), 0);
         impl_.reset(new Impl{channels, rate, 0,
                              warp::AudioStretcher(channels, rate, warp::OutputClock::from_factor(factor),
                                                   analysis_of(options), sections_of(options))});

@@ -13,6 +13,7 @@ set(WARP_CORE_SOURCES
   src/core/partition.cpp
   src/core/plan.cpp
   src/core/planner.cpp
+  src/core/stretch_limits.cpp
   src/core/stretch_target.cpp
   src/core/thread_pool.cpp
   src/core/time_map.cpp
@@ -20,6 +21,7 @@ set(WARP_CORE_SOURCES
   src/core/warp.cpp)
 set(WARP_AUDIO_SOURCES
   src/audio/audio_analysis.cpp
+  src/audio/audio_cycle.cpp
   src/audio/audio_source.cpp
   src/audio/audio_stretcher.cpp
   src/audio/onset.cpp

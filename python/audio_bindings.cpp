@@ -33,6 +33,9 @@ py::array_t<float> stretch(const FloatArray& samples, double rate, OptDouble fac
         py::gil_scoped_release unlocked;
         out = tfwarp::stretch(in, target, options);
     }
+    // The command's warning line, as a Python warning a notebook shows once.
+    const std::string warning = tfwarp::quality_warning(in.frames(), in.rate, target);
+    if (!warning.empty()) PyErr_WarnEx(PyExc_UserWarning, warning.c_str(), 1);
     return array_of(out.channels, samples.ndim() == 1);
 }
 
@@ -44,17 +47,23 @@ py::dict cycle(const FloatArray& samples, double rate, OptDouble min_seconds, Op
         py::gil_scoped_release unlocked;
         c = tfwarp::find_cycle(in, search);
     }
-    return py::dict(py::arg("found") = c.found, py::arg("cycle_samples") = c.frames,
-                    py::arg("cycle_seconds") = c.seconds, py::arg("confidence") = c.confidence);
+    py::dict out(py::arg("found") = c.found, py::arg("cycle_samples") = c.frames,
+                 py::arg("cycle_seconds") = c.seconds, py::arg("confidence") = c.confidence);
+    // As `tfwarp cycle --json`: the stronger repetition beyond the searched range, when there is one.
+    if (c.beyond_seconds > 0) {
+        out["beyond_seconds"] = c.beyond_seconds;
+        out["beyond_confidence"] = c.beyond_confidence;
+    }
+    return out;
 }
 
-py::dict align(const FloatArray& guide, const FloatArray& dub, double rate, double max_shift, double max_rate,
-               OptDouble dub_rate, std::vector<std::pair<double, double>> protect) {
+py::dict align(const FloatArray& guide, const FloatArray& dub, double rate, OptDouble max_shift,
+               OptDouble max_rate, OptDouble dub_rate, std::vector<std::pair<double, double>> protect) {
     const tfwarp::Audio g{rate, planar_of(guide)};
     const tfwarp::Audio d{dub_rate.value_or(rate), planar_of(dub)};
     tfwarp::AlignOptions options;
-    options.max_shift = max_shift;
-    options.max_rate = max_rate;
+    if (max_shift) options.max_shift = *max_shift;
+    if (max_rate) options.max_rate = *max_rate;
     options.protect = std::move(protect);
     std::optional<tfwarp::Alignment> al;
     {
@@ -119,8 +128,8 @@ void bind_audio(py::module_& m) {
           py::arg("min_seconds") = py::none(), py::arg("max_seconds") = py::none(),
           "The fundamental cycle (pitch period) of the channels' mix.");
     m.def("align", &align, py::arg("guide"), py::arg("dub"), py::arg("rate"), py::kw_only(),
-          py::arg("max_shift") = 0.5, py::arg("max_rate") = 2.0, py::arg("dub_rate") = py::none(),
-          py::arg("protect") = std::vector<std::pair<double, double>>{},
+          py::arg("max_shift") = py::none(), py::arg("max_rate") = py::none(),
+          py::arg("dub_rate") = py::none(), py::arg("protect") = std::vector<std::pair<double, double>>{},
           "Align dub to guide: the map as rows (dub_s, guide_s), its confidence and segments.");
     py::class_<tfwarp::StreamStretcher>(m, "StreamStretcher",
                                         "Push blocks (frames x channels), pull the output as it is ready.")

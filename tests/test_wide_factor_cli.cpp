@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -75,4 +76,27 @@ TEST_CASE("a click stretched 20 times stays one event where the map puts it", "[
     INFO("onsets at " << ::Catch::Detail::stringify(onsets));
     REQUIRE(onsets.size() == 1);
     CHECK(std::abs(double(onsets[0]) - 20.0 * click) <= 0.010 * rate);
+}
+
+TEST_CASE("sync and align take the same audio range as stretch", "[cli]") {
+    TempDir dir;
+    const std::size_t n = 22050;
+    const std::string in = make_wav(dir, "in.wav", n);
+    const std::string short_ref = make_wav(dir, "short.wav", n / 10);
+    const Run fit = tfwarp({"sync", in, dir.file("fit.wav"), "--to", short_ref});
+    INFO("stderr: " << fit.err);
+    REQUIRE(fit.status == 0);
+    CHECK(line_count(fit.err) == 1);
+    CHECK(contains(fit.err, "lies outside 0.25 .. 4"));
+    CHECK(tfwarp_test::read_raw(dir.file("fit.wav")).frames() == n / 10);
+    const std::string tiny_ref = make_wav(dir, "tiny.wav", n / 40);
+    const Run refused = tfwarp({"sync", in, dir.file("no.wav"), "--to", tiny_ref});
+    CHECK(refused.status == 2);
+    CHECK(contains(refused.err, "outside the supported 0.05 .. 20"));
+    // A saved map whose rates stretch cannot follow is refused by align --map-in in the same words.
+    const std::string map = dir.file("map.csv");
+    std::ofstream(map) << "input_s,output_s\n0,0\n1,25\n";
+    const Run map_in = tfwarp({"align", in, in, dir.file("m.wav"), "--map-in", map});
+    CHECK(map_in.status == 2);
+    CHECK(contains(map_in.err, "out of range 0.05 .. 20"));
 }

@@ -23,6 +23,7 @@
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
 #include "warp/stopwatch.hpp"
+#include "warp/stretch_limits.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -50,9 +51,11 @@ double seconds_of(const av::AudioInfo& info) { return static_cast<double>(info.f
 // A map saved by an earlier run (--map-in), checked against the rates audio is warped at.
 warp::TimeMap read_map_in(const AlignRequest& request, double dub_seconds) {
     const warp::TimeMap map = av::read_time_map(request.map_in, dub_seconds);
-    if (map.min_rate() < 0.25 || map.max_rate() > 4.0)
+    if (map.min_rate() < warp::kAudioMinRatio || map.max_rate() > warp::kAudioMaxRatio)
         throw av::Error(request.map_in + ": local rates " + format_number(map.min_rate()) + " .. " +
-                        format_number(map.max_rate()) + " are out of range 0.25 .. 4 for audio");
+                        format_number(map.max_rate()) + " are out of range " +
+                        format_number(warp::kAudioMinRatio) + " .. " + format_number(warp::kAudioMaxRatio) +
+                        " for audio");
     return map;
 }
 

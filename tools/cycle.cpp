@@ -15,48 +15,25 @@
 #include "reports.hpp"
 #include "stream_kind.hpp"
 #include "stretch_target.hpp"
-#include "warp/channel_mix.hpp"
-#include "warp/cycle.hpp"
+#include "warp/audio_cycle.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
 
-// Audio: a pitch period, 20 Hz .. 500 Hz.
-constexpr double kAudioMinSeconds = 0.002, kAudioMaxSeconds = 0.05;
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
-// A repetition beyond the range this much more alike than the best within it is the real cycle
-// (a harmonic's period inside the range matches only partly).
-constexpr double kBeyondMargin = 0.1;
-
-// The strongest repetition beyond `params`' range, up to the longest lag the autocorrelation
-// can measure (two cycles in the input), when it beats `inside` clearly; none otherwise.
-std::optional<warp::Cycle> stronger_beyond(const std::vector<float>& mono, double rate,
-                                           const warp::CycleParams& params, const warp::Cycle& inside) {
-    warp::CycleParams wide = params;
-    wide.min_seconds = params.max_seconds;
-    wide.max_seconds = 0.5 * static_cast<double>(mono.size()) / rate;
-    if (!(wide.max_seconds > wide.min_seconds)) return std::nullopt;
-    const warp::Cycle beyond = warp::detect_cycle(mono.data(), mono.size(), rate, wide);
-    if (!beyond.found || beyond.confidence < inside.confidence + kBeyondMargin) return std::nullopt;
-    return beyond;
-}
 
 int run_cycle_audio(const CycleRequest& request) {
-    warp::CycleParams params;
-    params.min_seconds = request.min_seconds.value_or(kAudioMinSeconds);
-    params.max_seconds = request.max_seconds.value_or(kAudioMaxSeconds);
-    if (!(params.min_seconds < params.max_seconds))
-        throw av::Error("the search range --min-seconds " + format_number(params.min_seconds) +
-                        " .. --max-seconds " + format_number(params.max_seconds) + " must be increasing");
+    warp::AudioCycleSearch params;
+    params.min_seconds = request.min_seconds.value_or(params.min_seconds);
+    params.max_seconds = request.max_seconds.value_or(params.max_seconds);
+    warp::check_audio_cycle_search(params);
 
     const av::AudioInput in = av::read_audio_any(request.input, request.stream);
     const warp::Track& track = in.track;
-    // The cycle of the mix: one period for all channels, as one partition serves them all.
-    const std::vector<float> mono = warp::mono_mix(track);
-    warp::Cycle cycle = warp::detect_cycle(mono.data(), mono.size(), track.rate, params);
-    const std::optional<warp::Cycle> beyond = stronger_beyond(mono, track.rate, params, cycle);
-    if (beyond) cycle.found = false;
+    const warp::AudioCycle found = warp::find_audio_cycle(track, params);
+    const warp::Cycle& cycle = found.cycle;
+    const std::optional<warp::Cycle>& beyond = found.beyond;
 
     if (request.json) {
         AudioCycleReport report;

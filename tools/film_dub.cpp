@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "audio_ratio_range.hpp"
 #include "av/error.hpp"
 #include "av/file_set.hpp"
 #include "av/markers_csv.hpp"
@@ -17,6 +18,7 @@
 #include "sync_audio_input.hpp"
 #include "verbosity.hpp"
 #include "warp/stopwatch.hpp"
+#include "warp/stretch_limits.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -24,8 +26,6 @@ namespace tfwarp {
 int run_sync_film_to_reference(const SyncRequest& request);  // film_retime.cpp
 
 namespace {
-
-constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
 
 av::FilmVideo picture_of(const std::string& film, const std::string& role) {
     try {
@@ -73,13 +73,15 @@ int run_sync_film(const SyncRequest& request) {
     const FilmSpan span = span_of(request.reference, v);
     AudioFileInput in = open_sync_input(request.input, "dub");
     const warp::Track dub = read_whole(in);
-    warp::MarkerLimits limits{kMinRatio, kMaxRatio};
+    warp::MarkerLimits limits{warp::kAudioMinRatio, warp::kAudioMaxRatio};
     const warp::TimeMap map =
         request.markers ? av::read_marker_time_map(*request.markers, dub.seconds(), span.seconds, limits)
                         : warp::TimeMap::from_durations(dub.seconds(), span.seconds);
-    if (map.min_rate() < kMinRatio || map.max_rate() > kMaxRatio)
-        throw av::Error("fitting " + request.input + " to " + request.reference + " needs a factor " +
-                        format_number(span.seconds / dub.seconds()) + ", outside the supported 0.25 .. 4");
+    warp::check_audio_fit(span.seconds / dub.seconds(),
+                          "fitting " + request.input + " to " + request.reference);
+    warn_audio_quality("fitting the dub to the film: the local rates " + format_number(map.min_rate()) +
+                           " .. " + format_number(map.max_rate()),
+                       map.min_rate(), map.max_rate());
     const auto frames = static_cast<std::size_t>(std::llround(span.seconds * dub.rate));
     const av::FilmWriteResult done = lay_into(
         request.reference, request.output,

@@ -18,13 +18,11 @@
 #include "sync_reference.hpp"
 #include "verbosity.hpp"
 #include "warp/stopwatch.hpp"
+#include "warp/stretch_limits.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
-
-// The audio warps within these ratios of output to input duration.
-constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
 
 double fps_of(const av::FilmVideo& v) { return static_cast<double>(v.fps.num) / v.fps.den; }
 
@@ -129,7 +127,7 @@ int run_sync_film_to_reference(const SyncRequest& request) {
     if (p.frames <= 0)
         throw av::Error(request.reference + ": the reference is shorter than one frame of the film");
     const double out_seconds = static_cast<double>(p.frames) / fps;
-    warp::MarkerLimits limits{kMinRatio, kMaxRatio};
+    warp::MarkerLimits limits{warp::kAudioMinRatio, warp::kAudioMaxRatio};
     p.map = request.markers ? av::read_marker_time_map(*request.markers, v.seconds, out_seconds, limits)
                             : warp::TimeMap::from_durations(v.seconds, out_seconds);
     const std::string mode = !request.film.audio.empty() ? request.film.audio

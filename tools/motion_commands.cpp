@@ -134,8 +134,7 @@ int run_cycle_motion(const CycleRequest& request) {
     warp::MotionCycleSearch search;
     if (request.min_seconds) search.min_seconds = *request.min_seconds;
     if (request.max_seconds) search.max_seconds = *request.max_seconds;
-    if (!(search.min_seconds > 0 && search.min_seconds < search.max_seconds))
-        throw av::Error("the search range must be positive and increasing");
+    warp::check_motion_cycle_search(search);
     const warp::MotionCycles a = m.stretcher->find_cycles(search);
     const double rate = m.stretcher->rate();
     if (request.json) {
@@ -216,10 +215,8 @@ int run_loop_motion(const LoopRequest& request) {
     warp::MotionLoopResult loop;
     try {
         loop = m.stretcher->loop(static_cast<std::size_t>(request.cycles));
-    } catch (const warp::NoCycleError&) {
-        throw av::Error(request.input +
-                        ": no clear cycle found, so there is nothing to loop; give --window N (frames) to "
-                        "loop windows of N frames anyway");
+    } catch (const warp::NoCycleError& e) {
+        throw av::Error(request.input + ": " + e.what());
     }
     av::write_motion(request.output, m.stream, loop.raw, m.threads);
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + request.root;

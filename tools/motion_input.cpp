@@ -9,6 +9,7 @@
 #include "av/path_extension.hpp"
 #include "heap_reserve.hpp"
 #include "warp/stopwatch.hpp"
+#include "warp/stretch_limits.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
@@ -63,11 +64,6 @@ void check_motion_output(const std::string& input, const std::string& output) {
                                           ext == "bvh" ? av::MotionFormat::Bvh : av::MotionFormat::Csv);
 }
 
-void check_window(long long window, std::size_t frames) {
-    if (window < 0) throw av::Error("--window " + std::to_string(window) + " must be >= 0");
-    if (window > 0 && (window < 4 || static_cast<std::size_t>(window) > frames))
-        throw av::Error("--window " + std::to_string(window) + " must be between 4 and the input's length (" +
-                        std::to_string(frames) + " frames)");
-}
+void check_window(long long window, std::size_t frames) { warp::check_motion_window(window, frames); }
 
 }  // namespace tfwarp

@@ -40,17 +40,12 @@ std::optional<StretchTarget> audio_target(const StretchRequest& request, const a
     if (!length_known && !request.factor)
         throw av::Error(request.input + ": the length of a stream is not known in advance: use --factor");
     std::optional<StretchTarget> target;
-    if (length_known)
-        target =
-            resolve_stretch_target(request, info.frames, info.rate, kAudioMinRatio, kAudioMaxRatio, "audio");
-    else if (!(*request.factor >= kAudioMinRatio && *request.factor <= kAudioMaxRatio))
-        throw av::Error("--factor " + format_number(*request.factor) + " is outside the audio range " +
-                        format_number(kAudioMinRatio) + " .. " + format_number(kAudioMaxRatio));
-    if (request.window > 0 &&
-        (request.window < 2 || (length_known && static_cast<std::size_t>(request.window) > info.frames)))
-        throw av::Error("--window " + std::to_string(request.window) +
-                        " must be between 2 and the input's length (" + std::to_string(info.frames) +
-                        " frames)");
+    if (length_known) {
+        target = warp::resolve_audio_request(stretch_spec(request), info.frames, info.rate);
+    } else {
+        warp::check_audio_factor(*request.factor);
+        warp::check_audio_window(request.window, 0);
+    }
     warn_when_audio_stretch_degrades(request, target, info.frames);
     return target;
 }

@@ -3,9 +3,8 @@
 #include "av/time_map_file.hpp"
 
 namespace tfwarp {
-namespace {
 
-warp::StretchRequestSpec spec_of(const StretchRequest& request) {
+warp::StretchRequestSpec stretch_spec(const StretchRequest& request) {
     warp::StretchRequestSpec s;
     s.factor = request.factor;
     s.duration = request.duration;
@@ -18,13 +17,14 @@ warp::StretchRequestSpec spec_of(const StretchRequest& request) {
     return s;
 }
 
-}  // namespace
-
-void check_stretch_options(const StretchRequest& request) { warp::check_stretch_request(spec_of(request)); }
+void check_stretch_options(const StretchRequest& request) {
+    warp::check_stretch_request(stretch_spec(request));
+}
 
 StretchTarget resolve_stretch_target(const StretchRequest& request, std::size_t input_frames, double rate,
                                      double min_ratio, double max_ratio, const std::string& kind) {
-    return warp::resolve_stretch_request(spec_of(request), input_frames, rate, min_ratio, max_ratio, kind);
+    return warp::resolve_stretch_request(stretch_spec(request), input_frames, rate, min_ratio, max_ratio,
+                                         kind);
 }
 
 }  // namespace tfwarp

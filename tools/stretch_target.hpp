@@ -12,6 +12,9 @@ namespace tfwarp {
 
 using warp::StretchTarget;
 
+// The request as the engine takes it, the time map read from its file.
+warp::StretchRequestSpec stretch_spec(const StretchRequest& request);
+
 // Throws unless exactly one of --factor, --duration, --length, --timemap is given (--duration
 // may accompany --timemap) and each given value is finite and positive. Call it before reading
 // the input, so argument errors come first.

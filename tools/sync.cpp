@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 
+#include "audio_ratio_range.hpp"
 #include "av/error.hpp"
 #include "av/file_set.hpp"
 #include "av/film.hpp"
@@ -25,12 +26,11 @@
 #include "sync_reference.hpp"
 #include "warp/audio_stretcher.hpp"
 #include "warp/stopwatch.hpp"
+#include "warp/stretch_limits.hpp"
 #include "worker_threads.hpp"
 
 namespace tfwarp {
 namespace {
-
-constexpr double kMinRatio = 0.25, kMaxRatio = 4.0;
 
 std::string grid_note(double error_frames, const std::string& unit) {
     if (std::abs(error_frames) < 1e-6) return "exact (0 " + unit + ")";
@@ -76,11 +76,9 @@ SyncInput open_input(const std::string& path) {
 
 double checked_factor(const SyncRequest& request, const SyncInput& in, const Reference& ref) {
     const double factor = ref.seconds / in.seconds;
-    if (!(factor >= kMinRatio && factor <= kMaxRatio))
-        throw av::Error("fitting " + request.input + " (" + format_number(in.seconds) + " s) to " +
-                        request.reference + " (" + format_number(ref.seconds) + " s) needs a factor " +
-                        format_number(factor) + ", outside the supported " + format_number(kMinRatio) +
-                        " .. " + format_number(kMaxRatio));
+    warp::check_audio_fit(factor, "fitting " + request.input + " (" + format_number(in.seconds) + " s) to " +
+                                      request.reference + " (" + format_number(ref.seconds) + " s)");
+    if (!in.motion) warn_audio_quality("the factor " + format_number(factor), factor, factor);
     return factor;
 }
 
@@ -179,7 +177,7 @@ int run_sync(const SyncRequest& request) {
     const Reference ref = probe_reference(request);
     SyncInput in = open_input(request.input);
     const double factor = checked_factor(request, in, ref);
-    warp::MarkerLimits limits{kMinRatio, kMaxRatio};
+    warp::MarkerLimits limits{warp::kAudioMinRatio, warp::kAudioMaxRatio};
     const warp::TimeMap map =
         request.markers ? av::read_marker_time_map(*request.markers, in.seconds, ref.seconds, limits)
                         : warp::TimeMap::from_durations(in.seconds, ref.seconds);

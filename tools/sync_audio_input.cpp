@@ -1,6 +1,7 @@
 #include "sync_audio_input.hpp"
 
 #include "av/error.hpp"
+#include "warp/error.hpp"
 
 namespace tfwarp {
 
@@ -15,7 +16,11 @@ AudioFileInput open_sync_input(const std::string& path, const std::string& role,
 }
 
 void refuse_silence(const std::string& path, const std::string& role, float peak) {
-    if (peak < kSilentPeak) throw av::Error(path + ": the " + role + " is silent (peak below -80 dBFS)");
+    try {
+        warp::refuse_silence(peak, role);
+    } catch (const warp::Error& e) {
+        throw av::Error(path + ": " + e.what());
+    }
 }
 
 warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,

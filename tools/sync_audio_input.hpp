@@ -10,15 +10,12 @@
 
 namespace tfwarp {
 
-// Below this peak (-80 dBFS) an input counts as silent.
-constexpr float kSilentPeak = 1e-4f;
-
 // Throws av::Error "<path>: ..." when neither reader can read it or it has no samples, and for
 // "-": these commands need the length first, and may read the file twice. `role` names it in
 // the message ("guide", "dub", "input", "soundtrack").
 AudioFileInput open_sync_input(const std::string& path, const std::string& role, int stream = -1);
 
-// Throws av::Error "<path>: the <role> is silent ..." when `peak` is below kSilentPeak.
+// Throws av::Error "<path>: the <role> is silent ..." when `peak` is below warp::kSilentPeak.
 void refuse_silence(const std::string& path, const std::string& role, float peak);
 
 // The feature frames of the whole input, read in one pass block by block (its samples are

@@ -8,6 +8,7 @@
 
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "warp/dtw.hpp"
 
 namespace tfwarp {
 
@@ -24,8 +25,8 @@ struct SyncRequest {
 
 struct AlignRequest {
     std::string guide, dub, output;
-    double max_shift = 1.5;
-    double max_rate = 2.0;
+    double max_shift = warp::DtwParams{}.max_shift_seconds;
+    double max_rate = warp::DtwParams{}.max_rate;
     std::string map_out, map_in;
     std::vector<SecondsRange> protect;       // --protect BEGIN-END, dub seconds
     std::vector<std::string> retime_motion;  // empty or {IN, OUT}

@@ -13,8 +13,9 @@
 namespace tfwarp {
 
 struct AlignOptions {
-    double max_shift = 0.5;                          // seconds the timing may wander from the straight line
-    double max_rate = 2.0;                           // local rate limit (> 1)
+    // 0: the command's default (`tfwarp align --help` shows it), which the engine may tune.
+    double max_shift = 0.0;                          // seconds the timing may wander from the straight line
+    double max_rate = 0.0;                           // local rate limit (> 1, <= 4)
     std::vector<std::pair<double, double>> protect;  // dub seconds (begin, end) kept at rate 1
 };
 

@@ -4,6 +4,7 @@
 // `tfwarp stretch` writes for the same float input.
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "tfwarp/export.hpp"
@@ -39,9 +40,13 @@ struct StretchOptions {
     unsigned threads = 1;    // sections warped at once; the same samples for any count
 };
 
-// Audio keeps its quality for output/input ratios (and time map rates) in [0.25, 4]; outside
+// Audio accepts output/input ratios (and time map rates) in [0.05, 20], as the CLI does; outside
 // them, and for an empty buffer or channels of unequal length, Error with the CLI's message.
 TFWARP_API Audio stretch(const Audio& input, const StretchTarget& target, const StretchOptions& options = {});
+
+// The warning the CLI prints for this request ("" when none): audio keeps its quality for
+// ratios in [0.25, 4]; beyond them joins become audible. Throws as stretch does.
+TFWARP_API std::string quality_warning(std::size_t input_frames, double rate, const StretchTarget& target);
 
 // The exact output length stretch gives `input_frames` frames at `rate` (throws as stretch does).
 TFWARP_API std::size_t stretched_length(std::size_t input_frames, double rate, const StretchTarget& target);

@@ -15,6 +15,10 @@ struct Cycle {
     double frames = 0.0;  // samples (audio) or motion frames, to sub-frame precision
     double seconds = 0.0;
     double confidence = 0.0;  // normalised autocorrelation at the cycle, in [-1, 1]
+    // Audio: a repetition beyond max_seconds clearly stronger than the best within the range
+    // (then found is false: a harmonic's period inside the range would be the wrong cycle).
+    double beyond_seconds = 0.0;  // 0: none
+    double beyond_confidence = 0.0;
 };
 
 // Audio: searched between min_seconds and max_seconds (default 0.002 .. 0.05 s, 20 .. 500 Hz).

@@ -121,8 +121,8 @@ def test_bad_input_raises_the_commands_message():
     x = tone(1.0, 200.0)
     with pytest.raises(ValueError, match="give exactly one of --factor"):
         tfwarp.stretch(x, RATE)
-    with pytest.raises(ValueError, match="out of range: the supported range for audio is 0.25 .. 4"):
-        tfwarp.stretch(x, RATE, factor=5.0)
+    with pytest.raises(ValueError, match="out of range: the supported range for audio is 0.05 .. 20"):
+        tfwarp.stretch(x, RATE, factor=25.0)
     with pytest.raises(ValueError, match="time_map: time map pair"):
         tfwarp.stretch(x, RATE, time_map=[(0.5, 0.5), (0.4, 0.9)])
     with pytest.raises(ValueError, match="no samples"):
@@ -138,3 +138,73 @@ def test_time_map_round_trip():
     assert m.output_of_input(1.0) == pytest.approx(2.0)
     assert m.inverse().output_of_input(m.output_of_input(2.2)) == pytest.approx(2.2)
     assert m.points.shape == (4, 2) and m.max_rate == pytest.approx(2.0)
+
+
+def cli_failure(tmp_path, *args):
+    """stderr of a `tfwarp` run that must fail with status 2."""
+    import os
+    import subprocess
+
+    done = subprocess.run([os.environ["TFWARP_CLI"], *map(str, args)], capture_output=True, text=True)
+    assert done.returncode == 2, done.stderr
+    return done.stderr.strip()
+
+
+@pytest.mark.parametrize("factor", [0.04, 25.0])
+def test_a_refused_factor_has_the_commands_message(cli, tmp_path, factor):
+    x = tone(0.5, 200.0)
+    scipy.io.wavfile.write(tmp_path / "in.wav", RATE, x)
+    stderr = cli_failure(tmp_path, "stretch", tmp_path / "in.wav", tmp_path / "out.wav", "--factor", factor)
+    with pytest.raises(ValueError) as refused:
+        tfwarp.stretch(x, RATE, factor=factor)
+    assert stderr == "tfwarp: error: " + str(refused.value)
+
+
+@pytest.mark.parametrize("kwargs, options", [({"factor": 8.0}, ["--factor", "8"]), ({"factor": 0.1}, ["--factor", "0.1"]),
+                                             ({"length": 200000}, ["--length", "200000"])])
+def test_a_factor_beyond_the_quality_range_warns_as_the_command_does(cli, tmp_path, kwargs, options):
+    x = tone(0.5, 200.0)
+    scipy.io.wavfile.write(tmp_path / "in.wav", RATE, x)
+    stderr = cli("stretch", tmp_path / "in.wav", tmp_path / "out.wav", *options).stderr
+    with pytest.warns(UserWarning) as caught:
+        out = tfwarp.stretch(x, RATE, **kwargs)
+    assert stderr.splitlines()[0] == "tfwarp: warning: " + str(caught[0].message)
+    assert out.shape[0] == (kwargs["length"] if "length" in kwargs else round(len(x) * kwargs["factor"]))
+
+
+def test_no_warning_inside_the_quality_range():
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        tfwarp.stretch(tone(0.5, 200.0), RATE, factor=1.5)
+
+
+def test_a_stronger_repetition_beyond_the_range_is_reported_as_the_command_does(cli, tmp_path):
+    # Periods of 115 and 23 samples at 1 kHz: the 23-sample one lies in the default range
+    # (2 .. 50 ms) but matches only partly; the real cycle (115 ms) lies beyond it.
+    rate = 1000
+    n = np.arange(4000)
+    x = (np.sin(2 * np.pi * n / 115.0) + 0.6 * np.sin(2 * np.pi * n / 23.0)).astype(np.float32) * 0.4
+    scipy.io.wavfile.write(tmp_path / "fig14.wav", rate, x)
+    report = json.loads(cli("cycle", tmp_path / "fig14.wav", "--json").stdout)
+    found = tfwarp.cycle(x, rate)
+    assert found["found"] == report["found"]
+    assert ("beyond_seconds" in found) == ("beyond_seconds" in report)
+    if "beyond_seconds" in report:
+        assert not found["found"]
+        assert found["beyond_seconds"] == pytest.approx(report["beyond_seconds"], abs=1e-9)
+
+
+def test_align_defaults_are_the_commands(cli, tmp_path):
+    rate, guide = scipy.io.wavfile.read(MEDIA / "voice.wav")
+    guide = guide.astype(np.float32) / 32768.0
+    seconds = len(guide) / rate
+    points = [(0.0, 0.0), (seconds * 0.5, seconds * 0.5 * 1.2), (seconds, seconds * 1.1)]
+    dub = tfwarp.stretch(guide, rate, time_map=points)
+    scipy.io.wavfile.write(tmp_path / "dub.wav", rate, dub)
+    cli("align", MEDIA / "voice.wav", tmp_path / "dub.wav", tmp_path / "out.wav", "--map-out", tmp_path / "map.csv")
+    rows = [line.split(",") for line in (tmp_path / "map.csv").read_text().splitlines()[1:] if line]
+    command_map = np.array([[float(a), float(b)] for a, b, *_ in rows])
+    m = tfwarp.align(guide, dub, rate)["map"]
+    probe = np.linspace(0.0, min(m[-1, 0], command_map[-1, 0]), 200)
+    gap = np.abs(np.interp(probe, m[:, 0], m[:, 1]) - np.interp(probe, command_map[:, 0], command_map[:, 1]))
+    assert gap.max() < 1e-4

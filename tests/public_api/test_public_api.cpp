@@ -50,7 +50,12 @@ TEST_CASE("refused requests throw tfwarp::Error with the command's message") {
     CHECK_THROWS_WITH(tfwarp::stretch(in, tfwarp::StretchTarget{}),
                       Catch::Contains("give exactly one of --factor"));
     CHECK_THROWS_AS(tfwarp::stretch(tfwarp::Audio{}, tfwarp::StretchTarget::by_factor(2)), tfwarp::Error);
-    CHECK_THROWS_WITH(tfwarp::StreamStretcher(1, in.rate, 5.0), Catch::Contains("outside the audio range"));
+    CHECK_THROWS_WITH(tfwarp::StreamStretcher(1, in.rate, 25.0),
+                      Catch::Contains("outside the audio range 0.05 .. 20"));
+    CHECK_NOTHROW(tfwarp::StreamStretcher(1, in.rate, 5.0));  // accepted, as the command accepts it
+    CHECK_THAT(tfwarp::quality_warning(in.frames(), in.rate, tfwarp::StretchTarget::by_factor(5.0)),
+               Catch::StartsWith("--factor 5 lies outside 0.25 .. 4"));
+    CHECK(tfwarp::quality_warning(in.frames(), in.rate, tfwarp::StretchTarget::by_factor(1.5)).empty());
     CHECK_THROWS_WITH(tfwarp::Motion::from_joints({{"Hips", -1, {}, {"Wrotation"}}}, 30.0, {{0.0f}}),
                       Catch::Contains("Hips: unknown channel Wrotation"));
     CHECK_THROWS_WITH(tfwarp::Motion::from_joints({{"Hips", 0, {}, {"Xrotation"}}}, 30.0, {{0.0f}}),

@@ -8,6 +8,7 @@
 // sequences then map onto their streams' time axes without an end remainder.
 #include <cstddef>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "warp/track.hpp"
@@ -60,5 +61,11 @@ private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// Below this peak (-80 dBFS) an input counts as silent: nothing aligns, beat-tracks or warps it.
+constexpr float kSilentPeak = 1e-4f;
+
+// Throws warp::Error "the <role> is silent (peak below -80 dBFS)" when `peak` is below kSilentPeak.
+void refuse_silence(float peak, const std::string& role);
 
 }  // namespace warp

@@ -97,6 +97,9 @@ struct MotionCycleSearch {
     double min_seconds = 0.25, max_seconds = 2.5;  // the cycle search range
 };
 
+// Throws warp::Error unless the range is positive and increasing.
+void check_motion_cycle_search(const MotionCycleSearch& search);
+
 struct MotionCycles {
     std::string groups_from;  // "names", "topology", ... or "curves" for a track without a skeleton
     std::vector<GroupCycleSummary> groups;

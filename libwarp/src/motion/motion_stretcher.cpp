@@ -214,7 +214,11 @@ MotionLoopResult MotionStretcher::loop(std::size_t cycles) {
     Impl& m = *impl_;
     const MotionPlanParams p = m.plan_params();
     const MotionAnalysis analysis = analyse_motion(m.curves.track, m.groups, p);
-    if (!analysis.cycle_found && m.params.window == 0) throw NoCycleError("no clear cycle found");
+    if (!analysis.cycle_found && m.params.window == 0)
+        throw NoCycleError(
+            "no clear cycle found, so there is nothing to loop; give --window N (frames) to loop windows of "
+            "N "
+            "frames anyway");
     const MotionLoop loop = loop_motion(m.curves.track, analysis, cycles, p);
     MotionLoopResult r;
     r.raw = curves_to_motion(m.skeleton, m.curves.layout, loop.curves);
@@ -242,6 +246,11 @@ MotionCycles MotionStretcher::find_cycles(const MotionCycleSearch& search) const
                               g.cycle.seconds, g.cycle.confidence});
     out.cycle = summarise(a);
     return out;
+}
+
+void check_motion_cycle_search(const MotionCycleSearch& search) {
+    if (!(search.min_seconds > 0 && search.min_seconds < search.max_seconds))
+        throw Error("the search range must be positive and increasing");
 }
 
 }  // namespace warp

@@ -6,6 +6,8 @@
 
 #include <kissfft.hh>
 
+#include "warp/error.hpp"
+
 namespace warp {
 
 namespace {
@@ -261,6 +263,10 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
     for (const auto& ch : track.channels) planar.push_back(ch.data());
     stream.push(planar.data(), track.frames());
     return stream.finish();
+}
+
+void refuse_silence(float peak, const std::string& role) {
+    if (peak < kSilentPeak) throw Error("the " + role + " is silent (peak below -80 dBFS)");
 }
 
 }  // namespace warp

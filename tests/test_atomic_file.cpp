@@ -8,12 +8,14 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
+#include "av/file_set.hpp"
 #include "av/mapped_file.hpp"
 #include "temp_dir.hpp"
 
@@ -251,27 +253,81 @@ TEST_CASE("every catchable signal that ends the process removes all live tempora
     }
 }
 
-TEST_CASE("a new temporary removes those of processes that no longer exist, not of live ones",
+TEST_CASE("a new temporary removes those nobody holds locked, whatever pid their name gives",
           "[atomic_file]") {
+    // Names from another PID namespace (a container sharing the folder) may name no process
+    // here although their owner runs, or a live process here although their owner is gone:
+    // only the owner's lock tells.
     TempDir dir;
     const pid_t dead = fork();
     REQUIRE(dead >= 0);
     if (dead == 0) _exit(0);
     REQUIRE(waitpid(dead, nullptr, 0) == dead);
     const std::string stale = ".tfw" + std::to_string(dead) + "-a1b2c3.wav";
-    const std::string live = ".tfw" + std::to_string(getppid()) + "-a1b2c3.wav";
+    const std::string reused = ".tfw" + std::to_string(getppid()) + "-d4e5f6.wav";
+    const std::string live_elsewhere = ".tfw" + std::to_string(dead) + "-g7h8i9.wav";
+    const std::string live_here = ".tfw" + std::to_string(getppid()) + "-j0k1l2.wav";
     write_file(dir.file(stale), "left by a killed run");
-    write_file(dir.file(live), "being written by a running one");
+    write_file(dir.file(reused), "left by a killed run whose pid now names another process");
+    write_file(dir.file(live_elsewhere), "being written in another PID namespace");
+    write_file(dir.file(live_here), "being written by a running one");
     write_file(dir.file(".tfwnotapid-a1b2c3.wav"), "not ours");
+    // The owners' locks, held from a child as another process would hold them.
+    int ready[2], done[2];
+    REQUIRE(pipe(ready) == 0);
+    REQUIRE(pipe(done) == 0);
+    const pid_t owner = fork();
+    REQUIRE(owner >= 0);
+    if (owner == 0) {
+        const int a = open(dir.file(live_elsewhere).c_str(), O_RDONLY);
+        const int b = open(dir.file(live_here).c_str(), O_RDONLY);
+        const bool locked = flock(a, LOCK_EX) == 0 && flock(b, LOCK_EX) == 0;
+        (void)!write(ready[1], locked ? "y" : "n", 1);
+        char c;
+        (void)!read(done[0], &c, 1);
+        _exit(0);
+    }
+    char c = 0;
+    REQUIRE(read(ready[0], &c, 1) == 1);
+    REQUIRE(c == 'y');
     {
         av::AtomicFile f(dir.file("out.wav"));
         write_file(f.temp_path(), "new");
         f.commit();
     }
+    (void)!write(done[1], "x", 1);
+    REQUIRE(waitpid(owner, nullptr, 0) == owner);
+    for (int fd : {ready[0], ready[1], done[0], done[1]}) close(fd);
     CHECK_FALSE(exists(dir.file(stale)));
-    CHECK(exists(dir.file(live)));
+    CHECK_FALSE(exists(dir.file(reused)));
+    CHECK(exists(dir.file(live_elsewhere)));
+    CHECK(exists(dir.file(live_here)));
     CHECK(exists(dir.file(".tfwnotapid-a1b2c3.wav")));
     CHECK(read_file(dir.file("out.wav")) == "new");
+}
+
+TEST_CASE("a temporary is locked while it is registered, also when staged in a file set", "[atomic_file]") {
+    TempDir dir;
+    auto locked = [](const std::string& path) {
+        const int fd = open(path.c_str(), O_RDONLY);
+        if (fd < 0) return false;
+        const bool taken = flock(fd, LOCK_EX | LOCK_NB) == 0;
+        close(fd);
+        return !taken;
+    };
+    av::FileSet set;
+    std::string temp;
+    {
+        av::AtomicFile f(dir.file("out.wav"));
+        temp = f.temp_path();
+        CHECK(locked(temp));
+        write_file(temp, "staged");
+        f.commit();
+    }
+    CHECK(locked(temp));  // staged, not yet renamed: still live
+    set.commit();
+    CHECK(read_file(dir.file("out.wav")) == "staged");
+    CHECK_FALSE(locked(dir.file("out.wav")));
 }
 
 TEST_CASE("any name the folder takes can be a target: the temporary's name does not grow with it",

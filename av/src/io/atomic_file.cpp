@@ -13,6 +13,7 @@
 #include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -39,8 +40,10 @@ void split_path(const std::string& path, std::string& folder, std::string& name)
 }
 
 // Temporaries are named ".tfw<pid>-XXXXXX" plus the target's extension (a muxer may choose its
-// container by it): short, so that any name the folder takes can be a target, and naming the
-// process, so that the temporaries of one that was killed (SIGKILL) can be told apart.
+// container by it): short, so that any name the folder takes can be a target. A live one holds
+// an exclusive flock on itself for as long as it is registered; one left by a process killed
+// outright (SIGKILL) holds none. A lock, unlike a pid, means the same in every PID namespace
+// sharing the folder (a container, a sandbox): a pid there may name another process, or none.
 constexpr const char* kTempPrefix = ".tfw";
 constexpr std::size_t kMaxKeptExtension = 12;
 
@@ -52,17 +55,32 @@ std::string temp_pattern(const std::string& folder, const std::string& name, int
     return folder + "/" + kTempPrefix + std::to_string(getpid()) + "-XXXXXX" + ext;
 }
 
-// The pid a temporary's name gives, or 0 when it is not one of ours.
-pid_t temp_owner(const char* name) {
+// True when `name` has the shape of one of our temporaries.
+bool is_temp_name(const char* name) {
     const std::size_t prefix = std::strlen(kTempPrefix);
-    if (std::strncmp(name, kTempPrefix, prefix) != 0) return 0;
+    if (std::strncmp(name, kTempPrefix, prefix) != 0) return false;
     char* end = nullptr;
     const long pid = std::strtol(name + prefix, &end, 10);
-    return end != name + prefix && *end == '-' && pid > 0 && pid <= INT_MAX ? static_cast<pid_t>(pid) : 0;
+    return end != name + prefix && *end == '-' && pid > 0 && pid <= INT_MAX;
 }
 
-// Removes, once per folder and process, the temporaries of processes that no longer exist
-// (killed by a signal no handler sees). Only the user's own files; a live process keeps its.
+// Removes `name` when it is a regular file of this user that nobody holds locked. The lock is
+// taken before the unlink and held across it, so a creator that locks after (see
+// create_locked_temp) finds its file unlinked, not a file that looks live and is gone.
+void remove_if_unlocked(int dir_fd, const char* name) {
+    const int fd = openat(dir_fd, name, O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {
+    }, now{};
+    if (fstat(fd, &st) == 0 && S_ISREG(st.st_mode) && st.st_uid == geteuid() &&
+        flock(fd, LOCK_EX | LOCK_NB) == 0 && fstatat(dir_fd, name, &now, AT_SYMLINK_NOFOLLOW) == 0 &&
+        now.st_dev == st.st_dev && now.st_ino == st.st_ino)
+        (void)unlinkat(dir_fd, name, 0);
+    close(fd);
+}
+
+// Removes, once per folder and process, the temporaries that no live process holds (their
+// owner was killed by a signal no handler sees). Only the user's own files.
 void remove_stale_temps(const std::string& folder) {
     static std::mutex mutex;
     static std::set<std::string> swept;
@@ -73,15 +91,22 @@ void remove_stale_temps(const std::string& folder) {
     std::unique_ptr<DIR, int (*)(DIR*)> dir(opendir(folder.c_str()), &closedir);
     if (!dir) return;
     const int dir_fd = dirfd(dir.get());
-    while (const dirent* e = readdir(dir.get())) {
-        const pid_t owner = temp_owner(e->d_name);
-        if (owner == 0 || owner == getpid()) continue;
-        if (kill(owner, 0) == 0 || errno != ESRCH) continue;
+    while (const dirent* e = readdir(dir.get()))
+        if (is_temp_name(e->d_name)) remove_if_unlocked(dir_fd, e->d_name);
+}
+
+// mkstemps, then the file's lock; returns the locked descriptor. A sweep in another process
+// may take the lock first and remove the file: then it is unlinked by the time the lock comes
+// (the sweep holds it across the unlink), and a fresh name is tried.
+int create_locked_temp(std::string& path, const std::string& pattern, int suffix_length) {
+    for (;;) {
+        path = pattern;
+        const int fd = mkstemps(&path[0], suffix_length);
+        if (fd < 0) return -1;
+        // A file system without locks (ENOLCK) refuses the sweep's lock too: never swept.
         struct stat st {};
-        if (fstatat(dir_fd, e->d_name, &st, AT_SYMLINK_NOFOLLOW) != 0 || !S_ISREG(st.st_mode) ||
-            st.st_uid != geteuid())
-            continue;
-        (void)unlinkat(dir_fd, e->d_name, 0);
+        if (flock(fd, LOCK_EX) != 0 || fstat(fd, &st) != 0 || st.st_nlink > 0) return fd;
+        close(fd);
     }
 }
 
@@ -142,7 +167,7 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target), set_(FileSe
     if (set_) set_->claim_output(target);
     remove_stale_temps(folder);
     int suffix_length = 0;
-    std::string pattern = temp_pattern(folder, name, suffix_length);
+    const std::string pattern = temp_pattern(folder, name, suffix_length);
 
     // The output gets the target's permissions when it replaces a file, otherwise the usual
     // 0666 & ~umask (mkstemp creates 0600).
@@ -157,15 +182,17 @@ AtomicFile::AtomicFile(const std::string& target) : target_(target), set_(FileSe
     }
 
     detail::SignalBlock block;
-    const int fd = mkstemps(&pattern[0], suffix_length);
+    std::string path;
+    const int fd = create_locked_temp(path, pattern, suffix_length);
     if (fd < 0) {
         const int err = errno;
         throw Error(target + ": cannot create a temporary file in " + folder + ": " + errno_text(err));
     }
-    detail::register_temp(pattern);
-    temp_ = pattern;
     fchmod(fd, mode);
-    close(fd);
+    // The registry keeps the descriptor, and with it the lock, until the file is renamed or
+    // removed.
+    detail::register_temp(path, fd);
+    temp_ = path;
 }
 
 AtomicFile::~AtomicFile() {

@@ -19,6 +19,7 @@ constexpr int kSlotFree = 0, kSlotClaimed = 1, kSlotLive = 2;
 struct Slot {
     std::atomic<int> state{kSlotFree};
     std::atomic<Slot*> next{nullptr};
+    int lock_fd = -1;  // the descriptor whose flock marks the temporary live
     char path[PATH_MAX] = {};
 };
 static_assert(std::atomic<int>::is_always_lock_free, "signal handler needs lock-free atomics");
@@ -63,8 +64,11 @@ SignalBlock::SignalBlock() {
 
 SignalBlock::~SignalBlock() { pthread_sigmask(SIG_SETMASK, &old_, nullptr); }
 
-void register_temp(const std::string& path) {
-    if (path.size() >= PATH_MAX) return;  // removed by its owner only, not on a signal
+void register_temp(const std::string& path, int lock_fd) {
+    if (path.size() >= PATH_MAX) {  // removed by its owner only, not on a signal
+        if (lock_fd >= 0) close(lock_fd);
+        return;
+    }
     ProcessFiles& f = files();
     Slot* slot = nullptr;
     for (Slot* s = f.head.load(); s && !slot; s = s->next.load()) {
@@ -79,12 +83,16 @@ void register_temp(const std::string& path) {
         while (!f.head.compare_exchange_weak(head, slot));
     }
     std::memcpy(slot->path, path.c_str(), path.size() + 1);
+    slot->lock_fd = lock_fd;
     slot->state.store(kSlotLive);
 }
 
 void unregister_temp(const std::string& path) {
     for (Slot* s = files().head.load(); s; s = s->next.load()) {
         if (s->state.load() == kSlotLive && path == s->path) {
+            // Closed before the slot is free for reuse: the lock ends with the registration.
+            if (s->lock_fd >= 0) close(s->lock_fd);
+            s->lock_fd = -1;
             s->state.store(kSlotFree);
             return;
         }

@@ -13,8 +13,10 @@ class FileSet;
 
 namespace av::detail {
 
-// Adds a path that the handlers remove; the table grows without a bound.
-void register_temp(const std::string& path);
+// Adds a path that the handlers remove; the table grows without a bound. `lock_fd` (or -1) is
+// a descriptor of the file holding its flock: kept open while the path is registered, closed
+// by unregister_temp, so the file counts as live (av/atomic_file.hpp) exactly that long.
+void register_temp(const std::string& path, int lock_fd = -1);
 void unregister_temp(const std::string& path);
 
 // The calling thread's current FileSet (nullptr: outputs commit one by one).

@@ -9,7 +9,9 @@ set(AV_AUDIO_SOURCES
   src/audio/audio_stream.cpp
   src/audio/media_info.cpp
   src/audio/pipe_wav_sink.cpp
-  src/audio/sndfile_handle.cpp)
+  src/audio/sndfile_handle.cpp
+  src/audio/stderr_silence.cpp
+  src/audio/wav_declared_size.cpp)
 set(AV_MOTION_SOURCES
   src/motion/bvh_reader.cpp
   src/motion/bvh_writer.cpp

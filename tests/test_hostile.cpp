@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -254,4 +255,79 @@ TEST_CASE("motion is written only under its own format's extension", "[hostile]"
     check_refused(dir, {"loop", "walk.bvh", "n.csv"}, why);
     check_refused(dir, {"sync", "walk.bvh", "o.wav", "--to", "in.wav"}, why);
     check_refused(dir, {"align", "ref.wav", "in.wav", "n.wav", "--retime-motion", "walk.bvh", "n.csv"}, why);
+}
+
+namespace {
+
+// A mono 16-bit 8 kHz WAV of `frames` frames whose data chunk declares `data_size` bytes.
+std::string wav_declaring(std::size_t frames, std::uint32_t data_size) {
+    auto le32 = [](std::uint32_t v) {
+        return std::string{static_cast<char>(v & 255), static_cast<char>((v >> 8) & 255),
+                           static_cast<char>((v >> 16) & 255), static_cast<char>(v >> 24)};
+    };
+    std::string s = "RIFF" + le32(data_size == 0xFFFFFFFFu ? data_size : data_size + 36) + "WAVEfmt " +
+                    le32(16) + std::string("\x01\x00\x01\x00", 4) + le32(8000) + le32(16000) +
+                    std::string("\x02\x00\x10\x00", 4) + "data" + le32(data_size);
+    for (std::size_t i = 0; i < frames; ++i) {
+        const auto v =
+            static_cast<std::int16_t>(8000 * std::sin(2 * 3.14159265358979323846 * 150.0 * i / 8000));
+        s += static_cast<char>(v & 255);
+        s += static_cast<char>((v >> 8) & 255);
+    }
+    return s;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "a WAV's data size is one rule by path and on standard input: placeholders stream, lies are "
+    "truncated",
+    "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    spit(dir.file("lie.wav"), wav_declaring(1000, 4000000000u));
+    spit(dir.file("ffmpeg.wav"), wav_declaring(1000, 0xFFFFFFFFu));  // ffmpeg's and tfwarp's placeholder
+    spit(dir.file("sox.wav"), wav_declaring(1000, 0x7ffff000u));     // sox's
+    for (const char* prefix : {"", "cat lie.wav | ", "exec < lie.wav; "}) {
+        const std::string in = *prefix ? "-" : "lie.wav";
+        check_refused(dir, {"stretch", in, "n.wav", "--factor", "1.5"}, "truncated", prefix);
+        check_refused(dir, {"cycle", in}, "truncated", prefix);
+    }
+    check_refused(dir, {"info", "lie.wav"}, "truncated");
+    for (const std::string name : {"ffmpeg.wav", "sox.wav"})
+        for (const std::string& prefix : {std::string(), "cat " + name + " | ", "exec < " + name + "; "}) {
+            INFO(prefix << name);
+            const Run r =
+                tfwarp_in(dir, {"stretch", prefix.empty() ? name : "-", "n.wav", "--factor", "1.5"}, prefix);
+            INFO(r.err);
+            REQUIRE(r.status == 0);
+            CHECK(tfwarp_test::read_raw(dir.file("n.wav")).frames() == 1500);
+            CHECK(tfwarp_in(dir, {"info", name}).status == 0);
+        }
+}
+
+TEST_CASE("a damaged MP3 gives tfwarp's one error line, not the decoder's complaints", "[hostile]") {
+    const Folder f;
+    const TempDir& dir = f.dir;
+    std::vector<float> tone(44100 * 3);
+    for (std::size_t i = 0; i < tone.size(); ++i)
+        tone[i] = static_cast<float>(0.5 * std::sin(2 * 3.14159265358979323846 * 440.0 * i / 44100));
+    tfwarp_test::write_raw_float(dir.file("good.mp3"), SF_FORMAT_MPEG | SF_FORMAT_MPEG_LAYER_III, 44100, 1,
+                                 tone);
+    std::string bytes = slurp(dir.file("good.mp3"));
+    REQUIRE(bytes.size() > 4000);
+    for (std::size_t i = 200; i < bytes.size(); i += 97) bytes[i] = static_cast<char>((i * 131 + 7) & 255);
+    spit(dir.file("bad.mp3"), bytes);
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"stretch", "bad.mp3", "n.wav", "--factor", "1.2"}, {"cycle", "bad.mp3"}}) {
+        const Run r = tfwarp_in(dir, args);
+        INFO(args.front() << ": " << r.err);
+        CHECK(r.err.find("Note:") == std::string::npos);
+        CHECK(r.err.find("Illegal") == std::string::npos);
+        if (r.status != 0) {
+            CHECK(r.status == 2);
+            CHECK(r.err.rfind("tfwarp: error: ", 0) == 0);
+            CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        }
+    }
 }

@@ -7,6 +7,8 @@
 #include <sndfile.h>
 
 #include "audio/sndfile_handle.hpp"
+#include "audio/stderr_silence.hpp"
+#include "audio/wav_declared_size.hpp"
 #include "av/audio_stream.hpp"
 #include "av/error.hpp"
 
@@ -127,7 +129,11 @@ std::string sample_type_name(int sample_type) {
 SndfileHandle open_for_reading(const std::string& path, SF_INFO& info) {
     check_readable_file(path);
     info = SF_INFO{};
-    SndfileHandle file(sf_open(path.c_str(), SFM_READ, &info));
+    SndfileHandle file;
+    {
+        StderrSilence quiet;
+        file.reset(sf_open(path.c_str(), SFM_READ, &info));
+    }
     if (!file) {
         std::string why = sf_strerror(nullptr);
         throw Error(path + ": not a readable audio file (" + why + ")");
@@ -187,7 +193,12 @@ std::string audio_format_name(const AudioFormat& format) {
 AudioInfo probe_audio_file(const std::string& path) {
     SF_INFO info{};
     SndfileHandle file = open_for_reading(path, info);
-    if (log_says_truncated(file.get()))
+    // The reader's rule for a WAV's data size (av/audio_stream.hpp), without reading the samples.
+    const WavDeclaredSize declared = wav_declared_size(file_head(path, kWavHeadBytes));
+    if (declared.frames > 0 && static_cast<sf_count_t>(declared.frames) > info.frames)
+        throw Error(path + ": truncated: the header promises " + std::to_string(declared.frames) +
+                    " frames, the file holds " + std::to_string(info.frames));
+    if (!declared.placeholder && log_says_truncated(file.get()))
         throw Error(path + ": truncated: the audio data ends before the header says it does");
     AudioInfo out;
     out.frames = info.frames > 0 ? static_cast<std::size_t>(info.frames) : 0;

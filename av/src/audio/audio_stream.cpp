@@ -13,6 +13,8 @@
 
 #include "audio/pipe_wav_sink.hpp"
 #include "audio/sndfile_handle.hpp"
+#include "audio/stderr_silence.hpp"
+#include "audio/wav_declared_size.hpp"
 #include "av/atomic_file.hpp"
 #include "av/error.hpp"
 #include "warp/avx2_multiversion.hpp"
@@ -213,7 +215,9 @@ struct AudioReader::Impl {
     bool integer = false;
     bool ended = false;
     std::size_t total = 0;
-    sf_count_t claimed = 0;  // frames the header promises (0: unknown, a pipe)
+    sf_count_t claimed = 0;    // frames the header promises (0: unknown, a pipe)
+    WavDeclaredSize declared;  // av's own reading of a WAV header (wav_declared_size.hpp)
+    bool mpeg = false;         // decoded by libmpg123, which prints to stderr
     MemoryFile memory;
     std::vector<int> ibuf;
     std::vector<float> fbuf;
@@ -225,6 +229,10 @@ struct AudioReader::Impl {
         info.rate = sf.samplerate;
         info.channels = static_cast<std::size_t>(sf.channels);
         claimed = known_length && sf.frames > 0 ? sf.frames : 0;
+        // A WAV's own data size holds by path and on a pipe alike (libsndfile cuts a file's
+        // to what the file holds, and takes a pipe's on trust).
+        if (declared.frames > 0) claimed = static_cast<sf_count_t>(declared.frames);
+        mpeg = (sf.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG;
         // A pipe reports an unknown (huge) length.
         const bool plausible = known_length && sf.frames > 0 && sf.frames < (sf_count_t{1} << 40);
         info.frames = plausible ? static_cast<std::size_t>(sf.frames) : 0;
@@ -238,13 +246,21 @@ AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>
     Impl& m = *impl_;
     m.path = path;
     if (path == "-") {
-        m.file.reset(sf_open_fd(STDIN_FILENO, SFM_READ, &m.sf, 0));
+        m.declared = wav_declared_size(standard_input_head(kWavHeadBytes));
+        {
+            StderrSilence quiet;
+            m.file.reset(sf_open_fd(STDIN_FILENO, SFM_READ, &m.sf, 0));
+        }
         if (!m.file)
             throw Error("standard input: not a readable audio stream (" + std::string(sf_strerror(nullptr)) +
                         ")");
     } else {
         check_readable_file(path);
-        m.file.reset(sf_open(path.c_str(), SFM_READ, &m.sf));
+        m.declared = wav_declared_size(file_head(path, kWavHeadBytes));
+        {
+            StderrSilence quiet;
+            m.file.reset(sf_open(path.c_str(), SFM_READ, &m.sf));
+        }
         if (!m.file)
             throw Error(path + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     }
@@ -263,9 +279,14 @@ AudioReader::AudioReader(const void* data, std::size_t size, const std::string& 
     io.read = memory_read;
     io.write = memory_write;
     io.tell = memory_tell;
+    m.declared =
+        wav_declared_size(std::string(static_cast<const char*>(data), std::min(size, kWavHeadBytes)));
     // libsndfile keeps its own copy of the callbacks; the user pointer is m.memory, which lives
     // as long as the handle.
-    m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
+    {
+        StderrSilence quiet;
+        m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
+    }
     if (!m.file)
         throw Error(name + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     m.describe(true);
@@ -303,12 +324,15 @@ std::size_t AudioReader::read(float* const* planar, std::size_t max_frames) {
     if (m.ended || max_frames == 0) return 0;
     const std::size_t want = std::min(max_frames, kBlockFrames);
     sf_count_t got;
-    if (m.integer) {
-        m.ibuf.resize(want * channels);
-        got = sf_readf_int(m.file.get(), m.ibuf.data(), static_cast<sf_count_t>(want));
-    } else {
-        m.fbuf.resize(want * channels);
-        got = sf_readf_float(m.file.get(), m.fbuf.data(), static_cast<sf_count_t>(want));
+    {
+        StderrSilence quiet(m.mpeg);
+        if (m.integer) {
+            m.ibuf.resize(want * channels);
+            got = sf_readf_int(m.file.get(), m.ibuf.data(), static_cast<sf_count_t>(want));
+        } else {
+            m.fbuf.resize(want * channels);
+            got = sf_readf_float(m.file.get(), m.fbuf.data(), static_cast<sf_count_t>(want));
+        }
     }
     const std::size_t n = got > 0 ? static_cast<std::size_t>(got) : 0;
     if (m.integer) {
@@ -334,7 +358,7 @@ std::size_t AudioReader::read(float* const* planar, std::size_t max_frames) {
         if (m.claimed > 0 && static_cast<sf_count_t>(m.total) < m.claimed)
             throw Error(m.path + ": truncated: the header promises " + std::to_string(m.claimed) +
                         " frames, the file holds " + std::to_string(m.total));
-        if (log_says_truncated(m.file.get()))
+        if (!m.declared.placeholder && log_says_truncated(m.file.get()))
             throw Error(m.path + ": truncated: the audio data ends before the header says it does");
     }
     return n;

@@ -26,6 +26,7 @@ set(TOOL_SOURCES
   preview.cpp
   progress_bar.cpp
   report_json.cpp
+  stage_progress.cpp
   stream_kind.cpp
   stretch.cpp
   stretch_target.cpp

@@ -63,8 +63,15 @@ warp::TimeMap read_map_in(const AlignRequest& request, double dub_seconds) {
 // report filled in and the times of its phases added to `timing`.
 warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, AudioFileInput& dub,
                         warp::Stopwatch& clock, AlignReport& report, AlignTiming& timing) {
-    const warp::FeatureFrames fg = stream_features(guide, "guide");
-    const warp::FeatureFrames fd = stream_features(dub, "dub");
+    // The features' pass over both files is the long part of an alignment; the warp that
+    // follows has its own bar.
+    ProgressBarParams bar_params;
+    bar_params.enabled = !quiet();
+    ProgressBar bar("tfwarp align: reading guide and dub", bar_params);
+    const double total = report.guide_seconds + report.dub_seconds;
+    const warp::FeatureFrames fg = stream_features(guide, "guide", {}, {&bar, 0, total});
+    const warp::FeatureFrames fd = stream_features(dub, "dub", {}, {&bar, report.guide_seconds, total});
+    bar.finish();
     timing.features = clock.lap_ms();
     warp::DtwParams dp;
     dp.max_shift_seconds = request.max_shift;

@@ -17,6 +17,7 @@
 #include "av/jobs_csv.hpp"
 #include "command_table.hpp"
 #include "commands.hpp"
+#include "progress_bar.hpp"
 #include "warp/thread_pool.hpp"
 #include "worker_threads.hpp"
 
@@ -98,8 +99,13 @@ int run_batch(const BatchRequest& req) {
     std::vector<JobOutcome> outcomes(mine.size());
     std::atomic<std::size_t> done{0};
     std::mutex print_mutex;
+    // One bar for the batch, in jobs; the jobs' own bars stay off (ProgressBarsOff).
+    ProgressBarParams bar_params;
+    bar_params.enabled = !req.quiet && !quiet();
+    ProgressBar bar("tfwarp batch", bar_params);
     // Each thread takes the next job; a job's failure is its outcome, never an exception.
     warp::parallel_for(mine.size(), threads, [&](std::size_t i, std::size_t) {
+        const ProgressBarsOff no_job_bars;
         const auto start = std::chrono::steady_clock::now();
         JobOutcome& out = outcomes[i];
         try {
@@ -114,13 +120,17 @@ int run_batch(const BatchRequest& req) {
         }
         out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         const std::size_t finished = ++done;
+        std::lock_guard<std::mutex> lock(print_mutex);
         if (!req.quiet || !out.ok) {
-            std::lock_guard<std::mutex> lock(print_mutex);
-            std::fprintf(stderr, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s%s\n", finished, mine.size(),
-                         mine[i].line, out.ok ? "ok" : "FAILED", out.seconds, out.ok ? "" : ": ",
-                         out.message.c_str());
+            char line[160];
+            std::snprintf(line, sizeof line, "tfwarp batch: [%zu/%zu] line %zu %s (%.2f s)%s", finished,
+                          mine.size(), mine[i].line, out.ok ? "ok" : "FAILED", out.seconds,
+                          out.ok ? "" : ": ");
+            bar.print_above(line + out.message + "\n");
         }
+        bar.update(static_cast<double>(finished), static_cast<double>(mine.size()));
     });
+    bar.finish();
 
     std::size_t failed = 0;
     for (std::size_t i = 0; i < mine.size(); ++i) {

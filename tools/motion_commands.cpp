@@ -12,6 +12,7 @@
 #include "av/text_file.hpp"
 #include "motion_input.hpp"
 #include "motion_report.hpp"
+#include "stage_progress.hpp"
 #include "stretch_target.hpp"
 #include "warp/motion_stretcher.hpp"
 #include "warp/stopwatch.hpp"
@@ -104,8 +105,10 @@ int run_stretch_motion(const StretchRequest& request, std::size_t* output_frames
     if (request.method != "lct" && request.method != "resample")
         throw av::Error("--method " + request.method + ": expected lct or resample");
     warp::Stopwatch clock;
+    StageProgress bar("tfwarp " + request.output, 3, !request.quiet && !quiet());
     LoadedMotion m = load_motion(
         request.input, {request.root, request.groups, request.feet, request.threads, request.window});
+    bar.stage_done();
     clock.lap_ms();
     const StretchTarget target =
         resolve_stretch_target(request, m.stretcher->input_frames(), m.stretcher->rate(), kMotionMinRatio,
@@ -114,8 +117,10 @@ int run_stretch_motion(const StretchRequest& request, std::size_t* output_frames
     const warp::MotionStretchResult s = request.method == "resample"
                                             ? m.stretcher->resample(target.map, target.output_frames)
                                             : m.stretcher->stretch(target.map, target.output_frames);
+    bar.stage_done();
     clock.lap_ms();
     av::write_motion(request.output, m.stream, s.raw, m.threads);
+    bar.finish();  // the bar's line ends before the notes and the summary
     const double t_write = clock.lap_ms();
     if (!request.quiet) print_turn_note(s);
     if (!request.report.empty()) {
@@ -209,8 +214,10 @@ void print_loop_turn_note(double turn) {
 int run_loop_motion(const LoopRequest& request) {
     check_motion_output(request.input, request.output);
     av::declare_files({request.input, request.groups}, {request.output});
+    StageProgress bar("tfwarp " + request.output, 3, !quiet());
     LoadedMotion m = load_motion(
         request.input, {request.root, request.groups, request.feet, request.threads, request.window});
+    bar.stage_done();
     check_window(request.window, m.stretcher->input_frames());
     warp::MotionLoopResult loop;
     try {
@@ -218,7 +225,9 @@ int run_loop_motion(const LoopRequest& request) {
     } catch (const warp::NoCycleError& e) {
         throw av::Error(request.input + ": " + e.what());
     }
+    bar.stage_done();
     av::write_motion(request.output, m.stream, loop.raw, m.threads);
+    bar.finish();  // the bar's line ends before the summary
     const std::string root_note = m.stream.skeleton.joints.empty() ? "" : ", root " + request.root;
     // The loop's length follows the measured cycle (126.4 frames for 4 of 31.6 round to 127),
     // so say the frames a cycle it really has, not the window's whole-frame length.

@@ -24,11 +24,17 @@ void refuse_silence(const std::string& path, const std::string& role, float peak
 }
 
 warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
-                                    const warp::FeatureParams& params) {
+                                    const warp::FeatureParams& params, FeatureProgress progress) {
     const av::AudioInfo& info = in.info();
     warp::FeatureStream features(info.channels, info.frames, info.rate, params);
-    const float peak = in.for_each_block(
-        [&](const float* const* planar, std::size_t frames) { features.push(planar, frames); });
+    std::size_t read = 0;
+    const float peak = in.for_each_block([&](const float* const* planar, std::size_t frames) {
+        features.push(planar, frames);
+        read += frames;
+        if (progress.bar)
+            progress.bar->update(progress.done_before + static_cast<double>(read) / info.rate,
+                                 progress.total);
+    });
     refuse_silence(in.path(), role, peak);
     return features.finish();
 }

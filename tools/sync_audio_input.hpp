@@ -6,6 +6,7 @@
 #include <string>
 
 #include "audio_file_warp.hpp"
+#include "progress_bar.hpp"
 #include "warp/features.hpp"
 
 namespace tfwarp {
@@ -18,9 +19,16 @@ AudioFileInput open_sync_input(const std::string& path, const std::string& role,
 // Throws av::Error "<path>: the <role> is silent ..." when `peak` is below warp::kSilentPeak.
 void refuse_silence(const std::string& path, const std::string& role, float peak);
 
+// Where stream_features shows how far it has read: `bar` (none: nullptr) at `done_before` +
+// the seconds read so far, of `total` seconds.
+struct FeatureProgress {
+    ProgressBar* bar = nullptr;
+    double done_before = 0, total = 0;
+};
+
 // The feature frames of the whole input, read in one pass block by block (its samples are
 // never all in memory); a silent input is refused.
 warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
-                                    const warp::FeatureParams& params = {});
+                                    const warp::FeatureParams& params = {}, FeatureProgress progress = {});
 
 }  // namespace tfwarp

@@ -331,3 +331,24 @@ TEST_CASE("a damaged MP3 gives tfwarp's one error line, not the decoder's compla
         }
     }
 }
+
+TEST_CASE("cycle on a long audio file runs in bounded memory and says what it analysed", "[hostile]") {
+    // Two hours at 8 kHz (115 MB; a tone for the first 10 minutes, sparse after): the whole mix
+    // and its autocorrelation were held before, gigabytes beyond the limit.
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const std::size_t frames = std::size_t{8000} * 7200;
+    spit(dir.file("long.wav"), wav_declaring(8000 * 600, static_cast<std::uint32_t>(2 * frames)));
+    REQUIRE(truncate(dir.file("long.wav").c_str(), static_cast<off_t>(44 + 2 * frames)) == 0);
+    const Run r = tfwarp_in(dir, {"cycle", "long.wav", "--json"}, kMemoryLimit);
+    INFO(r.out << r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("\"found\": true") != std::string::npos);
+    CHECK(r.out.find("\"analysed_seconds\"") != std::string::npos);
+    CHECK(r.err.find("first") != std::string::npos);
+    // A short input is analysed whole, as before: no note, no field.
+    const Run s = tfwarp_in(dir, {"cycle", "in.wav", "--json"}, kMemoryLimit);
+    CHECK(s.status == 0);
+    CHECK(s.out.find("analysed_seconds") == std::string::npos);
+    CHECK(s.err.empty());
+}

@@ -51,9 +51,11 @@ struct AudioCycleReport {
     SecondsPair search_seconds{};  // [min, max] searched
     // Not found in the range because a clearly stronger repetition lies beyond it: that one.
     std::optional<double> beyond_seconds, beyond_confidence;
+    // A long input is analysed in its first seconds only: how many.
+    std::optional<double> analysed_seconds;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AudioCycleReport, input, found, cycle_samples, cycle_seconds, confidence,
-                                   rate, search_seconds, beyond_seconds, beyond_confidence)
+                                   rate, search_seconds, beyond_seconds, beyond_confidence, analysed_seconds)
 
 // Milliseconds per phase of `stretch` on audio.
 struct StretchTiming {

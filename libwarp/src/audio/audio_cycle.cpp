@@ -1,5 +1,6 @@
 #include "warp/audio_cycle.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include "warp/channel_mix.hpp"
@@ -14,13 +15,13 @@ constexpr double kBeyondMargin = 0.1;
 
 // The strongest repetition beyond `params`' range, up to the longest lag the autocorrelation
 // can measure (two cycles in the input), when it beats `inside` clearly; none otherwise.
-std::optional<Cycle> stronger_beyond(const std::vector<float>& mono, double rate, const CycleParams& params,
+std::optional<Cycle> stronger_beyond(const float* mono, std::size_t n, double rate, const CycleParams& params,
                                      const Cycle& inside) {
     CycleParams wide = params;
     wide.min_seconds = params.max_seconds;
-    wide.max_seconds = 0.5 * static_cast<double>(mono.size()) / rate;
+    wide.max_seconds = 0.5 * static_cast<double>(n) / rate;
     if (!(wide.max_seconds > wide.min_seconds)) return std::nullopt;
-    const Cycle beyond = detect_cycle(mono.data(), mono.size(), rate, wide);
+    const Cycle beyond = detect_cycle(mono, n, rate, wide);
     if (!beyond.found || beyond.confidence < inside.confidence + kBeyondMargin) return std::nullopt;
     return beyond;
 }
@@ -33,17 +34,22 @@ void check_audio_cycle_search(const AudioCycleSearch& search) {
                     " .. --max-seconds " + format_number(search.max_seconds) + " must be increasing");
 }
 
-AudioCycle find_audio_cycle(const Track& track, const AudioCycleSearch& search) {
+AudioCycle find_mix_cycle(const std::vector<float>& mix, double rate, const AudioCycleSearch& search) {
     check_audio_cycle_search(search);
     CycleParams params;
     params.min_seconds = search.min_seconds;
     params.max_seconds = search.max_seconds;
-    const std::vector<float> mono = mono_mix(track);
+    const std::size_t n = std::min(mix.size(), kMaxCycleFrames);
     AudioCycle out;
-    out.cycle = detect_cycle(mono.data(), mono.size(), track.rate, params);
-    out.beyond = stronger_beyond(mono, track.rate, params, out.cycle);
+    out.cycle = detect_cycle(mix.data(), n, rate, params);
+    out.beyond = stronger_beyond(mix.data(), n, rate, params, out.cycle);
     if (out.beyond) out.cycle.found = false;
     return out;
+}
+
+AudioCycle find_audio_cycle(const Track& track, const AudioCycleSearch& search) {
+    check_audio_cycle_search(search);
+    return find_mix_cycle(mono_mix(track), track.rate, search);
 }
 
 }  // namespace warp

@@ -15,6 +15,7 @@ import argparse
 import math
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -65,6 +66,28 @@ def make_inputs(d):
             f.write(text)
     os.symlink("/dev/zero", os.path.join(d, "zero.bvh"))
     os.mkfifo(os.path.join(d, "pipe.csv"))
+    for name, data_size in (("lie.wav", 4000000000), ("sox.wav", 0x7ffff000)):
+        with open(os.path.join(d, name), "wb") as f:
+            f.write(wav_declaring(1000, data_size))
+    # A damaged MP3: every 97th byte past the first frames overwritten.
+    mp3 = os.path.join(d, "bad.mp3")
+    subprocess.run(["ffmpeg", "-loglevel", "quiet", "-f", "lavfi", "-i", "sine=d=3", "-c:a", "libmp3lame", mp3],
+                   check=True)
+    with open(mp3, "rb") as f:
+        data = bytearray(f.read())
+    for i in range(200, len(data), 97):
+        data[i] = (i * 131 + 7) & 255
+    with open(mp3, "wb") as f:
+        f.write(data)
+
+
+def wav_declaring(frames, data_size):
+    """A mono 16-bit 8 kHz WAV whose data chunk declares data_size bytes, holding `frames`
+    frames of a 150 Hz tone."""
+    pcm = (8000 * np.sin(2 * np.pi * 150 * np.arange(frames) / 8000)).astype("<i2").tobytes()
+    fmt = struct.pack("<IHHIIHH", 16, 1, 1, 8000, 16000, 2, 16)
+    return b"RIFF" + struct.pack("<I", (data_size + 36) & 0xFFFFFFFF) + b"WAVEfmt " + fmt + b"data" + \
+        struct.pack("<I", data_size) + pcm
 
 
 def snapshot(d):
@@ -89,21 +112,30 @@ def signal_child(parent, sig):
         pass
 
 
-def run(tfwarp, d, args, signal_mid_write=None):
+def run(tfwarp, d, args, signal_mid_write=None, stdin_name=None, timeout=60):
     """(exit status or -signal, peak RSS in MB) of one run in folder d; signal_mid_write: sent
-    to tfwarp once its temporary file appears. Measured by /usr/bin/time (a small parent: a
+    to tfwarp once its temporary file appears; stdin_name: a file of d written into its standard
+    input through a pipe. Measured by /usr/bin/time (a small parent: a
     child forked from this script would count the script's own memory in its peak), with the
     address-space cap set by prlimit, which execs tfwarp in its own process."""
     with tempfile.NamedTemporaryFile("r") as stats:
         proc = subprocess.Popen(["/usr/bin/time", "-f", "%M %x", "-o", stats.name, "prlimit",
                                  "--as=%d" % ADDRESS_LIMIT, tfwarp] + args,
-                                cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                                cwd=d, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                stdin=subprocess.PIPE if stdin_name else None)
+        if stdin_name:
+            with open(os.path.join(d, stdin_name), "rb") as f:
+                try:
+                    proc.stdin.write(f.read())
+                except BrokenPipeError:
+                    pass
+            proc.stdin.close()
         start = time.time()
         while proc.poll() is None:
             if signal_mid_write is not None and any(n.startswith(".tfw") or ".tmp-" in n for n in os.listdir(d)):
                 signal_child(proc.pid, signal_mid_write)
                 signal_mid_write = None
-            elif time.time() - start > 60:
+            elif time.time() - start > timeout:
                 signal_child(proc.pid, signal.SIGKILL)  # a hang (a pipe nobody writes to)
             time.sleep(0.001)
         lines = stats.read().split("\n")
@@ -147,6 +179,10 @@ CASES = [
     ("motion to out.wav", ["stretch", "walk.bvh", "n.wav", "--factor", "1.2"]),
     ("sync motion to o.wav", ["sync", "walk.bvh", "o.wav", "--to", "in.wav"]),
     ("OUT named with 255 characters", ["stretch", "in.wav", "n" * 251 + ".wav", "--factor", "1.5"]),
+    ("WAV claiming 4 GB, 1000 frames, by path", ["stretch", "lie.wav", "n.wav", "--factor", "1.5"]),
+    ("the same WAV piped to stdin", ["stretch", "-", "n.wav", "--factor", "1.5"], "lie.wav"),
+    ("WAV with sox's streaming size, by path", ["stretch", "sox.wav", "n.wav", "--factor", "1.5"]),
+    ("damaged MP3", ["stretch", "bad.mp3", "n.wav", "--factor", "1.5"]),
 ]
 
 
@@ -166,8 +202,8 @@ def main():
     body += ("\nExit 2 is a one-line error; a negative exit is the signal that ended tfwarp. Leftovers "
              "compare the folder before and after: temporaries, inputs changed, files made (a case "
              "that should fail makes none). A SIGKILL cannot be caught: its temporary stays until the "
-             "next run in that folder removes it (the last row). Every run is capped at 2 GB of "
-             "address space and 60 s.%s\n\n" % (
+             "next run in that folder removes it. Every run is capped at 2 GB of address space and "
+             "60 s (the two-hour cycle at 600 s).%s\n\n" % (
                  " \"Before\": the build given by --before, on the same inputs." if args.before else ""))
     body += report.table(columns, rows)
     report.write_section("hostile", body)
@@ -179,9 +215,10 @@ def measure(tfwarp):
     rows = []
     with tempfile.TemporaryDirectory() as d:
         make_inputs(d)
-        for name, argv in CASES:
+        for case in CASES:
+            name, argv = case[0], case[1]
             before = snapshot(d)
-            status, rss = run(tfwarp, d, argv)
+            status, rss = run(tfwarp, d, argv, stdin_name=case[2] if len(case) > 2 else None)
             after = snapshot(d)
             rows.append((name, status, "%.1f" % rss, leftovers(before, after)))
             for n in after:  # the next case starts from the same inputs
@@ -205,6 +242,14 @@ def measure(tfwarp):
         before = snapshot(d)
         status, rss = run(tfwarp, d, ["stretch", "in.wav", "n2.wav", "--factor", "1.5"])
         rows.append(("next run after the SIGKILL", status, "%.1f" % rss, leftovers(before, snapshot(d))))
+        # cycle on two hours of 8 kHz audio (a tone for 10 minutes, sparse after), alone in
+        # its folder's snapshot: 115 MB is not worth reading before and after every case.
+        os.remove(os.path.join(d, "long.wav"))
+        with open(os.path.join(d, "long2h.wav"), "wb") as f:
+            f.write(wav_declaring(8000 * 600, 2 * 8000 * 7200))
+            f.truncate(44 + 2 * 8000 * 7200)
+        status, rss = run(tfwarp, d, ["cycle", "long2h.wav"], timeout=600)
+        rows.append(("cycle, 2 h WAV at 8 kHz", status, "%.1f" % rss, "none"))
     return rows
 
 

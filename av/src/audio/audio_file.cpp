@@ -131,7 +131,7 @@ SndfileHandle open_for_reading(const std::string& path, SF_INFO& info) {
     info = SF_INFO{};
     SndfileHandle file;
     {
-        StderrSilence quiet;
+        StderrSilence quiet(may_be_mpeg(file_head(path, 16)));
         file.reset(sf_open(path.c_str(), SFM_READ, &info));
     }
     if (!file) {

@@ -246,9 +246,10 @@ AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>
     Impl& m = *impl_;
     m.path = path;
     if (path == "-") {
-        m.declared = wav_declared_size(standard_input_head(kWavHeadBytes));
+        const std::string head = standard_input_head(kWavHeadBytes);
+        m.declared = wav_declared_size(head);
         {
-            StderrSilence quiet;
+            StderrSilence quiet(may_be_mpeg(head));
             m.file.reset(sf_open_fd(STDIN_FILENO, SFM_READ, &m.sf, 0));
         }
         if (!m.file)
@@ -256,9 +257,10 @@ AudioReader::AudioReader(const std::string& path) : impl_(std::make_unique<Impl>
                         ")");
     } else {
         check_readable_file(path);
-        m.declared = wav_declared_size(file_head(path, kWavHeadBytes));
+        const std::string head = file_head(path, kWavHeadBytes);
+        m.declared = wav_declared_size(head);
         {
-            StderrSilence quiet;
+            StderrSilence quiet(may_be_mpeg(head));
             m.file.reset(sf_open(path.c_str(), SFM_READ, &m.sf));
         }
         if (!m.file)
@@ -279,12 +281,12 @@ AudioReader::AudioReader(const void* data, std::size_t size, const std::string& 
     io.read = memory_read;
     io.write = memory_write;
     io.tell = memory_tell;
-    m.declared =
-        wav_declared_size(std::string(static_cast<const char*>(data), std::min(size, kWavHeadBytes)));
+    const std::string head(static_cast<const char*>(data), std::min(size, kWavHeadBytes));
+    m.declared = wav_declared_size(head);
     // libsndfile keeps its own copy of the callbacks; the user pointer is m.memory, which lives
     // as long as the handle.
     {
-        StderrSilence quiet;
+        StderrSilence quiet(may_be_mpeg(head));
         m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
     }
     if (!m.file)

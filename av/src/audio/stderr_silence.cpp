@@ -17,6 +17,14 @@ int g_saved = -1;
 
 }  // namespace
 
+bool may_be_mpeg(const std::string& head) {
+    static const char* const kOthers[] = {"RIFF", "RIFX", "RF64", "FORM", "fLaC",
+                                          "OggS", ".snd", "caff", "riff"};
+    for (const char* magic : kOthers)
+        if (head.compare(0, 4, magic) == 0) return false;
+    return true;
+}
+
 StderrSilence::StderrSilence(bool on) {
     if (!on) return;
     std::lock_guard<std::mutex> lock(g_mutex);

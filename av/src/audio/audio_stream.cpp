@@ -285,13 +285,13 @@ AudioReader::AudioReader(const void* data, std::size_t size, const std::string& 
     m.declared = wav_declared_size(head);
     // libsndfile keeps its own copy of the callbacks; the user pointer is m.memory, which lives
     // as long as the handle.
-    {
-        StderrSilence quiet(may_be_mpeg(head));
-        m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
-    }
+    // Bytes in memory come from the fuzzers, not from a user's file: stderr is left alone, so a
+    // sanitizer's report from inside the decoder is never lost.
+    m.file.reset(sf_open_virtual(&io, SFM_READ, &m.sf, &m.memory));
     if (!m.file)
         throw Error(name + ": not a readable audio file (" + std::string(sf_strerror(nullptr)) + ")");
     m.describe(true);
+    m.mpeg = false;
 }
 
 AudioReader::~AudioReader() = default;

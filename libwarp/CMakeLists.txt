@@ -34,6 +34,7 @@ set(WARP_MOTION_SOURCES
   src/motion/forward_kinematics.cpp
   src/motion/heading.cpp
   src/motion/joint_groups.cpp
+  src/motion/joint_rates.cpp
   src/motion/kept_turn.cpp
   src/motion/leg_ik.cpp
   src/motion/motion_curves.cpp

@@ -9,6 +9,7 @@
 #include "cli_run.hpp"
 #include "motion/foot_lock.hpp"
 #include "motion/forward_kinematics.hpp"
+#include "motion/joint_rates.hpp"
 #include "motion/leg_ik.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
@@ -232,4 +233,77 @@ TEST_CASE("tfwarp stretch x2 of the walk-and-turn clip keeps its planted feet pl
           1.01 * *std::max_element(s_in.pose_step.begin(), s_in.pose_step.end()));
     CHECK(*std::max_element(s_out.velocity_jump.begin(), s_out.velocity_jump.end()) <=
           1.01 * *std::max_element(s_in.velocity_jump.begin(), s_in.velocity_jump.end()));
+}
+
+namespace {
+
+// Per leg joint the IK turned (hip, knee, ankle of both legs): the largest ratio, over the
+// frames where the locked output differs from the free one, of the locked output's angular
+// speed (acceleration) to the larger of the input's peak for that joint and the free output's
+// at the same frame (a seam the warp made fast is not the IK's doing).
+struct IkExcess {
+    double speed = 0.0, accel = 0.0;
+    bool changed = false;  // the lock changed some frame
+};
+IkExcess ik_excess(const av::MotionClip& input, const av::MotionClip& locked, const av::MotionClip& loose) {
+    const FootContactReference ref = measure_foot_contacts(input.skeleton, input.raw, 1);
+    REQUIRE(ref.legs.size() == 2);
+    const std::size_t n = locked.raw.frames();
+    REQUIRE(loose.raw.frames() == n);
+    std::vector<char> changed(n, 0);
+    for (std::size_t c = 0; c < locked.raw.channel_count(); ++c)
+        for (std::size_t f = 0; f < n; ++f)
+            if (locked.raw.channels[c][f] != loose.raw.channels[c][f]) changed[f] = 1;
+    IkExcess e;
+    e.changed = std::find(changed.begin(), changed.end(), 1) != changed.end();
+    for (const LegChain& leg : ref.legs)
+        for (std::size_t j : {leg.hip, leg.knee, leg.ankle}) {
+            const JointChannels& joint = input.skeleton.joints[j];
+            const JointRates in = joint_rates(input.raw, joint, false);
+            const JointRates out = joint_rates(locked.raw, joint, false),
+                             free = joint_rates(loose.raw, joint, false);
+            const double peak_speed = *std::max_element(in.speed.begin(), in.speed.end());
+            const double peak_accel = *std::max_element(in.accel.begin(), in.accel.end());
+            for (std::size_t t = 0; t < out.speed.size(); ++t)
+                if (changed[t] || changed[t + 1])
+                    e.speed = std::max(e.speed, out.speed[t] / std::max(peak_speed, free.speed[t]));
+            for (std::size_t t = 0; t < out.accel.size(); ++t)
+                if (changed[t] || changed[t + 1] || changed[t + 2])
+                    e.accel = std::max(e.accel, out.accel[t] / std::max(peak_accel, free.accel[t]));
+        }
+    return e;
+}
+
+}  // namespace
+
+// The brisk Bandai walk x1.5: a contact at a fold is held by bending a knee that the warp had
+// nearly straight, and the knee's angle, steep in the ankle's distance there, jumps for a frame.
+TEST_CASE("the foot lock's IK never turns a leg joint faster or harder than the input does", "[foot_lock]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const std::string in = dir + "/bandai1_walk_active_001.bvh";
+    tfwarp_test::TempDir tmp;
+    bool changed_any = false;
+    for (const char* factor : {"1.5", "2", "3.5"}) {
+        const std::string locked = tmp.file("lock.bvh"), free = tmp.file("free.bvh");
+        const tfwarp_test::Run a = tfwarp_test::run_tfwarp({"stretch", in, locked, "--factor", factor});
+        const tfwarp_test::Run b =
+            tfwarp_test::run_tfwarp({"stretch", in, free, "--factor", factor, "--feet", "free"});
+        INFO("x" << factor << ": " << a.err << b.err);
+        REQUIRE(a.status == 0);
+        REQUIRE(b.status == 0);
+        const av::MotionClip input = av::read_motion(in), out = av::read_motion(locked),
+                             loose = av::read_motion(free);
+        const IkExcess e = ik_excess(input, out, loose);
+        INFO("IK speed / peak " << e.speed << ", accel / peak " << e.accel);
+        // The written file keeps six digits: a hair over 1 is rounding, not a spike.
+        CHECK(e.speed <= 1.01);
+        CHECK(e.accel <= 1.01);
+        // Where the lock holds feet it still holds them (it is not switched off to pass).
+        if (e.changed)
+            CHECK(motion_metrics::foot_slide(out.skeleton, out.raw) <
+                  motion_metrics::foot_slide(loose.skeleton, loose.raw));
+        changed_any = changed_any || e.changed;
+    }
+    CHECK(changed_any);
 }

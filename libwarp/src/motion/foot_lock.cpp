@@ -268,6 +268,11 @@ FootContactReference measure_foot_contacts(const SkeletonChannels& skeleton, con
             ++ref.contacts;
         }
         ref.slide_at.push_back(std::move(at));
+        std::array<JointRatePeak, 3> peak;
+        const std::size_t joints[3] = {leg.hip, leg.knee, leg.ankle};
+        for (int i = 0; i < 3; ++i)
+            peak[i] = peak_rates(joint_rates(input, skeleton.joints[joints[i]], false), input.rate);
+        ref.peak.push_back(peak);
     }
     ref.slide = frames > 0 ? slide / static_cast<double>(frames) : 0.0;
     if (frames == 0) ref.legs.clear();
@@ -523,6 +528,118 @@ void apply_leg_ik(Track& raw, FootLockReport& report, const SkeletonChannels& sk
     }
 }
 
+// The legs' targets with each correction scaled by scale[leg][frame] (0: the frame is left as
+// warped).
+LegTargets scaled_targets(const LegTargets& at, const std::vector<std::vector<double>>& scale,
+                          const LegPaths& paths) {
+    LegTargets out = at;
+    for (std::size_t k = 0; k < at.weight.size(); ++k)
+        for (std::size_t f = 0; f < at.weight[k].size(); ++f) {
+            if (!(at.weight[k][f] > 0.0)) continue;
+            const double s = scale[k][f];
+            if (!(s > 0.0)) out.weight[k][f] = 0.0;
+            out.target[k][f] = paths.ankle[k][f] + s * (at.target[k][f] - paths.ankle[k][f]);
+        }
+    return out;
+}
+
+// Per leg and frame: 1 where one of the leg's joints, at a frame the IK changed, turns faster or
+// accelerates harder than both the input's peak for that joint and the warped frames did before
+// the IK (warped: their rates, per leg and joint).
+std::vector<std::vector<char>> rate_overshoots(const Track& raw, const SkeletonChannels& skeleton,
+                                               const FootContactReference& reference,
+                                               const std::vector<std::array<JointRates, 3>>& warped,
+                                               const LegTargets& tried, bool cyclic) {
+    const std::size_t n = raw.frames();
+    std::vector<std::vector<char>> over(reference.legs.size(), std::vector<char>(n, 0));
+    const double rate = raw.rate, slack = 1.0 + 1e-3;
+    for (std::size_t k = 0; k < reference.legs.size(); ++k) {
+        const LegChain& leg = reference.legs[k];
+        const std::size_t joints[3] = {leg.hip, leg.knee, leg.ankle};
+        auto changed = [&](std::size_t f) { return tried.weight[k][f % n] > 0.0; };
+        for (int i = 0; i < 3; ++i) {
+            const JointRates now = joint_rates(raw, skeleton.joints[joints[i]], cyclic);
+            const JointRatePeak& peak = reference.peak[k][i];
+            for (std::size_t t = 0; t < now.speed.size(); ++t)
+                if ((changed(t) || changed(t + 1)) &&
+                    now.speed[t] > slack * std::max(peak.speed / rate, warped[k][i].speed[t]) + 1e-9)
+                    over[k][t] = over[k][(t + 1) % n] = 1;
+            for (std::size_t t = 0; t < now.accel.size(); ++t)
+                if ((changed(t) || changed(t + 1) || changed(t + 2)) &&
+                    now.accel[t] > slack * std::max(peak.accel / (rate * rate), warped[k][i].accel[t]) + 1e-9)
+                    over[k][t] = over[k][(t + 1) % n] = over[k][(t + 2) % n] = 1;
+        }
+    }
+    return over;
+}
+
+// The correction scaled down around every frame in `over`: halved there, less further out,
+// untouched from `ease` frames away (a raised cosine), so the scale itself has no step.
+void dip_scale(std::vector<double>& scale, const std::vector<char>& over, std::size_t ease, bool cyclic) {
+    const long n = static_cast<long>(scale.size()), reach = static_cast<long>(ease);
+    const std::vector<double> before = scale;
+    std::vector<double> factor(scale.size(), 1.0);
+    for (long f = 0; f < n; ++f) {
+        if (!over[static_cast<std::size_t>(f)]) continue;
+        for (long d = -reach; d <= reach; ++d) {
+            long u = f + d;
+            if (cyclic) u = (u % n + n) % n;
+            if (u < 0 || u >= n) continue;
+            const double bump =
+                0.5 + 0.5 * std::cos(kPi * static_cast<double>(d) / static_cast<double>(reach + 1));
+            factor[static_cast<std::size_t>(u)] =
+                std::min(factor[static_cast<std::size_t>(u)], 1.0 - 0.5 * bump);
+        }
+    }
+    for (std::size_t u = 0; u < scale.size(); ++u) scale[u] = before[u] * factor[u];
+}
+
+// apply_leg_ik, with every correction that makes a leg's joint turn faster than the input's
+// peak (see rate_overshoots) scaled down around that frame until none does; after a number of
+// halvings what is left of such a correction is dropped (the frame stays as warped).
+void apply_leg_ik_within_input_rates(Track& raw, FootLockReport& report, const SkeletonChannels& skeleton,
+                                     const FootContactReference& reference, const LegTargets& at,
+                                     const LegPaths& paths, bool cyclic, std::size_t ease) {
+    const std::size_t n = raw.frames(), legs = reference.legs.size();
+    std::vector<long> columns;
+    std::vector<std::array<JointRates, 3>> warped(legs);
+    for (std::size_t k = 0; k < legs; ++k) {
+        const LegChain& leg = reference.legs[k];
+        const std::size_t joints[3] = {leg.hip, leg.knee, leg.ankle};
+        for (int i = 0; i < 3; ++i) {
+            warped[k][i] = joint_rates(raw, skeleton.joints[joints[i]], cyclic);
+            for (long c : skeleton.joints[joints[i]].rotation_columns) columns.push_back(c);
+        }
+    }
+    std::vector<std::vector<float>> saved;
+    for (long c : columns) saved.push_back(raw.channels[static_cast<std::size_t>(c)]);
+    std::vector<std::vector<double>> scale(legs, std::vector<double>(n, 1.0));
+    constexpr int kHalvings = 10;
+    for (int attempt = 0;; ++attempt) {
+        const LegTargets tried = scaled_targets(at, scale, paths);
+        for (std::size_t i = 0; i < columns.size(); ++i)
+            raw.channels[static_cast<std::size_t>(columns[i])] = saved[i];
+        const FootLockReport before = report;
+        apply_leg_ik(raw, report, skeleton, reference, tried);
+        if (attempt > kHalvings) return;
+        const std::vector<std::vector<char>> over =
+            rate_overshoots(raw, skeleton, reference, warped, tried, cyclic);
+        bool any = false;
+        for (std::size_t k = 0; k < legs; ++k) {
+            if (std::find(over[k].begin(), over[k].end(), 1) == over[k].end()) continue;
+            any = true;
+            if (attempt < kHalvings) {
+                dip_scale(scale[k], over[k], ease, cyclic);
+                continue;
+            }
+            for (std::size_t f = 0; f < n; ++f)
+                if (scale[k][f] < 0.01) scale[k][f] = 0.0;
+        }
+        if (!any) return;
+        report = before;
+    }
+}
+
 }  // namespace
 
 FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const FootContactReference& reference,
@@ -551,7 +668,7 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
     at.weight.assign(legs.size(), std::vector<double>(n, 0.0));
     at.target.assign(legs.size(), std::vector<Vec3>(n, Vec3::Zero()));
     for (std::size_t k = 0; k < legs.size(); ++k) s.correct_leg(at, report, k);
-    apply_leg_ik(raw, report, skeleton, reference, at);
+    apply_leg_ik_within_input_rates(raw, report, skeleton, reference, at, paths, cyclic, s.ease);
     return report;
 }
 

@@ -16,6 +16,13 @@
 // pose nor the leg's angular velocity steps. Other contacts are left as they are, so outputs
 // whose feet already stand keep their bytes.
 //
+// The IK never turns a joint faster than the input does: where the corrected hip, knee or ankle
+// turns faster or accelerates harder than the input's own peak for that joint (and than the
+// warped frame did before the correction), the correction is scaled down around that frame,
+// smoothly, until it does not; at worst the frame is left as warped. Near full extension the
+// knee's angle moves fast for a small move of the ankle (the law of cosines is steep there), and
+// a leg solved to a target its knee can only just reach snaps straight and back.
+//
 // Why twice: a captured ankle rolls from heel to toe, so a planted one still moves (the Bandai
 // walks' by 0.6-1.1 cm a frame), and a correction at a landing, where the leg decelerates
 // hardest, adds to the frame's angular-velocity jump: holding also the folds that slide a little
@@ -29,9 +36,11 @@
 // longest swing, and a contact across the wrap is held through it in the world the next repeat
 // continues in (the root's ground position and heading carried on one frame step past the last
 // frame).
+#include <array>
 #include <cstddef>
 #include <vector>
 
+#include "motion/joint_rates.hpp"
 #include "motion/leg_ik.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/track.hpp"
@@ -63,7 +72,9 @@ struct FootContactReference {
     std::vector<double> length;                // per leg: thigh + shin, file units
     std::vector<Vec3> hinge;                   // per leg: the knee's flexing axis in the hip joint's frame
     std::vector<std::vector<float>> slide_at;  // per leg and input frame; < 0: not in contact
-    double slide = 0.0;                        // file units per frame
+    // per leg: the input's peak angular speed and acceleration of its hip, knee and ankle
+    std::vector<std::array<JointRatePeak, 3>> peak;
+    double slide = 0.0;  // file units per frame
     std::size_t contacts = 0;
 };
 

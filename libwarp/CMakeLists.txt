@@ -33,6 +33,7 @@ set(WARP_MOTION_SOURCES
   src/motion/footfalls.cpp
   src/motion/forward_kinematics.cpp
   src/motion/heading.cpp
+  src/motion/join_overshoot.cpp
   src/motion/joint_groups.cpp
   src/motion/joint_rates.cpp
   src/motion/kept_turn.cpp

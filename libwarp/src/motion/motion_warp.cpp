@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "core/warp.hpp"
+#include "motion/join_overshoot.hpp"
 #include "motion/motion_partition.hpp"
 #include "warp/error.hpp"
 
@@ -517,6 +518,16 @@ namespace {
 
 // release: when not null (it is `curves` itself), the shared plan's output is made emptying the
 // channels `kept` does not keep; only a Shared, not continued, warp reads nothing after that.
+// apply_plan (smooth bell) with every join kept within the range the input shows there
+// (motion/join_overshoot.hpp).
+Track apply_plan_within_range(const Track& input, const Plan& plan, unsigned threads) {
+    const std::vector<JoinCorrection> corrections =
+        join_overshoot_corrections(input, plan, BellShape::Smooth, threads);
+    Track out = apply_plan(input, plan, BellShape::Smooth, threads);
+    apply_join_corrections(out, corrections);
+    return out;
+}
+
 MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis, const TimeMap& map,
                             std::size_t output_frames, const MotionPlanParams& params, Track* release,
                             const KeptChannels* kept) {
@@ -542,8 +553,7 @@ MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis,
         }
         const Plan plan = plan_warp(cp, analysis.cost, continued_map(map, curves.rate, e), curves.rate,
                                     planned + 2 * e, planner);
-        w.curves =
-            middle_frames(apply_plan(continued, plan, BellShape::Smooth, params.threads), e, output_frames);
+        w.curves = middle_frames(apply_plan_within_range(continued, plan, params.threads), e, output_frames);
         w.plans.push_back(clip_plan(plan, e, curves.frames(), output_frames));
         w.partitions.push_back(analysis.partition);
         return w;  // one shared plan (groups planned apart need the whole-cycle room this clip lacks)
@@ -557,8 +567,11 @@ MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis,
                                   analysis.window, params);
         return plan_warp(analysis.partition, analysis.cost, map, curves.rate, output_frames, planner);
     }();
+    const std::vector<JoinCorrection> within_range =
+        join_overshoot_corrections(curves, shared, BellShape::Smooth, params.threads);
     w.curves = release ? apply_plan(*release, shared, BellShape::Smooth, params.threads, *kept)
                        : apply_plan(curves, shared, BellShape::Smooth, params.threads);
+    apply_join_corrections(w.curves, within_range);
     w.plans.push_back(shared);
     w.partitions.push_back(analysis.partition);
     if (params.phase == GroupPhase::Shared) return w;
@@ -577,7 +590,7 @@ MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis,
         const Plan plan =
             plan_warp(p, cost, map, curves.rate, output_frames,
                       motion_planner_params(curves, gc.group.channels, spread, p, window, params));
-        const Track part = apply_plan(select_channels(curves, gc.group.channels), plan);
+        const Track part = apply_plan_within_range(select_channels(curves, gc.group.channels), plan, 1);
         for (std::size_t k = 0; k < gc.group.channels.size(); ++k)
             w.curves.channels[gc.group.channels[k]] = part.channels[k];
         w.plans.push_back(plan);
@@ -767,7 +780,7 @@ MotionLoop loop_motion(const Track& curves, const MotionAnalysis& analysis, std:
     std::size_t loop_frames = 0;
     for (const OutputWindow& sgm : loop) loop_frames += sgm.length;
     best.plan = unfolded_loop_plan(loop, m, wrap.radius);
-    best.curves = middle_frames(apply_plan(source, best.plan, BellShape::Smooth, params.threads),
+    best.curves = middle_frames(apply_plan_within_range(source, best.plan, params.threads),
                                 loop.back().length, loop_frames);
     best.begin -= e;
     best.window = loop_frames / cycles;

@@ -52,6 +52,10 @@ struct MotionPlanParams {
     // heading, continues from where the clip ends), so repeats keep the travel and turning per
     // cycle. Empty: no rates.
     std::vector<bool> rate_curves;
+    // The curve of the root's turning rate (CurveKind::RootTurn, radians per frame), -1: none.
+    // With it, a window that turns while others of the clip walk straight is never repeated or
+    // dropped: a walk that goes out, turns and comes back repeats its straight cycles.
+    long turn_curve = -1;
     // Threads for the curves warped at once (warp_motion, loop_motion), the curves' cycles, the
     // pose distances and window costs (analyse_motion) and the planner's join costs; the same
     // output for any count.

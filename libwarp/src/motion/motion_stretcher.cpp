@@ -80,6 +80,8 @@ struct MotionStretcher::Impl {
     MotionPlanParams plan_params() const {
         MotionPlanParams p;
         p.rate_curves = rate_curve_flags(curves.layout);
+        for (std::size_t c = 0; c < curves.layout.curves.size(); ++c)
+            if (curves.layout.curves[c].kind == CurveKind::RootTurn) p.turn_curve = static_cast<long>(c);
         p.threads = curves.layout.params.threads;
         p.fixed_window = params.window;
         return p;

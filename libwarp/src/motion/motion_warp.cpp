@@ -456,6 +456,32 @@ void protect_bad_seams(std::vector<double>& cost, const std::vector<double>& sea
     }
 }
 
+// A window that turns (more than kTurning) is never repeated or dropped while some interior
+// window the planner may repeat walks straight (less than kStraight): repeats of a turning
+// window walk a curve, so a walk that goes out, turns and comes back travels less per cycle
+// when its turn is repeated (the kept turn takes the extra heading out, not the curved path),
+// and it has straight cycles to repeat instead. A clip whose every cycle turns (a walk around a
+// corner, or one whose turn spans every cycle) is left as it is. kStraight leaves room for the
+// heading a straight walk's window moves with the hips' sway.
+void protect_turning_windows(std::vector<double>& cost, const Partition& p, const Track& curves, long turn) {
+    constexpr double kTurning = 45.0 * 3.14159265358979323846 / 180.0;
+    constexpr double kStraight = 20.0 * 3.14159265358979323846 / 180.0;
+    const std::size_t J = p.window_count();
+    if (turn < 0 || static_cast<std::size_t>(turn) >= curves.channel_count() || J < 3 || cost.size() != J)
+        return;
+    const std::vector<float>& rate = curves.channels[static_cast<std::size_t>(turn)];
+    std::vector<double> turned(J, 0.0);
+    bool straight = false;
+    for (std::size_t j = 1; j + 1 < J; ++j) {
+        for (std::size_t t = p.begin(j); t < p.end(j) && t < rate.size(); ++t) turned[j] += rate[t];
+        turned[j] = std::abs(turned[j]);
+        straight = straight || (turned[j] < kStraight && cost[j] < 1.0);
+    }
+    if (!straight) return;
+    for (std::size_t j = 1; j + 1 < J; ++j)
+        if (turned[j] > kTurning) cost[j] = 1.0;
+}
+
 }  // namespace
 
 MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGroup>& groups,
@@ -511,6 +537,8 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
         a.partition = pm.partition;
     }
     protect_bad_seams(a.cost, pm.seam_mismatch, params.protect_ratio);
+    if (a.cycle_found && pmp.continued == 0)
+        protect_turning_windows(a.cost, a.partition, curves, params.turn_curve);
     return a;
 }
 

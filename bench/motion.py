@@ -26,7 +26,13 @@ Metrics (rotations as quaternions, so Euler wraps never count as motion):
                repeats (its section of the input), since sections of a capture slide
                differently.
 
-Usage: /usr/bin/python3 bench/motion.py --tfwarp build/tfwarp
+Edge cases (section motion_edges, its own functions below): the walks and three cases the bench
+makes from them (120 fps and trimmed to 2.2 cycles; played 1.5x, a run's short cycle; turned 180
+degrees between straight parts, at 120 fps), x0.5 / x1.5 / x2 / x3.5 and 2-cycle loops: angular
+speed and acceleration peaks against the input's, what the foot lock's IK adds to them, travel
+speed and foot slide. --before TFWARP adds a table from another build; --only edges skips the rest.
+
+Usage: /usr/bin/python3 bench/motion.py --tfwarp build/tfwarp [--before main/build/tfwarp] [--only edges]
 """
 import argparse
 import json
@@ -377,12 +383,359 @@ def measure(inp, out, cycle, cyclic, inplace=False, section=None):
     }
 
 
+
+# ---- Edge cases: transformed captures, seam peaks, travel speed, IK speed -----------------------
+# (kept apart from the table above: its own functions and its own RESULTS.md section)
+
+EDGE_FACTORS = (0.5, 1.5, 2.0, 3.5)
+
+
+def write_bvh(src_path, out_path, values, frame_time):
+    text = open(src_path, "rb").read().decode("utf-8", "replace")
+    head = text[:text.index("MOTION")]
+    with open(out_path, "w") as fh:
+        fh.write(head + "MOTION\nFrames: %d\nFrame Time: %.9f\n" % (len(values), frame_time))
+        for row in values:
+            fh.write(" ".join("%.6f" % x for x in row) + "\n")
+
+
+def resampled_values(b, times):
+    """Channel values at input frame positions `times` (fractional): rotations by slerp of each
+    joint's quaternion, written back in its Euler order continuous with the previous frame;
+    positions linearly."""
+    from scipy.spatial.transform import Slerp
+    v = b["values"]
+    n = len(v)
+    frames = np.arange(n)
+    out = np.empty((len(times), v.shape[1]))
+    for c in range(v.shape[1]):
+        out[:, c] = np.interp(times, frames, v[:, c])
+    for j, r in zip(b["joints"], rotations(b)):
+        if r is None:
+            continue
+        rc = [(c, ch[0]) for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
+        order = "".join(a for _, a in rc)
+        e = Slerp(frames, r)(np.clip(times, 0, n - 1)).as_euler(order, degrees=True)
+        e = np.degrees(np.unwrap(np.radians(e), axis=0))
+        out[:, [c for c, _ in rc]] = e
+    return out
+
+
+def make_resampled(src, dst, fps, play=1.0):
+    """src resampled to `fps`; play > 1 also plays it that many times faster (a walk with a
+    cycle 1/play as long, as short as a run's)."""
+    b = parse_bvh(src)
+    n = len(b["values"])
+    dur = (n - 1) * b["frame_time"]
+    step = play / (fps * b["frame_time"])
+    times = np.arange(0.0, n - 1 + 1e-9, step)
+    del dur
+    write_bvh(src, dst, resampled_values(b, times), 1.0 / fps)
+
+
+def make_trimmed(src, dst, frames):
+    b = parse_bvh(src)
+    write_bvh(src, dst, b["values"][:frames], b["frame_time"])
+
+
+def make_out_and_back(src, dst, turn_from, turn_to):
+    """The straight walk src turned 180 degrees about the up axis between frames turn_from and
+    turn_to (a smooth heading ramp applied to the travel joint's orientation and to its ground
+    steps), so it walks out, turns on an arc and walks back."""
+    b = parse_bvh(src)
+    v = b["values"].copy()
+    k = travel_joint(b)
+    j = b["joints"][k]
+    n = len(v)
+    s = np.clip((np.arange(n) - turn_from) / float(turn_to - turn_from), 0.0, 1.0)
+    h = np.pi * (3 * s ** 2 - 2 * s ** 3)
+    turn = Rotation.from_rotvec(np.outer(h, [0.0, 1.0, 0.0]))
+    pc = {ch[0]: c for c, ch in zip(j["cols"], j["channels"]) if ch.endswith("position")}
+    xz = v[:, [pc["X"], pc["Z"]]]
+    steps = np.diff(xz, axis=0)
+    c, sn = np.cos(h[1:]), np.sin(h[1:])
+    # R_y(h) on (x, z): x' = c x + s z, z' = -s x + c z.
+    turned = np.stack([c * steps[:, 0] + sn * steps[:, 1], -sn * steps[:, 0] + c * steps[:, 1]], axis=1)
+    v[:, [pc["X"], pc["Z"]]] = xz[0] + np.vstack([np.zeros(2), np.cumsum(turned, axis=0)])
+    rc = [(cc, ch[0]) for cc, ch in zip(j["cols"], j["channels"]) if ch.endswith("rotation")]
+    order = "".join(a for _, a in rc)
+    r = turn * rotations(b)[k]
+    v[:, [cc for cc, _ in rc]] = np.degrees(np.unwrap(np.radians(r.as_euler(order, degrees=True)), axis=0))
+    write_bvh(src, dst, v, b["frame_time"])
+
+
+def cycle_of(tf, path):
+    info = json.loads(subprocess.run([tf, "cycle", path, "--json"], capture_output=True, text=True,
+                                     check=True).stdout)
+    return int(round(info["cycle_frames"])) if info["found"] else int(round(info["rate"]))
+
+
+def edge_inputs(tf, tmp):
+    """(label, path) of every walk in ../shared/media/motion, media/walk.bvh, and the
+    transformed cases: a slow walk at 120 fps trimmed to just over two cycles, a brisk walk
+    played 1.5x (a cycle of about 22 frames at 30 fps, as short as a run's), and a walk that
+    goes out, turns 180 degrees and comes back, at 120 fps."""
+    out = [(os.path.basename(p), p) for p in [os.path.join(ROOT, "media", "walk.bvh")] +
+           [os.path.join(SHARED, w) for w in WALKS] if os.path.exists(p)]
+    slow = os.path.join(SHARED, "bandai1_walk_normal_001.bvh")
+    if os.path.exists(slow):
+        full = os.path.join(tmp, "slow120_full.bvh")
+        make_resampled(slow, full, 120.0)
+        trimmed = os.path.join(tmp, "slow120_2cycles.bvh")
+        make_trimmed(full, trimmed, int(2.2 * cycle_of(tf, full)))
+        out.append(("bandai1 normal @120 fps, 2.2 cycles", trimmed))
+    brisk = os.path.join(SHARED, "bandai1_walk_active_001.bvh")
+    if os.path.exists(brisk):
+        run = os.path.join(tmp, "brisk_x1.5.bvh")
+        make_resampled(brisk, run, 30.0, play=1.5)
+        out.append(("bandai1 active played x1.5 (run-like cycle)", run))
+    straight = os.path.join(SHARED, "bandai2_walk_normal_001.bvh")
+    if os.path.exists(straight):
+        turned = os.path.join(tmp, "out_and_back30.bvh")
+        make_out_and_back(straight, turned, 100, 150)
+        back = os.path.join(tmp, "out_and_back120.bvh")
+        make_resampled(turned, back, 120.0)
+        out.append(("bandai2 out-and-back @120 fps (180 deg turn, frames 400-600)", back))
+    return out
+
+
+def without_heading(r):
+    """r with its twist about +Y taken out (what is left: the tilt and sway)."""
+    q = r.as_quat()  # x, y, z, w
+    h = 2.0 * np.arctan2(q[:, 1], q[:, 3])
+    return Rotation.from_rotvec(np.outer(-h, [0.0, 1.0, 0.0])) * r
+
+
+def joint_steps(b, cyclic=False, heading_free=None):
+    """Per rotating joint: its frame-to-frame rotation (rotvec, radians per frame). A loop
+    (cyclic) is judged as a player that carries root motion plays it: the travel joint's heading
+    continues at the wrap, so its steps are measured without it (its tilt and sway stay)."""
+    ws = []
+    travel = travel_joint(b) if (cyclic if heading_free is None else heading_free) else None
+    for k, r in enumerate(rotations(b)):
+        if r is None:
+            ws.append(None)
+            continue
+        if k == travel:
+            r = without_heading(r)
+        nxt = r[np.r_[1:len(r), 0]] if cyclic else r[1:]
+        cur = r if cyclic else r[:-1]
+        ws.append((cur.inv() * nxt).as_rotvec())
+    return ws
+
+
+def peak_ratios(a, b, cyclic, frames=None, joints=None):
+    """Largest output angular speed and acceleration of a joint over the input's own peak for
+    that joint, the largest such ratio over the joints that move (input peak speed at least a
+    tenth of the fastest joint's). frames: mask of output frames to consider (default all);
+    joints: indices of the joints to consider (default all)."""
+    wa, wb = joint_steps(a, heading_free=cyclic), joint_steps(b, cyclic)
+    pa = [None if w is None else (np.linalg.norm(w, axis=1).max(),
+                                  np.linalg.norm(np.diff(w, axis=0), axis=1).max()) for w in wa]
+    top = max(p[0] for p in pa if p is not None)
+    rs, ra = 0.0, 0.0
+    for k, (p, w) in enumerate(zip(pa, wb)):
+        if joints is not None and k not in joints:
+            continue
+        if p is None or p[0] < 0.1 * top:
+            continue
+        sp = np.linalg.norm(w, axis=1)
+        dw = (np.roll(w, -1, axis=0) - w) if cyclic else np.diff(w, axis=0)
+        ac = np.linalg.norm(dw, axis=1)
+        if frames is not None:
+            sp = sp[frames[:len(sp)]]
+            ac = ac[frames[:len(ac)]]
+        if len(sp):
+            rs = max(rs, sp.max() / p[0])
+        if len(ac):
+            ra = max(ra, ac.max() / max(p[1], 1e-12))
+    return rs, ra
+
+
+def ik_ratios(a, b, free, cyclic, frames, joints):
+    """What the foot lock's IK adds: over the frames it changed (mask) and the joints it turned,
+    the largest ratio of the output's angular speed (acceleration) to the larger of the input's
+    own peak for that joint and the same frame's without the lock (--feet free), so a seam the
+    warp made fast is not counted against the IK."""
+    wa, wb, wf = joint_steps(a, heading_free=cyclic), joint_steps(b, cyclic), joint_steps(free, cyclic)
+    rs, ra = 0.0, 0.0
+    for k in joints:
+        if wa[k] is None:
+            continue
+        pa = np.linalg.norm(wa[k], axis=1).max(), np.linalg.norm(np.diff(wa[k], axis=0), axis=1).max()
+        rates = []
+        for w in (wb[k], wf[k]):
+            dw = (np.roll(w, -1, axis=0) - w) if cyclic else np.diff(w, axis=0)
+            rates.append((np.linalg.norm(w, axis=1), np.linalg.norm(dw, axis=1)))
+        (sb, ab), (sf, af) = rates
+        m = frames[:len(sb)]
+        rs = max(rs, (sb[m] / np.maximum(pa[0], sf[m])).max(initial=0.0))
+        m = frames[:len(ab)]
+        ra = max(ra, (ab[m] / np.maximum(pa[1], af[m])).max(initial=0.0))
+    return rs, ra
+
+
+def mean_travel_speed(b, cycle):
+    """Mean ground distance the root covers over a cycle (sway cancelled), over every span of
+    the clip: slower while it turns, so a repeated turn lowers it."""
+    xz = root_ground(b)
+    if xz is None or len(xz) <= cycle:
+        return float("nan")
+    return float(np.linalg.norm(xz[cycle:] - xz[:-cycle], axis=1).mean())
+
+
+def edge_measure(inp, out, free, cycle, cyclic, section=None):
+    a, b = parse_bvh(inp), parse_bvh(out)
+    speed, accel = peak_ratios(a, b, cyclic)
+    ik_speed, ik_accel = float("nan"), float("nan")
+    if free is not None:
+        f = parse_bvh(free)
+        if f["values"].shape == b["values"].shape:
+            diff = np.abs(f["values"] - b["values"]) > 1e-4
+            changed = diff.any(axis=1)
+            near = changed | np.roll(changed, 1) | np.roll(changed, -1)
+            moved = {k for k, j in enumerate(b["joints"]) if diff[:, j["cols"]].any()}
+            if changed.any():
+                ik_speed, ik_accel = ik_ratios(a, b, f, cyclic, near, moved)
+            else:
+                ik_speed, ik_accel = 0.0, 0.0
+    steady = steady_frames(a, cycle)
+    if section is not None:
+        steady = np.zeros(len(a["values"]), bool)
+        steady[section[0]:section[1]] = True
+    slide_in = foot_slide(a, steady)
+    slide_out = foot_slide(b)
+    return {"frames": len(b["values"]), "speed": speed, "accel": accel, "ik_speed": ik_speed,
+            "ik_accel": ik_accel,
+            "travel": travel_per_cycle(b, cycle) / max(1e-9, travel_per_cycle(a, cycle)),
+            "mean_speed": mean_travel_speed(b, cycle) / max(1e-9, mean_travel_speed(a, cycle)),
+            "slide": slide_out / max(1e-9, slide_in), "turn_in": total_turn(a), "turn_out": total_turn(b)}
+
+
+def edge_rows(tf, tmp):
+    rows = []
+    for label, path in edge_inputs(tf, tmp):
+        cycle = cycle_of(tf, path)
+        n = len(parse_bvh(path)["values"])
+        tag = re.sub(r"[^A-Za-z0-9]+", "_", label)
+        for factor in EDGE_FACTORS:
+            outs = {}
+            for feet in ("lock", "free"):
+                outs[feet] = os.path.join(tmp, "%s_%g_%s.bvh" % (tag, factor, feet))
+                r = subprocess.run([tf, "stretch", path, outs[feet], "--length", str(int(round(factor * n))),
+                                    "--feet", feet], capture_output=True, text=True)
+                if r.returncode != 0:
+                    outs[feet] = None
+                    err = r.stderr.strip()
+            if outs["lock"] is None:
+                rows.append((label, "x%g" % factor, cycle, None, err))
+                continue
+            rows.append((label, "x%g" % factor, cycle, edge_measure(path, outs["lock"], outs["free"], cycle, False), ""))
+        outs = {}
+        section = None
+        for feet in ("lock", "free"):
+            outs[feet] = os.path.join(tmp, "%s_loop_%s.bvh" % (tag, feet))
+            r = subprocess.run([tf, "loop", path, outs[feet], "--cycles", "2", "--feet", feet],
+                               capture_output=True, text=True)
+            if r.returncode != 0:
+                outs[feet] = None
+                err = r.stderr.strip()
+            elif feet == "lock":
+                m_from = re.search(r"from frame (\d+), (\d+) frames", r.stdout)
+                section = (int(m_from.group(1)), int(m_from.group(1)) + int(m_from.group(2))) if m_from else None
+                if section and "best cycle, repeated" in r.stdout:
+                    section = (section[0], section[0] + (section[1] - section[0]) // 2)
+        if outs["lock"] is None:
+            rows.append((label, "loop 2 cycles", cycle, None, err))
+        else:
+            meas = edge_measure(path, outs["lock"], outs["free"], cycle, True, section)
+            a = parse_bvh(path)
+            if section is not None:  # a loop's travel against the section it repeats
+                sub = dict(a)
+                sub["values"] = a["values"][section[0]:section[1]]
+                meas["travel"] = travel_per_cycle(parse_bvh(outs["lock"]), cycle) / max(
+                    1e-9, travel_per_cycle(sub, cycle))
+            rows.append((label, "loop 2 cycles", cycle, meas, ""))
+    return rows
+
+
+def edge_table(rows):
+    lines = ["| input | request | cycle | frames | speed peak / in | accel peak / in | IK speed / in | IK accel / in | travel/cycle out/in | mean speed out/in | foot slide out/in | turn out (in) deg |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    fmt = lambda x: "-" if x != x or x == 0.0 else "%.2f" % x
+    for label, req, cycle, m, note in rows:
+        if m is None:
+            lines.append("| %s | %s | %d | | failed: %s | | | | | | | |" % (label, req, cycle, note.replace("|", "/")))
+            continue
+        lines.append("| %s | %s | %d | %d | %.2f | %.2f | %s | %s | %.3f | %.3f | %.2f | %.0f (%.0f) |" % (
+            label, req, cycle, m["frames"], m["speed"], m["accel"], fmt(m["ik_speed"]), fmt(m["ik_accel"]),
+            m["travel"], m["mean_speed"], m["slide"], m["turn_out"], m["turn_in"]))
+    return lines
+
+
+def edge_section(tf, tmp, before_tf=None):
+    lines = ["<!-- motion_edges:begin -->",
+             "## Motion at the edges: short cycles, 120 fps, out and back (bench/motion.py)", "",
+             "Every walk (media/walk.bvh and those in ../shared/media/motion) and three transformed cases made",
+             "by the bench itself: bandai1_walk_normal resampled to 120 fps (slerp) and trimmed to 2.2 cycles;",
+             "bandai1_walk_active played 1.5x faster at 30 fps (a 22-frame cycle, a run's); bandai2_walk_normal",
+             "turned 180 degrees on an arc over 50 of its frames (heading ramp on the travel joint and its",
+             "ground steps) and resampled to 120 fps: it walks out, turns and walks back. `tfwarp stretch",
+             "--length` (feet locked, the default) and `tfwarp loop --cycles 2`.",
+             "speed / accel peak: the largest ratio, over the joints that move, of a joint's angular speed",
+             "(acceleration) anywhere in the output to the input's own peak for that joint (loops cyclically:",
+             "the wrap counts, and as a player carrying root motion plays them: the travel joint's heading",
+             "continues at the wrap, so it is measured without its heading, in input and output). IK speed / accel: the same, over the frames the foot lock changed (the output",
+             "against `--feet free`) and their neighbours, over the larger of the input's peak and the free",
+             "output's rate at that frame (a fast seam is not the IK's); '-' where nothing was held.",
+             "travel/cycle: median ground distance over one cycle span, output / input (loops: against the",
+             "section they repeat); mean speed: the mean of the same spans (a turn repeated or dropped moves",
+             "it; a straight cycle repeated in an out-and-back raises it, the input's turn being diluted).",
+             "foot slide: mean horizontal ankle speed in contact, output / input's",
+             "steady frames (loops: the section).", "",
+             "What the after table changes: joins kept within the range the input shows at the frames they",
+             "blend (libwarp/src/motion/join_overshoot.cpp: the fold's aliasing scaled down per join and",
+             "channel), the foot lock's IK kept within the input's joint speed and acceleration",
+             "(foot_lock.cpp, joint_rates.cpp: the correction dipped where it would exceed them), and windows",
+             "that turn over 45 degrees never repeated while the clip has straight cycles (motion_warp.cpp,",
+             "protect_turning_windows). Left over 1.3x: bandai1_walk_active x0.5 speed 1.38 (a drop);",
+             "bvhpython x0.5 accel 1.50; games105 accel 1.47 (its one cycle, continued, does not close);",
+             "bvhpython's loop travel/cycle and turn (the turning loop, judged with heading carried on, is",
+             "another change's). The out-and-back's turn is now shown once, and its repeats, straight",
+             "cycles, drift by the hips' sway as straight walks do (164-198 degrees for 181)."]
+    if before_tf is not None:
+        lines += ["", "Before (`--before`: a tfwarp built from main):", ""] + edge_table(edge_rows(before_tf, tmp))
+    lines += ["", "After (`--tfwarp %s`):" % os.path.relpath(tf, ROOT), ""] + edge_table(edge_rows(tf, tmp))
+    lines.append("<!-- motion_edges:end -->")
+    return "\n".join(lines)
+
+
+def write_section(results, name, section):
+    text = open(results).read() if os.path.exists(results) else "# tfwarp benchmark results\n"
+    begin, end = "<!-- %s:begin -->" % name, "<!-- %s:end -->" % name
+    if begin in text:
+        a = text.index(begin)
+        b = text.index(end) + len(end)
+        text = text[:a] + section + text[b:]
+    else:
+        text = text.rstrip("\n") + "\n\n" + section + "\n"
+    with open(results, "w") as fh:
+        fh.write(text)
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--tfwarp", default=os.path.join(ROOT, "build", "tfwarp"))
     ap.add_argument("--results", default=os.path.join(HERE, "RESULTS.md"))
+    ap.add_argument("--before", help="a tfwarp built from main, for the edge cases' 'before' table")
+    ap.add_argument("--only", choices=("all", "edges"), default="all", help="edges: the edge-case section alone")
     args = ap.parse_args()
     tf = os.path.abspath(args.tfwarp)
+    edge_tmp = tempfile.mkdtemp(prefix="tfwarp-motion-edges-")
+    edges = edge_section(tf, edge_tmp, os.path.abspath(args.before) if args.before else None)
+    print(edges)
+    write_section(args.results, "motion_edges", edges)
+    if args.only == "edges":
+        return
     files = [os.path.join(ROOT, "media", "walk.bvh")] + [os.path.join(SHARED, w) for w in WALKS]
     rows = []
     tmp = tempfile.mkdtemp(prefix="tfwarp-motion-")

@@ -858,6 +858,11 @@ def main():
              "verdict of its nearest measured frame (before, it was left out: a one-cycle clip kept only",
              "its middle half; the Bandai stretch rows moved by -0.03..+0.02, bvhpython's reference now",
              "includes its straight ends: 1.28 / 1.70 before for x2 / x3.5 with the old reference).", "",
+             "Joins kept within the input's range, the IK kept within the input's joint rates and turning",
+             "windows left unrepeated (section motion_edges below) move these rows: bvhpython x2 / x3.5 foot",
+             "slide 0.71 / 0.92 -> 0.87 / 1.02, its loops 1.14 / 2.56 -> 1.91 / 3.82 (the lock's holds there",
+             "would accelerate a hip up to 27 % past the input's peak, so they are eased out), bandai1 active",
+             "x2 0.52 -> 0.84, games105 0.98 -> 0.77; NPSS moves by under 0.03 (bvhpython's loop 0.41 -> 0.35).", "",
              "| file | method | request | cycle | frames | over p99 % | max jump / p99 | wraps | NPSS | travel/cycle out/in | foot slide out/in | turn out (in) deg | end direction off deg |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, method, req, m, note in rows:

@@ -1,10 +1,16 @@
 #pragma once
 // Footfalls of a skeleton's motion (for `sync --beats`): the instants each foot comes
 // down. The feet are the two leaf joints that are lowest on average (toes or ankles, whatever
-// the skeleton names them); a foot is down while its height is within the lower 25% of its
-// own range (5th to 95th percentile) and up again above 45% (hysteresis, so capture jitter at
-// the threshold makes no extra steps); the footfall is the downward crossing of 25%, to
-// sub-frame precision.
+// the skeleton names them). A foot is the leaf and the joint above it (toe and ankle): it is in
+// contact while the slower of the two moves over the ground at under a fifth of the foot's swing
+// speed and the lower of the two is in the lower half of its own height range (5th to 95th
+// percentile), and it leaves contact again above a third of the swing speed or 60 % of the range
+// (hysteresis, so capture jitter makes no extra steps). Height alone is not enough: on real
+// captures the toe comes down to a quarter of its range in mid-swing, while moving fastest.
+// The ground is measured under the foot (its mean velocity while at its lowest), so a walk in
+// place on a treadmill has contacts too. The footfall is the contact's start (the speed's
+// crossing, to sub-frame precision); where the foot's height repeats with a clear gait cycle,
+// contact starts of one foot closer than half that cycle are one contact.
 #include <cstddef>
 #include <vector>
 

@@ -135,19 +135,33 @@ TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace wi
     for (const auto& a : bm.anchors)
         CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
     CHECK(bm.map.output_seconds() == Approx(7.0));
-    CHECK(bm.map.min_rate() >= 1.0 / p.max_pace - 1e-9);
-    CHECK(bm.map.max_rate() <= p.max_pace + 1e-9);
+    CHECK(bm.map.min_rate() >= bm.pace / p.max_local - 1e-9);
+    CHECK(bm.map.max_rate() <= bm.pace * p.max_local + 1e-9);
     CHECK(warp::mean_offset_to_beats({0.3, 0.85, 1.3}, beats) == Approx((0.0 + 0.05 + 0.0) / 3));
 }
 
-TEST_CASE("the beat map refuses a tempo that would change the pace too much", "[beats]") {
+TEST_CASE("the beat map places a pace change up to 2x by the pairing needing least and says why", "[beats]") {
     std::vector<double> steps, beats;
     for (int k = 0; k < 10; ++k) steps.push_back(0.3 + 0.5 * k);
-    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.36 * k);  // 0.72 per two: 1.39x either way
-    const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 5.2, 5.2, 1.0);
+    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.36 * k);  // 1 per beat: x0.72; per 2: x1.44
+    const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 5.2, 0.0, 1.0);
+    REQUIRE(bm.placed);
+    CHECK(bm.steps == 1);
+    CHECK(bm.beats == 1);
+    CHECK(bm.pace == Approx(0.72));
+    CHECK(bm.choice.find("1 step per beat") == 0);
+    CHECK(bm.choice.find("1 step per 2 beats x1.44") != std::string::npos);
+    // Between anchors the rate keeps near the pairing's own pace, not near 1.
+    CHECK(bm.map.min_rate() >= 0.72 / 1.25 - 1e-9);
+    CHECK(bm.map.max_rate() <= 0.72 * 1.25 + 1e-9);
+}
+
+TEST_CASE("the beat map refuses a motion of one footfall with a reason the user can act on", "[beats]") {
+    const warp::BeatMap bm = warp::plan_beat_map({0.5}, {0.3, 0.8, 1.3, 1.8}, 2.0, 2.0, 1.0);
     CHECK_FALSE(bm.placed);
-    CHECK(bm.why.find("pace") != std::string::npos);
-    CHECK(bm.map.output_seconds() == Approx(5.2));
+    CHECK(bm.why.find("fewer than two footfalls") != std::string::npos);
+    CHECK(bm.why.find("walk") != std::string::npos);
+    CHECK(bm.map.output_seconds() == Approx(2.0));
 }
 
 TEST_CASE("sync --beats moves the walk's footfalls onto a sox click track and fits its duration",

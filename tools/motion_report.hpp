@@ -93,6 +93,7 @@ struct SyncBeatsReport {
     std::string not_placed_because;
     int steps_per_anchor = 1, beats_per_anchor = 1;
     double step_seconds = 0, pace = 1;
+    std::string pairing;                       // the steps per beat chosen, and why
     std::vector<std::vector<double>> anchors;  // [footfall s, beat s]
     FootfallOffsetsReport mean_offset_ms;
     std::vector<std::string> warnings;
@@ -103,7 +104,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SyncBeatsReport, input, output, reference, me
                                    bpm, beat_period_seconds, tempo_strength, beats, footfalls_in,
                                    footfalls_out, placed, whole_cycles, cycle_frames_added,
                                    footfalls_after_cycles, not_placed_because, steps_per_anchor,
-                                   beats_per_anchor, step_seconds, pace, anchors, mean_offset_ms, warnings,
-                                   timing_ms)
+                                   beats_per_anchor, step_seconds, pace, pairing, anchors, mean_offset_ms,
+                                   warnings, timing_ms)
 
 }  // namespace tfwarp

@@ -197,6 +197,7 @@ SyncBeatsReport beats_report(const SyncRequest& request, const BeatsInputs& in, 
     j.beats_per_anchor = bm.beats;
     j.step_seconds = bm.step_seconds;
     j.pace = bm.pace;
+    j.pairing = bm.choice;
     for (const auto& p : bm.anchors) j.anchors.push_back({p.input_seconds, p.output_seconds});
     j.mean_offset_ms = {nan_to_null(1000 * offsets.input_as_is),
                         nan_to_null(1000 * offsets.duration_fit_only), nan_to_null(1000 * offsets.output)};
@@ -211,6 +212,7 @@ void print_summary(const SyncRequest& request, const BeatsInputs& in, const warp
                         (bm.beats > 1 ? "s" : "") + ", pace x" + format_number(bm.pace)
                   : "not placed";
     if (quiet()) return;
+    if (bm.placed) std::printf("%s\n", bm.choice.c_str());
     std::printf(
         "%s -> %s: %.3f s -> %.3f s to fit %s (%.3f s, %.1f BPM); %zu footfalls, %s; mean footfall-to-beat "
         "offset %.0f ms before (as is), %.0f ms after (a plain fit: %.0f ms); duration error %+.3f frames\n",

@@ -5,9 +5,11 @@
 // (2, 1) or (1, 2), whichever asks the smallest change of pace; between anchors the map is
 // linear, so the motion's pace changes by the local rate. The pace is the map's rate relative
 // to `base_rate` (1 when the motion keeps its cadence and the duration is fitted afterwards by
-// whole cycles; the overall duration ratio when the map itself fits the duration), and every
-// local rate must lie within [base/max_pace, base*max_pace]: where the beats ask more (a tempo
-// change, a stop), the chain of anchors ends there and the rest follows at the last pace.
+// whole cycles; the overall duration ratio when the map itself fits the duration). The pairing's
+// nominal pace must lie within [base/max_pace, base*max_pace] (of the three pairings one always
+// lies within a factor sqrt 2), and every local rate within max_local of the nominal pace and
+// within that range too: where the beats ask more (a tempo change, a stop), the chain of anchors
+// ends there and the rest follows at the last pace.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -17,13 +19,15 @@
 namespace warp {
 
 struct BeatMapParams {
-    double max_pace = 1.25;          // largest change of pace, either way
+    double max_pace = 2.0;           // largest change of the nominal pace, either way
+    double max_local = 1.25;         // largest local rate against the nominal pace, either way
     std::size_t max_lead_steps = 4;  // the first anchor is one of the first footfalls
 };
 
 struct BeatMap {
     bool placed = false;
     std::string why;                                  // when not placed: what the tempo did not allow
+    std::string choice;                               // the pairing chosen and the others' paces
     int steps = 1, beats = 1;                         // footfalls per anchor, beats per anchor
     double step_seconds = 0.0;                        // median footfall spacing of the input
     double beat_seconds = 0.0;                        // median beat spacing

@@ -17,10 +17,15 @@ double median_spacing(const std::vector<double>& t) {
     return d[d.size() / 2];
 }
 
+std::string pairing_name(int steps, int beats) {
+    return steps == 2 ? "2 steps per beat" : beats == 2 ? "1 step per 2 beats" : "1 step per beat";
+}
+
 // Of one step per beat, two steps per beat and one step per two beats, the pairing whose pace
-// strays least from base_rate.
+// strays least from base_rate; out.choice says which and what the others would have needed.
 void choose_pairing(BeatMap& out, double base_rate) {
     double best = std::numeric_limits<double>::infinity();
+    std::string others;
     for (const auto& [s, b] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{1, 2}}) {
         const double pace = b * out.beat_seconds / (s * out.step_seconds);
         const double dev = std::abs(std::log(pace / base_rate));
@@ -31,6 +36,19 @@ void choose_pairing(BeatMap& out, double base_rate) {
             out.pace = pace;
         }
     }
+    for (const auto& [s, b] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{1, 2}}) {
+        if (s == out.steps && b == out.beats) continue;
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%s%s x%.2f", others.empty() ? "" : ", ", pairing_name(s, b).c_str(),
+                      b * out.beat_seconds / (s * out.step_seconds) / base_rate);
+        others += buf;
+    }
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "%s (steps every %.3f s, beats every %.3f s): the least change of pace, x%.2f (%s)",
+                  pairing_name(out.steps, out.beats).c_str(), out.step_seconds, out.beat_seconds,
+                  out.pace / base_rate, others.c_str());
+    out.choice = buf;
 }
 
 // The footfalls (inside the input) and the beats (inside the output) a chain may anchor, the
@@ -141,33 +159,41 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
     const std::vector<double> steps_in = inside(footfalls, input_seconds);
     const std::vector<double> beats = inside(beat_times, fit_end);
     if (steps_in.size() < 2) {
-        out.why = "the motion has fewer than two footfalls";
+        out.why =
+            "the motion has fewer than two footfalls (its feet must come down at least twice: is it a walk?)";
         return out;
     }
     if (beats.size() < 2) {
-        out.why = "the soundtrack has fewer than two beats";
+        out.why =
+            "the soundtrack has fewer than two beats where the motion plays (give music with a steady beat)";
         return out;
     }
     out.step_seconds = median_spacing(steps_in);
     out.beat_seconds = median_spacing(beats);
     choose_pairing(out, base_rate);
-    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, base_rate / params.max_pace,
-                       base_rate * params.max_pace);
+    const double lo = std::max(base_rate / params.max_pace, out.pace / params.max_local),
+                 hi = std::min(base_rate * params.max_pace, out.pace * params.max_local);
+    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi);
+    char buf[512];
     if (!search.in_range(out.pace)) {
-        char buf[256];
         std::snprintf(buf, sizeof buf,
-                      "steps every %.3f s against beats every %.3f s would change the pace by "
-                      "%.2fx, beyond the allowed %.2fx",
+                      "steps every %.3f s against beats every %.3f s would change the pace by x%.2f, "
+                      "beyond the x%.2f allowed either way: give music nearer the walk's cadence",
                       out.step_seconds, out.beat_seconds, out.pace / base_rate, params.max_pace);
         out.why = buf;
         return out;
     }
     search.run(params.max_lead_steps);
     if (search.anchors.empty()) {
-        out.why = output_seconds > 0
-                      ? "no placement of the footfalls on the beats meets the soundtrack's start and "
-                        "end within the pace range"
-                      : "no beat near the first footfalls fits the pace range from the start";
+        std::snprintf(buf, sizeof buf,
+                      output_seconds > 0
+                          ? "%s, but no chain of footfalls on beats keeps every local pace within "
+                            "x%.2f..x%.2f and meets the soundtrack's start and end (its tempo changes too "
+                            "much there): give a steadier excerpt"
+                          : "%s, but no beat near the first footfalls keeps the pace within x%.2f..x%.2f "
+                            "(the tempo changes too much at the start): give a steadier excerpt",
+                      out.choice.c_str(), lo / base_rate, hi / base_rate);
+        out.why = buf;
         return out;
     }
     out.anchors = search.anchors;

@@ -82,11 +82,22 @@ public:
 private:
     void try_start(std::size_t i0, std::size_t j0) {
         std::vector<TimePoint> chain{{steps_in_[i0], beats_[j0]}};
-        for (std::size_t i = i0 + pairing_.steps, j = j0 + pairing_.beats;
-             i < steps_in_.size() && j < beats_.size(); i += pairing_.steps, j += pairing_.beats) {
-            const TimePoint& p = chain.back();
-            if (!in_range((beats_[j] - p.output_seconds) / (steps_in_[i] - p.input_seconds))) break;
-            chain.push_back({steps_in_[i], beats_[j]});
+        // One pair that asks too much (a footfall early or late, a beat missed) is passed over:
+        // the chain goes on from the next pair if that one fits.
+        const std::size_t s = pairing_.steps, b = pairing_.beats;
+        for (std::size_t i = i0 + s, j = j0 + b; i < steps_in_.size() && j < beats_.size();) {
+            const TimePoint p = chain.back();
+            bool linked = false;
+            for (std::size_t skip = 0; skip <= 1 && !linked; ++skip) {
+                const std::size_t ii = i + skip * s, jj = j + skip * b;
+                if (ii >= steps_in_.size() || jj >= beats_.size()) break;
+                if (!in_range((beats_[jj] - p.output_seconds) / (steps_in_[ii] - p.input_seconds))) continue;
+                chain.push_back({steps_in_[ii], beats_[jj]});
+                i = ii + s;
+                j = jj + b;
+                linked = true;
+            }
+            if (!linked) break;
         }
         double e = 0.0;
         if (!chain_end(chain, e)) return;

@@ -82,6 +82,21 @@ TEST_CASE("plot: curves, cycle and tf pictures of a real walk and its stretch", 
     }
 }
 
+TEST_CASE("plot: the beats contact sheet of a walk and its sync --beats output", "[plot]") {
+    TempDir dir;
+    const std::string walk = TFWARP_SOURCE_DIR "/media/walk.bvh", clicks = dir.file("c.wav"),
+                      out = dir.file("w.bvh"), png = dir.file("beats.png");
+    REQUIRE(media_fixtures::run("sox -n -r 44100 -c 1 " + quote(clicks) +
+                                " synth 0.02 sine 2000 fade 0 0.02 0.018 pad 0.2 0.28 repeat 11") == 0);
+    REQUIRE(tfwarp("sync " + quote(walk) + " " + quote(out) + " --to " + quote(clicks) + " --beats -q") == 0);
+    REQUIRE(tfwarp("plot " + quote(walk) + " " + quote(out) + " --what beats --soundtrack " + quote(clicks) +
+                   " --size 800x500 --png " + quote(png)) == 0);
+    const Png p = read_png(png);
+    CHECK(p.width == 800);
+    CHECK(p.height == 500);
+    CHECK(p.distinct_rows > 250);
+}
+
 TEST_CASE("plot: bad requests give one clear line", "[plot]") {
     TempDir dir;
     const std::string wav = TFWARP_SOURCE_DIR "/media/voice.wav", bvh = dir.file("m.bvh");
@@ -92,6 +107,12 @@ TEST_CASE("plot: bad requests give one clear line", "[plot]") {
         {"plot " + quote(wav) + " --png " + quote(dir.file("a.png")) + " --size 10x10", "--size"},
         {"plot " + quote(wav) + " " + quote(bvh) + " --png " + quote(dir.file("a.png")), "same kind"},
         {"plot " + quote(dir.file("none.wav")) + " --png " + quote(dir.file("a.png")), "none.wav"},
+        {"plot " + quote(bvh) + " --what beats --png " + quote(dir.file("a.png")), "--soundtrack"},
+        {"plot " + quote(wav) + " --what beats --soundtrack " + quote(wav) + " --png " +
+             quote(dir.file("a.png")),
+         "motion"},
+        {"plot " + quote(bvh) + " --soundtrack " + quote(wav) + " --png " + quote(dir.file("a.png")),
+         "beats"},
     };
     for (const Case& c : cases) {
         std::string err;

@@ -4,6 +4,8 @@
 //           in red): the paper's Figs. 14-18.
 //   cycle:  the autocorrelation with the chosen cycle and the search range.
 //   tf:     the LCT time x frequency image over the analysis partition (or --window N).
+//   beats:  the footfalls of IN (and WARPED, e.g. `sync --beats`'s output) and the beats of the
+//           soundtrack (--soundtrack MUSIC) on one time axis: a contact sheet of the placement.
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -23,7 +25,7 @@ namespace tfwarp {
 namespace {
 
 struct PlotRequest {
-    std::string input, warped, png, what = "curves";
+    std::string input, warped, png, what = "curves", music;
     PixelSize size{1200, 700};
     double from = 0, to = 0;
     long long window = 0;
@@ -95,8 +97,24 @@ void draw_tf(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& p
                               "warped: " + base_name(request.warped)));
 }
 
+void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
+    if (!p.in.motion) throw av::Error(request.input + ": --what beats needs a motion (BVH) as IN");
+    if (p.in.stream.skeleton.joints.empty())
+        throw av::Error(request.input + ": --what beats needs a skeleton (BVH) to find footfalls");
+    const PlotStream music = load_plot_stream(request.music, -1);
+    if (music.motion) throw av::Error(request.music + ": --soundtrack is music, not motion");
+    const PlotBeats beats = soundtrack_beats(music);
+    const int panels = p.out ? 2 : 1;
+    const std::string on = " on the beats of " + base_name(request.music);
+    add_line_panel(picture, panel_rect(picture, 0, panels),
+                   beats_panel(p.in, beats, "input: " + base_name(request.input) + on));
+    if (p.out)
+        add_line_panel(picture, panel_rect(picture, 1, panels),
+                       beats_panel(*p.out, beats, "warped: " + base_name(request.warped) + on));
+}
+
 const std::map<std::string, DrawPanels> kPlots = {
-    {"curves", draw_curves}, {"cycle", draw_cycles}, {"tf", draw_tf}};
+    {"curves", draw_curves}, {"cycle", draw_cycles}, {"tf", draw_tf}, {"beats", draw_beats}};
 
 PlotInputs load_inputs(const PlotRequest& request) {
     PlotInputs p{load_plot_stream(request.input, request.stream), {}, std::nullopt};
@@ -118,7 +136,10 @@ int run_plot(const PlotRequest& request) {
     // mislead every viewer that trusts the name.
     if (av::lowercase_extension(request.png) != "png")
         throw av::Error(request.png + ": the picture is a PNG: name it .png");
-    av::declare_files({request.input, request.warped}, {request.png});
+    if ((request.what == "beats") != !request.music.empty())
+        throw av::Error(request.music.empty() ? "--what beats needs the music: --soundtrack MUSIC"
+                                              : "--soundtrack is for --what beats");
+    av::declare_files({request.input, request.warped, request.music}, {request.png});
     const PlotInputs inputs = load_inputs(request);
     // Drawn by the media plugin (cairo), which only `plot` and `preview` load.
     av::PlotPicture picture;
@@ -142,7 +163,8 @@ RunCommand add_plot_command(CLI::App& app) {
     cmd->add_option("IN", req->input, "input: audio (any container) or motion (BVH, CSV)")->required();
     cmd->add_option("WARPED", req->warped, "the warped stream, drawn below IN");
     cmd->add_option("--png", req->png, "output picture")->type_name("FILE.png")->required();
-    cmd->add_option("--what", req->what, "curves (default), cycle or tf")->check(CLI::IsMember(kPlots));
+    cmd->add_option("--what", req->what, "curves (default), cycle, tf or beats")
+        ->check(CLI::IsMember(kPlots));
     cmd->add_option("--size", req->size, "picture size WxH (default 1200x700)")
         ->type_name("WxH")
         ->check(pixel_size_in({200, 150}, {8000, 8000}));
@@ -150,6 +172,7 @@ RunCommand add_plot_command(CLI::App& app) {
     cmd->add_option("--to", req->to, "curves: last second of IN shown")->type_name("S");
     cmd->add_option("--window", req->window, "fixed window (frames) instead of the adaptive/cycle one")
         ->type_name("N");
+    cmd->add_option("--soundtrack", req->music, "beats: the music whose beats are drawn")->type_name("MUSIC");
     cmd->add_option("--stream", req->stream, "audio: stream N of the container")->type_name("N");
     return [req]() { return run_plot(*req); };
 }

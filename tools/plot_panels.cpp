@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "stretch_target.hpp"
+#include "warp/beat_map.hpp"
+#include "warp/beats.hpp"
 #include "warp/channel_mix.hpp"
 #include "warp/cycle.hpp"
+#include "warp/footfalls.hpp"
 #include "warp/lct.hpp"
 #include "warp/time_map.hpp"
 
@@ -202,6 +206,42 @@ av::TfPlot tf_panel(const PlotStream& l, const PlotWindows& w, const std::string
         p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate, image.partition.end(j) / l.rate,
                                          image.coefficients[j]});
     p.dynamic_range_db = l.motion ? 60 : 80;
+    return p;
+}
+
+PlotBeats soundtrack_beats(const PlotStream& music) {
+    warp::Track audio = warp::make_track(1, music.mono.size(), music.rate);
+    audio.channels[0] = music.mono;
+    const warp::BeatParams params;
+    const warp::FeatureFrames frames =
+        warp::compute_features(audio, warp::onset_feature_params(params.hop_seconds));
+    const warp::Beats found = warp::track_beats(frames, params);
+    PlotBeats b{{}, frames.hop_seconds, found.bpm, found.times};
+    for (double v : warp::onset_strength(frames)) b.onsets.push_back(static_cast<float>(v));
+    return b;
+}
+
+av::LinePlot beats_panel(const PlotStream& motion, const PlotBeats& beats, const std::string& title) {
+    av::LinePlot p;
+    p.title = title;
+    p.y_label = "onset strength (soundtrack)";
+    av::PlotSeries s;
+    s.values = beats.onsets;
+    s.dx = beats.hop_seconds;
+    s.name = "soundtrack onsets; dashed: beats";
+    s.colour = {0.55, 0.55, 0.6, 1};
+    p.series.push_back(std::move(s));
+    const warp::Footfalls falls = warp::detect_footfalls(motion.stream.skeleton, motion.stream.raw);
+    p.marks = beats.times;
+    p.strong_marks = falls.times;
+    p.strong_label = "footfalls";
+    char note[160];
+    std::snprintf(note, sizeof note,
+                  "%zu footfalls, %zu beats (%.1f BPM), mean footfall-to-beat offset %.0f ms",
+                  falls.times.size(), beats.times.size(), beats.bpm,
+                  1000 * warp::mean_offset_to_beats(falls.times, beats.times));
+    p.note = note;
+    p.x_to = std::max(motion.seconds(), beats.hop_seconds * static_cast<double>(beats.onsets.size()));
     return p;
 }
 

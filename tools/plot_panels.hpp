@@ -36,6 +36,18 @@ av::LinePlot cycle_panel(const PlotStream& s, const PlotWindows& windows, const 
 // The LCT time x frequency image of the most varied curve or of the mix, over the partition.
 av::TfPlot tf_panel(const PlotStream& s, const PlotWindows& windows, const std::string& name);
 
+// The soundtrack of a beats plot: its onset envelope and its beats, as `sync --beats` finds them.
+struct PlotBeats {
+    std::vector<float> onsets;
+    double hop_seconds = 0, bpm = 0;
+    std::vector<double> times;
+};
+PlotBeats soundtrack_beats(const PlotStream& music);
+
+// The motion's footfalls (thick) and the soundtrack's beats (dashed) over its onset envelope, on
+// one time axis, with the mean footfall-to-beat offset in the note.
+av::LinePlot beats_panel(const PlotStream& motion, const PlotBeats& beats, const std::string& title);
+
 extern const av::Rgba kInputColour, kWarpedColour;
 
 }  // namespace tfwarp

@@ -21,32 +21,37 @@ std::string pairing_name(int steps, int beats) {
     return steps == 2 ? "2 steps per beat" : beats == 2 ? "1 step per 2 beats" : "1 step per beat";
 }
 
-// Of one step per beat, two steps per beat and one step per two beats, the pairing whose pace
-// strays least from base_rate; out.choice says which and what the others would have needed.
-void choose_pairing(BeatMap& out, double base_rate) {
-    double best = std::numeric_limits<double>::infinity();
+using Pairing = std::pair<int, int>;  // steps, beats
+
+// One step per beat, two steps per beat and one step per two beats, by how far their pace strays
+// from base_rate, least first.
+std::vector<Pairing> pairings_by_change(const BeatMap& out, double base_rate) {
+    std::vector<Pairing> all{{1, 1}, {2, 1}, {1, 2}};
+    auto change = [&](const Pairing& p) {
+        return std::abs(std::log(p.second * out.beat_seconds / (p.first * out.step_seconds) / base_rate));
+    };
+    std::stable_sort(all.begin(), all.end(),
+                     [&](const Pairing& a, const Pairing& b) { return change(a) < change(b); });
+    return all;
+}
+
+// Sets the pairing; out.choice says which, its pace and the others' (`why`: why this one).
+void set_pairing(BeatMap& out, const Pairing& p, double base_rate, const std::string& why) {
+    out.steps = p.first;
+    out.beats = p.second;
+    out.pace = out.beats * out.beat_seconds / (out.steps * out.step_seconds);
     std::string others;
-    for (const auto& [s, b] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{1, 2}}) {
-        const double pace = b * out.beat_seconds / (s * out.step_seconds);
-        const double dev = std::abs(std::log(pace / base_rate));
-        if (dev < best) {
-            best = dev;
-            out.steps = s;
-            out.beats = b;
-            out.pace = pace;
-        }
-    }
-    for (const auto& [s, b] : {std::pair{1, 1}, std::pair{2, 1}, std::pair{1, 2}}) {
-        if (s == out.steps && b == out.beats) continue;
+    for (const Pairing& q : std::vector<Pairing>{{1, 1}, {2, 1}, {1, 2}}) {
+        if (q == p) continue;
         char buf[96];
-        std::snprintf(buf, sizeof buf, "%s%s x%.2f", others.empty() ? "" : ", ", pairing_name(s, b).c_str(),
-                      b * out.beat_seconds / (s * out.step_seconds) / base_rate);
+        std::snprintf(buf, sizeof buf, "%s%s x%.2f", others.empty() ? "" : ", ",
+                      pairing_name(q.first, q.second).c_str(),
+                      q.second * out.beat_seconds / (q.first * out.step_seconds) / base_rate);
         others += buf;
     }
-    char buf[320];
-    std::snprintf(buf, sizeof buf,
-                  "%s (steps every %.3f s, beats every %.3f s): the least change of pace, x%.2f (%s)",
-                  pairing_name(out.steps, out.beats).c_str(), out.step_seconds, out.beat_seconds,
+    char buf[400];
+    std::snprintf(buf, sizeof buf, "%s (steps every %.3f s, beats every %.3f s): %s, x%.2f (%s)",
+                  pairing_name(out.steps, out.beats).c_str(), out.step_seconds, out.beat_seconds, why.c_str(),
                   out.pace / base_rate, others.c_str());
     out.choice = buf;
 }
@@ -159,6 +164,42 @@ std::vector<double> inside(const std::vector<double>& times, double end) {
     return kept;
 }
 
+// Places out's pairing: the best chain of footfalls on beats within the pace range; false (and
+// out.why) when there is none.
+bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std::vector<double>& beats,
+                   double input_seconds, double output_seconds, double base_rate,
+                   const BeatMapParams& params) {
+    const double lo = std::max(base_rate / params.max_pace, out.pace / params.max_local),
+                 hi = std::min(base_rate * params.max_pace, out.pace * params.max_local);
+    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi);
+    char buf[768];
+    if (!search.in_range(out.pace)) {
+        std::snprintf(buf, sizeof buf,
+                      "steps every %.3f s against beats every %.3f s would change the pace by x%.2f, "
+                      "beyond the x%.2f allowed either way: give music nearer the walk's cadence",
+                      out.step_seconds, out.beat_seconds, out.pace / base_rate, params.max_pace);
+        out.why = buf;
+        return false;
+    }
+    search.run(params.max_lead_steps);
+    if (search.anchors.empty()) {
+        std::snprintf(buf, sizeof buf,
+                      output_seconds > 0
+                          ? "%s, but no chain of footfalls on beats keeps every local pace within "
+                            "x%.2f..x%.2f and meets the soundtrack's start and end (its tempo changes too "
+                            "much there): give a steadier excerpt"
+                          : "%s, but no beat near the first footfalls keeps the pace within x%.2f..x%.2f "
+                            "(the tempo changes too much at the start): give a steadier excerpt",
+                      out.choice.c_str(), lo / base_rate, hi / base_rate);
+        out.why = buf;
+        return false;
+    }
+    out.anchors = search.anchors;
+    out.map = TimeMap::from_points(search.anchors, input_seconds, search.end);
+    out.placed = true;
+    return true;
+}
+
 }  // namespace
 
 BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
@@ -181,36 +222,25 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
     }
     out.step_seconds = median_spacing(steps_in);
     out.beat_seconds = median_spacing(beats);
-    choose_pairing(out, base_rate);
-    const double lo = std::max(base_rate / params.max_pace, out.pace / params.max_local),
-                 hi = std::min(base_rate * params.max_pace, out.pace * params.max_local);
-    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi);
-    char buf[512];
-    if (!search.in_range(out.pace)) {
-        std::snprintf(buf, sizeof buf,
-                      "steps every %.3f s against beats every %.3f s would change the pace by x%.2f, "
-                      "beyond the x%.2f allowed either way: give music nearer the walk's cadence",
-                      out.step_seconds, out.beat_seconds, out.pace / base_rate, params.max_pace);
-        out.why = buf;
-        return out;
+    // The pairing that needs least change of pace, or where its chain cannot start (a pace near
+    // the edge between two pairings), the next that places them, if it needs little more change
+    // (else whole cycles, not a far pace, should make up the difference).
+    const std::vector<Pairing> order = pairings_by_change(out, base_rate);
+    BeatMap first;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        BeatMap trial = out;
+        set_pairing(trial, order[k], base_rate,
+                    k == 0 ? "the least change of pace"
+                           : "the least change that places them (" +
+                                 pairing_name(order[0].first, order[0].second) + " does not)");
+        if (k > 0 && std::abs(std::log(trial.pace / base_rate)) >
+                         std::abs(std::log(first.pace / base_rate)) + std::log(params.max_local))
+            break;
+        if (place_pairing(trial, steps_in, beats, input_seconds, output_seconds, base_rate, params))
+            return trial;
+        if (k == 0) first = trial;
     }
-    search.run(params.max_lead_steps);
-    if (search.anchors.empty()) {
-        std::snprintf(buf, sizeof buf,
-                      output_seconds > 0
-                          ? "%s, but no chain of footfalls on beats keeps every local pace within "
-                            "x%.2f..x%.2f and meets the soundtrack's start and end (its tempo changes too "
-                            "much there): give a steadier excerpt"
-                          : "%s, but no beat near the first footfalls keeps the pace within x%.2f..x%.2f "
-                            "(the tempo changes too much at the start): give a steadier excerpt",
-                      out.choice.c_str(), lo / base_rate, hi / base_rate);
-        out.why = buf;
-        return out;
-    }
-    out.anchors = search.anchors;
-    out.map = TimeMap::from_points(search.anchors, input_seconds, search.end);
-    out.placed = true;
-    return out;
+    return first;
 }
 
 double mean_offset_to_beats(const std::vector<double>& times, const std::vector<double>& beat_times,

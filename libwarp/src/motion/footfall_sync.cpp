@@ -31,10 +31,16 @@ long long staged_length(const std::vector<double>& footfalls, const std::vector<
     const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
     const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * p.rate));
     const auto in_frames = static_cast<long long>(p.input_frames);
-    const long long k0 = std::llround((p.reference_seconds / paced.pace - p.input_seconds) / cycle_seconds);
+    // The pace over the whole soundtrack: the paced map saw only the beats within the input's
+    // length, and the tempo may change after them.
+    double pace = paced.pace;
+    if (beat_times.size() >= 2 && paced.step_seconds > 0)
+        pace = paced.beats * (beat_times.back() - beat_times.front()) /
+               static_cast<double>(beat_times.size() - 1) / (paced.steps * paced.step_seconds);
+    const long long k0 = std::llround((p.reference_seconds / pace - p.input_seconds) / cycle_seconds);
     long long k = k0;
     double best_score = std::numeric_limits<double>::infinity();
-    for (long long kk = k0 - 1; kk <= k0 + 1; ++kk) {
+    for (long long kk = k0 - 2; kk <= k0 + 2; ++kk) {
         const long long frames = in_frames + kk * cycle;
         if (frames < cycle + 2) continue;
         const double score = whole_cycles_score(footfalls, beat_times, paced, frames, p);

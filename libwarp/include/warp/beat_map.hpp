@@ -7,9 +7,9 @@
 // to `base_rate` (1 when the motion keeps its cadence and the duration is fitted afterwards by
 // whole cycles; the overall duration ratio when the map itself fits the duration). The pairing's
 // nominal pace must lie within [base/max_pace, base*max_pace] (of the three pairings one always
-// lies within a factor sqrt 2), and every local rate within max_local of the nominal pace and
-// within that range too: where the beats ask more (a tempo change, a stop), the chain of anchors
-// ends there and the rest follows at the last pace.
+// lies within a factor sqrt 2), and every local rate within max_local of the nominal pace or
+// of the base rate (between the two: anything), and within that range too: where the beats ask more (a tempo
+// change, a stop), the chain of anchors ends there and the rest follows at the last pace.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -20,7 +20,7 @@ namespace warp {
 
 struct BeatMapParams {
     double max_pace = 2.0;           // largest change of the nominal pace, either way
-    double max_local = 1.25;         // largest local rate against the nominal pace, either way
+    double max_local = 1.25;         // largest local rate beyond the nominal pace or the base
     std::size_t max_lead_steps = 4;  // the first anchor is one of the first footfalls
 };
 

@@ -169,8 +169,10 @@ std::vector<double> inside(const std::vector<double>& times, double end) {
 bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std::vector<double>& beats,
                    double input_seconds, double output_seconds, double base_rate,
                    const BeatMapParams& params) {
-    const double lo = std::max(base_rate / params.max_pace, out.pace / params.max_local),
-                 hi = std::min(base_rate * params.max_pace, out.pace * params.max_local);
+    // Local rates near the pairing's pace or near the base rate (the motion as it is), within
+    // the largest change allowed.
+    const double lo = std::max(base_rate / params.max_pace, std::min(out.pace, base_rate) / params.max_local),
+                 hi = std::min(base_rate * params.max_pace, std::max(out.pace, base_rate) * params.max_local);
     ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi);
     char buf[768];
     if (!search.in_range(out.pace)) {

@@ -27,7 +27,7 @@ double whole_cycles_score(const std::vector<double>& footfalls, const std::vecto
 // How many cycles: the count whose predicted footfalls a pinned map places best (the stretch
 // itself then runs once, for the chosen count).
 long long staged_length(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
-                        const BeatMap& paced, const FootfallSyncParams& p) {
+                        const BeatMap& paced, const FootfallSyncParams& p, double& best_score) {
     const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
     const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * p.rate));
     const auto in_frames = static_cast<long long>(p.input_frames);
@@ -39,7 +39,7 @@ long long staged_length(const std::vector<double>& footfalls, const std::vector<
                static_cast<double>(beat_times.size() - 1) / (paced.steps * paced.step_seconds);
     const long long k0 = std::llround((p.reference_seconds / pace - p.input_seconds) / cycle_seconds);
     long long k = k0;
-    double best_score = std::numeric_limits<double>::infinity();
+    best_score = std::numeric_limits<double>::infinity();
     for (long long kk = k0 - 2; kk <= k0 + 2; ++kk) {
         const long long frames = in_frames + kk * cycle;
         if (frames < cycle + 2) continue;
@@ -60,11 +60,23 @@ FootfallSyncPlan plan_footfall_sync(const std::vector<double>& footfalls,
     const double factor = p.reference_seconds / p.input_seconds;
     plan.map =
         plan_beat_map(footfalls, beat_times, p.input_seconds, p.reference_seconds, p.resample ? factor : 1.0);
-    if (p.resample || plan.map.placed) return plan;
+    if (p.resample) return plan;
     plan.paced = plan_beat_map(footfalls, beat_times, p.input_seconds, 0.0, 1.0);
     if (!plan.paced.placed) return plan;
+    double cycles_score = 0.0;
+    const long long staged = staged_length(footfalls, beat_times, plan.paced, p, cycles_score);
+    if (plan.map.placed) {
+        // A map pinned to the soundtrack's end may anchor only the footfalls its pace range lets
+        // it reach; whole cycles first win where they would place the footfalls clearly better
+        // (by 10 ms: the stretch is not worth its seams for less).
+        std::vector<double> mapped;
+        for (double t : footfalls)
+            if (t < p.input_seconds) mapped.push_back(plan.map.map.output_of_input(t));
+        const double direct = mean_offset_to_beats(mapped, beat_times, plan.map.steps == 2);
+        if (!(cycles_score + 0.010 < direct) || staged == static_cast<long long>(p.input_frames)) return plan;
+    }
     plan.whole_cycles_first = true;
-    plan.staged_frames = staged_length(footfalls, beat_times, plan.paced, p);
+    plan.staged_frames = staged;
     return plan;
 }
 

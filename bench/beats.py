@@ -164,15 +164,23 @@ def sync_case(tfwarp, walk, wav, tmp):
 
 
 EXCERPT = 18.0  # seconds of a corpus piece: every Bandai walk can be fitted to it (factor <= 4)
+SHORT = 10.0
 
 
 def music_cases(tmp):
     """(name, wav, true beat times, seconds): bench/beat_music.py's pieces, then the first
     EXCERPT seconds of bench/music_corpus.py's beat pieces (built in $TFWARP_CORPUS or
     bench/out/corpus, outside the repo)."""
+    cuts = []
     for piece in beat_music.pieces():
         wav, truth, seconds = beat_music.render(piece, tmp)
+        cuts.append((piece.name, wav, truth))
         yield piece.name, wav, truth, seconds
+    for name, wav, truth in cuts:  # 10 s excerpts: a walk of 5-9 s needs few or no whole cycles
+        rate, x = wavio.read(wav)
+        short = wav.replace(".wav", "_10s.wav")
+        wavio.write(short, rate, x[:int(SHORT * rate), 0])
+        yield name + ", first 10 s", short, [t for t in truth if t < SHORT], SHORT
     import music_corpus
     folder, _ = music_corpus.ensure()
     truth = json.load(open(os.path.join(folder, "beats.json")))["pieces"]
@@ -227,7 +235,8 @@ def real_lines(tracker, placed):
     lines = ["### Real instruments: every shared walk on every piece", "",
              "Pieces from `bench/beat_music.py`: scores written there, rendered by fluidsynth with",
              "FluidR3_GM (sampled drum kit, bass, piano/guitar/organ, strings), mono 44.1 kHz, cut where the",
-             "score ends; then `corpus` pieces: the first 18 s of `bench/music_corpus.py`'s beat pieces",
+             "score ends, and their first 10 s; then `corpus` pieces: the first 18 s of",
+             "`bench/music_corpus.py`'s beat pieces",
              "(its own scores and instruments). No speech. Each score's tempo map gives the true beats.",
              "Walks too short for a piece (bvhpython 2.3 s, games105 1 s: factor > 4) are refused by",
              "sync's factor range, which the motion issue removes. aubio (`aubiotrack`,",

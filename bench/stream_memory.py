@@ -189,7 +189,7 @@ def main():
     body.append("\nFull alignment, `tfwarp align IN OUT ALIGNED --force` (the stretched output aligned back "
                 "onto the input, %d output frames, want %d): %.1f s wall, %.1f s CPU, peak RSS %.0f MiB. "
                 "Both files are read block by block (features, then the warp), but the feature frames "
-                "(40 a 10 ms) and the banded DTW (frames x the band of +-max-shift) are held whole: "
+                "(80 numbers a 10 ms: 40 bands and their slopes) and the banded DTW (frames x the band of +-max-shift) are held whole: "
                 "this memory grows with the length (%d minutes here).\n"
                 % (n_align, frames, wall, cpu, rss / 1024.0, args.minutes))
     text = "\n".join(body)

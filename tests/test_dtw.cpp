@@ -2,6 +2,7 @@
 // and protected regions, and tells an unrelated pair apart.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -145,6 +146,38 @@ TEST_CASE("Features of one signal at two rates agree frame for frame", "[dtw][fe
     }
     CHECK(wrong <= 2);
     CHECK(a.hop_seconds == Approx(0.01).epsilon(0.01));
+}
+
+TEST_CASE("Feature slopes are the levels' regression over five frames, scaled by the weight", "[features]") {
+    warp::Track t = warp::make_track(1, 16000, 16000.0);
+    for (std::size_t i = 0; i < t.frames(); ++i) {
+        const double s = static_cast<double>(i) / 16000.0;
+        t.channels[0][i] = static_cast<float>((0.05 + 0.3 * s) * std::sin(6.283185 * (300 + 900 * s) * s));
+    }
+    warp::FeatureParams plain, sloped;
+    plain.delta_weight = 0.0;
+    sloped.delta_weight = 2.0;
+    const warp::FeatureFrames a = warp::compute_features(t, plain);
+    const warp::FeatureFrames b = warp::compute_features(t, sloped);
+    REQUIRE(b.dims == 2 * a.dims);
+    REQUIRE(b.frames() == a.frames());
+    const auto last = static_cast<long>(a.frames()) - 1;
+    auto level = [&](long k, std::size_t d) {
+        return a.frame(static_cast<std::size_t>(std::clamp(k, 0L, last)))[d];
+    };
+    double worst = 0, largest = 0;
+    for (long k = 0; k <= last; ++k)
+        for (std::size_t d = 0; d < a.dims; ++d) {
+            double num = 0;
+            for (long n = 1; n <= 2; ++n) num += static_cast<double>(n) * (level(k + n, d) - level(k - n, d));
+            const double want = 2.0 * num / 10.0;
+            const float* row = b.frame(static_cast<std::size_t>(k));
+            CHECK(row[d] == level(k, d));
+            worst = std::max(worst, std::abs(row[a.dims + d] - want));
+            largest = std::max(largest, std::abs(want));
+        }
+    CHECK(largest > 0.05);
+    CHECK(worst < 1e-5);
 }
 
 TEST_CASE("Features computed block by block are exactly the whole track's, for any block sizes",

@@ -27,11 +27,16 @@ struct FeatureParams {
     std::size_t mfcc_count = 13;  // MFCC: coefficients 1 .. mfcc_count-1 (c0, loudness, dropped)
     bool normalise = true;        // subtract each dimension's mean and divide by its deviation
                                   // over the file: removes a fixed EQ / channel difference
+    // Each dimension's slope over +-2 frames (after normalising), times this, appended as
+    // further dimensions (0: none). Two voices shape the spectrum differently but change it at
+    // the same moments (a word's start, a vowel's turn), so the slopes match across voices
+    // where the levels do not. Measured: the alignment's word onsets closer across voices.
+    double delta_weight = 1.0;
 };
 
 struct FeatureFrames {
-    double hop_seconds = 0.0;  // exact spacing of frame centres
-    std::size_t dims = 0;
+    double hop_seconds = 0.0;      // exact spacing of frame centres
+    std::size_t dims = 0;          // the bands or coefficients, twice that with slopes
     std::vector<float> values;     // frames() x dims, row-major
     std::vector<float> energy_db;  // per frame: mean mel-band power in dB (before normalising)
 
@@ -44,8 +49,8 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params =
 
 // The same frames computed block by block, from a stream whose length is known in advance (the
 // frame times depend on it): only about a window of samples is held, so a long file need not
-// be in memory; the frames themselves (40 numbers every 10 ms) are. compute_features is this
-// run over the whole track.
+// be in memory; the frames themselves (80 numbers every 10 ms: 40 bands, 40 slopes) are. compute_features is
+// this run over the whole track.
 class FeatureStream {
 public:
     FeatureStream(std::size_t channels, std::size_t frames, double rate, const FeatureParams& params = {});

@@ -14,6 +14,7 @@ FeatureParams onset_feature_params(double hop_seconds) {
     fp.hop_seconds = hop_seconds;
     fp.window_seconds = 0.032;
     fp.normalise = false;
+    fp.delta_weight = 0.0;
     return fp;
 }
 

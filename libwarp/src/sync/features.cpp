@@ -51,6 +51,27 @@ std::vector<MelBand> make_mel_bands(std::size_t bands, double lo_hz, double hi_h
     return out;
 }
 
+// Every frame's dims values followed by their regression slopes over k-2 .. k+2 (the frames
+// repeated at the ends), times weight: frames x (2 dims) values.
+std::vector<float> with_slopes(const std::vector<float>& values, std::size_t frames, std::size_t dims,
+                               float weight) {
+    std::vector<float> out(frames * dims * 2);
+    const long last = static_cast<long>(frames) - 1;
+    auto row = [&](long k) {
+        return values.data() + static_cast<std::size_t>(std::clamp(k, 0L, last)) * dims;
+    };
+    for (std::size_t k = 0; k < frames; ++k) {
+        const long kk = static_cast<long>(k);
+        const float *m2 = row(kk - 2), *m1 = row(kk - 1), *p1 = row(kk + 1), *p2 = row(kk + 2);
+        float* o = out.data() + k * dims * 2;
+        for (std::size_t d = 0; d < dims; ++d) {
+            o[d] = values[k * dims + d];
+            o[dims + d] = weight * (2.0f * (p2[d] - m2[d]) + (p1[d] - m1[d])) / 10.0f;
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 struct FeatureStream::Impl {
@@ -252,6 +273,10 @@ FeatureFrames FeatureStream::finish() {
                 v = static_cast<float>((v - mean) * inv);
             }
         }
+    }
+    if (m.params.delta_weight > 0) {
+        out.values = with_slopes(out.values, count, out.dims, static_cast<float>(m.params.delta_weight));
+        out.dims *= 2;
     }
     m.empty = true;  // finished: a second finish gives an empty result
     return out;

@@ -161,14 +161,20 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The shortest quiet run taken for a pause.
 std::size_t pause_frames(double hop) { return static_cast<std::size_t>(std::lround(0.08 / hop)); }
 
+// A pause's level is never above the loudest frame less this. A take's pauses hold its noise:
+// a dub with noise 12-13 dB under its speech has its pauses only about 14 dB under its loudest
+// frame, and a ceiling 20 dB under it found no pause there at all, so the path could not cross
+// the pauses steeply. Continuous speech meets its quietest tenth + 6 dB first.
+constexpr float kPauseCeilingDb = 12.0f;
+
 // Frames of one take quieter than its pauses' level: a little over its quietest tenth, and
-// never above (loudest - speech_db + 15 dB).
-std::vector<std::uint8_t> quiet_frames(const FeatureFrames& f, double speech_db, std::size_t min_frames) {
+// never above (loudest - kPauseCeilingDb).
+std::vector<std::uint8_t> quiet_frames(const FeatureFrames& f, std::size_t min_frames) {
     std::vector<float> v = f.energy_db;
     auto at = v.begin() + static_cast<long>(v.size() / 10);
     std::nth_element(v.begin(), at, v.end());
     const float loud = *std::max_element(f.energy_db.begin(), f.energy_db.end());
-    const float level = std::min(*at + 6.0f, loud - static_cast<float>(speech_db) + 15.0f);
+    const float level = std::min(*at + 6.0f, loud - kPauseCeilingDb);
     std::vector<std::uint8_t> quiet(f.energy_db.size());
     for (std::size_t k = 0; k < quiet.size(); ++k) quiet[k] = f.energy_db[k] < level;
     // A stop's closure inside a word is as quiet as a pause but short: runs under min_frames
@@ -500,8 +506,8 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const Band band = make_band(m, n, params.max_shift_seconds / hop_g);
     const std::vector<Step> steps = make_steps(params.max_rate);
-    const std::vector<std::uint8_t> quiet_d = quiet_frames(dub, params.speech_db, pause_frames(hop_d));
-    const std::vector<std::uint8_t> quiet_g = quiet_frames(guide, params.speech_db, pause_frames(hop_g));
+    const std::vector<std::uint8_t> quiet_d = quiet_frames(dub, pause_frames(hop_d));
+    const std::vector<std::uint8_t> quiet_g = quiet_frames(guide, pause_frames(hop_g));
     BandedDtw dtw(guide, dub, locked, quiet_d, quiet_g, band, steps);
     if (dtw.run() == kInf)
         throw Error(params.protect.empty()

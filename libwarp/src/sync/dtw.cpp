@@ -29,7 +29,7 @@ constexpr int kPauseStep = 8;
 // Each pause step also costs this many typical frame distances of its row: a real pause is
 // crossed in a few steps, while a path that merely wanders through a quiet stretch (where
 // every guide frame fits about as well) pays for every turn.
-constexpr double kPauseStepCost = 3.0;
+constexpr double kPauseStepCost = 2.0;
 
 std::vector<Step> make_steps(double max_rate) {
     std::vector<Step> steps;

@@ -9,9 +9,6 @@
 namespace tfwarp {
 namespace {
 
-// Motion keeps its cadence for any ratio; the limits only catch typing errors (as the command).
-constexpr double kMotionMinRatio = 0.1, kMotionMaxRatio = 20.0;
-
 warp::MotionStretchParams params_of(const MotionOptions& o) {
     warp::MotionStretchParams p;
     p.root = o.root == RootMode::Travel ? warp::RootMode::Travel : warp::RootMode::InPlace;
@@ -47,8 +44,9 @@ Motion stretch_motion(const Motion& input, const StretchTarget& target, const Mo
         warp::check_stretch_request(spec);
         const av::MotionClip& clip = clip_of(input);
         warp::MotionStretcher stretcher(clip.skeleton, clip.raw, params_of(options));
-        const warp::StretchTarget resolved = warp::resolve_stretch_request(
-            spec, stretcher.input_frames(), stretcher.rate(), kMotionMinRatio, kMotionMaxRatio, "motion");
+        const warp::StretchTarget resolved =
+            warp::resolve_stretch_request(spec, stretcher.input_frames(), stretcher.rate(),
+                                          warp::kMotionMinRatio, warp::kMotionMaxRatio, "motion");
         warp::check_motion_window(static_cast<long long>(options.window), stretcher.input_frames());
         warp::MotionStretchResult s = options.method == MotionMethod::Resample
                                           ? stretcher.resample(resolved.map, resolved.output_frames)

@@ -32,6 +32,7 @@ set(WARP_MOTION_SOURCES
   src/motion/footfall_sync.cpp
   src/motion/footfalls.cpp
   src/motion/forward_kinematics.cpp
+  src/motion/gait_cycles.cpp
   src/motion/heading.cpp
   src/motion/join_overshoot.cpp
   src/motion/joint_groups.cpp
@@ -43,7 +44,8 @@ set(WARP_MOTION_SOURCES
   src/motion/motion_stretcher.cpp
   src/motion/motion_warp.cpp
   src/motion/rotation.cpp
-  src/motion/stance_feet.cpp)
+  src/motion/stance_feet.cpp
+  src/motion/steadiest_run.cpp)
 set(WARP_SYNC_SOURCES
   src/sync/beat_map.cpp
   src/sync/beats.cpp

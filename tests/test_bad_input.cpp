@@ -321,14 +321,20 @@ TEST_CASE("impossible factors, lengths and durations fail cleanly", "[bad_input]
     Inputs in;
     std::vector<BadCase> cases;
     for (const std::string input : {"@in.wav", "@walk.bvh"}) {
-        const std::string out = input == "@in.wav" ? "@out.wav" : "@out.bvh";
-        for (const std::string f : {"0", "-1", "nan", "1e9", "inf", "-inf"})
+        const bool audio = input == "@in.wav";
+        const std::string out = audio ? "@out.wav" : "@out.bvh";
+        for (const std::string f : {"0", "-1", "nan", "inf", "-inf"})
             cases.push_back(
                 {{"stretch", input, out, "--factor", f}, {"--factor"}, {"must be", "out of range"}});
+        // Motion has no ratio bound, only one on the output's size.
+        if (audio)
+            cases.push_back({{"stretch", input, out, "--factor", "1e9"}, {"--factor"}, {"out of range"}});
+        else
+            cases.push_back({{"stretch", input, out, "--factor", "1e9"}, {}, {"a motion may have"}});
         for (const std::string d : {"0", "-1", "nan"})
             cases.push_back({{"stretch", input, out, "--duration", d}, {"--duration"}, {"must be"}});
         cases.push_back({{"stretch", input, out, "--length", "0"}, {"--length"}, {"must be"}});
-        cases.push_back({{"stretch", input, out, "--length", "1"}, {}, {"range"}});
+        if (audio) cases.push_back({{"stretch", input, out, "--length", "1"}, {}, {"range"}});
     }
     // A reference of zero duration is a target duration of 0.
     cases.push_back(

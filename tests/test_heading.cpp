@@ -42,8 +42,9 @@ TEST_CASE("the heading change read from the curves is the turn of the root's pat
     CHECK(total_turn_degrees(c.layout, c.track) == Approx(180.0).margin(1e-3));
     MotionCurveParams in_place;
     in_place.root = RootMode::InPlace;
+    // In place removes the travel only: the turn stays.
     const MotionCurves p = motion_to_curves(clip.skeleton, clip.raw, in_place);
-    CHECK(total_turn_degrees(p.layout, p.track) == 0.0);
+    CHECK(total_turn_degrees(p.layout, p.track) == Approx(180.0).margin(1e-3));
     const TurningRoot straight(91, 0.0);
     const MotionCurves s = motion_to_curves(straight.skeleton, straight.raw);
     CHECK(std::abs(total_turn_degrees(s.layout, s.track)) < 1e-6);

@@ -176,3 +176,67 @@ TEST_CASE("tfwarp stretch of the shared walk-and-turn clip turns once and walks 
         CHECK(r.err.find("so the output turns 180 degrees") != std::string::npos);
     }
 }
+
+namespace {
+
+// The input frame each output frame shows: the one whose joint rotations (the root's left out,
+// its heading differs by design) are nearest.
+std::vector<std::size_t> shown_frames(const av::MotionClip& in, const av::MotionClip& out) {
+    const auto qa = motion_metrics::joint_quats(in.skeleton, in.raw);
+    const auto qb = motion_metrics::joint_quats(out.skeleton, out.raw);
+    std::vector<std::size_t> shown(out.raw.frames());
+    for (std::size_t u = 0; u < shown.size(); ++u) {
+        double best = INFINITY;
+        for (std::size_t t = 0; t < in.raw.frames(); ++t) {
+            double d = 0.0;
+            for (std::size_t j = 1; j < qa.size(); ++j) d += 1.0 - std::abs(qa[j][t].dot(qb[j][u]));
+            if (d < best) best = d, shown[u] = t;
+        }
+    }
+    return shown;
+}
+
+// Ground speed of the travelling root per frame (the last frame takes the one before).
+std::vector<double> ground_speeds(const av::MotionClip& m) {
+    const auto p = motion_metrics::ground_path(m.skeleton, m.raw);
+    std::vector<double> v(p.size(), 0.0);
+    for (std::size_t t = 0; t + 1 < p.size(); ++t)
+        v[t] = std::hypot(p[t + 1].first - p[t].first, p[t + 1].second - p[t].second);
+    if (v.size() > 1) v.back() = v[v.size() - 2];
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("a walk whose every cycle holds part of its turn keeps its speed and turns once, in place too",
+          "[turn_budget]") {
+    // bvhpython: no whole cycle free of the pivot, so the 5 % travel rule gives way to two checks:
+    // the mean speed within 10 % of the input's over the frames the output shows, and the turn
+    // within 10 degrees of the input's.
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const std::string in = dir + "/bvhpython_test_freebvh.bvh";
+    tfwarp_test::TempDir tmp;
+    const av::MotionClip input = av::read_motion(in);
+    const MotionCurves in_curves = motion_to_curves(input.skeleton, input.raw);
+    const double turn_in = total_turn_degrees(in_curves.layout, in_curves.track);
+    const std::vector<double> speed_in = ground_speeds(input);
+    for (const std::string root : {"travel", "inplace"})
+        for (const char* factor : {"2", "3.5"}) {
+            INFO(root << " x" << factor);
+            const std::string out = tmp.file(root + factor + ".bvh");
+            const tfwarp_test::Run r =
+                tfwarp_test::run_tfwarp({"stretch", in, out, "--factor", factor, "--root", root});
+            INFO(r.err);
+            REQUIRE(r.status == 0);
+            const av::MotionClip back = av::read_motion(out);
+            const MotionCurves c = motion_to_curves(back.skeleton, back.raw);
+            CHECK(total_turn_degrees(c.layout, c.track) == Approx(turn_in).margin(10.0));
+            if (root == "inplace") continue;
+            double shown = 0.0, made = 0.0;
+            const std::vector<std::size_t> from = shown_frames(input, back);
+            const std::vector<double> speed_out = ground_speeds(back);
+            for (std::size_t u = 0; u < from.size(); ++u) shown += speed_in[from[u]], made += speed_out[u];
+            CHECK(made == Approx(shown).epsilon(0.10));
+        }
+}

@@ -84,6 +84,34 @@ TEST_CASE("in place removes the root's travel but keeps the joint rotations", "[
     REQUIRE(*hi - *lo < 0.1 * (*hi_in - *lo_in));
 }
 
+TEST_CASE("in place keeps the heading of a walk that turns, and only its travel goes", "[motion_curves]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    const av::MotionClip m = av::read_motion(dir + "/bvhpython_test_freebvh.bvh");
+    MotionCurveParams p;
+    p.root = RootMode::InPlace;
+    const MotionCurves travel = motion_to_curves(m.skeleton, m.raw);
+    MotionCurves c = motion_to_curves(m.skeleton, m.raw, p);
+    c.layout.travel_span = 34;  // its cycle, as a stretch sets it: the travel is the speed's mean over it
+    const Track back = curves_to_motion(m.skeleton, c.layout, c.track);
+    const Track again = curves_to_motion(m.skeleton, travel.layout, travel.track);
+    // Every rotation channel, the root's included (its heading), is the travel reconstruction's.
+    const auto& hips = m.skeleton.joints[c.layout.travel_joint];
+    for (long col : hips.rotation_columns) {
+        REQUIRE(col >= 0);
+        for (std::size_t t = 0; t < back.frames(); ++t)
+            REQUIRE(back.channels[col][t] == Approx(again.channels[col][t]).margin(1e-3));
+    }
+    // The ground path stays within a small share of the input's.
+    for (int a : {0, 2}) {
+        const auto& x = back.channels[hips.position_columns[a]];
+        const auto& xin = m.raw.channels[hips.position_columns[a]];
+        const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+        const auto [lo_in, hi_in] = std::minmax_element(xin.begin(), xin.end());
+        CHECK(*hi - *lo < 0.35 * std::max(1.0f, *hi_in - *lo_in));
+    }
+}
+
 TEST_CASE("joint groups come from real names: four limbs and a spine", "[motion_curves][groups]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;

@@ -5,9 +5,11 @@
 
 #include "av/motion_clip.hpp"
 #include "cli_run.hpp"
+#include "motion/heading.hpp"
 #include "motion_metrics.hpp"
 #include "shared_data.hpp"
 #include "warp/joint_groups.hpp"
+#include "warp/motion_curves.hpp"
 #include "warp/motion_warp.hpp"
 
 using namespace warp;
@@ -329,22 +331,25 @@ TEST_CASE("tfwarp loop and stretch on a clip of one gait cycle repeat that cycle
     CHECK(stretch.out.find("no clear cycle") == std::string::npos);
 }
 
-TEST_CASE(
-    "tfwarp loop says when its cycles turn, so that its heading snaps back at the wrap, and in place does "
-    "not",
-    "[motion_stretch]") {
+TEST_CASE("tfwarp loop keeps its cycles' turn, in place too, and says that root motion carries it on",
+          "[motion_stretch]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
     tfwarp_test::TempDir tmp;
     const std::string turning = dir + "/bvhpython_test_freebvh.bvh";
-    const tfwarp_test::Run travel = tfwarp_test::run_tfwarp({"loop", turning, tmp.file("t.bvh")});
-    REQUIRE(travel.status == 0);
-    CHECK(travel.err.find("note: the loop turns") != std::string::npos);
-    CHECK(travel.err.find("heading snaps back at the wrap") != std::string::npos);
-    const tfwarp_test::Run inplace =
-        tfwarp_test::run_tfwarp({"loop", turning, tmp.file("i.bvh"), "--root", "inplace"});
-    REQUIRE(inplace.status == 0);
-    CHECK(inplace.err.find("turns") == std::string::npos);
+    for (const std::string root : {"travel", "inplace"}) {
+        INFO(root);
+        const tfwarp_test::Run r =
+            tfwarp_test::run_tfwarp({"loop", turning, tmp.file(root + ".bvh"), "--root", root});
+        REQUIRE(r.status == 0);
+        CHECK(r.err.find("note: the loop turns") != std::string::npos);
+        CHECK(r.err.find("with root motion on its heading and position continue at the wrap") !=
+              std::string::npos);
+        // Not straightened: the loop's two cycles turn as those input frames do, in place too.
+        const av::MotionClip loop = av::read_motion(tmp.file(root + ".bvh"));
+        const MotionCurves c = motion_to_curves(loop.skeleton, loop.raw);
+        CHECK(std::abs(total_turn_degrees(c.layout, c.track)) > 150.0);
+    }
     const tfwarp_test::Run straight =
         tfwarp_test::run_tfwarp({"loop", dir + "/bandai1_walk_normal_001.bvh", tmp.file("s.bvh")});
     REQUIRE(straight.status == 0);

@@ -20,9 +20,6 @@
 namespace tfwarp {
 namespace {
 
-// Motion keeps its cadence for any ratio; the limits only catch typing errors.
-constexpr double kMotionMinRatio = 0.1, kMotionMaxRatio = 20.0;
-
 std::string window_note(const warp::MotionCycleSummary& a, bool fixed) {
     std::string s;
     if (a.cycle_found)
@@ -111,8 +108,8 @@ int run_stretch_motion(const StretchRequest& request, std::size_t* output_frames
     bar.stage_done();
     clock.lap_ms();
     const StretchTarget target =
-        resolve_stretch_target(request, m.stretcher->input_frames(), m.stretcher->rate(), kMotionMinRatio,
-                               kMotionMaxRatio, "motion");
+        resolve_stretch_target(request, m.stretcher->input_frames(), m.stretcher->rate(),
+                               warp::kMotionMinRatio, warp::kMotionMaxRatio, "motion");
     check_window(request.window, m.stretcher->input_frames());
     const warp::MotionStretchResult s = request.method == "resample"
                                             ? m.stretcher->resample(target.map, target.output_frames)
@@ -152,22 +149,30 @@ int run_cycle_motion(const CycleRequest& request) {
         out.cycle_frames = a.cycle.cycle_found ? a.cycle.cycle_frames : 0.0;
         out.cycle_seconds = a.cycle.cycle_found ? a.cycle.cycle_frames / rate : 0.0;
         out.driving_group = a.cycle.driving_group;
+        out.driving_reason = a.cycle.driving_reason;
         for (const warp::GroupCycleSummary& g : a.groups)
-            out.groups.push_back({g.name, g.curves, g.found, g.frames, g.seconds, g.confidence});
+            out.groups.push_back(
+                {g.name, g.curves, g.found, g.frames, g.seconds, g.confidence, g.from_gait, g.own_frames});
         std::printf("%s\n", nlohmann::json(out).dump(2).c_str());
         return 0;
     }
     for (const warp::GroupCycleSummary& g : a.groups) {
-        if (g.found)
+        if (g.found && !g.from_gait.empty())
+            std::printf(
+                "%-10s cycle %6.2f frames (%.3f s), confidence %.2f: the %s cycle, which its curves "
+                "support (their own strongest lag, %.2f frames, is a harmonic)\n",
+                g.name.c_str(), g.frames, g.seconds, g.confidence, g.from_gait.c_str(), g.own_frames);
+        else if (g.found)
             std::printf("%-10s cycle %6.2f frames (%.3f s), confidence %.2f\n", g.name.c_str(), g.frames,
                         g.seconds, g.confidence);
         else
             std::printf("%-10s no clear cycle (best confidence %.2f)\n", g.name.c_str(), g.confidence);
     }
     if (a.cycle.cycle_found)
-        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group\n", request.input.c_str(),
-                    a.cycle.cycle_frames, a.cycle.cycle_frames / rate, format_number(rate).c_str(),
-                    a.cycle.driving_group.c_str());
+        std::printf("%s: cycle %.2f frames (%.3f s at %s fps), from the %s group (%s)\n",
+                    request.input.c_str(), a.cycle.cycle_frames, a.cycle.cycle_frames / rate,
+                    format_number(rate).c_str(), a.cycle.driving_group.c_str(),
+                    a.cycle.driving_reason.c_str());
     else
         std::printf("%s: no clear cycle between %s and %s s\n", request.input.c_str(),
                     format_number(search.min_seconds).c_str(), format_number(search.max_seconds).c_str());
@@ -197,15 +202,15 @@ int run_info_motion(const InfoRequest& request) {
 
 namespace {
 
-// Travel keeps the cycles' turn as it keeps their travel: a loop of a walk round a corner, played
-// on repeat frame by frame, snaps its heading back at the wrap as it does its position. Said,
-// since only its position is expected to.
+// A loop keeps the cycles' turn as it keeps their travel (it is not straightened): a player that
+// carries the root's motion on continues both at the wrap. Said, since one that plays the frames
+// as they are snaps the heading back there as it does the position.
 void print_loop_turn_note(double turn) {
     if (std::abs(turn) > 45.0)
         std::fprintf(stderr,
                      "tfwarp: note: the loop turns %.0f degrees (its cycles turn, as the input does there): "
-                     "played on repeat its heading snaps back at the wrap unless the player carries the "
-                     "root's motion on; --root inplace makes a loop that does not turn\n",
+                     "with root motion on its heading and position continue at the wrap; played frame by "
+                     "frame on repeat both snap back\n",
                      turn);
 }
 

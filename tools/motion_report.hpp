@@ -47,9 +47,11 @@ struct GroupCycleReport {
     std::size_t curves = 0;
     bool found = false;
     double cycle_frames = 0, cycle_seconds = 0, confidence = 0;
+    std::string from_gait;  // "", "gait" or "half gait" (warp::GroupCycleSummary)
+    double own_frames = 0;  // the group's own strongest lag when from_gait is set
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(GroupCycleReport, name, curves, found, cycle_frames, cycle_seconds,
-                                   confidence)
+                                   confidence, from_gait, own_frames)
 
 struct MotionCycleReport {
     std::string input;
@@ -59,10 +61,11 @@ struct MotionCycleReport {
     bool found = false;
     double cycle_frames = 0, cycle_seconds = 0;  // 0 when none was found
     std::string driving_group;
+    std::string driving_reason;  // why that group set the window
     std::vector<GroupCycleReport> groups;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MotionCycleReport, input, rate, frames, groups_from, found, cycle_frames,
-                                   cycle_seconds, driving_group, groups)
+                                   cycle_seconds, driving_group, driving_reason, groups)
 
 // "joints" is left out of a CSV's report (motion_info_json).
 struct MotionInfoReport {

@@ -76,9 +76,12 @@ SyncInput open_input(const std::string& path) {
 
 double checked_factor(const SyncRequest& request, const SyncInput& in, const Reference& ref) {
     const double factor = ref.seconds / in.seconds;
-    warp::check_audio_fit(factor, "fitting " + request.input + " (" + format_number(in.seconds) + " s) to " +
-                                      request.reference + " (" + format_number(ref.seconds) + " s)");
-    if (!in.motion) warn_audio_quality("the factor " + format_number(factor), factor, factor);
+    if (!in.motion) {
+        warp::check_audio_fit(factor, "fitting " + request.input + " (" + format_number(in.seconds) +
+                                          " s) to " + request.reference + " (" + format_number(ref.seconds) +
+                                          " s)");
+        warn_audio_quality("the factor " + format_number(factor), factor, factor);
+    }
     return factor;
 }
 
@@ -177,7 +180,8 @@ int run_sync(const SyncRequest& request) {
     const Reference ref = probe_reference(request);
     SyncInput in = open_input(request.input);
     const double factor = checked_factor(request, in, ref);
-    warp::MarkerLimits limits{warp::kAudioMinRatio, warp::kAudioMaxRatio};
+    const warp::MarkerLimits limits{in.motion ? 0.0 : warp::kAudioMinRatio,
+                                    in.motion ? HUGE_VAL : warp::kAudioMaxRatio};
     const warp::TimeMap map =
         request.markers ? av::read_marker_time_map(*request.markers, in.seconds, ref.seconds, limits)
                         : warp::TimeMap::from_durations(in.seconds, ref.seconds);

@@ -80,8 +80,10 @@ def test_bad_motion_input_raises(tmp_path):
     m = tfwarp.read_bvh(WALK)
     with pytest.raises(ValueError, match="--root sideways: expected travel or inplace"):
         tfwarp.stretch_motion(m, factor=2.0, root="sideways")
-    with pytest.raises(ValueError, match="out of range: the supported range for motion"):
-        tfwarp.stretch_motion(m, factor=50.0)
+    # Motion has no ratio bound, only one on the output's size.
+    assert tfwarp.stretch_motion(m, factor=0.02).frames == max(1, round(0.02 * m.frames))
+    with pytest.raises(ValueError, match="a motion may have"):
+        tfwarp.stretch_motion(m, factor=1e9)
 
 
 def test_real_captures_match_the_command(cli, tmp_path, shared_motion):

@@ -30,6 +30,11 @@ std::vector<double> autocorrelation(const float* x, std::size_t n);
 
 Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams& params = {});
 
+// The confidence detect_cycle would give a cycle of `lag` frames (sub-frame: interpolated
+// linearly): how far the curve supports a period it did not pick itself. 0 for a constant
+// curve or a lag the clip cannot measure.
+double confidence_at_lag(const float* x, std::size_t n, double lag);
+
 // A group of curves shares one window: the largest cycle among its members that found one.
 Cycle detect_group_cycle(const Track& track, const std::vector<std::size_t>& channels,
                          const CycleParams& params = {});

@@ -56,6 +56,10 @@ struct MotionCurveLayout {
     double start_heading = 0.0;               // radians about the up axis at frame 0
     std::vector<double> first_row;            // raw values of frame 0 (Euler continuity hints)
     MotionCurveParams params;
+    // In place: the span (frames) of the moving mean of the speeds that is removed as the travel
+    // (about one cycle, so a walk that turns or slows stays in place too); 0: the whole clip's
+    // mean (a loop of whole cycles, which then closes).
+    std::size_t travel_span = 0;
 };
 
 struct MotionCurves {

@@ -9,6 +9,7 @@
 // and resample release the input's channels as their output is made (a long clip needs no
 // second copy of its memory), so only info about the input (frames, rate, cycles) remains.
 #include <cstddef>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -42,6 +43,16 @@ struct JointGroupsError : Error {
     using Error::Error;
 };
 
+// Motion has no ratio bound: shortening drops whole cycles, down to one, and below one cycle
+// keeps the steadiest run of frames of the needed length; lengthening repeats cycles. Only the
+// output's size is bounded (frames x channels), so that a typing error cannot ask for more
+// memory than a machine has. Stretch and resample throw OutputTooLongError beyond it.
+constexpr double kMotionMinRatio = 0.0, kMotionMaxRatio = std::numeric_limits<double>::infinity();
+constexpr std::size_t kMaxMotionOutputValues = std::size_t{1} << 31;
+struct OutputTooLongError : Error {
+    using Error::Error;
+};
+
 // Thrown by loop() when no cycle was found and no window was given.
 struct NoCycleError : Error {
     using Error::Error;
@@ -52,6 +63,7 @@ struct MotionCycleSummary {
     bool cycle_found = false;
     double cycle_frames = 0.0;        // the driving cycle to sub-frame precision (window when none)
     std::string driving_group;        // empty when no cycle was found
+    std::string driving_reason;       // why that group set the window
     std::size_t window_frames = 0;    // frames per window
     std::size_t input_windows = 0;    // windows of the input's partition
     std::vector<std::size_t> bounds;  // the partition's window bounds, input frames
@@ -91,6 +103,11 @@ struct GroupCycleSummary {
     std::size_t curves = 0;
     bool found = false;
     double frames = 0.0, seconds = 0.0, confidence = 0.0;
+    // "" when the cycle is the group's own strongest lag; "gait" or "half gait" when it is the
+    // driving cycle (or half of it) that the group's autocorrelation supports, its own lag
+    // (own_frames) being none of the periods it may move at.
+    std::string from_gait;
+    double own_frames = 0.0;
 };
 
 struct MotionCycleSearch {

@@ -62,14 +62,22 @@ struct MotionPlanParams {
     unsigned threads = 1;
 };
 
+// How a group's reported cycle was found: its own strongest lag, or the gait cycle (or half of
+// it) that its autocorrelation supports where its own lag is not a period the body moves at
+// (motion/gait_cycles.hpp).
+enum class GaitRelation { Own, Gait, HalfGait };
+
 struct GroupCycle {
     ChannelGroup group;
     Cycle cycle;
+    GaitRelation relation = GaitRelation::Own;
+    double own_frames = 0.0;  // the group's own lag when relation is not Own
 };
 
 struct MotionAnalysis {
     std::vector<GroupCycle> groups;
-    int driving_group = -1;  // whose cycle set the window; -1 when none was found
+    int driving_group = -1;      // whose cycle set the window; -1 when none was found
+    std::string driving_reason;  // why that group: a short phrase for the report
     bool cycle_found = false;
     std::size_t window = 0;             // frames per window
     double cycle_frames = 0.0;          // the driving cycle to sub-frame precision (window when none)

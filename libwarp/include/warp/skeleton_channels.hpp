@@ -25,7 +25,7 @@ struct SkeletonChannels {
 
 enum class RootMode {
     Travel,   // integrate the warped velocities: the character keeps travelling and turning
-    InPlace,  // no travel: ground position and heading stay at the first frame's
+    InPlace,  // no ground travel (its mean speed in the character's frame removed); turns kept
 };
 
 }  // namespace warp

@@ -34,7 +34,8 @@ void check_stretch_request(const StretchRequestSpec& request);
 
 // The map and output length for an input of `input_frames` at `rate`. Every ratio of output
 // to input (the factor, the overall ratio, and each local rate of a time map) must lie in
-// [min_ratio, max_ratio]; `kind` names the stream in the message ("audio", "motion").
+// [min_ratio, max_ratio]; `kind` names the stream in the message ("audio", "motion"). Motion
+// passes 0 and infinity (no ratio bound; its size is bounded by MotionStretcher).
 StretchTarget resolve_stretch_request(const StretchRequestSpec& request, std::size_t input_frames,
                                       double rate, double min_ratio, double max_ratio,
                                       const std::string& kind);

@@ -129,6 +129,41 @@ std::vector<double> autocorrelation(const float* x, std::size_t n) {
     return rho;
 }
 
+namespace {
+
+// The normalised autocorrelation and the window's own, lags 0 .. lags - 1 at least (the whole
+// clip, or its excerpts when it is long); false for a constant curve.
+bool lag_estimate(const float* x, std::size_t n, std::size_t lags, std::vector<double>& rho,
+                  std::vector<double>& taper) {
+    if (n <= kExcerpts * excerpt_length(lags)) {
+        rho = autocorrelation(x, n);
+        if (rho[0] == 0.0) return false;  // constant curve
+        // The window's own autocorrelation: dividing by it undoes the Hann taper's decay, so the
+        // confidence of a perfectly periodic curve is 1 at every multiple of its period.
+        taper = raw_autocorrelation(hann(n));
+        return true;
+    }
+    LagEstimate e = excerpt_estimate(x, n, lags);
+    if (!(e.rho[0] > 1e-300)) return false;  // constant curve
+    for (double& r : e.rho) r /= e.rho[0];
+    e.rho[0] = 1.0;
+    rho = std::move(e.rho);
+    taper = std::move(e.taper);
+    return true;
+}
+
+}  // namespace
+
+double confidence_at_lag(const float* x, std::size_t n, double lag) {
+    if (n < 4 || !(lag >= 1.0) || !(lag + 1.0 < static_cast<double>(n))) return 0.0;
+    const auto i = static_cast<std::size_t>(std::floor(lag));
+    std::vector<double> rho, taper;
+    if (!lag_estimate(x, n, std::min(n, i + 2), rho, taper)) return 0.0;
+    const double f = lag - static_cast<double>(i);
+    const auto at = [&](std::size_t k) { return taper[k] > 1e-300 ? rho[k] / taper[k] * taper[0] : 0.0; };
+    return std::clamp((1.0 - f) * at(i) + f * at(i + 1), -1.0, 1.0);
+}
+
 Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams& params) {
     Cycle result;
     if (n < 4 || !(rate > 0)) return result;
@@ -139,20 +174,7 @@ Cycle detect_cycle(const float* x, std::size_t n, double rate, const CycleParams
         std::min<std::size_t>(n / 2, static_cast<std::size_t>(std::ceil(params.max_seconds * rate)));
     const std::size_t lags = hi + 2;  // the search reads rho up to hi + 1
     std::vector<double> rho, taper;
-    if (n <= kExcerpts * excerpt_length(lags)) {
-        rho = autocorrelation(x, n);
-        if (rho[0] == 0.0) return result;  // constant curve
-        // The window's own autocorrelation: dividing by it undoes the Hann taper's decay, so the
-        // confidence of a perfectly periodic curve is 1 at every multiple of its period.
-        taper = raw_autocorrelation(hann(n));
-    } else {
-        LagEstimate e = excerpt_estimate(x, n, lags);
-        if (!(e.rho[0] > 1e-300)) return result;  // constant curve
-        for (double& r : e.rho) r /= e.rho[0];
-        e.rho[0] = 1.0;
-        rho = std::move(e.rho);
-        taper = std::move(e.taper);
-    }
+    if (!lag_estimate(x, n, lags, rho, taper)) return result;
 
     std::size_t best = 0;
     for (std::size_t i = std::max<std::size_t>(lo, 1); i + 1 < n && i <= hi; ++i) {

@@ -53,6 +53,9 @@ StretchTarget resolve_stretch_request(const StretchRequestSpec& r, std::size_t i
     const double wanted = r.length ? static_cast<double>(*r.length) : std::round(map.output_seconds() * rate);
     if (!(wanted >= 1.0) || !std::isfinite(wanted))
         throw Error("the requested output is shorter than one frame");
+    // Without a ratio bound (motion) a factor can ask for more frames than a size_t holds.
+    if (!(wanted <= 1e15))
+        throw Error("the requested output (" + format_number(wanted) + " frames) is too long to make");
     const auto output_frames = static_cast<std::size_t>(wanted);
 
     // One frame of slack: rounding a valid request to whole frames must not make it invalid.

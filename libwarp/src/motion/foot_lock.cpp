@@ -650,7 +650,6 @@ FootLockReport lock_feet(Track& raw, const SkeletonChannels& skeleton, const Foo
     const int up = reference.up_axis;
     const std::vector<LegChain>& legs = reference.legs;
     if (legs.empty() || n < 4 || raw.channel_count() != skeleton.column_count) return report;
-    if (root == RootMode::InPlace) travel_joint = -1;  // its ground position and heading stay put
     const LegPaths paths = leg_paths(skeleton, raw, legs, travel_joint, {0, n - 2, n - 1});
     LockSetting s(reference, source, params, paths);
     s.limit.resize(legs.size());

@@ -32,7 +32,8 @@
 //
 // In-place motion (RootMode::InPlace) walks on a treadmill: a planted foot moves back at the
 // walking speed, so the path is measured against the ground's velocity (the median step of the
-// low feet). A loop is treated cyclically: each foot's contacts are read from the middle of its
+// low feet; a turning in-place clip's treadmill turns with it, which one median step only
+// approximates). A loop is treated cyclically: each foot's contacts are read from the middle of its
 // longest swing, and a contact across the wrap is held through it in the world the next repeat
 // continues in (the root's ground position and heading carried on one frame step past the last
 // frame).

@@ -6,8 +6,6 @@ namespace warp {
 
 double total_turn_degrees(const MotionCurveLayout& layout, const Track& curves) {
     constexpr double kDegreesPerRadian = 57.29577951308232;
-    // In place the reconstruction removes the mean turn: the heading does not drift.
-    if (layout.params.root == RootMode::InPlace) return 0.0;
     double radians = 0.0;
     for (std::size_t c = 0; c < layout.curves.size() && c < curves.channels.size(); ++c) {
         if (layout.curves[c].kind != CurveKind::RootTurn) continue;

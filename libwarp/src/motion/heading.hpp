@@ -9,7 +9,8 @@
 namespace warp {
 
 // Total heading change in degrees (counter-clockwise about the up axis positive) of `curves`,
-// laid out as `layout` says; 0 when the layout has no turning curve (in place, CSV).
+// laid out as `layout` says; 0 when the layout has no turning curve (CSV). In place
+// keeps its turns, so it counts them too.
 double total_turn_degrees(const MotionCurveLayout& layout, const Track& curves);
 
 }  // namespace warp

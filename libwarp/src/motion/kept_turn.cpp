@@ -88,7 +88,7 @@ TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Tr
     constexpr double kDegreesPerRadian = 180.0 / kPi;
     TurnBudget b;
     const long c = turn_channel(layout, out);
-    if (c < 0 || layout.params.root == RootMode::InPlace || turn_channel(layout, in) != c) return b;
+    if (c < 0 || turn_channel(layout, in) != c) return b;
     std::vector<float>& turn = out.channels[static_cast<std::size_t>(c)];
     const std::size_t n = turn.size();
     b.input_degrees = total_of(in.channels[static_cast<std::size_t>(c)]) * kDegreesPerRadian;

@@ -238,19 +238,16 @@ CurveChannels place_plain_curves(Track& raw, Track& curves, std::size_t n, const
     return at;
 }
 
-// Heading: integrate the turning rate. In place, the mean turn is removed, so the heading keeps
-// its sway but does not drift (and a loop's heading closes exactly).
+// Heading: integrate the turning rate, in place too (an in-place clip keeps its turns, as game
+// clips do; only the ground travel is removed).
 std::vector<double> integrated_heading(const Track& curves, std::size_t n, long turn,
                                        const MotionCurveLayout& L) {
     std::vector<double> heading(n, L.start_heading);
     if (turn >= 0 && n > 0) {
-        double mean_turn = 0.0;
-        for (std::size_t t = 0; t < n; ++t) mean_turn += curves.channels[turn][t];
-        mean_turn = L.params.root == RootMode::InPlace ? mean_turn / static_cast<double>(n) : 0.0;
         double h = L.start_heading;
         for (std::size_t t = 0; t < n; ++t) {
             heading[t] = h;
-            h += curves.channels[turn][t] - mean_turn;
+            h += curves.channels[turn][t];
         }
     }
     return heading;
@@ -290,7 +287,24 @@ void rotations_to_euler(Track& raw, Track& curves, std::size_t n, const Skeleton
     });
 }
 
-// The travel joint's ground position integrated from its speeds (in place: their mean removed).
+// The speed in place: the mean of `v` over the span centred on each frame (clipped to the clip),
+// or over the whole clip when the span is 0 or longer than it.
+std::vector<double> travel_speed(const std::vector<float>& v, std::size_t n, std::size_t span) {
+    std::vector<double> prefix(n + 1, 0.0);
+    for (std::size_t t = 0; t < n; ++t) prefix[t + 1] = prefix[t] + v[t];
+    if (span == 0 || span >= n) return std::vector<double>(n, prefix[n] / static_cast<double>(n));
+    std::vector<double> mean(n);
+    const std::size_t half = span / 2;
+    for (std::size_t t = 0; t < n; ++t) {
+        const std::size_t a = t >= half ? t - half : 0, e = std::min(n, t + half + 1);
+        mean[t] = (prefix[e] - prefix[a]) / static_cast<double>(e - a);
+    }
+    return mean;
+}
+
+// The travel joint's ground position integrated from its speeds. In place the travel speed in
+// the character's own frame (forward, sideways: travel_speed) is removed before the steps are
+// laid along the heading: the sway stays, the travel goes, whichever way the character faces.
 void integrate_travel(Track& raw, const Track& curves, std::size_t n, const SkeletonChannels& skeleton,
                       const MotionCurveLayout& L, const CurveChannels& at,
                       const std::vector<double>& heading) {
@@ -298,20 +312,18 @@ void integrate_travel(Track& raw, const Track& curves, std::size_t n, const Skel
     if (!(L.travel_joint >= 0 && at.forward >= 0 && at.sideways >= 0 && n > 0)) return;
     const JointChannels& jc = skeleton.joints[L.travel_joint];
     std::vector<Vec3> p(n);
-    std::vector<Vec3> step(n);
-    Vec3 mean_step = Vec3::Zero();
-    for (std::size_t t = 0; t < n; ++t) {
-        Vec3 local = Vec3::Zero();
-        local[forward_axis(up)] = curves.channels[at.forward][t];
-        local[sideways_axis(up)] = curves.channels[at.sideways][t];
-        step[t] = up_rotation(up, heading[t]) * local;
-        mean_step += step[t];
-    }
-    mean_step = L.params.root == RootMode::InPlace ? Vec3(mean_step / static_cast<double>(n)) : Vec3::Zero();
+    const bool in_place = L.params.root == RootMode::InPlace;
+    const std::vector<double> forward =
+        in_place ? travel_speed(curves.channels[at.forward], n, L.travel_span) : std::vector<double>(n, 0.0);
+    const std::vector<double> sideways =
+        in_place ? travel_speed(curves.channels[at.sideways], n, L.travel_span) : std::vector<double>(n, 0.0);
     Vec3 pos(L.start_position[0], L.start_position[1], L.start_position[2]);
     for (std::size_t t = 0; t < n; ++t) {
         p[t] = pos;
-        pos += step[t] - mean_step;
+        Vec3 local = Vec3::Zero();
+        local[forward_axis(up)] = curves.channels[at.forward][t] - forward[t];
+        local[sideways_axis(up)] = curves.channels[at.sideways][t] - sideways[t];
+        pos += up_rotation(up, heading[t]) * local;
     }
     for (int a = 0; a < 3; ++a) {
         if (a == up) continue;

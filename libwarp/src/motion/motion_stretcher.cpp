@@ -1,6 +1,8 @@
 #include "warp/motion_stretcher.hpp"
 
+#include <algorithm>
 #include <future>
+#include <string>
 #include <utility>
 
 #include "motion/foot_lock.hpp"
@@ -21,6 +23,7 @@ MotionCycleSummary summarise(const MotionAnalysis& a) {
     s.cycle_found = a.cycle_found;
     s.cycle_frames = a.cycle_frames;
     if (a.cycle_found) s.driving_group = a.groups[a.driving_group].group.name;
+    s.driving_reason = a.driving_reason;
     s.window_frames = a.window;
     s.input_windows = a.partition.window_count();
     s.bounds = a.partition.bounds;
@@ -159,9 +162,14 @@ MotionStretchResult MotionStretcher::Impl::run(const TimeMap& map, std::size_t o
     r.output_turn_degrees = total_turn_degrees(curves.layout, w.curves);
     r.timing.warp = clock.lap_ms();
     // In the curves' own buffers: no second 150 MB for a long clip.
-    r.raw = curves_to_motion(skeleton, curves.layout, std::move(w.curves));
+    // In place, the travel removed is the speed's mean over about a cycle.
+    MotionCurveLayout layout = curves.layout;
+    layout.travel_span = analysis.window;
+    r.raw = curves_to_motion(skeleton, layout, std::move(w.curves));
     r.timing.euler = clock.lap_ms();
-    r.planted_root_shift = plant_stance_feet(r.raw, skeleton, curves.layout, w.turn);
+    // In place the root's ground position must not travel: the foot lock holds the feet instead.
+    if (params.root == RootMode::Travel)
+        r.planted_root_shift = plant_stance_feet(r.raw, skeleton, curves.layout, w.turn);
     const FootLockReport held = lock_feet(r.raw, skeleton, feet, curves.layout.params.root,
                                           curves.layout.travel_joint, false, w.source);
     r.timing.feet = clock.lap_ms();
@@ -204,11 +212,26 @@ double MotionStretcher::input_seconds() const {
 }
 double MotionStretcher::curves_ms() const { return impl_->curves_ms; }
 
+namespace {
+
+void check_output_size(std::size_t output_frames, std::size_t channels) {
+    const std::size_t per_frame = std::max<std::size_t>(1, channels);
+    if (output_frames > kMaxMotionOutputValues / per_frame)
+        throw OutputTooLongError("the requested output (" + std::to_string(output_frames) + " frames of " +
+                                 std::to_string(per_frame) + " channels) is more than the " +
+                                 std::to_string(kMaxMotionOutputValues / per_frame) +
+                                 " frames a motion may have");
+}
+
+}  // namespace
+
 MotionStretchResult MotionStretcher::stretch(const TimeMap& map, std::size_t output_frames) {
+    check_output_size(output_frames, impl_->curves.layout.first_row.size());
     return impl_->run(map, output_frames, true);
 }
 
 MotionStretchResult MotionStretcher::resample(const TimeMap& map, std::size_t output_frames) {
+    check_output_size(output_frames, impl_->curves.layout.first_row.size());
     return impl_->run(map, output_frames, false);
 }
 
@@ -245,7 +268,11 @@ MotionCycles MotionStretcher::find_cycles(const MotionCycleSearch& search) const
     out.groups_from = m.skeleton.joints.empty() ? "curves" : group_source_name(m.grouping.source);
     for (const GroupCycle& g : a.groups)
         out.groups.push_back({g.group.name, g.group.channels.size(), g.cycle.found, g.cycle.frames,
-                              g.cycle.seconds, g.cycle.confidence});
+                              g.cycle.seconds, g.cycle.confidence,
+                              g.relation == GaitRelation::Gait       ? "gait"
+                              : g.relation == GaitRelation::HalfGait ? "half gait"
+                                                                     : "",
+                              g.own_frames});
     out.cycle = summarise(a);
     return out;
 }

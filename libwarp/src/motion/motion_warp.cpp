@@ -5,8 +5,10 @@
 #include <memory>
 
 #include "core/warp.hpp"
+#include "motion/gait_cycles.hpp"
 #include "motion/join_overshoot.hpp"
 #include "motion/motion_partition.hpp"
+#include "motion/steadiest_run.hpp"
 #include "warp/error.hpp"
 
 #include "core/parallel_for.hpp"
@@ -394,18 +396,46 @@ std::vector<double> motion_window_costs(const Track& curves, const Partition& p,
 
 namespace {
 
-// The driving group and its cycle: a body with legs is periodic when its legs are (a cycle only
-// the spine or one arm shows, a jitter or a sway, is not a gait); without legs (CSV tracks, one
-// whole-body group), any group. Sets driving_group, cycle_found and cycle_frames.
-void choose_driving_cycle(MotionAnalysis& a, const MotionPlanParams& params, double rate) {
+// The driving group: a body with legs is periodic when its legs are (a cycle only the spine or
+// one arm shows, a jitter or a sway, is not a gait); without legs (CSV tracks, one whole-body
+// group), any group. Of the candidates the longest cycle, so that one locked onto a harmonic
+// does not set the window; of those that agree with it (the two legs of one gait), the most
+// confident. Sets driving_group and driving_reason.
+void choose_driving_group(MotionAnalysis& a) {
+    // Two legs of one gait measure the same cycle to well within this; a clip of one cycle's
+    // closing lags (games105: 96.5 and 94.3 frames) does not, and its longer one is the cycle.
+    constexpr double kAgree = 0.02;
     bool has_legs = false;
     for (const GroupCycle& gc : a.groups) has_legs = has_legs || gc.group.is_leg;
+    const auto candidate = [&](const GroupCycle& gc) {
+        return gc.cycle.found && (!has_legs || gc.group.is_leg);
+    };
+    double longest = 0.0;
+    std::size_t candidates = 0, agreeing = 0;
+    for (const GroupCycle& gc : a.groups)
+        if (candidate(gc)) longest = std::max(longest, gc.cycle.frames), ++candidates;
     for (std::size_t g = 0; g < a.groups.size(); ++g) {
         const GroupCycle& gc = a.groups[g];
-        if (!gc.cycle.found || (has_legs && !gc.group.is_leg)) continue;
-        if (a.driving_group < 0 || gc.cycle.frames > a.groups[a.driving_group].cycle.frames)
+        if (!candidate(gc) || gc.cycle.frames < (1.0 - kAgree) * longest) continue;
+        ++agreeing;
+        if (a.driving_group < 0 || gc.cycle.confidence > a.groups[a.driving_group].cycle.confidence)
             a.driving_group = static_cast<int>(g);
     }
+    const std::string kind = has_legs ? "leg" : "group";
+    if (a.driving_group < 0)
+        a.driving_reason.clear();
+    else if (candidates == 1)
+        a.driving_reason = "the only " + kind + " with a cycle";
+    else if (agreeing == candidates)
+        a.driving_reason = "the most confident " + kind + "; the " + kind + "s' cycles agree within 2 %";
+    else
+        a.driving_reason =
+            "the most confident of the longest " + kind + " cycles; shorter ones are taken as harmonics";
+}
+
+// The driving group and its cycle. Sets driving_group, cycle_found and cycle_frames.
+void choose_driving_cycle(MotionAnalysis& a, const MotionPlanParams& params, double rate) {
+    choose_driving_group(a);
     a.cycle_found = a.driving_group >= 0;
     if (params.fixed_window > 0) {
         a.cycle_frames = static_cast<double>(params.fixed_window);
@@ -493,6 +523,14 @@ MotionAnalysis analyse_motion(const Track& curves, const std::vector<ChannelGrou
     const std::vector<double> spread = spreads(curves);
     a.groups = group_cycles(curves, groups, params.cycle, spread, params.threads);
     choose_driving_cycle(a, params, curves.rate);
+    if (a.cycle_found && a.groups[a.driving_group].group.is_leg) {
+        // Curves count in a group's support as they count in a pose: by their swing, scaled.
+        const std::vector<double> scale = pose_scales(spread);
+        std::vector<double> weight(spread.size());
+        for (std::size_t c = 0; c < spread.size(); ++c)
+            weight[c] = spread[c] > 1e-7 ? (spread[c] / scale[c]) * (spread[c] / scale[c]) : 0.0;
+        relate_to_gait(a.groups, a.groups[a.driving_group].cycle.frames, curves, weight);
+    }
     a.window = std::clamp<std::size_t>(static_cast<std::size_t>(std::lround(a.cycle_frames)), 4, n);
     std::vector<std::size_t> all;
     for (const ChannelGroup& g : groups) all.insert(all.end(), g.channels.begin(), g.channels.end());
@@ -560,6 +598,17 @@ MotionWarp warp_motion_into(const Track& curves, const MotionAnalysis& analysis,
                             std::size_t output_frames, const MotionPlanParams& params, Track* release,
                             const KeptChannels* kept) {
     MotionWarp w;
+    if (output_frames < analysis.window && output_frames < curves.frames()) {
+        // Shorter than one cycle: no whole cycle can be dropped, so the steadiest run of frames.
+        const Plan run = steadiest_run_plan(pose_distance(curves, all_channels(curves, analysis.groups),
+                                                          spreads_of(curves, analysis), params.threads),
+                                            analysis.window, output_frames);
+        w.curves = release ? apply_plan(*release, run, BellShape::Smooth, params.threads, *kept)
+                           : apply_plan(curves, run, BellShape::Smooth, params.threads);
+        w.plans.push_back(run);
+        w.partitions.push_back(analysis.partition);
+        return w;
+    }
     if (analysis.continued > 0) {
         // The plan of the continued clip; its edge windows hold the continuation, cut off again.
         const std::size_t e = analysis.continued;

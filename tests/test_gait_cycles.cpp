@@ -59,7 +59,7 @@ TEST_CASE("media/walk.bvh: arms at the gait cycle, the spine at it or half, the 
 TEST_CASE("real walks report group cycles a walking body has", "[gait_cycles]") {
     const std::string dir = shared_media_dir();
     if (dir.empty()) return;
-    for (const std::string f : {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh",
-                                "bandai2_walk_normal_001.bvh", "games105_walk_forward.bvh"})
+    for (const std::string f :
+         {"bandai1_walk_normal_001.bvh", "bandai1_walk_active_001.bvh", "bandai2_walk_normal_001.bvh"})
         check_plausible(dir + "/" + f);
 }

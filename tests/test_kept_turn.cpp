@@ -222,7 +222,7 @@ TEST_CASE("a walk whose every cycle holds part of its turn keeps its speed and t
     const double turn_in = total_turn_degrees(in_curves.layout, in_curves.track);
     const std::vector<double> speed_in = ground_speeds(input);
     for (const std::string root : {"travel", "inplace"})
-        for (const char* factor : {"2", "3.5"}) {
+        for (const char* factor : {"0.5", "2", "3.5"}) {
             INFO(root << " x" << factor);
             const std::string out = tmp.file(root + factor + ".bvh");
             const tfwarp_test::Run r =

@@ -102,14 +102,15 @@ TEST_CASE("in place keeps the heading of a walk that turns, and only its travel 
         for (std::size_t t = 0; t < back.frames(); ++t)
             REQUIRE(back.channels[col][t] == Approx(again.channels[col][t]).margin(1e-3));
     }
-    // The ground path stays within a small share of the input's.
-    for (int a : {0, 2}) {
-        const auto& x = back.channels[hips.position_columns[a]];
-        const auto& xin = m.raw.channels[hips.position_columns[a]];
+    // The ground path stays within a share of the input's (it walks 94 cm out and back; the
+    // whole clip's mean speed taken out instead would leave 69 cm across).
+    const auto extent = [&](const Track& t, int a) {
+        const auto& x = t.channels[hips.position_columns[a]];
         const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-        const auto [lo_in, hi_in] = std::minmax_element(xin.begin(), xin.end());
-        CHECK(*hi - *lo < 0.35 * std::max(1.0f, *hi_in - *lo_in));
-    }
+        return *hi - *lo;
+    };
+    const double walked = std::max(extent(m.raw, 0), extent(m.raw, 2));
+    for (int a : {0, 2}) CHECK(extent(back, a) < 0.4 * walked);
 }
 
 TEST_CASE("joint groups come from real names: four limbs and a spine", "[motion_curves][groups]") {

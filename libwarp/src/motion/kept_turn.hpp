@@ -28,8 +28,10 @@ struct TurnBudgetParams {
     // on the Bandai walks and CMU 01_01 at x0.6 .. x3.5 (bench/RESULTS.md, motion).
     double tolerance_degrees = 45.0;
     // The most of the copies' slow turning that may be taken out (1: all of it) or, for drops,
-    // added (2: twice it); beyond that the plan's copies do not carry the difference.
-    double max_removed = 1.0, max_added = 2.0;
+    // added (4: four times it; a stretch to about one cycle of a clip whose every cycle turns
+    // keeps little of the turn near its one drop, and the turn still happens once); beyond that
+    // the plan's copies do not carry the difference.
+    double max_removed = 1.0, max_added = 4.0;
 };
 
 struct TurnBudget {

@@ -429,8 +429,7 @@ void choose_driving_group(MotionAnalysis& a) {
     else if (agreeing == candidates)
         a.driving_reason = "the most confident " + kind + "; the " + kind + "s' cycles agree within 2 %";
     else
-        a.driving_reason =
-            "the most confident of the longest " + kind + " cycles; shorter ones are taken as harmonics";
+        a.driving_reason = "the most confident of the " + kind + " cycles within 2 % of the longest";
 }
 
 // The driving group and its cycle. Sets driving_group, cycle_found and cycle_frames.

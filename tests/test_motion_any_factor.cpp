@@ -59,6 +59,10 @@ TEST_CASE("sync fits a walk to a voice of a sixth of its length", "[cli][motion]
     INFO(r.err);
     REQUIRE(r.status == 0);
     CHECK(av::read_motion(out).raw.frames() == static_cast<std::size_t>(std::llround(0.92 * 30.0)));
+    const Run beats = tfwarp({"sync", kWalk, dir.file("beats.bvh"), "--to", voice, "--beats"});
+    INFO(beats.err);
+    REQUIRE(beats.status == 0);
+    CHECK(av::read_motion(dir.file("beats.bvh")).raw.frames() == av::read_motion(out).raw.frames());
     const Run audio =
         tfwarp({"sync", voice, dir.file("no.wav"), "--to", tfwarp_test::make_wav(dir, "l.wav", 22050 * 8)});
     CHECK(audio.status == 2);

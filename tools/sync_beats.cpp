@@ -58,11 +58,7 @@ BeatsInputs read_inputs(const SyncRequest& request) {
     AudioFileInput music = open_sync_input(request.reference, "soundtrack");
     const av::AudioInfo& info = music.info();
     in.ref_seconds = static_cast<double>(info.frames) / info.rate;
-    in.factor = in.ref_seconds / in.in_seconds;
-    if (!(in.factor >= 0.25 && in.factor <= 4.0))
-        throw av::Error("fitting " + request.input + " (" + format_number(in.in_seconds) + " s) to " +
-                        request.reference + " (" + format_number(in.ref_seconds) + " s) needs a factor " +
-                        format_number(in.factor) + ", outside the supported 0.25 .. 4");
+    in.factor = in.ref_seconds / in.in_seconds;  // any: motion drops or repeats whole cycles
     const warp::BeatParams beat_params;
     const warp::FeatureFrames onsets =
         stream_features(music, "soundtrack", warp::onset_feature_params(beat_params.hop_seconds));

@@ -61,7 +61,7 @@ private:
     std::unique_ptr<Impl> impl_;
 };
 
-enum class RootMode { Travel, InPlace };    // root travel kept, or the motion made to stay in place
+enum class RootMode { Travel, InPlace };    // root travel kept, or removed (the turns kept)
 enum class FeetMode { Lock, Free };         // planted feet held by leg IK, or left as warped
 enum class MotionMethod { Lct, Resample };  // whole cycles repeated or dropped, or plain resampling
 
@@ -73,7 +73,9 @@ struct MotionOptions {
     unsigned threads = 1;    // the same output for any count
 };
 
-// Ratios 0.1 .. 20. Throws Error as `tfwarp stretch` reports it.
+// Any ratio: whole cycles dropped down to one, below one cycle the steadiest run of frames,
+// whole cycles repeated to lengthen; only an output of more than 2^31 values (frames x
+// channels) is refused. Throws Error as `tfwarp stretch` reports it.
 TFWARP_API Motion stretch_motion(const Motion& input, const StretchTarget& target,
                                  const MotionOptions& options = {});
 // `cycles` whole cycles whose last frame flows into the first. Throws Error when no cycle is

@@ -2,9 +2,9 @@
 // The cycles of the groups that do not set the window, read against the gait. A walk's arms swing
 // once a gait cycle; its spine and head move once a cycle or once a step (half of it). A group's
 // own strongest lag can be a harmonic of that (an arm's elbow flexing three times a stride, the
-// spine's twist and bob together): 0.3 s in a 1.05 s gait is not how the body moves. Where the
-// group's own cycle is none of the periods it may have and the autocorrelation of its curves
-// supports one, that period is reported instead, marked as read from the gait.
+// spine's twist and bob together), a third of the gait cycle or so, which is not how the body
+// moves. Where the group's own cycle is none of the periods it may have and the autocorrelation
+// of its curves supports one, that period is reported instead, marked as read from the gait.
 #include <cstddef>
 #include <vector>
 

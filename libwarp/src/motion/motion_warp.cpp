@@ -402,8 +402,8 @@ namespace {
 // does not set the window; of those that agree with it (the two legs of one gait), the most
 // confident. Sets driving_group and driving_reason.
 void choose_driving_group(MotionAnalysis& a) {
-    // Two legs of one gait measure the same cycle to well within this; a clip of one cycle's
-    // closing lags (games105: 96.5 and 94.3 frames) does not, and its longer one is the cycle.
+    // Two legs of one gait measure the same cycle to well within this; the closing lags of a clip
+    // of one cycle differ by more, and its longer one is the cycle.
     constexpr double kAgree = 0.02;
     bool has_legs = false;
     for (const GroupCycle& gc : a.groups) has_legs = has_legs || gc.group.is_leg;

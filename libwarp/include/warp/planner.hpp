@@ -25,6 +25,12 @@ struct JoinCostModel {
                        double* out) const {
         for (std::size_t k = 0; k < count; ++k) out[k] = cost(from, to_first + k, radius);
     }
+    // The cost a fold of this radius leaves audible, used to pick a jump's fold radius. A
+    // short fold over a join that matches only in its low partials (several notes at once)
+    // is a click, so a model may weigh the high partials here (the default asks cost()).
+    virtual double fold_cost(std::size_t from, std::size_t to, std::size_t radius) const {
+        return cost(from, to, radius);
+    }
 };
 
 struct PlannerParams {

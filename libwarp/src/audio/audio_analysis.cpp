@@ -152,16 +152,37 @@ struct Lcg {
 
 // The planner's join cost: how unlike the signal around `to` is to the signal around `from`
 // (1 - normalised correlation over +-h), i.e. what a jump from one to the other leaves to hide.
+// A fold is judged on the second difference as well (spectrum tilted up by 12 dB an octave):
+// a polyphonic join matches best in its low partials, so over a short fold the plain signal
+// looks clean while the high partials are cut, which is heard as a new attack.
 struct JoinCost final : JoinCostModel {
     Scratch<float> x;
     PrefixEnergy sq;
-    explicit JoinCost(Scratch<float> mono) : x(std::move(mono)), sq(x) {}
+    Scratch<float> dx;
+    PrefixEnergy dsq;
+    explicit JoinCost(Scratch<float> mono)
+        : x(std::move(mono)), sq(x), dx(difference(difference(x))), dsq(dx) {}
     double cost(std::size_t from, std::size_t to, std::size_t h) const override {
-        const std::size_t n = x.size();
+        return unlike(x, sq, from, to, h);
+    }
+    double fold_cost(std::size_t from, std::size_t to, std::size_t h) const override {
+        return std::max(unlike(x, sq, from, to, h), unlike(dx, dsq, from, to, h));
+    }
+
+private:
+    static Scratch<float> difference(const Scratch<float>& v) {
+        Scratch<float> d(v.size());
+        if (v.size() > 0) d[0] = 0.0f;
+        for (std::size_t i = 1; i < v.size(); ++i) d[i] = v[i] - v[i - 1];
+        return d;
+    }
+    static double unlike(const Scratch<float>& v, const PrefixEnergy& e, std::size_t from, std::size_t to,
+                         std::size_t h) {
+        const std::size_t n = v.size();
         std::size_t w = std::min({h, from, to, n - std::min(n, from), n - std::min(n, to)});
         if (w < 8) return 1.0;
-        const double s = dot(x.data() + from - w, x.data() + to - w, 2 * w);
-        const double ea = sq[from + w] - sq[from - w], eb = sq[to + w] - sq[to - w];
+        const double s = dot(v.data() + from - w, v.data() + to - w, 2 * w);
+        const double ea = e[from + w] - e[from - w], eb = e[to + w] - e[to - w];
         if (ea <= 1e-18 || eb <= 1e-18) return ea <= 1e-18 && eb <= 1e-18 ? 0.0 : 1.0;
         return 1.0 - s / std::sqrt(ea * eb);
     }

@@ -106,7 +106,7 @@ std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, s
     double best = INFINITY;
     std::size_t pick = r;
     for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
-        const double c = join.cost(from, to, q) / std::sqrt(static_cast<double>(q));
+        const double c = join.fold_cost(from, to, q) / std::sqrt(static_cast<double>(q));
         if (c < best) {
             best = c;
             pick = q;
@@ -162,6 +162,9 @@ struct LagProbe {
     double at(long d, std::size_t h) const {
         return join.cost(from, static_cast<std::size_t>(static_cast<long>(to) + d), h);
     }
+    double fold_at(long d, std::size_t h) const {
+        return join.fold_cost(from, static_cast<std::size_t>(static_cast<long>(to) + d), h);
+    }
 
     Valley descend(long start, long limit) const {
         Valley v{std::clamp(start, lo_d, hi_d), 0, 0, 0, false};
@@ -190,7 +193,7 @@ struct LagProbe {
         std::size_t q_pick = rmax;
         double best_score = INFINITY;
         for (std::size_t q = rmax; q >= rmax / 16 && q >= 8; q /= 2) {
-            const double qm = at(d - 1, q), q0 = at(d, q), qp = at(d + 1, q);
+            const double qm = fold_at(d - 1, q), q0 = fold_at(d, q), qp = fold_at(d + 1, q);
             const double qc = qm + qp - 2.0 * q0;
             const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
             const double score = value / std::sqrt(static_cast<double>(q));

@@ -221,3 +221,40 @@ TEST_CASE("a repeat goes further to a clean window only where none close by is c
     params.choice_cheap_cost = 0.5;  // every window counts as clean: the short reach is kept
     REQUIRE(repeated_costs(params) == narrow);
 }
+
+TEST_CASE("a jump's fold radius follows the join model's fold cost, not its landing cost", "[planner]") {
+    // Every landing matches as well as any other; over a short fold the plain cost looks
+    // clean (it grows with the radius), but the model's fold cost is the same at every radius
+    // (a join whose high partials differ: any fold leaves that much), so a short fold buys
+    // nothing and the longest one that fits is kept.
+    const Partition p = make_uniform_partition(40000, 400, 50);
+    const std::vector<double> cost(p.window_count(), 0.1);
+    struct Join : JoinCostModel {
+        double cost(std::size_t, std::size_t, std::size_t radius) const override {
+            return 0.001 * static_cast<double>(radius);
+        }
+    };
+    struct HighPartials final : Join {
+        double fold_cost(std::size_t, std::size_t, std::size_t) const override { return 0.2; }
+    };
+    for (const bool subsample : {false, true}) {
+        INFO("subsample joins " << subsample);
+        PlannerParams params;
+        params.jump_radius = 160;
+        params.subsample_joins = subsample;
+        auto jump_radii = [&](std::shared_ptr<const JoinCostModel> join) {
+            params.join_cost = std::move(join);
+            const Plan plan = plan_warp(p, cost, TimeMap::from_factor(1.3, 1.0), 44100, 52000, params);
+            REQUIRE(plan.output_frames() == 52000);
+            std::vector<std::size_t> radii;
+            for (std::size_t k = 1; k < plan.windows.size(); ++k)
+                if (plan.is_jump(k)) radii.push_back(plan.radii[k]);
+            REQUIRE(radii.size() > 10);
+            return radii;
+        };
+        const auto plain = jump_radii(std::make_shared<Join>());
+        const auto fold = jump_radii(std::make_shared<HighPartials>());
+        CHECK(*std::max_element(plain.begin(), plain.end()) < params.jump_radius);
+        CHECK(*std::min_element(fold.begin(), fold.end()) == params.jump_radius);
+    }
+}

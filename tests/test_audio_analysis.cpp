@@ -294,3 +294,29 @@ TEST_CASE("a clean high tone gets windows of a few periods under 3 ms", "[audio]
     REQUIRE(lengths[lengths.size() / 2] < 132);  // 3 ms
     REQUIRE(lengths.front() >= 44);              // 1 ms
 }
+
+TEST_CASE("a chord whose notes realign only after 15 ms gets windows of that period", "[audio]") {
+    // C4, E4 and G4, equal-tempered, five harmonics each: within the period search's usual
+    // reach (15 ms) no lag brings all three notes back at once, so without the loose-match
+    // search the chord is cut like noise; they realign near 15.29 ms (a C2 period, 674 frames),
+    // which the loose-match search finds.
+    Track in = make_track(1, 44100, kRate);
+    for (std::size_t i = 0; i < in.frames(); ++i) {
+        double v = 0.0;
+        for (const double f : {261.63, 329.63, 392.00})
+            for (int k = 1; k <= 5; ++k) v += std::sin(2 * kPi * k * f * i / kRate) / (k * 3.0);
+        in.channels[0][i] = static_cast<float>(0.3 * v);
+    }
+    auto share_near_common_period = [&](const AudioAnalysisParams& params) {
+        const AudioAnalysis a = analyse_audio(in, params);
+        std::size_t near = 0, inner = 0;
+        for (std::size_t j = 1; j + 1 < a.partition.window_count(); ++j, ++inner)
+            near += std::abs(double(a.partition.length(j)) - kRate / 65.41) <= 7.0 ? 1 : 0;
+        REQUIRE(inner > 10);
+        return double(near) / double(inner);
+    };
+    AudioAnalysisParams usual;
+    usual.loose_similarity = -2.0;  // never look further than max_seconds
+    CHECK(share_near_common_period(usual) < 0.5);
+    CHECK(share_near_common_period(AudioAnalysisParams{}) >= 0.8);
+}

@@ -5,7 +5,9 @@
 // Adaptive mode: every boundary is placed where the signal best resembles itself one window
 // later, and the window is the shortest such lag (about one pitch period), so repeating or
 // dropping it is a jump of one period: the output never strays more than half a period from
-// the map, and the join matches like with like. Where nothing repeats (noise, silence) the
+// the map, and the join matches like with like. Where several notes sound at once, no short lag
+// brings them all back; there lags up to loose_max_seconds are searched too, where they realign
+// (fewer jumps, each with room for a long fold). Where nothing repeats (noise, silence) the
 // windows are long and of varied length, so a repeated stretch of noise does not buzz.
 // Windows near an onset (spectral flux) are protected: copied exactly once.
 #include <cstddef>
@@ -25,6 +27,8 @@ struct AudioAnalysisParams {
     double clean_lag_similarity = 0.9;    // ... (a clean chirp: shorter repeats step its frequency less)
     double short_lag_seconds = 0.004;     // lags under this only where the match is clean ...
     double short_lag_similarity = 0.8;    // ... (at least this similar): chirps, not drum decays
+    double loose_similarity = 0.85;       // where the period matches less than this (several notes) ...
+    double loose_max_seconds = 0.04;      // ... lags up to this are tried too
     double match_seconds = 0.006;         // half-width of the stretch compared at a boundary
     double periodic_similarity = 0.6;     // below this normalised correlation: noise-like
     double noise_min_seconds = 0.012;     // noise-like windows: lengths drawn in this range (short:

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -354,9 +355,18 @@ struct WindowBounds {
     std::vector<double> similarity;
 };
 
+// Where the best period repeats only loosely (several notes at once), a lag of up to
+// `wide`'s longest may match better: all the notes realign there, and longer windows mean fewer
+// jumps, each with room for a long fold.
+struct WideSearch {
+    PeriodSearch& periods;
+    const SearchFrames& f;
+    double below;  // tried where the period's similarity is under this
+};
+
 WindowBounds place_bounds(PeriodSearch& periods, const Similarity& full,
                           const std::vector<std::pair<std::size_t, std::size_t>>& zones,
-                          const SearchFrames& f, std::size_t n) {
+                          const SearchFrames& f, std::size_t n, const WideSearch& wide) {
     WindowBounds w;
     Lcg rng;
     std::size_t a = std::min(n, std::max(f.noise_lo, f.h));
@@ -367,6 +377,10 @@ WindowBounds place_bounds(PeriodSearch& periods, const Similarity& full,
         w.bounds.push_back(a);
         if (a + f.hi + f.h > n) break;
         auto [lag, s] = periods.search(a, predicted);
+        if (s < wide.below && a + wide.f.hi + wide.f.h <= n) {
+            const auto [wide_lag, wide_s] = wide.periods.search(a, 0);
+            if (wide_lag != 0 && wide_s > s) std::tie(lag, s) = std::pair{wide_lag, wide_s};
+        }
         if (lag == 0) {
             lag = f.noise_lo +
                   static_cast<std::size_t>(rng.uniform() * static_cast<double>(f.noise_hi - f.noise_lo));
@@ -443,10 +457,15 @@ AudioAnalysis analyse_audio(const Track& track, const AudioAnalysisParams& param
     const PrefixEnergy dec_sq(dec);
     const Similarity coarse(dec, dec_sq);
     PeriodSearch periods(full, coarse, f, params);
+    AudioAnalysisParams wide_params = params;
+    wide_params.max_seconds = std::max(params.max_seconds, params.loose_max_seconds);
+    const SearchFrames wide_frames(wide_params, rate);
+    PeriodSearch wide_periods(full, coarse, wide_frames, wide_params);
 
     result.onsets = detect_onsets(mono.data(), n, rate, params.onset);
     const std::size_t guard = f.radius + frames_of(params.onset_guard_seconds, rate);
-    WindowBounds w = place_bounds(periods, full, onset_zones(result.onsets, guard, n), f, n);
+    WindowBounds w = place_bounds(periods, full, onset_zones(result.onsets, guard, n), f, n,
+                                  WideSearch{wide_periods, wide_frames, params.loose_similarity});
     result.partition = make_partition_from_bounds(std::move(w.bounds), f.h);
     result.cost = window_costs(result.partition.window_count(), w.similarity);
     result.planner = audio_planner_params(params, rate, f.radius, std::move(join));

@@ -34,12 +34,12 @@ namespace {
 
 std::string grid_note(double error_frames, const std::string& unit) {
     if (std::abs(error_frames) < 1e-6) return "exact (0 " + unit + ")";
+    const char* one = unit == "samples" ? "sample" : "frame";
     char buf[160];
     std::snprintf(buf, sizeof buf,
                   "%+.3f %s: the %s grid cannot hit the reference's duration exactly; "
                   "the nearest whole %s is within half a %s",
-                  error_frames, unit.c_str(), unit == "samples" ? "sample" : "frame",
-                  unit == "samples" ? "sample" : "frame", unit == "samples" ? "sample" : "frame");
+                  error_frames, unit.c_str(), one, one, one);
     return buf;
 }
 
@@ -76,12 +76,10 @@ SyncInput open_input(const std::string& path) {
 
 double checked_factor(const SyncRequest& request, const SyncInput& in, const Reference& ref) {
     const double factor = ref.seconds / in.seconds;
-    if (!in.motion) {
-        warp::check_audio_fit(factor, "fitting " + request.input + " (" + format_number(in.seconds) +
-                                          " s) to " + request.reference + " (" + format_number(ref.seconds) +
-                                          " s)");
-        warn_audio_quality("the factor " + format_number(factor), factor, factor);
-    }
+    if (in.motion) return factor;
+    warp::check_audio_fit(factor, "fitting " + request.input + " (" + format_number(in.seconds) + " s) to " +
+                                      request.reference + " (" + format_number(ref.seconds) + " s)");
+    warn_audio_quality("the factor " + format_number(factor), factor, factor);
     return factor;
 }
 

@@ -63,10 +63,11 @@ TEST_CASE("sync fits a walk to a voice of a sixth of its length", "[cli][motion]
     INFO(beats.err);
     REQUIRE(beats.status == 0);
     CHECK(av::read_motion(dir.file("beats.bvh")).raw.frames() == av::read_motion(out).raw.frames());
+    // Audio keeps its range (the one stretch takes).
     const Run audio =
-        tfwarp({"sync", voice, dir.file("no.wav"), "--to", tfwarp_test::make_wav(dir, "l.wav", 22050 * 8)});
+        tfwarp({"sync", voice, dir.file("no.wav"), "--to", tfwarp_test::make_wav(dir, "l.wav", 22050 * 21)});
     CHECK(audio.status == 2);
-    CHECK(contains(audio.err, "outside the supported 0.25 .. 4"));
+    CHECK(contains(audio.err, "outside the supported 0.05 .. 20"));
 }
 
 TEST_CASE("an absurd motion length is refused by its size, leaving no file", "[cli][motion]") {

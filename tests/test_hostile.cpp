@@ -352,3 +352,30 @@ TEST_CASE("cycle on a long audio file runs in bounded memory and says what it an
     CHECK(s.out.find("analysed_seconds") == std::string::npos);
     CHECK(s.err.empty());
 }
+
+TEST_CASE("plot of a long audio file runs in bounded memory and says what it shows", "[hostile]") {
+    // The cycle case's two hours at 8 kHz: the whole mix, its analysis and its LCT image were
+    // held before, gigabytes beyond the limit.
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const std::size_t frames = std::size_t{8000} * 7200;
+    spit(dir.file("long.wav"), wav_declaring(8000 * 600, static_cast<std::uint32_t>(2 * frames)));
+    REQUIRE(truncate(dir.file("long.wav").c_str(), static_cast<off_t>(44 + 2 * frames)) == 0);
+    for (const std::vector<std::string>& args :
+         {std::vector<std::string>{"plot", "long.wav", "--png", "tf.png", "--what", "tf"},
+          std::vector<std::string>{"plot", "long.wav", "long.wav", "--png", "curves.png"}}) {
+        const Run r = tfwarp_in(dir, args, kMemoryLimit);
+        INFO(r.out << r.err);
+        CHECK(r.status == 0);
+        CHECK(r.err.find("note: long.wav: the plot shows its first") != std::string::npos);
+        const auto png = std::find(args.begin(), args.end(), "--png") + 1;
+        CHECK(slurp(dir.file(*png)).size() > 1000);
+    }
+    // A --from past the excerpt would draw nothing: refused, naming what is plotted.
+    check_refused(dir, {"plot", "long.wav", "--png", "far.png", "--from", "3000"}, "past the first",
+                  kMemoryLimit);
+    // A short input is plotted whole, as before: no note.
+    const Run s = tfwarp_in(dir, {"plot", "in.wav", "--png", "short.png"}, kMemoryLimit);
+    CHECK(s.status == 0);
+    CHECK(s.err.empty());
+}

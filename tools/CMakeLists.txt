@@ -16,6 +16,7 @@ set(TOOL_SOURCES
   info.cpp
   loop.cpp
   main.cpp
+  mono_excerpt.cpp
   motion_commands.cpp
   motion_input.cpp
   motion_retime.cpp

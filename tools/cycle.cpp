@@ -10,6 +10,7 @@
 #include "audio_file_warp.hpp"
 #include "av/error.hpp"
 #include "commands.hpp"
+#include "mono_excerpt.hpp"
 #include "motion_commands.hpp"
 #include "option_checks.hpp"
 #include "report_json.hpp"
@@ -24,47 +25,19 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-// The mono mix (as warp::mono_mix forms it) of the first warp::kMaxCycleFrames frames, all the
-// engine analyses; the rest is read too, so a file cut short past the excerpt is still refused,
-// but not kept.
-struct MonoExcerpt {
-    std::vector<float> mono;
-    double rate = 0;
-    std::size_t total_frames = 0;
-};
-
-MonoExcerpt read_mono_excerpt(const std::string& path, int stream) {
-    AudioFileInput in(path, stream);
-    MonoExcerpt e;
-    e.rate = in.info().rate;
-    const float scale = 1.0f / static_cast<float>(std::max<std::size_t>(1, in.info().channels));
-    in.for_each_block([&](const float* const* planar, std::size_t frames) {
-        const std::size_t keep =
-            std::min(frames, warp::kMaxCycleFrames - std::min(warp::kMaxCycleFrames, e.total_frames));
-        e.total_frames += frames;
-        if (keep == 0) return;
-        const std::size_t at = e.mono.size();
-        e.mono.resize(at + keep, 0.0f);
-        for (std::size_t c = 0; c < in.info().channels; ++c)
-            for (std::size_t i = 0; i < keep; ++i) e.mono[at + i] += planar[c][i] * scale;
-    });
-    if (e.total_frames == 0) throw av::Error(path + ": contains no audio samples");
-    return e;
-}
-
 int run_cycle_audio(const CycleRequest& request) {
     warp::AudioCycleSearch params;
     params.min_seconds = request.min_seconds.value_or(params.min_seconds);
     params.max_seconds = request.max_seconds.value_or(params.max_seconds);
     warp::check_audio_cycle_search(params);
 
-    const MonoExcerpt excerpt = read_mono_excerpt(request.input, request.stream);
+    const MonoExcerpt excerpt = read_mono_excerpt(request.input, request.stream, warp::kMaxCycleFrames);
     const std::vector<float>& mono = excerpt.mono;
     const double rate = excerpt.rate;
     const warp::AudioCycle found = warp::find_mix_cycle(mono, rate, params);
     const warp::Cycle& cycle = found.cycle;
     const std::optional<warp::Cycle>& beyond = found.beyond;
-    const bool excerpted = excerpt.total_frames > mono.size();
+    const bool excerpted = excerpt.excerpted();
     if (excerpted)
         std::fprintf(stderr, "tfwarp: note: %s: the cycle is found in its first %.1f s (of %.1f s)\n",
                      request.input.c_str(), mono.size() / rate, excerpt.total_frames / rate);

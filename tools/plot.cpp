@@ -6,6 +6,8 @@
 //   tf:     the LCT time x frequency image over the analysis partition (or --window N).
 //   beats:  the footfalls of IN (and WARPED, e.g. `sync --beats`'s output) and the beats of the
 //           soundtrack (--soundtrack MUSIC) on one time axis: a contact sheet of the placement.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -20,6 +22,7 @@
 #include "option_checks.hpp"
 #include "plot_panels.hpp"
 #include "plot_stream.hpp"
+#include "stretch_target.hpp"
 
 namespace tfwarp {
 namespace {
@@ -40,6 +43,14 @@ struct PlotInputs {
 };
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
+
+// A panel's title names the file, and the part of it plotted when that is not all of it.
+std::string titled(const std::string& path, const PlotStream& s) {
+    if (!s.excerpted()) return base_name(path);
+    char span[96];
+    std::snprintf(span, sizeof span, " (its first %.1f s of %.1f s)", s.seconds(), s.total_frames / s.rate);
+    return base_name(path) + span;
+}
 
 // Panel i (0: IN, 1: WARPED) of one below the other.
 av::PanelRect panel_rect(const av::PlotPicture& picture, int i, int panels) {
@@ -69,32 +80,33 @@ void draw_curves(const PlotRequest& request, const PlotInputs& p, av::PlotPictur
     const std::vector<std::size_t> chosen =
         p.in.motion ? chosen_curves(p.in, p.windows) : std::vector<std::size_t>{};
     const CurvesView view{request.from, request.to, picture.width - 100.0};
-    add_line_panel(picture, panel_rect(picture, 0, panels),
-                   input_curves_panel(p.in, p.windows, chosen, view, "input: " + base_name(request.input)));
+    add_line_panel(
+        picture, panel_rect(picture, 0, panels),
+        input_curves_panel(p.in, p.windows, chosen, view, "input: " + titled(request.input, p.in)));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
                        warped_curves_panel(p.in, p.windows, *p.out, chosen, view, request.window,
-                                           "warped: " + base_name(request.warped)));
+                                           "warped: " + titled(request.warped, *p.out)));
 }
 
 void draw_cycles(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     add_line_panel(picture, panel_rect(picture, 0, panels),
-                   cycle_panel(p.in, p.windows, "input: " + base_name(request.input), kInputColour));
+                   cycle_panel(p.in, p.windows, "input: " + titled(request.input, p.in), kInputColour));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
                        cycle_panel(*p.out, analyse_plot_stream(*p.out, request.window),
-                                   "warped: " + base_name(request.warped), kWarpedColour));
+                                   "warped: " + titled(request.warped, *p.out), kWarpedColour));
 }
 
 void draw_tf(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     add_tf_panel(picture, panel_rect(picture, 0, panels),
-                 tf_panel(p.in, p.windows, "input: " + base_name(request.input)));
+                 tf_panel(p.in, p.windows, "input: " + titled(request.input, p.in)));
     if (p.out)
         add_tf_panel(picture, panel_rect(picture, 1, panels),
                      tf_panel(*p.out, analyse_plot_stream(*p.out, request.window),
-                              "warped: " + base_name(request.warped)));
+                              "warped: " + titled(request.warped, *p.out)));
 }
 
 void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
@@ -107,14 +119,33 @@ void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture
     const int panels = p.out ? 2 : 1;
     const std::string on = " on the beats of " + base_name(request.music);
     add_line_panel(picture, panel_rect(picture, 0, panels),
-                   beats_panel(p.in, beats, "input: " + base_name(request.input) + on));
+                   beats_panel(p.in, beats, "input: " + titled(request.input, p.in) + on));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
-                       beats_panel(*p.out, beats, "warped: " + base_name(request.warped) + on));
+                       beats_panel(*p.out, beats, "warped: " + titled(request.warped, *p.out) + on));
 }
 
 const std::map<std::string, DrawPanels> kPlots = {
     {"curves", draw_curves}, {"cycle", draw_cycles}, {"tf", draw_tf}, {"beats", draw_beats}};
+
+// Excerpts of a long IN and its WARPED cover the same span of the source, so the warped panel's
+// plan (a uniform stretch by the ratio of the whole lengths) lines up with what is drawn.
+void match_excerpts(PlotStream& in, PlotStream& out) {
+    if (in.motion || (!in.excerpted() && !out.excerpted())) return;
+    const double ratio = static_cast<double>(out.total_frames) / static_cast<double>(in.total_frames);
+    const std::size_t in_span =
+        std::min(in.mono.size(), static_cast<std::size_t>(static_cast<double>(out.mono.size()) / ratio));
+    const std::size_t out_span = std::min(
+        out.mono.size(), static_cast<std::size_t>(std::llround(static_cast<double>(in_span) * ratio)));
+    in.mono.resize(std::max<std::size_t>(64, in_span));
+    out.mono.resize(std::max<std::size_t>(64, out_span));
+}
+
+void note_excerpt(const std::string& path, const PlotStream& s) {
+    if (s.excerpted())
+        std::fprintf(stderr, "tfwarp: note: %s: the plot shows its first %.1f s (of %.1f s)\n", path.c_str(),
+                     s.seconds(), s.total_frames / s.rate);
+}
 
 PlotInputs load_inputs(const PlotRequest& request) {
     PlotInputs p{load_plot_stream(request.input, request.stream), {}, std::nullopt};
@@ -126,7 +157,14 @@ PlotInputs load_inputs(const PlotRequest& request) {
             throw av::Error(request.warped + ": WARPED has other channels than IN (" +
                             std::to_string(p.out->curves.track.channel_count()) + " curves, not " +
                             std::to_string(p.in.curves.track.channel_count()) + ")");
+        match_excerpts(p.in, *p.out);
     }
+    if (p.in.excerpted() && request.from >= p.in.seconds())
+        throw av::Error(request.input + ": --from " + format_number(request.from) + " s is past the first " +
+                        format_number(std::floor(p.in.seconds())) +
+                        " s, all that is plotted of a file this long");
+    note_excerpt(request.input, p.in);
+    if (p.out) note_excerpt(request.warped, *p.out);
     p.windows = analyse_plot_stream(p.in, request.window);
     return p;
 }

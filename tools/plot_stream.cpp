@@ -1,9 +1,10 @@
 #include "plot_stream.hpp"
 
 #include <algorithm>
+#include <utility>
 
-#include "av/audio_input.hpp"
 #include "av/error.hpp"
+#include "mono_excerpt.hpp"
 #include "stream_kind.hpp"
 #include "warp/audio_analysis.hpp"
 #include "warp/channel_mix.hpp"
@@ -30,7 +31,7 @@ std::vector<warp::ChannelGroup> plot_groups(const av::MotionClip& stream, const 
 
 }  // namespace
 
-PlotStream load_plot_stream(const std::string& path, int stream) {
+PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames) {
     PlotStream s;
     if (is_motion_path(path)) {
         s.motion = true;
@@ -40,9 +41,10 @@ PlotStream load_plot_stream(const std::string& path, int stream) {
         s.groups = plot_groups(s.stream, s.curves);
         if (s.curves.track.frames() < 8) throw av::Error(path + ": too few frames to plot");
     } else {
-        const av::AudioInput in = av::read_audio_any(path, stream);
-        s.rate = in.track.rate;
-        s.mono = warp::mono_mix(in.track);
+        MonoExcerpt in = read_mono_excerpt(path, stream, max_frames);
+        s.rate = in.rate;
+        s.total_frames = in.total_frames;
+        s.mono = std::move(in.mono);
         if (s.mono.size() < 64) throw av::Error(path + ": too few samples to plot");
     }
     return s;

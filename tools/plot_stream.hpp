@@ -14,21 +14,27 @@
 
 namespace tfwarp {
 
+// Audio is plotted from its first kMaxPlotFrames frames at most: the analysis, the waveform and
+// the LCT image all grow with what is held, and a longer file would need gigabytes.
+constexpr std::size_t kMaxPlotFrames = std::size_t{1} << 22;
+
 struct PlotStream {
     bool motion = false;
     double rate = 0;
-    std::vector<float> mono;  // audio: the mix
-    av::MotionClip stream;    // motion
+    std::vector<float> mono;       // audio: the mix (of the excerpt)
+    std::size_t total_frames = 0;  // audio: every frame of the file, mono.size() unless excerpted
+    av::MotionClip stream;         // motion
     warp::MotionCurves curves;
     std::vector<warp::ChannelGroup> groups;
 
     std::size_t frames() const { return motion ? curves.track.frames() : mono.size(); }
     double seconds() const { return frames() / rate; }
+    bool excerpted() const { return !motion && total_frames > mono.size(); }
 };
 
-// Audio (stream N of a container, -1: the file's audio) or motion, by the path's kind. Throws
-// av::Error "<path>: ..." for a file too short to plot.
-PlotStream load_plot_stream(const std::string& path, int stream);
+// Audio (stream N of a container, -1: the file's audio; its first max_frames frames) or motion,
+// by the path's kind. Throws av::Error "<path>: ..." for a file too short to plot.
+PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames = kMaxPlotFrames);
 
 // Partition, costs and planner settings as `stretch` computes them.
 struct PlotWindows {

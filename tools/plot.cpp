@@ -73,6 +73,16 @@ void add_tf_panel(av::PlotPicture& picture, const av::PanelRect& area, const av:
     picture.panels.push_back(std::move(p));
 }
 
+void note_excerpt(const std::string& path, const PlotStream& s) {
+    if (s.excerpted())
+        std::fprintf(stderr, "tfwarp: note: %s: the plot shows its first %.1f s (of %.1f s)\n", path.c_str(),
+                     s.seconds(), s.total_frames / s.rate);
+}
+
+// A soundtrack's beats cost little per frame, so its excerpt is longer: a song of six minutes
+// at 44.1 kHz is drawn whole.
+constexpr std::size_t kMaxSoundtrackFrames = kMaxPlotFrames * 4;
+
 using DrawPanels = void (*)(const PlotRequest&, const PlotInputs&, av::PlotPicture&);
 
 void draw_curves(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
@@ -113,7 +123,8 @@ void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture
     if (!p.in.motion) throw av::Error(request.input + ": --what beats needs a motion (BVH) as IN");
     if (p.in.stream.skeleton.joints.empty())
         throw av::Error(request.input + ": --what beats needs a skeleton (BVH) to find footfalls");
-    const PlotStream music = load_plot_stream(request.music, -1);
+    const PlotStream music = load_plot_stream(request.music, -1, kMaxSoundtrackFrames);
+    note_excerpt(request.music, music);
     if (music.motion) throw av::Error(request.music + ": --soundtrack is music, not motion");
     const PlotBeats beats = soundtrack_beats(music);
     const int panels = p.out ? 2 : 1;
@@ -139,12 +150,6 @@ void match_excerpts(PlotStream& in, PlotStream& out) {
         out.mono.size(), static_cast<std::size_t>(std::llround(static_cast<double>(in_span) * ratio)));
     in.mono.resize(std::max<std::size_t>(64, in_span));
     out.mono.resize(std::max<std::size_t>(64, out_span));
-}
-
-void note_excerpt(const std::string& path, const PlotStream& s) {
-    if (s.excerpted())
-        std::fprintf(stderr, "tfwarp: note: %s: the plot shows its first %.1f s (of %.1f s)\n", path.c_str(),
-                     s.seconds(), s.total_frames / s.rate);
 }
 
 PlotInputs load_inputs(const PlotRequest& request) {

@@ -203,7 +203,7 @@ def main():
              "compare the folder before and after: temporaries, inputs changed, files made (a case "
              "that should fail makes none). A SIGKILL cannot be caught: its temporary stays until the "
              "next run in that folder removes it. Every run is capped at 2 GB of address space and "
-             "60 s (the two-hour cycle at 600 s).%s\n\n" % (
+             "60 s (the two-hour cycle and plots at 600 s).%s\n\n" % (
                  " \"Before\": the build given by --before, on the same inputs." if args.before else ""))
     body += report.table(columns, rows)
     report.write_section("hostile", body)
@@ -250,6 +250,12 @@ def measure(tfwarp):
             f.truncate(44 + 2 * 8000 * 7200)
         status, rss = run(tfwarp, d, ["cycle", "long2h.wav"], timeout=600)
         rows.append(("cycle, 2 h WAV at 8 kHz", status, "%.1f" % rss, "none"))
+        for what in ("curves", "tf"):  # the PNG is the output; anything else is left over
+            names = set(os.listdir(d))
+            status, rss = run(tfwarp, d, ["plot", "long2h.wav", "--png", "p.png", "--what", what], timeout=600)
+            made = sorted(set(os.listdir(d)) - names - {"p.png"})
+            rows.append(("plot --what %s, 2 h WAV at 8 kHz" % what, status, "%.1f" % rss,
+                         ", ".join(made) or "none"))
     return rows
 
 

@@ -18,11 +18,10 @@ Metrics (rotations as quaternions, so Euler wraps never count as motion):
                contact (lowest 15 % of its height range), output / input. The input is measured
                over its steady frames (root travelling at >= half its median speed per cycle), so
                a standing start (media/walk.bvh) does not lower the reference. In-place output is
-               measured on a treadmill: the ground moves under it at the input's mean travel
-               per frame in the input's own heading frame (forward, sideways), laid along the
-               heading the output keeps, so a foot planted on it counts as planted (in-place
-               removes the travel by design; measured against the fixed floor every planted
-               foot slides at walking speed). A loop is compared with the input frames it
+               compared with the input made in place by the same rule (made_in_place: the
+               travel joint's speed in its own heading's frame, averaged over a cycle, taken
+               out, the heading kept), so the slide that removing the travel causes (the
+               treadmill's own) is not counted against the warp. A loop is compared with the input frames it
                repeats (its section of the input), since sections of a capture slide
                differently.
 
@@ -287,25 +286,6 @@ def total_turn(b):
     return float(np.degrees(h[-1] - h[0]))
 
 
-def treadmill_velocity(a, frames, b):
-    """The ground velocity (x, z per frame) under in-place output b: the input's travel per frame
-    over the mask's frames in its own heading's frame (forward and sideways), averaged, laid along
-    b's heading (in place it holds its first frame's). The input's mean world velocity would be
-    off wherever the section's mean travel direction is not the heading b keeps (bandai1 normal:
-    9 degrees; bvhpython turns 180 degrees within its section)."""
-    xz, ha, hb = root_ground(a), headings(a), headings(b)
-    if xz is None or ha is None or hb is None:
-        return ground_velocity(a, frames)
-    idx = np.flatnonzero(frames[:-1])
-    d = xz[idx + 1] - xz[idx]
-    c, s = np.cos(ha[idx]), np.sin(ha[idx])
-    # R_y(-h) on (x, z): the step in the character's frame.
-    local = np.stack([c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]], axis=1).mean(axis=0)
-    h = float(np.mean(hb))
-    c, s = np.cos(h), np.sin(h)
-    return np.array([c * local[0] + s * local[1], -s * local[0] + c * local[1]])
-
-
 def final_direction(b, cycle):
     """Direction (degrees about +Y) the root travels over the last third of a cycle (about a
     step: a walk-turn-walk clip's straight end), or nan."""
@@ -365,9 +345,11 @@ def measure(inp, out, cycle, cyclic, inplace=False, section=None):
     if section is not None:  # a loop is compared with the input frames it repeats
         steady = np.zeros(len(a["values"]), bool)
         steady[section[0]:section[1]] = True
-    slide_in = foot_slide(a, steady)
-    slide_out = foot_slide(b, steady if out == inp else None,
-                           ground_velocity=treadmill_velocity(a, steady, b) if inplace else None)
+    # In-place output is compared with the input made in place by the same rule (the travel
+    # joint's speed in its heading's frame, averaged over a cycle, removed; heading kept), so the
+    # slide that removing the travel itself causes is not counted against the warp.
+    slide_in = foot_slide(made_in_place(a, cycle) if inplace else a, steady)
+    slide_out = foot_slide(b, steady if out == inp else None)
     return {
         "frames": len(b["values"]),
         "over_p99": 100.0 * over.mean(),
@@ -801,14 +783,15 @@ def main():
              "covers 1/r of it (slow motion) and its spectrum moves down by r: the NPSS column shows what the",
              "cycle-repeating methods keep. Foot slide: the input reference is its steady walking (not",
              "media/walk.bvh's standing start), for loops the input section they repeat; in-place loops are",
-             "measured on a treadmill: the input's travel per frame over that section in its own heading's",
-             "frame, laid along the heading the in-place output keeps (in-place removes the travel, so",
-             "against the fixed floor every planted foot slides at walking speed by design: 2.2-2.7x).",
-             "Before, the treadmill ran at the input's mean world velocity over the section, which points",
-             "elsewhere than the kept heading wherever the section's travel direction differs from its first",
-             "frame's heading: bandai1 normal 9 degrees (1.27 then, 1.03 now, same output; bandai1 active",
-             "1.10 -> 1.02, bandai2 1.04 -> 0.97). bvhpython's section turns 180 degrees, so no treadmill",
-             "of one velocity holds its feet (5.23 then, 5.36 now, same output).",
+             "compared with that section of the input made in place by the same rule as --root inplace",
+             "(the travel joint's speed in its heading's frame, averaged over a cycle, removed; heading",
+             "kept), so the slide the removal itself causes is not counted against the warp. Before, they",
+             "were measured on a treadmill assumed to hold one heading (the input's travel per frame, laid",
+             "along the output's mean heading), which does not hold where the in-place output turns.",
+             "The same outputs (main's build), treadmill -> made in place: walk.bvh 1.01 -> 1.02, bandai1",
+             "normal 1.09 -> 1.03, bandai1 active 1.13 -> 1.02, bandai2 1.10 -> 1.02, bvhpython 2.72 -> 0.30",
+             "(its section turns: the made-in-place input keeps the turn, a treadmill cannot), games105",
+             "0.81 -> 1.11.",
              "Planted feet (libwarp/src/motion/foot_lock.cpp, `--feet lock`, default): after the warp, a contact",
              "(ankle low, and slow or showing an input frame where that foot was planted) that slides more",
              "than twice the input's slide at the frames it shows is shrunk to the input's slide by two-bone",

@@ -684,7 +684,13 @@ def edge_section(tf, tmp, before_tf=None):
              "bvhpython x0.5 accel 1.50; games105 accel 1.47 (its one cycle, continued, does not close);",
              "bvhpython's loop travel/cycle and turn (the turning loop, judged with heading carried on, is",
              "another change's). The out-and-back's turn is now shown once, and its repeats, straight",
-             "cycles, drift by the hips' sway as straight walks do (164-198 degrees for 181)."]
+             "cycles, drift by the hips' sway as straight walks do (164-198 degrees for 181).",
+             "Measured and not taken: landings chosen by velocity as well as value (each curve's central",
+             "difference times window / 2 pi in the planner's join cost) leave those three rows as they are",
+             "(none is a landing choice: bandai1_walk_active 146 -> 73 drops 73 frames in one jump, 2.27",
+             "cycles of 32; bvhpython keeps its 180-degree pivot in half the frames; games105's one cycle",
+             "does not close), move walk.bvh x2 accel 1.15 -> 1.00 and bandai2 x2 speed 1.08 -> 1.02, and",
+             "turn the synthetic out-and-back (tests/test_turning_windows.cpp) 211 degrees at x3.5."]
     if before_tf is not None:
         lines += ["", "Before (`--before`: a tfwarp built from main):", ""] + edge_table(edge_rows(before_tf, tmp))
     lines += ["", "After (`--tfwarp %s`):" % os.path.relpath(tf, ROOT), ""] + edge_table(edge_rows(tf, tmp))

@@ -140,6 +140,29 @@ TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace wi
     CHECK(warp::mean_offset_to_beats({0.3, 0.85, 1.3}, beats) == Approx((0.0 + 0.05 + 0.0) / 3));
 }
 
+TEST_CASE("the beat map anchors the first footfalls though no rate from the start reaches their beats",
+          "[beats]") {
+    // A step every 0.55 s from 0.3 s, a beat every 0.6 s from 0.05 s: the first footfall's
+    // beats need x0.17 or x2.2 from the start, beyond the range; so did the second's. The lead
+    // before the first anchor is cut, and every footfall lands on a beat.
+    std::vector<double> steps, beats;
+    for (int k = 0; k < 10; ++k) steps.push_back(0.3 + 0.55 * k);
+    for (int k = 0; k < 11; ++k) beats.push_back(0.05 + 0.6 * k);
+    for (const double pinned : {0.0, 5.85}) {
+        const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 5.6, pinned, 1.0);
+        REQUIRE(bm.placed);
+        REQUIRE_FALSE(bm.anchors.empty());
+        CHECK(bm.anchors.front().input_seconds == Approx(steps.front()));
+        CHECK(bm.anchors.front().output_seconds == Approx(beats.front()));
+        CHECK(bm.map.input_of_output(0.0) > 0.0);
+        std::vector<double> mapped;
+        for (double t : steps) mapped.push_back(bm.map.output_of_input(t));
+        CHECK(warp::mean_offset_to_beats(mapped, beats) < 0.005);
+        CHECK(bm.map.min_rate() >= 0.8 - 1e-9);
+        CHECK(bm.map.max_rate() <= 1.25 * 0.6 / 0.55 + 1e-9);
+    }
+}
+
 TEST_CASE("the beat map places a pace change up to 2x by the pairing needing least and says why", "[beats]") {
     std::vector<double> steps, beats;
     for (int k = 0; k < 10; ++k) steps.push_back(0.3 + 0.5 * k);

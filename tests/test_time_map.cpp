@@ -50,3 +50,23 @@ TEST_CASE("bad maps are errors naming the pair", "[time_map]") {
     REQUIRE_THROWS_AS(TimeMap::from_durations(1.0, 0.0), Error);
     REQUIRE_THROWS_AS(TimeMap::from_durations(0.0, 1.0), Error);
 }
+
+TEST_CASE("a lead on an axis cuts the input's start or holds its first instant", "[time_map]") {
+    // (0.5, 0): the input's first half second is cut, output 0 shows input 0.5.
+    const TimeMap cut = TimeMap::from_points_with_lead({{0.5, 0.0}, {1.5, 1.0}}, 3.0, 2.5);
+    CHECK(cut.input_of_output(0.0) == Approx(0.5));
+    CHECK(cut.input_of_output(0.5) == Approx(1.0));
+    CHECK(cut.output_of_input(1.5) == Approx(1.0));
+    CHECK(cut.output_seconds() == Approx(2.5));
+    CHECK(cut.inverse().output_of_input(0.0) == Approx(0.5));
+    // (0, 0.4): the output's first 0.4 s hold the input's first instant.
+    const TimeMap hold = TimeMap::from_points_with_lead({{0.0, 0.4}, {1.0, 1.4}}, 2.0);
+    CHECK(hold.input_of_output(0.2) == Approx(0.0));
+    CHECK(hold.input_of_output(0.9) == Approx(0.5));
+    CHECK(hold.output_seconds() == Approx(2.4));
+    // A lead in neither axis is an ordinary first pair; a lead past the next pair is an error.
+    CHECK(TimeMap::from_points_with_lead({{0.0, 0.0}, {1.0, 2.0}}, 2.0).points().size() == 3);
+    CHECK_THROWS_AS(TimeMap::from_points_with_lead({{1.5, 0.0}, {1.0, 1.0}}, 2.0), Error);
+    // from_points itself still refuses a first pair on an axis.
+    CHECK_THROWS_AS(TimeMap::from_points({{0.5, 0.0}, {1.5, 1.0}}, 3.0), Error);
+}

@@ -24,6 +24,11 @@ public:
     // are an error. Throws warp::Error naming the offending pair (1-based).
     static TimeMap from_points(std::vector<TimePoint> points, double input_seconds,
                                double output_seconds = 0.0);
+    // As from_points, but the first pair may lie on an axis: (x, 0) cuts the input before x,
+    // (0, y) holds the input's first instant until y. For a map that must put an input instant
+    // on an output one that no rate from (0, 0) within bounds reaches.
+    static TimeMap from_points_with_lead(std::vector<TimePoint> points, double input_seconds,
+                                         double output_seconds = 0.0);
 
     double output_of_input(double input_seconds) const;  // clamped to the map's ends
     double input_of_output(double output_seconds) const;

@@ -88,6 +88,26 @@ TimeMap TimeMap::from_points(std::vector<TimePoint> points, double input_seconds
     return TimeMap(std::move(points));
 }
 
+TimeMap TimeMap::from_points_with_lead(std::vector<TimePoint> points, double input_seconds,
+                                       double output_seconds) {
+    if (points.size() < 2 || (points.front().input_seconds > 0) == (points.front().output_seconds > 0))
+        return from_points(std::move(points), input_seconds, output_seconds);
+    const TimePoint lead = points.front();
+    const TimePoint next = points[1];
+    if (!(lead.input_seconds >= 0 && lead.output_seconds >= 0 && next.input_seconds > lead.input_seconds &&
+          next.output_seconds > lead.output_seconds))
+        throw Error("time map pair 2 goes backwards: the map must increase in both times");
+    points.erase(points.begin());
+    // The rest is checked as an ordinary map; its (0, 0) then gives way to the lead.
+    TimeMap m = from_points(std::move(points), input_seconds, output_seconds);
+    m.points_.front() = lead;
+    const double rate =
+        (next.output_seconds - lead.output_seconds) / (next.input_seconds - lead.input_seconds);
+    if (!std::isfinite(rate) || !std::isfinite(1.0 / rate) || !(rate > 0.0))
+        throw Error("time map segment 1 has an infinite local rate");
+    return m;
+}
+
 double TimeMap::output_of_input(double t) const { return interpolate(points_, t, in_of, out_of); }
 double TimeMap::input_of_output(double t) const { return interpolate(points_, t, out_of, in_of); }
 

@@ -73,20 +73,44 @@ public:
     bool in_range(double r) const { return r >= lo_ * (1 - 1e-9) && r <= hi_ * (1 + 1e-9); }
 
     // Every start (one of the first max_lead_steps footfalls on any beat the head's pace
-    // allows) is tried; the chain that anchors the most footfalls wins, then the one whose pace
-    // strays least.
+    // allows, or on a beat the pairing's pace brings it within a period of) is tried; the
+    // chain that anchors the most footfalls wins, then the one whose pace strays least.
     void run(std::size_t max_lead_steps) {
+        const double period = pairing_.beats * pairing_.beat_seconds;
         for (std::size_t i0 = 0; i0 < std::min(max_lead_steps, steps_in_.size()); ++i0)
-            for (std::size_t j0 = 0; j0 < beats_.size(); ++j0)
-                if (in_range(beats_[j0] / steps_in_[i0])) try_start(i0, j0);
+            for (std::size_t j0 = 0; j0 < beats_.size(); ++j0) {
+                const double early = beats_[j0] - pairing_.pace * steps_in_[i0];
+                if (in_range(beats_[j0] / steps_in_[i0]) || (early <= period && -early <= 0.5 * period))
+                    try_start(i0, j0);
+            }
     }
 
     std::vector<TimePoint> anchors;  // the best chain (empty: none fits)
+    TimePoint lead;                  // where the map starts: (0, 0), or a cut or a hold
     double end = 0.0;                // where it sends the input's end
 
 private:
+    // The map's start for a first anchor: (0, 0) where a rate within the range reaches it;
+    // else the input before it cut (the footfall comes too late for the beat) or its first
+    // instant held (too early), least, then the range's edge rate up to the anchor, so that the
+    // footfalls before it keep the pace instead of the whole lead-in bending to reach it.
+    // Input time -1: no start there.
+    TimePoint lead_of(const TimePoint& a) const {
+        const double r = a.output_seconds / a.input_seconds;
+        if (in_range(r)) return {0.0, 0.0};
+        if (r < lo_) {
+            // A cut must leave the footfall the approach the input gave it (up to half a
+            // step), or the footfall would start the output with no descent to be seen by.
+            if (a.output_seconds < std::min(a.input_seconds, 0.5 * pairing_.step_seconds)) return {-1.0, 0.0};
+            return {a.input_seconds - a.output_seconds / lo_, 0.0};
+        }
+        return {0.0, a.output_seconds - hi_ * a.input_seconds};
+    }
+
     void try_start(std::size_t i0, std::size_t j0) {
         std::vector<TimePoint> chain{{steps_in_[i0], beats_[j0]}};
+        const TimePoint start = lead_of(chain.front());
+        if (start.input_seconds < 0) return;
         // One pair that asks too much (a footfall early or late, a beat missed) is passed over:
         // the chain goes on from the next pair if that one fits.
         const std::size_t s = pairing_.steps, b = pairing_.beats;
@@ -106,11 +130,12 @@ private:
         }
         double e = 0.0;
         if (!chain_end(chain, e)) return;
-        const double dev = pace_deviation(chain, e);
+        const double dev = pace_deviation(chain, start, e);
         const bool better =
             chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev_);
         if (better) {
             anchors = chain;
+            lead = start;
             best_dev_ = dev;
             end = e;
         }
@@ -137,10 +162,11 @@ private:
         return true;
     }
 
-    // The largest |log| of a piece's rate over the pace, the tail to (input end, e) included.
-    double pace_deviation(const std::vector<TimePoint>& chain, double e) const {
+    // The largest |log| of a piece's rate over the pace, from the lead to the tail to (input
+    // end, e).
+    double pace_deviation(const std::vector<TimePoint>& chain, const TimePoint& start, double e) const {
         double dev = 0.0;
-        TimePoint prev{0.0, 0.0};
+        TimePoint prev = start;
         for (const TimePoint& p : chain) {
             dev = std::max(dev, std::abs(std::log((p.output_seconds - prev.output_seconds) /
                                                   (p.input_seconds - prev.input_seconds) / pairing_.pace)));
@@ -197,7 +223,9 @@ bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std:
         return false;
     }
     out.anchors = search.anchors;
-    out.map = TimeMap::from_points(search.anchors, input_seconds, search.end);
+    std::vector<TimePoint> points{search.lead};
+    points.insert(points.end(), search.anchors.begin(), search.anchors.end());
+    out.map = TimeMap::from_points_with_lead(points, input_seconds, search.end);
     out.placed = true;
     return true;
 }

@@ -142,13 +142,13 @@ TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace wi
 
 TEST_CASE("the beat map anchors the first footfalls though no rate from the start reaches their beats",
           "[beats]") {
-    // A step every 0.55 s from 0.3 s, a beat every 0.6 s from 0.05 s: the first footfall's
-    // beats need x0.17 or x2.2 from the start, beyond the range; so did the second's. The lead
-    // before the first anchor is cut, and every footfall lands on a beat.
+    // A step every 0.55 s from 0.45 s, a beat every 0.6 s from 0.3 s: the first footfall's
+    // beats need x0.67 or x2.0 from the start, beyond the range. The lead before the first
+    // anchor is cut, and every footfall lands on a beat.
     std::vector<double> steps, beats;
-    for (int k = 0; k < 10; ++k) steps.push_back(0.3 + 0.55 * k);
-    for (int k = 0; k < 11; ++k) beats.push_back(0.05 + 0.6 * k);
-    for (const double pinned : {0.0, 5.85}) {
+    for (int k = 0; k < 10; ++k) steps.push_back(0.45 + 0.55 * k);
+    for (int k = 0; k < 11; ++k) beats.push_back(0.3 + 0.6 * k);
+    for (const double pinned : {0.0, 5.95}) {
         const warp::BeatMap bm = warp::plan_beat_map(steps, beats, 5.6, pinned, 1.0);
         REQUIRE(bm.placed);
         REQUIRE_FALSE(bm.anchors.empty());

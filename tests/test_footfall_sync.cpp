@@ -29,10 +29,11 @@ TEST_CASE("footfalls near the tempo are placed by one map without whole cycles",
 
 TEST_CASE("a pinned map that leaves the last footfalls off the beats gives way to whole cycles",
           "[footfall_sync]") {
-    // 12 steps of 0.55 s against 14 beats of 0.5 s in 7 s: at the pace that puts a step on
-    // every beat the walk ends a cycle early, so a map pinned to 7 s must leave its last steps
-    // between beats; a cycle more lets every step land on one.
-    const std::vector<double> steps = every(0.4, 0.55, 12), beats = every(0.3, 0.5, 14);
+    // 12 steps of 0.55 s against 15 beats of 0.45 s in 7 s: at the pace that puts a step on
+    // every beat the walk ends more than a cycle early (holding its start for a beat is not
+    // enough), so a map pinned to 7 s must leave its last steps between beats; whole cycles
+    // more let every step land on one.
+    const std::vector<double> steps = every(0.4, 0.55, 12), beats = every(0.3, 0.45, 15);
     const FootfallSyncPlan plan = plan_footfall_sync(steps, beats, {7.0, 7.0, 30.0, 210, false});
     REQUIRE(plan.whole_cycles_first);
     CHECK(plan.paced.placed);

@@ -238,8 +238,8 @@ def real_lines(tracker, placed):
              "score ends, and their first 10 s; then `corpus` pieces: the first 18 s of",
              "`bench/music_corpus.py`'s beat pieces",
              "(its own scores and instruments). No speech. Each score's tempo map gives the true beats.",
-             "Walks too short for a piece (bvhpython 2.3 s, games105 1 s: factor > 4) are refused by",
-             "sync's factor range, which the motion issue removes. aubio (`aubiotrack`,",
+             "The short walks (bvhpython 2.3 s, games105 1 s) need factors beyond 4; motion takes any factor.",
+             "aubio (`aubiotrack`,",
              "`aubio tempo`, Debian's aubio-tools) is the reference tracker. F: MIREX beat F-measure within",
              "70 ms (no beats skipped at the start).", "",
              "| piece | s | true BPM (mean) | tfwarp BPM | aubio BPM | F tfwarp vs truth | F aubio vs truth |"
@@ -291,6 +291,7 @@ def main():
     ap.add_argument("--results", default=os.path.join(here, "RESULTS.md"))
     ap.add_argument("--old-tfwarp", help="an earlier build, its output offset shown beside")
     ap.add_argument("--old-label", default="earlier build")
+    ap.add_argument("--old-note", default="", help="what the earlier build did differently")
     ap.add_argument("--no-write", action="store_true")
     ap.add_argument("--real-only", action="store_true", help="only the real-instrument pieces (printed)")
     ap.add_argument("--synthetic-only", action="store_true", help="only the click and drum tracks")
@@ -327,9 +328,8 @@ def main():
     ]
     old = bool(a.old_tfwarp)
     if old:
-        lines += [f"`after, {a.old_label}`: the same run with {a.old_label} (footfalls from the feet's",
-                  "height alone; a chain of anchors ended at the first step that asked too much; whole cycles",
-                  "counted from the tempo of the soundtrack's start).", ""]
+        lines += [f"`after, {a.old_label}`: the same run with {a.old_label}"
+                  + (f" ({a.old_note})." if a.old_note else "."), ""]
     lines += [
         "| track | BPM (found) | s | path | anchored / footfalls out | before | plain fit | "
         + (f"after, {a.old_label} | " if old else "") + "after | frames (exact) |",

@@ -283,3 +283,20 @@ TEST_CASE("DTW keeps the onset after a guide pause the dub barely has", "[dtw]")
     CHECK(std::abs(al.map.output_of_input(1.1) - 1.36) < 0.015);
     CHECK(std::abs(al.map.output_of_input(0.95) - 0.95) < 0.015);
 }
+
+TEST_CASE("DTW segments report how steeply the map enters a word after a pause", "[dtw]") {
+    const Source src(9);
+    const warp::FeatureFrames dub = two_words(src, 0.1);
+    const warp::FeatureFrames long_pause = two_words(src, 0.6), same_pause = two_words(src, 0.1);
+    const warp::Alignment steep =
+        warp::align_features(long_pause, dub, seconds_of(long_pause), seconds_of(dub));
+    const warp::Alignment flat =
+        warp::align_features(same_pause, dub, seconds_of(same_pause), seconds_of(dub));
+    REQUIRE(steep.segments.size() == 3);
+    REQUIRE(flat.segments.size() == 3);
+    // No word starts in the first second; the second word starts at 1.1 s in the dub, where
+    // the map has just crossed 0.6 s of guide in 0.1 s of dub (or 0.1 s in 0.1 s).
+    CHECK(steep.segments[0].entry_rate == 0.0);
+    CHECK(steep.segments[1].entry_rate > 3.0);
+    CHECK(flat.segments[1].entry_rate == Approx(1.0).margin(0.2));
+}

@@ -122,7 +122,7 @@ struct AlignSegmentReport : warp::AlignmentSegment {
     bool poor = false;
 };
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AlignSegmentReport, dub_begin, dub_end, guide_begin, guide_end,
-                                   speech_fraction, confidence, offset_ms, residual_ms, poor)
+                                   speech_fraction, confidence, offset_ms, residual_ms, entry_rate, poor)
 
 // The motion track align retimed (--retime-motion): its files and frame counts.
 struct RetimeMotionReport : RetimeResult {

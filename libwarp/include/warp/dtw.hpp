@@ -47,6 +47,10 @@ struct AlignmentSegment {
     double confidence = 0.0;
     double offset_ms = 0.0;    // mean guide time - dub time over the segment
     double residual_ms = 0.0;  // largest |raw DTW path - smoothed map| in the segment
+    // Steepest rate of the map over the 100 ms before a word starts in the segment (the dub
+    // leaving a pause; 0: none starts). A pause crossed steeply into a word stretches the
+    // word's quiet lead-in with it, and that is where the onsets come out worst.
+    double entry_rate = 0.0;
 };
 
 struct Alignment {

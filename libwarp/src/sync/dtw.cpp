@@ -454,8 +454,16 @@ MatchQuality match_quality(const FeatureFrames& guide, const FeatureFrames& dub,
 struct AlignedFrames {
     const std::vector<double>& g;
     const std::vector<double>& f;
+    const std::vector<std::uint8_t>& quiet_d;
     double hop_g, hop_d;
 };
+
+// The map's rate over the 100 ms before dub frame i (at least one frame).
+double entry_rate(const AlignedFrames& frames, std::size_t i) {
+    const auto k =
+        std::min(i, std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(0.1 / frames.hop_d))));
+    return (frames.f[i] - frames.f[i - k]) * frames.hop_g / (static_cast<double>(k) * frames.hop_d);
+}
 
 std::vector<AlignmentSegment> quality_segments(const Alignment& out, const AlignedFrames& frames,
                                                const MatchQuality& q, double dub_seconds,
@@ -474,12 +482,14 @@ std::vector<AlignmentSegment> quality_segments(const Alignment& out, const Align
         sg.guide_end = out.map.output_of_input(sg.dub_end);
         const auto a = static_cast<std::size_t>(std::ceil(sg.dub_begin / hop_d - 1e-9));
         const auto b = std::min(m - 1, static_cast<std::size_t>(std::floor(sg.dub_end / hop_d + 1e-9)));
-        double csum = 0.0, osum = 0.0, resid = 0.0;
+        double csum = 0.0, osum = 0.0, resid = 0.0, entry = 0.0;
         std::size_t sp = 0, all = 0;
         for (std::size_t i = a; i <= b; ++i) {
             ++all;
             osum += frames.f[i] * hop_g - static_cast<double>(i) * hop_d;
             resid = std::max(resid, std::abs(frames.g[i] - frames.f[i]) * hop_g);
+            if (i > 0 && frames.quiet_d[i - 1] && !frames.quiet_d[i])
+                entry = std::max(entry, entry_rate(frames, i));
             if (q.speech[i]) {
                 csum += q.contrast[i];
                 ++sp;
@@ -489,6 +499,7 @@ std::vector<AlignmentSegment> quality_segments(const Alignment& out, const Align
         sg.confidence = sp ? to_confidence(csum / static_cast<double>(sp)) : out.confidence;
         sg.offset_ms = all ? 1000.0 * osum / static_cast<double>(all) : 0.0;
         sg.residual_ms = 1000.0 * resid;
+        sg.entry_rate = entry;
         result.push_back(sg);
     }
     return result;
@@ -534,7 +545,7 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const MatchQuality quality = match_quality(guide, dub, band, dtw.typical, g, params.speech_db);
     out.confidence = quality.confidence;
-    out.segments = quality_segments(out, AlignedFrames{g, f, hop_g, hop_d}, quality, dub_seconds,
+    out.segments = quality_segments(out, AlignedFrames{g, f, quiet_d, hop_g, hop_d}, quality, dub_seconds,
                                     params.segment_seconds);
     return out;
 }

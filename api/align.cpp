@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "facade.hpp"
+#include "warp/align_quality.hpp"
 #include "warp/dtw.hpp"
 #include "warp/features.hpp"
 
@@ -39,9 +40,12 @@ Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& option
         Alignment out;
         out.map = wrap_map(al.map);
         out.confidence = al.confidence;
-        for (const warp::AlignmentSegment& s : al.segments)
+        for (const warp::AlignmentSegment& s : al.segments) {
+            const char* reason = warp::poor_segment_reason(s);
             out.segments.push_back({s.dub_begin, s.dub_end, s.guide_begin, s.guide_end, s.confidence,
-                                    s.speech_fraction, s.offset_ms, s.residual_ms});
+                                    s.speech_fraction, s.offset_ms, s.residual_ms, s.entry_rate,
+                                    reason != nullptr, reason ? reason : ""});
+        }
         return out;
     });
 }

@@ -47,6 +47,7 @@ set(WARP_MOTION_SOURCES
   src/motion/stance_feet.cpp
   src/motion/steadiest_run.cpp)
 set(WARP_SYNC_SOURCES
+  src/sync/align_quality.cpp
   src/sync/beat_map.cpp
   src/sync/beats.cpp
   src/sync/dtw.cpp

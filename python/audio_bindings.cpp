@@ -76,7 +76,9 @@ py::dict align(const FloatArray& guide, const FloatArray& dub, double rate, OptD
                                  py::arg("guide_begin") = s.guide_begin, py::arg("guide_end") = s.guide_end,
                                  py::arg("confidence") = s.confidence,
                                  py::arg("speech_fraction") = s.speech_fraction,
-                                 py::arg("offset_ms") = s.offset_ms, py::arg("residual_ms") = s.residual_ms));
+                                 py::arg("offset_ms") = s.offset_ms, py::arg("residual_ms") = s.residual_ms,
+                                 py::arg("entry_rate") = s.entry_rate, py::arg("poor") = s.poor,
+                                 py::arg("reason") = s.poor_reason));
     return py::dict(py::arg("map") = array_of(al->map.points()), py::arg("confidence") = al->confidence,
                     py::arg("segments") = segments);
 }

@@ -3,6 +3,7 @@
 // banded dynamic time warping path, smoothed into a monotone map from dub seconds to guide
 // seconds, with how far to trust each segment of it. Stretching the dub by the map
 // (StretchTarget::by_time_map of its points) makes it follow the guide's timing.
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -26,6 +27,10 @@ struct AlignSegment {
     double speech_fraction = 0.0;
     double offset_ms = 0.0;    // mean guide - dub time
     double residual_ms = 0.0;  // largest distance of the raw path from the map
+    double entry_rate = 0.0;   // steepest map rate just before a word leaves a pause (0: none)
+    // Too uncertain to trust, by the rule `tfwarp align` warns by; poor_reason says why.
+    bool poor = false;
+    std::string poor_reason;
 };
 
 struct Alignment {

@@ -201,10 +201,16 @@ def test_align_defaults_are_the_commands(cli, tmp_path):
     points = [(0.0, 0.0), (seconds * 0.5, seconds * 0.5 * 1.2), (seconds, seconds * 1.1)]
     dub = tfwarp.stretch(guide, rate, time_map=points)
     scipy.io.wavfile.write(tmp_path / "dub.wav", rate, dub)
-    cli("align", MEDIA / "voice.wav", tmp_path / "dub.wav", tmp_path / "out.wav", "--map-out", tmp_path / "map.csv")
+    cli("align", MEDIA / "voice.wav", tmp_path / "dub.wav", tmp_path / "out.wav", "--map-out", tmp_path / "map.csv",
+        "--report", tmp_path / "report.json")
     rows = [line.split(",") for line in (tmp_path / "map.csv").read_text().splitlines()[1:] if line]
     command_map = np.array([[float(a), float(b)] for a, b, *_ in rows])
-    m = tfwarp.align(guide, dub, rate)["map"]
+    result = tfwarp.align(guide, dub, rate)
+    m = result["map"]
+    # The segments, and which of them are too uncertain to trust, by the command's rule.
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert [s["poor"] for s in result["segments"]] == [s["poor"] for s in report["segments"]]
+    assert [s["entry_rate"] for s in result["segments"]] == pytest.approx([s["entry_rate"] for s in report["segments"]])
     probe = np.linspace(0.0, min(m[-1, 0], command_map[-1, 0]), 200)
     gap = np.abs(np.interp(probe, m[:, 0], m[:, 1]) - np.interp(probe, command_map[:, 0], command_map[:, 1]))
     assert gap.max() < 1e-4

@@ -161,10 +161,10 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // The shortest quiet run taken for a pause.
 std::size_t pause_frames(double hop) { return static_cast<std::size_t>(std::lround(0.08 / hop)); }
 
-// A pause's level is never above the loudest frame less this. A take's pauses hold its noise:
-// a dub with noise 12-13 dB under its speech has its pauses only about 14 dB under its loudest
-// frame, and a ceiling 20 dB under it found no pause there at all, so the path could not cross
-// the pauses steeply. Continuous speech meets its quietest tenth + 6 dB first.
+// A pause's level is never above the loudest frame less this. A take's pauses hold its noise,
+// so in a noisy dub they lie not far under its loudest frame: a ceiling set much lower finds
+// no pause there at all, and the path cannot cross the pauses steeply. Continuous speech meets
+// its quietest tenth + 6 dB first.
 constexpr float kPauseCeilingDb = 12.0f;
 
 // Frames of one take quieter than its pauses' level: a little over its quietest tenth, and

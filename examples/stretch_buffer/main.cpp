@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 int main() {
     const double rate = 44100.0, hz = 220.0;
@@ -18,8 +19,14 @@ int main() {
                 tone.frames(), out.frames(), cycle.frames, rate / hz);
     if (out.frames() != 66150 || !cycle.found || std::abs(cycle.frames - rate / hz) > 0.5) return 1;
 
+    // Beyond 0.25 .. 4 audio is stretched with a warning (the command prints it); beyond
+    // 0.05 .. 20 it is refused.
+    const std::string warning =
+        tfwarp::quality_warning(tone.frames(), rate, tfwarp::StretchTarget::by_factor(9.0));
+    if (warning.empty()) return 1;
+    std::printf("warning as expected: %s\n", warning.c_str());
     try {
-        tfwarp::stretch(tone, tfwarp::StretchTarget::by_factor(9.0));
+        tfwarp::stretch(tone, tfwarp::StretchTarget::by_factor(25.0));
         return 1;
     } catch (const tfwarp::Error& e) {
         std::printf("refused as expected: %s\n", e.what());

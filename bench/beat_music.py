@@ -6,66 +6,34 @@ times come from the score's own tempo map. The audio is made in a temporary fold
 in the repository.
 """
 import os
-import struct
-import subprocess
 
 import numpy as np
 
+import music_corpus
 import wavio
 
-SF2 = "/usr/share/sounds/sf2/FluidR3_GM.sf2"
-PPQ = 480
-RATE = 44100
-
-
-def _vlq(n):
-    out = [n & 0x7F]
-    n >>= 7
-    while n:
-        out.append(0x80 | (n & 0x7F))
-        n >>= 7
-    return bytes(reversed(out))
-
-
-def _track(events):
-    """events: (tick, order, bytes); returns one MTrk chunk."""
-    data, last = b"", 0
-    for tick, _, msg in sorted(events, key=lambda e: (e[0], e[1])):
-        data += _vlq(tick - last) + msg
-        last = tick
-    data += b"\x00\xff\x2f\x00"
-    return b"MTrk" + struct.pack(">I", len(data)) + data
+RATE = music_corpus.SR
 
 
 class Piece:
-    """Notes on beats (floats), a tempo map (bpm from a beat on), General MIDI programs."""
+    """Notes on beats (floats), a tempo map (bpm from a beat on), General MIDI programs: a
+    music_corpus.Score with the piece's name and length in beats."""
 
     def __init__(self, name, tempo, beats):
         self.name, self.tempo, self.beats = name, sorted(tempo), beats  # tempo: [(beat, bpm)]
-        self.events = []
+        self.score = music_corpus.Score(self.tempo[0][1])
+        for beat, bpm in self.tempo[1:]:
+            self.score.set_tempo(beat, bpm)
 
     def program(self, ch, prog, volume):
-        self.events += [(0, 0, bytes([0xC0 | ch, prog])), (0, 0, bytes([0xB0 | ch, 7, volume]))]
+        self.score.program(ch, prog, volume)
 
     def note(self, ch, beat, length, key, vel):
-        t0, t1 = int(round(beat * PPQ)), int(round((beat + length) * PPQ))
-        self.events += [(t0, 2, bytes([0x90 | ch, key, vel])), (t1, 1, bytes([0x80 | ch, key, 0]))]
+        self.score.note(ch, beat, length, key, vel)
 
     def beat_seconds(self, beat):
         """Seconds at a (fractional) beat under the tempo map."""
-        t, pos = 0.0, 0.0
-        marks = self.tempo + [(float("inf"), self.tempo[-1][1])]
-        for (b0, bpm), (b1, _) in zip(marks, marks[1:]):
-            if beat <= b1:
-                return t + (beat - b0) * 60.0 / bpm
-            t += (b1 - b0) * 60.0 / bpm
-        return t
-
-    def midi(self):
-        tempo = [(int(round(b * PPQ)), 0, b"\xff\x51\x03" + int(round(6e7 / bpm)).to_bytes(3, "big"))
-                 for b, bpm in self.tempo]
-        head = b"MThd" + struct.pack(">IHHH", 6, 1, 2, PPQ)
-        return head + _track(tempo) + _track(self.events)
+        return self.score.seconds(beat)
 
 
 # Chords of a I-vi-IV-V progression in C (bass root, triad).
@@ -109,7 +77,7 @@ def pieces():
         p.program(1, 33, 110)  # electric bass (finger)
         p.program(2, comp, 90)
         p.program(3, 48, 70)  # strings
-        p.events.append((0, 0, bytes([0xB9, 7, 120])))  # drum kit volume
+        p.score.cc(9, 0, 7, 120)  # drum kit volume
         for bar in range(0, beats, 4):  # a soft pad under everything, alone in the intro
             _, triad = CHORDS[(bar // 4) % 4]
             for k in triad:
@@ -124,12 +92,10 @@ def render(piece, folder):
     The intro's beats count too: the pad keeps time there, only quietly."""
     slug = "".join(c if c.isalnum() else "_" for c in piece.name)
     mid, wav = os.path.join(folder, slug + ".mid"), os.path.join(folder, slug + ".wav")
-    with open(mid, "wb") as f:
-        f.write(piece.midi())
-    subprocess.run(["fluidsynth", "-ni", "-g", "0.6", "-r", str(RATE), "-F", wav, SF2, mid],
-                   check=True, capture_output=True)
+    piece.score.write(mid, piece.beats)
     seconds = piece.beat_seconds(piece.beats)
-    _, x = wavio.read(wav)  # cut where the score ends (an excerpt: no reverb tail), mono
-    wavio.write(wav, RATE, x[:int(round(seconds * RATE))].mean(axis=1))
+    # Cut where the score ends (an excerpt: no reverb tail).
+    x = music_corpus.render_midi(mid, wav, gain=0.6)
+    wavio.write(wav, RATE, x[:int(round(seconds * RATE))])
     os.remove(mid)
     return wav, [piece.beat_seconds(b) for b in range(piece.beats)], seconds

@@ -12,6 +12,11 @@ namespace warp {
 // for a track without channels).
 std::vector<float> mono_mix(const Track& track);
 
+// The same mix of the first `frames` frames of a planar block of `channels` channels, appended
+// to `mono`: a stream mixed block by block equals mono_mix of the whole.
+void append_mono_mix(std::vector<float>& mono, const float* const* planar, std::size_t channels,
+                     std::size_t frames);
+
 // The mean over `channels` of autocorrelation() (frames() lags), leaving out constant curves
 // (their autocorrelation is all zeros and would only pull the mean down); all zeros when every
 // curve is constant.

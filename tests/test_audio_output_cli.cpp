@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -104,27 +105,42 @@ TEST_CASE("a WAV written into a pipe has a header a stream reader can trust", "[
     const std::size_t n = 30000;
     const std::string in = make_wav(dir, "in.wav", n);
     const std::string file_out = dir.file("file.wav"), known = dir.file("known.wav"),
-                      unknown = dir.file("unknown.wav");
+                      piped = dir.file("piped.wav"), unknown = dir.file("unknown.wav"),
+                      streamed = dir.file("streamed.wav");
     REQUIRE(tfwarp({"stretch", in, file_out, "--factor", "1.2"}).status == 0);
+    // The input as a streaming writer leaves it: both sizes say "to the end".
+    std::string stream_bytes = slurp(in);
+    const std::size_t in_data = chunk_at(stream_bytes, "data");
+    REQUIRE(in_data != std::string::npos);
+    for (const std::size_t at : {std::size_t{4}, in_data + 4}) stream_bytes.replace(at, 4, 4, '\xff');
+    std::ofstream(streamed, std::ios::binary) << stream_bytes;
     const std::string bin = quote(TFWARP_BINARY);
-    // A file of known length: the header states the exact sizes.
+    const auto through_pipe = [&](const std::string& source, const std::string& out) {
+        return std::system(
+            ("/bin/sh -c " +
+             quote(source + " | " + bin + " stretch - - --factor 1.2 2>/dev/null" + " | cat > " + quote(out)))
+                .c_str());
+    };
+    // A file of known length, or a pipe whose header states it: the exact sizes.
     REQUIRE(std::system(("/bin/sh -c " + quote(bin + " stretch " + quote(in) +
                                                " - --factor 1.2 2>/dev/null | cat > " + quote(known)))
                             .c_str()) == 0);
-    // Standard input of unknown length: the sizes say "to the end".
-    REQUIRE(
-        std::system(("/bin/sh -c " + quote("cat " + quote(in) + " | " + bin +
-                                           " stretch - - --factor 1.2 2>/dev/null | cat > " + quote(unknown)))
-                        .c_str()) == 0);
-    const std::string expected = slurp(file_out), k = slurp(known), u = slurp(unknown);
-    REQUIRE(k.size() > 44);
-    REQUIRE(k.compare(0, 4, "RIFF") == 0);
-    CHECK(u32_at(k, 4) + 8 == k.size());
-    const std::size_t data = chunk_at(k, "data");
-    REQUIRE(data != std::string::npos);
-    CHECK(u32_at(k, data + 4) == std::llround(1.2 * n) * 2);
-    CHECK(data + 8 + u32_at(k, data + 4) == k.size());
-    CHECK(tfwarp_test::read_raw(known).samples == tfwarp_test::read_raw(file_out).samples);
+    REQUIRE(through_pipe("cat " + quote(in), piped) == 0);
+    // A stream of unknown length: the sizes say "to the end".
+    REQUIRE(through_pipe("cat " + quote(streamed), unknown) == 0);
+    const std::string expected = slurp(file_out), u = slurp(unknown);
+    for (const std::string& path : {known, piped}) {
+        const std::string k = slurp(path);
+        INFO(path);
+        REQUIRE(k.size() > 44);
+        REQUIRE(k.compare(0, 4, "RIFF") == 0);
+        CHECK(u32_at(k, 4) + 8 == k.size());
+        const std::size_t data = chunk_at(k, "data");
+        REQUIRE(data != std::string::npos);
+        CHECK(u32_at(k, data + 4) == std::llround(1.2 * n) * 2);
+        CHECK(data + 8 + u32_at(k, data + 4) == k.size());
+        CHECK(tfwarp_test::read_raw(path).samples == tfwarp_test::read_raw(file_out).samples);
+    }
 
     REQUIRE(u.compare(0, 4, "RIFF") == 0);
     const std::size_t udata = chunk_at(u, "data");

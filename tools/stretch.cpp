@@ -115,8 +115,14 @@ int run_stretch_audio(const StretchRequest& request) {
     const warp::OutputClock output_clock =
         target ? warp::OutputClock::from_map(target->map, info.rate, info.frames, target->output_frames)
                : warp::OutputClock::from_factor(*request.factor);
+    // Known in advance whenever the input's length is: a WAV into a pipe then states its size.
+    const std::size_t expected_frames =
+        target ? target->output_frames
+        : info.frames > 0
+            ? static_cast<std::size_t>(output_clock.output_frame(static_cast<long long>(info.frames)))
+            : 0;
     const AudioFileWarpResult done =
-        warp_audio_file(input, request.output, output_clock, target ? target->output_frames : 0, params);
+        warp_audio_file(input, request.output, output_clock, expected_frames, params);
     const AudioStretchReport report =
         audio_stretch_report(request, info, done, params.threads, clock.total_ms());
     if (!request.report.empty()) write_report(request.report, report);

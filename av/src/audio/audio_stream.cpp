@@ -235,7 +235,9 @@ struct AudioReader::Impl {
         mpeg = (sf.format & SF_FORMAT_TYPEMASK) == SF_FORMAT_MPEG;
         // A pipe reports an unknown (huge) length.
         const bool plausible = known_length && sf.frames > 0 && sf.frames < (sf_count_t{1} << 40);
-        info.frames = plausible ? static_cast<std::size_t>(sf.frames) : 0;
+        // A WAV header that states its size makes a pipe's length known as well: the claim is
+        // held to (a shorter stream is refused as truncated).
+        info.frames = plausible ? static_cast<std::size_t>(sf.frames) : static_cast<std::size_t>(claimed);
         info.seconds = static_cast<double>(info.frames) / info.rate;
         info.format = AudioFormat{sf.format};
         info.format_name = audio_format_name(info.format);

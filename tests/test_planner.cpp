@@ -258,3 +258,41 @@ TEST_CASE("a jump's fold radius follows the join model's fold cost, not its land
         CHECK(*std::min_element(fold.begin(), fold.end()) == params.jump_radius);
     }
 }
+
+TEST_CASE("a fold shorter than the longest that fits is taken only where its join is clean", "[planner]") {
+    // Fold costs in proportion to the radius, so per sqrt(radius) the shortest fold scores
+    // best. Where even the shortest costs more than short_fold_max_cost (a loose join: several
+    // notes at once), the longest fold is kept; where it is clean (a tone, a chirp), the short one.
+    const Partition p = make_uniform_partition(40000, 400, 50);
+    const std::vector<double> cost(p.window_count(), 0.1);
+    struct Growing : JoinCostModel {
+        double slope;
+        explicit Growing(double s) : slope(s) {}
+        double cost(std::size_t, std::size_t, std::size_t radius) const override {
+            return slope * static_cast<double>(radius);
+        }
+    };
+    for (const bool subsample : {false, true}) {
+        INFO("subsample joins " << subsample);
+        PlannerParams params;
+        params.jump_radius = 160;
+        params.subsample_joins = subsample;
+        auto jump_radii = [&](double slope, double short_max) {
+            params.join_cost = std::make_shared<Growing>(slope);
+            params.short_fold_max_cost = short_max;
+            const Plan plan = plan_warp(p, cost, TimeMap::from_factor(1.3, 1.0), 44100, 52000, params);
+            REQUIRE(plan.output_frames() == 52000);
+            std::vector<std::size_t> radii;
+            for (std::size_t k = 1; k < plan.windows.size(); ++k)
+                if (plan.is_jump(k)) radii.push_back(plan.radii[k]);
+            REQUIRE(radii.size() > 10);
+            return radii;
+        };
+        const auto loose_any = jump_radii(0.005, 1.0);
+        const auto loose = jump_radii(0.005, 0.02);
+        const auto clean = jump_radii(0.0001, 0.02);
+        CHECK(*std::max_element(loose_any.begin(), loose_any.end()) < params.jump_radius);
+        CHECK(*std::min_element(loose.begin(), loose.end()) == params.jump_radius);
+        CHECK(*std::max_element(clean.begin(), clean.end()) < params.jump_radius);
+    }
+}

@@ -36,6 +36,8 @@ struct AudioAnalysisParams {
                                           // a window, so long noise windows stray far from the map)
     double noise_repeat_seconds = 0.055;  // repeated noise replays at least this much (no buzz)
     double jump_radius_seconds = 0.008;   // crossfade radius at each jump (longer keeps tones)
+    double short_fold_max_cost = 0.02;    // a shorter one only where the join is this clean
+                                          // (PlannerParams::short_fold_max_cost)
     double onset_guard_seconds = 0.012;   // protected beyond the crossfade on either side
     double recovery_seconds = 0.015;      // back on the map this soon after a protected stretch
     double choice_seconds =

@@ -79,6 +79,11 @@ struct PlannerParams {
     // of it, whichever has the lowest cost per sqrt(radius) (a join that drifts apart, as in a
     // chirp, gets a short fold; a steady one the longest).
     std::shared_ptr<const JoinCostModel> join_cost;
+    // A fold shorter than the longest that fits is taken only where its join costs under this
+    // (JoinCostModel::fold_cost): a clean tone or chirp, whose phases drift apart away from the
+    // join. Where even a short fold's join is loose (several notes at once), cutting it short
+    // switches the unmatched partials abruptly, which is heard as a new attack. 1 or more: any.
+    double short_fold_max_cost = 1.0;
     // > 0: where the map asks for at least twice the input's length, a noise-like window (cost
     // >= free_shift_cost) due to be copied back to back is not; the stretch of at least this
     // many frames ending with it is replayed instead,

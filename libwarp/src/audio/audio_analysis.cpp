@@ -427,6 +427,7 @@ PlannerParams audio_planner_params(const AudioAnalysisParams& params, double rat
     planner.shift_frames = frames_of(params.shift_seconds, rate);
     planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds, rate);
     planner.join_cost = std::move(join);
+    planner.short_fold_max_cost = params.short_fold_max_cost;
     planner.subsample_joins = params.subsample_joins;
     return planner;
 }

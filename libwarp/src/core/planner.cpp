@@ -99,14 +99,17 @@ void merge_contiguous(Plan& plan) {
 }
 
 // Of radius r, r/2 and r/4, the one whose join from `from` to `to` costs least per sqrt(radius)
-// (a join that drifts apart, as in a chirp, gets a short fold; a steady one the longest).
-std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, std::size_t to,
-                                  std::size_t r) {
+// (a join that drifts apart, as in a chirp, gets a short fold; a steady one the longest); a
+// shorter one only where its join costs under short_max (PlannerParams::short_fold_max_cost).
+std::size_t shortest_clean_radius(const JoinCostModel& join, std::size_t from, std::size_t to, std::size_t r,
+                                  double short_max) {
     if (r < 16) return r;
     double best = INFINITY;
     std::size_t pick = r;
     for (std::size_t q = r; q >= r / 4 && q >= 8; q /= 2) {
-        const double c = join.fold_cost(from, to, q) / std::sqrt(static_cast<double>(q));
+        const double raw = join.fold_cost(from, to, q);
+        if (q != r && raw >= short_max) continue;
+        const double c = raw / std::sqrt(static_cast<double>(q));
         if (c < best) {
             best = c;
             pick = q;
@@ -132,7 +135,7 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, b
                             : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
         r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
         if (jump_radius > 0 && params.join_cost && choose)
-            r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r);
+            r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r, params.short_fold_max_cost);
         plan.radii[k] = r;
     }
 }
@@ -188,12 +191,16 @@ struct LagProbe {
     }
 
     // The fold: of rmax down to rmax/16, the radius whose join at lag d costs least per
-    // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join).
-    std::size_t fold_radius(long d, std::size_t rmax) const {
+    // sqrt(radius) (phase-aligned joins of a chirp still drift apart away from the join); a
+    // shorter one only where its join at d costs under short_max. The short one is judged on
+    // its cost at d itself: the parabola's minimum between lags falls to 0 on short folds,
+    // whose costs change steeply from lag to lag, so it would pick them where nothing matches.
+    std::size_t fold_radius(long d, std::size_t rmax, double short_max) const {
         std::size_t q_pick = rmax;
         double best_score = INFINITY;
         for (std::size_t q = rmax; q >= rmax / 16 && q >= 8; q /= 2) {
             const double qm = fold_at(d - 1, q), q0 = fold_at(d, q), qp = fold_at(d + 1, q);
+            if (q != rmax && q0 >= short_max) continue;
             const double qc = qm + qp - 2.0 * q0;
             const double value = qc > 0.0 ? std::max(0.0, q0 - (qm - qp) * (qm - qp) / (8.0 * qc)) : q0;
             const double score = value / std::sqrt(static_cast<double>(q));
@@ -228,7 +235,7 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
         const long carried = drift;
         drift = 0;
         if (rmax < 8 || !eligible(k) || s.in_begin < 4 || s.in_begin + 4 >= plan.input_frames) {
-            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
+            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax, params.short_fold_max_cost);
             continue;
         }
         // The minimum of the join cost (over +-jump_radius) nearest the planner's lag, i.e. where
@@ -253,12 +260,12 @@ void align_subsample(Plan& plan, const PlannerParams& params, Eligible eligible)
         }
         const double curvature = v.cm + v.cp - 2.0 * v.c0;
         if (!(curvature > 0.0) || v.c0 > v.cm || v.c0 > v.cp) {  // no clear minimum: whole samples
-            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax);
+            plan.radii[k] = shortest_clean_radius(join, from, s.in_begin, rmax, params.short_fold_max_cost);
             continue;
         }
         const double lag = std::clamp(
             static_cast<double>(v.d) + 0.5 * (v.cm - v.cp) / curvature + prev.offset, -bound, bound);
-        plan.radii[k] = probe.fold_radius(v.d, rmax);
+        plan.radii[k] = probe.fold_radius(v.d, rmax, params.short_fold_max_cost);
         const long whole = std::lround(lag);
         const long begin = static_cast<long>(s.in_begin) + whole;
         // The folds either side must still read inside the input.

@@ -8,8 +8,10 @@
 // whole cycles; the overall duration ratio when the map itself fits the duration). The pairing's
 // nominal pace must lie within [base/max_pace, base*max_pace] (of the three pairings one always
 // lies within a factor sqrt 2), and every local rate within max_local of the nominal pace or
-// of the base rate (between the two: anything), and within that range too: where the beats ask more (a tempo
-// change, a stop), the chain of anchors ends there and the rest follows at the last pace.
+// of the base rate (between the two: anything), or of the pace of the tempo around its beat (the
+// median of the beat intervals near it: after a tempo change the walk follows the new tempo), and
+// within that range too: where the beats ask more (a stop, a beat the tracker missed), the chain
+// of anchors ends there and the rest follows at the last pace.
 #include <cstddef>
 #include <string>
 #include <vector>

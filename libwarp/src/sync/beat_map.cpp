@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <utility>
 
 namespace warp {
 
@@ -57,20 +58,27 @@ void set_pairing(BeatMap& out, const Pairing& p, double base_rate, const std::st
 }
 
 // The footfalls (inside the input) and the beats (inside the output) a chain may anchor, the
-// pairing and the pace range; tries every start.
+// pairing and the pace range, global and at each beat; tries every start.
 class ChainSearch {
 public:
     ChainSearch(const BeatMap& pairing, const std::vector<double>& steps_in, const std::vector<double>& beats,
-                double input_seconds, double output_seconds, double lo, double hi)
+                double input_seconds, double output_seconds, double lo, double hi, std::vector<double> lo_at,
+                std::vector<double> hi_at)
         : pairing_(pairing),
           steps_in_(steps_in),
           beats_(beats),
           input_seconds_(input_seconds),
           output_seconds_(output_seconds),
           lo_(lo),
-          hi_(hi) {}
+          hi_(hi),
+          lo_at_(std::move(lo_at)),
+          hi_at_(std::move(hi_at)) {}
 
     bool in_range(double r) const { return r >= lo_ * (1 - 1e-9) && r <= hi_ * (1 + 1e-9); }
+    // Within the range at beat j: the local tempo's pace may stray as far as the nominal one.
+    bool in_range_at(double r, std::size_t j) const {
+        return r >= lo_at_[j] * (1 - 1e-9) && r <= hi_at_[j] * (1 + 1e-9);
+    }
 
     // Every start (one of the first max_lead_steps footfalls on any beat the head's pace
     // allows, or on a beat the pairing's pace brings it within a period of) is tried; the
@@ -80,7 +88,8 @@ public:
         for (std::size_t i0 = 0; i0 < std::min(max_lead_steps, steps_in_.size()); ++i0)
             for (std::size_t j0 = 0; j0 < beats_.size(); ++j0) {
                 const double early = beats_[j0] - pairing_.pace * steps_in_[i0];
-                if (in_range(beats_[j0] / steps_in_[i0]) || (early <= period && -early <= 0.5 * period))
+                if (in_range_at(beats_[j0] / steps_in_[i0], j0) ||
+                    (early <= period && -early <= 0.5 * period))
                     try_start(i0, j0);
             }
     }
@@ -95,21 +104,22 @@ private:
     // instant held (too early), least, then the range's edge rate up to the anchor, so that the
     // footfalls before it keep the pace instead of the whole lead-in bending to reach it.
     // Input time -1: no start there.
-    TimePoint lead_of(const TimePoint& a) const {
-        const double r = a.output_seconds / a.input_seconds;
-        if (in_range(r)) return {0.0, 0.0};
-        if (r < lo_) {
+    TimePoint lead_of(const TimePoint& a, std::size_t j) const {
+        const double r = a.output_seconds / a.input_seconds, lo = lo_at_[j], hi = hi_at_[j];
+        if (in_range_at(r, j)) return {0.0, 0.0};
+        if (r < lo) {
             // A cut must leave the footfall the approach the input gave it (up to half a
             // step), or the footfall would start the output with no descent to be seen by.
             if (a.output_seconds < std::min(a.input_seconds, 0.5 * pairing_.step_seconds)) return {-1.0, 0.0};
-            return {a.input_seconds - a.output_seconds / lo_, 0.0};
+            return {a.input_seconds - a.output_seconds / lo, 0.0};
         }
-        return {0.0, a.output_seconds - hi_ * a.input_seconds};
+        return {0.0, a.output_seconds - hi * a.input_seconds};
     }
 
     void try_start(std::size_t i0, std::size_t j0) {
         std::vector<TimePoint> chain{{steps_in_[i0], beats_[j0]}};
-        const TimePoint start = lead_of(chain.front());
+        std::vector<std::size_t> beat_of{j0};  // each anchor's beat
+        const TimePoint start = lead_of(chain.front(), j0);
         if (start.input_seconds < 0) return;
         // One pair that asks too much (a footfall early or late, a beat missed) is passed over:
         // the chain goes on from the next pair if that one fits.
@@ -120,8 +130,10 @@ private:
             for (std::size_t skip = 0; skip <= 1 && !linked; ++skip) {
                 const std::size_t ii = i + skip * s, jj = j + skip * b;
                 if (ii >= steps_in_.size() || jj >= beats_.size()) break;
-                if (!in_range((beats_[jj] - p.output_seconds) / (steps_in_[ii] - p.input_seconds))) continue;
+                const double r = (beats_[jj] - p.output_seconds) / (steps_in_[ii] - p.input_seconds);
+                if (!in_range_at(r, jj) && !in_range_at(r, beat_of.back())) continue;
                 chain.push_back({steps_in_[ii], beats_[jj]});
+                beat_of.push_back(jj);
                 i = ii + s;
                 j = jj + b;
                 linked = true;
@@ -129,7 +141,7 @@ private:
             if (!linked) break;
         }
         double e = 0.0;
-        if (!chain_end(chain, e)) return;
+        if (!chain_end(chain, beat_of, e)) return;
         const double dev = pace_deviation(chain, start, e);
         const bool better =
             chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev_);
@@ -142,15 +154,20 @@ private:
     }
 
     // Where the chain sends the input's end (e); false when it cannot meet the pinned end.
-    bool chain_end(std::vector<TimePoint>& chain, double& e) const {
+    bool chain_end(std::vector<TimePoint>& chain, std::vector<std::size_t>& beat_of, double& e) const {
         if (output_seconds_ > 0) {
-            // The tail to the pinned end must keep within the range too.
-            auto tail_rate = [&] {
-                return (output_seconds_ - chain.back().output_seconds) /
-                       (input_seconds_ - chain.back().input_seconds);
+            // The tail to the pinned end must keep within the range too (that of the tempo where
+            // it starts or where the soundtrack ends).
+            auto tail_fits = [&] {
+                const double r = (output_seconds_ - chain.back().output_seconds) /
+                                 (input_seconds_ - chain.back().input_seconds);
+                return in_range_at(r, beat_of.back()) || in_range_at(r, beats_.size() - 1);
             };
-            while (chain.size() > 1 && !in_range(tail_rate())) chain.pop_back();
-            if (!in_range(tail_rate())) return false;
+            while (chain.size() > 1 && !tail_fits()) {
+                chain.pop_back();
+                beat_of.pop_back();
+            }
+            if (!tail_fits()) return false;
             e = output_seconds_;
             return true;
         }
@@ -180,8 +197,18 @@ private:
     const std::vector<double>& steps_in_;
     const std::vector<double>& beats_;
     double input_seconds_, output_seconds_, lo_, hi_;
+    std::vector<double> lo_at_, hi_at_;
     double best_dev_ = std::numeric_limits<double>::infinity();
 };
+
+// The median of the (up to four) beat intervals around beat j: the local tempo's beat.
+double local_spacing(const std::vector<double>& beats, std::size_t j) {
+    std::vector<double> d;
+    for (std::size_t k = j > 1 ? j - 1 : 1; k <= j + 2 && k < beats.size(); ++k)
+        d.push_back(beats[k] - beats[k - 1]);
+    std::sort(d.begin(), d.end());
+    return d.empty() ? 0.0 : 0.5 * (d[(d.size() - 1) / 2] + d[d.size() / 2]);
+}
 
 std::vector<double> inside(const std::vector<double>& times, double end) {
     std::vector<double> kept;
@@ -199,7 +226,15 @@ bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std:
     // the largest change allowed.
     const double lo = std::max(base_rate / params.max_pace, std::min(out.pace, base_rate) / params.max_local),
                  hi = std::min(base_rate * params.max_pace, std::max(out.pace, base_rate) * params.max_local);
-    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi);
+    std::vector<double> lo_at(beats.size()), hi_at(beats.size());
+    for (std::size_t j = 0; j < beats.size(); ++j) {
+        const double local = out.beats * local_spacing(beats, j) / (out.steps * out.step_seconds);
+        lo_at[j] = std::min(
+            lo, std::max(base_rate / params.max_pace, std::min(local, base_rate) / params.max_local));
+        hi_at[j] = std::max(
+            hi, std::min(base_rate * params.max_pace, std::max(local, base_rate) * params.max_local));
+    }
+    ChainSearch search(out, steps_in, beats, input_seconds, output_seconds, lo, hi, lo_at, hi_at);
     char buf[768];
     if (!search.in_range(out.pace)) {
         std::snprintf(buf, sizeof buf,

@@ -67,11 +67,14 @@ std::vector<double> autocorrelation(const std::vector<double>& o, std::size_t lo
     return r;
 }
 
-// Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored together
-// with half its double's (Ellis's TPS2, 2007 §3.2): a pattern that repeats every two beats
-// (snare on 2 and 4) then still gives its beat, not half the tempo, because the double of
-// the beat is the bar's own strong lag. Sets beats' tempo fields and returns the period in
-// frames, or 0 where no tempo stands out.
+// Tempo: autocorrelation (unbiased) under the log-Gaussian prior, each lag scored by the mean
+// of its first four multiples (a comb, after Ellis's TPS2, 2007 §3.2, which adds only the
+// double). The unbiased autocorrelation of a steady band barely decays, so every metrical level
+// peaks almost as high: one and a half beats (kick and off-beat hi-hat) or two beats (snare on 2
+// and 4) can outscore the beat by a hair. The beat's multiples are all bars and beats; a level
+// of one and a half beats has every other multiple off the beat, and two beats' comb is no
+// higher than the beat's, so the prior's lean to 120 BPM decides. Sets beats' tempo fields and
+// returns the period in frames, or 0 where no tempo stands out.
 double estimate_period(Beats& beats, const std::vector<double>& o, double hop, const BeatParams& params) {
     const std::size_t n = o.size();
     const auto lo =
@@ -90,9 +93,14 @@ double estimate_period(Beats& beats, const std::vector<double>& o, double hop, c
     for (std::size_t lag = lo; lag <= hi; ++lag) {
         if (!(r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1])) continue;
         const double oct = std::log2(static_cast<double>(lag) / prior_lag) / params.prior_octaves;
-        double twice = 0.0;
-        for (std::size_t d = 2 * lag - 1; d <= 2 * lag + 1 && d <= top; ++d) twice = std::max(twice, r[d]);
-        const double score = (r[lag] + 0.5 * std::max(0.0, twice)) * std::exp(-0.5 * oct * oct);
+        double comb = 0.0;
+        std::size_t multiples = 0;
+        for (std::size_t k = 1; k <= 4 && k * lag + 1 <= top; ++k, ++multiples) {
+            double m = 0.0;
+            for (std::size_t d = k * lag - 1; d <= k * lag + 1; ++d) m = std::max(m, r[d]);
+            comb += m;
+        }
+        const double score = comb / static_cast<double>(multiples) * std::exp(-0.5 * oct * oct);
         if (score > best_score) {
             best_score = score;
             best = lag;

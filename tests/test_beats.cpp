@@ -260,3 +260,33 @@ TEST_CASE("a drum pattern with the snare on 2 and 4 gives its beat, not half the
         CHECK(b.bpm == Approx(bpm).margin(1.5));
     }
 }
+
+TEST_CASE("after a tempo change the footfalls follow the new tempo onto its beats", "[beats]") {
+    // 14 beats of 0.38 s, then 16 of 0.5 s: the median beat (0.5 s) would keep the first part's
+    // rate (0.76 for steps of 0.5 s) out of reach of a range about the whole soundtrack's pace.
+    std::vector<double> steps, beats;
+    for (int k = 0; k < 30; ++k) steps.push_back(0.3 + 0.5 * k);
+    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.38 * k);
+    for (int k = 0; k < 16; ++k) beats.push_back(beats[13] + 0.5 * (k + 1));
+    const double out_seconds = beats.back() + 0.45, in_seconds = 15.1;
+    const warp::BeatMap bm = warp::plan_beat_map(steps, beats, in_seconds, out_seconds, 1.0);
+    REQUIRE(bm.placed);
+    CHECK(bm.steps == 1);
+    CHECK(bm.anchors.size() >= 26);
+    CHECK(bm.anchors.front().output_seconds < beats[3]);
+    CHECK(bm.map.min_rate() >= 0.76 / warp::BeatMapParams{}.max_local - 1e-9);
+}
+
+TEST_CASE("a walk whose two steps differ beyond the pace range is placed with a warning", "[beats]") {
+    std::vector<double> even, uneven, beats;
+    for (int k = 0; k < 12; ++k) {
+        even.push_back(0.4 + 0.55 * k);
+        uneven.push_back(0.4 + 0.55 * k + (k % 2 ? 0.25 : 0.0));
+    }
+    for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.5 * k);
+    CHECK(warp::plan_beat_map(even, beats, 7.0, 7.0, 1.0).uneven.empty());
+    const warp::BeatMap bm = warp::plan_beat_map(uneven, beats, 7.0, 7.0, 1.0);
+    REQUIRE(bm.placed);
+    REQUIRE(bm.steps == 1);
+    CHECK(bm.uneven.find("uneven") != std::string::npos);
+}

@@ -65,3 +65,13 @@ TEST_CASE("footfall offsets are the mean distances to the beats before, fitted a
     CHECK(o.duration_fit_only == Approx(0.2));  // 0.2 and 1.2
     CHECK(o.output == Approx(0.0).margin(1e-12));
 }
+
+TEST_CASE("a motion of fewer than three footfalls is placed with a reason to give a longer one",
+          "[footfall_sync]") {
+    const std::vector<double> beats = every(0.3, 0.5, 14);
+    const FootfallSyncPlan two = plan_footfall_sync(every(0.4, 0.5, 2), beats, {1.0, 7.0, 100.0, 100, false});
+    CHECK(two.too_short.find("2 footfalls") != std::string::npos);
+    const FootfallSyncPlan walk =
+        plan_footfall_sync(every(0.4, 0.52, 13), beats, {7.0, 7.0, 30.0, 210, false});
+    CHECK(walk.too_short.empty());
+}

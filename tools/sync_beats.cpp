@@ -153,6 +153,8 @@ BeatsOutcome fit(const SyncRequest& request, const BeatsInputs& in, std::vector<
     }
     if (in.beats.times.size() >= 2 && !o.map.placed)
         warnings.push_back("footfalls not placed on beats: " + o.map.why);
+    if (!plan.too_short.empty()) warnings.push_back(request.input + ": " + plan.too_short);
+    if (o.map.placed && !o.map.uneven.empty()) warnings.push_back(request.input + ": " + o.map.uneven);
     if (o.cycles) return o;
     if (resample || o.map.placed) {
         const warp::TimeMap map =

@@ -28,12 +28,13 @@ struct BeatMapParams {
 
 struct BeatMap {
     bool placed = false;
-    std::string why;                                  // when not placed: what the tempo did not allow
-    std::string choice;                               // the pairing chosen and the others' paces
-    int steps = 1, beats = 1;                         // footfalls per anchor, beats per anchor
-    double step_seconds = 0.0;                        // median footfall spacing of the input
-    double beat_seconds = 0.0;                        // median beat spacing
-    double pace = 1.0;                                // nominal rate: beats x beat / (steps x step)
+    std::string why;            // when not placed: what the tempo did not allow
+    std::string choice;         // the pairing chosen and the others' paces
+    std::string uneven;         // placed one step per beat(s), but the feet's steps differ too much for both
+    int steps = 1, beats = 1;   // footfalls per anchor, beats per anchor
+    double step_seconds = 0.0;  // median footfall spacing of the input
+    double beat_seconds = 0.0;  // median beat spacing
+    double pace = 1.0;          // nominal rate: beats x beat / (steps x step)
     std::vector<TimePoint> anchors;                   // footfall (input s) -> beat (output s)
     TimeMap map = TimeMap::from_durations(1.0, 1.0);  // input s -> output s
 };

@@ -10,6 +10,7 @@
 // beats: a cycle stretch to a length that is no whole number of cycles spreads the remainder
 // over its jumps, which would move every later footfall off its beat again.
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "warp/beat_map.hpp"
@@ -33,6 +34,9 @@ struct FootfallSyncPlan {
     bool whole_cycles_first = false;
     BeatMap paced;                // the cadence's map (whole_cycles_first)
     long long staged_frames = 0;  // the walk's length after the whole cycles
+    // Not empty when the motion has too few footfalls to measure both feet's steps (fewer than
+    // three): the placement then rests on the steps whole cycles repeat, not on the capture's.
+    std::string too_short;
 };
 
 // footfalls: input seconds, increasing; beat_times: soundtrack seconds, increasing.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 
 namespace warp {
@@ -57,6 +58,17 @@ long long staged_length(const std::vector<double>& footfalls, const std::vector<
 FootfallSyncPlan plan_footfall_sync(const std::vector<double>& footfalls,
                                     const std::vector<double>& beat_times, const FootfallSyncParams& p) {
     FootfallSyncPlan plan;
+    const auto falls = static_cast<std::size_t>(std::count_if(
+        footfalls.begin(), footfalls.end(), [&](double t) { return t > 0 && t < p.input_seconds; }));
+    if (falls < 3) {
+        char buf[320];
+        std::snprintf(
+            buf, sizeof buf,
+            "the motion has %zu footfall%s in %.2f s: a step of each foot (three footfalls) is needed "
+            "to measure its walk, so its placement on the beats is a guess; give a longer capture",
+            falls, falls == 1 ? "" : "s", p.input_seconds);
+        plan.too_short = buf;
+    }
     const double factor = p.reference_seconds / p.input_seconds;
     plan.map =
         plan_beat_map(footfalls, beat_times, p.input_seconds, p.reference_seconds, p.resample ? factor : 1.0);

@@ -265,6 +265,28 @@ bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std:
     return true;
 }
 
+// Where one foot's step (its footfall to the other's) and the other's differ by more than the
+// local pace range spans (max_local either way), a footfall on every beat would change the pace
+// beyond it within each cycle, so one foot's footfalls stay off the beats: what to tell the user.
+std::string uneven_steps(const std::vector<double>& steps_in, double max_local) {
+    std::vector<double> odd, even;
+    for (std::size_t k = 1; k < steps_in.size(); ++k)
+        (k % 2 ? odd : even).push_back(steps_in[k] - steps_in[k - 1]);
+    if (odd.empty() || even.empty()) return "";
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        return 0.5 * (v[(v.size() - 1) / 2] + v[v.size() / 2]);
+    };
+    const double a = median(odd), b = median(even);
+    if (std::max(a, b) <= max_local * max_local * std::min(a, b)) return "";
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "the feet's steps are uneven (%.3f s and %.3f s, beyond the x%.2f pace range either way): "
+                  "only one foot's footfalls can land on the beats; give a capture of an even walk",
+                  std::min(a, b), std::max(a, b), max_local);
+    return buf;
+}
+
 }  // namespace
 
 BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
@@ -301,8 +323,10 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
         if (k > 0 && std::abs(std::log(trial.pace / base_rate)) >
                          std::abs(std::log(first.pace / base_rate)) + std::log(params.max_local))
             break;
-        if (place_pairing(trial, steps_in, beats, input_seconds, output_seconds, base_rate, params))
+        if (place_pairing(trial, steps_in, beats, input_seconds, output_seconds, base_rate, params)) {
+            if (trial.steps == 1) trial.uneven = uneven_steps(steps_in, params.max_local);
             return trial;
+        }
         if (k == 0) first = trial;
     }
     return first;

@@ -122,7 +122,10 @@ TEST_CASE("footfalls of the project's walk alternate feet at about half its cycl
     }
 }
 
-TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace within range", "[beats]") {
+TEST_CASE(
+    "the beat map anchors footfalls on beats and keeps every local pace within range, but a short "
+    "hold or cut at the end",
+    "[beats]") {
     std::vector<double> steps, beats;
     for (int k = 0; k < 12; ++k) steps.push_back(0.4 + 0.55 * k);
     for (int k = 0; k < 14; ++k) beats.push_back(0.3 + 0.5 * k);
@@ -135,8 +138,23 @@ TEST_CASE("the beat map anchors footfalls on beats and keeps every local pace wi
     for (const auto& a : bm.anchors)
         CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
     CHECK(bm.map.output_seconds() == Approx(7.0));
-    CHECK(bm.map.min_rate() >= std::min(bm.pace, 1.0) / p.max_local - 1e-9);
-    CHECK(bm.map.max_rate() <= std::max(bm.pace, 1.0) * p.max_local + 1e-9);
+    // Every piece but the last within the range; the last too, or a hold (a millisecond of
+    // input) or a cut (a millisecond of output) of at most half a step after the range's edge.
+    const std::vector<warp::TimePoint>& pts = bm.map.points();
+    REQUIRE(pts.size() >= 2);
+    const double lo = std::min(bm.pace, 1.0) / p.max_local, hi = std::max(bm.pace, 1.0) * p.max_local;
+    for (std::size_t i = 1; i < pts.size(); ++i) {
+        const double din = pts[i].input_seconds - pts[i - 1].input_seconds,
+                     dout = pts[i].output_seconds - pts[i - 1].output_seconds;
+        INFO("piece " << i << " of " << pts.size() - 1);
+        if (i + 1 == pts.size() && (dout / din > hi || dout / din < lo)) {
+            CHECK(std::min(din, dout) <= 1e-3 + 1e-12);
+            CHECK(std::max(din, dout) <= 0.5 * bm.step_seconds + 1e-3);
+        } else {
+            CHECK(dout / din >= lo - 1e-9);
+            CHECK(dout / din <= hi + 1e-9);
+        }
+    }
     CHECK(warp::mean_offset_to_beats({0.3, 0.85, 1.3}, beats) == Approx((0.0 + 0.05 + 0.0) / 3));
 }
 

@@ -97,6 +97,7 @@ public:
     std::vector<TimePoint> anchors;  // the best chain (empty: none fits)
     TimePoint lead;                  // where the map starts: (0, 0), or a cut or a hold
     double end = 0.0;                // where it sends the input's end
+    std::vector<TimePoint> tail;     // after the last anchor: a hold or a cut before the end
 
 private:
     // The map's start for a first anchor: (0, 0) where a rate within the range reaches it;
@@ -141,33 +142,56 @@ private:
             if (!linked) break;
         }
         double e = 0.0;
-        if (!chain_end(chain, beat_of, e)) return;
+        std::vector<TimePoint> tail;
+        if (!chain_end(chain, beat_of, e, tail)) return;
         const double dev = pace_deviation(chain, start, e);
         const bool better =
             chain.size() > anchors.size() || (chain.size() == anchors.size() && dev < best_dev_);
         if (better) {
             anchors = chain;
             lead = start;
+            this->tail = tail;
             best_dev_ = dev;
             end = e;
         }
     }
 
+    // From the last anchor a to the pinned end: a rate within the range, or where that leaves
+    // the end too late or too early, the range's edge rate and then the input's last instant
+    // held (a frame's time of input spread over the rest) or the input's end cut (within a
+    // frame's time of output), as at the lead, when no more than half a step is held or cut:
+    // the last footfalls stay on their beats instead of the chain ending a step or two early.
+    // false when neither fits; tail: the points after a (empty for a plain tail).
+    bool tail_to_end(const TimePoint& a, std::size_t j, std::vector<TimePoint>& tail) const {
+        tail.clear();
+        const double din = input_seconds_ - a.input_seconds, dout = output_seconds_ - a.output_seconds;
+        const std::size_t last = beats_.size() - 1;
+        if (in_range_at(dout / din, j) || in_range_at(dout / din, last)) return true;
+        const double lo = std::min(lo_at_[j], lo_at_[last]), hi = std::max(hi_at_[j], hi_at_[last]);
+        const double half_step = 0.5 * pairing_.step_seconds, instant = std::min(1e-3, 0.01 * din);
+        if (dout / din > hi && dout - hi * din <= half_step && din > 2 * instant) {
+            tail.push_back({input_seconds_ - instant, a.output_seconds + hi * (din - instant)});
+            return true;
+        }
+        if (dout / din < lo && din - dout / lo <= half_step && dout > 2 * instant) {
+            tail.push_back({a.input_seconds + (dout - instant) / lo, output_seconds_ - instant});
+            return true;
+        }
+        return false;
+    }
+
     // Where the chain sends the input's end (e); false when it cannot meet the pinned end.
-    bool chain_end(std::vector<TimePoint>& chain, std::vector<std::size_t>& beat_of, double& e) const {
+    bool chain_end(std::vector<TimePoint>& chain, std::vector<std::size_t>& beat_of, double& e,
+                   std::vector<TimePoint>& tail) const {
+        tail.clear();
         if (output_seconds_ > 0) {
             // The tail to the pinned end must keep within the range too (that of the tempo where
-            // it starts or where the soundtrack ends).
-            auto tail_fits = [&] {
-                const double r = (output_seconds_ - chain.back().output_seconds) /
-                                 (input_seconds_ - chain.back().input_seconds);
-                return in_range_at(r, beat_of.back()) || in_range_at(r, beats_.size() - 1);
-            };
-            while (chain.size() > 1 && !tail_fits()) {
+            // it starts or where the soundtrack ends), or be mended as the lead is.
+            while (chain.size() > 1 && !tail_to_end(chain.back(), beat_of.back(), tail)) {
                 chain.pop_back();
                 beat_of.pop_back();
             }
-            if (!tail_fits()) return false;
+            if (!tail_to_end(chain.back(), beat_of.back(), tail)) return false;
             e = output_seconds_;
             return true;
         }
@@ -260,6 +284,7 @@ bool place_pairing(BeatMap& out, const std::vector<double>& steps_in, const std:
     out.anchors = search.anchors;
     std::vector<TimePoint> points{search.lead};
     points.insert(points.end(), search.anchors.begin(), search.anchors.end());
+    points.insert(points.end(), search.tail.begin(), search.tail.end());
     out.map = TimeMap::from_points_with_lead(points, input_seconds, search.end);
     out.placed = true;
     return true;
@@ -313,7 +338,13 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
     // the edge between two pairings), the next that places them, if it needs little more change
     // (else whole cycles, not a far pace, should make up the difference).
     const std::vector<Pairing> order = pairings_by_change(out, base_rate);
-    BeatMap first;
+    // A pairing whose chain anchors under half the footfalls (it meets the ends only by giving
+    // up the rest) yields to the next that anchors more, within the same change.
+    auto covered = [&](const BeatMap& m) {
+        return static_cast<double>(m.anchors.size() * static_cast<std::size_t>(m.steps)) /
+               static_cast<double>(steps_in.size());
+    };
+    BeatMap first, partial;
     for (std::size_t k = 0; k < order.size(); ++k) {
         BeatMap trial = out;
         set_pairing(trial, order[k], base_rate,
@@ -325,11 +356,12 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
             break;
         if (place_pairing(trial, steps_in, beats, input_seconds, output_seconds, base_rate, params)) {
             if (trial.steps == 1) trial.uneven = uneven_steps(steps_in, params.max_local);
-            return trial;
+            if (covered(trial) >= 0.5) return trial;
+            if (!partial.placed || covered(trial) > covered(partial)) partial = trial;
         }
         if (k == 0) first = trial;
     }
-    return first;
+    return partial.placed ? partial : first;
 }
 
 double mean_offset_to_beats(const std::vector<double>& times, const std::vector<double>& beat_times,

@@ -8,27 +8,43 @@
 namespace warp {
 namespace {
 
+// How well a map places footfalls: their mean offset to the beats (infinity: not placed) and
+// how many of them it leaves unanchored.
+struct Placement {
+    double offset = std::numeric_limits<double>::infinity();
+    std::size_t unanchored = 0;
+};
+
+Placement placement_of(const BeatMap& m, const std::vector<double>& footfalls,
+                       const std::vector<double>& beat_times) {
+    Placement out;
+    if (!m.placed) return out;
+    std::vector<double> mapped;
+    for (double t : footfalls) mapped.push_back(m.map.output_of_input(t));
+    out.offset = mean_offset_to_beats(mapped, beat_times, m.steps == 2);
+    const std::size_t anchored = m.anchors.size() * static_cast<std::size_t>(m.steps);
+    out.unanchored = footfalls.size() > anchored ? footfalls.size() - anchored : 0;
+    return out;
+}
+
 // How well a walk of `frames` frames, whose footfalls are the input's and then one every step,
-// would be placed on the beats by a pinned map: the mean offset (infinity: not placed).
-double whole_cycles_score(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
-                          const BeatMap& paced, long long frames, const FootfallSyncParams& p) {
+// would be placed on the beats by a pinned map.
+Placement whole_cycles_score(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
+                             const BeatMap& paced, long long frames, const FootfallSyncParams& p) {
     const double seconds = static_cast<double>(frames) / p.rate;
     std::vector<double> predicted;
     for (double t : footfalls)
         if (t < seconds) predicted.push_back(t);
     while (!predicted.empty() && predicted.back() + paced.step_seconds < seconds)
         predicted.push_back(predicted.back() + paced.step_seconds);
-    const BeatMap trial = plan_beat_map(predicted, beat_times, seconds, p.reference_seconds, 1.0);
-    if (!trial.placed) return std::numeric_limits<double>::infinity();
-    std::vector<double> mapped;
-    for (double t : predicted) mapped.push_back(trial.map.output_of_input(t));
-    return mean_offset_to_beats(mapped, beat_times, trial.steps == 2);
+    return placement_of(plan_beat_map(predicted, beat_times, seconds, p.reference_seconds, 1.0), predicted,
+                        beat_times);
 }
 
 // How many cycles: the count whose predicted footfalls a pinned map places best (the stretch
 // itself then runs once, for the chosen count).
 long long staged_length(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
-                        const BeatMap& paced, const FootfallSyncParams& p, double& best_score) {
+                        const BeatMap& paced, const FootfallSyncParams& p, Placement& best) {
     const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
     const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * p.rate));
     const auto in_frames = static_cast<long long>(p.input_frames);
@@ -40,13 +56,13 @@ long long staged_length(const std::vector<double>& footfalls, const std::vector<
                static_cast<double>(beat_times.size() - 1) / (paced.steps * paced.step_seconds);
     const long long k0 = std::llround((p.reference_seconds / pace - p.input_seconds) / cycle_seconds);
     long long k = k0;
-    best_score = std::numeric_limits<double>::infinity();
+    best = Placement{};
     for (long long kk = k0 - 2; kk <= k0 + 2; ++kk) {
         const long long frames = in_frames + kk * cycle;
         if (frames < cycle + 2) continue;
-        const double score = whole_cycles_score(footfalls, beat_times, paced, frames, p);
-        if (score < best_score) {
-            best_score = score;
+        const Placement score = whole_cycles_score(footfalls, beat_times, paced, frames, p);
+        if (score.offset < best.offset) {
+            best = score;
             k = kk;
         }
     }
@@ -75,17 +91,20 @@ FootfallSyncPlan plan_footfall_sync(const std::vector<double>& footfalls,
     if (p.resample) return plan;
     plan.paced = plan_beat_map(footfalls, beat_times, p.input_seconds, 0.0, 1.0);
     if (!plan.paced.placed) return plan;
-    double cycles_score = 0.0;
-    const long long staged = staged_length(footfalls, beat_times, plan.paced, p, cycles_score);
+    Placement cycles;
+    const long long staged = staged_length(footfalls, beat_times, plan.paced, p, cycles);
     if (plan.map.placed) {
         // A map pinned to the soundtrack's end may anchor only the footfalls its pace range lets
         // it reach; whole cycles first win where they would place the footfalls clearly better
-        // (by 10 ms: the stretch is not worth its seams for less).
-        std::vector<double> mapped;
+        // (by 10 ms: the stretch is not worth its seams for less), or leave fewer of them off
+        // the beats at no larger mean offset.
+        std::vector<double> inside;
         for (double t : footfalls)
-            if (t < p.input_seconds) mapped.push_back(plan.map.map.output_of_input(t));
-        const double direct = mean_offset_to_beats(mapped, beat_times, plan.map.steps == 2);
-        if (!(cycles_score + 0.010 < direct) || staged == static_cast<long long>(p.input_frames)) return plan;
+            if (t > 0 && t < p.input_seconds) inside.push_back(t);
+        const Placement direct = placement_of(plan.map, inside, beat_times);
+        const bool better = cycles.offset + 0.010 < direct.offset ||
+                            (cycles.unanchored < direct.unanchored && cycles.offset <= direct.offset);
+        if (!better || staged == static_cast<long long>(p.input_frames)) return plan;
     }
     plan.whole_cycles_first = true;
     plan.staged_frames = staged;

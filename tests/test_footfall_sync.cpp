@@ -75,3 +75,16 @@ TEST_CASE("a motion of fewer than three footfalls is placed with a reason to giv
         plan_footfall_sync(every(0.4, 0.52, 13), beats, {7.0, 7.0, 30.0, 210, false});
     CHECK(walk.too_short.empty());
 }
+
+TEST_CASE("whole cycles are counted in the stretcher's cycle when it is given", "[footfall_sync]") {
+    // A clip of 2 footfalls 0.5 s apart whose stretcher repeats a cycle of 1.1 s (33 frames),
+    // not two of its steps (30 frames): the walk is lengthened in that cycle.
+    const std::vector<double> steps = every(0.3, 0.5, 2), beats = every(0.3, 0.55, 18);
+    FootfallSyncParams p{1.2, 10.0, 30.0, 36, false};
+    p.cycle_frames = 33.0;
+    const FootfallSyncPlan plan = plan_footfall_sync(steps, beats, p);
+    REQUIRE(plan.whole_cycles_first);
+    CHECK((plan.staged_frames - 36) % 33 == 0);
+    // About the soundtrack's length: a step of 0.55 s on each beat of 0.55 s.
+    CHECK(std::abs(static_cast<double>(plan.staged_frames) - 300.0) <= 33.0);
+}

@@ -23,10 +23,10 @@
 #include "warp/beats.hpp"
 #include "warp/footfall_sync.hpp"
 #include "warp/footfalls.hpp"
+#include "warp/motion_stretcher.hpp"
 #include "warp/stopwatch.hpp"
 
 namespace tfwarp {
-
 namespace {
 
 std::vector<double> footfalls_of(const av::MotionClip& m) {
@@ -38,7 +38,7 @@ nlohmann::json nan_to_null(double v) { return std::isfinite(v) ? nlohmann::json(
 // The motion, its footfalls and the soundtrack's beats.
 struct BeatsInputs {
     av::MotionClip motion;
-    double in_seconds = 0, ref_seconds = 0, fps = 0, factor = 1;
+    double in_seconds = 0, ref_seconds = 0, fps = 0, factor = 1, cycle_frames = 0;
     warp::Beats beats;
     warp::Footfalls falls;
 };
@@ -59,11 +59,13 @@ BeatsInputs read_inputs(const SyncRequest& request) {
     const av::AudioInfo& info = music.info();
     in.ref_seconds = static_cast<double>(info.frames) / info.rate;
     in.factor = in.ref_seconds / in.in_seconds;  // any: motion drops or repeats whole cycles
-    const warp::BeatParams beat_params;
-    const warp::FeatureFrames onsets =
-        stream_features(music, "soundtrack", warp::onset_feature_params(beat_params.hop_seconds));
-    in.beats = warp::track_beats(onsets, beat_params);
+    const warp::BeatParams bp;
+    in.beats = warp::track_beats(
+        stream_features(music, "soundtrack", warp::onset_feature_params(bp.hop_seconds)), bp);
     in.falls = warp::detect_footfalls(in.motion.skeleton, in.motion.raw);
+    const warp::MotionCycleSummary c =
+        warp::MotionStretcher(in.motion.skeleton, in.motion.raw).find_cycles({}).cycle;
+    in.cycle_frames = c.cycle_found ? c.cycle_frames : 0.0;  // what whole cycles repeat
     return in;
 }
 
@@ -136,9 +138,9 @@ BeatsOutcome place_after_whole_cycles(const SyncRequest& request, const BeatsInp
 
 BeatsOutcome fit(const SyncRequest& request, const BeatsInputs& in, std::vector<std::string>& warnings) {
     const bool resample = request.method == "resample";
-    const warp::FootfallSyncPlan plan =
-        warp::plan_footfall_sync(in.falls.times, in.beats.times,
-                                 {in.in_seconds, in.ref_seconds, in.fps, in.motion.raw.frames(), resample});
+    const warp::FootfallSyncPlan plan = warp::plan_footfall_sync(
+        in.falls.times, in.beats.times,
+        {in.in_seconds, in.ref_seconds, in.fps, in.motion.raw.frames(), resample, in.cycle_frames});
     const auto out_frames = static_cast<std::size_t>(std::llround(in.ref_seconds * in.fps));
     if (out_frames < 2)
         throw av::Error(request.reference + ": the soundtrack is shorter than two frames of the motion");

@@ -23,6 +23,10 @@ struct FootfallSyncParams {
     double rate = 0.0;               // the motion's frames per second
     std::size_t input_frames = 0;
     bool resample = false;  // the map fits the duration itself (no whole cycles)
+    // The cycle whole cycles repeat (the stretcher's, in frames): its half is the step the added
+    // cycles bring, which two of the input's steps may not match (a clip of one cycle, a start
+    // from standing). 0: two of the input's steps.
+    double cycle_frames = 0.0;
 };
 
 struct FootfallSyncPlan {

@@ -30,13 +30,13 @@ Placement placement_of(const BeatMap& m, const std::vector<double>& footfalls,
 // How well a walk of `frames` frames, whose footfalls are the input's and then one every step,
 // would be placed on the beats by a pinned map.
 Placement whole_cycles_score(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
-                             const BeatMap& paced, long long frames, const FootfallSyncParams& p) {
+                             double step_seconds, long long frames, const FootfallSyncParams& p) {
     const double seconds = static_cast<double>(frames) / p.rate;
     std::vector<double> predicted;
     for (double t : footfalls)
         if (t < seconds) predicted.push_back(t);
-    while (!predicted.empty() && predicted.back() + paced.step_seconds < seconds)
-        predicted.push_back(predicted.back() + paced.step_seconds);
+    while (!predicted.empty() && predicted.back() + step_seconds < seconds)
+        predicted.push_back(predicted.back() + step_seconds);
     return placement_of(plan_beat_map(predicted, beat_times, seconds, p.reference_seconds, 1.0), predicted,
                         beat_times);
 }
@@ -45,22 +45,23 @@ Placement whole_cycles_score(const std::vector<double>& footfalls, const std::ve
 // itself then runs once, for the chosen count).
 long long staged_length(const std::vector<double>& footfalls, const std::vector<double>& beat_times,
                         const BeatMap& paced, const FootfallSyncParams& p, Placement& best) {
-    const double cycle_seconds = 2.0 * paced.step_seconds;  // footfalls alternate feet
+    const double cycle_seconds =
+        p.cycle_frames > 0 ? p.cycle_frames / p.rate : 2.0 * paced.step_seconds;  // footfalls alternate feet
     const long long cycle = std::max<long long>(4, std::llround(cycle_seconds * p.rate));
     const auto in_frames = static_cast<long long>(p.input_frames);
     // The pace over the whole soundtrack: the paced map saw only the beats within the input's
     // length, and the tempo may change after them.
     double pace = paced.pace;
-    if (beat_times.size() >= 2 && paced.step_seconds > 0)
+    if (beat_times.size() >= 2 && cycle_seconds > 0)
         pace = paced.beats * (beat_times.back() - beat_times.front()) /
-               static_cast<double>(beat_times.size() - 1) / (paced.steps * paced.step_seconds);
+               static_cast<double>(beat_times.size() - 1) / (paced.steps * 0.5 * cycle_seconds);
     const long long k0 = std::llround((p.reference_seconds / pace - p.input_seconds) / cycle_seconds);
     long long k = k0;
     best = Placement{};
     for (long long kk = k0 - 2; kk <= k0 + 2; ++kk) {
         const long long frames = in_frames + kk * cycle;
         if (frames < cycle + 2) continue;
-        const Placement score = whole_cycles_score(footfalls, beat_times, paced, frames, p);
+        const Placement score = whole_cycles_score(footfalls, beat_times, 0.5 * cycle_seconds, frames, p);
         if (score.offset < best.offset) {
             best = score;
             k = kk;
@@ -81,7 +82,8 @@ FootfallSyncPlan plan_footfall_sync(const std::vector<double>& footfalls,
         std::snprintf(
             buf, sizeof buf,
             "the motion has %zu footfall%s in %.2f s: a step of each foot (three footfalls) is needed "
-            "to measure its walk, so its placement on the beats is a guess; give a longer capture",
+            "to measure its walk, so its placement rests on the cycle whole cycles repeat; check the output, "
+            "or give a longer capture",
             falls, falls == 1 ? "" : "s", p.input_seconds);
         plan.too_short = buf;
     }

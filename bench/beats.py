@@ -219,7 +219,8 @@ def real_music(tfwarp, tmp):
                             "offset_aubio_ms": 1000 * mean_offset(j["footfalls_out"], ab, sub),
                             "frames_exact": abs(j["duration_error_frames"]) < 0.5 + 1e-9,
                             "seam_ratio": j["seam_ratio"],
-                            "footfalls": len(j["footfalls_out"])})
+                            "footfalls": len(j["footfalls_out"]),
+                            "warned": [w for w in j.get("warnings", []) if "footfalls not placed" not in w]})
             placed.append(row)
             print(json.dumps(row), flush=True)
         beats = ours["beats"] if ours else []
@@ -265,6 +266,8 @@ def real_lines(tracker, placed):
             refused.setdefault((w, why), []).append(r["piece"])
             continue
         how = f"yes ({r['pairing']}, x{r['pace']:.2f})" if r["placed"] else "no: " + r["why"]
+        if r.get("warned"):
+            how += "; warned: " + "; ".join(w.split(": ", 1)[-1].split(":")[0] for w in r["warned"])
         lines.append(f"| {w} | {r['piece']} | {how} | **{r['R']:.2f}** | {r['R_fit']:.2f} | "
                      f"**{r['offset_ms']:.0f}** | {r['R_aubio']:.2f} | {r['offset_aubio_ms']:.0f} | "
                      f"{r['seam_ratio']:.2f} | {'yes' if r['frames_exact'] else 'NO'} |")
@@ -274,6 +277,11 @@ def real_lines(tracker, placed):
               f"(R >= 0.85: {sum(r['R'] >= 0.85 for r in ok)}; offset <= 40 ms: "
               f"{sum(r['offset_ms'] <= 40 for r in ok)}); {len(placed) - len(ok)} refused:"]
     lines += [f"- {w} on {len(p)} pieces: {why}" for (w, why), p in refused.items()]
+    warned = [r for r in ok if r.get("warned")]
+    if warned:
+        lines += ["", f"{len(warned)} runs placed with a warning that the walk cannot be placed well "
+                  f"(too few footfalls, or uneven steps); {sum(r in good for r in warned)} of them reach the target. "
+                  f"Without them: {sum(r not in warned for r in good)} of {len(ok) - len(warned)}."]
     seams = [r["seam_ratio"] for r in ok]
     lines += ["", f"Seams: {sum(v <= 1.3 for v in seams)} of {len(seams)} outputs within 1.3x the input's "
               f"largest jump (largest {max(seams):.2f})." if seams else ""]

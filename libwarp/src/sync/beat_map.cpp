@@ -350,7 +350,8 @@ BeatMap plan_beat_map(const std::vector<double>& footfalls, const std::vector<do
         set_pairing(trial, order[k], base_rate,
                     k == 0 ? "the least change of pace"
                            : "the least change that places them (" +
-                                 pairing_name(order[0].first, order[0].second) + " does not)");
+                                 pairing_name(order[0].first, order[0].second) +
+                                 (first.placed ? " anchors under half of them)" : " does not)"));
         if (k > 0 && std::abs(std::log(trial.pace / base_rate)) >
                          std::abs(std::log(first.pace / base_rate)) + std::log(params.max_local))
             break;

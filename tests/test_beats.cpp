@@ -138,22 +138,32 @@ TEST_CASE(
     for (const auto& a : bm.anchors)
         CHECK(bm.map.output_of_input(a.input_seconds) == Approx(a.output_seconds).margin(1e-9));
     CHECK(bm.map.output_seconds() == Approx(7.0));
-    // Every piece but the last within the range; the last too, or a hold (a millisecond of
-    // input) or a cut (a millisecond of output) of at most half a step after the range's edge.
+    // Every piece up to the last anchor within the range; after it too, or a slowing to a stop
+    // (rates rising from the range's edge, at most half a step's more output than the edge
+    // rate gives) or a cut (a millisecond of output) of at most half a step.
     const std::vector<warp::TimePoint>& pts = bm.map.points();
-    REQUIRE(pts.size() >= 2);
     const double lo = std::min(bm.pace, 1.0) / p.max_local, hi = std::max(bm.pace, 1.0) * p.max_local;
-    for (std::size_t i = 1; i < pts.size(); ++i) {
-        const double din = pts[i].input_seconds - pts[i - 1].input_seconds,
-                     dout = pts[i].output_seconds - pts[i - 1].output_seconds;
-        INFO("piece " << i << " of " << pts.size() - 1);
-        if (i + 1 == pts.size() && (dout / din > hi || dout / din < lo)) {
-            CHECK(std::min(din, dout) <= 1e-3 + 1e-12);
-            CHECK(std::max(din, dout) <= 0.5 * bm.step_seconds + 1e-3);
-        } else {
-            CHECK(dout / din >= lo - 1e-9);
-            CHECK(dout / din <= hi + 1e-9);
-        }
+    std::size_t last_anchor = 0;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (std::abs(pts[i].input_seconds - bm.anchors.back().input_seconds) < 1e-12) last_anchor = i;
+    REQUIRE(last_anchor > 0);
+    auto rate = [&](std::size_t i) {
+        return (pts[i].output_seconds - pts[i - 1].output_seconds) /
+               (pts[i].input_seconds - pts[i - 1].input_seconds);
+    };
+    for (std::size_t i = 1; i <= last_anchor; ++i) {
+        INFO("piece " << i);
+        CHECK(rate(i) >= lo - 1e-9);
+        CHECK(rate(i) <= hi + 1e-9);
+    }
+    const double din = 7.0 - pts[last_anchor].input_seconds, dout = 7.0 - pts[last_anchor].output_seconds;
+    if (dout / din > hi + 1e-9) {
+        CHECK(dout - hi * din <= 0.5 * bm.step_seconds + 1e-9);
+        for (std::size_t i = last_anchor + 2; i < pts.size(); ++i) CHECK(rate(i) >= rate(i - 1) - 1e-9);
+        CHECK(rate(last_anchor + 1) <= hi * 1.2);
+    } else if (dout / din < lo - 1e-9) {
+        CHECK(pts.back().output_seconds - pts[pts.size() - 2].output_seconds <= 1e-3 + 1e-12);
+        CHECK(din - dout / lo <= 0.5 * bm.step_seconds + 1e-9);
     }
     CHECK(warp::mean_offset_to_beats({0.3, 0.85, 1.3}, beats) == Approx((0.0 + 0.05 + 0.0) / 3));
 }

@@ -157,9 +157,9 @@ private:
     }
 
     // From the last anchor a to the pinned end: a rate within the range, or where that leaves
-    // the end too late or too early, the range's edge rate and then the input's last instant
-    // held (a frame's time of input spread over the rest) or the input's end cut (within a
-    // frame's time of output), as at the lead, when no more than half a step is held or cut:
+    // the end too late or too early, the input slowed from the range's edge rate to a stop at
+    // the end, or run at the edge rate and its end cut (within a frame's time of output), as
+    // at the lead, when that holds back or cuts no more than half a step:
     // the last footfalls stay on their beats instead of the chain ending a step or two early.
     // false when neither fits; tail: the points after a (empty for a plain tail).
     bool tail_to_end(const TimePoint& a, std::size_t j, std::vector<TimePoint>& tail) const {
@@ -170,7 +170,17 @@ private:
         const double lo = std::min(lo_at_[j], lo_at_[last]), hi = std::max(hi_at_[j], hi_at_[last]);
         const double half_step = 0.5 * pairing_.step_seconds, instant = std::min(1e-3, 0.01 * din);
         if (dout / din > hi && dout - hi * din <= half_step && din > 2 * instant) {
-            tail.push_back({input_seconds_ - instant, a.output_seconds + hi * (din - instant)});
+            // Slowed to a stop, not held: the input's speed eases from the range's edge to zero
+            // at the end, u = din (1 - (1 - t/dout)^e) with e = rate / edge, so the walk does
+            // not freeze in mid-stride (a jump as large as its velocity). e is bounded so that
+            // every piece keeps some input time.
+            const double e = std::min(4.0, dout / din / hi);
+            const int pieces = 8;
+            for (int k = 1; k < pieces; ++k) {
+                const double t = static_cast<double>(k) / pieces;
+                tail.push_back(
+                    {a.input_seconds + din * (1.0 - std::pow(1.0 - t, e)), a.output_seconds + t * dout});
+            }
             return true;
         }
         if (dout / din < lo && din - dout / lo <= half_step && dout > 2 * instant) {

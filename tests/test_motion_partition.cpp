@@ -133,6 +133,32 @@ TEST_CASE("a clip of one cycle continued by its cycle keeps a whole-cycle window
     CHECK(bare.partition.radii[1] < 8);
 }
 
+// A cycle that closes in value but not in slope (a lab clip whose arms end a swing slower than
+// they began it): a copy of the cycle continued from the clip's end would turn at once from the
+// clip's slope to the copy's, a kink a fold over two such copies keeps. The continuation eases
+// from the one to the other instead, at both ends.
+TEST_CASE("a clip continued by its cycle starts each continuation with the clip's own slope",
+          "[motion_partition]") {
+    const std::size_t n = 100, period = 96, e = 48;
+    Track clip = make_track(1, n, 100.0);
+    for (std::size_t t = 0; t < n; ++t) {
+        const double u = static_cast<double>(t);
+        clip.channels[0][t] = static_cast<float>(std::sin(2.0 * M_PI * u / 96.0) + 0.002 * u * u / 10.0);
+    }
+    const Track c = continue_by_cycle(clip, period, e);
+    const std::vector<float>& x = clip.channels[0];
+    const std::vector<float>& y = c.channels[0];
+    const double end_step = x[n - 1] - x[n - 2], copy_end_step = x[n - period] - x[n - 1 - period];
+    const double start_step = x[1] - x[0], copy_start_step = x[period] - x[period - 1];
+    REQUIRE(std::abs(end_step - copy_end_step) > 0.01);  // the copy alone would kink
+    CHECK(std::abs((y[e + n] - y[e + n - 1]) - end_step) < 0.25 * std::abs(end_step - copy_end_step));
+    CHECK(std::abs((y[e] - y[e - 1]) - start_step) < 0.25 * std::abs(start_step - copy_start_step));
+    // Further out the continuation steps as the cycle does.
+    const std::size_t far = e - 1;
+    CHECK(std::abs((y[e + n + far] - y[e + n + far - 1]) - (x[n + far - period] - x[n + far - 1 - period])) <
+          0.05 * std::abs(end_step - copy_end_step));
+}
+
 TEST_CASE("pose distances shared out over threads are the values of one thread", "[motion_partition]") {
     // Long enough for several runs of frames and of pairs per thread.
     const Track t = gait(40000, [](double f) { return 33.0 + 2.0 * std::sin(f / 3000.0); });

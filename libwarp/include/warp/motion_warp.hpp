@@ -103,8 +103,10 @@ struct MotionAnalysis {
 // The clip continued by its own cycle: frames + n + frames frames, the clip in the middle; frame
 // n + t is frame n + t - period moved by the offset of the clip's last frame from the frame one
 // period before it, so the continuation starts where the clip ends (and likewise before frame 0,
-// by the offset of frame `period` from frame 0). A rate curve (is_rate[c]) is not moved: its
-// integral is the one that continues from the clip's end. Needs frames <= period < n.
+// by the offset of frame `period` from frame 0). Where the cycle does not close in slope, each
+// continuation starts with the clip's own slope at that end and eases into the copy's over a
+// quarter of `frames`. A rate curve (is_rate[c]) is not moved: its integral is the one that
+// continues from the clip's end. Needs frames <= period < n.
 Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t frames,
                         const std::vector<bool>& is_rate = {});
 

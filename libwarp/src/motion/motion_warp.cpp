@@ -222,6 +222,12 @@ Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t fra
     if (period >= n || frames > period)
         throw Error("internal error: a continuation needs frames <= period < clip");
     Track out = make_track(curves.channel_count(), n + 2 * frames, curves.rate);
+    // A cycle that does not close differs in slope as well as in value: the copy that continues
+    // the clip would turn at the clip's end as sharply as that difference, and a fold over two
+    // such copies keeps the kink. The slope the clip ends with (over the frames it holds past the
+    // cycle) eases into the copy's over `ease` frames instead.
+    const std::size_t h = std::max<std::size_t>(1, std::min(n - 1 - period, period / 16));
+    const double ease = std::max(1.0, static_cast<double>(frames) / 4.0);
     for (std::size_t c = 0; c < curves.channel_count(); ++c) {
         const std::vector<float>& x = curves.channels[c];
         std::vector<float>& y = out.channels[c];
@@ -229,9 +235,15 @@ Track continue_by_cycle(const Track& curves, std::size_t period, std::size_t fra
         const bool rate = c < is_rate.size() && is_rate[c];
         const double end_offset = rate ? 0.0 : static_cast<double>(x[n - 1]) - x[n - 1 - period];
         const double start_offset = rate ? 0.0 : static_cast<double>(x[period]) - x[0];
+        const auto slope = [&](std::size_t a) {
+            return (static_cast<double>(x[a + h]) - x[a]) / static_cast<double>(h);
+        };
+        const double end_slip = rate || period + h >= n ? 0.0 : slope(n - 1 - h) - slope(n - 1 - h - period);
+        const double start_slip = rate || period + h >= n ? 0.0 : slope(0) - slope(period);
         for (std::size_t t = 0; t < frames; ++t) {
-            y[frames + n + t] = static_cast<float>(x[n + t - period] + end_offset);
-            y[frames - 1 - t] = static_cast<float>(x[period - 1 - t] - start_offset);
+            const double eased = ease * (1.0 - std::exp(-static_cast<double>(t + 1) / ease));
+            y[frames + n + t] = static_cast<float>(x[n + t - period] + end_offset + end_slip * eased);
+            y[frames - 1 - t] = static_cast<float>(x[period - 1 - t] - start_offset - start_slip * eased);
         }
     }
     return out;

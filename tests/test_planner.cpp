@@ -296,3 +296,58 @@ TEST_CASE("a fold shorter than the longest that fits is taken only where its joi
         CHECK(*std::max_element(clean.begin(), clean.end()) < params.jump_radius);
     }
 }
+
+TEST_CASE("a length off whole periods is cut from the ends where the jumps are too few to share it",
+          "[planner]") {
+    // Five windows of one 32-frame period (a walk of four and a half cycles, motion's settings):
+    // shortened to 73 frames, the 73 frames dropped are 2 periods and 9 frames, and the one jump
+    // the plan has would land 9 frames off a period. Cut from the ends instead, every jump is a
+    // whole number of periods and the length is still exact.
+    const std::size_t period = 32;
+    const Partition p = make_partition_from_bounds({0, 33, 65, 97, 129, 146}, 16);
+    const std::vector<double> cost{1.0, 0.0, 0.0, 0.0, 1.0};
+    struct PeriodJoin final : JoinCostModel {
+        double cost(std::size_t from, std::size_t to, std::size_t) const override {
+            const long d = (static_cast<long>(from) - static_cast<long>(to)) % 32;
+            const double off = std::min<double>(std::abs(d), 32.0 - std::abs(d));
+            return off * off / 100.0;
+        }
+    };
+    PlannerParams params;
+    params.join_cost = std::make_shared<PeriodJoin>();
+    params.recovery_frames = period;
+    params.free_shift_cost = params.protect_cost;
+    params.shift_frames = 3;
+    const auto worst_off = [&](const Plan& plan) {
+        long worst = 0;
+        for (std::size_t k = 1; k < plan.windows.size(); ++k) {
+            if (!plan.is_jump(k)) continue;
+            const auto& a = plan.windows[k - 1];
+            const long d =
+                (static_cast<long>(a.in_begin + a.length) - static_cast<long>(plan.windows[k].in_begin)) %
+                static_cast<long>(period);
+            worst = std::max(worst, std::min<long>(std::abs(d), static_cast<long>(period) - std::abs(d)));
+        }
+        return worst;
+    };
+    for (std::size_t m : {73, 105, 114}) {
+        INFO("output " << m << " frames");
+        const Plan plain = plan_warp(p, cost, TimeMap::from_factor(m / 146.0, 1.0), 30, m, params);
+        PlannerParams trimming = params;
+        trimming.trim_period_frames = static_cast<double>(period);
+        trimming.trim_frames = period / 3;
+        const Plan cut = plan_warp(p, cost, TimeMap::from_factor(m / 146.0, 1.0), 30, m, trimming);
+        REQUIRE(check_plan(cut).empty());
+        REQUIRE(cut.output_frames() == m);
+        const std::size_t off = (146 - m) % period;
+        if (off > 0 && off <= period / 3) {
+            CHECK(worst_off(plain) >= static_cast<long>(off) / 2);
+            CHECK(worst_off(cut) <= 1);
+            CHECK(cut.windows.front().in_begin > 0);  // the cut: a later start, an earlier end
+            CHECK(cut.windows.back().in_begin + cut.windows.back().length < 146);
+        } else {
+            CHECK(worst_off(cut) == worst_off(plain));  // nothing to gain: the same plan
+            CHECK(cut.windows.front().in_begin == 0);
+        }
+    }
+}

@@ -105,6 +105,18 @@ struct PlannerParams {
     // minimum nearest the planner's own place wins if closer (the drift, a timing error, comes
     // back by a period).
     std::size_t subsample_reach = 64;
+    // The output's first window has no fold before it and its last none after: true lets the
+    // jumps next to them fold over the whole of such a window instead of half of it (motion: a
+    // clip of two cycles shortened to one has one jump between two short edge windows).
+    bool whole_edge_folds = false;
+    // > 0 (motion: the cycle): a length that is not the input's plus or minus a whole number of
+    // these periods makes some jump land off a whole period (a clip of a few cycles has few jumps
+    // to share the difference). Where the plan's jumps are too few to share it at an eighth of
+    // a period each, up to trim_frames of the difference are cut from the output's ends instead
+    // (the first window starts later, the last ends earlier), when that lowers the costliest
+    // join (join_cost).
+    double trim_period_frames = 0.0;
+    std::size_t trim_frames = 0;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

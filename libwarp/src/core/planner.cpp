@@ -133,7 +133,10 @@ void assign_radii(Plan& plan, const Partition& p, const PlannerParams& params, b
         std::size_t r = jump_radius > 0
                             ? jump_radius
                             : std::min(radius_at(p, a_end, typical), radius_at(p, b.in_begin, typical));
-        r = std::min({r, a.length / 2, b.length / 2, b.in_begin, plan.input_frames - a_end});
+        const bool whole_a = params.whole_edge_folds && k == 1,
+                   whole_b = params.whole_edge_folds && k + 1 == K;
+        r = std::min({r, whole_a ? a.length : a.length / 2, whole_b ? b.length : b.length / 2, b.in_begin,
+                      plan.input_frames - a_end});
         if (jump_radius > 0 && params.join_cost && choose)
             r = shortest_clean_radius(*params.join_cost, a_end, b.in_begin, r, params.short_fold_max_cost);
         plan.radii[k] = r;
@@ -680,8 +683,35 @@ void correct_length(Plan& plan, std::size_t output_frames, const Partition& inpu
 
 }  // namespace
 
-Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
-               double rate, std::size_t output_frames, const PlannerParams& params) {
+// The costliest join of a plan's jumps (join_cost over each jump's fold radius).
+double costliest_join(const Plan& plan, const JoinCostModel& join) {
+    double worst = 0.0;
+    for (std::size_t k = 1; k < plan.windows.size(); ++k) {
+        if (!plan.is_jump(k)) continue;
+        const OutputWindow& a = plan.windows[k - 1];
+        worst = std::max(worst, join.cost(a.in_begin + a.length, plan.windows[k].in_begin,
+                                          std::max<std::size_t>(1, plan.radii[k])));
+    }
+    return worst;
+}
+
+// The plan cut by `trim` frames at its ends (half before, the rest after), or an empty plan
+// when its edge windows cannot lose that much and keep their folds.
+Plan trimmed_plan(Plan plan, std::size_t trim, const Partition& input, const PlannerParams& params) {
+    const std::size_t front = trim / 2, back = trim - front;
+    if (plan.windows.size() < 2) return {};
+    OutputWindow& first = plan.windows.front();
+    OutputWindow& last = plan.windows.back();
+    if (first.length < front + 4 || last.length < back + 4) return {};
+    first.in_begin += front;
+    first.length -= front;
+    last.length -= back;
+    assign_radii(plan, input, params, true);
+    return plan;
+}
+
+Plan plan_exact(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
+                double rate, std::size_t output_frames, const PlannerParams& params) {
     const std::size_t J = input.window_count();
     const std::size_t N = input.frames();
     if (J == 0 || N == 0) throw Error("the input is empty");
@@ -714,6 +744,28 @@ Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, c
         });
     }
     return plan;
+}
+
+// With trim_period_frames: where the length asks for a jump off a whole period, the plan of the
+// few frames longer output that needs none, cut back at its ends, if its costliest join is
+// cheaper.
+Plan plan_warp(const Partition& input, const std::vector<double>& window_cost, const TimeMap& map,
+               double rate, std::size_t output_frames, const PlannerParams& params) {
+    Plan plan = plan_exact(input, window_cost, map, rate, output_frames, params);
+    const double P = params.trim_period_frames;
+    if (!(P > 0.0) || params.trim_frames == 0 || !params.join_cost || plan.jump_count() == 0) return plan;
+    const double difference = static_cast<double>(input.frames()) - static_cast<double>(output_frames);
+    const double off = difference - std::floor(difference / P) * P;  // in [0, P)
+    const auto trim = static_cast<std::size_t>(std::lround(off));
+    // Shared by enough jumps, the difference moves each by a small share of a period.
+    const bool few_jumps = off > 0.125 * P * static_cast<double>(plan.jump_count());
+    if (trim == 0 || trim > params.trim_frames || !few_jumps) return plan;
+    Plan longer = trimmed_plan(plan_exact(input, window_cost, map, rate, output_frames + trim, params), trim,
+                               input, params);
+    if (longer.windows.empty() || !check_plan(longer).empty() || longer.output_frames() != output_frames)
+        return plan;
+    return costliest_join(longer, *params.join_cost) < costliest_join(plan, *params.join_cost) ? longer
+                                                                                               : plan;
 }
 
 }  // namespace warp

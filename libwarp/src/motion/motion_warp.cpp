@@ -163,6 +163,12 @@ PlannerParams motion_planner_params(const Track& curves, const std::vector<std::
     planner.free_shift_cost = planner.protect_cost;
     planner.shift_frames = static_cast<std::size_t>(
         std::max(2L, std::lround(params.search_fraction * static_cast<double>(window)) + 1));
+    // The edge windows are whole input frames, not folded on their outer side: a jump next to
+    // one may fold over all of it. A length off whole cycles by up to a third of a cycle may be
+    // taken from the ends, a cut without a seam, rather than by landing a jump off its cycle.
+    planner.whole_edge_folds = true;
+    planner.trim_period_frames = static_cast<double>(window);
+    planner.trim_frames = window / 3;
     return planner;
 }
 

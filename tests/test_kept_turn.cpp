@@ -108,6 +108,34 @@ TEST_CASE("a walk whose every window turns, stretched, turns as much as the inpu
     }
 }
 
+TEST_CASE("a drop's lost turn is put back evenly, never as fast as where it was dropped", "[turn_budget]") {
+    // Four cycles that turn 360 degrees; the third is dropped (a stretch to 0.75). The turn
+    // happens once, so the 96 frames left turn as the 128 did. Put back by scaling the turning
+    // next to the drop (the frames a repeat's turn is taken from), the lost cycle's turn made
+    // those frames turn faster than the input ever does; spread where the turning is least,
+    // the output turns no faster than the input's own peak rate.
+    const TurningWalk walk(4, 2.0 * kPi);
+    Plan plan;
+    plan.input_frames = 128;
+    plan.windows = {{0, 64}, {96, 32}};
+    plan.radii = {0, 0, 0};
+    Track out = make_track(4, 96, 30.0);
+    for (std::size_t c = 0; c < 4; ++c)
+        for (std::size_t u = 0; u < 96; ++u)
+            out.channels[c][u] = walk.curves.channels[c][u < 64 ? u : u + 32];
+    const TurnBudget b = keep_input_turn(out, walk.layout, walk.curves, plan, 32);
+    REQUIRE(b.applied);
+    CHECK(b.output_degrees == Approx(360.0).margin(0.5));
+    const auto peak = [](const std::vector<float>& v) {
+        double m = 0.0;
+        for (std::size_t t = 0; t + 1 < v.size(); ++t) m = std::max(m, std::abs(static_cast<double>(v[t])));
+        return m;
+    };
+    CHECK(peak(out.channels[3]) <= 1.05 * peak(walk.curves.channels[3]));
+    // Added, never taken out: every frame turns at least as it did.
+    for (std::size_t u = 0; u + 1 < 96; ++u) CHECK(b.removed[u] <= 1e-12);
+}
+
 TEST_CASE("a stretch that turns as much as its input is left exactly as planned", "[turn_budget]") {
     TurningWalk walk(12, 0.0);  // straight
     for (std::size_t f = 0; f < walk.curves.frames(); ++f)

@@ -60,6 +60,35 @@ std::vector<double> smooth_marks(const std::vector<double>& marks, std::size_t w
     return out;
 }
 
+// The turn a drop lost (`removed` < 0 of it taken out: -removed added) put back where the
+// turning (`slow`: its mean over a quarter cycle, so a step's sway rides on the level) is least,
+// frame by frame up to one level (water filling), so its peak grows as little as it can:
+// scaling the turning next to the drop instead turns there faster than the input ever does when
+// the output is much shorter (a turn kept in half the frames). Per frame: the rate taken out
+// (the last frame's leads nowhere and is left).
+std::vector<double> turn_added_evenly(const std::vector<double>& slow, double removed) {
+    const std::size_t n = slow.size();
+    std::vector<double> out(n, 0.0);
+    if (n < 2 || removed == 0.0) return out;
+    const double sign = removed < 0.0 ? 1.0 : -1.0;  // the direction the turn is added in
+    const double need = std::abs(removed);
+    std::vector<double> level(slow.begin(), slow.end() - 1);
+    for (double& v : level) v *= sign;
+    std::sort(level.begin(), level.end());
+    // The lowest k frames raised to L: k L - sum of them = need, with L below the next one.
+    double below = 0.0, fill = level.back() + need / static_cast<double>(level.size());
+    for (std::size_t k = 1; k <= level.size(); ++k) {
+        below += level[k - 1];
+        const double l = (need + below) / static_cast<double>(k);
+        if (k == level.size() || l <= level[k]) {
+            fill = l;
+            break;
+        }
+    }
+    for (std::size_t u = 0; u + 1 < n; ++u) out[u] = -sign * std::max(0.0, fill - sign * slow[u]);
+    return out;
+}
+
 }  // namespace
 
 void plan_sources(std::vector<std::size_t>& source, std::vector<char>& repeated, const Plan& plan,
@@ -133,11 +162,11 @@ TurnBudget keep_input_turn(Track& out, const MotionCurveLayout& layout, const Tr
     for (std::size_t u = 0; u + 1 < n; ++u) carried += weight[u] * slow[u];
     if (!(std::abs(carried) > 1e-9)) return b;
     const double scale = std::clamp(excess / carried, -params.max_added, params.max_removed);
-    b.removed.assign(n, 0.0);
-    for (std::size_t u = 0; u < n; ++u) {
-        b.removed[u] = scale * weight[u] * slow[u];
-        turn[u] = static_cast<float>(turn[u] - b.removed[u]);
-    }
+    if (scale < 0.0)
+        b.removed = turn_added_evenly(slow_part(turn, std::max<std::size_t>(1, window / 4)), scale * carried);
+    else
+        for (std::size_t u = 0; u < n; ++u) b.removed.push_back(scale * weight[u] * slow[u]);
+    for (std::size_t u = 0; u < n; ++u) turn[u] = static_cast<float>(turn[u] - b.removed[u]);
     b.applied = true;
     b.scale = scale;
     b.output_degrees = total_of(turn) * kDegreesPerRadian;

@@ -12,7 +12,9 @@
 // jump), get a weight that ramps smoothly in and out over half a cycle, and their slow turning
 // (the rate averaged over one cycle, so each step's own sway of the hips stays) is scaled by
 // one factor chosen so that the output turns as much as the input. The turn then happens in
-// the window's first showing; its repeats walk on in the direction it reached.
+// the window's first showing; its repeats walk on in the direction it reached. A drop's lost
+// turn is put back over the whole output instead, where the turning is least, so that no frame
+// turns faster than it must.
 #include <cstddef>
 #include <vector>
 

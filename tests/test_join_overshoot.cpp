@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+#include <utility>
 
 #include "av/motion_clip.hpp"
 #include "cli_run.hpp"
 #include "core/warp.hpp"
 #include "motion/join_overshoot.hpp"
 #include "motion_metrics.hpp"
+#include "shared_data.hpp"
 #include "temp_dir.hpp"
 
 using namespace warp;
@@ -119,4 +122,58 @@ TEST_CASE("sync of the project's walk to its voice bends no leg joint further th
         CHECK(most_out <= most_in * 1.005);
     }
     CHECK(legs >= 4);
+}
+
+namespace {
+
+// Per joint that moves (its input peak at least a tenth of the fastest's): the largest of its
+// angular speed and acceleration in `b` over the same peak in `a`, the largest over the joints.
+double peak_rate_ratio(const av::MotionClip& a, const av::MotionClip& b) {
+    const auto wa = motion_metrics::angular_velocity(motion_metrics::joint_quats(a.skeleton, a.raw), false);
+    const auto wb = motion_metrics::angular_velocity(motion_metrics::joint_quats(b.skeleton, b.raw), false);
+    const auto peaks = [](const std::vector<Vec3>& w) {
+        double speed = 0.0, accel = 0.0;
+        for (std::size_t t = 0; t < w.size(); ++t) {
+            speed = std::max(speed, w[t].norm());
+            if (t + 1 < w.size()) accel = std::max(accel, (w[t + 1] - w[t]).norm());
+        }
+        return std::pair<double, double>{speed, accel};
+    };
+    double fastest = 0.0;
+    for (const auto& w : wa) fastest = std::max(fastest, peaks(w).first);
+    double worst = 0.0;
+    for (std::size_t j = 0; j < wa.size() && j < wb.size(); ++j) {
+        const auto [sa, aa] = peaks(wa[j]);
+        if (sa < 0.1 * fastest) continue;
+        const auto [sb, ab] = peaks(wb[j]);
+        worst = std::max({worst, sb / sa, ab / std::max(aa, 1e-12)});
+    }
+    return worst;
+}
+
+}  // namespace
+
+// The short captures whose seams were the worst (bench/motion.py, motion_edges): a walk of four
+// and a half cycles halved (the length 9 frames off whole cycles), a walk round a pivot of two
+// cycles halved (the turn kept in half the frames) and a clip of one cycle repeated (its cycle
+// closes in value, not in slope). No joint turns or accelerates faster than 1.3 times the
+// input's own peak.
+TEST_CASE("short shared captures shortened or repeated keep every joint within 1.3x its input peak",
+          "[join_overshoot]") {
+    const std::string dir = shared_media_dir();
+    if (dir.empty()) return;
+    tfwarp_test::TempDir tmp;
+    const std::pair<const char*, const char*> cases[] = {{"bandai1_walk_active_001.bvh", "73"},
+                                                         {"bvhpython_test_freebvh.bvh", "34"},
+                                                         {"games105_walk_forward.bvh", "200"}};
+    for (const auto& [file, length] : cases) {
+        INFO(file << " to " << length << " frames");
+        const std::string in = dir + "/" + file, out = tmp.file(std::string(file) + ".out.bvh");
+        const tfwarp_test::Run r = tfwarp_test::run_tfwarp({"stretch", in, out, "--length", length, "-q"});
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        const av::MotionClip a = av::read_motion(in), b = av::read_motion(out);
+        REQUIRE(b.raw.frames() == static_cast<std::size_t>(std::stoul(length)));
+        CHECK(peak_rate_ratio(a, b) <= 1.3);
+    }
 }

@@ -7,6 +7,7 @@
 set(WARP_CORE_SOURCES
   src/core/bell.cpp
   src/core/channel_mix.cpp
+  src/core/column_envelope.cpp
   src/core/cycle.cpp
   src/core/dct4.cpp
   src/core/lct.cpp
@@ -15,6 +16,7 @@ set(WARP_CORE_SOURCES
   src/core/planner.cpp
   src/core/stretch_limits.cpp
   src/core/stretch_target.cpp
+  src/core/tf_raster.cpp
   src/core/thread_pool.cpp
   src/core/time_map.cpp
   src/core/track.cpp
@@ -24,6 +26,7 @@ set(WARP_AUDIO_SOURCES
   src/audio/audio_cycle.cpp
   src/audio/audio_source.cpp
   src/audio/audio_stretcher.cpp
+  src/audio/audio_tf_image.cpp
   src/audio/onset.cpp
   src/audio/onset_spectrum_avx2.cpp
   src/audio/varispeed.cpp)

@@ -22,9 +22,11 @@ set(TOOL_SOURCES
   motion_retime.cpp
   option_checks.cpp
   plot.cpp
+  plot_audio.cpp
   plot_panels.cpp
   plot_stream.cpp
   preview.cpp
+  preview_audio.cpp
   progress_bar.cpp
   report_json.cpp
   stage_progress.cpp

@@ -44,7 +44,7 @@ struct PlotInputs {
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }
 
-// A panel's title names the file, and the part of it plotted when that is not all of it.
+// A panel's title names the file, and the part of it analysed when that is not all of it.
 std::string titled(const std::string& path, const PlotStream& s) {
     if (!s.excerpted()) return base_name(path);
     char span[96];
@@ -73,10 +73,11 @@ void add_tf_panel(av::PlotPicture& picture, const av::PanelRect& area, const av:
     picture.panels.push_back(std::move(p));
 }
 
-void note_excerpt(const std::string& path, const PlotStream& s) {
-    if (s.excerpted())
-        std::fprintf(stderr, "tfwarp: note: %s: the plot shows its first %.1f s (of %.1f s)\n", path.c_str(),
-                     s.seconds(), s.total_frames / s.rate);
+// Curves and tf draw the whole file; only the windows (curves) or all (cycle) are of the excerpt.
+void note_excerpt(const std::string& path, const PlotStream& s, const std::string& what) {
+    if (!s.excerpted() || what == "tf") return;
+    std::fprintf(stderr, "tfwarp: note: %s: the %s are of its first %.1f s (of %.1f s)\n", path.c_str(),
+                 what == "curves" ? "windows marked" : "plot shows", s.seconds(), s.total_frames / s.rate);
 }
 
 // A soundtrack's beats cost little per frame, so its excerpt is longer: a song of six minutes
@@ -90,13 +91,12 @@ void draw_curves(const PlotRequest& request, const PlotInputs& p, av::PlotPictur
     const std::vector<std::size_t> chosen =
         p.in.motion ? chosen_curves(p.in, p.windows) : std::vector<std::size_t>{};
     const CurvesView view{request.from, request.to, picture.width - 100.0};
-    add_line_panel(
-        picture, panel_rect(picture, 0, panels),
-        input_curves_panel(p.in, p.windows, chosen, view, "input: " + titled(request.input, p.in)));
+    add_line_panel(picture, panel_rect(picture, 0, panels),
+                   input_curves_panel(p.in, p.windows, chosen, view, "input: " + base_name(request.input)));
     if (p.out)
         add_line_panel(picture, panel_rect(picture, 1, panels),
                        warped_curves_panel(p.in, p.windows, *p.out, chosen, view, request.window,
-                                           "warped: " + titled(request.warped, *p.out)));
+                                           "warped: " + base_name(request.warped)));
 }
 
 void draw_cycles(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
@@ -112,11 +112,12 @@ void draw_cycles(const PlotRequest& request, const PlotInputs& p, av::PlotPictur
 void draw_tf(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
     const int panels = p.out ? 2 : 1;
     add_tf_panel(picture, panel_rect(picture, 0, panels),
-                 tf_panel(p.in, p.windows, "input: " + titled(request.input, p.in)));
+                 tf_panel(p.in, p.windows, "input: " + base_name(request.input)));
     if (p.out)
-        add_tf_panel(picture, panel_rect(picture, 1, panels),
-                     tf_panel(*p.out, analyse_plot_stream(*p.out, request.window),
-                              "warped: " + titled(request.warped, *p.out)));
+        add_tf_panel(
+            picture, panel_rect(picture, 1, panels),
+            tf_panel(*p.out, p.out->motion ? analyse_plot_stream(*p.out, request.window) : PlotWindows{},
+                     "warped: " + base_name(request.warped)));
 }
 
 void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture& picture) {
@@ -124,7 +125,7 @@ void draw_beats(const PlotRequest& request, const PlotInputs& p, av::PlotPicture
     if (p.in.stream.skeleton.joints.empty())
         throw av::Error(request.input + ": --what beats needs a skeleton (BVH) to find footfalls");
     const PlotStream music = load_plot_stream(request.music, -1, kMaxSoundtrackFrames);
-    note_excerpt(request.music, music);
+    note_excerpt(request.music, music, "beats");
     if (music.motion) throw av::Error(request.music + ": --soundtrack is music, not motion");
     const PlotBeats beats = soundtrack_beats(music);
     const int panels = p.out ? 2 : 1;
@@ -152,10 +153,39 @@ void match_excerpts(PlotStream& in, PlotStream& out) {
     out.mono.resize(std::max<std::size_t>(64, out_span));
 }
 
+// Curves and tf read all of an audio file, reduced to the panel's pixels as it is read: the
+// envelope of the seconds shown (IN's --from/--to, WARPED's as far along), or the LCT image.
+PlotReductionFor reduction(const PlotRequest& request, int panel, double in_seconds) {
+    if (request.what != "curves" && request.what != "tf") return {};
+    const av::PlotPicture picture{request.size.width, request.size.height, {}, {}};
+    const av::PanelRect area = panel_rect(picture, panel, request.warped.empty() ? 1 : 2);
+    return [=](double seconds, double rate) {
+        PlotReduction r;
+        const double scale = panel == 0 ? 1.0 : seconds / in_seconds;
+        const bool zoom = request.to > request.from;
+        r.x_from = zoom || panel == 0 ? std::max(0.0, request.from) * scale : 0.0;
+        r.x_to = zoom ? std::min(request.to * scale, seconds) : seconds;
+        if (request.what == "tf") r.x_from = 0, r.x_to = seconds;
+        if (!(r.x_to > r.x_from))
+            throw av::Error((panel == 0 ? request.input : request.warped) + ": --from " +
+                            format_number(request.from) + " s is past its end (" + format_number(seconds) +
+                            " s)");
+        r.envelope = request.what == "curves", r.tf = !r.envelope;
+        r.axes_width = av::plot_axes_width(area);
+        r.tf_size = av::tf_image_size(area);
+        r.max_frequency = std::min(rate / 2, 8000.0);
+        r.window = request.window;
+        return r;
+    };
+}
+
 PlotInputs load_inputs(const PlotRequest& request) {
-    PlotInputs p{load_plot_stream(request.input, request.stream), {}, std::nullopt};
+    PlotInputs p{load_plot_stream(request.input, request.stream, kMaxPlotFrames, reduction(request, 0, 0)),
+                 {},
+                 std::nullopt};
     if (!request.warped.empty()) {
-        p.out = load_plot_stream(request.warped, request.stream);
+        p.out = load_plot_stream(request.warped, request.stream, kMaxPlotFrames,
+                                 reduction(request, 1, p.in.total_seconds()));
         if (p.out->motion != p.in.motion)
             throw av::Error(request.warped + ": WARPED must be the same kind of stream as IN");
         if (p.in.motion && p.out->curves.track.channel_count() != p.in.curves.track.channel_count())
@@ -164,13 +194,10 @@ PlotInputs load_inputs(const PlotRequest& request) {
                             std::to_string(p.in.curves.track.channel_count()) + ")");
         match_excerpts(p.in, *p.out);
     }
-    if (p.in.excerpted() && request.from >= p.in.seconds())
-        throw av::Error(request.input + ": --from " + format_number(request.from) + " s is past the first " +
-                        format_number(std::floor(p.in.seconds())) +
-                        " s, all that is plotted of a file this long");
-    note_excerpt(request.input, p.in);
-    if (p.out) note_excerpt(request.warped, *p.out);
-    p.windows = analyse_plot_stream(p.in, request.window);
+    note_excerpt(request.input, p.in, request.what);
+    if (p.out) note_excerpt(request.warped, *p.out, request.what);
+    // The audio image was made as it was read, over its own sections.
+    if (p.in.motion || request.what != "tf") p.windows = analyse_plot_stream(p.in, request.window);
     return p;
 }
 

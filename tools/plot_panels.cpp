@@ -35,7 +35,7 @@ av::LinePlot curves_plot(const PlotStream& l, const std::vector<std::size_t>& ch
     p.title = title;
     if (!l.motion) {
         av::PlotSeries s;
-        s.values = l.mono;
+        s.low = l.reduced.low, s.high = l.reduced.high, s.filled = l.reduced.filled;
         s.dx = 1.0 / l.rate;
         s.colour = kInputColour;
         p.series.push_back(std::move(s));
@@ -62,10 +62,12 @@ av::LinePlot curves_plot(const PlotStream& l, const std::vector<std::size_t>& ch
 }
 
 // Marks are drawn only where they can be told apart: at least 4 pixels apart on average.
-// `what` names the windows counted ("input", "output"), as every count printed does.
+// `what` names the windows counted ("input", "output"), as every count printed does; of a long
+// file, they are those of the excerpt analysed.
 void add_marks(av::LinePlot& p, std::vector<double> marks, std::vector<double> jumps, double pixels,
-               std::size_t windows, const std::string& what) {
-    const std::string count = std::to_string(windows) + " " + what + " windows";
+               std::size_t windows, const std::string& what, const PlotStream& s) {
+    std::string count = std::to_string(windows) + " " + what + " windows";
+    if (s.excerpted()) count += " in the first " + format_number(std::round(s.seconds() * 10) / 10) + " s";
     if (pixels / std::max<std::size_t>(1, marks.size()) < 4.0) {
         p.note += (p.note.empty() ? "" : "; ") + count + ", too dense to mark here: zoom with --from/--to";
         marks.clear();
@@ -97,12 +99,12 @@ av::LinePlot input_curves_panel(const PlotStream& in, const PlotWindows& win,
                                 const std::vector<std::size_t>& chosen, const CurvesView& view,
                                 const std::string& title) {
     av::LinePlot p = curves_plot(in, chosen, title);
-    const double seconds = in.seconds();
+    const double seconds = in.total_seconds();
     p.x_from = std::max(0.0, view.from);
     p.x_to = view.to > view.from ? std::min(view.to, seconds) : seconds;
     std::vector<double> marks = bound_seconds(win.partition, in.rate);
     clip_marks(marks, p.x_from, p.x_to);
-    add_marks(p, marks, {}, view.plot_pixels, win.partition.window_count(), "input");
+    add_marks(p, marks, {}, view.plot_pixels, win.partition.window_count(), "input", in);
     if (in.motion)
         p.note += "; window " + std::to_string(win.motion.window) + " frames (" +
                   format_number(win.motion.window / in.rate) + " s)";
@@ -122,13 +124,13 @@ av::LinePlot warped_curves_panel(const PlotStream& in, const PlotWindows& win, c
     }
     av::LinePlot q = curves_plot(out, chosen, title);
     for (auto& s : q.series) s.colour = in.motion ? s.colour : kWarpedColour;
-    const double out_seconds = n_out / out.rate;
-    const double scale = out_seconds / in.seconds();
+    const double out_seconds = out.total_seconds();
+    const double scale = out_seconds / in.total_seconds();
     q.x_from = view.to > view.from ? std::max(0.0, view.from) * scale : 0.0;
     q.x_to = view.to > view.from ? std::min(view.to * scale, out_seconds) : out_seconds;
     clip_marks(bounds, q.x_from, q.x_to);
     clip_marks(jumps, q.x_from, q.x_to);
-    add_marks(q, bounds, jumps, view.plot_pixels, plan.windows.size(), "output");
+    add_marks(q, bounds, jumps, view.plot_pixels, plan.windows.size(), "output", out);
     q.note += "; plan of a uniform stretch x" + format_number(std::round(scale * 1000) / 1000) + ", " +
               std::to_string(plan.jump_count()) + " jumps";
     q.strong_label = "jumps (window repeated or dropped)";
@@ -185,27 +187,24 @@ av::LinePlot cycle_panel(const PlotStream& l, const PlotWindows& w, const std::s
 }
 
 av::TfPlot tf_panel(const PlotStream& l, const PlotWindows& w, const std::string& name) {
-    std::vector<double> signal;
-    std::string what;
-    if (l.motion) {
-        const std::size_t c = chosen_curves(l, w).at(0);
-        const auto& v = l.curves.track.channels[c];
-        signal.assign(v.begin(), v.end());
-        what = curve_name(l, c);
-    } else {
-        signal.assign(l.mono.begin(), l.mono.end());
-        what = "mono mix";
-    }
-    const warp::LctImage image = warp::lct_forward(signal.data(), w.partition);
     av::TfPlot p;
-    p.title =
-        name + ": LCT of " + what + ", " + std::to_string(w.partition.window_count()) + " input windows";
     p.rate = l.rate;
     p.max_frequency = l.motion ? std::min(l.rate / 2, 10.0) : std::min(l.rate / 2, 8000.0);
+    p.dynamic_range_db = l.motion ? 60 : 80;
+    if (!l.motion) {  // reduced as it was read, over every frame
+        p.title = name + ": LCT of mono mix, " + std::to_string(l.reduced.tf_windows) + " input windows";
+        p.image = l.reduced.tf_image;
+        p.seconds = l.total_seconds();
+        return p;
+    }
+    const std::size_t c = chosen_curves(l, w).at(0);
+    const std::vector<double> signal(l.curves.track.channels[c].begin(), l.curves.track.channels[c].end());
+    const warp::LctImage image = warp::lct_forward(signal.data(), w.partition);
+    p.title = name + ": LCT of " + curve_name(l, c) + ", " + std::to_string(w.partition.window_count()) +
+              " input windows";
     for (std::size_t j = 0; j < image.partition.window_count(); ++j)
         p.columns.push_back(av::TfColumn{image.partition.begin(j) / l.rate, image.partition.end(j) / l.rate,
                                          image.coefficients[j]});
-    p.dynamic_range_db = l.motion ? 60 : 80;
     return p;
 }
 

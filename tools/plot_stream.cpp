@@ -31,7 +31,8 @@ std::vector<warp::ChannelGroup> plot_groups(const av::MotionClip& stream, const 
 
 }  // namespace
 
-PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames) {
+PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames,
+                            const PlotReductionFor& reduce) {
     PlotStream s;
     if (is_motion_path(path)) {
         s.motion = true;
@@ -40,6 +41,12 @@ PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max
         s.rate = s.curves.track.rate;
         s.groups = plot_groups(s.stream, s.curves);
         if (s.curves.track.frames() < 8) throw av::Error(path + ": too few frames to plot");
+    } else if (reduce) {
+        s.reduced = read_plot_audio(path, stream, max_frames, reduce);
+        s.rate = s.reduced.rate;
+        s.total_frames = s.reduced.total_frames;
+        s.mono = std::move(s.reduced.mono);
+        if (s.mono.size() < 64) throw av::Error(path + ": too few samples to plot");
     } else {
         MonoExcerpt in = read_mono_excerpt(path, stream, max_frames);
         s.rate = in.rate;

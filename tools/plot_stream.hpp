@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "av/motion_clip.hpp"
+#include "plot_audio.hpp"
 #include "warp/joint_groups.hpp"
 #include "warp/motion_curves.hpp"
 #include "warp/motion_warp.hpp"
@@ -14,27 +15,33 @@
 
 namespace tfwarp {
 
-// Audio is plotted from its first kMaxPlotFrames frames at most: the analysis, the waveform and
-// the LCT image all grow with what is held, and a longer file would need gigabytes.
+// Audio is analysed in its first kMaxPlotFrames frames at most: the analysis grows with what is
+// held, and a longer file would need gigabytes. The waveform and the LCT image are reduced from
+// every frame as it is read (plot_audio.hpp).
 constexpr std::size_t kMaxPlotFrames = std::size_t{1} << 22;
 
 struct PlotStream {
     bool motion = false;
     double rate = 0;
-    std::vector<float> mono;       // audio: the mix (of the excerpt)
+    std::vector<float> mono;       // audio: the mix (of the excerpt analysed)
     std::size_t total_frames = 0;  // audio: every frame of the file, mono.size() unless excerpted
+    PlotAudio reduced;             // audio: the envelope and the LCT image, when asked for
     av::MotionClip stream;         // motion
     warp::MotionCurves curves;
     std::vector<warp::ChannelGroup> groups;
 
     std::size_t frames() const { return motion ? curves.track.frames() : mono.size(); }
     double seconds() const { return frames() / rate; }
+    // The whole stream, of which seconds() may be the excerpt analysed.
+    double total_seconds() const { return motion ? seconds() : total_frames / rate; }
     bool excerpted() const { return !motion && total_frames > mono.size(); }
 };
 
-// Audio (stream N of a container, -1: the file's audio; its first max_frames frames) or motion,
-// by the path's kind. Throws av::Error "<path>: ..." for a file too short to plot.
-PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames = kMaxPlotFrames);
+// Audio (stream N of a container, -1: the file's audio; its first max_frames frames, the whole
+// file reduced as `reduce` asks when given) or motion, by the path's kind. Throws av::Error
+// "<path>: ..." for a file too short to plot.
+PlotStream load_plot_stream(const std::string& path, int stream, std::size_t max_frames = kMaxPlotFrames,
+                            const PlotReductionFor& reduce = {});
 
 // Partition, costs and planner settings as `stretch` computes them.
 struct PlotWindows {

@@ -18,6 +18,7 @@
 #include "av/path_extension.hpp"
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "preview_audio.hpp"
 #include "stretch_target.hpp"
 
 namespace tfwarp {
@@ -85,7 +86,7 @@ int run_preview(const PreviewRequest& request) {
 
     std::optional<av::Bvh> motion, original;
     std::optional<av::CurveTable> curves;
-    std::optional<av::AudioInput> audio, guide;
+    std::unique_ptr<av::PreviewAudio> audio, guide;
     av::PreviewInput input;
     if (!request.video.empty()) {
         input.film = request.video;
@@ -109,13 +110,13 @@ int run_preview(const PreviewRequest& request) {
         input.original_label = "input: " + base_name(request.original);
     }
     if (!request.audio.empty()) {
-        audio = av::read_audio_any(request.audio, request.stream);
-        input.audio = &audio->track;
+        audio = open_preview_audio(request.audio, request.stream);
+        input.audio = audio.get();
         input.audio_label = base_name(request.audio);
     }
     if (!request.guide.empty()) {
-        guide = av::read_audio_any(request.guide);
-        input.guide = &guide->track;
+        guide = open_preview_audio(request.guide);
+        input.guide = guide.get();
         input.guide_label = "guide: " + base_name(request.guide);
     }
 

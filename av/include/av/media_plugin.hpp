@@ -30,7 +30,7 @@ struct PlotPicture {
 };
 
 // Bumped when an entry changes meaning; new entries go at the end (and raise `size`).
-constexpr uint32_t kMediaPluginVersion = 3;
+constexpr uint32_t kMediaPluginVersion = 4;
 
 struct MediaPlugin {
     uint32_t size = sizeof(MediaPlugin);

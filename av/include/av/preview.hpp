@@ -8,21 +8,35 @@
 // screen then by its timestamps, so a variable frame rate keeps its timing. The video lasts as
 // long as the longest input (the shorter ones hold their last picture or pose, or go silent);
 // audio sample n is written at n / rate, so an event in both at time t lands in the same frame.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 #include "av/bvh.hpp"
 #include "av/motion_csv.hpp"
 #include "av/mp4_writer.hpp"
-#include "warp/track.hpp"
+#include "warp/audio_source.hpp"
 
 namespace av {
 
+// An audio track read in passes (one for its waveform, one into the encoder), so a preview of
+// any length never holds the track whole.
+struct PreviewAudio {
+    virtual ~PreviewAudio() = default;
+    virtual double rate() const = 0;
+    virtual std::size_t channels() const = 0;
+    virtual std::size_t frames() const = 0;  // exactly as many as a pass reads
+    // A new pass from the first frame.
+    virtual std::unique_ptr<warp::AudioSource> open_pass() = 0;
+    double seconds() const { return rate() > 0 ? static_cast<double>(frames()) / rate() : 0.0; }
+};
+
 struct PreviewInput {
-    const Bvh* motion = nullptr;         // the motion shown (the warped one in a side by side)
-    const Bvh* original = nullptr;       // optional: drawn on the left, the motion on the right
-    const warp::Track* audio = nullptr;  // the preview's sound, drawn as a waveform
+    const Bvh* motion = nullptr;    // the motion shown (the warped one in a side by side)
+    const Bvh* original = nullptr;  // optional: drawn on the left, the motion on the right
+    PreviewAudio* audio = nullptr;  // the preview's sound, drawn as a waveform
     std::string motion_label = "motion";
     std::string original_label = "input";
     std::string audio_label = "audio";
@@ -31,7 +45,7 @@ struct PreviewInput {
     std::string film;
     int film_stream = -1;  // -1: the file's best video stream
     std::string film_label = "film";
-    const warp::Track* guide = nullptr;  // a second waveform under the audio's (not heard)
+    PreviewAudio* guide = nullptr;  // a second waveform under the audio's (not heard)
     std::string guide_label = "guide";
     const CurveTable* curves = nullptr;  // a CSV parameter track, drawn where a skeleton would be
     std::string curves_label = "curves";

@@ -64,7 +64,7 @@ struct Axes {
     double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
 };
 
-double font_size(const PanelRect& area) { return std::clamp(area.height / 22.0, 11.0, 16.0); }
+double font_size(const PanelRect& area) { return plot_font_size(area); }
 
 // Frame, grid, ticks and labels; returns the plotting rectangle.
 Axes draw_axes(cairo_t* cr, const PanelRect& area, double x0, double x1, double y0, double y1,
@@ -145,6 +145,12 @@ DataRange data_range(const LinePlot& p) {
     }
     double y0 = std::numeric_limits<double>::max(), y1 = std::numeric_limits<double>::lowest();
     for (const auto& s : p.series)
+        for (std::size_t c = 0; c < s.low.size(); ++c)
+            if (s.filled[c]) {
+                y0 = std::min(y0, static_cast<double>(s.low[c]));
+                y1 = std::max(y1, static_cast<double>(s.high[c]));
+            }
+    for (const auto& s : p.series)
         for (std::size_t i = 0; i < s.values.size(); ++i) {
             const double x = s.x0 + s.dx * static_cast<double>(i);
             if (x < x0 || x > x1) continue;
@@ -183,20 +189,24 @@ void draw_shade_and_marks(cairo_t* cr, const Axes& a, const LinePlot& p, double 
     cairo_set_dash(cr, nullptr, 0, 0);
 }
 
-// Audio: the lowest and highest sample under each pixel column.
+// Audio: the lowest and highest sample under each pixel column, reduced here from the samples
+// or by the caller as they were read.
 void draw_envelope(cairo_t* cr, const Axes& a, const PlotSeries& s, double x0, double x1) {
     cairo_set_line_width(cr, 1.0);
-    const double per_px = (x1 - x0) / a.width;
-    for (int c = 0; c < static_cast<int>(a.width); ++c) {
-        const double xa = x0 + c * per_px, xb = xa + per_px;
-        const long ia = std::max(0L, static_cast<long>(std::floor((xa - s.x0) / s.dx)));
-        const long ib =
-            std::min(static_cast<long>(s.values.size()), static_cast<long>(std::ceil((xb - s.x0) / s.dx)));
-        if (ia >= ib) continue;
-        float lo = s.values[static_cast<std::size_t>(ia)], hi = lo;
-        for (long i = ia; i < ib; ++i) {
-            lo = std::min(lo, s.values[static_cast<std::size_t>(i)]);
-            hi = std::max(hi, s.values[static_cast<std::size_t>(i)]);
+    const int columns = static_cast<int>(a.width);
+    const bool reduced = !s.low.empty();
+    for (int c = 0; c < columns; ++c) {
+        float lo, hi;
+        if (reduced) {
+            if (static_cast<std::size_t>(c) >= s.low.size() || !s.filled[static_cast<std::size_t>(c)])
+                continue;
+            lo = s.low[static_cast<std::size_t>(c)], hi = s.high[static_cast<std::size_t>(c)];
+        } else {
+            const SampleSpan span = envelope_column_span(c, a.width, x0, x1, s.x0, s.dx);
+            const long ia = span.begin, ib = std::min(static_cast<long>(s.values.size()), span.end);
+            if (ia >= ib) continue;
+            const auto [l, h] = std::minmax_element(s.values.begin() + ia, s.values.begin() + ib);
+            lo = *l, hi = *h;
         }
         const double X = a.left + c + 0.5;
         cairo_move_to(cr, X, a.py(hi) - 0.5);
@@ -282,10 +292,66 @@ void draw_line_plot(Canvas& canvas, const PanelRect& area, const LinePlot& p) {
     cairo_restore(cr);
 }
 
+namespace {
+
+// The magnitude shown at each pixel (row by row from the top) and the one shown brightest.
+struct TfPixels {
+    std::vector<double> magnitude;
+    double reference = 1;
+};
+
+// Each pixel from the window under its centre and the coefficient nearest its frequency; the
+// brightest is the largest coefficient of any window.
+TfPixels tf_pixels_from_columns(const TfPlot& p, int W, int H, double fmax, double t1) {
+    TfPixels px;
+    px.magnitude.assign(static_cast<std::size_t>(W) * static_cast<std::size_t>(H), 0.0);
+    double peak = 0;
+    for (const auto& c : p.columns)
+        for (double m : c.magnitude) peak = std::max(peak, std::abs(m));
+    px.reference = peak > 0 ? peak : 1.0;
+    if (p.columns.empty()) return px;
+    std::size_t col = 0;
+    for (int x = 0; x < W; ++x) {
+        const double t = (x + 0.5) / W * t1;
+        while (col + 1 < p.columns.size() && p.columns[col].t1 <= t) ++col;
+        const auto& c = p.columns[col];
+        const std::size_t L = c.magnitude.size();
+        for (int y = 0; y < H; ++y) {
+            const double f = (H - y - 0.5) / H * fmax;  // frequency of this row
+            const double m = f / (p.rate / 2) * L - 0.5;
+            const std::size_t mi =
+                static_cast<std::size_t>(std::clamp(std::lround(m), 0L, static_cast<long>(L) - 1));
+            px.magnitude[static_cast<std::size_t>(y) * W + x] = std::abs(c.magnitude[mi]);
+        }
+    }
+    return px;
+}
+
+// An image reduced by the caller at tf_image_size's pixels (resampled to the nearest pixel if
+// the panel came out otherwise); the brightest pixel is the reference.
+TfPixels tf_pixels_from_image(const TfPlot& p, const PanelRect& area, int W, int H) {
+    const ImageSize size = tf_image_size(area);
+    TfPixels px;
+    px.magnitude.resize(static_cast<std::size_t>(W) * static_cast<std::size_t>(H));
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const std::size_t sx = static_cast<std::size_t>(x) * size.width / W,
+                              sy = static_cast<std::size_t>(y) * size.height / H;
+            const std::size_t at = sy * size.width + sx;
+            px.magnitude[static_cast<std::size_t>(y) * W + x] = at < p.image.size() ? p.image[at] : 0.0;
+        }
+    double peak = 0;
+    for (float m : p.image) peak = std::max(peak, static_cast<double>(m));
+    px.reference = peak > 0 ? peak : 1.0;
+    return px;
+}
+
+}  // namespace
+
 void draw_tf_plot(Canvas& canvas, const PanelRect& area, const TfPlot& p) {
     cairo_t* cr = canvas.context();
     cairo_save(cr);
-    const double t1 = p.columns.empty() ? 1.0 : p.columns.back().t1;
+    const double t1 = !p.image.empty() ? p.seconds : p.columns.empty() ? 1.0 : p.columns.back().t1;
     const double fmax = p.max_frequency > 0 ? p.max_frequency : p.rate / 2;
     const double fs = font_size(area);
     PanelRect inner = area;
@@ -293,39 +359,24 @@ void draw_tf_plot(Canvas& canvas, const PanelRect& area, const TfPlot& p) {
     const Axes a =
         draw_axes(cr, inner, 0, t1, 0, fmax, p.title, "", "time (s)", "frequency (" + p.frequency_unit + ")");
 
-    double peak = 0;
-    for (const auto& c : p.columns)
-        for (double m : c.magnitude) peak = std::max(peak, std::abs(m));
-    const double ref = peak > 0 ? peak : 1.0;
-
     // Pixels straight into an image surface: one value per pixel, no resampling artefacts.
     const int W = std::max(1, static_cast<int>(a.width)), H = std::max(1, static_cast<int>(a.height));
+    const TfPixels pixels =
+        p.image.empty() ? tf_pixels_from_columns(p, W, H, fmax, t1) : tf_pixels_from_image(p, area, W, H);
     cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, W, H);
     unsigned char* data = cairo_image_surface_get_data(img);
     const int stride = cairo_image_surface_get_stride(img);
     cairo_surface_flush(img);
-    std::size_t col = 0;
-    for (int x = 0; x < W; ++x) {
-        const double t = (x + 0.5) / W * t1;
-        while (col + 1 < p.columns.size() && p.columns[col].t1 <= t) ++col;
-        for (int y = 0; y < H; ++y) {
-            double v = 0;
-            if (!p.columns.empty()) {
-                const auto& c = p.columns[col];
-                const double f = (H - y - 0.5) / H * fmax;  // frequency of this row
-                const std::size_t L = c.magnitude.size();
-                const double m = f / (p.rate / 2) * L - 0.5;
-                const std::size_t mi =
-                    static_cast<std::size_t>(std::clamp(std::lround(m), 0L, static_cast<long>(L) - 1));
-                const double db = 20 * std::log10(std::abs(c.magnitude[mi]) / ref + 1e-12);
-                v = 1.0 + db / p.dynamic_range_db;
-            }
-            const Rgba h = heat(v);
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const double m = pixels.magnitude[static_cast<std::size_t>(y) * W + x];
+            const bool shown = !p.columns.empty() || !p.image.empty();
+            const double db = 20 * std::log10(m / pixels.reference + 1e-12);
+            const Rgba h = heat(shown ? 1.0 + db / p.dynamic_range_db : 0.0);
             auto* px = reinterpret_cast<uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride) + x;
             *px = (static_cast<uint32_t>(h.r * 255) << 16) | (static_cast<uint32_t>(h.g * 255) << 8) |
                   static_cast<uint32_t>(h.b * 255);
         }
-    }
     cairo_surface_mark_dirty(img);
     cairo_set_source_surface(cr, img, a.left + 1, a.top + 1);
     cairo_paint(cr);

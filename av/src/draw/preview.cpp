@@ -6,6 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "av/canvas.hpp"
@@ -15,6 +18,7 @@
 #include "draw/curve_panel.hpp"
 #include "draw/film_picture.hpp"
 #include "warp/channel_mix.hpp"
+#include "warp/column_envelope.hpp"
 
 namespace av {
 namespace {
@@ -51,32 +55,36 @@ std::string seconds_text(double s, int decimals) {
     return buf;
 }
 
+// Frames read from a track at a time.
+constexpr std::size_t kAudioBlockFrames = 1 << 16;
+
 // Per pixel column of the strip: the lowest and highest sample of the mono mix.
 struct Envelope {
     std::vector<float> lo, hi;
     float peak = 0;
 };
 
-Envelope envelope(const warp::Track& audio, int columns, double seconds_per_column) {
-    Envelope e;
-    e.lo.assign(static_cast<std::size_t>(columns), 0.0f);
-    e.hi.assign(static_cast<std::size_t>(columns), 0.0f);
-    const std::size_t n = audio.frames();
-    const float scale = 1.0f / static_cast<float>(std::max<std::size_t>(1, audio.channel_count()));
+// One pass over the track, its mono mix reduced as it is read.
+Envelope envelope(PreviewAudio& audio, int columns, double seconds_per_column) {
+    warp::ColumnRanges ranges;
     for (int c = 0; c < columns; ++c) {
-        const auto a = static_cast<std::size_t>(std::llround(c * seconds_per_column * audio.rate));
-        const auto b = static_cast<std::size_t>(std::llround((c + 1) * seconds_per_column * audio.rate));
-        float lo = 0, hi = 0;
-        for (std::size_t i = a; i < std::min(b, n); ++i) {
-            float v = 0;
-            for (const auto& ch : audio.channels) v += ch[i] * scale;
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
-        }
-        e.lo[static_cast<std::size_t>(c)] = lo;
-        e.hi[static_cast<std::size_t>(c)] = hi;
-        e.peak = std::max(e.peak, std::max(hi, -lo));
+        ranges.begin.push_back(static_cast<std::size_t>(std::llround(c * seconds_per_column * audio.rate())));
+        ranges.end.push_back(
+            static_cast<std::size_t>(std::llround((c + 1) * seconds_per_column * audio.rate())));
     }
+    warp::ColumnEnvelope reduced(std::move(ranges), true);
+    const std::unique_ptr<warp::AudioSource> pass = audio.open_pass();
+    std::vector<std::vector<float>> block(audio.channels(), std::vector<float>(kAudioBlockFrames));
+    std::vector<float*> planar;
+    for (auto& b : block) planar.push_back(b.data());
+    std::vector<float> mono;
+    while (const std::size_t n = pass->read(planar.data(), kAudioBlockFrames)) {
+        mono.clear();
+        warp::append_mono_mix(mono, planar.data(), planar.size(), n);
+        reduced.add(mono.data(), n);
+    }
+    Envelope e{reduced.low(), reduced.high(), 0.0f};
+    for (std::size_t c = 0; c < e.lo.size(); ++c) e.peak = std::max(e.peak, std::max(e.hi[c], -e.lo[c]));
     return e;
 }
 
@@ -183,9 +191,9 @@ void check_preview(const PreviewInput& in, const PreviewParams& p) {
                     " is outside " + std::to_string(kPreviewMinWidth) + "x" +
                     std::to_string(kPreviewMinHeight) + " .. " + std::to_string(kPreviewMaxWidth) + "x" +
                     std::to_string(kPreviewMaxHeight));
-    if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate > 0)))
+    if (in.audio && (in.audio->frames() == 0 || !(in.audio->rate() > 0)))
         throw Error(p.path + ": the audio has no samples");
-    if (in.guide && (in.guide->frames() == 0 || !(in.guide->rate > 0)))
+    if (in.guide && (in.guide->frames() == 0 || !(in.guide->rate() > 0)))
         throw Error(p.path + ": the guide has no samples");
     if (in.curves && (in.curves->frames() == 0 || !(in.curves->rate > 0)))
         throw Error(p.path + ": the CSV track has no frames");
@@ -215,17 +223,6 @@ VideoClock video_clock(const PreviewParams& p, const ClockSources& sources) {
     c.frames = std::max<int64_t>(c.frames, 1);
     c.total = static_cast<double>(c.frames) / c.rate;
     return c;
-}
-
-// Audio: mono or stereo as given, more channels mixed to mono.
-warp::Track preview_audio(const warp::Track& audio) {
-    warp::Track t;
-    t.rate = audio.rate;
-    if (audio.channel_count() <= 2)
-        t.channels = audio.channels;
-    else
-        t.channels.assign(1, warp::mono_mix(audio));
-    return t;
 }
 
 // Top row: the film, then the skeletons or the CSV track beside it; under them the audio's and
@@ -307,7 +304,7 @@ ClockSources clock_sources(const Scene& scene) {
     for (const SkeletonView* v : {scene.motion.get(), scene.original.get()})
         if (v) s.seconds.push_back(v->frames() * v->frame_time());
     if (scene.curves) s.seconds.push_back(scene.curves->seconds());
-    for (const warp::Track* a : {in.audio, in.guide})
+    for (const PreviewAudio* a : {in.audio, in.guide})
         if (a) s.seconds.push_back(a->seconds());
     return s;
 }
@@ -356,22 +353,45 @@ void draw_frame(Canvas& canvas, const Scene& scene, const VideoClock& clock, int
 }
 
 // The audio written as the video goes: up to the end of frame k after it (sample n plays at
-// n / rate, as frame k at k / fps).
+// n / rate, as frame k at k / fps), read from one pass block by block; mono or stereo as given,
+// more channels mixed to mono.
 class AudioFeed {
 public:
-    explicit AudioFeed(const warp::Track& audio) : audio_(audio), planar_(audio.channel_count()) {}
+    explicit AudioFeed(PreviewAudio& audio)
+        : audio_(audio),
+          pass_(audio.open_pass()),
+          block_(audio.channels(), std::vector<float>(kAudioBlockFrames)) {
+        for (auto& b : block_) planar_.push_back(b.data());
+    }
+    static int channels_written(const PreviewAudio& audio) {
+        return audio.channels() <= 2 ? static_cast<int>(audio.channels()) : 1;
+    }
     void write_until_frame_end(Mp4Writer& writer, int64_t k, double fps) {
         const auto until = std::min<std::size_t>(
-            audio_.frames(), static_cast<std::size_t>(std::llround((k + 1) * audio_.rate / fps)));
-        if (until <= done_) return;
-        for (std::size_t c = 0; c < planar_.size(); ++c) planar_[c] = audio_.channels[c].data() + done_;
-        writer.write_audio(planar_.data(), static_cast<int>(until - done_));
-        done_ = until;
+            audio_.frames(), static_cast<std::size_t>(std::llround((k + 1) * audio_.rate() / fps)));
+        while (done_ < until) {
+            const std::size_t n = pass_->read(planar_.data(), std::min(kAudioBlockFrames, until - done_));
+            if (n == 0)
+                throw Error("the audio ended before its length (" + std::to_string(audio_.frames()) +
+                            " frames)");
+            if (planar_.size() <= 2) {
+                writer.write_audio(planar_.data(), static_cast<int>(n));
+            } else {
+                mono_.clear();
+                warp::append_mono_mix(mono_, planar_.data(), planar_.size(), n);
+                const float* one = mono_.data();
+                writer.write_audio(&one, static_cast<int>(n));
+            }
+            done_ += n;
+        }
     }
 
 private:
-    const warp::Track& audio_;
-    std::vector<const float*> planar_;
+    PreviewAudio& audio_;
+    std::unique_ptr<warp::AudioSource> pass_;
+    std::vector<std::vector<float>> block_;
+    std::vector<float*> planar_;
+    std::vector<float> mono_;
     std::size_t done_ = 0;
 };
 
@@ -389,7 +409,6 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
         scene.film = std::make_unique<FilmPicture>(in.film, scene.film_video);
     }
     const VideoClock clock = video_clock(p, clock_sources(scene));
-    const warp::Track audio = in.audio ? preview_audio(*in.audio) : warp::Track{};
 
     Mp4WriterParams wp;
     wp.path = p.path;
@@ -398,8 +417,8 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     wp.fps = clock.fps;
     wp.video_codec = p.video_codec;
     if (in.audio) {
-        wp.audio_rate = static_cast<int>(std::lround(audio.rate));
-        wp.audio_channels = static_cast<int>(audio.channel_count());
+        wp.audio_rate = static_cast<int>(std::lround(in.audio->rate()));
+        wp.audio_channels = AudioFeed::channels_written(*in.audio);
     }
     Mp4Writer writer(wp);
     const int W = writer.width(), H = writer.height();
@@ -407,17 +426,18 @@ PreviewResult render_preview(const PreviewInput& in, const PreviewParams& p) {
     scene.layout = make_layout(W, H, in);
     frame_skeletons(scene);
     if (in.audio)
-        scene.envelope =
-            envelope(audio, static_cast<int>(scene.layout.wave.width), clock.total / scene.layout.wave.width);
+        scene.envelope = envelope(*in.audio, static_cast<int>(scene.layout.wave.width),
+                                  clock.total / scene.layout.wave.width);
     if (in.guide)
         scene.guide_envelope = envelope(*in.guide, static_cast<int>(scene.layout.guide.width),
                                         clock.total / scene.layout.guide.width);
 
-    AudioFeed feed(audio);
+    std::optional<AudioFeed> feed;
+    if (in.audio) feed.emplace(*in.audio);
     for (int64_t k = 0; k < clock.frames; ++k) {
         draw_frame(canvas, scene, clock, k);
         writer.write_video_frame(canvas.rgba(), canvas.rgba_stride());
-        if (in.audio) feed.write_until_frame_end(writer, k, clock.rate);
+        if (feed) feed->write_until_frame_end(writer, k, clock.rate);
         if (p.progress) p.progress(k + 1, clock.frames);
     }
     writer.finish();

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include <cairo.h>
 #include <sndfile.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -353,29 +354,96 @@ TEST_CASE("cycle on a long audio file runs in bounded memory and says what it an
     CHECK(s.err.empty());
 }
 
-TEST_CASE("plot of a long audio file runs in bounded memory and says what it shows", "[hostile]") {
-    // The cycle case's two hours at 8 kHz: the whole mix, its analysis and its LCT image were
-    // held before, gigabytes beyond the limit.
+namespace {
+
+// Two hours at 8 kHz (115 MB, sparse): silent but for a 150 Hz tone in its last 10 minutes, past
+// any excerpt of its first frames.
+void write_long_wav_ending_in_tone(const std::string& path) {
+    const std::size_t frames = std::size_t{8000} * 7200, tone = std::size_t{8000} * 600;
+    spit(path, wav_declaring(0, static_cast<std::uint32_t>(2 * frames)));
+    REQUIRE(truncate(path.c_str(), static_cast<off_t>(44 + 2 * frames)) == 0);
+    const std::string samples = wav_declaring(tone, 0).substr(44);
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(44 + 2 * (frames - tone)));
+    f.write(samples.data(), static_cast<std::streamsize>(samples.size()));
+    REQUIRE(f.good());
+}
+
+// Pixels of a PNG in columns [x0, x1) for which `is` holds of (red, green, blue).
+template <class Is>
+int count_pixels(const std::string& png, int x0, int x1, Is is) {
+    cairo_surface_t* s = cairo_image_surface_create_from_png(png.c_str());
+    int n = 0;
+    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+        const unsigned char* d = cairo_image_surface_get_data(s);
+        const int stride = cairo_image_surface_get_stride(s), height = cairo_image_surface_get_height(s);
+        for (int y = 0; y < height; ++y)
+            for (int x = x0; x < x1; ++x) {
+                const std::uint32_t v = reinterpret_cast<const std::uint32_t*>(d + y * stride)[x];
+                n += is((v >> 16) & 255, (v >> 8) & 255, v & 255) ? 1 : 0;
+            }
+    }
+    cairo_surface_destroy(s);
+    return n;
+}
+
+}  // namespace
+
+TEST_CASE("plot of a long audio file draws all of it in bounded memory", "[hostile]") {
+    // The whole mix, its analysis and its LCT image were held before, gigabytes beyond the
+    // limit; then only the first 2^22 frames were drawn, where this file is silent.
     const Folder f;
     const TempDir& dir = f.dir;
-    const std::size_t frames = std::size_t{8000} * 7200;
-    spit(dir.file("long.wav"), wav_declaring(8000 * 600, static_cast<std::uint32_t>(2 * frames)));
-    REQUIRE(truncate(dir.file("long.wav").c_str(), static_cast<off_t>(44 + 2 * frames)) == 0);
-    for (const std::vector<std::string>& args :
-         {std::vector<std::string>{"plot", "long.wav", "--png", "tf.png", "--what", "tf"},
-          std::vector<std::string>{"plot", "long.wav", "long.wav", "--png", "curves.png"}}) {
-        const Run r = tfwarp_in(dir, args, kMemoryLimit);
-        INFO(r.out << r.err);
-        CHECK(r.status == 0);
-        CHECK(r.err.find("note: long.wav: the plot shows its first") != std::string::npos);
-        const auto png = std::find(args.begin(), args.end(), "--png") + 1;
-        CHECK(slurp(dir.file(*png)).size() > 1000);
-    }
-    // A --from past the excerpt would draw nothing: refused, naming what is plotted.
-    check_refused(dir, {"plot", "long.wav", "--png", "far.png", "--from", "3000"}, "past the first",
+    write_long_wav_ending_in_tone(dir.file("long.wav"));
+    const Run c = tfwarp_in(dir, {"plot", "long.wav", "--png", "curves.png"}, kMemoryLimit);
+    INFO(c.out << c.err);
+    REQUIRE(c.status == 0);
+    CHECK(c.err.find("note: long.wav: the windows marked are of its first") != std::string::npos);
+    // The tone's envelope fills the right of the axes (1200 px wide: the axes end at 1181) in
+    // the waveform's blue; a silent excerpt drew one blue line there.
+    auto blue = [](unsigned r, unsigned g, unsigned b) { return r < 80 && g > 70 && g < 140 && b > 150; };
+    CHECK(count_pixels(dir.file("curves.png"), 1110, 1170, blue) > 60 * 100);
+    CHECK(count_pixels(dir.file("curves.png"), 200, 900, blue) < 700 * 4);
+    const Run t = tfwarp_in(dir, {"plot", "long.wav", "--png", "tf.png", "--what", "tf"}, kMemoryLimit);
+    INFO(t.out << t.err);
+    REQUIRE(t.status == 0);
+    CHECK(t.err.empty());
+    // The tone is the image's brightest row, at its right end only (the image ends near 1090 px).
+    auto bright = [](unsigned r, unsigned g, unsigned b) { return r > 200 && g > 150 && b < 200; };
+    CHECK(count_pixels(dir.file("tf.png"), 1010, 1080, bright) > 70 * 5);
+    CHECK(count_pixels(dir.file("tf.png"), 200, 900, bright) == 0);
+    // With WARPED, both are drawn whole; the windows are those of the excerpts.
+    const Run w = tfwarp_in(dir, {"plot", "long.wav", "long.wav", "--png", "both.png"}, kMemoryLimit);
+    CHECK(w.status == 0);
+    // Any second of it can be zoomed into; past its end is refused.
+    const Run z = tfwarp_in(dir, {"plot", "long.wav", "--png", "far.png", "--from", "7000", "--to", "7001"},
+                            kMemoryLimit);
+    CHECK(z.status == 0);
+    check_refused(dir, {"plot", "long.wav", "--png", "past.png", "--from", "8000"}, "past its end",
                   kMemoryLimit);
     // A short input is plotted whole, as before: no note.
     const Run s = tfwarp_in(dir, {"plot", "in.wav", "--png", "short.png"}, kMemoryLimit);
     CHECK(s.status == 0);
     CHECK(s.err.empty());
+}
+
+TEST_CASE("preview of a long audio track streams it into the encoder in bounded memory", "[hostile]") {
+    // Ten minutes of 64 channels at 8 kHz (614 MB, sparse): 1.2 GB of samples when held whole.
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const std::size_t frames = std::size_t{8000} * 600, channels = 64;
+    const auto data = static_cast<std::uint32_t>(frames * channels * 2);
+    std::string header = wav_declaring(0, data);
+    header[22] = static_cast<char>(channels);  // channels
+    const std::uint32_t byte_rate = 8000 * channels * 2;
+    for (int i = 0; i < 4; ++i) header[28 + i] = static_cast<char>((byte_rate >> (8 * i)) & 255);
+    header[32] = static_cast<char>(channels * 2);  // block align
+    spit(dir.file("wide.wav"), header);
+    REQUIRE(truncate(dir.file("wide.wav").c_str(), static_cast<off_t>(44 + data)) == 0);
+    const Run r = tfwarp_in(
+        dir, {"preview", "p.mp4", "--audio", "wide.wav", "--size", "160x120", "--fps", "1"}, kMemoryLimit);
+    INFO(r.out << r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("600 frames at 1 fps (600.000 s), H.264 + AAC") != std::string::npos);
+    CHECK(slurp(dir.file("p.mp4")).size() > 10000);
 }

@@ -146,6 +146,8 @@ TEST_CASE("an output that is an input or another output, by any name, is refused
         {"align", "ref.wav", "in.wav", "n.wav", "--map-out", "ref.wav"},
         {"align", "ref.wav", "in.wav", "n.wav", "--report", "sub/../n.wav"},
         {"loop", "walk.bvh", "groups.bvh", "--groups", "groups.bvh"},
+        {"stretch", "walk.bvh", "n.bvh", "--factor", "1.5", "--groups", "groups.bvh", "--report",
+         "./groups.bvh"},
     };
     for (const auto& args : cases) check_refused(f.dir, args, "is the same file as the");
 }
@@ -347,6 +349,12 @@ TEST_CASE("cycle on a long audio file runs in bounded memory and says what it an
     CHECK(r.out.find("\"found\": true") != std::string::npos);
     CHECK(r.out.find("\"analysed_seconds\"") != std::string::npos);
     CHECK(r.err.find("first") != std::string::npos);
+#if !defined(__SANITIZE_ADDRESS__)
+    // What even the excerpt needs, under a limit too small for it: the allocation that failed
+    // is named, not "Resource temporarily unavailable".
+    check_refused(dir, {"cycle", "long.wav"},
+                  "out of memory: an allocation failed (is the address space limited", "ulimit -v 300000;");
+#endif
     // A short input is analysed whole, as before: no note, no field.
     const Run s = tfwarp_in(dir, {"cycle", "in.wav", "--json"}, kMemoryLimit);
     CHECK(s.status == 0);
@@ -446,4 +454,40 @@ TEST_CASE("preview of a long audio track streams it into the encoder in bounded 
     REQUIRE(r.status == 0);
     CHECK(r.out.find("600 frames at 1 fps (600.000 s), H.264 + AAC") != std::string::npos);
     CHECK(slurp(dir.file("p.mp4")).size() > 10000);
+}
+
+TEST_CASE("preview at 7680x4320 holds one picture in the encoder, not a lookahead of them", "[hostile]") {
+    // x264's lookahead, B-frame and thread slots held gigabytes of 8K pictures before.
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const Run r =
+        tfwarp_in(dir, {"preview", "big.mp4", "--motion", "walk.bvh", "--size", "7680x4320", "--fps", "1"},
+                  kMemoryLimit.empty() ? "" : "ulimit -v 1500000;");
+    INFO(r.out << r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("7680x4320") != std::string::npos);
+}
+
+TEST_CASE("a BVH of 200,000 joints loads in time linear in its joints", "[hostile]") {
+    // Each joint's first column was the sum over the joints before it: about 80 s of CPU at
+    // 200k joints. The cap is CPU seconds, a bound against a hang rather than a measurement.
+    const Folder f;
+    const TempDir& dir = f.dir;
+    const int joints = 200000;
+    std::string s =
+        "HIERARCHY\nROOT Hips\n{\n\tOFFSET 0 0 0\n"
+        "\tCHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n";
+    for (int j = 0; j < joints; ++j)
+        s += "\tJOINT J" + std::to_string(j) +
+             "\n\t{\n\t\tOFFSET 0 1 0\n\t\tCHANNELS 3 Zrotation Xrotation Yrotation\n"
+             "\t\tEnd Site\n\t\t{\n\t\t\tOFFSET 0 1 0\n\t\t}\n\t}\n";
+    s += "}\nMOTION\nFrames: 2\nFrame Time: 0.0333333\n";
+    std::string row;
+    for (int c = 0; c < 6 + 3 * joints; ++c) row += c ? " 0" : "0";
+    s += row + "\n" + row + "\n";
+    spit(dir.file("wide.bvh"), s);
+    const Run r = tfwarp_in(dir, {"info", "wide.bvh"}, "ulimit -t 20;");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("200001 joints") != std::string::npos);
 }

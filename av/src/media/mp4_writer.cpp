@@ -64,8 +64,17 @@ struct Mp4Writer::Impl {
             venc->bit_rate =
                 std::max<int64_t>(400000, static_cast<int64_t>(0.2 * width * height * p.fps.num / p.fps.den));
         }
-        if (std::string(codec->name) == "libx264")
+        if (std::string(codec->name) == "libx264") {
             av_opt_set(venc->priv_data, "preset", p.x264_preset.c_str(), 0);
+            // x264 holds a picture in each lookahead, B-frame and frame-thread slot; beyond 4K
+            // UHD one picture is tens of megabytes, so those slots, not what is drawn, would
+            // size the memory (gigabytes at 8K): such a picture is encoded by one thread with
+            // neither lookahead nor B-frames, one picture in flight.
+            if (static_cast<int64_t>(width) * height > int64_t{3840} * 2160) {
+                venc->thread_count = 1;
+                av_opt_set(venc->priv_data, "x264-params", "rc-lookahead=0:sync-lookahead=0:bframes=0", 0);
+            }
+        }
         // MP4 keeps SPS/PPS (or the MPEG-4 VOL header) in the stream header, not in-band.
         if (fmt->oformat->flags & AVFMT_GLOBALHEADER) venc->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
         ff::check(avcodec_open2(venc.get(), codec, nullptr), path(),

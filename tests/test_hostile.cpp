@@ -457,7 +457,8 @@ TEST_CASE("preview of a long audio track streams it into the encoder in bounded 
 }
 
 TEST_CASE("preview at 7680x4320 holds one picture in the encoder, not a lookahead of them", "[hostile]") {
-    // x264's lookahead, B-frame and thread slots held gigabytes of 8K pictures before.
+    // x264's lookahead, B-frame and thread slots each held an 8K picture before, far past the
+    // limit here.
     const Folder f;
     const TempDir& dir = f.dir;
     const Run r =
@@ -469,8 +470,9 @@ TEST_CASE("preview at 7680x4320 holds one picture in the encoder, not a lookahea
 }
 
 TEST_CASE("a BVH of 200,000 joints loads in time linear in its joints", "[hostile]") {
-    // Each joint's first column was the sum over the joints before it: about 80 s of CPU at
-    // 200k joints. The cap is CPU seconds, a bound against a hang rather than a measurement.
+    // Each joint's first column was the sum over the joints before it, quadratic in the joints
+    // and far past the cap here. The cap is CPU seconds, a bound against a hang rather than a
+    // measurement.
     const Folder f;
     const TempDir& dir = f.dir;
     const int joints = 200000;

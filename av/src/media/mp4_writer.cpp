@@ -68,7 +68,7 @@ struct Mp4Writer::Impl {
             av_opt_set(venc->priv_data, "preset", p.x264_preset.c_str(), 0);
             // x264 holds a picture in each lookahead, B-frame and frame-thread slot; beyond 4K
             // UHD one picture is tens of megabytes, so those slots, not what is drawn, would
-            // size the memory (gigabytes at 8K): such a picture is encoded by one thread with
+            // size the memory: such a picture is encoded by one thread with
             // neither lookahead nor B-frames, one picture in flight.
             if (static_cast<int64_t>(width) * height > int64_t{3840} * 2160) {
                 venc->thread_count = 1;

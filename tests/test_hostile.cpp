@@ -208,6 +208,14 @@ TEST_CASE("inputs without an end are refused instead of read until memory runs o
     }
     check_refused(dir, {"stretch", "in.wav", "n.wav", "--timemap", "huge.csv"}, "larger than 64 MiB",
                   kMemoryLimit);
+    // A motion file past the BVH cap (sparse: nothing is written): refused by its size, not
+    // mapped. Checked here rather than by check_refused, whose snapshots would read it whole.
+    spit(dir.file("huge.bvh"), walk_bvh(2));
+    REQUIRE(truncate(dir.file("huge.bvh").c_str(), (off_t{2} << 30) + 1) == 0);
+    const Run huge = tfwarp_in(dir, {"info", "huge.bvh"}, kMemoryLimit);
+    CHECK(huge.status == 2);
+    CHECK(huge.err == "tfwarp: error: huge.bvh: larger than 2048 MiB, more than this input may be\n");
+    REQUIRE(std::remove(dir.file("huge.bvh").c_str()) == 0);
 
     // A named pipe nobody writes to: an error, not a wait for ever (timeout ends a hang).
     REQUIRE(mkfifo(dir.file("pipe.csv").c_str(), 0644) == 0);

@@ -203,7 +203,9 @@ def main():
              "compare the folder before and after: temporaries, inputs changed, files made (a case "
              "that should fail makes none). A SIGKILL cannot be caught: its temporary stays until the "
              "next run in that folder removes it. Every run is capped at 2 GB of address space and "
-             "60 s (the two-hour cycle and plots at 600 s).%s\n\n" % (
+             "60 s (the two-hour cycle and plots at 600 s, the 10-hour and 8K cases at 900 s). The plots "
+             "draw the whole file (the window marks of curves are of its first 2^22 frames); 839d89a and "
+             "before drew only those frames, in the same memory.%s\n\n" % (
                  " \"Before\": the build given by --before, on the same inputs." if args.before else ""))
     body += report.table(columns, rows)
     report.write_section("hostile", body)
@@ -256,6 +258,47 @@ def measure(tfwarp):
             made = sorted(set(os.listdir(d)) - names - {"p.png"})
             rows.append(("plot --what %s, 2 h WAV at 8 kHz" % what, status, "%.1f" % rss,
                          ", ".join(made) or "none"))
+        os.remove(os.path.join(d, "long2h.wav"))
+        rows += long_media_rows(tfwarp, d)
+    return rows
+
+
+def made_besides(d, names, output):
+    made = sorted(set(os.listdir(d)) - names - {output})
+    return ", ".join(made) or "none"
+
+
+def long_media_rows(tfwarp, d):
+    """A 10-hour MP3 (a 150 Hz tone, 8 kHz mono: the issue's hours at a rate that encodes in a
+    minute) plotted; ten minutes of 64 sparse channels previewed (1.2 GB of samples; a preview
+    of the 10 hours would spend half an hour writing their AAC track); a 5-second walk
+    previewed at 7680x4320."""
+    rows = []
+    subprocess.run(["ffmpeg", "-loglevel", "quiet", "-y", "-f", "lavfi", "-i", "sine=f=150:r=8000:d=36000",
+                    "-ac", "1", "-c:a", "libmp3lame", "-b:a", "8k", os.path.join(d, "long10h.mp3")], check=True)
+    channels, frames = 64, 8000 * 600
+    with open(os.path.join(d, "wide.wav"), "wb") as f:
+        data = frames * channels * 2
+        f.write(b"RIFF" + struct.pack("<I", data + 36) + b"WAVEfmt " +
+                struct.pack("<IHHIIHH", 16, 1, channels, 8000, 8000 * channels * 2, channels * 2, 16) + b"data" +
+                struct.pack("<I", data))
+        f.truncate(44 + data)
+    with open(os.path.join(d, "walk5.bvh"), "w") as f:
+        f.write(walk_bvh(150))
+    cases = [
+        ("plot --what curves, 10 h MP3", ["plot", "long10h.mp3", "--png", "p.png"], "p.png"),
+        ("plot --what tf, 10 h MP3", ["plot", "long10h.mp3", "--png", "p.png", "--what", "tf"], "p.png"),
+        ("preview --audio, 10 min x 64 channels WAV (--fps 1, 160x120)",
+         ["preview", "v.mp4", "--audio", "wide.wav", "--fps", "1", "--size", "160x120"], "v.mp4"),
+        ("preview --size 7680x4320 --fps 5, 5 s walk",
+         ["preview", "v.mp4", "--motion", "walk5.bvh", "--size", "7680x4320", "--fps", "5"], "v.mp4"),
+    ]
+    for name, argv, output in cases:
+        names = set(os.listdir(d))
+        status, rss = run(tfwarp, d, argv, timeout=900)
+        rows.append((name, status, "%.1f" % rss, made_besides(d, names, output)))
+        if os.path.exists(os.path.join(d, output)):
+            os.remove(os.path.join(d, output))
     return rows
 
 

@@ -1,8 +1,10 @@
 #include "plot_audio.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "audio_file_warp.hpp"
 #include "av/error.hpp"
@@ -26,10 +28,15 @@ warp::ColumnRanges envelope_ranges(const PlotReduction& r, double rate) {
     return ranges;
 }
 
+using Block = std::function<void(const float* const* planar, std::size_t frames)>;
+// One pass over a stream of `channels` channels: calls its argument with every block in order.
+using Pass = std::function<void(const Block&)>;
+
 // Every frame read once, mixed to mono block by block and handed to each reduction.
-PlotAudio read_reduced(AudioFileInput& in, std::size_t max_frames, const PlotReduction& r) {
+PlotAudio read_reduced(const Pass& pass, std::size_t channels, double rate, std::size_t max_frames,
+                       const PlotReduction& r) {
     PlotAudio a;
-    a.rate = in.info().rate;
+    a.rate = rate;
     std::optional<warp::ColumnEnvelope> envelope;
     if (r.envelope) envelope.emplace(envelope_ranges(r, a.rate));
     std::unique_ptr<warp::AudioTfImage> tf;
@@ -40,9 +47,9 @@ PlotAudio read_reduced(AudioFileInput& in, std::size_t max_frames, const PlotRed
         tf = std::make_unique<warp::AudioTfImage>(rp, ap, max_frames);
     }
     std::vector<float> block_mono;
-    in.for_each_block([&](const float* const* planar, std::size_t frames) {
+    pass([&](const float* const* planar, std::size_t frames) {
         block_mono.clear();
-        warp::append_mono_mix(block_mono, planar, in.info().channels, frames);
+        warp::append_mono_mix(block_mono, planar, channels, frames);
         const std::size_t keep = std::min(frames, max_frames - std::min(max_frames, a.total_frames));
         a.mono.insert(a.mono.end(), block_mono.begin(),
                       block_mono.begin() + static_cast<std::ptrdiff_t>(keep));
@@ -66,17 +73,30 @@ PlotAudio read_reduced(AudioFileInput& in, std::size_t max_frames, const PlotRed
 PlotAudio read_plot_audio(const std::string& path, int stream, std::size_t max_frames,
                           const PlotReductionFor& reduce) {
     AudioFileInput in(path, stream);
+    const double rate = in.info().rate;
     std::size_t frames = in.info().frames;
-    if (frames == 0 && path == "-")
-        throw av::Error(
-            "-: plot lays out the whole file before reading it: give a file, or a WAV whose "
-            "header holds its length");
+    if (frames == 0 && path == "-") {
+        // Standard input of unknown length cannot be read twice: its mix is held, then reduced.
+        std::vector<float> mono;
+        in.for_each_block([&](const float* const* planar, std::size_t n) {
+            warp::append_mono_mix(mono, planar, in.info().channels, n);
+        });
+        if (mono.empty()) throw av::Error(path + ": contains no audio samples");
+        const Pass held = [&](const Block& block) {
+            for (std::size_t at = 0; at < mono.size(); at += av::AudioReader::block_frames()) {
+                const float* p = mono.data() + at;
+                block(&p, std::min(av::AudioReader::block_frames(), mono.size() - at));
+            }
+        };
+        return read_reduced(held, 1, rate, max_frames, reduce(static_cast<double>(mono.size()) / rate, rate));
+    }
     if (frames == 0) in.for_each_block([&](const float* const*, std::size_t n) { frames += n; });
+    const Pass file = [&](const Block& block) { in.for_each_block(block); };
     // A header's length can be an estimate (a compressed stream): the reading that differs is
     // done again with the length it found, so the view ends where the samples do.
     for (int pass = 0;; ++pass) {
-        PlotAudio a = read_reduced(in, max_frames,
-                                   reduce(static_cast<double>(frames) / in.info().rate, in.info().rate));
+        PlotAudio a = read_reduced(file, in.info().channels, rate, max_frames,
+                                   reduce(static_cast<double>(frames) / rate, rate));
         if (a.total_frames == 0) throw av::Error(path + ": contains no audio samples");
         if (a.total_frames == frames || pass > 0 || path == "-") return a;
         frames = a.total_frames;

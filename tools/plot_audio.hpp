@@ -36,8 +36,8 @@ struct PlotAudio {
     std::size_t tf_windows = 0;    // windows the image was made of
 };
 
-// Throws av::Error "<path>: ..." for a file without samples, or standard input whose length
-// its header does not give (the view is laid out before the samples are read).
+// Throws av::Error "<path>: ..." for a file without samples. Standard input whose header does
+// not give its length is held (its mix) before it is reduced: the view is laid out first.
 PlotAudio read_plot_audio(const std::string& path, int stream, std::size_t max_frames,
                           const PlotReductionFor& reduce);
 

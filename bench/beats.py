@@ -160,6 +160,9 @@ def sync_case(tfwarp, walk, wav, tmp):
     _, jump_in = motion.frame_stats(motion.rotations(motion.parse_bvh(walk)))
     _, jump_out = motion.frame_stats(motion.rotations(motion.parse_bvh(out)))
     j["seam_ratio"] = float(jump_out.max() / jump_in.max())
+    # A change of pace p scales every frame-to-frame velocity change by 1/p^2: the input played
+    # at the output's pace is the baseline a seam is judged against.
+    j["seam_ratio_paced"] = float(jump_out.max() / (jump_in.max() / j["pace"] ** 2))
     return j
 
 
@@ -218,7 +221,7 @@ def real_music(tfwarp, tmp):
                             "offset_ms": j["mean_offset_ms"]["output"],
                             "offset_aubio_ms": 1000 * mean_offset(j["footfalls_out"], ab, sub),
                             "frames_exact": abs(j["duration_error_frames"]) < 0.5 + 1e-9,
-                            "seam_ratio": j["seam_ratio"],
+                            "seam_ratio": j["seam_ratio"], "seam_ratio_paced": j["seam_ratio_paced"],
                             "footfalls": len(j["footfalls_out"]),
                             "warned": [w for w in j.get("warnings", []) if "footfalls not placed" not in w]})
             placed.append(row)
@@ -255,9 +258,10 @@ def real_lines(tracker, placed):
               "time scaled by the duration ratio); the mean footfall-to-beat offset as `sync` reports it;",
               "R and offset against aubio's beats beside. Pairing: steps:beats per anchor. Seams: the",
               "output's largest angular-velocity jump (RMS over joints, frame to frame) over the input's",
-              "largest (stretch's rule: <= 1.3).", "",
+              "largest (stretch's rule: <= 1.3), raw and against the input played at the output's pace",
+              "(the input's largest jump / pace^2: a walk sped up 1.3x has 1.69x its jumps without any seam).", "",
               "| walk | piece | placed (pairing, pace) | R | R plain fit | offset ms | R, aubio's beats |"
-              " offset ms, aubio's | seams | frames exact |", "|---|---|---|---|---|---|---|---|---|---|"]
+              " offset ms, aubio's | seams raw / at pace | frames exact |", "|---|---|---|---|---|---|---|---|---|---|"]
     refused = {}
     for r in placed:
         w = r["walk"].replace(".bvh", "")
@@ -270,7 +274,7 @@ def real_lines(tracker, placed):
             how += "; warned: " + "; ".join(w.split(": ", 1)[-1].split(":")[0] for w in r["warned"])
         lines.append(f"| {w} | {r['piece']} | {how} | **{r['R']:.2f}** | {r['R_fit']:.2f} | "
                      f"**{r['offset_ms']:.0f}** | {r['R_aubio']:.2f} | {r['offset_aubio_ms']:.0f} | "
-                     f"{r['seam_ratio']:.2f} | {'yes' if r['frames_exact'] else 'NO'} |")
+                     f"{r['seam_ratio']:.2f} / {r['seam_ratio_paced']:.2f} | {'yes' if r['frames_exact'] else 'NO'} |")
     ok = [r for r in placed if "error" not in r]
     good = [r for r in ok if r["R"] >= 0.85 and r["offset_ms"] <= 40]
     lines += ["", f"{len(good)} of {len(ok)} runs reach R >= 0.85 and a mean offset <= 40 ms "
@@ -283,8 +287,10 @@ def real_lines(tracker, placed):
                   f"(too few footfalls, or uneven steps); {sum(r in good for r in warned)} of them reach the target. "
                   f"Without them: {sum(r not in warned for r in good)} of {len(ok) - len(warned)}."]
     seams = [r["seam_ratio"] for r in ok]
-    lines += ["", f"Seams: {sum(v <= 1.3 for v in seams)} of {len(seams)} outputs within 1.3x the input's "
-              f"largest jump (largest {max(seams):.2f})." if seams else ""]
+    paced = [r["seam_ratio_paced"] for r in ok]
+    lines += ["", f"Seams: {sum(v <= 1.3 for v in paced)} of {len(paced)} outputs within 1.3x the largest jump "
+              f"of the input at the output's pace (largest {max(paced):.2f}); raw, against the input's own: "
+              f"{sum(v <= 1.3 for v in seams)} of {len(seams)} (largest {max(seams):.2f})." if seams else ""]
     lines += ["", "Contact sheet: `bench/beats_contact_sheet.png` (1100x440), bandai1_walk_normal_001 on",
               "`funk 140 -> 116`, the input above and `sync --beats`'s output below, made by",
               "`tfwarp sync W.bvh out.bvh --to funk.wav --beats` then",

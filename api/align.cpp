@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "facade.hpp"
 #include "warp/align_quality.hpp"
@@ -11,17 +12,18 @@
 namespace tfwarp {
 namespace {
 
-// The features as the command computes them, block by block from the file.
-warp::FeatureFrames features_of(const warp::Track& track, const char* role) {
+// The features as the command computes them, block by block from the file; finished once
+// both takes' floors are known.
+std::unique_ptr<warp::FeatureStream> features_of(const warp::Track& track, const char* role) {
     float peak = 0.0f;
     for (const std::vector<float>& ch : track.channels)
         for (float v : ch) peak = std::max(peak, std::abs(v));
     warp::refuse_silence(peak, role);
-    warp::FeatureStream features(track.channel_count(), track.frames(), track.rate);
+    auto features = std::make_unique<warp::FeatureStream>(track.channel_count(), track.frames(), track.rate);
     std::vector<const float*> planar;
     for (const std::vector<float>& ch : track.channels) planar.push_back(ch.data());
-    features.push(planar.data(), track.frames());
-    return features.finish();
+    features->push(planar.data(), track.frames());
+    return features;
 }
 
 }  // namespace
@@ -30,8 +32,12 @@ Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& option
     return translate_errors([&] {
         const warp::Track g = track_of(guide, "the guide");
         const warp::Track d = track_of(dub, "the dub");
-        const warp::FeatureFrames fg = features_of(g, "guide");
-        const warp::FeatureFrames fd = features_of(d, "dub");
+        const auto guide_stream = features_of(g, "guide");
+        const auto dub_stream = features_of(d, "dub");
+        const double floor_db =
+            warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
+        const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+        const warp::FeatureFrames fd = dub_stream->finish(floor_db);
         warp::DtwParams dp;
         if (options.max_shift != 0.0) dp.max_shift_seconds = options.max_shift;
         if (options.max_rate != 0.0) dp.max_rate = options.max_rate;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "warp/dtw.hpp"
@@ -299,4 +300,74 @@ TEST_CASE("DTW segments report how steeply the map enters a word after a pause",
     CHECK(steep.segments[0].entry_rate == 0.0);
     CHECK(steep.segments[1].entry_rate > 3.0);
     CHECK(flat.segments[1].entry_rate == Approx(1.0).margin(0.2));
+}
+
+namespace {
+
+// 0.5 s of a loud tone, 0.5 s of the same tone `tail_db` under it, 0.5 s of `noise` (white,
+// its amplitude) or digital silence.
+warp::Track tone_tail_pause(double tail_db, float noise) {
+    const double rate = 16000.0;
+    const std::size_t part = 8000;
+    warp::Track t = warp::make_track(1, 3 * part, rate);
+    std::mt19937 rng(3);
+    std::normal_distribution<float> white(0.0f, 1.0f);
+    const double tail = std::pow(10.0, -tail_db / 20.0);
+    for (std::size_t i = 0; i < 3 * part; ++i) {
+        const double s = std::sin(2.0 * M_PI * 440.0 * static_cast<double>(i) / rate);
+        const double gain = i < part ? 0.5 : i < 2 * part ? 0.5 * tail : 0.0;
+        t.channels[0][i] = static_cast<float>(gain * s) + (noise > 0 ? noise * white(rng) : 0.0f);
+    }
+    return t;
+}
+
+std::unique_ptr<warp::FeatureStream> pushed(const warp::Track& t, const warp::FeatureParams& params = {}) {
+    auto s = std::make_unique<warp::FeatureStream>(t.channel_count(), t.frames(), t.rate, params);
+    const float* planar[] = {t.channels[0].data()};
+    s->push(planar, t.frames());
+    return s;
+}
+
+// The loudest band's level (the tone's), averaged over frames [a, b).
+double mean_level(const warp::FeatureFrames& f, std::size_t a, std::size_t b) {
+    const float* loud = f.frame(20);
+    const auto d = static_cast<std::size_t>(std::max_element(loud, loud + f.dims) - loud);
+    double sum = 0.0;
+    for (std::size_t k = a; k < b; ++k) sum += f.frame(k)[d];
+    return sum / static_cast<double>(b - a);
+}
+
+}  // namespace
+
+TEST_CASE("A take's quiet depth is shallower the louder its noise; silence gives the deepest floor",
+          "[features]") {
+    const warp::Track clean = tone_tail_pause(50.0, 0.0f);
+    CHECK(pushed(clean)->quiet_depth_db() == warp::kFeatureFloorDb);
+    const double faint = pushed(tone_tail_pause(50.0, 1e-3f))->quiet_depth_db();
+    const double loud = pushed(tone_tail_pause(50.0, 1e-2f))->quiet_depth_db();
+    CHECK(faint < warp::kFeatureFloorDb);
+    CHECK(loud < faint - 15.0);  // ten times the noise amplitude: about 20 dB shallower
+    CHECK(loud > 0.0);
+    CHECK(warp::shared_floor_db(80.0, 35.0) == 35.0);
+    CHECK(warp::shared_floor_db(42.0, 80.0) == 42.0);
+    CHECK(warp::shared_floor_db(5.0, 80.0) == warp::kMinSharedFloorDb);
+}
+
+TEST_CASE("Levels under the shared floor are one level: a faint tail reads as the pause after it",
+          "[features]") {
+    warp::FeatureParams params;
+    params.normalise = false;
+    params.delta_weight = 0.0;
+    const warp::Track t = tone_tail_pause(50.0, 0.0f);
+    const warp::FeatureFrames deep = pushed(t, params)->finish();
+    REQUIRE(deep.values == pushed(t, params)->finish(warp::kFeatureFloorDb).values);
+    const warp::FeatureFrames shallow = pushed(t, params)->finish(30.0);
+    // Frames well inside each part (the 25 ms windows clear of the joins).
+    auto contrast = [](const warp::FeatureFrames& f) {
+        const double loud = mean_level(f, 10, 40), tail = mean_level(f, 60, 90),
+                     pause = mean_level(f, 110, 140);
+        return (tail - pause) / (loud - pause);
+    };
+    CHECK(contrast(deep) > 0.3);  // 50 dB under the tone, 30 above the deepest floor
+    CHECK(std::abs(contrast(shallow)) < 0.05);
 }

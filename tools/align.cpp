@@ -69,8 +69,12 @@ warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, Audi
     bar_params.enabled = !quiet();
     ProgressBar bar("tfwarp align: reading guide and dub", bar_params);
     const double total = report.guide_seconds + report.dub_seconds;
-    const warp::FeatureFrames fg = stream_features(guide, "guide", {}, {&bar, 0, total});
-    const warp::FeatureFrames fd = stream_features(dub, "dub", {}, {&bar, report.guide_seconds, total});
+    const auto guide_stream = push_features(guide, "guide", {}, {&bar, 0, total});
+    const auto dub_stream = push_features(dub, "dub", {}, {&bar, report.guide_seconds, total});
+    const double floor_db =
+        warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
+    const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+    const warp::FeatureFrames fd = dub_stream->finish(floor_db);
     bar.finish();
     timing.features = clock.lap_ms();
     warp::DtwParams dp;

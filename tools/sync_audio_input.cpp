@@ -23,20 +23,26 @@ void refuse_silence(const std::string& path, const std::string& role, float peak
     }
 }
 
-warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
-                                    const warp::FeatureParams& params, FeatureProgress progress) {
+std::unique_ptr<warp::FeatureStream> push_features(AudioFileInput& in, const std::string& role,
+                                                   const warp::FeatureParams& params,
+                                                   FeatureProgress progress) {
     const av::AudioInfo& info = in.info();
-    warp::FeatureStream features(info.channels, info.frames, info.rate, params);
+    auto features = std::make_unique<warp::FeatureStream>(info.channels, info.frames, info.rate, params);
     std::size_t read = 0;
     const float peak = in.for_each_block([&](const float* const* planar, std::size_t frames) {
-        features.push(planar, frames);
+        features->push(planar, frames);
         read += frames;
         if (progress.bar)
             progress.bar->update(progress.done_before + static_cast<double>(read) / info.rate,
                                  progress.total);
     });
     refuse_silence(in.path(), role, peak);
-    return features.finish();
+    return features;
+}
+
+warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
+                                    const warp::FeatureParams& params, FeatureProgress progress) {
+    return push_features(in, role, params, progress)->finish();
 }
 
 }  // namespace tfwarp

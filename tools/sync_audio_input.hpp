@@ -3,6 +3,7 @@
 // (libsndfile, or FFmpeg for MP4/MOV/MKV/MP3..., the audio of a video), opened to be read in
 // passes block by block rather than whole. Empty and silent streams are refused, so nothing
 // downstream aligns, beat-tracks or writes garbage.
+#include <memory>
 #include <string>
 
 #include "audio_file_warp.hpp"
@@ -26,8 +27,13 @@ struct FeatureProgress {
     double done_before = 0, total = 0;
 };
 
-// The feature frames of the whole input, read in one pass block by block (its samples are
-// never all in memory); a silent input is refused.
+// The whole input pushed through a feature stream, read in one pass block by block (its
+// samples are never all in memory), not yet finished; a silent input is refused.
+std::unique_ptr<warp::FeatureStream> push_features(AudioFileInput& in, const std::string& role,
+                                                   const warp::FeatureParams& params = {},
+                                                   FeatureProgress progress = {});
+
+// The feature frames of the whole input: push_features, finished.
 warp::FeatureFrames stream_features(AudioFileInput& in, const std::string& role,
                                     const warp::FeatureParams& params = {}, FeatureProgress progress = {});
 

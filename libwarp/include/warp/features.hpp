@@ -17,6 +17,9 @@ namespace warp {
 
 enum class FeatureKind { LogMel, Mfcc };
 
+// The deepest floor of the levels (dB under the loudest band of the take).
+constexpr double kFeatureFloorDb = 80.0;
+
 struct FeatureParams {
     FeatureKind kind = FeatureKind::LogMel;  // measured: smaller worst-case error than MFCC
     double hop_seconds = 0.010;              // nominal hop
@@ -32,6 +35,7 @@ struct FeatureParams {
     // the same moments (a word's start, a vowel's turn), so the slopes match across voices
     // where the levels do not. Measured: the alignment's word onsets closer across voices.
     double delta_weight = 1.0;
+    double floor_db = kFeatureFloorDb;  // levels under (loudest band - floor_db) are one level
 };
 
 struct FeatureFrames {
@@ -59,13 +63,26 @@ public:
     FeatureStream& operator=(const FeatureStream&) = delete;
     // The next `frames` frames of each channel (planar[c]); at most the length given.
     void push(const float* const* planar, std::size_t frames);
-    // After the last push (the samples never pushed count as silence).
+    // After the last push: how far (dB) the take's quiet frames (its quietest tenth, mean band
+    // power) lie under its loudest band, at most kFeatureFloorDb.
+    double quiet_depth_db();
+    // After the last push (the samples never pushed count as silence); the second with another
+    // floor than the parameters'.
     FeatureFrames finish();
+    FeatureFrames finish(double floor_db);
 
 private:
     struct Impl;
     std::unique_ptr<Impl> impl_;
 };
+
+// The floor two takes to be aligned share, from their quiet depths: the noisier take's quiet
+// tenth, never shallower than kMinSharedFloorDb. What lies under one take's noise (a word's
+// fading tail, a weak lead-in) cannot be matched in the other; kept in the clean take only, it
+// pulls the path off the words' true ends and starts. Measured: map error against the true map
+// and word onsets closer on noisy dubs.
+constexpr double kMinSharedFloorDb = 20.0;
+double shared_floor_db(double guide_depth_db, double dub_depth_db);
 
 // Below this peak (-80 dBFS) an input counts as silent: nothing aligns, beat-tracks or warps it.
 constexpr float kSilentPeak = 1e-4f;

@@ -211,7 +211,24 @@ void FeatureStream::push(const float* const* planar, std::size_t frames) {
     m.compute_ready(false);
 }
 
-FeatureFrames FeatureStream::finish() {
+double FeatureStream::quiet_depth_db() {
+    Impl& m = *impl_;
+    if (m.empty) return kFeatureFloorDb;
+    m.compute_ready(true);
+    std::vector<double> mean(m.count, 0.0);
+    for (std::size_t k = 0; k < m.count; ++k) {
+        for (std::size_t b = 0; b < m.bands; ++b) mean[k] += m.band_power[k * m.bands + b];
+        mean[k] /= static_cast<double>(m.bands);
+    }
+    auto at = mean.begin() + static_cast<long>(mean.size() / 10);
+    std::nth_element(mean.begin(), at, mean.end());
+    if (!(*at > 0.0) || !(m.loudest > 0.0)) return kFeatureFloorDb;
+    return std::min(kFeatureFloorDb, 10.0 * std::log10(m.loudest / *at));
+}
+
+FeatureFrames FeatureStream::finish() { return finish(impl_->params.floor_db); }
+
+FeatureFrames FeatureStream::finish(double floor_db) {
     Impl& m = *impl_;
     if (m.empty) return {};
     m.compute_ready(true);
@@ -231,9 +248,8 @@ FeatureFrames FeatureStream::finish() {
                                                 (static_cast<double>(b) + 0.5) / static_cast<double>(bands)));
     }
 
-    // Floor 80 dB under the loudest band: silence and faint noise become one flat level
-    // instead of amplified noise.
-    const double floor = std::max(m.loudest * 1e-8, 1e-30);
+    // Under the floor, silence and faint noise become one flat level instead of amplified noise.
+    const double floor = std::max(m.loudest * std::pow(10.0, -floor_db / 10.0), 1e-30);
     std::vector<float> logmel(bands);
     for (std::size_t k = 0; k < count; ++k) {
         double mean_power = 0.0;
@@ -288,6 +304,10 @@ FeatureFrames compute_features(const Track& track, const FeatureParams& params) 
     for (const auto& ch : track.channels) planar.push_back(ch.data());
     stream.push(planar.data(), track.frames());
     return stream.finish();
+}
+
+double shared_floor_db(double guide_depth_db, double dub_depth_db) {
+    return std::clamp(std::min(guide_depth_db, dub_depth_db), kMinSharedFloorDb, kFeatureFloorDb);
 }
 
 void refuse_silence(float peak, const std::string& role) {

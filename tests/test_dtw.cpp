@@ -264,6 +264,19 @@ TEST_CASE("DTW crosses a pause six times longer in the guide and keeps the next 
     CHECK(word / 0.7 == Approx(1.0).margin(0.05));
 }
 
+TEST_CASE("DTW ends a steep pause crossing at the next word's rate", "[dtw]") {
+    const Source src(6);
+    const warp::FeatureFrames guide = two_words(src, 0.6), dub = two_words(src, 0.1);
+    const warp::Alignment al = warp::align_features(guide, dub, seconds_of(guide), seconds_of(dub));
+    // The pause itself is crossed at about 6; its last 40 ms before the word (1.1 s in the dub)
+    // within the rate limit, so a dub onset a frame early lands a frame early, not six.
+    const double middle = (al.map.output_of_input(1.05) - al.map.output_of_input(1.01)) / 0.04;
+    const double end = (al.map.output_of_input(1.1) - al.map.output_of_input(1.06)) / 0.04;
+    CHECK(middle > 4.0);
+    CHECK(end <= 2.0 + 1e-6);
+    CHECK(std::abs(al.map.output_of_input(1.1) - 1.6) < 0.015);
+}
+
 TEST_CASE("DTW squeezes a long dub pause without touching the words", "[dtw]") {
     const Source src(7);
     const warp::FeatureFrames guide = two_words(src, 0.1), dub = two_words(src, 0.6);

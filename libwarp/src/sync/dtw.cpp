@@ -350,11 +350,18 @@ std::vector<double> guide_positions(const std::vector<std::pair<std::size_t, std
 // Returns 1 for every frame of a straightened pause, its two end frames included: the
 // smoothing keeps them as they are, so a pause's steep chord is not averaged into the
 // word beside it (that would move the word's onset).
-std::vector<std::uint8_t> straighten_pauses(std::vector<double>& g, const std::vector<std::uint8_t>& quiet_g,
-                                            const std::vector<std::uint8_t>& quiet_d,
-                                            const std::vector<std::uint8_t>& locked, double hop_d) {
+struct StraightPauses {
+    std::vector<std::uint8_t> kept;                         // per dub frame
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // each chord's end frames
+};
+
+StraightPauses straighten_pauses(std::vector<double>& g, const std::vector<std::uint8_t>& quiet_g,
+                                 const std::vector<std::uint8_t>& quiet_d,
+                                 const std::vector<std::uint8_t>& locked, double hop_d) {
     const std::size_t m = quiet_d.size(), n = quiet_g.size();
-    std::vector<std::uint8_t> pause(m, 0), straight(m, 0);
+    std::vector<std::uint8_t> pause(m, 0);
+    StraightPauses out;
+    out.kept.assign(m, 0);
     for (std::size_t i = 0; i < m; ++i) {
         const auto j =
             static_cast<std::size_t>(std::clamp<long>(std::lround(g[i]), 0, static_cast<long>(n - 1)));
@@ -372,12 +379,39 @@ std::vector<std::uint8_t> straighten_pauses(std::vector<double>& g, const std::v
         if (e - i >= min_run && b > a) {
             for (std::size_t k = a + 1; k < b; ++k)
                 g[k] = g[a] + (g[b] - g[a]) * static_cast<double>(k - a) / static_cast<double>(b - a);
-            std::fill(straight.begin() + static_cast<long>(a), straight.begin() + static_cast<long>(b) + 1,
+            std::fill(out.kept.begin() + static_cast<long>(a), out.kept.begin() + static_cast<long>(b) + 1,
                       1);
+            out.runs.push_back({a, b});
         }
         i = e;
     }
-    return straight;
+    return out;
+}
+
+// The last frames of a pause's chord before a word, at the rate the word starts with. The
+// dub's word starts where its energy leaves the pause, which the quiet frames place only to a
+// frame or two (a weak lead-in, a reverberant tail); on a chord at rate 6 a frame of dub is 60
+// ms of guide, at the word's own rate about 10. The chord's ends stay where the path put them.
+constexpr double kPauseEaseSeconds = 0.06;
+
+void ease_pause_ends(std::vector<double>& g, const std::vector<std::pair<std::size_t, std::size_t>>& runs,
+                     double hop_d, double max_rate) {
+    const std::size_t m = g.size();
+    const auto ease = static_cast<std::size_t>(std::lround(kPauseEaseSeconds / hop_d));
+    const auto ahead = std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(0.1 / hop_d)));
+    for (const auto& [a, b] : runs) {
+        const std::size_t len = std::min(ease, (b - a) / 2);
+        if (len == 0 || b + 1 >= m) continue;
+        const std::size_t k = std::min(ahead, m - 1 - b);
+        const double rate = std::clamp((g[b + k] - g[b]) / static_cast<double>(k), 1.0 / max_rate, max_rate);
+        const std::size_t p = b - len;
+        const double gp = g[b] - rate * static_cast<double>(len);
+        // The chord's first part must still advance (a pause step's rate at the least).
+        if (gp - g[a] < static_cast<double>(p - a) / kPauseStep) continue;
+        for (std::size_t q = a + 1; q < b; ++q)
+            g[q] = q <= p ? g[a] + (gp - g[a]) * static_cast<double>(q - a) / static_cast<double>(p - a)
+                          : gp + rate * static_cast<double>(q - p);
+    }
 }
 
 // The dub frames of every step steeper than the rate limit (a pause step) marked to keep: the
@@ -454,6 +488,7 @@ MatchQuality match_quality(const FeatureFrames& guide, const FeatureFrames& dub,
 struct AlignedFrames {
     const std::vector<double>& g;
     const std::vector<double>& f;
+    const std::vector<double>& chords;  // f with the pauses' chords not eased
     const std::vector<std::uint8_t>& quiet_d;
     double hop_g, hop_d;
 };
@@ -462,7 +497,7 @@ struct AlignedFrames {
 double entry_rate(const AlignedFrames& frames, std::size_t i) {
     const auto k =
         std::min(i, std::max<std::size_t>(1, static_cast<std::size_t>(std::lround(0.1 / frames.hop_d))));
-    return (frames.f[i] - frames.f[i - k]) * frames.hop_g / (static_cast<double>(k) * frames.hop_d);
+    return (frames.chords[i] - frames.chords[i - k]) * frames.hop_g / (static_cast<double>(k) * frames.hop_d);
 }
 
 std::vector<AlignmentSegment> quality_segments(const Alignment& out, const AlignedFrames& frames,
@@ -528,10 +563,14 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const std::vector<std::pair<std::size_t, std::size_t>> path = back_track(band, steps, dtw.choice, m, n);
     std::vector<double> g = guide_positions(path, m);
-    std::vector<std::uint8_t> kept = straighten_pauses(g, quiet_g, quiet_d, locked, hop_d);
+    StraightPauses pauses = straighten_pauses(g, quiet_g, quiet_d, locked, hop_d);
+    std::vector<std::uint8_t>& kept = pauses.kept;
     for (std::size_t i = 0; i < m; ++i) kept[i] |= locked[i];
     keep_pause_steps(kept, path, params.max_rate);
     const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
+    // How steeply a word is entered is the chord's rate, before its end is eased.
+    const std::vector<double> chords = smooth_free_spans(g, kept, half);
+    ease_pause_ends(g, pauses.runs, hop_d, params.max_rate);
     const std::vector<double> f = smooth_free_spans(g, kept, half);
 
     Alignment out;
@@ -545,8 +584,8 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
 
     const MatchQuality quality = match_quality(guide, dub, band, dtw.typical, g, params.speech_db);
     out.confidence = quality.confidence;
-    out.segments = quality_segments(out, AlignedFrames{g, f, quiet_d, hop_g, hop_d}, quality, dub_seconds,
-                                    params.segment_seconds);
+    out.segments = quality_segments(out, AlignedFrames{g, f, chords, quiet_d, hop_g, hop_d}, quality,
+                                    dub_seconds, params.segment_seconds);
     return out;
 }
 

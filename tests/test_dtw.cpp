@@ -296,6 +296,11 @@ TEST_CASE("DTW keeps the onset after a guide pause the dub barely has", "[dtw]")
     CHECK(std::abs(al.map.output_of_input(1.04) - 1.3) < 0.03);
     CHECK(std::abs(al.map.output_of_input(1.1) - 1.36) < 0.015);
     CHECK(std::abs(al.map.output_of_input(0.95) - 0.95) < 0.015);
+    // The held frames' steep run enters the word at the word's rate, as a chord does.
+    INFO("map at 1.00 .. 1.06 s: " << al.map.output_of_input(1.0) << " " << al.map.output_of_input(1.02)
+                                   << " " << al.map.output_of_input(1.03) << " "
+                                   << al.map.output_of_input(1.04) << " " << al.map.output_of_input(1.06));
+    CHECK((al.map.output_of_input(1.04) - al.map.output_of_input(1.02)) / 0.02 <= 2.0 + 1e-6);
 }
 
 TEST_CASE("DTW segments report how steeply the map enters a word after a pause", "[dtw]") {

@@ -416,14 +416,23 @@ void ease_pause_ends(std::vector<double>& g, const std::vector<std::pair<std::si
 
 // The dub frames of every step steeper than the rate limit (a pause step) marked to keep: the
 // smoothing must not average a pause's steep rate into the speech beside it.
-void keep_pause_steps(std::vector<std::uint8_t>& kept,
-                      const std::vector<std::pair<std::size_t, std::size_t>>& path, double max_rate) {
+// Returns the runs of such steps (first and last dub frame of each).
+std::vector<std::pair<std::size_t, std::size_t>> keep_pause_steps(
+    std::vector<std::uint8_t>& kept, const std::vector<std::pair<std::size_t, std::size_t>>& path,
+    double max_rate) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
     for (std::size_t p = 1; p < path.size(); ++p) {
         const auto a = static_cast<double>(path[p].first - path[p - 1].first);
         const auto b = static_cast<double>(path[p].second - path[p - 1].second);
-        if (b > max_rate * a * (1 + 1e-9) || a > max_rate * b * (1 + 1e-9))
+        if (b > max_rate * a * (1 + 1e-9) || a > max_rate * b * (1 + 1e-9)) {
             for (std::size_t i = path[p - 1].first; i <= path[p].first; ++i) kept[i] = 1;
+            if (!runs.empty() && runs.back().second == path[p - 1].first)
+                runs.back().second = path[p].first;
+            else
+                runs.push_back({path[p - 1].first, path[p].first});
+        }
     }
+    return runs;
 }
 
 // g smoothed over each free span between anchors (the ends and the protected regions' edges).
@@ -566,7 +575,11 @@ Alignment align_features(const FeatureFrames& guide, const FeatureFrames& dub, d
     StraightPauses pauses = straighten_pauses(g, quiet_g, quiet_d, locked, hop_d);
     std::vector<std::uint8_t>& kept = pauses.kept;
     for (std::size_t i = 0; i < m; ++i) kept[i] |= locked[i];
-    keep_pause_steps(kept, path, params.max_rate);
+    // A run of steep steps that ends outside a chord crosses a pause too short in the dub to
+    // straighten (the dub frames held against the guide's pause): its end is eased the same way.
+    const std::vector<std::uint8_t> in_chord = kept;
+    for (const auto& run : keep_pause_steps(kept, path, params.max_rate))
+        if (!in_chord[run.second]) pauses.runs.push_back(run);
     const auto half = static_cast<std::size_t>(std::lround(0.5 * params.smooth_seconds / hop_d));
     // How steeply a word is entered is the chord's rate, before its end is eased.
     const std::vector<double> chords = smooth_free_spans(g, kept, half);

@@ -36,8 +36,9 @@ Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& option
         const auto dub_stream = features_of(d, "dub");
         const double floor_db =
             warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
-        const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+        // Each finish frees its take's band powers, for the next one to reuse.
         const warp::FeatureFrames fd = dub_stream->finish(floor_db);
+        const warp::FeatureFrames fg = guide_stream->finish(floor_db);
         warp::DtwParams dp;
         if (options.max_shift != 0.0) dp.max_shift_seconds = options.max_shift;
         if (options.max_rate != 0.0) dp.max_rate = options.max_rate;

@@ -73,8 +73,9 @@ warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, Audi
     const auto dub_stream = push_features(dub, "dub", {}, {&bar, report.guide_seconds, total});
     const double floor_db =
         warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
-    const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+    // Each finish frees its take's band powers, for the next one to reuse.
     const warp::FeatureFrames fd = dub_stream->finish(floor_db);
+    const warp::FeatureFrames fg = guide_stream->finish(floor_db);
     bar.finish();
     timing.features = clock.lap_ms();
     warp::DtwParams dp;

@@ -271,7 +271,7 @@ FeatureFrames FeatureStream::finish(double floor_db) {
             std::copy(logmel.begin(), logmel.end(), row);
         }
     }
-    m.band_power = {};
+    std::vector<double>().swap(m.band_power);  // freed: assigning {} would keep the capacity
 
     if (m.params.normalise) {
         for (std::size_t d = 0; d < out.dims; ++d) {

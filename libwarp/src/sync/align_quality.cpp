@@ -7,9 +7,11 @@ constexpr double kSegmentMinConfidence = 0.5;
 constexpr double kSegmentMaxResidualMs = 45.0;  // ITU-R BT.1359: early sound detectable beyond
 constexpr double kMinSpeechFraction = 0.2;
 // A word entered this steeply from a pause, in a segment that matches only fairly, is as often
-// off by more than the limit as a weak segment is.
+// off by more than the limit as a weak segment is. Measured in bench/align_random.py: up to a
+// confidence of 0.9 the words this flags are off as often as those under 0.8 (0.95 adds words
+// that are not).
 constexpr double kSteepEntryRate = 2.2;
-constexpr double kSteepEntryMaxConfidence = 0.8;
+constexpr double kSteepEntryMaxConfidence = 0.9;
 
 }  // namespace
 

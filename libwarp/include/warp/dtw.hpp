@@ -30,7 +30,10 @@ struct TimeRange {
 struct DtwParams {
     double max_shift_seconds = 1.5;  // band half-width around the straight line
     double max_rate = 2.0;           // local rate limit in speech (> 1)
-    double smooth_seconds = 0.15;    // moving-average width applied to the path
+    // Moving-average width applied to the path: enough to even out its frame steps, little
+    // enough to leave a word's onset where the path put it (bench/align_random.py preferred it
+    // to 0.15 on both seeds; bench/align.py's map error rose a little, within its targets).
+    double smooth_seconds = 0.10;
     std::vector<TimeRange> protect;  // dub seconds kept at rate 1
     double segment_seconds = 1.0;    // length of the quality segments (dub time)
     double speech_db = 35.0;         // frames quieter than (loudest - speech_db) are not speech

@@ -132,6 +132,50 @@ TEST_CASE("a harmonic tone is cut into windows of one pitch period", "[audio]") 
     REQUIRE(near_period >= inner * 9 / 10);
 }
 
+TEST_CASE("a compressed vibrato tone's joins stay on whole periods up to the section's end", "[audio]") {
+    // The diffusion may leave a span half a window plus its choice reach off its landing;
+    // taken up a frame per jump, the sub-sample landing undid each frame and carried it as a
+    // drift that had to come back before the end, every join then a sample or more off its
+    // period (the pitch sharp by some cents). Whole windows are dropped first.
+    const std::size_t n = 132300;
+    const Track in = vibrato_tone(n);
+    std::vector<double> cycles(n);  // the tone's phase in cycles after each sample
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const double f0 = 220.0 * std::pow(2.0, 30.0 / 1200.0 * std::sin(2 * kPi * 5.0 * i / kRate));
+        cycles[i] = sum += f0 / kRate;
+    }
+    auto phase_at = [&](double x) {
+        const std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(x), n - 2);
+        return cycles[i] + (x - static_cast<double>(i)) * (cycles[i + 1] - cycles[i]);
+    };
+    for (double r : {0.5, 0.6}) {
+        INFO("r = " << r);
+        const Stretched s = stretch(in, r);
+        REQUIRE(s.out.frames() == static_cast<std::size_t>(std::llround(r * n)));
+        double total = 0.0, worst = 0.0;
+        std::size_t joins = 0;
+        for (std::size_t k = 1; k < s.plan.windows.size(); ++k) {
+            if (!s.plan.is_jump(k)) continue;
+            const OutputWindow& a = s.plan.windows[k - 1];
+            const OutputWindow& b = s.plan.windows[k];
+            const double from = static_cast<double>(a.in_begin + a.length) + a.offset;
+            const double to = static_cast<double>(b.in_begin) + b.offset;
+            const double d = phase_at(to) - phase_at(from);
+            const double period =
+                1.0 / (cycles[static_cast<std::size_t>(from)] - cycles[static_cast<std::size_t>(from) - 1]);
+            const double off = std::abs(d - std::round(d)) * period;  // frames off a whole period
+            total += off;
+            worst = std::max(worst, off);
+            ++joins;
+        }
+        REQUIRE(joins > 100);
+        CAPTURE(total / joins, worst);
+        REQUIRE(total / joins < 0.25);
+        REQUIRE(worst < 1.0);
+    }
+}
+
 TEST_CASE("stretched noise has no short-lag periodicity (no buzz)", "[audio]") {
     std::mt19937 rng(9);
     std::normal_distribution<float> g(0.0f, 0.1f);

@@ -117,6 +117,10 @@ struct PlannerParams {
     // join (join_cost).
     double trim_period_frames = 0.0;
     std::size_t trim_frames = 0;
+    // With recovery_frames > 0: a free span that ends half a window or more off its target
+    // drops or repeats whole windows (the cheapest where the output is already off that way)
+    // before its jumps are moved, so the joins stay on whole periods (audio).
+    bool land_whole_windows = false;
 };
 
 // window_cost: one value per input window, 0 = repeat freely, >= protect_cost = never.

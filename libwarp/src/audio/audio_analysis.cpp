@@ -429,6 +429,7 @@ PlannerParams audio_planner_params(const AudioAnalysisParams& params, double rat
     planner.join_cost = std::move(join);
     planner.short_fold_max_cost = params.short_fold_max_cost;
     planner.subsample_joins = params.subsample_joins;
+    planner.land_whole_windows = true;
     return planner;
 }
 

@@ -437,9 +437,11 @@ public:
         std::size_t span_begin = 0;  // output windows before this one are fixed (up to a protected run)
         for (std::size_t j = 0; j < J_;) {
             if (is_protected[j]) {
-                if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1])
-                    land_on_target(plan_, span_begin, std::lround(in_.target[j] - out_), params, cost_of,
-                                   out_);
+                if (params.recovery_frames > 0 && j > 0 && !is_protected[j - 1]) {
+                    long delta = std::lround(in_.target[j] - out_);
+                    if (params.land_whole_windows) delta = land_whole_windows(span_begin, delta);
+                    land_on_target(plan_, span_begin, delta, params, cost_of, out_);
+                }
                 copy(j, 1);
                 span_begin = plan_.windows.size();
                 ++j;
@@ -454,6 +456,46 @@ public:
     }
 
 private:
+    // A protected run (or the end) at least half a window off its target: the free span before
+    // it holds a window too many or too few (the diffusion may stop short of the run by half a
+    // window plus the choice reach). Taken up by moving the span's jumps a frame each, that
+    // would put every one of those joins off its period; so whole windows are dropped or
+    // repeated first, each the cheapest of the span's windows after which the output is
+    // already off by more than half of it the same way. Returns what is left of delta.
+    long land_whole_windows(std::size_t span_begin, long delta) {
+        const Partition& input = in_.input;
+        while (delta != 0 && span_begin < plan_.windows.size()) {
+            double at = out_;  // where output window m ends, walking back from the span's end
+            std::size_t pick = plan_.windows.size();
+            double pick_cost = INFINITY;
+            for (std::size_t m = plan_.windows.size(); m-- > span_begin;) {
+                const OutputWindow& w = plan_.windows[m];
+                const std::size_t j = window_of(input, w.in_begin);
+                const double L = static_cast<double>(w.length);
+                const double e = in_.target[j + 1] - at;  // > 0: the output is short there
+                if (!(delta > 0 ? e > 0.5 * L : e < -0.5 * L)) break;
+                if (L < 2.0 * static_cast<double>(std::abs(delta)) && in_.window_cost[j] < pick_cost) {
+                    pick = m;
+                    pick_cost = in_.window_cost[j];
+                }
+                at -= L;
+            }
+            if (pick == plan_.windows.size()) break;
+            const OutputWindow w = plan_.windows[pick];
+            const long L = static_cast<long>(w.length);
+            if (delta > 0) {
+                plan_.windows.insert(plan_.windows.begin() + static_cast<long>(pick) + 1, w);
+                out_ += static_cast<double>(L);
+                delta -= L;
+            } else {
+                plan_.windows.erase(plan_.windows.begin() + static_cast<long>(pick));
+                out_ -= static_cast<double>(L);
+                delta += L;
+            }
+        }
+        return delta;
+    }
+
     void copy(std::size_t j, long copies) {
         for (long c = 0; c < copies; ++c) {
             plan_.windows.push_back({in_.input.begin(j), in_.input.length(j)});

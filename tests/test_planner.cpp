@@ -351,3 +351,38 @@ TEST_CASE("a length off whole periods is cut from the ends where the jumps are t
         }
     }
 }
+
+TEST_CASE("a drop due at a clean window is made there, so the output stays about half a window from the map",
+          "[planner]") {
+    // Windows of 50 frames, all clean (cost 0.01) but every seventh cleaner still (0): with a
+    // choice reach of 110 frames the cheapest window within reach takes each drop, up to the
+    // reach plus half a window late. With due_drop_cost the drop is made where it is due.
+    const std::size_t n = 44100, window = 50;
+    const Partition p = make_uniform_partition(n, window, 12);
+    std::vector<double> cost(p.window_count(), 0.01);
+    for (std::size_t j = 3; j < cost.size(); j += 7) cost[j] = 0.0;
+    PlannerParams params;
+    params.choice_frames = 110;
+    auto worst_lag = [&](double r) {
+        const std::size_t m = static_cast<std::size_t>(std::llround(r * n));
+        const Plan plan = plan_warp(p, cost, TimeMap::from_factor(r, 1.0), 44100, m, params);
+        REQUIRE(plan.output_frames() == m);
+        double worst = 0.0, out = 0.0;
+        for (const OutputWindow& s : plan.windows) {
+            if (s.in_begin > 0 && s.in_begin + s.length < n)
+                worst = std::max(worst, std::abs(out - r * static_cast<double>(s.in_begin)));
+            out += static_cast<double>(s.length);
+        }
+        return worst;
+    };
+    for (double r : {0.5, 0.75}) {
+        INFO("r = " << r);
+        params.due_drop_cost = 0.0;
+        const double reach = worst_lag(r);
+        params.due_drop_cost = 0.05;
+        const double due = worst_lag(r);
+        CAPTURE(reach, due);
+        REQUIRE(due <= 0.6 * window);
+        REQUIRE(reach > 2 * due);
+    }
+}

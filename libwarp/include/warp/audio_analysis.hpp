@@ -44,6 +44,7 @@ struct AudioAnalysisParams {
         0.0025;  // a jump may move this far in time to a better join (more wobbles vibrato)
     double choice_wide_seconds = 0.008;  // ... or this far for a repeat where no window in that reach
     double choice_cheap_cost = 0.002;    // costs at most this (a chirp; a tone's windows all do)
+    double due_drop_cost = 0.05;         // a drop due at a window this clean is made there
     double shift_seconds = 0.000272;     // landing: a jump's lag may move this far to its best fit
                                       // (12 samples at 44.1 kHz: the sub-sample landing does the fine fit, so
                                       // a longer reach only costs plan time)

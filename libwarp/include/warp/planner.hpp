@@ -65,6 +65,11 @@ struct PlannerParams {
     // reach, so its timing stays close to the map).
     std::size_t choice_wide_frames = 0;
     double choice_cheap_cost = 0.0;
+    // > 0: a drop that is due (dropping the window brings the output closer to its target) at
+    // a window costing at most this is made there, not at a cheaper window within the reach:
+    // with sub-sample landing such a join is seamless anyway, and the output stays within half
+    // a window of the map (a chirp read a millisecond off the map is a frequency off).
+    double due_drop_cost = 0.0;
     // With recovery_frames > 0, the offset left before a protected run (or the end) is taken
     // up by moving the jumps just before it. Jumps at windows costing at least this much
     // (noise-like: no lag matches better than another) may move by up to max_residual_share

@@ -424,6 +424,7 @@ PlannerParams audio_planner_params(const AudioAnalysisParams& params, double rat
     planner.choice_frames = frames_of(params.choice_seconds, rate);
     planner.choice_wide_frames = frames_of(params.choice_wide_seconds, rate);
     planner.choice_cheap_cost = params.choice_cheap_cost;
+    planner.due_drop_cost = params.due_drop_cost;
     planner.shift_frames = frames_of(params.shift_seconds, rate);
     planner.noise_repeat_frames = frames_of(params.noise_repeat_seconds, rate);
     planner.join_cost = std::move(join);

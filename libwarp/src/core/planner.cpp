@@ -524,6 +524,12 @@ private:
                 pick = i;
                 pick_cost = in_.window_cost[i];
             }
+            const double due_drop = in_.params.due_drop_cost;
+            if (due_drop > 0.0 && !repeats_only && e < -0.5 * L && in_.window_cost[i] <= due_drop) {
+                pick = i;  // see PlannerParams::due_drop_cost
+                pick_cost = in_.window_cost[i];
+                return i + 1;
+            }
             if (std::abs(e) > 0.5 * L + reach_now) break;  // must have jumped by here
             at += L;
         }

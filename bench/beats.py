@@ -160,9 +160,12 @@ def sync_case(tfwarp, walk, wav, tmp):
     _, jump_in = motion.frame_stats(motion.rotations(motion.parse_bvh(walk)))
     _, jump_out = motion.frame_stats(motion.rotations(motion.parse_bvh(out)))
     j["seam_ratio"] = float(jump_out.max() / jump_in.max())
-    # A change of pace p scales every frame-to-frame velocity change by 1/p^2: the input played
-    # at the output's pace is the baseline a seam is judged against.
-    j["seam_ratio_paced"] = float(jump_out.max() / (jump_in.max() / j["pace"] ** 2))
+    # A change of pace p scales every frame-to-frame velocity change by 1/p^2, so the input played
+    # at the output's fastest local pace bounds what a seamless output shows: the baseline.
+    pts = [(0.0, 0.0)] + [tuple(a) for a in j["anchors"]] + [(j["input_seconds"], j["output_seconds"])]
+    rates = [(b[1] - a[1]) / (b[0] - a[0]) for a, b in zip(pts, pts[1:]) if b[0] > a[0] and b[1] > a[1]]
+    fastest = min(rates) if rates else j["pace"]
+    j["seam_ratio_paced"] = float(jump_out.max() / (jump_in.max() / fastest ** 2))
     return j
 
 
@@ -258,8 +261,9 @@ def real_lines(tracker, placed):
               "time scaled by the duration ratio); the mean footfall-to-beat offset as `sync` reports it;",
               "R and offset against aubio's beats beside. Pairing: steps:beats per anchor. Seams: the",
               "output's largest angular-velocity jump (RMS over joints, frame to frame) over the input's",
-              "largest (stretch's rule: <= 1.3), raw and against the input played at the output's pace",
-              "(the input's largest jump / pace^2: a walk sped up 1.3x has 1.69x its jumps without any seam).", "",
+              "largest (stretch's rule: <= 1.3), raw and against the input played at the output's fastest",
+              "local pace p between anchors (the input's largest jump / p^2: a walk sped up 1.3x has 1.69x",
+              "its jumps without any seam, one slowed down keeps them only where it is not slowed).", "",
               "| walk | piece | placed (pairing, pace) | R | R plain fit | offset ms | R, aubio's beats |"
               " offset ms, aubio's | seams raw / at pace | frames exact |", "|---|---|---|---|---|---|---|---|---|---|"]
     refused = {}
@@ -289,7 +293,7 @@ def real_lines(tracker, placed):
     seams = [r["seam_ratio"] for r in ok]
     paced = [r["seam_ratio_paced"] for r in ok]
     lines += ["", f"Seams: {sum(v <= 1.3 for v in paced)} of {len(paced)} outputs within 1.3x the largest jump "
-              f"of the input at the output's pace (largest {max(paced):.2f}); raw, against the input's own: "
+              f"of the input at the output's fastest pace (largest {max(paced):.2f}); raw, against the input's own: "
               f"{sum(v <= 1.3 for v in seams)} of {len(seams)} (largest {max(seams):.2f})." if seams else ""]
     lines += ["", "Contact sheet: `bench/beats_contact_sheet.png` (1100x440), bandai1_walk_normal_001 on",
               "`funk 140 -> 116`, the input above and `sync --beats`'s output below, made by",

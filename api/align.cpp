@@ -34,11 +34,8 @@ Alignment align(const Audio& guide, const Audio& dub, const AlignOptions& option
         const warp::Track d = track_of(dub, "the dub");
         const auto guide_stream = features_of(g, "guide");
         const auto dub_stream = features_of(d, "dub");
-        const double floor_db =
-            warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
-        // Each finish frees its take's band powers, for the next one to reuse.
-        const warp::FeatureFrames fd = dub_stream->finish(floor_db);
-        const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+        const warp::TakeFeatures takes = warp::finish_at_shared_floor(*guide_stream, *dub_stream);
+        const warp::FeatureFrames &fg = takes.guide, &fd = takes.dub;
         warp::DtwParams dp;
         if (options.max_shift != 0.0) dp.max_shift_seconds = options.max_shift;
         if (options.max_rate != 0.0) dp.max_rate = options.max_rate;

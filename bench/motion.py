@@ -45,6 +45,9 @@ import numpy as np
 from scipy.signal import welch
 from scipy.spatial.transform import Rotation
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import report  # noqa: E402
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 SHARED = os.path.join(ROOT, "..", "shared", "media", "motion")
@@ -656,7 +659,7 @@ def edge_table(rows):
 
 
 def edge_section(tf, tmp, before_tf=None):
-    lines = ["<!-- motion_edges:begin -->",
+    lines = [
              "## Motion at the edges: short cycles, 120 fps, out and back (bench/motion.py)", "",
              "Every walk (media/walk.bvh and those in ../shared/media/motion) and three transformed cases made",
              "by the bench itself: bandai1_walk_normal resampled to 120 fps (slerp) and trimmed to 2.2 cycles;",
@@ -704,21 +707,8 @@ def edge_section(tf, tmp, before_tf=None):
     if before_tf is not None:
         lines += ["", "Before (`--before`: a tfwarp built from main):", ""] + edge_table(edge_rows(before_tf, tmp))
     lines += ["", "After (`--tfwarp %s`):" % os.path.relpath(tf, ROOT), ""] + edge_table(edge_rows(tf, tmp))
-    lines.append("<!-- motion_edges:end -->")
     return "\n".join(lines)
 
-
-def write_section(results, name, section):
-    text = open(results).read() if os.path.exists(results) else "# tfwarp benchmark results\n"
-    begin, end = "<!-- %s:begin -->" % name, "<!-- %s:end -->" % name
-    if begin in text:
-        a = text.index(begin)
-        b = text.index(end) + len(end)
-        text = text[:a] + section + text[b:]
-    else:
-        text = text.rstrip("\n") + "\n\n" + section + "\n"
-    with open(results, "w") as fh:
-        fh.write(text)
 
 def main():
     ap = argparse.ArgumentParser()
@@ -731,7 +721,7 @@ def main():
     edge_tmp = tempfile.mkdtemp(prefix="tfwarp-motion-edges-")
     edges = edge_section(tf, edge_tmp, os.path.abspath(args.before) if args.before else None)
     print(edges)
-    write_section(args.results, "motion_edges", edges)
+    report.write_section("motion_edges", edges, args.results)
     if args.only == "edges":
         return
     files = [os.path.join(ROOT, "media", "walk.bvh")] + [os.path.join(SHARED, w) for w in WALKS]
@@ -783,7 +773,7 @@ def main():
             crossfade_concat(path, out, 2 * cycle, loop_frames=min(n, 2 * cycle + 8 if 2 * cycle + 8 <= n else cycle + 8))
             rows.append((name, "crossfade loop", "2 cycles", measure(path, out, cycle, True), ""))
 
-    lines = ["<!-- motion:begin -->", "## Motion: stretch and loop on real walks (bench/motion.py)", "",
+    lines = ["## Motion: stretch and loop on real walks (bench/motion.py)", "",
              "Command (from the project root): `/usr/bin/python3 bench/motion.py --tfwarp %s`" % os.path.relpath(tf, ROOT), "",
              "Metric definitions: the docstring of bench/motion.py. 'over p99 %' for the input itself is the",
              "reference (about 1-2 %); loops are measured cyclically (the wrap counts as a frame step).",
@@ -871,18 +861,9 @@ def main():
         lines.append("| %s | %s | %s | %s | %d | %.1f | %.2f | %d | %.4f | %.3f | %.2f | %.0f (%.0f) | %.0f |" % (
             name, method, req, note, m["frames"], m["over_p99"], m["max_jump_ratio"], m["wraps"], m["npss"],
             m["travel"], m["slide"], m["turn_out"], m["turn_in"], m["end_dir"]))
-    lines.append("<!-- motion:end -->")
     section = "\n".join(lines)
     print(section)
-    text = open(args.results).read() if os.path.exists(args.results) else "# tfwarp benchmark results\n"
-    if "<!-- motion:begin -->" in text:
-        a = text.index("<!-- motion:begin -->")
-        b = text.index("<!-- motion:end -->") + len("<!-- motion:end -->")
-        text = text[:a] + section + text[b:]
-    else:
-        text = text.rstrip("\n") + "\n\n" + section + "\n"
-    with open(args.results, "w") as fh:
-        fh.write(text)
+    report.write_section("motion", section, args.results)
 
 
 # ---- The answered questions, any factor and plausible group cycles (section motion-answers) ----
@@ -1197,8 +1178,7 @@ def answers(argv):
     if args.before:
         parts.append(answers_main(argparse.Namespace(tfwarp=args.before, label="before")))
     parts.append(answers_main(argparse.Namespace(tfwarp=args.tfwarp, label="after" if args.before else args.label)))
-    section = "\n".join(["<!-- motion-answers:begin -->",
-                          "## Motion: turn once, loop seams with root motion, in place, any factor (bench/motion.py --answers)", "",
+    section = "\n".join(["## Motion: turn once, loop seams with root motion, in place, any factor (bench/motion.py --answers)", "",
                           "Command: `/usr/bin/python3 bench/motion.py --answers --tfwarp build/tfwarp --before MAIN/build/tfwarp`",
                           "(before: the build of main before these changes; after: this one).", "",
                           "- Turn once: a clip whose every cycle holds part of a one-off event is judged by its mean speed",
@@ -1227,17 +1207,9 @@ def answers(argv):
                           "50 % of frames over p99, max jump 22.7x -> 0 jumps, 0 %, 0.75x; x0.05 and x30 refused -> exact;",
                           "sync to a 0.92 s voice refused -> 28 frames; cycle media/walk.bvh: right_arm 9.58 -> 31.63 frames,",
                           "spine 8.94 -> 31.63 (gait), window from right_leg (0.99) -> left_leg (1.00).", ""]
-                         + ["\n\n".join(parts), "<!-- motion-answers:end -->"])
+                         + ["\n\n".join(parts)])
     print(section)
-    text = open(args.results).read() if os.path.exists(args.results) else "# tfwarp benchmark results\n"
-    if "<!-- motion-answers:begin -->" in text:
-        a = text.index("<!-- motion-answers:begin -->")
-        b = text.index("<!-- motion-answers:end -->") + len("<!-- motion-answers:end -->")
-        text = text[:a] + section + text[b:]
-    else:
-        text = text.rstrip("\n") + "\n\n" + section + "\n"
-    with open(args.results, "w") as fh:
-        fh.write(text)
+    report.write_section("motion-answers", section, args.results)
 
 
 if __name__ == "__main__":

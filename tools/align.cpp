@@ -71,11 +71,8 @@ warp::TimeMap align_dub(const AlignRequest& request, AudioFileInput& guide, Audi
     const double total = report.guide_seconds + report.dub_seconds;
     const auto guide_stream = push_features(guide, "guide", {}, {&bar, 0, total});
     const auto dub_stream = push_features(dub, "dub", {}, {&bar, report.guide_seconds, total});
-    const double floor_db =
-        warp::shared_floor_db(guide_stream->quiet_depth_db(), dub_stream->quiet_depth_db());
-    // Each finish frees its take's band powers, for the next one to reuse.
-    const warp::FeatureFrames fd = dub_stream->finish(floor_db);
-    const warp::FeatureFrames fg = guide_stream->finish(floor_db);
+    const warp::TakeFeatures takes = warp::finish_at_shared_floor(*guide_stream, *dub_stream);
+    const warp::FeatureFrames &fg = takes.guide, &fd = takes.dub;
     bar.finish();
     timing.features = clock.lap_ms();
     warp::DtwParams dp;

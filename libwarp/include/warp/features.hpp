@@ -84,6 +84,13 @@ private:
 constexpr double kMinSharedFloorDb = 20.0;
 double shared_floor_db(double guide_depth_db, double dub_depth_db);
 
+struct TakeFeatures {
+    FeatureFrames guide, dub;
+};
+// Both takes, after their last push, finished at their shared floor (one after the other, so
+// that each frees its band powers before the next is finished).
+TakeFeatures finish_at_shared_floor(FeatureStream& guide, FeatureStream& dub);
+
 // Below this peak (-80 dBFS) an input counts as silent: nothing aligns, beat-tracks or warps it.
 constexpr float kSilentPeak = 1e-4f;
 

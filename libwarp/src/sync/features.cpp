@@ -310,6 +310,14 @@ double shared_floor_db(double guide_depth_db, double dub_depth_db) {
     return std::clamp(std::min(guide_depth_db, dub_depth_db), kMinSharedFloorDb, kFeatureFloorDb);
 }
 
+TakeFeatures finish_at_shared_floor(FeatureStream& guide, FeatureStream& dub) {
+    const double floor_db = shared_floor_db(guide.quiet_depth_db(), dub.quiet_depth_db());
+    TakeFeatures out;
+    out.dub = dub.finish(floor_db);
+    out.guide = guide.finish(floor_db);
+    return out;
+}
+
 void refuse_silence(float peak, const std::string& role) {
     if (peak < kSilentPeak) throw Error("the " + role + " is silent (peak below -80 dBFS)");
 }
